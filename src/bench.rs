@@ -1,0 +1,4 @@
+//! bench
+pub fn offlattice(_quick: bool) -> String {
+    todo!()
+}

@@ -1,0 +1,292 @@
+//! The run directory: every file written atomically (temporary file in the same folder,
+//! then rename), so a crash never leaves a half-written file behind; progress reporting.
+
+use std::fmt::Write as _;
+use std::io::{IsTerminal, Write};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// Write `bytes` to `path` atomically: a temporary file in the same folder, flushed, then
+/// renamed over `path`. Readers see the old file or the new one, never a part.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let mut tmp = tempfile::Builder::new()
+        .prefix(".crumble-")
+        .suffix(".tmp")
+        .tempfile_in(dir)?;
+    tmp.write_all(bytes)?;
+    tmp.as_file().sync_data()?;
+    tmp.persist(path).map_err(|e| e.error)?;
+    Ok(())
+}
+
+/// A table written as CSV, rewritten atomically after each row so that the file on disk
+/// always holds every finished row and nothing else.
+pub struct CsvTable {
+    path: PathBuf,
+    text: String,
+}
+
+impl CsvTable {
+    pub fn new(path: PathBuf, columns: &[&str]) -> Self {
+        CsvTable {
+            path,
+            text: columns.join(",") + "\n",
+        }
+    }
+
+    /// Append one row (already formatted cells) and rewrite the file.
+    pub fn push(&mut self, cells: &[String]) -> std::io::Result<()> {
+        self.push_no_flush(cells);
+        self.flush()
+    }
+
+    pub fn push_no_flush(&mut self, cells: &[String]) {
+        self.text.push_str(&cells.join(","));
+        self.text.push('\n');
+    }
+
+    pub fn flush(&self) -> std::io::Result<()> {
+        write_atomic(&self.path, self.text.as_bytes())
+    }
+
+    pub fn text(&self) -> &str {
+        &self.text
+    }
+}
+
+/// A number as written in result files: shortest round-trip form of the f64, so that
+/// files are byte-identical whenever the values are.
+pub fn num(x: f64) -> String {
+    let mut s = String::new();
+    write!(s, "{x}").unwrap();
+    s
+}
+
+/// An 8-bit greyscale or RGB picture, written as PNG.
+pub struct Picture {
+    pub width: u32,
+    pub height: u32,
+    /// RGB, row-major from the top row.
+    pub rgb: Vec<u8>,
+}
+
+impl Picture {
+    pub fn new(width: u32, height: u32, background: [u8; 3]) -> Self {
+        let mut rgb = Vec::with_capacity(width as usize * height as usize * 3);
+        for _ in 0..(width as usize * height as usize) {
+            rgb.extend_from_slice(&background);
+        }
+        Picture { width, height, rgb }
+    }
+
+    pub fn put(&mut self, x: u32, y_from_top: u32, c: [u8; 3]) {
+        if x < self.width && y_from_top < self.height {
+            let i = 3 * (y_from_top as usize * self.width as usize + x as usize);
+            self.rgb[i..i + 3].copy_from_slice(&c);
+        }
+    }
+
+    pub fn write_png(&self, path: &Path) -> std::io::Result<()> {
+        let mut bytes = Vec::new();
+        {
+            let mut enc = png::Encoder::new(&mut bytes, self.width, self.height);
+            enc.set_color(png::ColorType::Rgb);
+            enc.set_depth(png::BitDepth::Eight);
+            let mut w = enc.write_header().map_err(std::io::Error::other)?;
+            w.write_image_data(&self.rgb)
+                .map_err(std::io::Error::other)?;
+        }
+        write_atomic(path, &bytes)
+    }
+}
+
+/// Peak resident memory of this process (VmHWM), in bytes; None where /proc is missing.
+pub fn peak_rss_bytes() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024)
+}
+
+/// Progress of a long phase: a bar with a rate on a terminal, plain lines otherwise
+/// (at most one every few seconds, and one at the end).
+pub struct Progress {
+    bar: Option<indicatif::ProgressBar>,
+    label: String,
+    unit: &'static str,
+    total: u64,
+    done: u64,
+    start: Instant,
+    last_line: Instant,
+    quiet: bool,
+}
+
+/// Seconds between plain progress lines when stderr is not a terminal.
+const PLAIN_PROGRESS_INTERVAL_S: f64 = 5.0;
+
+impl Progress {
+    pub fn new(label: &str, total: u64, unit: &'static str, quiet: bool) -> Self {
+        let bar = if !quiet && std::io::stderr().is_terminal() {
+            let b = indicatif::ProgressBar::new(total);
+            b.set_style(
+                indicatif::ProgressStyle::with_template(&format!(
+                    "{{prefix}} [{{bar:30}}] {{pos}}/{{len}} {unit} {{per_sec}} eta {{eta}}"
+                ))
+                .unwrap(),
+            );
+            b.set_prefix(label.to_string());
+            Some(b)
+        } else {
+            None
+        };
+        Progress {
+            bar,
+            label: label.to_string(),
+            unit,
+            total,
+            done: 0,
+            start: Instant::now(),
+            last_line: Instant::now(),
+            quiet,
+        }
+    }
+
+    pub fn inc(&mut self, n: u64) {
+        self.done += n;
+        if let Some(b) = &self.bar {
+            b.inc(n);
+        } else if !self.quiet && self.last_line.elapsed().as_secs_f64() > PLAIN_PROGRESS_INTERVAL_S
+        {
+            self.last_line = Instant::now();
+            self.line();
+        }
+    }
+
+    fn line(&self) {
+        let s = self.start.elapsed().as_secs_f64();
+        eprintln!(
+            "{}: {}/{} {} ({:.0} {}/s, {:.1} s)",
+            self.label,
+            self.done,
+            self.total,
+            self.unit,
+            self.done as f64 / s.max(1e-9),
+            self.unit,
+            s
+        );
+    }
+
+    pub fn finish(self) {
+        if let Some(b) = &self.bar {
+            b.finish_and_clear();
+        }
+        if !self.quiet {
+            self.line();
+        }
+    }
+}
+
+/// The run directory of `crumble run`, shared by both models: `scene.ron`,
+/// `generations.csv` (model-specific columns), `fragment_masses.csv`, `summary.json`
+/// and the snapshot files.
+pub struct RunDir {
+    pub path: PathBuf,
+    pub generations: CsvTable,
+    pub masses: CsvTable,
+    pub quiet: bool,
+}
+
+impl RunDir {
+    /// Create (or reuse) `path` and write the resolved scene with the overrides recorded.
+    pub fn create(
+        path: &Path,
+        scene: &crate::scene::Scene,
+        overrides: &[String],
+        generation_columns: &[&str],
+        quiet: bool,
+    ) -> std::io::Result<RunDir> {
+        std::fs::create_dir_all(path)?;
+        let mut text = format!(
+            "// Resolved scene written by crumble {} (seed and every default filled in).\n",
+            env!("CARGO_PKG_VERSION")
+        );
+        if overrides.is_empty() {
+            text.push_str("// Overrides: none\n");
+        } else {
+            for o in overrides {
+                text.push_str(&format!("// Override: --set {o}\n"));
+            }
+        }
+        text.push_str(&scene.to_ron());
+        text.push('\n');
+        write_atomic(&path.join("scene.ron"), text.as_bytes())?;
+        Ok(RunDir {
+            path: path.to_path_buf(),
+            generations: CsvTable::new(path.join("generations.csv"), generation_columns),
+            masses: CsvTable::new(
+                path.join("fragment_masses.csv"),
+                &["generation", "mass", "count"],
+            ),
+            quiet,
+        })
+    }
+
+    pub fn file(&self, name: &str) -> PathBuf {
+        self.path.join(name)
+    }
+
+    /// Append the fragment mass histogram of generation `g` (mass ascending) and rewrite.
+    pub fn push_masses(
+        &mut self,
+        g: u32,
+        histogram: &std::collections::BTreeMap<u64, u64>,
+    ) -> std::io::Result<()> {
+        for (m, c) in histogram {
+            self.masses
+                .push_no_flush(&[g.to_string(), m.to_string(), c.to_string()]);
+        }
+        self.masses.flush()
+    }
+
+    pub fn write_summary(&self, summary: &serde_json::Value) -> std::io::Result<()> {
+        let text = serde_json::to_string_pretty(summary).expect("json") + "\n";
+        write_atomic(&self.file("summary.json"), text.as_bytes())
+    }
+
+    /// Print a one-line account of a finished generation (always, tty or not).
+    pub fn report(&self, line: &str) {
+        if !self.quiet {
+            eprintln!("{line}");
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn atomic_write_replaces_whole_file_and_leaves_no_temporary() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("a.csv");
+        write_atomic(&p, b"first version, long\n").unwrap();
+        write_atomic(&p, b"second\n").unwrap();
+        assert_eq!(std::fs::read(&p).unwrap(), b"second\n");
+        let names: Vec<_> = std::fs::read_dir(dir.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        assert_eq!(names, vec![std::ffi::OsString::from("a.csv")]);
+    }
+
+    #[test]
+    fn numbers_round_trip() {
+        for x in [0.1, 1.0 / 3.0, 1e-300, 12345.678] {
+            assert_eq!(num(x).parse::<f64>().unwrap(), x);
+        }
+    }
+}

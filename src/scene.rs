@@ -1,0 +1,583 @@
+//! Scenes: what a run simulates, read from RON and checked before anything runs.
+//!
+//! A scene file names its model first:
+//!
+//! ```ron
+//! OffLattice(discs: 20000, width: 200.0, mesh: 20.0, generations: 30, seed: 1)
+//! Lattice(particles: 4194304, width: 4096, mesh: 32, generations: 100, seed: 1)
+//! ```
+//!
+//! Unknown fields are rejected by the parser (with RON's line and column); every value is
+//! then checked by [`Scene::validate`], whose errors name the field, the value and the
+//! allowed range. `--set key=value` overrides go through [`Scene::set`], which parses the
+//! value as RON of the field's own type and validates the result again.
+
+use serde::{Deserialize, Serialize};
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+/// The scene compiled into the binary: what `cargo run --release` runs.
+pub const DEFAULT_SCENE: &str = include_str!("../scenes/default.ron");
+
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub enum Scene {
+    OffLattice(OffLatticeScene),
+    Lattice(LatticeScene),
+}
+
+/// The off-lattice model of the paper: polydisperse discs, mean radius 1.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct OffLatticeScene {
+    /// Number of discs. Required for `Sedimentation`; for `File` and `Discs` it may be left
+    /// out, and must equal the number of discs given if it is not.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub discs: Option<usize>,
+    /// Radius distribution; default: Gaussian, mean 1, 10 % relative standard deviation.
+    #[serde(default)]
+    pub radius: RadiusDistribution,
+    /// Container width in mean radii; a whole multiple of `mesh`.
+    pub width: f64,
+    #[serde(default)]
+    pub boundary: Boundary,
+    #[serde(default)]
+    pub initial: InitialPacking,
+    /// Mesh size l of the fragmentation, in mean radii.
+    pub mesh: f64,
+    /// Fragmentation–reagglomeration cycles; 0 runs the initial packing only.
+    pub generations: u32,
+    #[serde(default)]
+    pub seed: u64,
+    #[serde(default)]
+    pub output: OutputOptions,
+    /// Cap on pivot steps of one fragment; a fragment reaching it is frozen and counted.
+    #[serde(default = "default_max_pivot_steps")]
+    pub max_pivot_steps: u32,
+}
+
+fn default_max_pivot_steps() -> u32 {
+    10_000
+}
+
+/// The lattice model of the paper: unit sites on a periodic square lattice.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct LatticeScene {
+    /// Number of occupied sites (particles).
+    pub particles: u64,
+    /// Lattice width in sites; a whole multiple of `mesh`.
+    pub width: u32,
+    /// Cell size l of the fragmentation, in sites.
+    pub mesh: u32,
+    pub generations: u32,
+    #[serde(default)]
+    pub seed: u64,
+    #[serde(default)]
+    pub output: OutputOptions,
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub enum RadiusDistribution {
+    /// Every disc has this radius (monodisperse).
+    Fixed(f64),
+    /// Uniform in [min, max].
+    Uniform { min: f64, max: f64 },
+    /// Gaussian of mean `mean` and standard deviation `relative_sd * mean`, truncated to
+    /// `mean * (1 ± truncate_sd * relative_sd)` by redrawing.
+    Gaussian {
+        mean: f64,
+        relative_sd: f64,
+        #[serde(default = "default_truncate_sd")]
+        truncate_sd: f64,
+    },
+}
+
+fn default_truncate_sd() -> f64 {
+    2.0
+}
+
+impl Default for RadiusDistribution {
+    fn default() -> Self {
+        RadiusDistribution::Gaussian {
+            mean: 1.0,
+            relative_sd: 0.1,
+            truncate_sd: default_truncate_sd(),
+        }
+    }
+}
+
+impl RadiusDistribution {
+    /// Smallest and largest radius the distribution can produce.
+    pub fn range(&self) -> (f64, f64) {
+        match *self {
+            RadiusDistribution::Fixed(r) => (r, r),
+            RadiusDistribution::Uniform { min, max } => (min, max),
+            RadiusDistribution::Gaussian {
+                mean,
+                relative_sd,
+                truncate_sd,
+            } => (
+                mean * (1.0 - truncate_sd * relative_sd),
+                mean * (1.0 + truncate_sd * relative_sd),
+            ),
+        }
+    }
+
+    pub fn sample(&self, rng: &mut crate::rng::Rng) -> f64 {
+        match *self {
+            RadiusDistribution::Fixed(r) => r,
+            RadiusDistribution::Uniform { min, max } => min + (max - min) * rng.uniform(),
+            RadiusDistribution::Gaussian {
+                mean,
+                relative_sd,
+                truncate_sd,
+            } => loop {
+                let z = rng.normal();
+                if z.abs() <= truncate_sd {
+                    return mean * (1.0 + relative_sd * z);
+                }
+            },
+        }
+    }
+}
+
+/// Lateral boundary of the container. Only periodic sides are modelled (as in the paper).
+#[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
+pub enum Boundary {
+    #[default]
+    Periodic,
+}
+
+#[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
+pub enum InitialPacking {
+    /// Random sequential sedimentation of single discs by the settling rule.
+    #[default]
+    Sedimentation,
+    /// A file of `x,y,r` rows (a header line is allowed), path relative to the scene file.
+    File(PathBuf),
+    /// Discs listed in the scene, as `(x, y, r)`.
+    Discs(Vec<(f64, f64, f64)>),
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct OutputOptions {
+    /// Generations to snapshot, besides generation 0 and the last, which always are.
+    #[serde(default)]
+    pub snapshots: Vec<u32>,
+    /// Also snapshot every this many generations (0: none).
+    #[serde(default)]
+    pub snapshot_every: u32,
+    /// Write a PNG picture of each snapshot.
+    #[serde(default = "yes")]
+    pub pictures: bool,
+}
+
+fn yes() -> bool {
+    true
+}
+
+impl Default for OutputOptions {
+    fn default() -> Self {
+        OutputOptions {
+            snapshots: Vec::new(),
+            snapshot_every: 0,
+            pictures: true,
+        }
+    }
+}
+
+impl OutputOptions {
+    /// Is generation `g` of a run of `last` generations snapshotted?
+    pub fn is_snapshot(&self, g: u32, last: u32) -> bool {
+        g == 0
+            || g == last
+            || self.snapshots.contains(&g)
+            || (self.snapshot_every > 0 && g % self.snapshot_every == 0)
+    }
+
+    fn validate(&self, generations: u32) -> Result<(), SceneError> {
+        for &g in &self.snapshots {
+            if g > generations {
+                return Err(SceneError::field(
+                    "output.snapshots",
+                    g,
+                    format!("0 ..= generations ({generations})"),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// A scene that cannot be run, and why.
+#[derive(Debug, Clone, PartialEq)]
+pub enum SceneError {
+    /// RON could not parse the text (position is line:column).
+    Parse(String),
+    /// A field has a value outside its allowed range.
+    Field {
+        field: String,
+        value: String,
+        allowed: String,
+    },
+    /// A file the scene names could not be read or parsed.
+    File(String),
+}
+
+impl SceneError {
+    pub fn field(field: &str, value: impl fmt::Display, allowed: impl Into<String>) -> Self {
+        SceneError::Field {
+            field: field.to_string(),
+            value: value.to_string(),
+            allowed: allowed.into(),
+        }
+    }
+}
+
+impl fmt::Display for SceneError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            SceneError::Parse(m) => write!(f, "scene does not parse: {m}"),
+            SceneError::Field {
+                field,
+                value,
+                allowed,
+            } => write!(
+                f,
+                "scene field `{field}` = {value} is out of range: allowed {allowed}"
+            ),
+            SceneError::File(m) => write!(f, "scene: {m}"),
+        }
+    }
+}
+
+impl std::error::Error for SceneError {}
+
+fn check_positive_finite(field: &str, v: f64) -> Result<(), SceneError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(SceneError::field(field, v, "a finite number > 0"))
+    }
+}
+
+/// Largest number of discs or sites a scene may ask for (memory, not physics, sets it).
+pub const MAX_DISCS: usize = 50_000_000;
+pub const MAX_PARTICLES: u64 = 1 << 30;
+/// Widths are whole multiples of the mesh to this relative tolerance (f64 scene values).
+const MESH_MULTIPLE_TOL: f64 = 1e-9;
+
+impl Scene {
+    /// Parse and validate a scene from RON text.
+    pub fn from_ron(text: &str) -> Result<Scene, SceneError> {
+        let scene: Scene = ron_options()
+            .from_str(text)
+            .map_err(|e| SceneError::Parse(e.to_string()))?;
+        scene.validate()?;
+        Ok(scene)
+    }
+
+    /// Read a scene file; relative packing file paths are resolved against its folder.
+    pub fn load(path: &Path) -> Result<Scene, SceneError> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| SceneError::File(format!("cannot read {}: {e}", path.display())))?;
+        let mut scene = Scene::from_ron(&text).map_err(|e| match e {
+            SceneError::Parse(m) => SceneError::Parse(format!("{}:{m}", path.display())),
+            other => other,
+        })?;
+        if let Scene::OffLattice(s) = &mut scene {
+            if let InitialPacking::File(p) = &mut s.initial {
+                if p.is_relative() {
+                    let base = path.parent().unwrap_or(Path::new("."));
+                    *p = base.join(&*p);
+                }
+            }
+        }
+        Ok(scene)
+    }
+
+    pub fn default_scene() -> Scene {
+        Scene::from_ron(DEFAULT_SCENE).expect("the embedded default scene is valid")
+    }
+
+    pub fn to_ron(&self) -> String {
+        let config = ron::ser::PrettyConfig::default().extensions(
+            ron::extensions::Extensions::IMPLICIT_SOME
+                | ron::extensions::Extensions::UNWRAP_VARIANT_NEWTYPES,
+        );
+        ron_options()
+            .to_string_pretty(self, config)
+            .expect("a scene serialises")
+    }
+
+    pub fn generations(&self) -> u32 {
+        match self {
+            Scene::OffLattice(s) => s.generations,
+            Scene::Lattice(s) => s.generations,
+        }
+    }
+
+    pub fn seed(&self) -> u64 {
+        match self {
+            Scene::OffLattice(s) => s.seed,
+            Scene::Lattice(s) => s.seed,
+        }
+    }
+
+    pub fn output(&self) -> &OutputOptions {
+        match self {
+            Scene::OffLattice(s) => &s.output,
+            Scene::Lattice(s) => &s.output,
+        }
+    }
+
+    pub fn validate(&self) -> Result<(), SceneError> {
+        match self {
+            Scene::OffLattice(s) => s.validate(),
+            Scene::Lattice(s) => s.validate(),
+        }
+    }
+
+    /// Apply a `key=value` override. The value is RON of the field's type.
+    pub fn set(&mut self, assignment: &str) -> Result<(), SceneError> {
+        let (key, value) = assignment.split_once('=').ok_or_else(|| {
+            SceneError::Parse(format!(
+                "override `{assignment}` is not of the form key=value"
+            ))
+        })?;
+        let (key, value) = (key.trim(), value.trim());
+        fn parse<T: serde::de::DeserializeOwned>(key: &str, value: &str) -> Result<T, SceneError> {
+            ron_options()
+                .from_str(value)
+                .map_err(|e| SceneError::Parse(format!("override `{key}={value}`: {e}")))
+        }
+        let unknown = |fields: &str| {
+            SceneError::Parse(format!(
+                "override `{key}`: no such field in this scene; fields: {fields}"
+            ))
+        };
+        match self {
+            Scene::OffLattice(s) => match key {
+                "discs" => s.discs = Some(parse(key, value)?),
+                "radius" => s.radius = parse(key, value)?,
+                // Integers are accepted for the lengths, as written on a command line.
+                "width" => s.width = parse_f64(key, value)?,
+                "mesh" => s.mesh = parse_f64(key, value)?,
+                "initial" => s.initial = parse(key, value)?,
+                "generations" => s.generations = parse(key, value)?,
+                "seed" => s.seed = parse(key, value)?,
+                "max_pivot_steps" => s.max_pivot_steps = parse(key, value)?,
+                "output.snapshots" => s.output.snapshots = parse(key, value)?,
+                "output.snapshot_every" => s.output.snapshot_every = parse(key, value)?,
+                "output.pictures" => s.output.pictures = parse(key, value)?,
+                _ => return Err(unknown("discs, radius, width, mesh, initial, generations, seed, max_pivot_steps, output.snapshots, output.snapshot_every, output.pictures")),
+            },
+            Scene::Lattice(s) => match key {
+                "particles" => s.particles = parse(key, value)?,
+                "width" => s.width = parse(key, value)?,
+                "mesh" => s.mesh = parse(key, value)?,
+                "generations" => s.generations = parse(key, value)?,
+                "seed" => s.seed = parse(key, value)?,
+                "output.snapshots" => s.output.snapshots = parse(key, value)?,
+                "output.snapshot_every" => s.output.snapshot_every = parse(key, value)?,
+                "output.pictures" => s.output.pictures = parse(key, value)?,
+                _ => return Err(unknown("particles, width, mesh, generations, seed, output.snapshots, output.snapshot_every, output.pictures")),
+            },
+        }
+        self.validate()
+    }
+}
+
+/// RON as crumble reads it: `discs: 20000` for an optional field (no `Some(..)` needed),
+/// `OffLattice(discs: ..)` for the model variant (no inner parentheses).
+fn ron_options() -> ron::Options {
+    ron::Options::default().with_default_extension(
+        ron::extensions::Extensions::IMPLICIT_SOME
+            | ron::extensions::Extensions::UNWRAP_VARIANT_NEWTYPES,
+    )
+}
+
+fn parse_f64(key: &str, value: &str) -> Result<f64, SceneError> {
+    value
+        .parse::<f64>()
+        .map_err(|e| SceneError::Parse(format!("override `{key}={value}`: not a number: {e}")))
+}
+
+impl OffLatticeScene {
+    pub fn validate(&self) -> Result<(), SceneError> {
+        match self.radius {
+            RadiusDistribution::Fixed(r) => check_positive_finite("radius", r)?,
+            RadiusDistribution::Uniform { min, max } => {
+                check_positive_finite("radius.min", min)?;
+                if !(max.is_finite() && max >= min) {
+                    return Err(SceneError::field(
+                        "radius.max",
+                        max,
+                        format!(">= radius.min ({min})"),
+                    ));
+                }
+            }
+            RadiusDistribution::Gaussian {
+                mean,
+                relative_sd,
+                truncate_sd,
+            } => {
+                check_positive_finite("radius.mean", mean)?;
+                if !(relative_sd.is_finite() && (0.0..0.5).contains(&relative_sd)) {
+                    return Err(SceneError::field(
+                        "radius.relative_sd",
+                        relative_sd,
+                        "0 <= relative_sd < 0.5",
+                    ));
+                }
+                if !(truncate_sd.is_finite()
+                    && truncate_sd > 0.0
+                    && truncate_sd * relative_sd < 0.9)
+                {
+                    return Err(SceneError::field(
+                        "radius.truncate_sd",
+                        truncate_sd,
+                        "> 0, with truncate_sd * relative_sd < 0.9 (radii stay positive)",
+                    ));
+                }
+            }
+        }
+        let (_, rmax) = self.radius.range();
+        check_positive_finite("width", self.width)?;
+        check_positive_finite("mesh", self.mesh)?;
+        if self.mesh < 2.0 * rmax {
+            return Err(SceneError::field(
+                "mesh",
+                self.mesh,
+                format!(">= one largest disc diameter ({})", 2.0 * rmax),
+            ));
+        }
+        let cells = self.width / self.mesh;
+        if (cells - cells.round()).abs() > MESH_MULTIPLE_TOL * cells.max(1.0) || cells.round() < 1.0
+        {
+            return Err(SceneError::field(
+                "width",
+                self.width,
+                format!(
+                    "a whole multiple of mesh ({}); width / mesh = {cells}",
+                    self.mesh
+                ),
+            ));
+        }
+        if self.width < 4.0 * rmax {
+            return Err(SceneError::field(
+                "width",
+                self.width,
+                format!(">= two largest disc diameters ({})", 4.0 * rmax),
+            ));
+        }
+        match &self.initial {
+            InitialPacking::Sedimentation => match self.discs {
+                None => {
+                    return Err(SceneError::field(
+                        "discs",
+                        "(missing)",
+                        format!("1 ..= {MAX_DISCS}; required for Sedimentation"),
+                    ))
+                }
+                Some(n) if n == 0 || n > MAX_DISCS => {
+                    return Err(SceneError::field("discs", n, format!("1 ..= {MAX_DISCS}")))
+                }
+                _ => {}
+            },
+            InitialPacking::Discs(list) => {
+                check_listed_discs("initial", list, self.width)?;
+                if let Some(n) = self.discs {
+                    if n != list.len() {
+                        return Err(SceneError::field(
+                            "discs",
+                            n,
+                            format!("the number of discs listed in `initial` ({})", list.len()),
+                        ));
+                    }
+                }
+            }
+            InitialPacking::File(_) => {}
+        }
+        if self.max_pivot_steps == 0 {
+            return Err(SceneError::field("max_pivot_steps", 0, ">= 1"));
+        }
+        self.output.validate(self.generations)
+    }
+
+    /// Smallest and largest radius in this scene (listed or file discs included).
+    pub fn radius_range(&self, discs: &[(f64, f64, f64)]) -> (f64, f64) {
+        if discs.is_empty() {
+            return self.radius.range();
+        }
+        discs.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), d| {
+            (lo.min(d.2), hi.max(d.2))
+        })
+    }
+}
+
+/// Check discs given by the user (scene list or packing file): finite, radius > 0,
+/// centre at or above its radius (above the floor), x inside [0, width).
+pub fn check_listed_discs(
+    field: &str,
+    discs: &[(f64, f64, f64)],
+    width: f64,
+) -> Result<(), SceneError> {
+    if discs.is_empty() {
+        return Err(SceneError::field(
+            field,
+            "[] (no discs)",
+            "at least one disc",
+        ));
+    }
+    for (i, &(x, y, r)) in discs.iter().enumerate() {
+        let name = format!("{field}[{i}]");
+        if !(r.is_finite() && r > 0.0) {
+            return Err(SceneError::field(
+                &format!("{name}.r"),
+                r,
+                "a finite radius > 0",
+            ));
+        }
+        if !(x.is_finite() && (0.0..width).contains(&x)) {
+            return Err(SceneError::field(
+                &format!("{name}.x"),
+                x,
+                format!("0 <= x < width ({width})"),
+            ));
+        }
+        // Contact tolerance: a disc resting on the floor has y = r up to rounding.
+        if !(y.is_finite() && y >= r - crate::settling::CONTACT_TOL) {
+            return Err(SceneError::field(
+                &format!("{name}.y"),
+                y,
+                format!(">= its radius ({r}): above the floor"),
+            ));
+        }
+    }
+    Ok(())
+}
+
+impl LatticeScene {
+    pub fn validate(&self) -> Result<(), SceneError> {
+        if self.particles == 0 || self.particles > MAX_PARTICLES {
+            return Err(SceneError::field(
+                "particles",
+                self.particles,
+                format!("1 ..= {MAX_PARTICLES}"),
+            ));
+        }
+        if self.mesh == 0 {
+            return Err(SceneError::field("mesh", 0, ">= 1"));
+        }
+        if self.width == 0 || self.width % self.mesh != 0 {
+            return Err(SceneError::field(
+                "width",
+                self.width,
+                format!("a whole multiple of mesh ({}), >= mesh", self.mesh),
+            ));
+        }
+        self.output.validate(self.generations)
+    }
+}

@@ -1,0 +1,3 @@
+//! settling
+/// placeholder
+pub const CONTACT_TOL: f64 = 1e-9;
