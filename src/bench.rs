@@ -1,4 +1,4 @@
-//! bench
+//! `crumble bench off-lattice`.
 pub fn offlattice(_quick: bool) -> String {
     todo!()
 }

@@ -1,11 +1,407 @@
-//! cycles
-use crate::scene::Scene;
+//! The fragmentation–reagglomeration cycles of the off-lattice model, and `crumble run`'s
+//! run directory for it.
+//!
+//! Generation 0 is the initial packing. Generation g ≥ 1 cuts the packing of generation
+//! g − 1 into fragments ([`crate::fragments`]) and settles them one by one, in order, into
+//! an initially empty container ([`crate::settling`]), each turned by a random angle and
+//! released at a random x drawn from stream g of the scene's seed.
+
+use crate::analysis;
+use crate::deposit::{Deposit, Disc};
+use crate::fragments;
+use crate::output::{num, Picture, Progress, RunDir};
+use crate::packing::{self, RestCounts};
+use crate::rng::Rng;
+use crate::scene::{OffLatticeScene, Scene, SceneError};
+use crate::settling::{Contact, Fragment, Rest, Settler};
+use std::collections::BTreeMap;
 use std::path::Path;
+use std::time::Instant;
+
+/// Columns of `generations.csv` (see the README for their definitions).
+pub const GENERATION_COLUMNS: &[&str] = &[
+    "generation",
+    "discs",
+    "height_mean_surface",
+    "height_2com",
+    "solid_fraction_bulk",
+    "portions",
+    "fragments",
+    "mean_fragment_mass",
+    "frozen_unresolved",
+    "frozen_cap",
+    "jammed",
+    "hanging",
+    "pivots",
+    "seconds",
+];
+
+/// One generation's figures.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GenerationStats {
+    pub generation: u32,
+    pub discs: usize,
+    pub height_mean_surface: f64,
+    pub height_2com: f64,
+    pub solid_fraction_bulk: f64,
+    pub portions: usize,
+    pub fragments: usize,
+    pub mean_fragment_mass: f64,
+    pub rests: RestCounts,
+    pub seconds: f64,
+}
+
+impl GenerationStats {
+    fn cells(&self) -> Vec<String> {
+        vec![
+            self.generation.to_string(),
+            self.discs.to_string(),
+            num(self.height_mean_surface),
+            num(self.height_2com),
+            num(self.solid_fraction_bulk),
+            self.portions.to_string(),
+            self.fragments.to_string(),
+            num(self.mean_fragment_mass),
+            (self.rests.frozen + self.rests.jammed).to_string(),
+            self.rests.frozen.to_string(),
+            self.rests.jammed.to_string(),
+            self.rests.hanging.to_string(),
+            self.rests.pivots.to_string(),
+            format!("{:.3}", self.seconds),
+        ]
+    }
+}
+
+/// What a test may look at after each fragment settles.
+pub struct Settled<'a> {
+    pub fragment: &'a Fragment,
+    /// World positions before wrapping (x unwrapped).
+    pub world: &'a [(f64, f64, f64)],
+    pub contacts: &'a [Contact],
+    pub rest: Rest,
+    /// The deposit, this fragment's discs being its last `fragment.len()` ones.
+    pub deposit: &'a Deposit,
+}
+
+/// An off-lattice simulation: the current packing and what is needed to cycle it.
+pub struct Simulation {
+    pub scene: OffLatticeScene,
+    pub deposit: Deposit,
+    /// For each disc of the deposit, the index of the fragment it settled in (for pictures).
+    pub body: Vec<u32>,
+    pub rmax: f64,
+    settler: Settler,
+}
+
+impl Simulation {
+    /// Build the initial packing (generation 0).
+    pub fn new(
+        scene: &OffLatticeScene,
+        progress: &mut Progress,
+    ) -> Result<(Simulation, GenerationStats), SceneError> {
+        let t0 = Instant::now();
+        let given = packing::given_discs(scene)?;
+        let rmax = scene.radius_range(given.as_deref().unwrap_or(&[])).1;
+        let (deposit, rests) = packing::initial_packing(scene, given.as_deref(), rmax, progress)?;
+        let n = deposit.len();
+        let settled = given.is_none();
+        let sim = Simulation {
+            scene: scene.clone(),
+            body: (0..n as u32).collect(),
+            deposit,
+            rmax,
+            settler: Settler::new(scene.max_pivot_steps),
+        };
+        let stats = sim.stats(
+            0,
+            0,
+            if settled { n } else { 0 },
+            rests,
+            t0.elapsed().as_secs_f64(),
+        );
+        Ok((sim, stats))
+    }
+
+    fn stats(
+        &self,
+        g: u32,
+        portions: usize,
+        fragments: usize,
+        rests: RestCounts,
+        seconds: f64,
+    ) -> GenerationStats {
+        let discs = self.deposit.discs();
+        let w = self.scene.width;
+        let h = analysis::height_mean_surface(discs, w);
+        GenerationStats {
+            generation: g,
+            discs: discs.len(),
+            height_mean_surface: h,
+            height_2com: analysis::height_2com(discs),
+            solid_fraction_bulk: analysis::solid_fraction_bulk(discs, w, h),
+            portions,
+            fragments,
+            mean_fragment_mass: if fragments > 0 {
+                discs.len() as f64 / fragments as f64
+            } else {
+                0.0
+            },
+            rests,
+            seconds,
+        }
+    }
+
+    /// One fragmentation–reagglomeration cycle (generation `g` ≥ 1). Returns its figures and
+    /// the histogram of fragment masses.
+    pub fn generation(&mut self, g: u32) -> (GenerationStats, BTreeMap<u64, u64>) {
+        self.generation_observed(g, &mut |_| {})
+    }
+
+    /// [`Self::generation`], calling `observe` after each fragment settles.
+    pub fn generation_observed(
+        &mut self,
+        g: u32,
+        observe: &mut dyn FnMut(&Settled),
+    ) -> (GenerationStats, BTreeMap<u64, u64>) {
+        let t0 = Instant::now();
+        let cut = fragments::cut(&self.deposit, self.scene.mesh);
+        let masses = analysis::mass_histogram(cut.fragments.iter().map(|f| f.len() as u64));
+        let mut rng = Rng::new(self.scene.seed, g as u64);
+        let mut next = Deposit::with_capacity(self.scene.width, self.rmax, self.deposit.len());
+        let mut body = Vec::with_capacity(self.deposit.len());
+        let mut rests = RestCounts::default();
+        for (k, discs) in cut.fragments.iter().enumerate() {
+            let frag = fragments::to_fragment(discs);
+            let angle = rng.uniform() * std::f64::consts::TAU;
+            let x = rng.uniform() * self.scene.width;
+            let (rest, steps) = self.settler.settle(&frag, x, angle, &mut next);
+            rests.add(rest, steps.pivots);
+            body.extend(std::iter::repeat_n(k as u32, frag.len()));
+            observe(&Settled {
+                fragment: &frag,
+                world: &self.settler.world,
+                contacts: &self.settler.contacts,
+                rest,
+                deposit: &next,
+            });
+        }
+        self.deposit = next;
+        self.body = body;
+        let stats = self.stats(
+            g,
+            cut.portions,
+            cut.fragments.len(),
+            rests,
+            t0.elapsed().as_secs_f64(),
+        );
+        (stats, masses)
+    }
+
+    /// Picture of the packing, discs to scale, each fragment of the last cycle in its own
+    /// colour, the fragmentation mesh in light grey.
+    pub fn picture(&self) -> Picture {
+        draw_packing(
+            self.deposit.discs(),
+            &self.body,
+            self.scene.width,
+            self.scene.mesh,
+        )
+    }
+}
+
+/// Pixels per mean radius of the pictures: about 2000 pixels across, 8 at most.
+fn pixels_per_unit(width: f64) -> f64 {
+    (2000.0 / width).clamp(0.25, 8.0)
+}
+
+/// Picture of discs (x, y, r) coloured by `body`.
+pub fn draw_packing(discs: &[Disc], body: &[u32], width: f64, mesh: f64) -> Picture {
+    let s = pixels_per_unit(width);
+    let top = discs.iter().map(|d| d.y + d.r).fold(mesh, f64::max);
+    let (pw, ph) = (
+        (width * s).ceil() as u32,
+        ((top * 1.02) * s).ceil().min(16000.0) as u32,
+    );
+    let mut pic = Picture::new(pw, ph, [255, 255, 255]);
+    let ncells = (width / mesh).round() as u32;
+    for c in 0..=ncells {
+        let x = ((c as f64 * mesh) * s) as u32;
+        for y in 0..ph {
+            pic.put(x.min(pw - 1), y, [215, 215, 215]);
+        }
+    }
+    let mut yl = 0.0;
+    while yl < top * 1.02 {
+        let y = ph.saturating_sub(1 + (yl * s) as u32);
+        for x in 0..pw {
+            pic.put(x, y, [215, 215, 215]);
+        }
+        yl += mesh;
+    }
+    for (i, d) in discs.iter().enumerate() {
+        let colour = palette(body.get(i).copied().unwrap_or(0));
+        let (x0, x1) = (
+            ((d.x - d.r) * s).floor() as i64,
+            ((d.x + d.r) * s).ceil() as i64,
+        );
+        let (y0, y1) = (
+            ((d.y - d.r) * s).floor() as i64,
+            ((d.y + d.r) * s).ceil() as i64,
+        );
+        let mut any = false;
+        for py in y0..=y1 {
+            for px in x0..=x1 {
+                let (cx, cy) = ((px as f64 + 0.5) / s, (py as f64 + 0.5) / s);
+                if (cx - d.x).powi(2) + (cy - d.y).powi(2) <= d.r * d.r {
+                    any = true;
+                    let xw = px.rem_euclid(pw as i64) as u32;
+                    if py >= 0 && (py as u32) < ph {
+                        pic.put(xw, ph - 1 - py as u32, colour);
+                    }
+                }
+            }
+        }
+        if !any {
+            let px = ((d.x * s) as i64).rem_euclid(pw as i64) as u32;
+            let py = (d.y * s) as u32;
+            if py < ph {
+                pic.put(px, ph - 1 - py, colour);
+            }
+        }
+    }
+    pic
+}
+
+/// A colour per fragment index: well spread hues, dark enough to show on white.
+fn palette(k: u32) -> [u8; 3] {
+    let h = (k as f64 * 0.618_033_988_749_895).fract();
+    let (r, g, b) = hsv(h, 0.65, 0.85);
+    [(r * 255.0) as u8, (g * 255.0) as u8, (b * 255.0) as u8]
+}
+
+fn hsv(h: f64, s: f64, v: f64) -> (f64, f64, f64) {
+    let i = (h * 6.0).floor();
+    let f = h * 6.0 - i;
+    let (p, q, t) = (v * (1.0 - s), v * (1.0 - f * s), v * (1.0 - (1.0 - f) * s));
+    match i as i32 % 6 {
+        0 => (v, t, p),
+        1 => (q, v, p),
+        2 => (p, v, t),
+        3 => (p, q, v),
+        4 => (t, p, v),
+        _ => (v, p, q),
+    }
+}
+
+/// Write `packing_NNNN.csv` (x,y,r in mean radii, x in [0, W)) for generation g.
+pub fn write_packing(dir: &RunDir, g: u32, discs: &[Disc]) -> std::io::Result<()> {
+    let mut s = String::with_capacity(discs.len() * 40 + 8);
+    s.push_str("x,y,r\n");
+    for d in discs {
+        s.push_str(&num(d.x));
+        s.push(',');
+        s.push_str(&num(d.y));
+        s.push(',');
+        s.push_str(&num(d.r));
+        s.push('\n');
+    }
+    crate::output::write_atomic(&dir.file(&format!("packing_{g:04}.csv")), s.as_bytes())
+}
+
+/// `crumble run` for an off-lattice scene.
 pub fn run(
-    _scene: &Scene,
-    _overrides: &[String],
-    _out: &Path,
-    _quiet: bool,
+    scene: &Scene,
+    overrides: &[String],
+    out: &Path,
+    quiet: bool,
 ) -> Result<(), Box<dyn std::error::Error>> {
-    todo!()
+    let Scene::OffLattice(s) = scene else {
+        return Err("cycles::run takes an off-lattice scene".into());
+    };
+    let t_run = Instant::now();
+    let mut dir = RunDir::create(out, scene, overrides, GENERATION_COLUMNS, quiet)?;
+    let n_hint = packing::given_discs(s)?
+        .map(|d| d.len())
+        .or(s.discs)
+        .unwrap_or(0);
+    let mut progress = Progress::new("initial packing", n_hint as u64, "discs", quiet);
+    let (mut sim, stats0) = Simulation::new(s, &mut progress)?;
+    progress.finish();
+    let sediment_rate = stats0.fragments as f64 / stats0.seconds.max(1e-12);
+    let mut all = vec![stats0.clone()];
+    record(&mut dir, &sim, &stats0, None)?;
+    let mut progress = Progress::new("generations", s.generations as u64, "generations", quiet);
+    for g in 1..=s.generations {
+        let (stats, masses) = sim.generation(g);
+        record(&mut dir, &sim, &stats, Some(&masses))?;
+        progress.inc(1);
+        all.push(stats);
+    }
+    progress.finish();
+    let last = all.last().unwrap();
+    let frozen: u64 = all.iter().map(|a| a.rests.frozen + a.rests.jammed).sum();
+    let summary = serde_json::json!({
+        "model": "OffLattice",
+        "discs": last.discs,
+        "width": s.width,
+        "mesh": s.mesh,
+        "generations": s.generations,
+        "seed": s.seed,
+        "initial": {
+            "height_mean_surface": all[0].height_mean_surface,
+            "solid_fraction_bulk": all[0].solid_fraction_bulk,
+            "seconds": all[0].seconds,
+            "discs_per_second": if all[0].fragments > 0 { Some(sediment_rate) } else { None },
+        },
+        "final": {
+            "height_mean_surface": last.height_mean_surface,
+            "height_2com": last.height_2com,
+            "solid_fraction_bulk": last.solid_fraction_bulk,
+            "fragments": last.fragments,
+            "mean_fragment_mass": last.mean_fragment_mass,
+        },
+        "frozen_unresolved_total": frozen,
+        "hanging_total": all.iter().map(|a| a.rests.hanging).sum::<u64>(),
+        "seconds_total": t_run.elapsed().as_secs_f64(),
+        "microseconds_per_disc_per_generation": if s.generations > 0 {
+            Some(all[1..].iter().map(|a| a.seconds).sum::<f64>() * 1e6 / (last.discs as f64 * s.generations as f64))
+        } else { None },
+        "peak_memory_bytes": crate::output::peak_rss_bytes(),
+    });
+    dir.write_summary(&summary)?;
+    Ok(())
+}
+
+fn record(
+    dir: &mut RunDir,
+    sim: &Simulation,
+    st: &GenerationStats,
+    masses: Option<&BTreeMap<u64, u64>>,
+) -> std::io::Result<()> {
+    let g = st.generation;
+    dir.generations.push(&st.cells())?;
+    match masses {
+        Some(m) => dir.push_masses(g, m)?,
+        None if st.fragments > 0 => {
+            dir.push_masses(g, &BTreeMap::from([(1, st.fragments as u64)]))?
+        }
+        None => {}
+    }
+    let out = &sim.scene.output;
+    if out.is_snapshot(g, sim.scene.generations) {
+        write_packing(dir, g, sim.deposit.discs())?;
+        if out.pictures {
+            sim.picture()
+                .write_png(&dir.file(&format!("packing_{g:04}.png")))?;
+        }
+    }
+    dir.report(&format!(
+        "generation {g}: height {:.2}, solid fraction {:.4}, {} fragments, {} frozen/jammed, {:.2} s",
+        st.height_mean_surface,
+        st.solid_fraction_bulk,
+        st.fragments,
+        st.rests.frozen + st.rests.jammed,
+        st.seconds
+    ));
+    Ok(())
 }

@@ -1,1 +1,225 @@
-//! deposit
+//! The deposit: the discs that have settled in the container, frozen in place, with a
+//! uniform grid over them for the contact searches of the settling rule.
+//!
+//! The container is periodic in x with width W. The grid has `ncol` columns of width
+//! `cell = W / ncol >= 2 rmax` (rmax: the largest radius), so two touching discs are in the
+//! same or neighbouring cells, and square cells; rows are added as the deposit grows. A
+//! search over an x range that crosses the periodic boundary visits the cells of the
+//! wrapped columns and hands back the disc's periodic image (its x shifted by a multiple of
+//! W) nearest to the searched range, so callers work with plain unwrapped coordinates.
+
+/// A settled disc.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Disc {
+    pub x: f64,
+    pub y: f64,
+    pub r: f64,
+}
+
+pub struct Deposit {
+    width: f64,
+    rmax: f64,
+    ncol: usize,
+    cell: f64,
+    /// Disc indices per cell, row-major (row * ncol + col).
+    cells: Vec<Vec<u32>>,
+    /// Highest non-empty row of each column, or -1.
+    col_top_row: Vec<i32>,
+    discs: Vec<Disc>,
+    /// Highest point of any disc (0 when empty).
+    top: f64,
+}
+
+impl Deposit {
+    /// An empty container of width `width` for discs of radius at most `rmax`.
+    pub fn new(width: f64, rmax: f64) -> Self {
+        assert!(width > 0.0 && rmax > 0.0);
+        let ncol = ((width / (2.0 * rmax)).floor() as usize).max(1);
+        Deposit {
+            width,
+            rmax,
+            ncol,
+            cell: width / ncol as f64,
+            cells: Vec::new(),
+            col_top_row: vec![-1; ncol],
+            discs: Vec::new(),
+            top: 0.0,
+        }
+    }
+
+    pub fn with_capacity(width: f64, rmax: f64, n: usize) -> Self {
+        let mut d = Deposit::new(width, rmax);
+        d.discs.reserve(n);
+        d
+    }
+
+    pub fn width(&self) -> f64 {
+        self.width
+    }
+
+    pub fn rmax(&self) -> f64 {
+        self.rmax
+    }
+
+    pub fn len(&self) -> usize {
+        self.discs.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.discs.is_empty()
+    }
+
+    pub fn discs(&self) -> &[Disc] {
+        &self.discs
+    }
+
+    pub fn into_discs(self) -> Vec<Disc> {
+        self.discs
+    }
+
+    pub fn disc(&self, j: u32) -> Disc {
+        self.discs[j as usize]
+    }
+
+    /// Highest point of the deposit (0 for an empty container).
+    pub fn top(&self) -> f64 {
+        self.top
+    }
+
+    /// Add a settled disc; its x is wrapped into [0, W). Returns its index.
+    pub fn insert(&mut self, x: f64, y: f64, r: f64) -> u32 {
+        debug_assert!(
+            r <= self.rmax * (1.0 + 1e-12),
+            "radius {r} above rmax {}",
+            self.rmax
+        );
+        let x = x.rem_euclid(self.width);
+        let x = if x >= self.width { 0.0 } else { x };
+        let col = ((x / self.cell) as usize).min(self.ncol - 1);
+        let row = self.row_of(y).max(0) as usize;
+        let needed = (row + 1) * self.ncol;
+        if self.cells.len() < needed {
+            self.cells.resize_with(needed, Vec::new);
+        }
+        let idx = self.discs.len() as u32;
+        self.cells[row * self.ncol + col].push(idx);
+        if row as i32 > self.col_top_row[col] {
+            self.col_top_row[col] = row as i32;
+        }
+        self.discs.push(Disc { x, y, r });
+        self.top = self.top.max(y + r);
+        idx
+    }
+
+    #[inline]
+    fn row_of(&self, y: f64) -> i64 {
+        (y / self.cell).floor() as i64
+    }
+
+    fn rows(&self) -> i64 {
+        (self.cells.len() / self.ncol) as i64
+    }
+
+    /// Columns covering [xlo, xhi] (unwrapped): (wrapped column, x shift of its images).
+    #[inline]
+    fn columns(&self, xlo: f64, xhi: f64) -> impl Iterator<Item = (usize, f64)> + '_ {
+        let c0 = (xlo / self.cell).floor() as i64;
+        let c1 = (xhi / self.cell).floor() as i64;
+        // More columns than the grid has would visit a column twice (the search box is
+        // wider than the container); callers never ask for that (fragments fit in W).
+        let c1 = c1.min(c0 + self.ncol as i64 - 1);
+        let n = self.ncol as i64;
+        (c0..=c1).map(move |cu| {
+            let c = cu.rem_euclid(n);
+            (c as usize, (cu.div_euclid(n)) as f64 * self.width)
+        })
+    }
+
+    /// Visit every disc whose cell meets the box [x ± reach] × [y ± reach], as
+    /// (index, image x, disc).
+    #[inline]
+    pub fn for_each_near(&self, x: f64, y: f64, reach: f64, mut f: impl FnMut(u32, f64, &Disc)) {
+        let r0 = self.row_of(y - reach).max(0);
+        let r1 = self.row_of(y + reach).min(self.rows() - 1);
+        if r1 < r0 {
+            return;
+        }
+        for (c, shift) in self.columns(x - reach, x + reach) {
+            let top = self.col_top_row[c] as i64;
+            for row in r0..=r1.min(top) {
+                for &j in &self.cells[row as usize * self.ncol + c] {
+                    let d = &self.discs[j as usize];
+                    f(j, d.x + shift, d);
+                }
+            }
+        }
+    }
+
+    /// How far a disc (x, y, r) falls straight down before it touches a deposited disc or
+    /// the floor: the smallest fall distance of [`fall_disc_disc`] and [`fall_disc_floor`]
+    /// over all discs. Rows are scanned from the top down and the scan of a column stops
+    /// as soon as no disc in a lower row could stop the disc higher than the best so far.
+    ///
+    /// [`fall_disc_disc`]: crate::contact::fall_disc_disc
+    /// [`fall_disc_floor`]: crate::contact::fall_disc_floor
+    pub fn fall_distance(&self, x: f64, y: f64, r: f64) -> f64 {
+        use crate::contact::{fall_disc_disc, fall_disc_floor};
+        use crate::settling::CONTACT_TOL;
+        let mut best = fall_disc_floor(y, r).unwrap_or(0.0);
+        let reach = r + self.rmax;
+        let start = self.row_of(y + CONTACT_TOL).min(self.rows() - 1);
+        for (c, shift) in self.columns(x - reach, x + reach) {
+            let top = (self.col_top_row[c] as i64).min(start);
+            let mut row = top;
+            while row >= 0 {
+                // Highest centre height at which disc (x, ·, r) can rest on a disc of this
+                // row: the row's top plus the largest sum of radii.
+                let bound = (row + 1) as f64 * self.cell + reach;
+                if y - bound >= best {
+                    break;
+                }
+                for &j in &self.cells[row as usize * self.ncol + c] {
+                    let d = &self.discs[j as usize];
+                    if let Some(t) = fall_disc_disc(x - (d.x + shift), y, r, d.y, d.r) {
+                        if t < best {
+                            best = t;
+                        }
+                    }
+                }
+                row -= 1;
+            }
+        }
+        best
+    }
+
+    /// Approximate bytes held (for the benchmark's memory accounting).
+    pub fn heap_bytes(&self) -> usize {
+        self.discs.capacity() * std::mem::size_of::<Disc>()
+            + self.cells.capacity() * std::mem::size_of::<Vec<u32>>()
+            + self.cells.iter().map(|c| c.capacity() * 4).sum::<usize>()
+            + self.col_top_row.capacity() * 4
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn near_search_finds_periodic_images() {
+        let mut d = Deposit::new(20.0, 1.0);
+        d.insert(19.5, 1.0, 1.0);
+        let mut seen = Vec::new();
+        d.for_each_near(0.5, 1.0, 2.5, |j, x, _| seen.push((j, x)));
+        assert_eq!(seen, vec![(0, -0.5)]);
+    }
+
+    #[test]
+    fn fall_onto_a_disc_across_the_boundary() {
+        let mut d = Deposit::new(20.0, 1.0);
+        d.insert(19.5, 1.0, 1.0);
+        // A disc at x = 0.5 is 1.0 from the image at -0.5: rests at 1 + sqrt(3).
+        let t = d.fall_distance(0.5, 10.0, 1.0);
+        assert!((10.0 - t - (1.0 + 3f64.sqrt())).abs() < 1e-12);
+    }
+}

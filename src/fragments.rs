@@ -1,1 +1,137 @@
-//! fragments
+//! Fragmentation: the packing cut by a square mesh of size l into portions, and each
+//! portion into its connected fragments.
+//!
+//! - Portion of a disc: the mesh cell (column ⌊x / l⌋, row ⌊y / l⌋) that holds its centre;
+//!   the mesh is anchored at x = 0 on the floor. W is a multiple of l, so no portion
+//!   straddles the periodic boundary.
+//! - Fragments: connected components of the contact graph inside a portion; two discs are
+//!   in contact when their gap is below [`CONTACT_TOL`] (the tolerance the settling rule
+//!   uses to make contacts, so every contact it made is a bond and nothing else is).
+//! - Order: portions from the bottom row to the top, each row from left to right; inside a
+//!   portion, fragments in the order of their lowest disc (ties: leftmost). Each fragment
+//!   lists its discs in the same (y, x) order.
+
+use crate::deposit::{Deposit, Disc};
+use crate::settling::{Fragment, CONTACT_TOL};
+use rayon::prelude::*;
+
+/// The outcome of cutting a packing.
+pub struct Cut {
+    /// Non-empty portions.
+    pub portions: usize,
+    /// Fragments in deposition order, discs in world coordinates (x in [0, W)).
+    pub fragments: Vec<Vec<(f64, f64, f64)>>,
+}
+
+/// Portion key of a disc: (row, column) of its mesh cell.
+#[inline]
+fn portion_of(d: &Disc, mesh: f64, ncol: u64) -> (u64, u64) {
+    let col = ((d.x / mesh).floor().max(0.0) as u64).min(ncol - 1);
+    let row = (d.y / mesh).floor().max(0.0) as u64;
+    (row, col)
+}
+
+/// Cut the packing held by `deposit` with a mesh of size `mesh`.
+pub fn cut(deposit: &Deposit, mesh: f64) -> Cut {
+    let discs = deposit.discs();
+    let ncol = (deposit.width() / mesh).round() as u64;
+    // Discs ordered by portion (bottom row first, left to right), then by (y, x).
+    let mut order: Vec<u32> = (0..discs.len() as u32).collect();
+    let key = |j: u32| {
+        let d = &discs[j as usize];
+        (portion_of(d, mesh, ncol), d.y, d.x)
+    };
+    order.par_sort_unstable_by(|&a, &b| {
+        let (pa, ya, xa) = key(a);
+        let (pb, yb, xb) = key(b);
+        pa.cmp(&pb)
+            .then(ya.total_cmp(&yb))
+            .then(xa.total_cmp(&xb))
+            .then(a.cmp(&b))
+    });
+    // Position of each disc in that order.
+    let mut rank = vec![0u32; discs.len()];
+    for (k, &j) in order.iter().enumerate() {
+        rank[j as usize] = k as u32;
+    }
+    // Portion boundaries in `order`.
+    let mut starts = Vec::new();
+    let mut prev = None;
+    for (k, &j) in order.iter().enumerate() {
+        let p = portion_of(&discs[j as usize], mesh, ncol);
+        if prev != Some(p) {
+            starts.push(k);
+            prev = Some(p);
+        }
+    }
+    let portions = starts.len();
+    starts.push(order.len());
+    let fragments: Vec<Vec<Vec<(f64, f64, f64)>>> = (0..portions)
+        .into_par_iter()
+        .map(|p| portion_fragments(deposit, &order, &rank, starts[p], starts[p + 1]))
+        .collect();
+    Cut {
+        portions,
+        fragments: fragments.into_iter().flatten().collect(),
+    }
+}
+
+/// Fragments of the portion `order[start..end]`.
+fn portion_fragments(
+    deposit: &Deposit,
+    order: &[u32],
+    rank: &[u32],
+    start: usize,
+    end: usize,
+) -> Vec<Vec<(f64, f64, f64)>> {
+    let n = end - start;
+    let mut parent: Vec<u32> = (0..n as u32).collect();
+    fn find(parent: &mut [u32], mut a: u32) -> u32 {
+        while parent[a as usize] != a {
+            parent[a as usize] = parent[parent[a as usize] as usize];
+            a = parent[a as usize];
+        }
+        a
+    }
+    let rmax = deposit.rmax();
+    for local in 0..n {
+        let j = order[start + local];
+        let d = deposit.disc(j);
+        deposit.for_each_near(d.x, d.y, d.r + rmax + CONTACT_TOL, |k, xk, e| {
+            let rk = rank[k as usize] as usize;
+            if rk < start || rk >= end || k == j || xk != e.x {
+                // Another portion, itself, or a periodic image (never in the same portion).
+                return;
+            }
+            let dist = ((xk - d.x).powi(2) + (e.y - d.y).powi(2)).sqrt();
+            if dist - (d.r + e.r) < CONTACT_TOL {
+                let a = find(&mut parent, local as u32);
+                let b = find(&mut parent, (rk - start) as u32);
+                // The root is the member earliest in (y, x) order.
+                if a < b {
+                    parent[b as usize] = a;
+                } else if b < a {
+                    parent[a as usize] = b;
+                }
+            }
+        });
+    }
+    // Fragments in the order of their first (lowest) disc.
+    let mut slot = vec![u32::MAX; n];
+    let mut out: Vec<Vec<(f64, f64, f64)>> = Vec::new();
+    for local in 0..n {
+        let root = find(&mut parent, local as u32) as usize;
+        if slot[root] == u32::MAX {
+            slot[root] = out.len() as u32;
+            out.push(Vec::new());
+        }
+        let d = deposit.disc(order[start + local]);
+        out[slot[root] as usize].push((d.x, d.y, d.r));
+    }
+    out
+}
+
+/// A fragment ready to settle, from its discs in world coordinates.
+pub fn to_fragment(discs: &[(f64, f64, f64)]) -> Fragment {
+    Fragment::from_world(discs.iter().copied())
+}

@@ -1,3 +1,391 @@
-//! settling
-/// placeholder
+//! The settling rule of the off-lattice model: a rigid fragment falls to its first
+//! contact, then rolls until the vertical projection of its centre of mass lies between two
+//! contacts (the paper, section "The off-lattice model"). As implemented:
+//!
+//! 1. The fragment is turned by a uniformly random angle about its centre of mass (COM),
+//!    the COM put at a uniformly random x in [0, W), and the fragment lifted so that its
+//!    lowest point is [`LIFT_CLEARANCE`] above the highest point of the deposit.
+//! 2. **Fall**: it translates straight down to the first contact with a deposited disc or
+//!    the floor ([`Deposit::fall_distance`], closed form per disc pair; the same answers
+//!    as parry's shape cast of the fragment's compound, see `tests/fall_matches_parry.rs`).
+//! 3. **Stable** when the COM's x lies between the leftmost and rightmost contact point,
+//!    floor contacts included (within [`STABILITY_TOL`]; a COM exactly above a single
+//!    contact is stable).
+//! 4. **Pivot** otherwise: the fragment turns rigidly, in the sense that lowers its COM,
+//!    about the centre of the deposited disc of the outermost contact on the COM's side
+//!    (about the centre of its own disc when that contact is the floor), until the first of
+//!    (a) a new contact (closed form for every disc pair the sweep can reach,
+//!    [`crate::contact`]) → back to 3; (b) the pivot contact's normal turning horizontal →
+//!    it leaves its support and falls again (2); (c) the COM reaching the bottom of its
+//!    circle about the pivot → it hangs there, at rest.
+//!    If that turn is blocked at once by another contact pressed by it, the next contact
+//!    inward is tried as the pivot; a fragment that no contact lets turn is *jammed* and
+//!    stays where it is (counted).
+//! 5. Periodic sides: the deposit hands back periodic images, positions are wrapped into
+//!    [0, W) when the fragment joins the deposit.
+//! 6. A fragment that has made `max_pivot_steps` pivot turns is frozen where it is
+//!    (counted).
+
+use crate::contact::{angle_to, pivot_disc_disc, pivot_disc_floor};
+use crate::deposit::Deposit;
+use std::f64::consts::{FRAC_PI_2, PI};
+
+/// Two discs (or a disc and the floor) are in contact when their gap is below this.
+/// Contact positions are computed in closed form to about 1e-12 at heights of 10^4 radii
+/// (f64 resolution 2e-16 relative, a few operations); 1e-9 leaves three orders of magnitude
+/// for rounding, yet is so small that two discs that were never brought into contact are
+/// practically never this close by chance (gaps are O(1) random numbers).
 pub const CONTACT_TOL: f64 = 1e-9;
+
+/// The COM counts as between the outermost contacts up to this distance, so that a COM
+/// that the geometry puts exactly above a contact (a single disc on the floor, a disc on
+/// top of another) is not sent pivoting by rounding. Same reasoning as [`CONTACT_TOL`].
+pub const STABILITY_TOL: f64 = 1e-9;
+
+/// Gap between the lowest point of a fragment and the highest point of the deposit when
+/// the fragment is released. Any positive value gives the same result (the fall is a
+/// closed-form translation); one radius keeps the start clear of rounding.
+pub const LIFT_CLEARANCE: f64 = 1.0;
+
+/// A rigid fragment: its discs in the body frame, relative to the centre of mass.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Fragment {
+    /// (x, y, r) of each disc relative to the COM (area-weighted: mass ∝ r² in 2D).
+    pub discs: Vec<(f64, f64, f64)>,
+}
+
+impl Fragment {
+    /// A fragment from discs in world coordinates (unwrapped: no periodic jumps inside).
+    pub fn from_world(discs: impl IntoIterator<Item = (f64, f64, f64)>) -> Fragment {
+        let discs: Vec<_> = discs.into_iter().collect();
+        let (cx, cy) = centre_of_mass(&discs);
+        Fragment {
+            discs: discs.iter().map(|&(x, y, r)| (x - cx, y - cy, r)).collect(),
+        }
+    }
+
+    pub fn len(&self) -> usize {
+        self.discs.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.discs.is_empty()
+    }
+}
+
+/// Area-weighted centre of mass of discs (x, y, r).
+pub fn centre_of_mass(discs: &[(f64, f64, f64)]) -> (f64, f64) {
+    let (mut m, mut sx, mut sy) = (0.0, 0.0, 0.0);
+    for &(x, y, r) in discs {
+        let w = r * r;
+        m += w;
+        sx += w * x;
+        sy += w * y;
+    }
+    (sx / m, sy / m)
+}
+
+/// How a fragment came to rest.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Rest {
+    /// COM between two contacts (or above a single one).
+    Stable,
+    /// COM at the bottom of its circle about the pivot (case 4c).
+    Hanging,
+    /// Every possible pivot turn is blocked at once by another contact.
+    Jammed,
+    /// Reached the cap on pivot steps.
+    Frozen,
+}
+
+/// A contact of a fragment disc with the deposit or the floor.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Contact {
+    /// Index of the fragment's disc.
+    pub disc: usize,
+    /// The deposited disc (index, and the centre of the image touched), or None: the floor.
+    pub with: Option<(u32, f64, f64)>,
+    /// x of the contact point.
+    pub x: f64,
+}
+
+/// Statistics of one settling.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Steps {
+    pub falls: u32,
+    pub pivots: u32,
+}
+
+/// The settling machinery with its scratch buffers (reused from fragment to fragment).
+pub struct Settler {
+    pub max_pivot_steps: u32,
+    /// World positions of the current fragment's discs (x unwrapped).
+    pub world: Vec<(f64, f64, f64)>,
+    pub contacts: Vec<Contact>,
+    candidates: Vec<(f64, f64, f64, f64)>,
+    pivots: Vec<usize>,
+}
+
+/// The pose of a fragment: COM position and body angle.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Pose {
+    pub x: f64,
+    pub y: f64,
+    pub angle: f64,
+}
+
+impl Settler {
+    pub fn new(max_pivot_steps: u32) -> Self {
+        Settler {
+            max_pivot_steps,
+            world: Vec::new(),
+            contacts: Vec::new(),
+            candidates: Vec::new(),
+            pivots: Vec::new(),
+        }
+    }
+
+    fn place(&mut self, frag: &Fragment, pose: &Pose) {
+        let (s, c) = pose.angle.sin_cos();
+        self.world.clear();
+        self.world.extend(
+            frag.discs
+                .iter()
+                .map(|&(x, y, r)| (pose.x + c * x - s * y, pose.y + s * x + c * y, r)),
+        );
+    }
+
+    /// Settle `frag` released with COM at x = `x0` turned by `angle` (step 1), into
+    /// `deposit`, which it joins. Returns how it came to rest; `self.world` holds its final
+    /// world positions (x unwrapped) and `self.contacts` its final contacts.
+    pub fn settle(
+        &mut self,
+        frag: &Fragment,
+        x0: f64,
+        angle: f64,
+        deposit: &mut Deposit,
+    ) -> (Rest, Steps) {
+        let mut pose = Pose {
+            x: x0,
+            y: 0.0,
+            angle,
+        };
+        self.place(frag, &pose);
+        let lowest = self
+            .world
+            .iter()
+            .map(|d| d.1 - d.2)
+            .fold(f64::INFINITY, f64::min);
+        pose.y = deposit.top() + LIFT_CLEARANCE - lowest;
+        let rest = self.settle_from(frag, &mut pose, deposit);
+        for &(x, y, r) in &self.world {
+            deposit.insert(x, y, r);
+        }
+        rest
+    }
+
+    /// Steps 2–4 from `pose` (the fragment clear of the deposit, or resting on it).
+    pub fn settle_from(
+        &mut self,
+        frag: &Fragment,
+        pose: &mut Pose,
+        deposit: &Deposit,
+    ) -> (Rest, Steps) {
+        let mut steps = Steps::default();
+        'fall: loop {
+            // Step 2: fall.
+            self.place(frag, pose);
+            let t = self
+                .world
+                .iter()
+                .map(|&(x, y, r)| deposit.fall_distance(x, y, r))
+                .fold(f64::INFINITY, f64::min);
+            pose.y -= t;
+            steps.falls += 1;
+            loop {
+                self.place(frag, pose);
+                find_contacts(&self.world, deposit, &mut self.contacts);
+                // Step 3: stable?
+                let (xmin, xmax) = self
+                    .contacts
+                    .iter()
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), c| {
+                        (a.min(c.x), b.max(c.x))
+                    });
+                if self.contacts.is_empty() {
+                    // Only after a roll-off whose fall found nothing below within rounding;
+                    // the fall distance is then positive, fall again.
+                    continue 'fall;
+                }
+                if pose.x >= xmin - STABILITY_TOL && pose.x <= xmax + STABILITY_TOL {
+                    return (Rest::Stable, steps);
+                }
+                if steps.pivots >= self.max_pivot_steps {
+                    return (Rest::Frozen, steps);
+                }
+                steps.pivots += 1;
+                // Step 4: pivot about the outermost contact on the COM's side; if that turn
+                // is blocked at once, the next contact inward.
+                let side = if pose.x > xmax { 1.0 } else { -1.0 };
+                self.pivots.clear();
+                self.pivots.extend(0..self.contacts.len());
+                let contacts = &self.contacts;
+                self.pivots
+                    .sort_by(|&a, &b| (side * contacts[b].x).total_cmp(&(side * contacts[a].x)));
+                let mut moved = None;
+                for k in 0..self.pivots.len() {
+                    let c = self.contacts[self.pivots[k]];
+                    match self.turn(pose, &c, side, deposit) {
+                        Turn::Blocked => continue,
+                        other => {
+                            moved = Some(other);
+                            break;
+                        }
+                    }
+                }
+                match moved {
+                    None => return (Rest::Jammed, steps),
+                    Some(Turn::Hanging) => {
+                        self.place(frag, pose);
+                        find_contacts(&self.world, deposit, &mut self.contacts);
+                        return (Rest::Hanging, steps);
+                    }
+                    Some(Turn::RollOff) => continue 'fall,
+                    Some(Turn::Contact) => continue,
+                    Some(Turn::Blocked) => unreachable!(),
+                }
+            }
+        }
+    }
+
+    /// One pivot turn about the contact `c` (step 4); `pose` is updated.
+    fn turn(&mut self, pose: &mut Pose, c: &Contact, side: f64, deposit: &Deposit) -> Turn {
+        let me = self.world[c.disc];
+        let (px, py) = match c.with {
+            Some((_, x, y)) => (x, y),
+            None => (me.0, me.1),
+        };
+        // Sense that lowers the COM: clockwise (−1) when the COM is right of the pivot.
+        let gx = pose.x - px;
+        let gy = pose.y - py;
+        let sense = if gx > 0.0 {
+            -1.0
+        } else if gx < 0.0 {
+            1.0
+        } else if gy > 0.0 {
+            -side
+        } else {
+            return Turn::Hanging; // COM straight below the pivot: at the bottom already
+        };
+        // (c) COM at the bottom of its circle.
+        let g = gy.atan2(gx);
+        let phi_bottom = angle_to(g, -FRAC_PI_2, sense);
+        // (b) roll-off: the pivot contact's normal turns horizontal (disc pivots only, and
+        // only when the fragment's disc sits on the upper half of the pivot disc).
+        let mut phi_roll = f64::INFINITY;
+        if c.with.is_some() {
+            let a = (me.1 - py).atan2(me.0 - px);
+            if a > 0.0 && a < PI {
+                phi_roll = if sense < 0.0 { a } else { PI - a };
+            }
+        }
+        // (a) first new contact.
+        let mut reach = 0.0f64;
+        for &(x, y, r) in &self.world {
+            reach = reach.max(((x - px).powi(2) + (y - py).powi(2)).sqrt() + r);
+        }
+        reach += deposit.rmax() + CONTACT_TOL;
+        self.candidates.clear();
+        let cands = &mut self.candidates;
+        deposit.for_each_near(px, py, reach, |_, x, d| {
+            let vx = x - px;
+            let vy = d.y - py;
+            let dd = (vx * vx + vy * vy).sqrt();
+            if dd <= reach {
+                cands.push((vx, vy, dd, d.r));
+            }
+        });
+        let limit = phi_bottom.min(phi_roll);
+        let mut phi_hit = f64::INFINITY;
+        for &(x, y, r) in &self.world {
+            let u = (x - px, y - py);
+            let du = (u.0 * u.0 + u.1 * u.1).sqrt();
+            if du == 0.0 {
+                continue;
+            }
+            if let Some(phi) = pivot_disc_floor(u, py, r, sense) {
+                phi_hit = phi_hit.min(phi);
+            }
+            for &(vx, vy, dd, rj) in &self.candidates {
+                let rr = r + rj;
+                // The circles of radius du and dd about the pivot must come within rr.
+                if (du - dd).abs() >= rr + CONTACT_TOL {
+                    continue;
+                }
+                if let Some(phi) = pivot_disc_disc(u, (vx, vy), rr, sense) {
+                    phi_hit = phi_hit.min(phi);
+                }
+            }
+            if phi_hit == 0.0 {
+                return Turn::Blocked;
+            }
+        }
+        let phi = phi_hit.min(limit);
+        // Rotate the pose rigidly about the pivot.
+        let (s, co) = (sense * phi).sin_cos();
+        pose.x = px + co * gx - s * gy;
+        pose.y = py + s * gx + co * gy;
+        pose.angle += sense * phi;
+        if phi_hit <= limit {
+            Turn::Contact
+        } else if phi_roll < phi_bottom {
+            Turn::RollOff
+        } else {
+            Turn::Hanging
+        }
+    }
+}
+
+enum Turn {
+    Blocked,
+    Contact,
+    RollOff,
+    Hanging,
+}
+
+/// Every contact of the discs `world` with the deposit and the floor (gap below
+/// [`CONTACT_TOL`]).
+pub fn find_contacts(world: &[(f64, f64, f64)], deposit: &Deposit, out: &mut Vec<Contact>) {
+    out.clear();
+    for (i, &(x, y, r)) in world.iter().enumerate() {
+        if y - r < CONTACT_TOL {
+            out.push(Contact {
+                disc: i,
+                with: None,
+                x,
+            });
+        }
+        deposit.for_each_near(x, y, r + deposit.rmax() + CONTACT_TOL, |j, xj, d| {
+            let dx = xj - x;
+            let dy = d.y - y;
+            let dist = (dx * dx + dy * dy).sqrt();
+            if dist - (r + d.r) < CONTACT_TOL {
+                out.push(Contact {
+                    disc: i,
+                    with: Some((j, xj, d.y)),
+                    x: x + dx * r / dist,
+                });
+            }
+        });
+    }
+}
+
+/// Is a fragment at rest by the rule, with these contacts and this COM x?
+pub fn is_stable(contacts: &[Contact], com_x: f64) -> bool {
+    let (xmin, xmax) = contacts
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), c| {
+            (a.min(c.x), b.max(c.x))
+        });
+    com_x >= xmin - STABILITY_TOL && com_x <= xmax + STABILITY_TOL
+}
