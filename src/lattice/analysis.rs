@@ -76,7 +76,13 @@ pub fn box_count(lattice: &Lattice, y0: u32, y1: u32, eps: u32) -> u64 {
     }
     if eps == 1 {
         return (y0..y1)
-            .map(|y| lattice.row(y).iter().map(|w| w.count_ones() as u64).sum::<u64>())
+            .map(|y| {
+                lattice
+                    .row(y)
+                    .iter()
+                    .map(|w| w.count_ones() as u64)
+                    .sum::<u64>()
+            })
             .sum();
     }
     let width = lattice.width as usize;

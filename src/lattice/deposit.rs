@@ -101,9 +101,10 @@ impl Container {
             if x >= w {
                 x -= w;
             }
-            overlaps +=
-                self.lattice
-                    .set_run_wrapping(x, base + (r.y as u32 - ymin), r.len as u32) as u64;
+            overlaps += self
+                .lattice
+                .set_run_wrapping(x, base + (r.y as u32 - ymin), r.len as u32)
+                as u64;
         }
         self.overlaps += overlaps;
         base
@@ -177,11 +178,23 @@ pub fn generation(
     mesh: u32,
     offsets: &mut (dyn FnMut(u32) -> u32 + Send),
 ) -> (Container, CutStats) {
+    generation_batched(old, mesh, batch_rows(old.width, mesh), offsets)
+}
+
+/// [`generation`] with fragments found `batch` cell rows at a time (any `batch >= 1`
+/// gives the same result; exposed for the tests).
+pub fn generation_batched(
+    old: &Lattice,
+    mesh: u32,
+    batch: u32,
+    offsets: &mut (dyn FnMut(u32) -> u32 + Send),
+) -> (Container, CutStats) {
+    assert!(batch >= 1);
     let rows_hint = old.rows + old.rows / 4;
     let mut container = Container::new(old.width, rows_hint);
     let mut stats = CutStats::default();
     let n = cell_rows(old, mesh);
-    let b = batch_rows(old.width, mesh);
+    let b = batch;
     let mut pending = cell_rows_fragments(old, mesh, 0..b.min(n));
     let mut next = b.min(n);
     while next < n {

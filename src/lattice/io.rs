@@ -49,12 +49,16 @@ pub fn parse_lattice(b: &[u8]) -> std::io::Result<Lattice> {
     let u32_at = |i: usize| u32::from_le_bytes(b[i..i + 4].try_into().unwrap());
     let version = u32_at(8);
     if version != VERSION {
-        return Err(bad(format!("lattice file version {version}, expected {VERSION}")));
+        return Err(bad(format!(
+            "lattice file version {version}, expected {VERSION}"
+        )));
     }
     let (width, rows, wpr) = (u32_at(12), u32_at(16), u32_at(20) as usize);
     let particles = u64::from_le_bytes(b[24..32].try_into().unwrap());
     if wpr != (width as usize).div_ceil(64) {
-        return Err(bad(format!("words per row {wpr} does not fit width {width}")));
+        return Err(bad(format!(
+            "words per row {wpr} does not fit width {width}"
+        )));
     }
     let words = rows as usize * wpr;
     if b.len() != HEADER + 8 * words {

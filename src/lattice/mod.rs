@@ -160,7 +160,9 @@ pub fn run(
             let t = Instant::now();
             let (next, c) = next_generation(s, g, &state.lattice);
             if next.overlaps != 0 {
-                return Err(format!("generation {g}: {} sites occupied twice", next.overlaps).into());
+                return Err(
+                    format!("generation {g}: {} sites occupied twice", next.overlaps).into(),
+                );
             }
             state = next;
             cut = c;
@@ -315,8 +317,10 @@ pub fn bench(quick: bool) -> String {
             r.rows,
             r.model_bytes,
             r.peak.map_or("n/a".into(), |p| p.to_string()),
-            r.peak
-                .map_or("n/a".into(), |p| format!("{:.2}", p as f64 / r.particles as f64)),
+            r.peak.map_or("n/a".into(), |p| format!(
+                "{:.2}",
+                p as f64 / r.particles as f64
+            )),
             target
         )
         .unwrap();
