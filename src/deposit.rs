@@ -8,6 +8,17 @@
 //! wrapped columns and hands back the disc's periodic image (its x shifted by a multiple of
 //! W) nearest to the searched range, so callers work with plain unwrapped coordinates.
 
+/// ⌊v⌋ as an integer, without a libm call (v well inside the i64 range).
+#[inline]
+fn floor_i64(v: f64) -> i64 {
+    let t = v as i64;
+    if (t as f64) > v {
+        t - 1
+    } else {
+        t
+    }
+}
+
 /// A settled disc.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Disc {
@@ -113,7 +124,7 @@ impl Deposit {
 
     #[inline]
     fn row_of(&self, y: f64) -> i64 {
-        (y / self.cell).floor() as i64
+        floor_i64(y / self.cell)
     }
 
     fn rows(&self) -> i64 {
@@ -123,8 +134,8 @@ impl Deposit {
     /// Columns covering [xlo, xhi] (unwrapped): (wrapped column, x shift of its images).
     #[inline]
     fn columns(&self, xlo: f64, xhi: f64) -> impl Iterator<Item = (usize, f64)> + '_ {
-        let c0 = (xlo / self.cell).floor() as i64;
-        let c1 = (xhi / self.cell).floor() as i64;
+        let c0 = floor_i64(xlo / self.cell);
+        let c1 = floor_i64(xhi / self.cell);
         // More columns than the grid has would visit a column twice (the search box is
         // wider than the container); callers never ask for that (fragments fit in W).
         let c1 = c1.min(c0 + self.ncol as i64 - 1);
@@ -138,13 +149,27 @@ impl Deposit {
     /// Visit every disc whose cell meets the box [x ± reach] × [y ± reach], as
     /// (index, image x, disc).
     #[inline]
-    pub fn for_each_near(&self, x: f64, y: f64, reach: f64, mut f: impl FnMut(u32, f64, &Disc)) {
-        let r0 = self.row_of(y - reach).max(0);
-        let r1 = self.row_of(y + reach).min(self.rows() - 1);
+    pub fn for_each_near(&self, x: f64, y: f64, reach: f64, f: impl FnMut(u32, f64, &Disc)) {
+        self.for_each_in_box(x - reach, x + reach, y - reach, y + reach, f)
+    }
+
+    /// Visit every disc whose cell meets the box [xlo, xhi] × [ylo, yhi] (x unwrapped), as
+    /// (index, image x, disc).
+    #[inline]
+    pub fn for_each_in_box(
+        &self,
+        xlo: f64,
+        xhi: f64,
+        ylo: f64,
+        yhi: f64,
+        mut f: impl FnMut(u32, f64, &Disc),
+    ) {
+        let r0 = self.row_of(ylo).max(0);
+        let r1 = self.row_of(yhi).min(self.rows() - 1);
         if r1 < r0 {
             return;
         }
-        for (c, shift) in self.columns(x - reach, x + reach) {
+        for (c, shift) in self.columns(xlo, xhi) {
             let top = self.col_top_row[c] as i64;
             for row in r0..=r1.min(top) {
                 for &j in &self.cells[row as usize * self.ncol + c] {

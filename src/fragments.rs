@@ -36,19 +36,18 @@ pub fn cut(deposit: &Deposit, mesh: f64) -> Cut {
     let discs = deposit.discs();
     let ncol = (deposit.width() / mesh).round() as u64;
     // Discs ordered by portion (bottom row first, left to right), then by (y, x).
-    let mut order: Vec<u32> = (0..discs.len() as u32).collect();
-    let key = |j: u32| {
-        let d = &discs[j as usize];
-        (portion_of(d, mesh, ncol), d.y, d.x)
-    };
-    order.par_sort_unstable_by(|&a, &b| {
-        let (pa, ya, xa) = key(a);
-        let (pb, yb, xb) = key(b);
-        pa.cmp(&pb)
-            .then(ya.total_cmp(&yb))
-            .then(xa.total_cmp(&xb))
-            .then(a.cmp(&b))
+    let mut keyed: Vec<((u64, u64), f64, f64, u32)> = discs
+        .iter()
+        .enumerate()
+        .map(|(j, d)| (portion_of(d, mesh, ncol), d.y, d.x, j as u32))
+        .collect();
+    keyed.par_sort_unstable_by(|a, b| {
+        a.0.cmp(&b.0)
+            .then(a.1.total_cmp(&b.1))
+            .then(a.2.total_cmp(&b.2))
+            .then(a.3.cmp(&b.3))
     });
+    let order: Vec<u32> = keyed.iter().map(|k| k.3).collect();
     // Position of each disc in that order.
     let mut rank = vec![0u32; discs.len()];
     for (k, &j) in order.iter().enumerate() {
@@ -56,14 +55,12 @@ pub fn cut(deposit: &Deposit, mesh: f64) -> Cut {
     }
     // Portion boundaries in `order`.
     let mut starts = Vec::new();
-    let mut prev = None;
-    for (k, &j) in order.iter().enumerate() {
-        let p = portion_of(&discs[j as usize], mesh, ncol);
-        if prev != Some(p) {
+    for k in 0..keyed.len() {
+        if k == 0 || keyed[k].0 != keyed[k - 1].0 {
             starts.push(k);
-            prev = Some(p);
         }
     }
+    drop(keyed);
     let portions = starts.len();
     starts.push(order.len());
     let fragments: Vec<Vec<Vec<(f64, f64, f64)>>> = (0..portions)

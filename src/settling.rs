@@ -122,7 +122,6 @@ pub struct Settler {
     /// World positions of the current fragment's discs (x unwrapped).
     pub world: Vec<(f64, f64, f64)>,
     pub contacts: Vec<Contact>,
-    candidates: Vec<(f64, f64, f64, f64)>,
     pivots: Vec<usize>,
 }
 
@@ -140,7 +139,6 @@ impl Settler {
             max_pivot_steps,
             world: Vec::new(),
             contacts: Vec::new(),
-            candidates: Vec::new(),
             pivots: Vec::new(),
         }
     }
@@ -289,46 +287,68 @@ impl Settler {
                 phi_roll = if sense < 0.0 { a } else { PI - a };
             }
         }
-        // (a) first new contact.
-        let mut reach = 0.0f64;
-        for &(x, y, r) in &self.world {
-            reach = reach.max(((x - px).powi(2) + (y - py).powi(2)).sqrt() + r);
-        }
-        reach += deposit.rmax() + CONTACT_TOL;
-        self.candidates.clear();
-        let cands = &mut self.candidates;
-        deposit.for_each_near(px, py, reach, |_, x, d| {
-            let vx = x - px;
-            let vy = d.y - py;
-            let dd = (vx * vx + vy * vy).sqrt();
-            if dd <= reach {
-                cands.push((vx, vy, dd, d.r));
-            }
-        });
+        // (a) first new contact. The sweep is searched in windows of turning angle
+        // [a, b], each moving the farthest disc by about [PIVOT_WINDOW_ARC]: for each
+        // fragment disc, only deposited discs near the arc it sweeps in the window are
+        // solved, and the first window with a contact holds the first contact.
         let limit = phi_bottom.min(phi_roll);
+        let rmax = deposit.rmax();
+        let mut dmax = 0.0f64;
         let mut phi_hit = f64::INFINITY;
         for &(x, y, r) in &self.world {
             let u = (x - px, y - py);
-            let du = (u.0 * u.0 + u.1 * u.1).sqrt();
-            if du == 0.0 {
-                continue;
-            }
+            dmax = dmax.max((u.0 * u.0 + u.1 * u.1).sqrt());
             if let Some(phi) = pivot_disc_floor(u, py, r, sense) {
                 phi_hit = phi_hit.min(phi);
             }
-            for &(vx, vy, dd, rj) in &self.candidates {
-                let rr = r + rj;
-                // The circles of radius du and dd about the pivot must come within rr.
-                if (du - dd).abs() >= rr + CONTACT_TOL {
-                    continue;
+        }
+        if phi_hit == 0.0 {
+            return Turn::Blocked;
+        }
+        let window = (PIVOT_WINDOW_ARC / dmax.max(1e-300)).min(1.0);
+        let mut a = 0.0f64;
+        let mut rot_a = (0.0, 1.0);
+        loop {
+            let b = (a + window).min(limit);
+            let rot_b = (sense * b).sin_cos();
+            for &(x, y, r) in &self.world {
+                let u = (x - px, y - py);
+                let du = (u.0 * u.0 + u.1 * u.1).sqrt();
+                if du == 0.0 {
+                    continue; // the disc on the pivot does not move
                 }
-                if let Some(phi) = pivot_disc_disc(u, (vx, vy), rr, sense) {
-                    phi_hit = phi_hit.min(phi);
+                let ua = rotate(u, rot_a);
+                let ub = rotate(u, rot_b);
+                let (lo, hi) = arc_bounds(ua, ub, du, sense);
+                let m = r + rmax + CONTACT_TOL;
+                deposit.for_each_in_box(
+                    px + lo.0 - m,
+                    px + hi.0 + m,
+                    py + lo.1 - m,
+                    py + hi.1 + m,
+                    |_, xj, d| {
+                        let v = (xj - px, d.y - py);
+                        let dd = (v.0 * v.0 + v.1 * v.1).sqrt();
+                        let rr = r + d.r;
+                        if dd == 0.0 || !can_meet_within(ua, ub, v, du, dd, rr, sense) {
+                            return; // the pivot disc itself, or out of reach in this window
+                        }
+                        if let Some(phi) = pivot_disc_disc(u, v, rr, sense) {
+                            if phi < phi_hit {
+                                phi_hit = phi;
+                            }
+                        }
+                    },
+                );
+                if phi_hit == 0.0 {
+                    return Turn::Blocked;
                 }
             }
-            if phi_hit == 0.0 {
-                return Turn::Blocked;
+            if phi_hit <= b || b >= limit {
+                break;
             }
+            a = b;
+            rot_a = rot_b;
         }
         let phi = phi_hit.min(limit);
         // Rotate the pose rigidly about the pivot.
@@ -344,6 +364,61 @@ impl Settler {
             Turn::Hanging
         }
     }
+}
+
+/// Arc length (in mean radii) that the farthest disc of a pivoting fragment sweeps per
+/// search window: about one disc radius, so that each window's boxes hold a few discs.
+/// Any positive value gives the same contacts; it only sets the cost.
+pub const PIVOT_WINDOW_ARC: f64 = 1.0;
+
+#[inline]
+fn rotate(u: (f64, f64), (s, c): (f64, f64)) -> (f64, f64) {
+    (c * u.0 - s * u.1, s * u.0 + c * u.1)
+}
+
+/// Bounding box (relative to the pivot) of the arc of radius `du` from `ua` to `ub`
+/// (less than a half turn, in `sense`): its ends and the axis extremes it passes.
+#[inline]
+fn arc_bounds(ua: (f64, f64), ub: (f64, f64), du: f64, sense: f64) -> ((f64, f64), (f64, f64)) {
+    let mut lo = (ua.0.min(ub.0), ua.1.min(ub.1));
+    let mut hi = (ua.0.max(ub.0), ua.1.max(ub.1));
+    for e in [(1.0, 0.0), (0.0, 1.0), (-1.0, 0.0), (0.0, -1.0)] {
+        let inside =
+            sense * (ua.0 * e.1 - ua.1 * e.0) >= 0.0 && sense * (e.0 * ub.1 - e.1 * ub.0) >= 0.0;
+        if inside {
+            let p = (e.0 * du, e.1 * du);
+            lo = (lo.0.min(p.0), lo.1.min(p.1));
+            hi = (hi.0.max(p.0), hi.1.max(p.1));
+        }
+    }
+    (lo, hi)
+}
+
+/// Can disc i (centre P + u, turning to P + u1 through an arc of less than a half turn in
+/// `sense`) come within `rr` of disc j (centre P + v)? Exact and free of trigonometry: the
+/// centre distance is smallest where the direction of u is closest to that of v, which
+/// is at an end of the arc or, if v's direction lies inside the arc, at v itself; the
+/// pair meets iff that smallest distance is at most rr (with the contact tolerance, so
+/// that pairs touching now are always handed to the exact solver).
+#[inline]
+fn can_meet_within(
+    u: (f64, f64),
+    u1: (f64, f64),
+    v: (f64, f64),
+    du: f64,
+    dd: f64,
+    rr: f64,
+    sense: f64,
+) -> bool {
+    // Largest cosine of the angle between u and v along the arc.
+    let cos0 = (u.0 * v.0 + u.1 * v.1) / (du * dd);
+    let cos1 = (u1.0 * v.0 + u1.1 * v.1) / (du * dd);
+    let inside = sense * (u.0 * v.1 - u.1 * v.0) >= 0.0 && sense * (v.0 * u1.1 - v.1 * u1.0) >= 0.0;
+    let best_cos = if inside { 1.0 } else { cos0.max(cos1) };
+    // dist² = du² + dd² − 2 du dd cos.
+    let dist2 = du * du + dd * dd - 2.0 * du * dd * best_cos;
+    let reach = rr + CONTACT_TOL;
+    dist2 <= reach * reach
 }
 
 enum Turn {
