@@ -209,15 +209,16 @@ impl Simulation {
     }
 }
 
-/// Pixels per mean radius of the pictures: about 2000 pixels across, 8 at most.
-fn pixels_per_unit(width: f64) -> f64 {
-    (2000.0 / width).clamp(0.25, 8.0)
+/// Pixels per mean radius of the pictures: at most 2000 pixels across and 4000 high,
+/// at most 8 (a disc 16 pixels wide), at least 0.25.
+fn pixels_per_unit(width: f64, height: f64) -> f64 {
+    (2000.0 / width).min(4000.0 / height).clamp(0.25, 8.0)
 }
 
 /// Picture of discs (x, y, r) coloured by `body`.
 pub fn draw_packing(discs: &[Disc], body: &[u32], width: f64, mesh: f64) -> Picture {
-    let s = pixels_per_unit(width);
     let top = discs.iter().map(|d| d.y + d.r).fold(mesh, f64::max);
+    let s = pixels_per_unit(width, top * 1.02);
     let (pw, ph) = (
         (width * s).ceil() as u32,
         ((top * 1.02) * s).ceil().min(16000.0) as u32,

@@ -57,13 +57,14 @@ pub fn read_packing_file(path: &std::path::Path) -> Result<Vec<(f64, f64, f64)>,
         SceneError::File(format!("cannot read packing file {}: {e}", path.display()))
     })?;
     let mut out = Vec::new();
+    let mut header_allowed = true;
     for (n, line) in text.lines().enumerate() {
         let line = line.trim();
-        if line.is_empty()
-            || line.starts_with('#')
-            || (n == 0 && line.starts_with(|c: char| c.is_alphabetic()))
-        {
+        if line.is_empty() || line.starts_with('#') {
             continue;
+        }
+        if std::mem::take(&mut header_allowed) && line.starts_with(|c: char| c.is_alphabetic()) {
+            continue; // the header line, `x,y,r`
         }
         let fields: Vec<&str> = line.split(',').map(str::trim).collect();
         let parsed: Result<Vec<f64>, _> = fields.iter().map(|f| f.parse::<f64>()).collect();
