@@ -568,8 +568,13 @@ impl LatticeScene {
                 format!("1 ..= {MAX_PARTICLES}"),
             ));
         }
-        if self.mesh == 0 {
-            return Err(SceneError::field("mesh", 0, ">= 1"));
+        // The lattice model stores fragment sites as 16-bit offsets inside their cell.
+        if self.mesh == 0 || self.mesh > u16::MAX as u32 {
+            return Err(SceneError::field(
+                "mesh",
+                self.mesh,
+                format!("1 ..= {}", u16::MAX),
+            ));
         }
         if self.width == 0 || self.width % self.mesh != 0 {
             return Err(SceneError::field(

@@ -285,9 +285,10 @@ fn bench_size(particles: u64, width: u32, mesh: u32, warmup: u32, measured: u32)
 pub fn bench(quick: bool) -> String {
     let (width, mesh) = (4096u32, 32u32);
     let (sizes, warmup, measured): (&[u64], u32, u32) = if quick {
-        (&[1 << 16, 1 << 18], 1, 2)
+        (&[1 << 16, 1 << 18], 2, 3)
     } else {
-        (&[1 << 22, 1 << 26], 3, 7)
+        // The steady state is reached after n0 ~ mesh generations.
+        (&[1 << 22, 1 << 26], 40, 10)
     };
     let mut md = String::new();
     let cmd = if quick {
