@@ -231,18 +231,22 @@ impl Settler {
                 self.pivots
                     .sort_by(|&a, &b| (side * contacts[b].x).total_cmp(&(side * contacts[a].x)));
                 let mut moved = None;
-                for k in 0..self.pivots.len() {
+                'pivots: for k in 0..self.pivots.len() {
                     let c = self.contacts[self.pivots[k]];
-                    match self.turn(pose, &c, side, deposit) {
-                        Turn::Blocked => continue,
-                        other => {
-                            moved = Some(other);
-                            break;
+                    for tipping in [false, true] {
+                        match self.turn(pose, &c, tipping, side, deposit) {
+                            Turn::Blocked => continue,
+                            other => {
+                                moved = Some(other);
+                                break 'pivots;
+                            }
                         }
                     }
                 }
                 match moved {
-                    None => return (Rest::Jammed, steps),
+                    None => {
+                        return (Rest::Jammed, steps);
+                    }
                     Some(Turn::Hanging) => {
                         self.place(frag, pose);
                         find_contacts(&self.world, deposit, &mut self.contacts);
@@ -257,16 +261,31 @@ impl Settler {
     }
 
     /// One pivot turn about the contact `c` (step 4); `pose` is updated.
-    fn turn(&mut self, pose: &mut Pose, c: &Contact, side: f64, deposit: &Deposit) -> Turn {
+    ///
+    /// The sense is the one that lowers the COM about the pivot (clockwise when the COM is
+    /// right of the pivot's centre), or, with `tipping`, the sense in which the fragment
+    /// tips over the contact towards the COM's side (`side`: +1 when the COM is right of
+    /// every contact). The two differ only when the contact lies beyond the pivot's centre
+    /// (the fragment's disc sits on the far shoulder of the pivot disc); the tipping turn
+    /// is tried only when the lowering one is blocked at once, only with the COM above
+    /// the pivot, and taken only if it ends with the COM lower than it started (so the COM
+    /// height falls at every pivot step and the search cannot cycle).
+    fn turn(
+        &mut self,
+        pose: &mut Pose,
+        c: &Contact,
+        tipping: bool,
+        side: f64,
+        deposit: &Deposit,
+    ) -> Turn {
         let me = self.world[c.disc];
         let (px, py) = match c.with {
             Some((_, x, y)) => (x, y),
             None => (me.0, me.1),
         };
-        // Sense that lowers the COM: clockwise (−1) when the COM is right of the pivot.
         let gx = pose.x - px;
         let gy = pose.y - py;
-        let sense = if gx > 0.0 {
+        let lowering = if gx > 0.0 {
             -1.0
         } else if gx < 0.0 {
             1.0
@@ -274,6 +293,14 @@ impl Settler {
             -side
         } else {
             return Turn::Hanging; // COM straight below the pivot: at the bottom already
+        };
+        let sense = if tipping {
+            if -side == lowering || gy <= 0.0 {
+                return Turn::Blocked; // nothing else to try with this contact
+            }
+            -side
+        } else {
+            lowering
         };
         // (c) COM at the bottom of its circle.
         let g = gy.atan2(gx);
@@ -353,8 +380,15 @@ impl Settler {
         let phi = phi_hit.min(limit);
         // Rotate the pose rigidly about the pivot.
         let (s, co) = (sense * phi).sin_cos();
+        let new_y = py + s * gx + co * gy;
+        if tipping && new_y > pose.y {
+            // A tipping turn first lifts the COM over the pivot; one that meets a contact
+            // before the COM is back down to its start would need energy the fragment does
+            // not have (and could cycle with the lowering turn back): not a way out.
+            return Turn::Blocked;
+        }
         pose.x = px + co * gx - s * gy;
-        pose.y = py + s * gx + co * gy;
+        pose.y = new_y;
         pose.angle += sense * phi;
         if phi_hit <= limit {
             Turn::Contact
