@@ -1,0 +1,83 @@
+//! No two discs overlap by more than `CONTACT_TOL`, no disc is below the floor and every
+//! x is in [0, W), in every generation (the initial packing included) of a polydisperse
+//! run, of a monodisperse run (equal discs: exact ties at every contact and roll-off), and
+//! of cycles started from a perfect triangular crystal of equal discs (every contact a tie).
+//! Checked with `packing::max_overlap` and with an independent brute-force pair search.
+
+mod common;
+
+use crumble::deposit::Disc;
+use crumble::packing::max_overlap;
+use crumble::settling::CONTACT_TOL;
+
+fn check(discs: &[Disc], width: f64, rmax: f64, what: &str, brute: bool) {
+    for (i, d) in discs.iter().enumerate() {
+        assert!(d.y >= d.r - CONTACT_TOL, "{what}: disc {i} {d:?} below the floor");
+        assert!((0.0..width).contains(&d.x), "{what}: disc {i} {d:?} outside [0, {width})");
+    }
+    let ov = max_overlap(discs, width, rmax);
+    assert!(ov <= CONTACT_TOL, "{what}: packing::max_overlap = {ov:e}");
+    if brute {
+        let (ov, pair) = common::brute_max_overlap(discs, width);
+        let pair = pair.map(|(i, j)| (discs[i], discs[j]));
+        assert!(ov <= CONTACT_TOL, "{what}: brute-force overlap {ov:e} between {pair:?}");
+    }
+}
+
+fn run_and_check(fields: &str, what: &str) {
+    let scene = common::offlattice(fields);
+    let mut sim = common::simulation(&scene);
+    let (w, rmax) = (scene.width, sim.rmax);
+    let n = sim.deposit.len();
+    check(sim.deposit.discs(), w, rmax, &format!("{what}, generation 0"), true);
+    for g in 1..=scene.generations {
+        let (stats, _) = sim.generation(g);
+        assert_eq!(sim.deposit.len(), n);
+        // Both checks on every generation (the brute force costs milliseconds here).
+        check(sim.deposit.discs(), w, rmax, &format!("{what}, generation {g}"), true);
+        assert!(stats.fragments > 1, "{what}: generation {g} was not cut");
+    }
+}
+
+#[test]
+fn polydisperse_run_never_overlaps() {
+    run_and_check(
+        "discs: 8000, width: 100.0, mesh: 10.0, generations: 8, seed: 3",
+        "polydisperse",
+    );
+}
+
+#[test]
+fn monodisperse_run_with_exact_ties_never_overlaps() {
+    run_and_check(
+        "discs: 8000, radius: Fixed(1.0), width: 100.0, mesh: 10.0, generations: 8, seed: 4",
+        "monodisperse",
+    );
+}
+
+#[test]
+fn monodisperse_run_with_mesh_20_never_overlaps() {
+    run_and_check(
+        "discs: 3000, radius: Fixed(1.0), width: 60.0, mesh: 20.0, generations: 6, seed: 5",
+        "monodisperse, mesh 20",
+    );
+}
+
+#[test]
+fn cycles_of_a_triangular_crystal_of_equal_discs_never_overlap() {
+    // 30 rows of 20 touching discs, rows √3 apart and shifted by 1 in turn: every disc
+    // touches six neighbours exactly, across the periodic boundary too (width 40).
+    let s3 = 3f64.sqrt();
+    let mut list = Vec::new();
+    for row in 0..30 {
+        for k in 0..20 {
+            let x = 2.0 * k as f64 + if row % 2 == 1 { 1.0 } else { 0.0 } + 0.5;
+            list.push(format!("({x}, {}, 1.0)", 1.0 + s3 * row as f64));
+        }
+    }
+    let fields = format!(
+        "radius: Fixed(1.0), width: 40.0, mesh: 8.0, generations: 5, seed: 6, initial: Discs([{}])",
+        list.join(", ")
+    );
+    run_and_check(&fields, "crystal");
+}
