@@ -1,0 +1,120 @@
+//! The same scene and seed give byte-identical run directories with 1 and with 2 worker
+//! threads (the cut sorts and searches portions in parallel), and a different seed gives a
+//! different packing.
+//!
+//! Wall-time and memory figures differ from run to run by nature and are stripped before
+//! comparing: the last column `seconds` of `generations.csv`, and in `summary.json` the
+//! fields `initial.seconds`, `initial.discs_per_second`, `seconds_total`,
+//! `microseconds_per_disc_per_generation` and `peak_memory_bytes`. Every other byte of
+//! every file (scene.ron, CSVs, PNGs) is compared as is.
+
+use crumble::scene::Scene;
+use std::collections::BTreeMap;
+use std::path::Path;
+
+const SCENE: &str = "OffLattice(discs: 3000, width: 60.0, mesh: 10.0, generations: 4, seed: 17, \
+                     output: (snapshot_every: 2))";
+
+fn run_with_threads(scene: &Scene, threads: usize) -> tempfile::TempDir {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap()
+        .install(|| crumble::cycles::run(scene, &[], &out, true).map_err(|e| e.to_string()))
+        .expect("run succeeds");
+    dir
+}
+
+fn strip_generations_seconds(text: &str) -> String {
+    let mut lines = text.lines();
+    let header = lines.next().expect("header");
+    assert!(header.ends_with(",seconds"), "last column is `seconds`: {header}");
+    let mut out = vec![header.rsplit_once(',').unwrap().0.to_string()];
+    for l in lines {
+        out.push(l.rsplit_once(',').expect("a row with columns").0.to_string());
+    }
+    out.join("\n")
+}
+
+fn strip_summary(text: &str) -> serde_json::Value {
+    let mut v: serde_json::Value = serde_json::from_str(text).expect("summary.json parses");
+    let o = v.as_object_mut().unwrap();
+    for k in ["seconds_total", "microseconds_per_disc_per_generation", "peak_memory_bytes"] {
+        assert!(o.remove(k).is_some(), "summary.json has `{k}`");
+    }
+    let init = o.get_mut("initial").and_then(|i| i.as_object_mut()).expect("initial");
+    for k in ["seconds", "discs_per_second"] {
+        assert!(init.remove(k).is_some(), "summary.json has `initial.{k}`");
+    }
+    v
+}
+
+fn files(dir: &Path) -> BTreeMap<String, Vec<u8>> {
+    std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| {
+            let e = e.unwrap();
+            (e.file_name().into_string().unwrap(), std::fs::read(e.path()).unwrap())
+        })
+        .collect()
+}
+
+#[test]
+fn one_and_two_threads_give_byte_identical_run_directories() {
+    let scene = Scene::from_ron(SCENE).unwrap();
+    let a = run_with_threads(&scene, 1);
+    let b = run_with_threads(&scene, 2);
+    let (fa, fb) = (files(&a.path().join("run")), files(&b.path().join("run")));
+    assert_eq!(
+        fa.keys().collect::<Vec<_>>(),
+        fb.keys().collect::<Vec<_>>(),
+        "same file names"
+    );
+    for name in [
+        "scene.ron",
+        "generations.csv",
+        "fragment_masses.csv",
+        "summary.json",
+        "packing_0000.csv",
+        "packing_0002.csv",
+        "packing_0004.csv",
+        "packing_0000.png",
+        "packing_0004.png",
+    ] {
+        assert!(fa.contains_key(name), "run directory lacks {name}: {:?}", fa.keys());
+    }
+    for (name, bytes) in &fa {
+        let other = &fb[name];
+        match name.as_str() {
+            "generations.csv" => assert_eq!(
+                strip_generations_seconds(std::str::from_utf8(bytes).unwrap()),
+                strip_generations_seconds(std::str::from_utf8(other).unwrap()),
+                "generations.csv (seconds stripped)"
+            ),
+            "summary.json" => assert_eq!(
+                strip_summary(std::str::from_utf8(bytes).unwrap()),
+                strip_summary(std::str::from_utf8(other).unwrap()),
+                "summary.json (times and memory stripped)"
+            ),
+            _ => assert!(bytes == other, "{name} differs between 1 and 2 threads"),
+        }
+    }
+}
+
+#[test]
+fn a_different_seed_gives_a_different_packing() {
+    let a = run_with_threads(&Scene::from_ron(SCENE).unwrap(), 2);
+    let b = run_with_threads(&Scene::from_ron(&SCENE.replace("seed: 17", "seed: 18")).unwrap(), 2);
+    for name in ["packing_0000.csv", "packing_0004.csv"] {
+        let pa = std::fs::read(a.path().join("run").join(name)).unwrap();
+        let pb = std::fs::read(b.path().join("run").join(name)).unwrap();
+        assert!(pa != pb, "{name} is the same for seeds 17 and 18");
+        // Same number of discs all the same.
+        assert_eq!(
+            pa.iter().filter(|&&c| c == b'\n').count(),
+            pb.iter().filter(|&&c| c == b'\n').count()
+        );
+    }
+}
