@@ -58,17 +58,13 @@ impl Container {
         }
         let (low, high) = (&mut self.low[..span], &mut self.high[..span]);
         low.fill(NONE);
+        high.fill(0);
         for r in runs {
             let dy = r.y as u32 - ymin;
             let c0 = (r.x as u32 - xmin) as usize;
             for c in c0..c0 + r.len as usize {
-                if low[c] == NONE {
-                    low[c] = dy;
-                    high[c] = dy;
-                } else {
-                    low[c] = low[c].min(dy);
-                    high[c] = high[c].max(dy);
-                }
+                low[c] = low[c].min(dy);
+                high[c] = high[c].max(dy);
             }
         }
         // Landing: base = max over columns of (height - lowest offset), and >= 0 (floor).

@@ -1,7 +1,7 @@
 //! Cutting the lattice into `mesh × mesh` cells and finding each cell's 4-connected
-//! fragments, by runs: each row of a cell row is split into maximal horizontal runs of
-//! occupied sites (cut at cell boundaries), and runs of consecutive rows that share a
-//! column are joined by union–find. Work is proportional to the number of runs, not sites.
+//! fragments, by runs: each row of a cell is split into maximal horizontal runs of
+//! occupied sites, and runs of consecutive rows that share a column are joined by
+//! union–find. Work is proportional to the number of runs, not sites.
 
 use super::bits::{next_one, next_zero, Lattice};
 use rayon::prelude::*;
@@ -57,7 +57,7 @@ impl CellRowFragments {
     }
 }
 
-/// An absolute run while scanning: columns `[x0, x1)` of row offset `y`.
+/// A run while scanning a cell: columns `[x0, x1)` of the cell, row `y` of the cell.
 #[derive(Clone, Copy)]
 struct ScanRun {
     x0: u32,
@@ -89,118 +89,102 @@ fn union(parent: &mut [u32], a: u32, b: u32) {
 /// anchored at (0, 0). `lattice.width` must be a multiple of `mesh`.
 pub fn cell_row_fragments(lattice: &Lattice, mesh: u32, cell_row: u32) -> CellRowFragments {
     assert!(mesh > 0 && lattice.width % mesh == 0 && mesh <= u16::MAX as u32);
-    let width = lattice.width as usize;
     let m = mesh as usize;
+    let ncells = lattice.width / mesh;
     let y0 = cell_row * mesh;
     let y1 = (y0 + mesh).min(lattice.rows);
+    let mut out = CellRowFragments {
+        cell_row,
+        starts: vec![0],
+        ..Default::default()
+    };
+    // Buffers reused from cell to cell.
     let mut scan: Vec<ScanRun> = Vec::new();
     let mut parent: Vec<u32> = Vec::new();
-    let mut prev = 0..0;
-    for y in y0..y1 {
-        let row = lattice.row(y);
-        let start = scan.len();
-        let mut p = 0;
-        loop {
-            let a = next_one(row, p, width);
-            if a >= width {
-                break;
-            }
-            let b = next_zero(row, a, width);
-            // Split at cell boundaries.
-            let mut s = a;
-            while s < b {
-                let e = b.min((s / m + 1) * m);
+    let mut frag_of: Vec<u32> = Vec::new();
+    let mut fill: Vec<u32> = Vec::new();
+    for cx in 0..ncells {
+        let (xa, xb) = (cx as usize * m, (cx as usize + 1) * m);
+        scan.clear();
+        parent.clear();
+        let mut prev = 0..0;
+        for y in y0..y1 {
+            let row = lattice.row(y);
+            let start = scan.len();
+            let mut p = xa;
+            loop {
+                let a = next_one(row, p, xb);
+                if a >= xb {
+                    break;
+                }
+                let b = next_zero(row, a, xb);
                 scan.push(ScanRun {
-                    x0: s as u32,
-                    x1: e as u32,
+                    x0: (a - xa) as u32,
+                    x1: (b - xa) as u32,
                     y: (y - y0) as u16,
                 });
                 parent.push(parent.len() as u32);
-                s = e;
+                p = b;
             }
-            p = b;
+            let cur = start..scan.len();
+            // Join runs of this row with the runs of the previous row they share a
+            // column with.
+            let (mut i, mut j) = (prev.start, cur.start);
+            while i < prev.end && j < cur.end {
+                let (pr, cr) = (scan[i], scan[j]);
+                if pr.x0 < cr.x1 && cr.x0 < pr.x1 {
+                    union(&mut parent, i as u32, j as u32);
+                }
+                if pr.x1 <= cr.x1 {
+                    i += 1;
+                } else {
+                    j += 1;
+                }
+            }
+            prev = cur;
         }
-        let cur = start..scan.len();
-        // Join runs of this row with overlapping runs of the previous row. Runs never cross
-        // a cell boundary, so sharing a column means sharing a cell.
-        let (mut i, mut j) = (prev.start, cur.start);
-        while i < prev.end && j < cur.end {
-            let (pr, cr) = (scan[i], scan[j]);
-            if pr.x0 < cr.x1 && cr.x0 < pr.x1 {
-                union(&mut parent, i as u32, j as u32);
-            }
-            if pr.x1 <= cr.x1 {
-                i += 1;
+        let n = scan.len();
+        if n == 0 {
+            continue;
+        }
+        out.portions += 1;
+        // Fragment numbers in the order of their roots: the root is the fragment's first
+        // run in scan order, which holds its lowest, then leftmost site.
+        frag_of.clear();
+        fill.clear();
+        for k in 0..n as u32 {
+            let r = find(&mut parent, k);
+            let f = if r == k {
+                fill.push(0);
+                (fill.len() - 1) as u32
             } else {
-                j += 1;
-            }
+                frag_of[r as usize]
+            };
+            frag_of.push(f);
+            fill[f as usize] += 1;
         }
-        prev = cur;
-    }
-
-    let n = scan.len();
-    let ncells = width / m;
-    // Stable counting sort of the runs by cell.
-    let mut cell_start = vec![0u32; ncells + 1];
-    for r in &scan {
-        cell_start[r.x0 as usize / m + 1] += 1;
-    }
-    let portions = cell_start[1..].iter().filter(|&&c| c > 0).count() as u32;
-    for c in 0..ncells {
-        cell_start[c + 1] += cell_start[c];
-    }
-    let mut order = vec![0u32; n];
-    {
-        let mut fill = cell_start.clone();
-        for (k, r) in scan.iter().enumerate() {
-            let c = r.x0 as usize / m;
-            order[fill[c] as usize] = k as u32;
-            fill[c] += 1;
+        // Fragment f's runs go to out.runs[fill[f] ..], in scan order.
+        let run_base = out.runs.len() as u32;
+        let mut acc = run_base;
+        for c in fill.iter_mut() {
+            let size = *c;
+            *c = acc;
+            acc += size;
+            out.starts.push(acc);
+            out.cells.push(cx);
+        }
+        out.runs.resize(acc as usize, Run { y: 0, x: 0, len: 0 });
+        for (k, s) in scan.iter().enumerate() {
+            let f = frag_of[k] as usize;
+            out.runs[fill[f] as usize] = Run {
+                y: s.y,
+                x: s.x0 as u16,
+                len: (s.x1 - s.x0) as u16,
+            };
+            fill[f] += 1;
         }
     }
-    // Fragment numbers: by cell, then by root (the root is the fragment's first run in
-    // scan order, which holds its lowest, then leftmost site).
-    let mut frag_of = vec![u32::MAX; n];
-    let mut cells = Vec::new();
-    let mut sizes: Vec<u32> = Vec::new();
-    for &k in &order {
-        let r = find(&mut parent, k);
-        let f = if r == k {
-            cells.push(scan[k as usize].x0 / mesh);
-            sizes.push(0);
-            (cells.len() - 1) as u32
-        } else {
-            frag_of[r as usize]
-        };
-        debug_assert!(f != u32::MAX);
-        frag_of[k as usize] = f;
-        sizes[f as usize] += 1;
-    }
-    let mut starts = Vec::with_capacity(sizes.len() + 1);
-    starts.push(0u32);
-    for &s in &sizes {
-        starts.push(starts.last().unwrap() + s);
-    }
-    let mut fill: Vec<u32> = starts[..sizes.len()].to_vec();
-    let mut runs = vec![Run { y: 0, x: 0, len: 0 }; n];
-    for &k in &order {
-        let f = frag_of[k as usize] as usize;
-        let s = scan[k as usize];
-        let cx = (s.x0 / mesh) * mesh;
-        runs[fill[f] as usize] = Run {
-            y: s.y,
-            x: (s.x0 - cx) as u16,
-            len: (s.x1 - s.x0) as u16,
-        };
-        fill[f] += 1;
-    }
-    CellRowFragments {
-        cell_row,
-        runs,
-        starts,
-        cells,
-        portions,
-    }
+    out
 }
 
 /// Number of cell rows of a lattice: `ceil(rows / mesh)`.
