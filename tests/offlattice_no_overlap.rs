@@ -42,7 +42,7 @@ fn run_and_check(fields: &str, what: &str) {
 #[test]
 fn polydisperse_run_never_overlaps() {
     run_and_check(
-        "discs: 8000, width: 100.0, mesh: 10.0, generations: 8, seed: 3",
+        "discs: 8000, width: 100.0, mesh: 10.0, generations: 12, seed: 3",
         "polydisperse",
     );
 }
@@ -50,7 +50,7 @@ fn polydisperse_run_never_overlaps() {
 #[test]
 fn monodisperse_run_with_exact_ties_never_overlaps() {
     run_and_check(
-        "discs: 8000, radius: Fixed(1.0), width: 100.0, mesh: 10.0, generations: 8, seed: 4",
+        "discs: 8000, radius: Fixed(1.0), width: 100.0, mesh: 10.0, generations: 12, seed: 4",
         "monodisperse",
     );
 }

@@ -158,7 +158,7 @@ fn cycles(fields: &str, what: &str) {
 #[test]
 fn every_fragment_of_a_polydisperse_run_is_at_rest_by_the_rule() {
     cycles(
-        "discs: 4000, width: 80.0, mesh: 10.0, generations: 5, seed: 7",
+        "discs: 4000, width: 80.0, mesh: 10.0, generations: 10, seed: 7",
         "polydisperse mesh 10",
     );
     cycles(
@@ -170,7 +170,7 @@ fn every_fragment_of_a_polydisperse_run_is_at_rest_by_the_rule() {
 #[test]
 fn every_fragment_of_a_monodisperse_run_is_at_rest_by_the_rule() {
     cycles(
-        "discs: 4000, radius: Fixed(1.0), width: 80.0, mesh: 10.0, generations: 5, seed: 9",
+        "discs: 4000, radius: Fixed(1.0), width: 80.0, mesh: 10.0, generations: 10, seed: 9",
         "monodisperse",
     );
 }
