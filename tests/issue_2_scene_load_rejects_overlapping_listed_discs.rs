@@ -12,7 +12,10 @@ fn scene_with_overlapping_listed_discs_does_not_validate() {
                 initial: Discs([(1.0, 1.0, 1.0), (2.5, 1.0, 1.0)]))";
     let err = Scene::from_ron(text).expect_err("discs 1.5 apart with radii 1 overlap by 0.5");
     let msg = err.to_string();
-    assert!(msg.contains("initial[1]") && msg.contains("overlap"), "{msg}");
+    assert!(
+        msg.contains("initial[1]") && msg.contains("overlap"),
+        "{msg}"
+    );
 }
 
 #[test]

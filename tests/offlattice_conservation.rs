@@ -15,7 +15,9 @@ fn pairwise(discs: &[(f64, f64, f64)]) -> Vec<f64> {
     let mut out = Vec::new();
     for i in 0..discs.len() {
         for j in i + 1..discs.len() {
-            out.push(((discs[i].0 - discs[j].0).powi(2) + (discs[i].1 - discs[j].1).powi(2)).sqrt());
+            out.push(
+                ((discs[i].0 - discs[j].0).powi(2) + (discs[i].1 - discs[j].1).powi(2)).sqrt(),
+            );
         }
     }
     out
@@ -107,7 +109,8 @@ fn brute_fragments(discs: &[Disc], mesh: f64) -> Vec<(u64, u64, Vec<usize>)> {
 }
 
 fn check_cut(discs: &[Disc], width: f64, mesh: f64, what: &str) {
-    let mut dep = crumble::deposit::Deposit::new(width, discs.iter().map(|d| d.r).fold(0.0, f64::max));
+    let mut dep =
+        crumble::deposit::Deposit::new(width, discs.iter().map(|d| d.r).fold(0.0, f64::max));
     for d in discs {
         dep.insert(d.x, d.y, d.r);
     }
@@ -148,10 +151,17 @@ fn check_cut(discs: &[Disc], width: f64, mesh: f64, what: &str) {
         }
         m
     };
-    assert_eq!(masses_per_cell(&got_sets), masses_per_cell(&want_sets), "{what}: masses per portion");
+    assert_eq!(
+        masses_per_cell(&got_sets),
+        masses_per_cell(&want_sets),
+        "{what}: masses per portion"
+    );
     got_sets.sort();
     want_sets.sort();
-    assert_eq!(got_sets, want_sets, "{what}: fragments differ from the connected components");
+    assert_eq!(
+        got_sets, want_sets,
+        "{what}: fragments differ from the connected components"
+    );
     // Deposition order: portions bottom row first, left to right; inside a portion, by
     // lowest disc (y, then x).
     let key = |f: &Vec<(f64, f64, f64)>| {
@@ -160,7 +170,12 @@ fn check_cut(discs: &[Disc], width: f64, mesh: f64, what: &str) {
             .copied()
             .min_by(|a, b| a.1.total_cmp(&b.1).then(a.0.total_cmp(&b.0)))
             .unwrap();
-        ((low.1 / mesh).floor() as u64, (low.0 / mesh).floor() as u64, low.1, low.0)
+        (
+            (low.1 / mesh).floor() as u64,
+            (low.0 / mesh).floor() as u64,
+            low.1,
+            low.0,
+        )
     };
     for w in got.fragments.windows(2) {
         let (a, b) = (key(&w[0]), key(&w[1]));
@@ -182,10 +197,20 @@ fn cut_fragments_are_the_connected_components_of_each_mesh_cell() {
     ] {
         let scene = common::offlattice(fields);
         let mut sim = common::simulation(&scene);
-        check_cut(sim.deposit.discs(), scene.width, scene.mesh, &format!("{fields}, g 0"));
+        check_cut(
+            sim.deposit.discs(),
+            scene.width,
+            scene.mesh,
+            &format!("{fields}, g 0"),
+        );
         for g in 1..=scene.generations {
             sim.generation(g);
-            check_cut(sim.deposit.discs(), scene.width, scene.mesh, &format!("{fields}, g {g}"));
+            check_cut(
+                sim.deposit.discs(),
+                scene.width,
+                scene.mesh,
+                &format!("{fields}, g {g}"),
+            );
         }
     }
 }

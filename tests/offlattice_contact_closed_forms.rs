@@ -131,7 +131,11 @@ fn pivot_disc_disc_pairs_touching_at_the_start() {
         let closed = pivot_disc_disc(u, v, rr, s);
         if dg < 0.0 {
             pressed += 1;
-            assert_eq!(closed, Some(0.0), "pressed pair u {u:?} v {v:?} rr {rr} sense {s}");
+            assert_eq!(
+                closed,
+                Some(0.0),
+                "pressed pair u {u:?} v {v:?} rr {rr} sense {s}"
+            );
         } else {
             separating += 1;
             // The next contact: the first root after the gap has opened.
@@ -151,13 +155,19 @@ fn pivot_disc_disc_pairs_touching_at_the_start() {
 #[test]
 fn pivot_disc_disc_hand_built_edge_cases() {
     // Grazing from outside: |d − D| = rr + 1e-6 never meets.
-    assert_eq!(pivot_disc_disc((3.0, 0.0), (0.0, 5.0 + 1e-6), 2.0, 1.0), None);
+    assert_eq!(
+        pivot_disc_disc((3.0, 0.0), (0.0, 5.0 + 1e-6), 2.0, 1.0),
+        None
+    );
     // Just inside grazing: meets, and the brute force agrees where the dip is.
     let (u, v, rr) = ((3.0, 0.0), (0.0, 5.0 - 1e-4), 2.0);
     let a = pivot_disc_disc(u, v, rr, 1.0).expect("meets");
     assert!(gap_pivot_disc(u, v, rr, 1.0, a).abs() < 1e-9);
     // The dip is at a = π/2 (v straight above): the root lies just before it.
-    assert!(a < std::f64::consts::FRAC_PI_2 && a > std::f64::consts::FRAC_PI_2 - 0.02, "{a}");
+    assert!(
+        a < std::f64::consts::FRAC_PI_2 && a > std::f64::consts::FRAC_PI_2 - 0.02,
+        "{a}"
+    );
     // Disc on the pivot never moves; obstacle on the pivot is the pivot itself.
     assert_eq!(pivot_disc_disc((0.0, 0.0), (1.0, 1.0), 2.0, 1.0), None);
     assert_eq!(pivot_disc_disc((2.0, 0.0), (0.0, 0.0), 2.0, 1.0), None);
@@ -182,7 +192,10 @@ fn pivot_disc_floor_matches_brute_force() {
         match (closed, brute) {
             (Some(a), Some(b)) => {
                 met += 1;
-                assert!((a - b).abs() < 1e-9, "u {u:?} py {py} r {r} s {s}: {a} vs {b}");
+                assert!(
+                    (a - b).abs() < 1e-9,
+                    "u {u:?} py {py} r {r} s {s}: {a} vs {b}"
+                );
             }
             (None, None) => never += 1,
             _ => panic!("u {u:?} py {py} r {r} sense {s}: closed {closed:?}, brute {brute:?}"),
@@ -208,12 +221,19 @@ fn pivot_disc_floor_matches_brute_force() {
         let closed = pivot_disc_floor(u, py, r, s);
         if dg < 0.0 {
             pressed += 1;
-            assert_eq!(closed, Some(0.0), "pressed into the floor: u {u:?} py {py} r {r} s {s}");
+            assert_eq!(
+                closed,
+                Some(0.0),
+                "pressed into the floor: u {u:?} py {py} r {r} s {s}"
+            );
         } else {
             separating += 1;
             let brute = brute_first_root(|p| gap_pivot_floor(u, py, r, s, p), probe).unwrap();
             let a = closed.expect("comes back to the floor");
-            assert!((a - brute).abs() < 1e-7, "lifting off: u {u:?} py {py}: {a} vs {brute}");
+            assert!(
+                (a - brute).abs() < 1e-7,
+                "lifting off: u {u:?} py {py}: {a} vs {brute}"
+            );
         }
     }
     assert!(pressed > 50 && separating > 50);
@@ -307,7 +327,10 @@ fn fall_disc_floor_matches_a_downward_march() {
         let y = r + 10.0 * rng.uniform();
         let brute = brute_fall(|t| y - t - r, 12.0).unwrap();
         let closed = fall_disc_floor(y, r).unwrap();
-        assert!((closed - brute).abs() < 1e-9, "y {y} r {r}: {closed} vs {brute}");
+        assert!(
+            (closed - brute).abs() < 1e-9,
+            "y {y} r {r}: {closed} vs {brute}"
+        );
     }
     assert_eq!(fall_disc_floor(1.0, 1.0), Some(0.0));
 }
@@ -355,7 +378,10 @@ fn check_fall_distance(dep: &Deposit, rng: &mut Rng, queries: usize, rmin: f64, 
             "disc ({x}, {y}, {r}) in width {w}: fall_distance {got}, brute force {want}"
         );
     }
-    assert!(landed_on_disc > queries / 4, "{landed_on_disc} of {queries} hit a disc");
+    assert!(
+        landed_on_disc > queries / 4,
+        "{landed_on_disc} of {queries} hit a disc"
+    );
 }
 
 #[test]
@@ -387,7 +413,9 @@ fn deposit_fall_distance_is_the_minimum_over_all_discs_and_images() {
     let mut settler = Settler::new(1000);
     for _ in 0..600 {
         let r = rmin + (rmax - rmin) * rng.uniform();
-        let f = Fragment { discs: vec![(0.0, 0.0, r)] };
+        let f = Fragment {
+            discs: vec![(0.0, 0.0, r)],
+        };
         settler.settle(&f, rng.uniform() * w, 0.0, &mut dep);
     }
     check_fall_distance(&dep, &mut rng, 2000, rmin, rmax);

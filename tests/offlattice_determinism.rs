@@ -30,10 +30,18 @@ fn run_with_threads(scene: &Scene, threads: usize) -> tempfile::TempDir {
 fn strip_generations_seconds(text: &str) -> String {
     let mut lines = text.lines();
     let header = lines.next().expect("header");
-    assert!(header.ends_with(",seconds"), "last column is `seconds`: {header}");
+    assert!(
+        header.ends_with(",seconds"),
+        "last column is `seconds`: {header}"
+    );
     let mut out = vec![header.rsplit_once(',').unwrap().0.to_string()];
     for l in lines {
-        out.push(l.rsplit_once(',').expect("a row with columns").0.to_string());
+        out.push(
+            l.rsplit_once(',')
+                .expect("a row with columns")
+                .0
+                .to_string(),
+        );
     }
     out.join("\n")
 }
@@ -41,10 +49,17 @@ fn strip_generations_seconds(text: &str) -> String {
 fn strip_summary(text: &str) -> serde_json::Value {
     let mut v: serde_json::Value = serde_json::from_str(text).expect("summary.json parses");
     let o = v.as_object_mut().unwrap();
-    for k in ["seconds_total", "microseconds_per_disc_per_generation", "peak_memory_bytes"] {
+    for k in [
+        "seconds_total",
+        "microseconds_per_disc_per_generation",
+        "peak_memory_bytes",
+    ] {
         assert!(o.remove(k).is_some(), "summary.json has `{k}`");
     }
-    let init = o.get_mut("initial").and_then(|i| i.as_object_mut()).expect("initial");
+    let init = o
+        .get_mut("initial")
+        .and_then(|i| i.as_object_mut())
+        .expect("initial");
     for k in ["seconds", "discs_per_second"] {
         assert!(init.remove(k).is_some(), "summary.json has `initial.{k}`");
     }
@@ -56,7 +71,10 @@ fn files(dir: &Path) -> BTreeMap<String, Vec<u8>> {
         .unwrap()
         .map(|e| {
             let e = e.unwrap();
-            (e.file_name().into_string().unwrap(), std::fs::read(e.path()).unwrap())
+            (
+                e.file_name().into_string().unwrap(),
+                std::fs::read(e.path()).unwrap(),
+            )
         })
         .collect()
 }
@@ -83,7 +101,11 @@ fn one_and_two_threads_give_byte_identical_run_directories() {
         "packing_0000.png",
         "packing_0004.png",
     ] {
-        assert!(fa.contains_key(name), "run directory lacks {name}: {:?}", fa.keys());
+        assert!(
+            fa.contains_key(name),
+            "run directory lacks {name}: {:?}",
+            fa.keys()
+        );
     }
     for (name, bytes) in &fa {
         let other = &fb[name];
@@ -106,7 +128,10 @@ fn one_and_two_threads_give_byte_identical_run_directories() {
 #[test]
 fn a_different_seed_gives_a_different_packing() {
     let a = run_with_threads(&Scene::from_ron(SCENE).unwrap(), 2);
-    let b = run_with_threads(&Scene::from_ron(&SCENE.replace("seed: 17", "seed: 18")).unwrap(), 2);
+    let b = run_with_threads(
+        &Scene::from_ron(&SCENE.replace("seed: 17", "seed: 18")).unwrap(),
+        2,
+    );
     for name in ["packing_0000.csv", "packing_0004.csv"] {
         let pa = std::fs::read(a.path().join("run").join(name)).unwrap();
         let pb = std::fs::read(b.path().join("run").join(name)).unwrap();

@@ -47,7 +47,14 @@ fn sedimented(rng: &mut Rng, w: f64, n: usize, rmin: f64, rmax: f64) -> Deposit 
     let mut settler = Settler::new(1000);
     for _ in 0..n {
         let r = rmin + (rmax - rmin) * rng.uniform();
-        settler.settle(&Fragment { discs: vec![(0.0, 0.0, r)] }, rng.uniform() * w, 0.0, &mut dep);
+        settler.settle(
+            &Fragment {
+                discs: vec![(0.0, 0.0, r)],
+            },
+            rng.uniform() * w,
+            0.0,
+            &mut dep,
+        );
     }
     dep
 }
@@ -118,7 +125,12 @@ fn fall_of_random_fragments_from_above_equals_parry_shape_cast() {
             .iter()
             .map(|d| d.1 - d.2)
             .fold(f64::INFINITY, f64::min);
-        let world = place(&frag, x, dep.top() + 1.0 + 3.0 * rng.uniform() - lowest, angle);
+        let world = place(
+            &frag,
+            x,
+            dep.top() + 1.0 + 3.0 * rng.uniform() - lowest,
+            angle,
+        );
         let ours = closed_fall(&world, &dep);
         let theirs = parry_fall(&world, &compound);
         worst = worst.max((ours - theirs).abs());
@@ -126,7 +138,10 @@ fn fall_of_random_fragments_from_above_equals_parry_shape_cast() {
             (ours - theirs).abs() < 1e-9,
             "drop {k}: {n} discs at x {x}, angle {angle}: closed form {ours}, parry {theirs}"
         );
-        let floor = world.iter().map(|d| d.1 - d.2).fold(f64::INFINITY, f64::min);
+        let floor = world
+            .iter()
+            .map(|d| d.1 - d.2)
+            .fold(f64::INFINITY, f64::min);
         if (ours - floor).abs() < 1e-9 {
             on_floor += 1;
         }
@@ -179,10 +194,16 @@ fn fall_from_inside_the_deposit_and_onto_the_floor_equals_parry_shape_cast() {
             (ours - theirs).abs() < 1e-9,
             "drop {done}: {world:?}: closed form {ours}, parry {theirs}"
         );
-        let floor = world.iter().map(|d| d.1 - d.2).fold(f64::INFINITY, f64::min);
+        let floor = world
+            .iter()
+            .map(|d| d.1 - d.2)
+            .fold(f64::INFINITY, f64::min);
         if (ours - floor).abs() < 1e-12 {
             floor_hits += 1;
         }
     }
-    assert!(floor_hits >= 10 && floor_hits < 190, "{floor_hits} of 200 reached the floor");
+    assert!(
+        floor_hits >= 10 && floor_hits < 190,
+        "{floor_hits} of 200 reached the floor"
+    );
 }

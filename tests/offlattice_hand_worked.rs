@@ -22,7 +22,12 @@ fn triangle() -> Fragment {
 
 /// Three discs in a row and one on top of the right end.
 fn ell() -> Fragment {
-    Fragment::from_world([(0.0, 0.0, 1.0), (2.0, 0.0, 1.0), (4.0, 0.0, 1.0), (4.0, 2.0, 1.0)])
+    Fragment::from_world([
+        (0.0, 0.0, 1.0),
+        (2.0, 0.0, 1.0),
+        (4.0, 0.0, 1.0),
+        (4.0, 2.0, 1.0),
+    ])
 }
 
 /// Drop `frag` (COM at x0, turned by `angle`) into a container of width `w` holding the
@@ -58,7 +63,13 @@ fn assert_at(got: &[(f64, f64)], want: &[(f64, f64)], what: &str) {
 #[test]
 fn single_disc_centred_on_a_floor_disc_stays_on_top() {
     // COM exactly above the single contact: stable by rule 3. Ends at (50, 1 + 2).
-    let (rest, got, _) = drop(&Fragment::from_world([(0.0, 0.0, 1.0)]), 50.0, 0.0, 100.0, &[(50.0, 1.0)]);
+    let (rest, got, _) = drop(
+        &Fragment::from_world([(0.0, 0.0, 1.0)]),
+        50.0,
+        0.0,
+        100.0,
+        &[(50.0, 1.0)],
+    );
     assert_eq!(rest, Rest::Stable);
     assert_at(&got, &[(50.0, 3.0)], "disc on a disc");
 }
@@ -68,11 +79,23 @@ fn single_disc_dropped_right_of_a_floor_disc_rolls_off_onto_the_floor() {
     // Lands on the disc at (50, 1) with its centre right of 50, rolls clockwise about
     // (50, 1) at distance 2 down to the horizontal, where it meets the floor at the same
     // angle (contact with the floor and roll-off at once): centre (52, 1), touching both.
-    let (rest, got, _) = drop(&Fragment::from_world([(0.0, 0.0, 1.0)]), 50.5, 0.0, 100.0, &[(50.0, 1.0)]);
+    let (rest, got, _) = drop(
+        &Fragment::from_world([(0.0, 0.0, 1.0)]),
+        50.5,
+        0.0,
+        100.0,
+        &[(50.0, 1.0)],
+    );
     assert_eq!(rest, Rest::Stable);
     assert_at(&got, &[(52.0, 1.0)], "disc rolled off a disc");
     // Mirror image: dropped left of it, ends at (48, 1).
-    let (_, got, _) = drop(&Fragment::from_world([(0.0, 0.0, 1.0)]), 49.2, 0.0, 100.0, &[(50.0, 1.0)]);
+    let (_, got, _) = drop(
+        &Fragment::from_world([(0.0, 0.0, 1.0)]),
+        49.2,
+        0.0,
+        100.0,
+        &[(50.0, 1.0)],
+    );
     assert_at(&got, &[(48.0, 1.0)], "disc rolled off to the left");
 }
 
@@ -101,7 +124,11 @@ fn horizontal_dimer_centred_over_a_floor_disc_rests_on_it_with_both_discs() {
     // where dy = √(2² − 1²) = √3, contact points at x = 49.5 and 50.5 around the COM.
     let (rest, got, _) = drop(&dimer(), 50.0, 0.0, 100.0, &[(50.0, 1.0)]);
     assert_eq!(rest, Rest::Stable);
-    assert_at(&got, &[(49.0, 1.0 + S3), (51.0, 1.0 + S3)], "dimer bridging a disc");
+    assert_at(
+        &got,
+        &[(49.0, 1.0 + S3), (51.0, 1.0 + S3)],
+        "dimer bridging a disc",
+    );
 }
 
 #[test]
@@ -127,7 +154,11 @@ fn triangle_lands_flat_side_down_on_the_floor() {
     let (rest, got, _) = drop(&triangle(), 50.0, 0.0, 100.0, &[]);
     assert_eq!(rest, Rest::Stable);
     // COM at 50: base discs at 49 and 51, apex at 50.
-    assert_at(&got, &[(49.0, 1.0), (51.0, 1.0), (50.0, 1.0 + S3)], "flat triangle");
+    assert_at(
+        &got,
+        &[(49.0, 1.0), (51.0, 1.0), (50.0, 1.0 + S3)],
+        "flat triangle",
+    );
 }
 
 #[test]
@@ -136,7 +167,11 @@ fn triangle_apex_down_balances_on_its_apex() {
     // exactly below the COM is stable by rule 3.
     let (rest, got, _) = drop(&triangle(), 50.0, PI, 100.0, &[]);
     assert_eq!(rest, Rest::Stable);
-    assert_at(&got, &[(51.0, 1.0 + S3), (49.0, 1.0 + S3), (50.0, 1.0)], "apex down");
+    assert_at(
+        &got,
+        &[(51.0, 1.0 + S3), (49.0, 1.0 + S3), (50.0, 1.0)],
+        "apex down",
+    );
 }
 
 #[test]
@@ -151,7 +186,11 @@ fn triangle_apex_down_and_tilted_tips_onto_a_side() {
     let (rest, got, _) = drop(&triangle(), 50.0, PI + 0.3, 100.0, &[]);
     assert_eq!(rest, Rest::Stable);
     let xa = 50.0 + 2.0 / S3 * 0.3f64.sin();
-    assert_at(&got, &[(xa - 1.0, 1.0 + S3), (xa - 2.0, 1.0), (xa, 1.0)], "tipped triangle");
+    assert_at(
+        &got,
+        &[(xa - 1.0, 1.0 + S3), (xa - 2.0, 1.0), (xa, 1.0)],
+        "tipped triangle",
+    );
 }
 
 #[test]
@@ -232,7 +271,13 @@ fn disc_rolls_off_a_floor_disc_across_the_periodic_boundary() {
     // Width 20, a floor disc at x = 0.3; a disc dropped at x = 19.9 lands on its image at
     // 20.3 (dx = −0.4), rolls counter-clockwise to the left and ends on the floor at
     // 20.3 − 2 = 18.3.
-    let (rest, got, dep) = drop(&Fragment::from_world([(0.0, 0.0, 1.0)]), 19.9, 0.0, 20.0, &[(0.3, 1.0)]);
+    let (rest, got, dep) = drop(
+        &Fragment::from_world([(0.0, 0.0, 1.0)]),
+        19.9,
+        0.0,
+        20.0,
+        &[(0.3, 1.0)],
+    );
     assert_eq!(rest, Rest::Stable);
     assert_at(&got, &[(18.3, 1.0)], "disc across the boundary");
     let last = dep.discs()[1];
@@ -260,7 +305,14 @@ fn dimer_straddling_the_periodic_boundary_pivots_on_an_image() {
         );
     }
     for (d, w) in dep.discs()[1..].iter().zip(&want) {
-        assert!((0.0..20.0).contains(&d.x), "deposit x {} outside [0, 20)", d.x);
-        assert!((d.x - w.0).abs() < TOL && (d.y - w.1).abs() < TOL, "{d:?} vs {w:?}");
+        assert!(
+            (0.0..20.0).contains(&d.x),
+            "deposit x {} outside [0, 20)",
+            d.x
+        );
+        assert!(
+            (d.x - w.0).abs() < TOL && (d.y - w.1).abs() < TOL,
+            "{d:?} vs {w:?}"
+        );
     }
 }

@@ -12,15 +12,24 @@ use crumble::settling::CONTACT_TOL;
 
 fn check(discs: &[Disc], width: f64, rmax: f64, what: &str, brute: bool) {
     for (i, d) in discs.iter().enumerate() {
-        assert!(d.y >= d.r - CONTACT_TOL, "{what}: disc {i} {d:?} below the floor");
-        assert!((0.0..width).contains(&d.x), "{what}: disc {i} {d:?} outside [0, {width})");
+        assert!(
+            d.y >= d.r - CONTACT_TOL,
+            "{what}: disc {i} {d:?} below the floor"
+        );
+        assert!(
+            (0.0..width).contains(&d.x),
+            "{what}: disc {i} {d:?} outside [0, {width})"
+        );
     }
     let ov = max_overlap(discs, width, rmax);
     assert!(ov <= CONTACT_TOL, "{what}: packing::max_overlap = {ov:e}");
     if brute {
         let (ov, pair) = common::brute_max_overlap(discs, width);
         let pair = pair.map(|(i, j)| (discs[i], discs[j]));
-        assert!(ov <= CONTACT_TOL, "{what}: brute-force overlap {ov:e} between {pair:?}");
+        assert!(
+            ov <= CONTACT_TOL,
+            "{what}: brute-force overlap {ov:e} between {pair:?}"
+        );
     }
 }
 
@@ -29,12 +38,24 @@ fn run_and_check(fields: &str, what: &str) {
     let mut sim = common::simulation(&scene);
     let (w, rmax) = (scene.width, sim.rmax);
     let n = sim.deposit.len();
-    check(sim.deposit.discs(), w, rmax, &format!("{what}, generation 0"), true);
+    check(
+        sim.deposit.discs(),
+        w,
+        rmax,
+        &format!("{what}, generation 0"),
+        true,
+    );
     for g in 1..=scene.generations {
         let (stats, _) = sim.generation(g);
         assert_eq!(sim.deposit.len(), n);
         // Both checks on every generation (the brute force costs milliseconds here).
-        check(sim.deposit.discs(), w, rmax, &format!("{what}, generation {g}"), true);
+        check(
+            sim.deposit.discs(),
+            w,
+            rmax,
+            &format!("{what}, generation {g}"),
+            true,
+        );
         assert!(stats.fragments > 1, "{what}: generation {g} was not cut");
     }
 }

@@ -58,10 +58,14 @@ fn bad_scenes_fail_with_their_message() {
             .trim();
         assert!(!want.is_empty());
         match pre_run_checks(&p) {
-            Ok(_) => wrong.push(format!("{} loads, expected an error containing `{want}`", p.display())),
-            Err(e) if !e.contains(want) => {
-                wrong.push(format!("{}: error `{e}` does not contain `{want}`", p.display()))
-            }
+            Ok(_) => wrong.push(format!(
+                "{} loads, expected an error containing `{want}`",
+                p.display()
+            )),
+            Err(e) if !e.contains(want) => wrong.push(format!(
+                "{}: error `{e}` does not contain `{want}`",
+                p.display()
+            )),
             Err(_) => {}
         }
     }
@@ -71,7 +75,10 @@ fn bad_scenes_fail_with_their_message() {
 #[test]
 fn shipped_scenes_load_and_their_packing_files_read() {
     let files = ron_files("scenes");
-    assert!(files.iter().any(|p| p.ends_with("default.ron")), "{files:?}");
+    assert!(
+        files.iter().any(|p| p.ends_with("default.ron")),
+        "{files:?}"
+    );
     for p in files {
         if let Err(e) = pre_run_checks(&p) {
             panic!("{}: {e}", p.display());
@@ -85,11 +92,18 @@ fn shipped_scenes_load_and_their_packing_files_read() {
 #[test]
 fn loaded_scene_values_and_defaults_are_what_the_file_says() {
     let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/scenes/good/minimal.ron");
-    let Scene::OffLattice(s) = Scene::load(&p).unwrap() else { panic!("not off-lattice") };
-    assert_eq!((s.discs, s.width, s.mesh, s.generations, s.seed), (Some(100), 20.0, 10.0, 2, 0));
+    let Scene::OffLattice(s) = Scene::load(&p).unwrap() else {
+        panic!("not off-lattice")
+    };
+    assert_eq!(
+        (s.discs, s.width, s.mesh, s.generations, s.seed),
+        (Some(100), 20.0, 10.0, 2, 0)
+    );
     // The paper's default: Gaussian radii, mean 1, 10 % relative standard deviation.
     match s.radius {
-        RadiusDistribution::Gaussian { mean, relative_sd, .. } => {
+        RadiusDistribution::Gaussian {
+            mean, relative_sd, ..
+        } => {
             assert_eq!((mean, relative_sd), (1.0, 0.1))
         }
         other => panic!("default radius distribution {other:?}"),
@@ -97,7 +111,9 @@ fn loaded_scene_values_and_defaults_are_what_the_file_says() {
     // A relative packing file path is resolved against the scene's folder and read.
     let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/scenes/good/packing_file.ron");
     let scene = pre_run_checks(&p).unwrap();
-    let Scene::OffLattice(s) = scene else { panic!() };
+    let Scene::OffLattice(s) = scene else {
+        panic!()
+    };
     let discs = given_discs(&s).unwrap().unwrap();
     assert_eq!(discs.len(), 3);
     assert_eq!(discs[2], (2.0, 2.7320508075688772, 1.0));
@@ -108,7 +124,10 @@ fn unknown_field_error_gives_line_and_column() {
     let err = Scene::from_ron("OffLattice(\n  discs: 10,\n  widht: 20.0,\n)").unwrap_err();
     let msg = err.to_string();
     assert!(msg.contains("3:"), "no line number in `{msg}`");
-    assert!(msg.contains("widht"), "the unknown field is not named in `{msg}`");
+    assert!(
+        msg.contains("widht"),
+        "the unknown field is not named in `{msg}`"
+    );
 }
 
 fn base() -> Scene {
@@ -118,15 +137,37 @@ fn base() -> Scene {
 #[test]
 fn set_overrides_scalar_fields() {
     let mut s = base();
-    for o in ["discs=5000", "width=400", "mesh=20", "generations=50", "seed=7", "radius=Fixed(1.0)"] {
+    for o in [
+        "discs=5000",
+        "width=400",
+        "mesh=20",
+        "generations=50",
+        "seed=7",
+        "radius=Fixed(1.0)",
+    ] {
         s.set(o).unwrap_or_else(|e| panic!("--set {o}: {e}"));
     }
     let Scene::OffLattice(o) = &s else { panic!() };
     assert_eq!(
-        (o.discs, o.width, o.mesh, o.generations, o.seed, o.radius.clone()),
-        (Some(5000), 400.0, 20.0, 50, 7, RadiusDistribution::Fixed(1.0))
+        (
+            o.discs,
+            o.width,
+            o.mesh,
+            o.generations,
+            o.seed,
+            o.radius.clone()
+        ),
+        (
+            Some(5000),
+            400.0,
+            20.0,
+            50,
+            7,
+            RadiusDistribution::Fixed(1.0)
+        )
     );
-    let mut l = Scene::from_ron("Lattice(particles: 100, width: 64, mesh: 8, generations: 1)").unwrap();
+    let mut l =
+        Scene::from_ron("Lattice(particles: 100, width: 64, mesh: 8, generations: 1)").unwrap();
     l.set("width=128").unwrap();
     let Scene::Lattice(ls) = &l else { panic!() };
     assert_eq!(ls.width, 128);
@@ -148,9 +189,13 @@ fn set_rejects_unknown_keys_bad_values_and_invalid_results() {
     for (o, want) in cases {
         let mut s = base();
         let err = s.set(o).expect_err(o).to_string();
-        assert!(err.contains(want), "--set {o}: `{err}` does not contain `{want}`");
+        assert!(
+            err.contains(want),
+            "--set {o}: `{err}` does not contain `{want}`"
+        );
     }
-    let mut l = Scene::from_ron("Lattice(particles: 100, width: 64, mesh: 8, generations: 1)").unwrap();
+    let mut l =
+        Scene::from_ron("Lattice(particles: 100, width: 64, mesh: 8, generations: 1)").unwrap();
     let err = l.set("width=60").unwrap_err().to_string();
     assert!(err.contains("multiple of mesh"), "{err}");
 }

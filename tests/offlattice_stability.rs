@@ -44,7 +44,10 @@ fn check_rest(
     seen: &mut Seen,
 ) {
     let contacts = common::brute_contacts(world, before, width);
-    assert!(!contacts.is_empty(), "{what}: {rest:?} fragment touches nothing: {world:?}");
+    assert!(
+        !contacts.is_empty(),
+        "{what}: {rest:?} fragment touches nothing: {world:?}"
+    );
     let mut a: Vec<_> = contacts.iter().map(key_brute).collect();
     let mut b: Vec<_> = reported.iter().map(key_engine).collect();
     a.sort();
@@ -53,7 +56,9 @@ fn check_rest(
     let (cx, cy) = common::com(world);
     let (xmin, xmax) = contacts
         .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), c| (l.min(c.x), h.max(c.x)));
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), c| {
+            (l.min(c.x), h.max(c.x))
+        });
     match rest {
         Rest::Stable => {
             seen.stable += 1;
@@ -139,7 +144,10 @@ fn cycles(fields: &str, what: &str) {
             check_rest(s.world, before, w, s.rest, s.contacts, &label, &mut seen);
             k += 1;
         });
-        assert_eq!(k, stats.fragments, "{what}: observer called once per fragment");
+        assert_eq!(
+            k, stats.fragments,
+            "{what}: observer called once per fragment"
+        );
         let r = stats.rests;
         assert_eq!(
             (r.stable, r.hanging, r.jammed, r.frozen),
@@ -186,14 +194,32 @@ fn every_disc_of_a_sedimentation_is_at_rest_by_the_rule() {
         let mut settler = Settler::new(10_000);
         let mut seen = Seen::default();
         for k in 0..2000 {
-            let r = if fixed { 1.0 } else { 0.8 + 0.4 * rng.uniform() };
-            let frag = Fragment { discs: vec![(0.0, 0.0, r)] };
+            let r = if fixed {
+                1.0
+            } else {
+                0.8 + 0.4 * rng.uniform()
+            };
+            let frag = Fragment {
+                discs: vec![(0.0, 0.0, r)],
+            };
             let (rest, _) = settler.settle(&frag, rng.uniform() * w, 0.0, &mut dep);
             let all = dep.discs();
             let label = format!("sedimentation (fixed radius: {fixed}), disc {k}");
-            check_rest(&settler.world, &all[..all.len() - 1], w, rest, &settler.contacts, &label, &mut seen);
+            check_rest(
+                &settler.world,
+                &all[..all.len() - 1],
+                w,
+                rest,
+                &settler.contacts,
+                &label,
+                &mut seen,
+            );
         }
         // A single disc comes to rest on two supports or on the floor, never otherwise.
-        assert_eq!((seen.hanging, seen.jammed, seen.frozen), (0, 0, 0), "{seen:?}");
+        assert_eq!(
+            (seen.hanging, seen.jammed, seen.frozen),
+            (0, 0, 0),
+            "{seen:?}"
+        );
     }
 }
