@@ -32,10 +32,14 @@ pub struct Deposit {
     rmax: f64,
     ncol: usize,
     cell: f64,
-    /// Disc indices per cell, row-major (row * ncol + col).
-    cells: Vec<Vec<u32>>,
-    /// Highest non-empty row of each column, or -1.
-    col_top_row: Vec<i32>,
+    /// The grid, column-major: `columns[col][row]` holds the discs (with their index)
+    /// whose centre lies in that cell. A column holds as many rows as its highest disc
+    /// needs, so a column's length is one more than its highest non-empty row, and a
+    /// search down a column walks contiguous memory with the disc data inline.
+    columns: Vec<Vec<Vec<(Disc, u32)>>>,
+    /// Highest point (y + r) of the discs of each column (0 when empty): a lower bound on
+    /// how far a disc falls before it can touch anything in the column.
+    col_top: Vec<f64>,
     discs: Vec<Disc>,
     /// Highest point of any disc (0 when empty).
     top: f64,
@@ -51,8 +55,8 @@ impl Deposit {
             rmax,
             ncol,
             cell: width / ncol as f64,
-            cells: Vec::new(),
-            col_top_row: vec![-1; ncol],
+            columns: vec![Vec::new(); ncol],
+            col_top: vec![0.0; ncol],
             discs: Vec::new(),
             top: 0.0,
         }
@@ -108,16 +112,15 @@ impl Deposit {
         let x = if x >= self.width { 0.0 } else { x };
         let col = ((x / self.cell) as usize).min(self.ncol - 1);
         let row = self.row_of(y).max(0) as usize;
-        let needed = (row + 1) * self.ncol;
-        if self.cells.len() < needed {
-            self.cells.resize_with(needed, Vec::new);
+        let column = &mut self.columns[col];
+        if column.len() <= row {
+            column.resize_with(row + 1, Vec::new);
         }
         let idx = self.discs.len() as u32;
-        self.cells[row * self.ncol + col].push(idx);
-        if row as i32 > self.col_top_row[col] {
-            self.col_top_row[col] = row as i32;
-        }
-        self.discs.push(Disc { x, y, r });
+        let disc = Disc { x, y, r };
+        column[row].push((disc, idx));
+        self.col_top[col] = self.col_top[col].max(y + r);
+        self.discs.push(disc);
         self.top = self.top.max(y + r);
         idx
     }
@@ -125,10 +128,6 @@ impl Deposit {
     #[inline]
     fn row_of(&self, y: f64) -> i64 {
         floor_i64(y / self.cell)
-    }
-
-    fn rows(&self) -> i64 {
-        (self.cells.len() / self.ncol) as i64
     }
 
     /// Columns covering [xlo, xhi] (unwrapped): (wrapped column, x shift of its images).
@@ -165,16 +164,19 @@ impl Deposit {
         mut f: impl FnMut(u32, f64, &Disc),
     ) {
         let r0 = self.row_of(ylo).max(0);
-        let r1 = self.row_of(yhi).min(self.rows() - 1);
+        let r1 = self.row_of(yhi);
         if r1 < r0 {
             return;
         }
         for (c, shift) in self.columns(xlo, xhi) {
-            let top = self.col_top_row[c] as i64;
-            for row in r0..=r1.min(top) {
-                for &j in &self.cells[row as usize * self.ncol + c] {
-                    let d = &self.discs[j as usize];
-                    f(j, d.x + shift, d);
+            let column = &self.columns[c];
+            let hi = (r1 + 1).min(column.len() as i64);
+            if r0 >= hi {
+                continue;
+            }
+            for cell in &column[r0 as usize..hi as usize] {
+                for (d, j) in cell {
+                    f(*j, d.x + shift, d);
                 }
             }
         }
@@ -188,14 +190,26 @@ impl Deposit {
     /// [`fall_disc_disc`]: crate::contact::fall_disc_disc
     /// [`fall_disc_floor`]: crate::contact::fall_disc_floor
     pub fn fall_distance(&self, x: f64, y: f64, r: f64) -> f64 {
+        self.fall_distance_within(x, y, r, f64::INFINITY)
+    }
+
+    /// [`Self::fall_distance`] if it is below `best`, else `best`: the columns and rows
+    /// that cannot stop the disc within `best` are skipped (for the discs of a fragment,
+    /// whose fall is the smallest over its discs).
+    pub fn fall_distance_within(&self, x: f64, y: f64, r: f64, best: f64) -> f64 {
         use crate::contact::{fall_disc_disc, fall_disc_floor};
         use crate::settling::CONTACT_TOL;
-        let mut best = fall_disc_floor(y, r).unwrap_or(0.0);
+        let mut best = best.min(fall_disc_floor(y, r).unwrap_or(0.0));
         let reach = r + self.rmax;
-        let start = self.row_of(y + CONTACT_TOL).min(self.rows() - 1);
+        let start = self.row_of(y + CONTACT_TOL);
         for (c, shift) in self.columns(x - reach, x + reach) {
-            let top = (self.col_top_row[c] as i64).min(start);
-            let mut row = top;
+            // Nothing in this column is higher than col_top: the disc falls at least
+            // (y - r) - col_top before it can touch any of it.
+            if y - r - self.col_top[c] >= best {
+                continue;
+            }
+            let column = &self.columns[c];
+            let mut row = (column.len() as i64 - 1).min(start);
             while row >= 0 {
                 // Highest centre height at which disc (x, ·, r) can rest on a disc of this
                 // row: the row's top plus the largest sum of radii.
@@ -203,8 +217,7 @@ impl Deposit {
                 if y - bound >= best {
                     break;
                 }
-                for &j in &self.cells[row as usize * self.ncol + c] {
-                    let d = &self.discs[j as usize];
+                for (d, _) in &column[row as usize] {
                     if let Some(t) = fall_disc_disc(x - (d.x + shift), y, r, d.y, d.r) {
                         if t < best {
                             best = t;
@@ -219,10 +232,17 @@ impl Deposit {
 
     /// Approximate bytes held (for the benchmark's memory accounting).
     pub fn heap_bytes(&self) -> usize {
-        self.discs.capacity() * std::mem::size_of::<Disc>()
-            + self.cells.capacity() * std::mem::size_of::<Vec<u32>>()
-            + self.cells.iter().map(|c| c.capacity() * 4).sum::<usize>()
-            + self.col_top_row.capacity() * 4
+        let cells: usize = self
+            .columns
+            .iter()
+            .map(|c| {
+                c.capacity() * std::mem::size_of::<Vec<(Disc, u32)>>()
+                    + c.iter()
+                        .map(|v| v.capacity() * std::mem::size_of::<(Disc, u32)>())
+                        .sum::<usize>()
+            })
+            .sum();
+        self.discs.capacity() * std::mem::size_of::<Disc>() + cells + self.col_top.capacity() * 8
     }
 }
 

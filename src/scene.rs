@@ -465,11 +465,14 @@ impl OffLatticeScene {
                 ),
             ));
         }
-        if self.width < 4.0 * rmax {
+        // A fragment spans at most a mesh cell's diagonal plus a disc diameter; turned any
+        // way it must not meet its own periodic image.
+        let min_width = self.mesh * std::f64::consts::SQRT_2 + 4.0 * rmax;
+        if self.width < min_width {
             return Err(SceneError::field(
                 "width",
                 self.width,
-                format!(">= two largest disc diameters ({})", 4.0 * rmax),
+                format!(">= mesh * sqrt(2) + 2 largest diameters ({min_width:.3}), so that a fragment never meets its own periodic image"),
             ));
         }
         match &self.initial {

@@ -193,11 +193,9 @@ impl Settler {
         'fall: loop {
             // Step 2: fall.
             self.place(frag, pose);
-            let t = self
-                .world
-                .iter()
-                .map(|&(x, y, r)| deposit.fall_distance(x, y, r))
-                .fold(f64::INFINITY, f64::min);
+            let t = self.world.iter().fold(f64::INFINITY, |best, &(x, y, r)| {
+                deposit.fall_distance_within(x, y, r, best)
+            });
             pose.y -= t;
             steps.falls += 1;
             loop {
@@ -401,9 +399,11 @@ impl Settler {
 }
 
 /// Arc length (in mean radii) that the farthest disc of a pivoting fragment sweeps per
-/// search window: about one disc radius, so that each window's boxes hold a few discs.
+/// search window. Measured (bench scene, N = 10^5): 0.5 → 3.6, 1 → 2.2, 2 → 1.9, 6 → 1.25,
+/// 20 → 1.4 µs per disc per generation; fewer, larger windows win until the boxes hold
+/// many discs that the exact bound then rejects.
 /// Any positive value gives the same contacts; it only sets the cost.
-pub const PIVOT_WINDOW_ARC: f64 = 1.0;
+pub const PIVOT_WINDOW_ARC: f64 = 6.0;
 
 #[inline]
 fn rotate(u: (f64, f64), (s, c): (f64, f64)) -> (f64, f64) {
