@@ -292,6 +292,8 @@ impl Scene {
                     let base = path.parent().unwrap_or(Path::new("."));
                     *p = base.join(&*p);
                 }
+                // Read and check the packing now, so that `crumble check` reports its errors.
+                crate::packing::given_discs(s)?;
             }
         }
         Ok(scene)
@@ -491,6 +493,8 @@ impl OffLatticeScene {
             },
             InitialPacking::Discs(list) => {
                 check_listed_discs("initial", list, self.width)?;
+                let rmax = list.iter().fold(0.0f64, |m, d| m.max(d.2));
+                crate::packing::check_no_overlaps(list, self.width, rmax)?;
                 if let Some(n) = self.discs {
                     if n != list.len() {
                         return Err(SceneError::field(
