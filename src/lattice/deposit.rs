@@ -70,9 +70,9 @@ impl Container {
         // Landing: base = max over columns of (height - lowest offset), and >= 0 (floor).
         let mut base: i64 = 0;
         let mut col = offset as usize;
-        for c in 0..span {
-            if low[c] != NONE {
-                base = base.max(self.heights[col] as i64 - low[c] as i64);
+        for &l in low.iter() {
+            if l != NONE {
+                base = base.max(self.heights[col] as i64 - l as i64);
             }
             col += 1;
             if col == w as usize {
@@ -81,9 +81,9 @@ impl Container {
         }
         let base = base as u32;
         let mut col = offset as usize;
-        for c in 0..span {
-            if low[c] != NONE {
-                self.heights[col] = base + high[c] + 1;
+        for (&l, &h) in low.iter().zip(high.iter()) {
+            if l != NONE {
+                self.heights[col] = base + h + 1;
             }
             col += 1;
             if col == w as usize {

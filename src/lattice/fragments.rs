@@ -88,7 +88,7 @@ fn union(parent: &mut [u32], a: u32, b: u32) {
 /// The fragments of cell row `cell_row` of `lattice`, cut by a `mesh × mesh` mesh
 /// anchored at (0, 0). `lattice.width` must be a multiple of `mesh`.
 pub fn cell_row_fragments(lattice: &Lattice, mesh: u32, cell_row: u32) -> CellRowFragments {
-    assert!(mesh > 0 && lattice.width % mesh == 0 && mesh <= u16::MAX as u32);
+    assert!(mesh > 0 && lattice.width.is_multiple_of(mesh) && mesh <= u16::MAX as u32);
     let m = mesh as usize;
     let ncells = lattice.width / mesh;
     let y0 = cell_row * mesh;
