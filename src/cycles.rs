@@ -91,6 +91,9 @@ pub struct Simulation {
     pub body: Vec<u32>,
     pub rmax: f64,
     settler: Settler,
+    /// The container of the next generation, kept empty between generations so that its
+    /// cells' memory is reused.
+    spare: Option<Deposit>,
 }
 
 impl Simulation {
@@ -111,6 +114,7 @@ impl Simulation {
             deposit,
             rmax,
             settler: Settler::new(scene.max_pivot_steps),
+            spare: None,
         };
         let stats = sim.stats(
             0,
@@ -167,7 +171,9 @@ impl Simulation {
         let cut = fragments::cut(&self.deposit, self.scene.mesh);
         let masses = analysis::mass_histogram(cut.fragments.iter().map(|f| f.len() as u64));
         let mut rng = Rng::new(self.scene.seed, g as u64);
-        let mut next = Deposit::with_capacity(self.scene.width, self.rmax, self.deposit.len());
+        let mut next = self.spare.take().unwrap_or_else(|| {
+            Deposit::with_capacity(self.scene.width, self.rmax, self.deposit.len())
+        });
         let mut body = Vec::with_capacity(self.deposit.len());
         let mut rests = RestCounts::default();
         for (k, discs) in cut.fragments.iter().enumerate() {
@@ -185,7 +191,9 @@ impl Simulation {
                 deposit: &next,
             });
         }
-        self.deposit = next;
+        let mut old = std::mem::replace(&mut self.deposit, next);
+        old.clear();
+        self.spare = Some(old);
         self.body = body;
         let stats = self.stats(
             g,

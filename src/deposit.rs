@@ -37,6 +37,9 @@ pub struct Deposit {
     /// needs, so a column's length is one more than its highest non-empty row, and a
     /// search down a column walks contiguous memory with the disc data inline.
     columns: Vec<Vec<Vec<(Disc, u32)>>>,
+    /// Rows in use in each column: one more than its highest non-empty row. (A column may
+    /// hold more, empty, rows: cells keep their memory across [`Deposit::clear`].)
+    col_rows: Vec<u32>,
     /// Highest point (y + r) of the discs of each column (0 when empty): a lower bound on
     /// how far a disc falls before it can touch anything in the column.
     col_top: Vec<f64>,
@@ -56,6 +59,7 @@ impl Deposit {
             ncol,
             cell: width / ncol as f64,
             columns: vec![Vec::new(); ncol],
+            col_rows: vec![0; ncol],
             col_top: vec![0.0; ncol],
             discs: Vec::new(),
             top: 0.0,
@@ -66,6 +70,19 @@ impl Deposit {
         let mut d = Deposit::new(width, rmax);
         d.discs.reserve(n);
         d
+    }
+
+    /// Empty the container, keeping its memory (the cells' allocations) for reuse.
+    pub fn clear(&mut self) {
+        for (column, rows) in self.columns.iter_mut().zip(&mut self.col_rows) {
+            for cell in &mut column[..*rows as usize] {
+                cell.clear();
+            }
+            *rows = 0;
+        }
+        self.col_top.iter_mut().for_each(|t| *t = 0.0);
+        self.discs.clear();
+        self.top = 0.0;
     }
 
     pub fn width(&self) -> f64 {
@@ -119,6 +136,7 @@ impl Deposit {
         let idx = self.discs.len() as u32;
         let disc = Disc { x, y, r };
         column[row].push((disc, idx));
+        self.col_rows[col] = self.col_rows[col].max(row as u32 + 1);
         self.col_top[col] = self.col_top[col].max(y + r);
         self.discs.push(disc);
         self.top = self.top.max(y + r);
@@ -170,7 +188,7 @@ impl Deposit {
         }
         for (c, shift) in self.columns(xlo, xhi) {
             let column = &self.columns[c];
-            let hi = (r1 + 1).min(column.len() as i64);
+            let hi = (r1 + 1).min(self.col_rows[c] as i64);
             if r0 >= hi {
                 continue;
             }
@@ -209,7 +227,7 @@ impl Deposit {
                 continue;
             }
             let column = &self.columns[c];
-            let mut row = (column.len() as i64 - 1).min(start);
+            let mut row = (self.col_rows[c] as i64 - 1).min(start);
             while row >= 0 {
                 // Highest centre height at which disc (x, ·, r) can rest on a disc of this
                 // row: the row's top plus the largest sum of radii.

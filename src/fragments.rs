@@ -23,46 +23,71 @@ pub struct Cut {
     pub fragments: Vec<Vec<(f64, f64, f64)>>,
 }
 
-/// Portion key of a disc: (row, column) of its mesh cell.
+/// Portion of a disc: its mesh cell's row and column.
 #[inline]
-fn portion_of(d: &Disc, mesh: f64, ncol: u64) -> (u64, u64) {
-    let col = ((d.x / mesh).floor().max(0.0) as u64).min(ncol - 1);
-    let row = (d.y / mesh).floor().max(0.0) as u64;
+fn portion_of(d: &Disc, mesh: f64, ncol: usize) -> (usize, usize) {
+    let col = ((d.x / mesh).floor().max(0.0) as usize).min(ncol - 1);
+    let row = (d.y / mesh).floor().max(0.0) as usize;
     (row, col)
 }
 
 /// Cut the packing held by `deposit` with a mesh of size `mesh`.
 pub fn cut(deposit: &Deposit, mesh: f64) -> Cut {
     let discs = deposit.discs();
-    let ncol = (deposit.width() / mesh).round() as u64;
-    // Discs ordered by portion (bottom row first, left to right), then by (y, x).
-    let mut keyed: Vec<((u64, u64), f64, f64, u32)> = discs
+    let ncol = (deposit.width() / mesh).round() as usize;
+    // Discs ordered by portion (bottom row first, left to right: a counting sort on the
+    // portion index row * ncol + col), then inside each portion by (y, x).
+    let key: Vec<u32> = discs
         .iter()
-        .enumerate()
-        .map(|(j, d)| (portion_of(d, mesh, ncol), d.y, d.x, j as u32))
+        .map(|d| {
+            let (row, col) = portion_of(d, mesh, ncol);
+            (row * ncol + col) as u32
+        })
         .collect();
-    keyed.par_sort_unstable_by(|a, b| {
-        a.0.cmp(&b.0)
-            .then(a.1.total_cmp(&b.1))
-            .then(a.2.total_cmp(&b.2))
-            .then(a.3.cmp(&b.3))
-    });
-    let order: Vec<u32> = keyed.iter().map(|k| k.3).collect();
+    let nport = key.iter().map(|&k| k as usize + 1).max().unwrap_or(0);
+    let mut first = vec![0usize; nport + 1];
+    for &k in &key {
+        first[k as usize + 1] += 1;
+    }
+    for p in 0..nport {
+        first[p + 1] += first[p];
+    }
+    let mut order = vec![0u32; discs.len()];
+    let mut fill = first.clone();
+    for (j, &k) in key.iter().enumerate() {
+        order[fill[k as usize]] = j as u32;
+        fill[k as usize] += 1;
+    }
+    drop((key, fill));
+    // Non-empty portions, each sorted by (y, x) in parallel.
+    let mut starts: Vec<usize> = (0..nport)
+        .filter(|&p| first[p + 1] > first[p])
+        .map(|p| first[p])
+        .collect();
+    let portions = starts.len();
+    starts.push(order.len());
+    {
+        let mut rest: &mut [u32] = &mut order;
+        let mut pieces = Vec::with_capacity(portions);
+        for p in 0..portions {
+            let (piece, tail) = rest.split_at_mut(starts[p + 1] - starts[p]);
+            pieces.push(piece);
+            rest = tail;
+        }
+        pieces.into_par_iter().for_each(|piece| {
+            piece.sort_unstable_by(|&a, &b| {
+                let (da, db) = (&discs[a as usize], &discs[b as usize]);
+                da.y.total_cmp(&db.y)
+                    .then(da.x.total_cmp(&db.x))
+                    .then(a.cmp(&b))
+            })
+        });
+    }
     // Position of each disc in that order.
     let mut rank = vec![0u32; discs.len()];
     for (k, &j) in order.iter().enumerate() {
         rank[j as usize] = k as u32;
     }
-    // Portion boundaries in `order`.
-    let mut starts = Vec::new();
-    for k in 0..keyed.len() {
-        if k == 0 || keyed[k].0 != keyed[k - 1].0 {
-            starts.push(k);
-        }
-    }
-    drop(keyed);
-    let portions = starts.len();
-    starts.push(order.len());
     let fragments: Vec<Vec<Vec<(f64, f64, f64)>>> = (0..portions)
         .into_par_iter()
         .map(|p| portion_fragments(deposit, &order, &rank, starts[p], starts[p + 1]))
