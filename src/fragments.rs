@@ -120,21 +120,27 @@ fn portion_fragments(
         let j = order[start + local];
         let d = deposit.disc(j);
         deposit.for_each_near(d.x, d.y, d.r + rmax + CONTACT_TOL, |k, xk, e| {
-            let rk = rank[k as usize] as usize;
-            if rk < start || rk >= end || k == j || xk != e.x {
-                // Another portion, itself, or a periodic image (never in the same portion).
+            // Touching first (the disc data is at hand), then the same portion (a lookup).
+            let (dx, dy) = (xk - d.x, e.y - d.y);
+            let rr = d.r + e.r + CONTACT_TOL;
+            if k == j || xk != e.x || dx * dx + dy * dy >= rr * rr {
+                return; // itself, a periodic image (never in the same portion), or apart
+            }
+            let dist = (dx * dx + dy * dy).sqrt();
+            if dist - (d.r + e.r) >= CONTACT_TOL {
                 return;
             }
-            let dist = ((xk - d.x).powi(2) + (e.y - d.y).powi(2)).sqrt();
-            if dist - (d.r + e.r) < CONTACT_TOL {
-                let a = find(&mut parent, local as u32);
-                let b = find(&mut parent, (rk - start) as u32);
-                // The root is the member earliest in (y, x) order.
-                if a < b {
-                    parent[b as usize] = a;
-                } else if b < a {
-                    parent[a as usize] = b;
-                }
+            let rk = rank[k as usize] as usize;
+            if rk < start || rk >= end {
+                return; // another portion
+            }
+            let a = find(&mut parent, local as u32);
+            let b = find(&mut parent, (rk - start) as u32);
+            // The root is the member earliest in (y, x) order.
+            if a < b {
+                parent[b as usize] = a;
+            } else if b < a {
+                parent[a as usize] = b;
             }
         });
     }
