@@ -1,12 +1,15 @@
 //! The deposit: the discs that have settled in the container, frozen in place, with a
 //! uniform grid over them for the contact searches of the settling rule.
 //!
-//! The container is periodic in x with width W. The grid has `ncol` columns of width
-//! `cell = W / ncol >= 2 rmax` (rmax: the largest radius), so two touching discs are in the
-//! same or neighbouring cells, and square cells; rows are added as the deposit grows. A
-//! search over an x range that crosses the periodic boundary visits the cells of the
-//! wrapped columns and hands back the disc's periodic image (its x shifted by a multiple of
-//! W) nearest to the searched range, so callers work with plain unwrapped coordinates.
+//! The container is periodic in x with width W. It is divided into `ncol` columns of
+//! width `cell = W / ncol >= 2 rmax` (rmax: the largest radius), so two touching discs are
+//! in the same or neighbouring columns. Each column keeps its discs (data inline) sorted by
+//! the height of their centre: the searches of the settling rule happen near the surface,
+//! so they start from a column's top and walk down contiguous memory, and a disc settling
+//! near the surface is inserted near the end. A search over an x range that crosses the
+//! periodic boundary visits the wrapped columns and hands back the disc's periodic image
+//! (its x shifted by a multiple of W) nearest to the searched range, so callers work with
+//! plain unwrapped coordinates.
 
 /// ⌊v⌋ as an integer, without a libm call (v well inside the i64 range).
 #[inline]
@@ -32,14 +35,8 @@ pub struct Deposit {
     rmax: f64,
     ncol: usize,
     cell: f64,
-    /// The grid, column-major: `columns[col][row]` holds the discs (with their index)
-    /// whose centre lies in that cell. A column holds as many rows as its highest disc
-    /// needs, so a column's length is one more than its highest non-empty row, and a
-    /// search down a column walks contiguous memory with the disc data inline.
-    columns: Vec<Vec<Vec<(Disc, u32)>>>,
-    /// Rows in use in each column: one more than its highest non-empty row. (A column may
-    /// hold more, empty, rows: cells keep their memory across [`Deposit::clear`].)
-    col_rows: Vec<u32>,
+    /// The discs of each column (with their index), sorted by centre height.
+    columns: Vec<Vec<(Disc, u32)>>,
     /// Highest point (y + r) of the discs of each column (0 when empty): a lower bound on
     /// how far a disc falls before it can touch anything in the column.
     col_top: Vec<f64>,
@@ -59,7 +56,6 @@ impl Deposit {
             ncol,
             cell: width / ncol as f64,
             columns: vec![Vec::new(); ncol],
-            col_rows: vec![0; ncol],
             col_top: vec![0.0; ncol],
             discs: Vec::new(),
             top: 0.0,
@@ -72,14 +68,9 @@ impl Deposit {
         d
     }
 
-    /// Empty the container, keeping its memory (the cells' allocations) for reuse.
+    /// Empty the container, keeping its memory for reuse.
     pub fn clear(&mut self) {
-        for (column, rows) in self.columns.iter_mut().zip(&mut self.col_rows) {
-            for cell in &mut column[..*rows as usize] {
-                cell.clear();
-            }
-            *rows = 0;
-        }
+        self.columns.iter_mut().for_each(Vec::clear);
         self.col_top.iter_mut().for_each(|t| *t = 0.0);
         self.discs.clear();
         self.top = 0.0;
@@ -128,24 +119,16 @@ impl Deposit {
         let x = x.rem_euclid(self.width);
         let x = if x >= self.width { 0.0 } else { x };
         let col = ((x / self.cell) as usize).min(self.ncol - 1);
-        let row = self.row_of(y).max(0) as usize;
-        let column = &mut self.columns[col];
-        if column.len() <= row {
-            column.resize_with(row + 1, Vec::new);
-        }
         let idx = self.discs.len() as u32;
         let disc = Disc { x, y, r };
-        column[row].push((disc, idx));
-        self.col_rows[col] = self.col_rows[col].max(row as u32 + 1);
+        let column = &mut self.columns[col];
+        // After every disc at or below y (equal heights keep their order of insertion).
+        let pos = upper_bound(column, y);
+        column.insert(pos, (disc, idx));
         self.col_top[col] = self.col_top[col].max(y + r);
         self.discs.push(disc);
         self.top = self.top.max(y + r);
         idx
-    }
-
-    #[inline]
-    fn row_of(&self, y: f64) -> i64 {
-        floor_i64(y / self.cell)
     }
 
     /// Columns covering [xlo, xhi] (unwrapped): (wrapped column, x shift of its images).
@@ -163,15 +146,15 @@ impl Deposit {
         })
     }
 
-    /// Visit every disc whose cell meets the box [x ± reach] × [y ± reach], as
-    /// (index, image x, disc).
+    /// Visit every disc whose centre lies in the box [x ± reach] × [y ± reach] (x: the
+    /// columns covering the range), as (index, image x, disc).
     #[inline]
     pub fn for_each_near(&self, x: f64, y: f64, reach: f64, f: impl FnMut(u32, f64, &Disc)) {
         self.for_each_in_box(x - reach, x + reach, y - reach, y + reach, f)
     }
 
-    /// Visit every disc whose cell meets the box [xlo, xhi] × [ylo, yhi] (x unwrapped), as
-    /// (index, image x, disc).
+    /// Visit every disc of the columns covering [xlo, xhi] (x unwrapped) whose centre
+    /// height is in [ylo, yhi], as (index, image x, disc).
     #[inline]
     pub fn for_each_in_box(
         &self,
@@ -181,21 +164,19 @@ impl Deposit {
         yhi: f64,
         mut f: impl FnMut(u32, f64, &Disc),
     ) {
-        let r0 = self.row_of(ylo).max(0);
-        let r1 = self.row_of(yhi);
-        if r1 < r0 {
-            return;
-        }
         for (c, shift) in self.columns(xlo, xhi) {
-            let column = &self.columns[c];
-            let hi = (r1 + 1).min(self.col_rows[c] as i64);
-            if r0 >= hi {
-                continue;
+            if self.col_top[c] < ylo {
+                continue; // every disc of the column is below ylo
             }
-            for cell in &column[r0 as usize..hi as usize] {
-                for (d, j) in cell {
-                    f(*j, d.x + shift, d);
+            let column = &self.columns[c];
+            let mut k = upper_bound(column, yhi);
+            while k > 0 {
+                k -= 1;
+                let (d, j) = &column[k];
+                if d.y < ylo {
+                    break;
                 }
+                f(*j, d.x + shift, d);
             }
         }
     }
@@ -219,30 +200,28 @@ impl Deposit {
         use crate::settling::CONTACT_TOL;
         let mut best = best.min(fall_disc_floor(y, r).unwrap_or(0.0));
         let reach = r + self.rmax;
-        let start = self.row_of(y + CONTACT_TOL);
         for (c, shift) in self.columns(x - reach, x + reach) {
             // Nothing in this column is higher than col_top: the disc falls at least
             // (y - r) - col_top before it can touch any of it.
             if y - r - self.col_top[c] >= best {
                 continue;
             }
+            // Only discs with centre at most y (+ tolerance) can be met on the way down.
             let column = &self.columns[c];
-            let mut row = (self.col_rows[c] as i64 - 1).min(start);
-            while row >= 0 {
-                // Highest centre height at which disc (x, ·, r) can rest on a disc of this
-                // row: the row's top plus the largest sum of radii.
-                let bound = (row + 1) as f64 * self.cell + reach;
-                if y - bound >= best {
+            let mut k = upper_bound(column, y + CONTACT_TOL);
+            while k > 0 {
+                k -= 1;
+                let d = &column[k].0;
+                // The highest centre height at which the disc can rest on this disc, or on
+                // any lower one, is d.y + reach.
+                if y - (d.y + reach) >= best {
                     break;
                 }
-                for (d, _) in &column[row as usize] {
-                    if let Some(t) = fall_disc_disc(x - (d.x + shift), y, r, d.y, d.r) {
-                        if t < best {
-                            best = t;
-                        }
+                if let Some(t) = fall_disc_disc(x - (d.x + shift), y, r, d.y, d.r) {
+                    if t < best {
+                        best = t;
                     }
                 }
-                row -= 1;
             }
         }
         best
@@ -250,23 +229,73 @@ impl Deposit {
 
     /// Approximate bytes held (for the benchmark's memory accounting).
     pub fn heap_bytes(&self) -> usize {
-        let cells: usize = self
+        let columns: usize = self
             .columns
             .iter()
-            .map(|c| {
-                c.capacity() * std::mem::size_of::<Vec<(Disc, u32)>>()
-                    + c.iter()
-                        .map(|v| v.capacity() * std::mem::size_of::<(Disc, u32)>())
-                        .sum::<usize>()
-            })
+            .map(|c| c.capacity() * std::mem::size_of::<(Disc, u32)>())
             .sum();
-        self.discs.capacity() * std::mem::size_of::<Disc>() + cells + self.col_top.capacity() * 8
+        self.discs.capacity() * std::mem::size_of::<Disc>() + columns + self.col_top.capacity() * 8
     }
+}
+
+/// Index of the first disc of a column (sorted by centre height) above height `y`:
+/// galloping back from the top, where the searches of the settling rule happen, then a
+/// binary search.
+#[inline]
+fn upper_bound(column: &[(Disc, u32)], y: f64) -> usize {
+    let n = column.len();
+    let mut step = 1;
+    let mut hi = n;
+    let mut lo = n;
+    while lo > 0 {
+        let probe = lo.saturating_sub(step);
+        if column[probe].0.y <= y {
+            lo = probe + 1;
+            break;
+        }
+        hi = probe;
+        lo = probe;
+        step *= 2;
+    }
+    // Every disc below lo - 1 is at most y, column[hi..] are above it.
+    let lo = lo.saturating_sub(1).min(hi);
+    lo + column[lo..hi].partition_point(|e| e.0.y <= y)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn upper_bound_equals_a_plain_binary_search() {
+        let mut rng = crate::rng::Rng::new(4, 0);
+        for n in 0..70 {
+            // Heights with many repeats, sorted.
+            let mut col: Vec<(Disc, u32)> = (0..n)
+                .map(|k| {
+                    (
+                        Disc {
+                            x: 0.0,
+                            y: (rng.below(20) as f64) * 0.5,
+                            r: 1.0,
+                        },
+                        k,
+                    )
+                })
+                .collect();
+            col.sort_by(|a, b| a.0.y.total_cmp(&b.0.y));
+            for q in -2..25 {
+                let y = q as f64 * 0.5;
+                for y in [y, y + 0.25] {
+                    assert_eq!(
+                        upper_bound(&col, y),
+                        col.partition_point(|e| e.0.y <= y),
+                        "n {n} y {y}"
+                    );
+                }
+            }
+        }
+    }
 
     #[test]
     fn near_search_finds_periodic_images() {
