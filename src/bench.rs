@@ -24,6 +24,16 @@ struct Case {
 }
 
 pub fn offlattice(quick: bool) -> String {
+    // The targets are for one core: everything but the last column runs in a pool of one
+    // thread; the last column times a few more generations with two.
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .expect("thread pool");
+    one.install(|| offlattice_one_thread(quick))
+}
+
+fn offlattice_one_thread(quick: bool) -> String {
     let cases = if quick {
         vec![Case {
             discs: 20_000,
@@ -55,10 +65,10 @@ pub fn offlattice(quick: bool) -> String {
         if quick { " --quick" } else { "" }
     )
     .unwrap();
-    writeln!(out, "Command: `cargo run --release -- bench off-lattice{}`; one thread for the settling (sequential by nature), rayon for the cut.\n", if quick { " --quick" } else { "" }).unwrap();
+    writeln!(out, "Command: `cargo run --release -- bench off-lattice{}`. One thread (a rayon pool of 1) for everything but the last column, which times 5 more generations with 2 threads (the cut runs in parallel; the settling is sequential by nature).\n", if quick { " --quick" } else { "" }).unwrap();
     writeln!(out, "Targets (issue 2): sedimentation >= 750,000 discs/s; cycles <= 1 µs per disc per generation; <= 300 bytes per disc; cost per disc within 1.5x between 10^5 and 10^6.\n").unwrap();
-    writeln!(out, "| discs | width | mesh | sedimentation (discs/s) | generations run | cycles (µs/disc/generation, mean of last {}) | solid fraction (last) | jammed+frozen (last) | peak RSS (bytes/disc) |", cases[0].measured).unwrap();
-    writeln!(out, "|---|---|---|---|---|---|---|---|---|").unwrap();
+    writeln!(out, "| discs | width | mesh | sedimentation (discs/s) | generations run | cycles (µs/disc/generation, mean of last {}) | solid fraction (last) | jammed+frozen (last) | peak RSS (bytes/disc) | cycles, 2 threads (µs/disc/generation) |", cases[0].measured).unwrap();
+    writeln!(out, "|---|---|---|---|---|---|---|---|---|---|").unwrap();
     let mut costs = Vec::new();
     for c in &cases {
         let scene = Scene::from_ron(&format!(
@@ -91,9 +101,19 @@ pub fn offlattice(quick: bool) -> String {
         costs.push(cost);
         let peak = peak_rss_bytes().unwrap_or(0);
         let last = last.unwrap();
+        let two = rayon::ThreadPoolBuilder::new()
+            .num_threads(2)
+            .build()
+            .expect("thread pool");
+        let two_threads = two.install(|| {
+            (1..=5)
+                .map(|k| sim.generation(c.generations + k).0.seconds * 1e6 / c.discs as f64)
+                .sum::<f64>()
+                / 5.0
+        });
         writeln!(
             out,
-            "| {} | {} | 20 | {:.0} | {} | {:.3} | {:.4} | {} | {:.0} |",
+            "| {} | {} | 20 | {:.0} | {} | {:.3} | {:.4} | {} | {:.0} | {:.3} |",
             c.discs,
             c.width,
             sed,
@@ -101,7 +121,8 @@ pub fn offlattice(quick: bool) -> String {
             cost,
             last.solid_fraction_bulk,
             last.rests.frozen + last.rests.jammed,
-            peak.saturating_sub(base) as f64 / c.discs as f64
+            peak.saturating_sub(base) as f64 / c.discs as f64,
+            two_threads
         )
         .unwrap();
         drop(sim);

@@ -339,11 +339,12 @@ pub fn run(
     let sediment_rate = stats0.fragments as f64 / stats0.seconds.max(1e-12);
     let mut all = vec![stats0.clone()];
     record(&mut dir, &sim, &stats0, None)?;
-    let mut progress = Progress::new("generations", s.generations as u64, "generations", quiet);
+    let n = sim.deposit.len() as u64;
+    let mut progress = Progress::new("cycles", n * s.generations as u64, "discs", quiet);
     for g in 1..=s.generations {
         let (stats, masses) = sim.generation(g);
         record(&mut dir, &sim, &stats, Some(&masses))?;
-        progress.inc(1);
+        progress.inc(n);
         all.push(stats);
     }
     progress.finish();

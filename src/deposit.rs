@@ -49,7 +49,10 @@ impl Deposit {
     /// An empty container of width `width` for discs of radius at most `rmax`.
     pub fn new(width: f64, rmax: f64) -> Self {
         assert!(width > 0.0 && rmax > 0.0);
-        let ncol = ((width / (2.0 * rmax)).floor() as usize).max(1);
+        // Columns at least one largest diameter (plus the contact tolerance, both sides)
+        // wide: touching discs are in the same or neighbouring columns.
+        let ncol =
+            ((width / (2.0 * rmax + 2.0 * crate::settling::CONTACT_TOL)).floor() as usize).max(1);
         Deposit {
             width,
             rmax,
@@ -225,6 +228,56 @@ impl Deposit {
             }
         }
         best
+    }
+
+    /// Every pair (j, k) of discs whose gap is below `tol` and that touch directly, not
+    /// through the periodic boundary; each pair once, in a fixed order (by column, then
+    /// height). A sweep of each column against itself and its right neighbour, both
+    /// sorted by height: linear in the number of discs, columns in parallel.
+    pub fn touching_pairs(&self, tol: f64) -> Vec<(u32, u32)> {
+        use rayon::prelude::*;
+        let reach = 2.0 * self.rmax + tol;
+        let touch = |a: &Disc, b: &Disc| {
+            let (dx, dy) = (b.x - a.x, b.y - a.y);
+            let rr = a.r + b.r + tol;
+            dx * dx + dy * dy < rr * rr && (dx * dx + dy * dy).sqrt() - (a.r + b.r) < tol
+        };
+        let per_column: Vec<Vec<(u32, u32)>> = (0..self.ncol)
+            .into_par_iter()
+            .map(|c| {
+                let mut out = Vec::new();
+                let a = &self.columns[c];
+                for (i, (d, j)) in a.iter().enumerate() {
+                    for (e, k) in &a[i + 1..] {
+                        if e.y - d.y > reach {
+                            break;
+                        }
+                        if touch(d, e) {
+                            out.push((*j, *k));
+                        }
+                    }
+                }
+                if c + 1 < self.ncol {
+                    let b = &self.columns[c + 1];
+                    let mut lo = 0;
+                    for (d, j) in a {
+                        while lo < b.len() && b[lo].0.y < d.y - reach {
+                            lo += 1;
+                        }
+                        for (e, k) in &b[lo..] {
+                            if e.y - d.y > reach {
+                                break;
+                            }
+                            if touch(d, e) {
+                                out.push((*j, *k));
+                            }
+                        }
+                    }
+                }
+                out
+            })
+            .collect();
+        per_column.concat()
     }
 
     /// Approximate bytes held (for the benchmark's memory accounting).

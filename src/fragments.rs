@@ -58,7 +58,7 @@ pub fn cut(deposit: &Deposit, mesh: f64) -> Cut {
         order[fill[k as usize]] = j as u32;
         fill[k as usize] += 1;
     }
-    drop((key, fill));
+    drop(fill);
     // Non-empty portions, each sorted by (y, x) in parallel.
     let mut starts: Vec<usize> = (0..nport)
         .filter(|&p| first[p + 1] > first[p])
@@ -88,26 +88,10 @@ pub fn cut(deposit: &Deposit, mesh: f64) -> Cut {
     for (k, &j) in order.iter().enumerate() {
         rank[j as usize] = k as u32;
     }
-    let fragments: Vec<Vec<Vec<(f64, f64, f64)>>> = (0..portions)
-        .into_par_iter()
-        .map(|p| portion_fragments(deposit, &order, &rank, starts[p], starts[p + 1]))
-        .collect();
-    Cut {
-        portions,
-        fragments: fragments.into_iter().flatten().collect(),
-    }
-}
-
-/// Fragments of the portion `order[start..end]`.
-fn portion_fragments(
-    deposit: &Deposit,
-    order: &[u32],
-    rank: &[u32],
-    start: usize,
-    end: usize,
-) -> Vec<Vec<(f64, f64, f64)>> {
-    let n = end - start;
-    let mut parent: Vec<u32> = (0..n as u32).collect();
+    // Union–find over positions: each component's root is its earliest member, its disc
+    // lowest in (y, x) order. Only pairs inside one portion are joined (pairs across the
+    // periodic boundary never are: no portion straddles it).
+    let mut parent: Vec<u32> = (0..discs.len() as u32).collect();
     fn find(parent: &mut [u32], mut a: u32) -> u32 {
         while parent[a as usize] != a {
             parent[a as usize] = parent[parent[a as usize] as usize];
@@ -115,48 +99,35 @@ fn portion_fragments(
         }
         a
     }
-    let rmax = deposit.rmax();
-    for local in 0..n {
-        let j = order[start + local];
-        let d = deposit.disc(j);
-        deposit.for_each_near(d.x, d.y, d.r + rmax + CONTACT_TOL, |k, xk, e| {
-            // Touching first (the disc data is at hand), then the same portion (a lookup).
-            let (dx, dy) = (xk - d.x, e.y - d.y);
-            let rr = d.r + e.r + CONTACT_TOL;
-            if k == j || xk != e.x || dx * dx + dy * dy >= rr * rr {
-                return; // itself, a periodic image (never in the same portion), or apart
-            }
-            let dist = (dx * dx + dy * dy).sqrt();
-            if dist - (d.r + e.r) >= CONTACT_TOL {
-                return;
-            }
-            let rk = rank[k as usize] as usize;
-            if rk < start || rk >= end {
-                return; // another portion
-            }
-            let a = find(&mut parent, local as u32);
-            let b = find(&mut parent, (rk - start) as u32);
-            // The root is the member earliest in (y, x) order.
-            if a < b {
-                parent[b as usize] = a;
-            } else if b < a {
-                parent[a as usize] = b;
-            }
-        });
-    }
-    // Fragments in the order of their first (lowest) disc.
-    let mut slot = vec![u32::MAX; n];
-    let mut out: Vec<Vec<(f64, f64, f64)>> = Vec::new();
-    for local in 0..n {
-        let root = find(&mut parent, local as u32) as usize;
-        if slot[root] == u32::MAX {
-            slot[root] = out.len() as u32;
-            out.push(Vec::new());
+    for (j, k) in deposit.touching_pairs(CONTACT_TOL) {
+        if key[j as usize] != key[k as usize] {
+            continue;
         }
-        let d = deposit.disc(order[start + local]);
-        out[slot[root] as usize].push((d.x, d.y, d.r));
+        let a = find(&mut parent, rank[j as usize]);
+        let b = find(&mut parent, rank[k as usize]);
+        if a < b {
+            parent[b as usize] = a;
+        } else if b < a {
+            parent[a as usize] = b;
+        }
     }
-    out
+    drop(key);
+    // Fragments portion by portion, each in the order of its first (lowest) disc.
+    let mut slot = vec![u32::MAX; discs.len()];
+    let mut fragments: Vec<Vec<(f64, f64, f64)>> = Vec::new();
+    for pos in 0..order.len() {
+        let root = find(&mut parent, pos as u32) as usize;
+        if slot[root] == u32::MAX {
+            slot[root] = fragments.len() as u32;
+            fragments.push(Vec::new());
+        }
+        let d = discs[order[pos] as usize];
+        fragments[slot[root] as usize].push((d.x, d.y, d.r));
+    }
+    Cut {
+        portions,
+        fragments,
+    }
 }
 
 /// A fragment ready to settle, from its discs in world coordinates.
