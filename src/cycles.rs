@@ -33,6 +33,7 @@ pub const GENERATION_COLUMNS: &[&str] = &[
     "jammed",
     "hanging",
     "pivots",
+    "own_disc_pivots",
     "seconds",
 ];
 
@@ -67,6 +68,7 @@ impl GenerationStats {
             self.rests.jammed.to_string(),
             self.rests.hanging.to_string(),
             self.rests.pivots.to_string(),
+            self.rests.own_disc_pivots.to_string(),
             format!("{:.3}", self.seconds),
         ]
     }
@@ -113,7 +115,7 @@ impl Simulation {
             body: (0..n as u32).collect(),
             deposit,
             rmax,
-            settler: Settler::new(scene.max_pivot_steps),
+            settler: Settler::new(scene.max_pivot_steps).with_own_disc_pivot(scene.own_disc_pivot),
             spare: None,
         };
         let stats = sim.stats(
@@ -181,7 +183,7 @@ impl Simulation {
             let angle = rng.uniform() * std::f64::consts::TAU;
             let x = rng.uniform() * self.scene.width;
             let (rest, steps) = self.settler.settle(&frag, x, angle, &mut next);
-            rests.add(rest, steps.pivots);
+            rests.add(rest, steps);
             body.extend(std::iter::repeat_n(k as u32, frag.len()));
             observe(&Settled {
                 fragment: &frag,
@@ -329,10 +331,10 @@ pub fn run(
     };
     let t_run = Instant::now();
     let mut dir = RunDir::create(out, scene, overrides, GENERATION_COLUMNS, quiet)?;
-    let n_hint = packing::given_discs(s)?
-        .map(|d| d.len())
-        .or(s.discs)
-        .unwrap_or(0);
+    let n_hint = match &s.initial {
+        crate::scene::InitialPacking::Discs(list) => list.len(),
+        _ => s.discs.unwrap_or(0),
+    };
     let mut progress = Progress::new("initial packing", n_hint as u64, "discs", quiet);
     let (mut sim, stats0) = Simulation::new(s, &mut progress)?;
     progress.finish();

@@ -139,9 +139,8 @@ impl Deposit {
     fn columns(&self, xlo: f64, xhi: f64) -> impl Iterator<Item = (usize, f64)> + '_ {
         let c0 = floor_i64(xlo / self.cell);
         let c1 = floor_i64(xhi / self.cell);
-        // More columns than the grid has would visit a column twice (the search box is
-        // wider than the container); callers never ask for that (fragments fit in W).
-        let c1 = c1.min(c0 + self.ncol as i64 - 1);
+        // A range wider than the container visits a column more than once, each time
+        // with another periodic image: every image within the range is handed back.
         let n = self.ncol as i64;
         (c0..=c1).map(move |cu| {
             let c = cu.rem_euclid(n);

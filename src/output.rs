@@ -210,6 +210,19 @@ impl RunDir {
         quiet: bool,
     ) -> std::io::Result<RunDir> {
         std::fs::create_dir_all(path)?;
+        // Snapshots of an earlier run into the same directory would be mistaken for this
+        // run's: remove them.
+        for entry in std::fs::read_dir(path)? {
+            let name = entry?.file_name();
+            let name = name.to_string_lossy();
+            let snapshot = ["packing_", "lattice_", "boxcount_"]
+                .iter()
+                .any(|p| name.starts_with(p));
+            let ours = [".csv", ".png", ".bin"].iter().any(|e| name.ends_with(e));
+            if snapshot && ours {
+                std::fs::remove_file(path.join(&*name))?;
+            }
+        }
         let mut text = format!(
             "// Resolved scene written by crumble {} (seed and every default filled in).\n",
             env!("CARGO_PKG_VERSION")

@@ -16,17 +16,19 @@ pub struct RestCounts {
     pub jammed: u64,
     pub frozen: u64,
     pub pivots: u64,
+    pub own_disc_pivots: u64,
 }
 
 impl RestCounts {
-    pub fn add(&mut self, rest: Rest, pivots: u32) {
+    pub fn add(&mut self, rest: Rest, steps: crate::settling::Steps) {
         match rest {
             Rest::Stable => self.stable += 1,
             Rest::Hanging => self.hanging += 1,
             Rest::Jammed => self.jammed += 1,
             Rest::Frozen => self.frozen += 1,
         }
-        self.pivots += pivots as u64;
+        self.pivots += steps.pivots as u64;
+        self.own_disc_pivots += steps.own_disc_pivots as u64;
     }
 }
 
@@ -38,6 +40,7 @@ pub fn given_discs(scene: &OffLatticeScene) -> Result<Option<Vec<(f64, f64, f64)
         InitialPacking::File(path) => read_packing_file(path)?,
     };
     check_listed_discs("initial", &discs, scene.width)?;
+    scene.check_sizes(discs.iter().fold(0.0f64, |m, d| m.max(d.2)))?;
     if let Some(n) = scene.discs {
         if n != discs.len() {
             return Err(SceneError::field(
@@ -107,7 +110,8 @@ pub fn initial_packing(
                 .expect("validated: discs given for sedimentation");
             let mut rng = Rng::new(scene.seed, 0);
             let mut dep = Deposit::with_capacity(scene.width, rmax, n);
-            let mut settler = Settler::new(scene.max_pivot_steps);
+            let mut settler =
+                Settler::new(scene.max_pivot_steps).with_own_disc_pivot(scene.own_disc_pivot);
             let mut frag = Fragment {
                 discs: vec![(0.0, 0.0, 1.0)],
             };
@@ -115,7 +119,7 @@ pub fn initial_packing(
                 frag.discs[0].2 = scene.radius.sample(&mut rng);
                 let x = rng.uniform() * scene.width;
                 let (rest, steps) = settler.settle(&frag, x, 0.0, &mut dep);
-                counts.add(rest, steps.pivots);
+                counts.add(rest, steps);
                 if k % 4096 == 4095 {
                     progress.inc(4096);
                 }

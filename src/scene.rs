@@ -53,6 +53,11 @@ pub struct OffLatticeScene {
     /// Cap on pivot steps of one fragment; a fragment reaching it is frozen and counted.
     #[serde(default = "default_max_pivot_steps")]
     pub max_pivot_steps: u32,
+    /// When the turn about a deposited disc is blocked at once, turn about the centre of
+    /// the fragment's own disc of that contact instead (an extension of the rule, see the
+    /// README).
+    #[serde(default = "yes")]
+    pub own_disc_pivot: bool,
 }
 
 fn default_max_pivot_steps() -> u32 {
@@ -223,6 +228,8 @@ pub enum SceneError {
     },
     /// A file the scene names could not be read or parsed.
     File(String),
+    /// A `--set key=value` override names no field or has a bad value.
+    Override(String),
 }
 
 impl SceneError {
@@ -248,6 +255,7 @@ impl fmt::Display for SceneError {
                 "scene field `{field}` = {value} is out of range: allowed {allowed}"
             ),
             SceneError::File(m) => write!(f, "scene: {m}"),
+            SceneError::Override(m) => write!(f, "--set: {m}"),
         }
     }
 }
@@ -291,6 +299,11 @@ impl Scene {
                 if p.is_relative() {
                     let base = path.parent().unwrap_or(Path::new("."));
                     *p = base.join(&*p);
+                }
+                // Absolute, so that the resolved scene written to a run directory loads
+                // from anywhere.
+                if let Ok(abs) = std::fs::canonicalize(&*p) {
+                    *p = abs;
                 }
                 // Read and check the packing now, so that `crumble check` reports its errors.
                 crate::packing::given_discs(s)?;
@@ -344,7 +357,7 @@ impl Scene {
     /// Apply a `key=value` override. The value is RON of the field's type.
     pub fn set(&mut self, assignment: &str) -> Result<(), SceneError> {
         let (key, value) = assignment.split_once('=').ok_or_else(|| {
-            SceneError::Parse(format!(
+            SceneError::Override(format!(
                 "override `{assignment}` is not of the form key=value"
             ))
         })?;
@@ -352,13 +365,26 @@ impl Scene {
         fn parse<T: serde::de::DeserializeOwned>(key: &str, value: &str) -> Result<T, SceneError> {
             ron_options()
                 .from_str(value)
-                .map_err(|e| SceneError::Parse(format!("override `{key}={value}`: {e}")))
+                .map_err(|e| SceneError::Override(format!("override `{key}={value}`: {e}")))
         }
         let unknown = |fields: &str| {
-            SceneError::Parse(format!(
+            SceneError::Override(format!(
                 "override `{key}`: no such field in this scene; fields: {fields}"
             ))
         };
+        if let Some(field) = key.strip_prefix("output.") {
+            let output = match self {
+                Scene::OffLattice(s) => &mut s.output,
+                Scene::Lattice(s) => &mut s.output,
+            };
+            match field {
+                "snapshots" => output.snapshots = parse(key, value)?,
+                "snapshot_every" => output.snapshot_every = parse(key, value)?,
+                "pictures" => output.pictures = parse(key, value)?,
+                _ => return Err(unknown(OUTPUT_FIELDS)),
+            }
+            return self.validate();
+        }
         match self {
             Scene::OffLattice(s) => match key {
                 "discs" => s.discs = Some(parse(key, value)?),
@@ -370,10 +396,8 @@ impl Scene {
                 "generations" => s.generations = parse(key, value)?,
                 "seed" => s.seed = parse(key, value)?,
                 "max_pivot_steps" => s.max_pivot_steps = parse(key, value)?,
-                "output.snapshots" => s.output.snapshots = parse(key, value)?,
-                "output.snapshot_every" => s.output.snapshot_every = parse(key, value)?,
-                "output.pictures" => s.output.pictures = parse(key, value)?,
-                _ => return Err(unknown("discs, radius, width, mesh, initial, generations, seed, max_pivot_steps, output.snapshots, output.snapshot_every, output.pictures")),
+                "own_disc_pivot" => s.own_disc_pivot = parse(key, value)?,
+                _ => return Err(unknown(&format!("discs, radius, width, mesh, initial, generations, seed, max_pivot_steps, own_disc_pivot, {OUTPUT_FIELDS}"))),
             },
             Scene::Lattice(s) => match key {
                 "particles" => s.particles = parse(key, value)?,
@@ -381,15 +405,15 @@ impl Scene {
                 "mesh" => s.mesh = parse(key, value)?,
                 "generations" => s.generations = parse(key, value)?,
                 "seed" => s.seed = parse(key, value)?,
-                "output.snapshots" => s.output.snapshots = parse(key, value)?,
-                "output.snapshot_every" => s.output.snapshot_every = parse(key, value)?,
-                "output.pictures" => s.output.pictures = parse(key, value)?,
-                _ => return Err(unknown("particles, width, mesh, generations, seed, output.snapshots, output.snapshot_every, output.pictures")),
+                _ => return Err(unknown(&format!("particles, width, mesh, generations, seed, {OUTPUT_FIELDS}"))),
             },
         }
         self.validate()
     }
 }
+
+/// The `--set` keys of [`OutputOptions`], shared by both models.
+const OUTPUT_FIELDS: &str = "output.snapshots, output.snapshot_every, output.pictures";
 
 /// RON as crumble reads it: `discs: 20000` for an optional field (no `Some(..)` needed),
 /// `OffLattice(discs: ..)` for the model variant (no inner parentheses).
@@ -403,7 +427,7 @@ fn ron_options() -> ron::Options {
 fn parse_f64(key: &str, value: &str) -> Result<f64, SceneError> {
     value
         .parse::<f64>()
-        .map_err(|e| SceneError::Parse(format!("override `{key}={value}`: not a number: {e}")))
+        .map_err(|e| SceneError::Override(format!("override `{key}={value}`: not a number: {e}")))
 }
 
 impl OffLatticeScene {
@@ -445,38 +469,17 @@ impl OffLatticeScene {
                 }
             }
         }
-        let (_, rmax) = self.radius.range();
         check_positive_finite("width", self.width)?;
         check_positive_finite("mesh", self.mesh)?;
-        if self.mesh < 2.0 * rmax {
-            return Err(SceneError::field(
-                "mesh",
-                self.mesh,
-                format!(">= one largest disc diameter ({})", 2.0 * rmax),
-            ));
-        }
-        let cells = self.width / self.mesh;
-        if (cells - cells.round()).abs() > MESH_MULTIPLE_TOL * cells.max(1.0) || cells.round() < 1.0
-        {
-            return Err(SceneError::field(
-                "width",
-                self.width,
-                format!(
-                    "a whole multiple of mesh ({}); width / mesh = {cells}",
-                    self.mesh
-                ),
-            ));
-        }
-        // A fragment spans at most a mesh cell's diagonal plus a disc diameter; turned any
-        // way it must not meet its own periodic image.
-        let min_width = self.mesh * std::f64::consts::SQRT_2 + 4.0 * rmax;
-        if self.width < min_width {
-            return Err(SceneError::field(
-                "width",
-                self.width,
-                format!(">= mesh * sqrt(2) + 2 largest diameters ({min_width:.3}), so that a fragment never meets its own periodic image"),
-            ));
-        }
+        // The largest radius: of the listed discs when the scene lists them (a packing
+        // file's are checked when it is read, `packing::given_discs`).
+        let rmax = match &self.initial {
+            InitialPacking::Discs(list) if !list.is_empty() => {
+                list.iter().fold(0.0f64, |m, d| m.max(d.2))
+            }
+            _ => self.radius.range().1,
+        };
+        self.check_sizes(rmax)?;
         match &self.initial {
             InitialPacking::Sedimentation => match self.discs {
                 None => {
@@ -511,6 +514,40 @@ impl OffLatticeScene {
             return Err(SceneError::field("max_pivot_steps", 0, ">= 1"));
         }
         self.output.validate(self.generations)
+    }
+
+    /// The mesh and the width against the largest disc radius `rmax`.
+    pub fn check_sizes(&self, rmax: f64) -> Result<(), SceneError> {
+        if self.mesh < 2.0 * rmax {
+            return Err(SceneError::field(
+                "mesh",
+                self.mesh,
+                format!(">= one largest disc diameter ({})", 2.0 * rmax),
+            ));
+        }
+        let cells = self.width / self.mesh;
+        if (cells - cells.round()).abs() > MESH_MULTIPLE_TOL * cells.max(1.0) || cells.round() < 1.0
+        {
+            return Err(SceneError::field(
+                "width",
+                self.width,
+                format!(
+                    "a whole multiple of mesh ({}); width / mesh = {cells}",
+                    self.mesh
+                ),
+            ));
+        }
+        // A fragment spans at most a mesh cell's diagonal plus a disc diameter; turned any
+        // way it must not meet its own periodic image.
+        let min_width = self.mesh * std::f64::consts::SQRT_2 + 4.0 * rmax;
+        if self.width < min_width {
+            return Err(SceneError::field(
+                "width",
+                self.width,
+                format!(">= mesh * sqrt(2) + 2 largest diameters ({min_width:.3}), so that a fragment never meets its own periodic image"),
+            ));
+        }
+        Ok(())
     }
 
     /// Smallest and largest radius in this scene (listed or file discs included).

@@ -12,15 +12,21 @@
 //!    floor contacts included (within [`STABILITY_TOL`]; a COM exactly above a single
 //!    contact is stable).
 //! 4. **Pivot** otherwise: the fragment turns rigidly, in the sense that lowers its COM,
-//!    about the centre of the deposited disc of the outermost contact on the COM's side
-//!    (about the centre of its own disc when that contact is the floor), until the first of
-//!    (a) a new contact (closed form for every disc pair the sweep can reach,
+//!    about the centre of the deposited disc of the outermost *supporting* contact on the
+//!    COM's side (about the centre of its own disc when that contact is the floor), until
+//!    the first of (a) a new contact (closed form for every disc pair the sweep can reach,
 //!    [`crate::contact`]) → back to 3; (b) the pivot contact's normal turning horizontal →
 //!    it leaves its support and falls again (2); (c) the COM reaching the bottom of its
 //!    circle about the pivot → it hangs there, at rest.
-//!    If that turn is blocked at once by another contact pressed by it, the next contact
-//!    inward is tried as the pivot; a fragment that no contact lets turn is *jammed* and
-//!    stays where it is (counted).
+//!    A supporting contact is the floor or a deposited disc whose centre is below that of
+//!    the fragment's disc touching it; a fragment with no supporting contact falls (2).
+//!    If the turn is blocked at once by another contact it presses, and the fragment's
+//!    disc of that contact is wedged (two or more contacts, e.g. in a pocket between two
+//!    deposited discs), the fragment turns instead about the centre of that disc (as for a
+//!    floor contact: the disc keeps all its contacts; scene option `own_disc_pivot`, on by
+//!    default), in the sense that lowers the COM, until (a) or (c); if that is blocked
+//!    too, the next supporting contact inward is tried. A fragment that no contact lets turn is *jammed* and stays where it is
+//!    (counted): it is held, e.g. resting on one disc and hooked under another.
 //! 5. Periodic sides: the deposit hands back periodic images, positions are wrapped into
 //!    [0, W) when the fragment joins the deposit.
 //! 6. A fragment that has made `max_pivot_steps` pivot turns is frozen where it is
@@ -114,11 +120,16 @@ pub struct Contact {
 pub struct Steps {
     pub falls: u32,
     pub pivots: u32,
+    /// Pivot turns about the fragment's own disc at a blocked disc contact.
+    pub own_disc_pivots: u32,
 }
 
 /// The settling machinery with its scratch buffers (reused from fragment to fragment).
 pub struct Settler {
     pub max_pivot_steps: u32,
+    /// When a turn about a deposited disc is blocked at once, try the turn about the
+    /// centre of the fragment's own disc of that contact (see [`Settler::turn`]).
+    pub own_disc_pivot: bool,
     /// World positions of the current fragment's discs (x unwrapped).
     pub world: Vec<(f64, f64, f64)>,
     pub contacts: Vec<Contact>,
@@ -134,13 +145,20 @@ pub struct Pose {
 }
 
 impl Settler {
+    /// A settler with the own-disc pivot on (the scene default).
     pub fn new(max_pivot_steps: u32) -> Self {
         Settler {
             max_pivot_steps,
+            own_disc_pivot: true,
             world: Vec::new(),
             contacts: Vec::new(),
             pivots: Vec::new(),
         }
+    }
+
+    pub fn with_own_disc_pivot(mut self, on: bool) -> Self {
+        self.own_disc_pivot = on;
+        self
     }
 
     fn place(&mut self, frag: &Fragment, pose: &Pose) {
@@ -223,18 +241,39 @@ impl Settler {
                 // Step 4: pivot about the outermost contact on the COM's side; if that turn
                 // is blocked at once, the next contact inward.
                 let side = if pose.x > xmax { 1.0 } else { -1.0 };
+                // Only supporting contacts can be pivots: the floor, or a deposited disc
+                // whose centre lies below the centre of the fragment's disc touching it. A
+                // fragment held only from the side or from above falls.
+                let world = &self.world;
                 self.pivots.clear();
-                self.pivots.extend(0..self.contacts.len());
+                self.pivots.extend((0..self.contacts.len()).filter(|&k| {
+                    let c = &self.contacts[k];
+                    c.with.is_none_or(|(_, _, py)| world[c.disc].1 > py)
+                }));
+                if self.pivots.is_empty() {
+                    continue 'fall;
+                }
                 let contacts = &self.contacts;
                 self.pivots
                     .sort_by(|&a, &b| (side * contacts[b].x).total_cmp(&(side * contacts[a].x)));
                 let mut moved = None;
                 'pivots: for k in 0..self.pivots.len() {
                     let c = self.contacts[self.pivots[k]];
-                    for tipping in [false, true] {
-                        match self.turn(pose, &c, tipping, side, deposit) {
+                    // About the deposited disc's centre; if blocked (or for the floor), about
+                    // the centre of the fragment's own disc.
+                    let on_floor = c.with.is_none();
+                    // Its own disc is a pivot only if it cannot move: wedged by two or more
+                    // contacts (a pocket), or on the floor.
+                    let wedged = self.contacts.iter().filter(|d| d.disc == c.disc).count() >= 2;
+                    for own in [on_floor, true] {
+                        if own && !on_floor && !(self.own_disc_pivot && wedged) {
+                            break;
+                        }
+                        match self.turn(pose, &c, own, side, deposit) {
+                            Turn::Blocked if own => break,
                             Turn::Blocked => continue,
                             other => {
+                                steps.own_disc_pivots += (own && !on_floor) as u32;
                                 moved = Some(other);
                                 break 'pivots;
                             }
@@ -258,28 +297,23 @@ impl Settler {
         }
     }
 
-    /// One pivot turn about the contact `c` (step 4); `pose` is updated.
-    ///
-    /// The sense is the one that lowers the COM about the pivot (clockwise when the COM is
-    /// right of the pivot's centre), or, with `tipping`, the sense in which the fragment
-    /// tips over the contact towards the COM's side (`side`: +1 when the COM is right of
-    /// every contact). The two differ only when the contact lies beyond the pivot's centre
-    /// (the fragment's disc sits on the far shoulder of the pivot disc); the tipping turn
-    /// is tried only when the lowering one is blocked at once, only with the COM above
-    /// the pivot, and taken only if it ends with the COM lower than it started (so the COM
-    /// height falls at every pivot step and the search cannot cycle).
+    /// One pivot turn about the contact `c` (step 4); `pose` is updated. The pivot is the
+    /// centre of the deposited disc of the contact or, with `own` (and always for a floor
+    /// contact), the centre of the fragment's own disc; the sense is the one that lowers
+    /// the COM about the pivot (clockwise when the COM is right of it; `side`, +1 when the
+    /// COM is right of every contact, decides when it is straight above).
     fn turn(
         &mut self,
         pose: &mut Pose,
         c: &Contact,
-        tipping: bool,
+        own: bool,
         side: f64,
         deposit: &Deposit,
     ) -> Turn {
         let me = self.world[c.disc];
         let (px, py) = match c.with {
-            Some((_, x, y)) => (x, y),
-            None => (me.0, me.1),
+            Some((_, x, y)) if !own => (x, y),
+            _ => (me.0, me.1),
         };
         let gx = pose.x - px;
         let gy = pose.y - py;
@@ -292,21 +326,14 @@ impl Settler {
         } else {
             return Turn::Hanging; // COM straight below the pivot: at the bottom already
         };
-        let sense = if tipping {
-            if -side == lowering || gy <= 0.0 {
-                return Turn::Blocked; // nothing else to try with this contact
-            }
-            -side
-        } else {
-            lowering
-        };
+        let sense = lowering;
         // (c) COM at the bottom of its circle.
         let g = gy.atan2(gx);
         let phi_bottom = angle_to(g, -FRAC_PI_2, sense);
         // (b) roll-off: the pivot contact's normal turns horizontal (disc pivots only, and
         // only when the fragment's disc sits on the upper half of the pivot disc).
         let mut phi_roll = f64::INFINITY;
-        if c.with.is_some() {
+        if c.with.is_some() && !own {
             let a = (me.1 - py).atan2(me.0 - px);
             if a > 0.0 && a < PI {
                 phi_roll = if sense < 0.0 { a } else { PI - a };
@@ -378,15 +405,8 @@ impl Settler {
         let phi = phi_hit.min(limit);
         // Rotate the pose rigidly about the pivot.
         let (s, co) = (sense * phi).sin_cos();
-        let new_y = py + s * gx + co * gy;
-        if tipping && new_y > pose.y {
-            // A tipping turn first lifts the COM over the pivot; one that meets a contact
-            // before the COM is back down to its start would need energy the fragment does
-            // not have (and could cycle with the lowering turn back): not a way out.
-            return Turn::Blocked;
-        }
         pose.x = px + co * gx - s * gy;
-        pose.y = new_y;
+        pose.y = py + s * gx + co * gy;
         pose.angle += sense * phi;
         if phi_hit <= limit {
             Turn::Contact

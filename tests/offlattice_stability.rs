@@ -69,29 +69,49 @@ fn check_rest(
         }
         Rest::Hanging => {
             seen.hanging += 1;
+            // The COM hangs straight below its pivot: a supporting deposited disc's
+            // centre, or the centre of a fragment disc wedged by two or more contacts.
+            let wedged = |disc: usize| contacts.iter().filter(|c| c.disc == disc).count() >= 2;
             assert!(
-                contacts
-                    .iter()
-                    .any(|c| (c.centre.0 - cx).abs() < 1e-7 && cy < c.centre.1),
+                contacts.iter().any(|c| {
+                    let own = (world[c.disc].0, world[c.disc].1);
+                    ((c.centre.0 - cx).abs() < 1e-7 && cy < c.centre.1)
+                        || (wedged(c.disc) && (own.0 - cx).abs() < 1e-7 && cy < own.1)
+                }),
                 "{what}: Hanging but COM ({cx}, {cy}) is below no support: {contacts:?}"
             );
         }
         Rest::Jammed => {
             seen.jammed += 1;
             assert!(contacts.len() >= 2, "{what}: Jammed with one contact");
-            // Jammed means: about every support, the turn that lowers the COM at once
-            // presses some other contact together. Check it by turning a little.
+            // Jammed means: about every supporting contact (the floor, or a deposited disc
+            // whose centre is below the fragment disc's), the turn that lowers the COM at
+            // once presses some other contact together, about the deposited disc's centre
+            // and, when the fragment's disc there is wedged (two or more contacts), about
+            // that disc's own centre. Check it by turning a little.
             for c in &contacts {
-                let (px, py) = c.centre;
-                let gx = cx - px;
-                if gx == 0.0 {
-                    continue;
+                let own = (world[c.disc].0, world[c.disc].1);
+                if c.with.is_some() && own.1 <= c.centre.1 {
+                    continue; // not a support: never a pivot
                 }
-                let turn = if gx > 0.0 { -1e-7 } else { 1e-7 };
-                assert!(
-                    turn_presses_a_contact(world, before, width, (px, py), turn),
-                    "{what}: Jammed, but turning about {c:?} presses no contact: {world:?}"
-                );
+                let wedged = contacts.iter().filter(|d| d.disc == c.disc).count() >= 2;
+                let pivots: &[(f64, f64)] = if wedged {
+                    &[c.centre, own]
+                } else {
+                    &[c.centre]
+                };
+                for &(px, py) in pivots {
+                    let gx = cx - px;
+                    if gx == 0.0 {
+                        continue;
+                    }
+                    let turn = if gx > 0.0 { -1e-7 } else { 1e-7 };
+                    assert!(
+                        turn_presses_a_contact(world, before, width, (px, py), turn),
+                        "{what}: Jammed, but turning about {:?} of {c:?} presses no contact: {world:?}",
+                        (px, py)
+                    );
+                }
             }
         }
         Rest::Frozen => seen.frozen += 1,
