@@ -67,7 +67,7 @@ fn offlattice_one_thread(quick: bool) -> String {
     .unwrap();
     writeln!(out, "Command: `cargo run --release -- bench off-lattice{}`. One thread (a rayon pool of 1) for everything but the last column, which times 5 more generations with 2 threads (the cut runs in parallel; the settling is sequential by nature).\n", if quick { " --quick" } else { "" }).unwrap();
     writeln!(out, "Targets (issue 2): sedimentation >= 750,000 discs/s; cycles <= 1 µs per disc per generation; <= 300 bytes per disc; cost per disc within 1.5x between 10^5 and 10^6.\n").unwrap();
-    writeln!(out, "| discs | width | mesh | sedimentation (discs/s) | generations run | cycles (µs/disc/generation, mean of last {}) | solid fraction (last) | jammed+frozen (last) | peak RSS (bytes/disc) | cycles, 2 threads (µs/disc/generation) |", cases[0].measured).unwrap();
+    writeln!(out, "| discs | width | mesh | sedimentation (discs/s, best of 3) | generations run | cycles (µs/disc/generation, mean of last {}) | solid fraction (last) | jammed+frozen (last) | peak RSS (bytes/disc) | cycles, 2 threads (µs/disc/generation) |", cases[0].measured).unwrap();
     writeln!(out, "|---|---|---|---|---|---|---|---|---|---|").unwrap();
     let mut costs = Vec::new();
     for c in &cases {
@@ -79,10 +79,19 @@ fn offlattice_one_thread(quick: bool) -> String {
         let Scene::OffLattice(s) = scene else {
             unreachable!()
         };
-        let mut progress = Progress::new("bench sedimentation", c.discs as u64, "discs", true);
-        let t = Instant::now();
-        let (mut sim, _) = Simulation::new(&s, &mut progress).expect("bench packing");
-        let sed = c.discs as f64 / t.elapsed().as_secs_f64();
+        // Sedimentation: the best of three runs (the machine's timing noise is about 10 %).
+        let mut best = f64::INFINITY;
+        let mut kept = None;
+        for _ in 0..3 {
+            drop(kept.take()); // one packing alive at a time: the memory figure stays honest
+            let mut progress = Progress::new("bench sedimentation", c.discs as u64, "discs", true);
+            let t = Instant::now();
+            let (sim, _) = Simulation::new(&s, &mut progress).expect("bench packing");
+            best = best.min(t.elapsed().as_secs_f64());
+            kept = Some(sim);
+        }
+        let mut sim = kept.unwrap();
+        let sed = c.discs as f64 / best;
         let mut per_gen = Vec::new();
         let mut last = None;
         for g in 1..=c.generations {

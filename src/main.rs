@@ -69,9 +69,14 @@ fn load(scene: Option<&PathBuf>, overrides: &[String]) -> Result<Scene, String> 
         s.set(o).map_err(|e| e.to_string())?;
     }
     if let Scene::OffLattice(o) = &s {
-        // A packing file named by an override (relative to the working directory) is
-        // read and checked here, as Scene::load does for one named in the file.
-        crumble::packing::given_discs(o).map_err(|e| e.to_string())?;
+        if overrides
+            .iter()
+            .any(|o| o.trim_start().starts_with("initial"))
+        {
+            // A packing file named by an override (relative to the working directory) is
+            // read and checked here, as Scene::load does for one named in the file.
+            crumble::packing::given_discs(o).map_err(|e| e.to_string())?;
+        }
     }
     Ok(s)
 }

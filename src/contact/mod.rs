@@ -26,12 +26,19 @@ use std::f64::consts::TAU;
 /// `a` reduced to [0, 2π).
 #[inline]
 pub fn wrap_angle(a: f64) -> f64 {
-    let w = a.rem_euclid(TAU);
-    if w >= TAU {
-        0.0
-    } else {
-        w
+    // The solvers' angles are sums of a few angles in (-2π, 2π]: a couple of turns added
+    // or taken away reduce them without a division (rem_euclid is a libm fmod call).
+    let mut w = a;
+    if !(w.abs() < 8.0 * TAU) {
+        w = w.rem_euclid(TAU);
     }
+    while w < 0.0 {
+        w += TAU;
+    }
+    while w >= TAU {
+        w -= TAU;
+    }
+    w
 }
 
 /// Turning angle from the current angle `theta0` to the target angle `target` in the

@@ -28,9 +28,8 @@ pub fn pivot_disc_disc(u: (f64, f64), v: (f64, f64), rr: f64, sense: f64) -> Opt
         return None;
     }
     let theta_c = kappa.acos();
-    let a = u.1.atan2(u.0);
-    let b = v.1.atan2(v.0);
-    let theta0 = a - b;
+    // θ0 = a − b, the angle from v to u, from one atan2 of their cross and dot products.
+    let theta0 = (v.0 * u.1 - v.1 * u.0).atan2(v.0 * u.0 + v.1 * u.1);
     let phi_plus = angle_to(theta0, theta_c, sense);
     let phi_minus = angle_to(theta0, -theta_c, sense);
     let dx = u.0 - v.0;
