@@ -34,13 +34,26 @@ fn gap_pivot_floor(u: (f64, f64), py: f64, r: f64, sense: f64, phi: f64) -> f64 
 /// then bisect the bracketing step to 1e-14. None if the gap stays positive.
 fn brute_first_root(gap: impl Fn(f64) -> f64, from: f64) -> Option<f64> {
     let h = TAU / TURN_STEPS as f64;
-    let mut lo = from;
-    if gap(lo) <= 0.0 {
-        return Some(lo);
-    }
     let k0 = (from / h).floor() as usize + 1;
-    for k in k0..=TURN_STEPS {
-        let hi = (k as f64 * h).min(TAU);
+    march_and_bisect(
+        &gap,
+        from,
+        (k0..=TURN_STEPS).map(|k| (k as f64 * h).min(TAU)),
+    )
+}
+
+/// The first of the points `steps` (increasing, after `start`) at which `gap` ≤ 0,
+/// refined by bisection of the bracketing step to 1e-14; `start` itself if gap(start) ≤ 0.
+fn march_and_bisect(
+    gap: &impl Fn(f64) -> f64,
+    start: f64,
+    steps: impl Iterator<Item = f64>,
+) -> Option<f64> {
+    if gap(start) <= 0.0 {
+        return Some(start);
+    }
+    let mut lo = start;
+    for hi in steps {
         if gap(hi) <= 0.0 {
             let mut hi = hi;
             while hi - lo > 1e-14 {
@@ -242,28 +255,8 @@ fn pivot_disc_floor_matches_brute_force() {
 /// First fall distance t in [0, tmax] with gap(t) ≤ 0: march by 1e-4, bisect to 1e-14.
 fn brute_fall(gap: impl Fn(f64) -> f64, tmax: f64) -> Option<f64> {
     let h = 1e-4;
-    if gap(0.0) <= 0.0 {
-        return Some(0.0);
-    }
-    let mut lo = 0.0;
     let n = (tmax / h).ceil() as usize;
-    for k in 1..=n {
-        let hi = k as f64 * h;
-        if gap(hi) <= 0.0 {
-            let mut hi = hi;
-            while hi - lo > 1e-14 {
-                let mid = 0.5 * (lo + hi);
-                if gap(mid) <= 0.0 {
-                    hi = mid;
-                } else {
-                    lo = mid;
-                }
-            }
-            return Some(hi);
-        }
-        lo = hi;
-    }
-    None
+    march_and_bisect(&gap, 0.0, (1..=n).map(|k| k as f64 * h))
 }
 
 #[test]

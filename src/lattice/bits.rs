@@ -192,31 +192,24 @@ pub fn any_in(row: &[u64], a: usize, b: usize) -> bool {
 /// First set bit at or after `p`, or `end` if none before `end`.
 #[inline]
 pub fn next_one(row: &[u64], p: usize, end: usize) -> usize {
-    if p >= end {
-        return end;
-    }
-    let mut wi = p / 64;
-    let mut w = row[wi] & (!0u64 << (p % 64));
-    loop {
-        if w != 0 {
-            return (wi * 64 + w.trailing_zeros() as usize).min(end);
-        }
-        wi += 1;
-        if wi * 64 >= end {
-            return end;
-        }
-        w = row[wi];
-    }
+    next_bit::<false>(row, p, end)
 }
 
 /// First clear bit at or after `p`, or `end` if none before `end`.
 #[inline]
 pub fn next_zero(row: &[u64], p: usize, end: usize) -> usize {
+    next_bit::<true>(row, p, end)
+}
+
+/// First bit at or after `p` that is set (`CLEAR` false) or clear (`CLEAR` true), or `end`.
+#[inline]
+fn next_bit<const CLEAR: bool>(row: &[u64], p: usize, end: usize) -> usize {
     if p >= end {
         return end;
     }
+    let word = |wi: usize| if CLEAR { !row[wi] } else { row[wi] };
     let mut wi = p / 64;
-    let mut w = !row[wi] & (!0u64 << (p % 64));
+    let mut w = word(wi) & (!0u64 << (p % 64));
     loop {
         if w != 0 {
             return (wi * 64 + w.trailing_zeros() as usize).min(end);
@@ -225,6 +218,6 @@ pub fn next_zero(row: &[u64], p: usize, end: usize) -> usize {
         if wi * 64 >= end {
             return end;
         }
-        w = !row[wi];
+        w = word(wi);
     }
 }
