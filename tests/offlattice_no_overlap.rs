@@ -102,3 +102,56 @@ fn cycles_of_a_triangular_crystal_of_equal_discs_never_overlap() {
     );
     run_and_check(&fields, "crystal");
 }
+
+/// Guards, over a longer run near the steady state (30 generations, the packing's solid
+/// fraction halves): no overlap, floor or range violation in any generation, and no
+/// fragment ever needs the pivot cap: the COM falls at every pivot turn, so the search
+/// cannot cycle (an earlier fallback that let the COM rise first did cycle, to the cap).
+fn long_run(fields: &str, what: &str) {
+    let scene = common::offlattice(fields);
+    let mut sim = common::simulation(&scene);
+    let (w, rmax) = (scene.width, sim.rmax);
+    let phi0 = crumble::analysis::solid_fraction_bulk(
+        sim.deposit.discs(),
+        w,
+        crumble::analysis::height_mean_surface(sim.deposit.discs(), w),
+    );
+    let mut last = None;
+    for g in 1..=scene.generations {
+        let (stats, _) = sim.generation(g);
+        check(
+            sim.deposit.discs(),
+            w,
+            rmax,
+            &format!("{what}, generation {g}"),
+            false,
+        );
+        assert_eq!(
+            stats.rests.frozen, 0,
+            "{what}: generation {g} hit the pivot cap"
+        );
+        last = Some(stats);
+    }
+    let last = last.unwrap();
+    assert!(
+        last.solid_fraction_bulk < 0.6 * phi0,
+        "{what}: the packing did not loosen: {phi0} -> {}",
+        last.solid_fraction_bulk
+    );
+}
+
+#[test]
+fn long_polydisperse_run_stays_overlap_free_and_never_hits_the_cap() {
+    long_run(
+        "discs: 30000, width: 300.0, mesh: 20.0, generations: 30, seed: 11",
+        "long polydisperse",
+    );
+}
+
+#[test]
+fn long_monodisperse_run_stays_overlap_free_and_never_hits_the_cap() {
+    long_run(
+        "discs: 30000, radius: Fixed(1.0), width: 300.0, mesh: 20.0, generations: 30, seed: 12",
+        "long monodisperse",
+    );
+}
