@@ -17,6 +17,7 @@ pub struct RestCounts {
     pub frozen: u64,
     pub pivots: u64,
     pub own_disc_pivots: u64,
+    pub jammed_hooked: u64,
 }
 
 impl RestCounts {
@@ -29,6 +30,7 @@ impl RestCounts {
         }
         self.pivots += steps.pivots as u64;
         self.own_disc_pivots += steps.own_disc_pivots as u64;
+        self.jammed_hooked += steps.hooked as u64;
     }
 }
 

@@ -122,6 +122,9 @@ pub struct Steps {
     pub pivots: u32,
     /// Pivot turns about the fragment's own disc at a blocked disc contact.
     pub own_disc_pivots: u32,
+    /// Jammed with at least one contact that does not support it (a deposited disc
+    /// touched from the side or from above: the fragment is hooked in place).
+    pub hooked: bool,
 }
 
 /// The settling machinery with its scratch buffers (reused from fragment to fragment).
@@ -282,6 +285,10 @@ impl Settler {
                 }
                 match moved {
                     None => {
+                        steps.hooked = self
+                            .contacts
+                            .iter()
+                            .any(|c| c.with.is_some_and(|(_, _, py)| self.world[c.disc].1 <= py));
                         return (Rest::Jammed, steps);
                     }
                     Some(Turn::Hanging) => {
