@@ -34,8 +34,11 @@ impl RestCounts {
     }
 }
 
+/// Discs as (x, y, r), the form scenes and packing files give them in.
+pub type DiscList = Vec<(f64, f64, f64)>;
+
 /// The discs given by the scene (file or list), or None for sedimentation.
-pub fn given_discs(scene: &OffLatticeScene) -> Result<Option<Vec<(f64, f64, f64)>>, SceneError> {
+pub fn given_discs(scene: &OffLatticeScene) -> Result<Option<DiscList>, SceneError> {
     let discs = match &scene.initial {
         InitialPacking::Sedimentation => return Ok(None),
         InitialPacking::Discs(list) => list.clone(),

@@ -198,7 +198,7 @@ impl OutputOptions {
         g == 0
             || g == last
             || self.snapshots.contains(&g)
-            || (self.snapshot_every > 0 && g % self.snapshot_every == 0)
+            || (self.snapshot_every > 0 && g.is_multiple_of(self.snapshot_every))
     }
 
     fn validate(&self, generations: u32) -> Result<(), SceneError> {
@@ -620,7 +620,7 @@ impl LatticeScene {
                 format!("1 ..= {}", u16::MAX),
             ));
         }
-        if self.width == 0 || self.width % self.mesh != 0 {
+        if self.width == 0 || !self.width.is_multiple_of(self.mesh) {
             return Err(SceneError::field(
                 "width",
                 self.width,

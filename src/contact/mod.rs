@@ -29,7 +29,7 @@ pub fn wrap_angle(a: f64) -> f64 {
     // The solvers' angles are sums of a few angles in (-2π, 2π]: a couple of turns added
     // or taken away reduce them without a division (rem_euclid is a libm fmod call).
     let mut w = a;
-    if !(w.abs() < 8.0 * TAU) {
+    if w.is_nan() || w.abs() >= 8.0 * TAU {
         w = w.rem_euclid(TAU);
     }
     while w < 0.0 {
