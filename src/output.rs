@@ -190,6 +190,27 @@ impl Progress {
     }
 }
 
+/// First words of every `scene.ron` that crumble writes into a run directory.
+const SCENE_HEADER: &str = "// Resolved scene written by crumble";
+
+/// `packing_NNNN.csv|png`, `lattice_NNNN.bin|png`, `boxcount_NNNN.csv`: the snapshot files.
+fn is_snapshot_name(name: &str) -> bool {
+    let kinds: [(&str, &[&str]); 3] = [
+        ("packing_", &["csv", "png"]),
+        ("lattice_", &["bin", "png"]),
+        ("boxcount_", &["csv"]),
+    ];
+    kinds.iter().any(|(prefix, exts)| {
+        name.strip_prefix(prefix)
+            .and_then(|rest| rest.split_once('.'))
+            .is_some_and(|(digits, ext)| {
+                digits.len() == 4
+                    && digits.bytes().all(|b| b.is_ascii_digit())
+                    && exts.contains(&ext)
+            })
+    })
+}
+
 /// The run directory of `crumble run`, shared by both models: `scene.ron`,
 /// `generations.csv` (model-specific columns), `fragment_masses.csv`, `summary.json`
 /// and the snapshot files.
@@ -211,20 +232,20 @@ impl RunDir {
     ) -> std::io::Result<RunDir> {
         std::fs::create_dir_all(path)?;
         // Snapshots of an earlier run into the same directory would be mistaken for this
-        // run's: remove them.
-        for entry in std::fs::read_dir(path)? {
-            let name = entry?.file_name();
-            let name = name.to_string_lossy();
-            let snapshot = ["packing_", "lattice_", "boxcount_"]
-                .iter()
-                .any(|p| name.starts_with(p));
-            let ours = [".csv", ".png", ".bin"].iter().any(|e| name.ends_with(e));
-            if snapshot && ours {
-                std::fs::remove_file(path.join(&*name))?;
+        // run's: remove them, but only from a directory that an earlier crumble run wrote
+        // (its scene.ron says so) and only files named exactly as snapshots are.
+        let earlier = std::fs::read_to_string(path.join("scene.ron"))
+            .is_ok_and(|t| t.starts_with(SCENE_HEADER));
+        if earlier {
+            for entry in std::fs::read_dir(path)? {
+                let name = entry?.file_name();
+                if is_snapshot_name(&name.to_string_lossy()) {
+                    std::fs::remove_file(path.join(&name))?;
+                }
             }
         }
         let mut text = format!(
-            "// Resolved scene written by crumble {} (seed and every default filled in).\n",
+            "{SCENE_HEADER} {} (seed and every default filled in).\n",
             env!("CARGO_PKG_VERSION")
         );
         if overrides.is_empty() {
@@ -294,6 +315,25 @@ mod tests {
             .map(|e| e.unwrap().file_name())
             .collect();
         assert_eq!(names, vec![std::ffi::OsString::from("a.csv")]);
+    }
+
+    #[test]
+    fn only_snapshots_of_an_earlier_run_are_removed() {
+        assert!(is_snapshot_name("packing_0040.png") && is_snapshot_name("boxcount_0000.csv"));
+        assert!(
+            !is_snapshot_name("packing_initial.csv") && !is_snapshot_name("packing_0040.csv.bak")
+        );
+        let dir = tempfile::tempdir().unwrap();
+        let scene = crate::scene::Scene::default_scene();
+        // A folder crumble did not write keeps every file.
+        std::fs::write(dir.path().join("packing_0007.csv"), "mine").unwrap();
+        RunDir::create(dir.path(), &scene, &[], &["generation"], true).unwrap();
+        assert!(dir.path().join("packing_0007.csv").exists());
+        // Now it holds crumble's scene.ron: the next run removes the stale snapshot only.
+        std::fs::write(dir.path().join("packing_notes.csv"), "mine").unwrap();
+        RunDir::create(dir.path(), &scene, &[], &["generation"], true).unwrap();
+        assert!(!dir.path().join("packing_0007.csv").exists());
+        assert!(dir.path().join("packing_notes.csv").exists());
     }
 
     #[test]
