@@ -375,6 +375,9 @@ pub fn run(
             "mean_fragment_mass": last.mean_fragment_mass,
         },
         "frozen_unresolved_total": frozen,
+        "frozen_cap_total": all.iter().map(|a| a.rests.frozen).sum::<u64>(),
+        "jammed_total": all.iter().map(|a| a.rests.jammed).sum::<u64>(),
+        "jammed_hooked_total": all.iter().map(|a| a.rests.jammed_hooked).sum::<u64>(),
         "hanging_total": all.iter().map(|a| a.rests.hanging).sum::<u64>(),
         "seconds_total": t_run.elapsed().as_secs_f64(),
         "microseconds_per_disc_per_generation": if s.generations > 0 {

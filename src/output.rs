@@ -190,9 +190,6 @@ impl Progress {
     }
 }
 
-/// First words of every `scene.ron` that crumble writes into a run directory.
-const SCENE_HEADER: &str = "// Resolved scene written by crumble";
-
 /// `packing_NNNN.csv|png`, `lattice_NNNN.bin|png`, `boxcount_NNNN.csv`: the snapshot files.
 fn is_snapshot_name(name: &str) -> bool {
     let kinds: [(&str, &[&str]); 3] = [
@@ -231,21 +228,24 @@ impl RunDir {
         quiet: bool,
     ) -> std::io::Result<RunDir> {
         std::fs::create_dir_all(path)?;
-        // Snapshots of an earlier run into the same directory would be mistaken for this
-        // run's: remove them, but only from a directory that an earlier crumble run wrote
-        // (its scene.ron says so) and only files named exactly as snapshots are.
-        let earlier = std::fs::read_to_string(path.join("scene.ron"))
-            .is_ok_and(|t| t.starts_with(SCENE_HEADER));
-        if earlier {
-            for entry in std::fs::read_dir(path)? {
-                let name = entry?.file_name();
-                if is_snapshot_name(&name.to_string_lossy()) {
-                    std::fs::remove_file(path.join(&name))?;
-                }
-            }
+        // Nothing is ever deleted here (the folder may hold the user's files, or the very
+        // packing this run reads). Snapshots of an earlier run that this run will not
+        // overwrite are pointed out instead.
+        let mut stale: Vec<String> = std::fs::read_dir(path)?
+            .filter_map(|e| e.ok().map(|e| e.file_name().to_string_lossy().into_owned()))
+            .filter(|n| is_snapshot_name(n))
+            .collect();
+        stale.sort();
+        if !stale.is_empty() && !quiet {
+            eprintln!(
+                "note: {} already holds {} snapshot file(s) of an earlier run ({} ...); this run replaces those it writes again and leaves the others",
+                path.display(),
+                stale.len(),
+                stale[0]
+            );
         }
         let mut text = format!(
-            "{SCENE_HEADER} {} (seed and every default filled in).\n",
+            "// Resolved scene written by crumble {} (seed and every default filled in).\n",
             env!("CARGO_PKG_VERSION")
         );
         if overrides.is_empty() {
@@ -318,22 +318,25 @@ mod tests {
     }
 
     #[test]
-    fn only_snapshots_of_an_earlier_run_are_removed() {
+    fn a_run_directory_never_deletes_files_it_finds() {
         assert!(is_snapshot_name("packing_0040.png") && is_snapshot_name("boxcount_0000.csv"));
         assert!(
             !is_snapshot_name("packing_initial.csv") && !is_snapshot_name("packing_0040.csv.bak")
         );
         let dir = tempfile::tempdir().unwrap();
         let scene = crate::scene::Scene::default_scene();
-        // A folder crumble did not write keeps every file.
+        // The user's files, one named like a snapshot (it may be the packing a run reads),
+        // survive a first run into the folder and a second one.
         std::fs::write(dir.path().join("packing_0007.csv"), "mine").unwrap();
-        RunDir::create(dir.path(), &scene, &[], &["generation"], true).unwrap();
-        assert!(dir.path().join("packing_0007.csv").exists());
-        // Now it holds crumble's scene.ron: the next run removes the stale snapshot only.
-        std::fs::write(dir.path().join("packing_notes.csv"), "mine").unwrap();
-        RunDir::create(dir.path(), &scene, &[], &["generation"], true).unwrap();
-        assert!(!dir.path().join("packing_0007.csv").exists());
-        assert!(dir.path().join("packing_notes.csv").exists());
+        std::fs::write(dir.path().join("notes.txt"), "mine").unwrap();
+        for _ in 0..2 {
+            RunDir::create(dir.path(), &scene, &[], &["generation"], true).unwrap();
+            assert_eq!(
+                std::fs::read_to_string(dir.path().join("packing_0007.csv")).unwrap(),
+                "mine"
+            );
+            assert!(dir.path().join("notes.txt").exists());
+        }
     }
 
     #[test]

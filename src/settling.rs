@@ -24,13 +24,15 @@
 //!    disc of that contact is wedged (two or more contacts, e.g. in a pocket between two
 //!    deposited discs), the fragment turns instead about the centre of that disc (as for a
 //!    floor contact: the disc keeps all its contacts; scene option `own_disc_pivot`, on by
-//!    default), in the sense that lowers the COM, until (a) or (c); if that is blocked
-//!    too, the next supporting contact inward is tried. A fragment that no contact lets turn is *jammed* and stays where it is
-//!    (counted): it is held, e.g. resting on one disc and hooked under another.
+//!    default), in the sense that lowers the COM, until (a), (c) or the COM's x reaching
+//!    the nearest contact point of that disc (rule 3 then holds); if that is blocked too,
+//!    the next supporting contact inward is tried. A fragment that no contact lets turn is
+//!    *jammed* and stays where it is (counted): it is held, e.g. resting on one disc and
+//!    hooked under another.
 //! 5. Periodic sides: the deposit hands back periodic images, positions are wrapped into
 //!    [0, W) when the fragment joins the deposit.
-//! 6. A fragment that has made `max_pivot_steps` pivot turns is frozen where it is
-//!    (counted).
+//! 6. A fragment that has made `max_pivot_steps` pivot steps (passes through 4) is frozen
+//!    where it is (counted).
 
 use crate::contact::{angle_to, pivot_disc_disc, pivot_disc_floor};
 use crate::deposit::Deposit;
@@ -294,7 +296,12 @@ impl Settler {
                     Some(Turn::Hanging) => {
                         self.place(frag, pose);
                         find_contacts(&self.world, deposit, &mut self.contacts);
-                        return (Rest::Hanging, steps);
+                        let rest = if is_stable(&self.contacts, pose.x) {
+                            Rest::Stable
+                        } else {
+                            Rest::Hanging
+                        };
+                        return (rest, steps);
                     }
                     Some(Turn::RollOff) => continue 'fall,
                     Some(Turn::Contact) => continue,
@@ -324,6 +331,9 @@ impl Settler {
         };
         let gx = pose.x - px;
         let gy = pose.y - py;
+        if gx == 0.0 && gy == 0.0 {
+            return Turn::Blocked; // the COM on the pivot: no turn about it lowers the COM
+        }
         let lowering = if gx > 0.0 {
             -1.0
         } else if gx < 0.0 {
@@ -350,7 +360,26 @@ impl Settler {
         // [a, b], each moving the farthest disc by about [PIVOT_WINDOW_ARC]: for each
         // fragment disc, only deposited discs near the arc it sweeps in the window are
         // solved, and the first window with a contact holds the first contact.
-        let limit = phi_bottom.min(phi_roll);
+        // With its own disc as the pivot, that disc keeps all its contacts: rule 3 holds as
+        // soon as the COM's x reaches the nearest of their contact points.
+        let mut phi_stable = f64::INFINITY;
+        if own {
+            let (lo, hi) = self
+                .contacts
+                .iter()
+                .filter(|k| k.disc == c.disc)
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), k| {
+                    (l.min(k.x), h.max(k.x))
+                });
+            let edge = if pose.x > hi { hi } else { lo };
+            let rho = (gx * gx + gy * gy).sqrt();
+            let kappa = (edge - px) / rho;
+            if (-1.0..=1.0).contains(&kappa) {
+                let t = kappa.acos();
+                phi_stable = angle_to(g, t, sense).min(angle_to(g, -t, sense));
+            }
+        }
+        let limit = phi_bottom.min(phi_roll).min(phi_stable);
         let rmax = deposit.rmax();
         let mut dmax = 0.0f64;
         let mut phi_hit = f64::INFINITY;
@@ -415,8 +444,8 @@ impl Settler {
         pose.x = px + co * gx - s * gy;
         pose.y = py + s * gx + co * gy;
         pose.angle += sense * phi;
-        if phi_hit <= limit {
-            Turn::Contact
+        if phi_hit <= limit || phi_stable <= phi_bottom.min(phi_roll) {
+            Turn::Contact // a new contact, or the COM over the kept contacts: back to rule 3
         } else if phi_roll < phi_bottom {
             Turn::RollOff
         } else {

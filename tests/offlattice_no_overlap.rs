@@ -155,3 +155,13 @@ fn long_monodisperse_run_stays_overlap_free_and_never_hits_the_cap() {
         "long monodisperse",
     );
 }
+
+#[test]
+fn run_with_the_own_disc_pivot_off_never_overlaps() {
+    // The strict rule (no turn about a wedged disc of the fragment): more fragments end
+    // jammed, none may overlap.
+    run_and_check(
+        "discs: 8000, width: 100.0, mesh: 10.0, generations: 10, seed: 13, own_disc_pivot: false",
+        "own-disc pivot off",
+    );
+}
