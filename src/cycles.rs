@@ -181,7 +181,7 @@ impl Simulation {
         let mut body = Vec::with_capacity(self.deposit.len());
         let mut rests = RestCounts::default();
         for (k, discs) in cut.fragments.iter().enumerate() {
-            let frag = fragments::to_fragment(discs);
+            let frag = Fragment::from_world(discs.iter().copied());
             let angle = rng.uniform() * std::f64::consts::TAU;
             let x = rng.uniform() * self.scene.width;
             let (rest, steps) = self.settler.settle(&frag, x, angle, &mut next);

@@ -99,14 +99,6 @@ impl Deposit {
         &self.discs
     }
 
-    pub fn into_discs(self) -> Vec<Disc> {
-        self.discs
-    }
-
-    pub fn disc(&self, j: u32) -> Disc {
-        self.discs[j as usize]
-    }
-
     /// Highest point of the deposit (0 for an empty container).
     pub fn top(&self) -> f64 {
         self.top
@@ -277,16 +269,6 @@ impl Deposit {
             })
             .collect();
         per_column.concat()
-    }
-
-    /// Approximate bytes held (for the benchmark's memory accounting).
-    pub fn heap_bytes(&self) -> usize {
-        let columns: usize = self
-            .columns
-            .iter()
-            .map(|c| c.capacity() * std::mem::size_of::<(Disc, u32)>())
-            .sum();
-        self.discs.capacity() * std::mem::size_of::<Disc>() + columns + self.col_top.capacity() * 8
     }
 }
 

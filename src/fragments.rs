@@ -12,7 +12,7 @@
 //!   lists its discs in the same (y, x) order.
 
 use crate::deposit::{Deposit, Disc};
-use crate::settling::{Fragment, CONTACT_TOL};
+use crate::settling::CONTACT_TOL;
 use rayon::prelude::*;
 
 /// The outcome of cutting a packing.
@@ -128,9 +128,4 @@ pub fn cut(deposit: &Deposit, mesh: f64) -> Cut {
         portions,
         fragments,
     }
-}
-
-/// A fragment ready to settle, from its discs in world coordinates.
-pub fn to_fragment(discs: &[(f64, f64, f64)]) -> Fragment {
-    Fragment::from_world(discs.iter().copied())
 }

@@ -52,10 +52,6 @@ impl CsvTable {
     pub fn flush(&self) -> std::io::Result<()> {
         write_atomic(&self.path, self.text.as_bytes())
     }
-
-    pub fn text(&self) -> &str {
-        &self.text
-    }
 }
 
 /// A number as written in result files: shortest round-trip form of the f64, so that

@@ -45,7 +45,9 @@ pub fn given_discs(scene: &OffLatticeScene) -> Result<Option<DiscList>, SceneErr
         InitialPacking::File(path) => read_packing_file(path)?,
     };
     check_listed_discs("initial", &discs, scene.width)?;
-    scene.check_sizes(discs.iter().fold(0.0f64, |m, d| m.max(d.2)))?;
+    let rmax = discs.iter().fold(0.0f64, |m, d| m.max(d.2));
+    scene.check_sizes(rmax)?;
+    check_no_overlaps(&discs, scene.width, rmax)?;
     if let Some(n) = scene.discs {
         if n != discs.len() {
             return Err(SceneError::field(
@@ -102,7 +104,6 @@ pub fn initial_packing(
     match given {
         Some(discs) => {
             let mut dep = Deposit::with_capacity(scene.width, rmax, discs.len());
-            check_no_overlaps(discs, scene.width, rmax)?;
             for &(x, y, r) in discs {
                 dep.insert(x, y, r);
             }
@@ -135,43 +136,50 @@ pub fn initial_packing(
     }
 }
 
-/// Given discs must not overlap (beyond the contact tolerance): name the first pair that does.
+/// Given discs must not overlap (beyond the contact tolerance): name the pair that
+/// overlaps most.
 pub fn check_no_overlaps(
     discs: &[(f64, f64, f64)],
     width: f64,
     rmax: f64,
 ) -> Result<(), SceneError> {
-    let mut dep = Deposit::with_capacity(width, rmax, discs.len());
-    for (i, &(x, y, r)) in discs.iter().enumerate() {
-        let mut clash = None;
-        dep.for_each_near(x, y, r + rmax, |j, xj, d| {
-            let dist = ((xj - x).powi(2) + (d.y - y).powi(2)).sqrt();
-            if dist < r + d.r - CONTACT_TOL && clash.is_none() {
-                clash = Some((j, r + d.r - dist));
-            }
-        });
-        if let Some((j, overlap)) = clash {
-            return Err(SceneError::field(
+    let (overlap, pair) = worst_overlap(discs.iter().copied(), width, rmax);
+    match pair {
+        Some((i, j)) if overlap > CONTACT_TOL => {
+            let (x, y, r) = discs[i];
+            Err(SceneError::field(
                 &format!("initial[{i}]"),
                 format!("({x}, {y}, {r})"),
                 format!("no overlap with other discs; overlaps initial[{j}] by {overlap:e}"),
-            ));
+            ))
         }
-        dep.insert(x, y, r);
+        _ => Ok(()),
     }
-    Ok(())
 }
 
 /// The largest overlap between any two discs of a packing (0 if none), for checks.
 pub fn max_overlap(discs: &[Disc], width: f64, rmax: f64) -> f64 {
+    worst_overlap(discs.iter().map(|d| (d.x, d.y, d.r)), width, rmax).0
+}
+
+/// The largest overlap (at least 0) between two of the discs, and the pair (later, earlier
+/// index) where it is, periodic images included: each disc against those before it, over
+/// the deposit grid.
+fn worst_overlap(
+    discs: impl ExactSizeIterator<Item = (f64, f64, f64)>,
+    width: f64,
+    rmax: f64,
+) -> (f64, Option<(usize, usize)>) {
     let mut dep = Deposit::with_capacity(width, rmax, discs.len());
-    let mut worst = 0.0f64;
-    for d in discs {
-        dep.for_each_near(d.x, d.y, d.r + rmax, |_, xj, e| {
-            let dist = ((xj - d.x).powi(2) + (e.y - d.y).powi(2)).sqrt();
-            worst = worst.max(d.r + e.r - dist);
+    let (mut worst, mut pair) = (0.0f64, None);
+    for (i, (x, y, r)) in discs.enumerate() {
+        dep.for_each_near(x, y, r + rmax, |j, xj, d| {
+            let overlap = r + d.r - ((xj - x).powi(2) + (d.y - y).powi(2)).sqrt();
+            if overlap > worst {
+                (worst, pair) = (overlap, Some((i, j as usize)));
+            }
         });
-        dep.insert(d.x, d.y, d.r);
+        dep.insert(x, y, r);
     }
-    worst
+    (worst, pair)
 }

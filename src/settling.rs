@@ -120,7 +120,6 @@ pub struct Contact {
 /// Statistics of one settling.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Steps {
-    pub falls: u32,
     pub pivots: u32,
     /// Pivot turns about the fragment's own disc at a blocked disc contact.
     pub own_disc_pivots: u32,
@@ -220,23 +219,16 @@ impl Settler {
                 deposit.fall_distance_within(x, y, r, best)
             });
             pose.y -= t;
-            steps.falls += 1;
             loop {
                 self.place(frag, pose);
                 find_contacts(&self.world, deposit, &mut self.contacts);
-                // Step 3: stable?
-                let (xmin, xmax) = self
-                    .contacts
-                    .iter()
-                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), c| {
-                        (a.min(c.x), b.max(c.x))
-                    });
                 if self.contacts.is_empty() {
                     // Only after a roll-off whose fall found nothing below within rounding;
                     // the fall distance is then positive, fall again.
                     continue 'fall;
                 }
-                if pose.x >= xmin - STABILITY_TOL && pose.x <= xmax + STABILITY_TOL {
+                // Step 3: stable?
+                if is_stable(&self.contacts, pose.x) {
                     return (Rest::Stable, steps);
                 }
                 if steps.pivots >= self.max_pivot_steps {
@@ -245,16 +237,19 @@ impl Settler {
                 steps.pivots += 1;
                 // Step 4: pivot about the outermost contact on the COM's side; if that turn
                 // is blocked at once, the next contact inward.
-                let side = if pose.x > xmax { 1.0 } else { -1.0 };
+                let side = if pose.x > contact_span(&self.contacts).1 {
+                    1.0
+                } else {
+                    -1.0
+                };
                 // Only supporting contacts can be pivots: the floor, or a deposited disc
                 // whose centre lies below the centre of the fragment's disc touching it. A
                 // fragment held only from the side or from above falls.
                 let world = &self.world;
                 self.pivots.clear();
-                self.pivots.extend((0..self.contacts.len()).filter(|&k| {
-                    let c = &self.contacts[k];
-                    c.with.is_none_or(|(_, _, py)| world[c.disc].1 > py)
-                }));
+                self.pivots.extend(
+                    (0..self.contacts.len()).filter(|&k| supports(&self.contacts[k], world)),
+                );
                 if self.pivots.is_empty() {
                     continue 'fall;
                 }
@@ -287,10 +282,7 @@ impl Settler {
                 }
                 match moved {
                     None => {
-                        steps.hooked = self
-                            .contacts
-                            .iter()
-                            .any(|c| c.with.is_some_and(|(_, _, py)| self.world[c.disc].1 <= py));
+                        steps.hooked = self.contacts.iter().any(|c| !supports(c, &self.world));
                         return (Rest::Jammed, steps);
                     }
                     Some(Turn::Hanging) => {
@@ -545,12 +537,23 @@ pub fn find_contacts(world: &[(f64, f64, f64)], deposit: &Deposit, out: &mut Vec
     }
 }
 
-/// Is a fragment at rest by the rule, with these contacts and this COM x?
-pub fn is_stable(contacts: &[Contact], com_x: f64) -> bool {
-    let (xmin, xmax) = contacts
+/// Leftmost and rightmost contact point x (infinite and empty for no contacts).
+fn contact_span(contacts: &[Contact]) -> (f64, f64) {
+    contacts
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), c| {
             (a.min(c.x), b.max(c.x))
-        });
+        })
+}
+
+/// Rule 3: is a fragment at rest, with these contacts and this COM x?
+pub fn is_stable(contacts: &[Contact], com_x: f64) -> bool {
+    let (xmin, xmax) = contact_span(contacts);
     com_x >= xmin - STABILITY_TOL && com_x <= xmax + STABILITY_TOL
+}
+
+/// Does contact `c` support the fragment (discs `world`)? The floor does, and a deposited
+/// disc does when its centre is below the centre of the fragment's disc touching it.
+fn supports(c: &Contact, world: &[(f64, f64, f64)]) -> bool {
+    c.with.is_none_or(|(_, _, py)| world[c.disc].1 > py)
 }
