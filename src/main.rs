@@ -75,7 +75,7 @@ fn load(scene: Option<&PathBuf>, overrides: &[String]) -> Result<Scene, String> 
         {
             // A packing file named by an override (relative to the working directory) is
             // read and checked here, as Scene::load does for one named in the file.
-            crumble::packing::given_discs(o).map_err(|e| e.to_string())?;
+            o.given_discs().map_err(|e| e.to_string())?;
         }
     }
     Ok(s)
@@ -112,7 +112,9 @@ fn main() -> ExitCode {
                 .unwrap_or_else(|| "default".into());
             let out = out.unwrap_or_else(|| PathBuf::from("runs").join(name));
             match &s {
-                Scene::OffLattice(_) => crumble::cycles::run(&s, &overrides, &out, quiet),
+                Scene::OffLattice(_) => {
+                    crumble::offlattice::cycles::run(&s, &overrides, &out, quiet)
+                }
                 Scene::Lattice(_) => crumble::lattice::run(&s, &overrides, &out, quiet),
             }
             .map_err(|e| e.to_string())?;
@@ -126,7 +128,7 @@ fn main() -> ExitCode {
         }
         Command::Bench { model, quick, out } => {
             let report = match model {
-                BenchModel::OffLattice => crumble::bench::offlattice(quick),
+                BenchModel::OffLattice => crumble::offlattice::bench::offlattice(quick),
                 BenchModel::Lattice => crumble::lattice::bench(quick),
             };
             print!("{report}");

@@ -12,6 +12,7 @@
 //! allowed range. `--set key=value` overrides go through [`Scene::set`], which parses the
 //! value as RON of the field's own type and validates the result again.
 
+use crate::tolerances::MESH_MULTIPLE_TOL;
 use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::path::{Path, PathBuf};
@@ -58,6 +59,19 @@ pub struct OffLatticeScene {
     /// README).
     #[serde(default = "yes")]
     pub own_disc_pivot: bool,
+    /// How a fragment settles: every method plugs into the seam
+    /// [`crate::offlattice::settling::SettlingMethod`]. Default: the closed-form kinematic rule.
+    #[serde(default)]
+    pub settling: Settling,
+}
+
+/// The settling method of an off-lattice scene.
+#[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
+pub enum Settling {
+    /// The paper's rule (fall, then pivot until the COM is between two contacts), with
+    /// crumble's closed-form contact solvers (`src/offlattice/settling.rs`).
+    #[default]
+    Kinematic,
 }
 
 fn default_max_pivot_steps() -> u32 {
@@ -273,8 +287,6 @@ fn check_positive_finite(field: &str, v: f64) -> Result<(), SceneError> {
 /// Largest number of discs or sites a scene may ask for (memory, not physics, sets it).
 pub const MAX_DISCS: usize = 50_000_000;
 pub const MAX_PARTICLES: u64 = 1 << 30;
-/// Widths are whole multiples of the mesh to this relative tolerance (f64 scene values).
-const MESH_MULTIPLE_TOL: f64 = 1e-9;
 
 impl Scene {
     /// Parse and validate a scene from RON text.
@@ -306,7 +318,7 @@ impl Scene {
                     *p = abs;
                 }
                 // Read and check the packing now, so that `crumble check` reports its errors.
-                crate::packing::given_discs(s)?;
+                s.given_discs()?;
             }
         }
         Ok(scene)
@@ -397,7 +409,8 @@ impl Scene {
                 "seed" => s.seed = parse(key, value)?,
                 "max_pivot_steps" => s.max_pivot_steps = parse(key, value)?,
                 "own_disc_pivot" => s.own_disc_pivot = parse(key, value)?,
-                _ => return Err(unknown(&format!("discs, radius, width, mesh, initial, generations, seed, max_pivot_steps, own_disc_pivot, {OUTPUT_FIELDS}"))),
+                "settling" => s.settling = parse(key, value)?,
+                _ => return Err(unknown(&format!("discs, radius, width, mesh, initial, generations, seed, max_pivot_steps, own_disc_pivot, settling, {OUTPUT_FIELDS}"))),
             },
             Scene::Lattice(s) => match key {
                 "particles" => s.particles = parse(key, value)?,
@@ -472,7 +485,7 @@ impl OffLatticeScene {
         check_positive_finite("width", self.width)?;
         check_positive_finite("mesh", self.mesh)?;
         // The largest radius: of the listed discs when the scene lists them (a packing
-        // file's are checked when it is read, `packing::given_discs`).
+        // file's are checked when it is read, [`OffLatticeScene::given_discs`]).
         let rmax = match &self.initial {
             InitialPacking::Discs(list) if !list.is_empty() => {
                 list.iter().fold(0.0f64, |m, d| m.max(d.2))
@@ -497,7 +510,7 @@ impl OffLatticeScene {
             InitialPacking::Discs(list) => {
                 check_listed_discs("initial", list, self.width)?;
                 let rmax = list.iter().fold(0.0f64, |m, d| m.max(d.2));
-                crate::packing::check_no_overlaps(list, self.width, rmax)?;
+                crate::offlattice::overlaps::check_no_overlaps(list, self.width, rmax)?;
                 if let Some(n) = self.discs {
                     if n != list.len() {
                         return Err(SceneError::field(
@@ -514,6 +527,31 @@ impl OffLatticeScene {
             return Err(SceneError::field("max_pivot_steps", 0, ">= 1"));
         }
         self.output.validate(self.generations)
+    }
+
+    /// The discs the scene gives (a packing file or a list), read and checked (inside the
+    /// container, above the floor, sizes against the mesh and width, no overlaps), or None
+    /// for sedimentation.
+    pub fn given_discs(&self) -> Result<Option<Vec<(f64, f64, f64)>>, SceneError> {
+        let discs = match &self.initial {
+            InitialPacking::Sedimentation => return Ok(None),
+            InitialPacking::Discs(list) => list.clone(),
+            InitialPacking::File(path) => crate::import::read_packing_file(path)?,
+        };
+        check_listed_discs("initial", &discs, self.width)?;
+        let rmax = discs.iter().fold(0.0f64, |m, d| m.max(d.2));
+        self.check_sizes(rmax)?;
+        crate::offlattice::overlaps::check_no_overlaps(&discs, self.width, rmax)?;
+        if let Some(n) = self.discs {
+            if n != discs.len() {
+                return Err(SceneError::field(
+                    "discs",
+                    n,
+                    format!("the number of discs in the packing ({})", discs.len()),
+                ));
+            }
+        }
+        Ok(Some(discs))
     }
 
     /// The mesh and the width against the largest disc radius `rmax`.
@@ -592,7 +630,7 @@ pub fn check_listed_discs(
             ));
         }
         // Contact tolerance: a disc resting on the floor has y = r up to rounding.
-        if !(y.is_finite() && y >= r - crate::settling::CONTACT_TOL) {
+        if !(y.is_finite() && y >= r - crate::tolerances::CONTACT_TOL) {
             return Err(SceneError::field(
                 &format!("{name}.y"),
                 y,

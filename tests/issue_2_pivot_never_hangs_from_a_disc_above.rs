@@ -5,8 +5,8 @@
 //! Such a fragment must fall. Found in review: the pivot chose the outermost contact
 //! whatever its normal.
 
-use crumble::deposit::Deposit;
-use crumble::settling::{Fragment, Pose, Rest, Settler};
+use crumble::offlattice::deposit::Deposit;
+use crumble::offlattice::settling::{Fragment, Pose, Rest, Settler};
 
 #[test]
 fn a_disc_touching_a_deposited_disc_from_below_falls_to_the_floor() {

@@ -6,9 +6,9 @@
 
 mod common;
 
-use crumble::deposit::Disc;
-use crumble::fragments::cut;
-use crumble::settling::CONTACT_TOL;
+use crumble::offlattice::deposit::Disc;
+use crumble::offlattice::fragments::cut;
+use crumble::tolerances::CONTACT_TOL;
 use std::collections::BTreeMap;
 
 fn pairwise(discs: &[(f64, f64, f64)]) -> Vec<f64> {
@@ -109,8 +109,10 @@ fn brute_fragments(discs: &[Disc], mesh: f64) -> Vec<(u64, u64, Vec<usize>)> {
 }
 
 fn check_cut(discs: &[Disc], width: f64, mesh: f64, what: &str) {
-    let mut dep =
-        crumble::deposit::Deposit::new(width, discs.iter().map(|d| d.r).fold(0.0, f64::max));
+    let mut dep = crumble::offlattice::deposit::Deposit::new(
+        width,
+        discs.iter().map(|d| d.r).fold(0.0, f64::max),
+    );
     for d in discs {
         dep.insert(d.x, d.y, d.r);
     }

@@ -1,4 +1,4 @@
-//! The closed-form contact solvers of `crumble::contact` against brute-force searches that
+//! The closed-form contact solvers of `crumble::offlattice::contact` against brute-force searches that
 //! only evaluate the gap of a pair along its motion (no law of cosines, no quadratic):
 //! march the motion in fine steps to the first step with gap ≤ 0, then bisect.
 //!
@@ -8,10 +8,13 @@
 
 mod common;
 
-use crumble::contact::{fall_disc_disc, fall_disc_floor, pivot_disc_disc, pivot_disc_floor};
-use crumble::deposit::Deposit;
+use crumble::offlattice::contact::{
+    fall_disc_disc, fall_disc_floor, pivot_disc_disc, pivot_disc_floor,
+};
+use crumble::offlattice::deposit::Deposit;
+use crumble::offlattice::settling::{settle_into, Fragment, Release, Settler};
 use crumble::rng::Rng;
-use crumble::settling::{Fragment, Settler, CONTACT_TOL};
+use crumble::tolerances::CONTACT_TOL;
 use std::f64::consts::TAU;
 
 const TURN_STEPS: usize = 200_000;
@@ -330,7 +333,13 @@ fn fall_disc_floor_matches_a_downward_march() {
 
 /// Brute-force `Deposit::fall_distance`: the smallest per-pair fall over every deposited
 /// disc and its images x − W, x, x + W, and the floor.
-fn brute_fall_distance(discs: &[crumble::deposit::Disc], w: f64, x: f64, y: f64, r: f64) -> f64 {
+fn brute_fall_distance(
+    discs: &[crumble::offlattice::deposit::Disc],
+    w: f64,
+    x: f64,
+    y: f64,
+    r: f64,
+) -> f64 {
     let mut best = fall_disc_floor(y, r).unwrap_or(0.0);
     for d in discs {
         for shift in [-w, 0.0, w] {
@@ -409,7 +418,8 @@ fn deposit_fall_distance_is_the_minimum_over_all_discs_and_images() {
         let f = Fragment {
             discs: vec![(0.0, 0.0, r)],
         };
-        settler.settle(&f, rng.uniform() * w, 0.0, &mut dep);
+        let x = rng.uniform() * w;
+        settle_into(&mut settler, &f, Release { x, angle: 0.0 }, &mut dep);
     }
     check_fall_distance(&dep, &mut rng, 2000, rmin, rmax);
 

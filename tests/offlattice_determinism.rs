@@ -22,7 +22,9 @@ fn run_with_threads(scene: &Scene, threads: usize) -> tempfile::TempDir {
         .num_threads(threads)
         .build()
         .unwrap()
-        .install(|| crumble::cycles::run(scene, &[], &out, true).map_err(|e| e.to_string()))
+        .install(|| {
+            crumble::offlattice::cycles::run(scene, &[], &out, true).map_err(|e| e.to_string())
+        })
         .expect("run succeeds");
     dir
 }

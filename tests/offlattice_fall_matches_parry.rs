@@ -6,9 +6,9 @@
 
 mod common;
 
-use crumble::deposit::Deposit;
+use crumble::offlattice::deposit::Deposit;
+use crumble::offlattice::settling::{settle_into, Fragment, Release, Settler};
 use crumble::rng::Rng;
-use crumble::settling::{Fragment, Settler};
 use parry2d_f64::math::{Pose, Vector};
 use parry2d_f64::query::{cast_shapes, ShapeCastOptions};
 use parry2d_f64::shape::{Compound, HalfSpace, SharedShape};
@@ -47,14 +47,11 @@ fn sedimented(rng: &mut Rng, w: f64, n: usize, rmin: f64, rmax: f64) -> Deposit 
     let mut settler = Settler::new(1000);
     for _ in 0..n {
         let r = rmin + (rmax - rmin) * rng.uniform();
-        settler.settle(
-            &Fragment {
-                discs: vec![(0.0, 0.0, r)],
-            },
-            rng.uniform() * w,
-            0.0,
-            &mut dep,
-        );
+        let frag = Fragment {
+            discs: vec![(0.0, 0.0, r)],
+        };
+        let x = rng.uniform() * w;
+        settle_into(&mut settler, &frag, Release { x, angle: 0.0 }, &mut dep);
     }
     dep
 }

@@ -5,8 +5,8 @@
 //! the COM's x lies between the outermost contacts). All discs have radius 1; the container
 //! is 100 wide so that periodicity plays no part, except in the last two cases.
 
-use crumble::deposit::Deposit;
-use crumble::settling::{Fragment, Rest, Settler};
+use crumble::offlattice::deposit::Deposit;
+use crumble::offlattice::settling::{settle_into, Fragment, Release, Rest, Settler};
 use std::f64::consts::{FRAC_PI_2, PI};
 
 const TOL: f64 = 1e-9;
@@ -44,7 +44,7 @@ fn drop(
         dep.insert(x, y, 1.0);
     }
     let mut settler = Settler::new(1000);
-    let (rest, _) = settler.settle(frag, x0, angle, &mut dep);
+    let rest = settle_into(&mut settler, frag, Release { x: x0, angle }, &mut dep).rest;
     let world = settler.world.iter().map(|d| (d.0, d.1)).collect();
     (rest, world, dep)
 }

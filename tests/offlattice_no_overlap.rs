@@ -2,13 +2,13 @@
 //! x is in [0, W), in every generation (the initial packing included) of a polydisperse
 //! run, of a monodisperse run (equal discs: exact ties at every contact and roll-off), and
 //! of cycles started from a perfect triangular crystal of equal discs (every contact a tie).
-//! Checked with `packing::max_overlap` and with an independent brute-force pair search.
+//! Checked with `overlaps::max_overlap` and with an independent brute-force pair search.
 
 mod common;
 
-use crumble::deposit::Disc;
-use crumble::packing::max_overlap;
-use crumble::settling::CONTACT_TOL;
+use crumble::offlattice::deposit::Disc;
+use crumble::offlattice::overlaps::max_overlap;
+use crumble::tolerances::CONTACT_TOL;
 
 fn check(discs: &[Disc], width: f64, rmax: f64, what: &str, brute: bool) {
     for (i, d) in discs.iter().enumerate() {
@@ -111,10 +111,10 @@ fn long_run(fields: &str, what: &str) {
     let scene = common::offlattice(fields);
     let mut sim = common::simulation(&scene);
     let (w, rmax) = (scene.width, sim.rmax);
-    let phi0 = crumble::analysis::solid_fraction_bulk(
+    let phi0 = crumble::offlattice::analysis::solid_fraction_bulk(
         sim.deposit.discs(),
         w,
-        crumble::analysis::height_mean_surface(sim.deposit.discs(), w),
+        crumble::offlattice::analysis::height_mean_surface(sim.deposit.discs(), w),
     );
     let mut last = None;
     for g in 1..=scene.generations {

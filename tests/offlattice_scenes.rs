@@ -3,17 +3,17 @@
 //! containing that substring; every scene shipped in `scenes/` loads. "Fails" means: fails
 //! the checks `crumble run` makes before it simulates anything — `Scene::load` (parse and
 //! validate) and, for discs given by a list or a file, reading them and checking them for
-//! overlaps (`packing::given_discs`, `packing::check_no_overlaps`).
+//! overlaps (`OffLatticeScene::given_discs`, `overlaps::check_no_overlaps`).
 //! `--set` overrides are tested through `Scene::set`.
 
-use crumble::packing::{check_no_overlaps, given_discs};
+use crumble::offlattice::overlaps::check_no_overlaps;
 use crumble::scene::{RadiusDistribution, Scene};
 use std::path::{Path, PathBuf};
 
 fn pre_run_checks(path: &Path) -> Result<Scene, String> {
     let scene = Scene::load(path).map_err(|e| e.to_string())?;
     if let Scene::OffLattice(s) = &scene {
-        if let Some(discs) = given_discs(s).map_err(|e| e.to_string())? {
+        if let Some(discs) = s.given_discs().map_err(|e| e.to_string())? {
             let rmax = s.radius_range(&discs).1;
             check_no_overlaps(&discs, s.width, rmax).map_err(|e| e.to_string())?;
         }
@@ -114,7 +114,7 @@ fn loaded_scene_values_and_defaults_are_what_the_file_says() {
     let Scene::OffLattice(s) = scene else {
         panic!()
     };
-    let discs = given_discs(&s).unwrap().unwrap();
+    let discs = s.given_discs().unwrap().unwrap();
     assert_eq!(discs.len(), 3);
     assert_eq!(discs[2], (2.0, 2.7320508075688772, 1.0));
 }

@@ -13,9 +13,10 @@
 mod common;
 
 use common::BruteContact;
-use crumble::deposit::{Deposit, Disc};
+use crumble::offlattice::deposit::{Deposit, Disc};
+use crumble::offlattice::settling::{settle_into, Contact, Fragment, Release, Rest, Settler};
 use crumble::rng::Rng;
-use crumble::settling::{Contact, Fragment, Rest, Settler, STABILITY_TOL};
+use crumble::tolerances::STABILITY_TOL;
 
 #[derive(Default, Debug)]
 struct Seen {
@@ -144,7 +145,7 @@ fn turn_presses_a_contact(
         let g1 = gaps(x2, y2, r, before, width);
         g0.iter()
             .zip(&g1)
-            .any(|(&a, &b)| a < crumble::settling::CONTACT_TOL && b < a - 1e-13)
+            .any(|(&a, &b)| a < crumble::tolerances::CONTACT_TOL && b < a - 1e-13)
     })
 }
 
@@ -222,7 +223,8 @@ fn every_disc_of_a_sedimentation_is_at_rest_by_the_rule() {
             let frag = Fragment {
                 discs: vec![(0.0, 0.0, r)],
             };
-            let (rest, _) = settler.settle(&frag, rng.uniform() * w, 0.0, &mut dep);
+            let x = rng.uniform() * w;
+            let rest = settle_into(&mut settler, &frag, Release { x, angle: 0.0 }, &mut dep).rest;
             let all = dep.discs();
             let label = format!("sedimentation (fixed radius: {fixed}), disc {k}");
             check_rest(

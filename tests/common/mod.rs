@@ -3,11 +3,11 @@
 //! does not use the engine's spatial grid.
 #![allow(dead_code)]
 
-use crumble::cycles::Simulation;
-use crumble::deposit::Disc;
+use crumble::offlattice::cycles::Simulation;
+use crumble::offlattice::deposit::Disc;
 use crumble::output::Progress;
 use crumble::scene::{OffLatticeScene, Scene};
-use crumble::settling::CONTACT_TOL;
+use crumble::tolerances::CONTACT_TOL;
 
 /// An off-lattice scene from the inside of `OffLattice(...)`.
 pub fn offlattice(fields: &str) -> OffLatticeScene {

@@ -15,7 +15,7 @@
 //!    about the centre of the deposited disc of the outermost *supporting* contact on the
 //!    COM's side (about the centre of its own disc when that contact is the floor), until
 //!    the first of (a) a new contact (closed form for every disc pair the sweep can reach,
-//!    [`crate::contact`]) → back to 3; (b) the pivot contact's normal turning horizontal →
+//!    [`crate::offlattice::contact`]) → back to 3; (b) the pivot contact's normal turning horizontal →
 //!    it leaves its support and falls again (2); (c) the COM reaching the bottom of its
 //!    circle about the pivot → it hangs there, at rest.
 //!    A supporting contact is the floor or a deposited disc whose centre is below that of
@@ -34,21 +34,10 @@
 //! 6. A fragment that has made `max_pivot_steps` pivot steps (passes through 4) is frozen
 //!    where it is (counted).
 
-use crate::contact::{angle_to, pivot_disc_disc, pivot_disc_floor};
-use crate::deposit::Deposit;
+use crate::offlattice::contact::{angle_to, pivot_disc_disc, pivot_disc_floor};
+use crate::offlattice::deposit::Deposit;
+use crate::tolerances::{CONTACT_TOL, STABILITY_TOL};
 use std::f64::consts::{FRAC_PI_2, PI};
-
-/// Two discs (or a disc and the floor) are in contact when their gap is below this.
-/// Contact positions are computed in closed form to about 1e-12 at heights of 10^4 radii
-/// (f64 resolution 2e-16 relative, a few operations); 1e-9 leaves three orders of magnitude
-/// for rounding, yet is so small that two discs that were never brought into contact are
-/// practically never this close by chance (gaps are O(1) random numbers).
-pub const CONTACT_TOL: f64 = 1e-9;
-
-/// The COM counts as between the outermost contacts up to this distance, so that a COM
-/// that the geometry puts exactly above a contact (a single disc on the floor, a disc on
-/// top of another) is not sent pivoting by rounding. Same reasoning as [`CONTACT_TOL`].
-pub const STABILITY_TOL: f64 = 1e-9;
 
 /// Gap between the lowest point of a fragment and the highest point of the deposit when
 /// the fragment is released. Any positive value gives the same result (the fall is a
@@ -128,6 +117,92 @@ pub struct Steps {
     pub hooked: bool,
 }
 
+/// Where a fragment is released (step 1): its COM at x, its body turned by `angle`; it is
+/// lifted so that its lowest point is [`LIFT_CLEARANCE`] above the deposit's highest point.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Release {
+    pub x: f64,
+    pub angle: f64,
+}
+
+/// What a settling method reports for one fragment.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Outcome {
+    /// Final pose (COM x unwrapped).
+    pub pose: Pose,
+    pub rest: Rest,
+    /// What the settling cost (pivot steps, and the method's own counters).
+    pub steps: Steps,
+}
+
+/// The seam through which the cycles and the initial packing settle a fragment: given the
+/// deposit (frozen, not modified), the fragment and its release, a method returns the final
+/// pose, rest kind and cost; the fragment's final world positions and contacts stay in the
+/// method's buffers until the next call. Every settling method plugs in here.
+pub trait SettlingMethod: Send {
+    fn settle(&mut self, frag: &Fragment, release: Release, deposit: &Deposit) -> Outcome;
+    /// World positions (x unwrapped) of the discs of the fragment settled last.
+    fn world(&self) -> &[(f64, f64, f64)];
+    /// Contacts of the fragment settled last, at its final pose.
+    fn contacts(&self) -> &[Contact];
+}
+
+/// The settling method a scene asks for (`settling`).
+pub fn method_for(scene: &crate::scene::OffLatticeScene) -> Box<dyn SettlingMethod> {
+    match scene.settling {
+        crate::scene::Settling::Kinematic => {
+            Box::new(Settler::new(scene.max_pivot_steps).with_own_disc_pivot(scene.own_disc_pivot))
+        }
+    }
+}
+
+/// The release pose of step 1: COM at `release.x`, turned by `release.angle`, lowest point
+/// [`LIFT_CLEARANCE`] above the deposit's highest point.
+pub fn release_pose(frag: &Fragment, release: Release, deposit: &Deposit) -> Pose {
+    let (s, c) = release.angle.sin_cos();
+    let lowest = frag
+        .discs
+        .iter()
+        .map(|&(x, y, r)| s * x + c * y - r)
+        .fold(f64::INFINITY, f64::min);
+    Pose {
+        x: release.x,
+        y: deposit.top() + LIFT_CLEARANCE - lowest,
+        angle: release.angle,
+    }
+}
+
+/// Settle `frag` by `method` and add it to `deposit`, which it joins.
+pub fn settle_into(
+    method: &mut dyn SettlingMethod,
+    frag: &Fragment,
+    release: Release,
+    deposit: &mut Deposit,
+) -> Outcome {
+    let outcome = method.settle(frag, release, deposit);
+    for &(x, y, r) in method.world() {
+        deposit.insert(x, y, r);
+    }
+    outcome
+}
+
+impl SettlingMethod for Settler {
+    /// The closed-form kinematic rule (steps 1–6 above).
+    fn settle(&mut self, frag: &Fragment, release: Release, deposit: &Deposit) -> Outcome {
+        let mut pose = release_pose(frag, release, deposit);
+        let (rest, steps) = self.settle_from(frag, &mut pose, deposit);
+        Outcome { pose, rest, steps }
+    }
+
+    fn world(&self) -> &[(f64, f64, f64)] {
+        &self.world
+    }
+
+    fn contacts(&self) -> &[Contact] {
+        &self.contacts
+    }
+}
+
 /// The settling machinery with its scratch buffers (reused from fragment to fragment).
 pub struct Settler {
     pub max_pivot_steps: u32,
@@ -173,35 +248,6 @@ impl Settler {
                 .iter()
                 .map(|&(x, y, r)| (pose.x + c * x - s * y, pose.y + s * x + c * y, r)),
         );
-    }
-
-    /// Settle `frag` released with COM at x = `x0` turned by `angle` (step 1), into
-    /// `deposit`, which it joins. Returns how it came to rest; `self.world` holds its final
-    /// world positions (x unwrapped) and `self.contacts` its final contacts.
-    pub fn settle(
-        &mut self,
-        frag: &Fragment,
-        x0: f64,
-        angle: f64,
-        deposit: &mut Deposit,
-    ) -> (Rest, Steps) {
-        let mut pose = Pose {
-            x: x0,
-            y: 0.0,
-            angle,
-        };
-        self.place(frag, &pose);
-        let lowest = self
-            .world
-            .iter()
-            .map(|d| d.1 - d.2)
-            .fold(f64::INFINITY, f64::min);
-        pose.y = deposit.top() + LIFT_CLEARANCE - lowest;
-        let rest = self.settle_from(frag, &mut pose, deposit);
-        for &(x, y, r) in &self.world {
-            deposit.insert(x, y, r);
-        }
-        rest
     }
 
     /// Steps 2–4 from `pose` (the fragment clear of the deposit, or resting on it).

@@ -2,18 +2,21 @@
 //! run directory for it.
 //!
 //! Generation 0 is the initial packing. Generation g ≥ 1 cuts the packing of generation
-//! g − 1 into fragments ([`crate::fragments`]) and settles them one by one, in order, into
-//! an initially empty container ([`crate::settling`]), each turned by a random angle and
+//! g − 1 into fragments ([`crate::offlattice::fragments`]) and settles them one by one, in order, into
+//! an initially empty container ([`crate::offlattice::settling`]), each turned by a random angle and
 //! released at a random x drawn from stream g of the scene's seed.
 
-use crate::analysis;
-use crate::deposit::{Deposit, Disc};
-use crate::fragments;
+use crate::offlattice::analysis;
+use crate::offlattice::deposit::{Deposit, Disc};
+use crate::offlattice::fragments;
+use crate::offlattice::packing::{self, RestCounts};
+use crate::offlattice::picture::draw_packing;
+use crate::offlattice::settling::{
+    method_for, settle_into, Contact, Fragment, Release, Rest, SettlingMethod,
+};
 use crate::output::{num, Picture, Progress, RunDir};
-use crate::packing::{self, RestCounts};
 use crate::rng::Rng;
 use crate::scene::{OffLatticeScene, Scene, SceneError};
-use crate::settling::{Contact, Fragment, Rest, Settler};
 use std::collections::BTreeMap;
 use std::path::Path;
 use std::time::Instant;
@@ -94,7 +97,7 @@ pub struct Simulation {
     /// For each disc of the deposit, the index of the fragment it settled in (for pictures).
     pub body: Vec<u32>,
     pub rmax: f64,
-    settler: Settler,
+    settler: Box<dyn SettlingMethod>,
     /// The container of the next generation, kept empty between generations so that its
     /// cells' memory is reused.
     spare: Option<Deposit>,
@@ -107,7 +110,7 @@ impl Simulation {
         progress: &mut Progress,
     ) -> Result<(Simulation, GenerationStats), SceneError> {
         let t0 = Instant::now();
-        let given = packing::given_discs(scene)?;
+        let given = scene.given_discs()?;
         let rmax = scene.radius_range(given.as_deref().unwrap_or(&[])).1;
         let (deposit, rests) = packing::initial_packing(scene, given.as_deref(), rmax, progress)?;
         let n = deposit.len();
@@ -117,7 +120,7 @@ impl Simulation {
             body: (0..n as u32).collect(),
             deposit,
             rmax,
-            settler: Settler::new(scene.max_pivot_steps).with_own_disc_pivot(scene.own_disc_pivot),
+            settler: method_for(scene),
             spare: None,
         };
         let stats = sim.stats(
@@ -184,13 +187,14 @@ impl Simulation {
             let frag = Fragment::from_world(discs.iter().copied());
             let angle = rng.uniform() * std::f64::consts::TAU;
             let x = rng.uniform() * self.scene.width;
-            let (rest, steps) = self.settler.settle(&frag, x, angle, &mut next);
-            rests.add(rest, steps);
+            let out = settle_into(&mut *self.settler, &frag, Release { x, angle }, &mut next);
+            let rest = out.rest;
+            rests.add(rest, out.steps);
             body.extend(std::iter::repeat_n(k as u32, frag.len()));
             observe(&Settled {
                 fragment: &frag,
-                world: &self.settler.world,
-                contacts: &self.settler.contacts,
+                world: self.settler.world(),
+                contacts: self.settler.contacts(),
                 rest,
                 deposit: &next,
             });
@@ -218,91 +222,6 @@ impl Simulation {
             self.scene.width,
             self.scene.mesh,
         )
-    }
-}
-
-/// Pixels per mean radius of the pictures: at most 2000 pixels across and 4000 high,
-/// at most 8 (a disc 16 pixels wide), at least 0.25.
-fn pixels_per_unit(width: f64, height: f64) -> f64 {
-    (2000.0 / width).min(4000.0 / height).clamp(0.25, 8.0)
-}
-
-/// Picture of discs (x, y, r) coloured by `body`.
-pub fn draw_packing(discs: &[Disc], body: &[u32], width: f64, mesh: f64) -> Picture {
-    let top = discs.iter().map(|d| d.y + d.r).fold(mesh, f64::max);
-    let s = pixels_per_unit(width, top * 1.02);
-    let (pw, ph) = (
-        (width * s).ceil() as u32,
-        ((top * 1.02) * s).ceil().min(16000.0) as u32,
-    );
-    let mut pic = Picture::new(pw, ph, [255, 255, 255]);
-    let ncells = (width / mesh).round() as u32;
-    for c in 0..=ncells {
-        let x = ((c as f64 * mesh) * s) as u32;
-        for y in 0..ph {
-            pic.put(x.min(pw - 1), y, [215, 215, 215]);
-        }
-    }
-    let mut yl = 0.0;
-    while yl < top * 1.02 {
-        let y = ph.saturating_sub(1 + (yl * s) as u32);
-        for x in 0..pw {
-            pic.put(x, y, [215, 215, 215]);
-        }
-        yl += mesh;
-    }
-    for (i, d) in discs.iter().enumerate() {
-        let colour = palette(body.get(i).copied().unwrap_or(0));
-        let (x0, x1) = (
-            ((d.x - d.r) * s).floor() as i64,
-            ((d.x + d.r) * s).ceil() as i64,
-        );
-        let (y0, y1) = (
-            ((d.y - d.r) * s).floor() as i64,
-            ((d.y + d.r) * s).ceil() as i64,
-        );
-        let mut any = false;
-        for py in y0..=y1 {
-            for px in x0..=x1 {
-                let (cx, cy) = ((px as f64 + 0.5) / s, (py as f64 + 0.5) / s);
-                if (cx - d.x).powi(2) + (cy - d.y).powi(2) <= d.r * d.r {
-                    any = true;
-                    let xw = px.rem_euclid(pw as i64) as u32;
-                    if py >= 0 && (py as u32) < ph {
-                        pic.put(xw, ph - 1 - py as u32, colour);
-                    }
-                }
-            }
-        }
-        if !any {
-            let px = ((d.x * s) as i64).rem_euclid(pw as i64) as u32;
-            let py = (d.y * s) as u32;
-            if py < ph {
-                pic.put(px, ph - 1 - py, colour);
-            }
-        }
-    }
-    pic
-}
-
-/// A colour per fragment index: well spread hues, dark enough to show on white.
-fn palette(k: u32) -> [u8; 3] {
-    let h = (k as f64 * 0.618_033_988_749_895).fract();
-    let (r, g, b) = hsv(h, 0.65, 0.85);
-    [(r * 255.0) as u8, (g * 255.0) as u8, (b * 255.0) as u8]
-}
-
-fn hsv(h: f64, s: f64, v: f64) -> (f64, f64, f64) {
-    let i = (h * 6.0).floor();
-    let f = h * 6.0 - i;
-    let (p, q, t) = (v * (1.0 - s), v * (1.0 - f * s), v * (1.0 - (1.0 - f) * s));
-    match i as i32 % 6 {
-        0 => (v, t, p),
-        1 => (q, v, p),
-        2 => (p, v, t),
-        3 => (p, q, v),
-        4 => (t, p, v),
-        _ => (v, p, q),
     }
 }
 

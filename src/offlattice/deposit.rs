@@ -52,7 +52,7 @@ impl Deposit {
         // Columns at least one largest diameter (plus the contact tolerance, both sides)
         // wide: touching discs are in the same or neighbouring columns.
         let ncol =
-            ((width / (2.0 * rmax + 2.0 * crate::settling::CONTACT_TOL)).floor() as usize).max(1);
+            ((width / (2.0 * rmax + 2.0 * crate::tolerances::CONTACT_TOL)).floor() as usize).max(1);
         Deposit {
             width,
             rmax,
@@ -180,8 +180,8 @@ impl Deposit {
     /// over all discs. Rows are scanned from the top down and the scan of a column stops
     /// as soon as no disc in a lower row could stop the disc higher than the best so far.
     ///
-    /// [`fall_disc_disc`]: crate::contact::fall_disc_disc
-    /// [`fall_disc_floor`]: crate::contact::fall_disc_floor
+    /// [`fall_disc_disc`]: crate::offlattice::contact::fall_disc_disc
+    /// [`fall_disc_floor`]: crate::offlattice::contact::fall_disc_floor
     pub fn fall_distance(&self, x: f64, y: f64, r: f64) -> f64 {
         self.fall_distance_within(x, y, r, f64::INFINITY)
     }
@@ -190,8 +190,8 @@ impl Deposit {
     /// that cannot stop the disc within `best` are skipped (for the discs of a fragment,
     /// whose fall is the smallest over its discs).
     pub fn fall_distance_within(&self, x: f64, y: f64, r: f64, best: f64) -> f64 {
-        use crate::contact::{fall_disc_disc, fall_disc_floor};
-        use crate::settling::CONTACT_TOL;
+        use crate::offlattice::contact::{fall_disc_disc, fall_disc_floor};
+        use crate::tolerances::CONTACT_TOL;
         let mut best = best.min(fall_disc_floor(y, r).unwrap_or(0.0));
         let reach = r + self.rmax;
         for (c, shift) in self.columns(x - reach, x + reach) {

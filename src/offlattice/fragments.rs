@@ -11,8 +11,8 @@
 //!   portion, fragments in the order of their lowest disc (ties: leftmost). Each fragment
 //!   lists its discs in the same (y, x) order.
 
-use crate::deposit::{Deposit, Disc};
-use crate::settling::CONTACT_TOL;
+use crate::offlattice::deposit::{Deposit, Disc};
+use crate::tolerances::CONTACT_TOL;
 use rayon::prelude::*;
 
 /// The outcome of cutting a packing.

@@ -9,7 +9,7 @@
 //!   [`BULK_SLAB`]·h (h = `height_mean_surface`), away from the floor and the rough surface;
 //!   disc areas are cut exactly at the slab's edges.
 
-use crate::deposit::Disc;
+use crate::offlattice::deposit::Disc;
 use std::collections::BTreeMap;
 
 /// Width of the columns over which the surface height is sampled: half a mean diameter,

@@ -7,7 +7,7 @@
 //! - [`pivot_disc_floor`]: by what angle it turns before it touches the floor.
 //!
 //! Every solver takes a pair that may already be touching (within
-//! [`CONTACT_TOL`](crate::settling::CONTACT_TOL)) and then answers 0 when the motion presses
+//! [`CONTACT_TOL`](crate::tolerances::CONTACT_TOL)) and then answers 0 when the motion presses
 //! the pair together and ignores the pair when the motion separates it, as parry's shape
 //! casts do with `stop_at_penetration: false`.
 

@@ -8,8 +8,8 @@
 //! closed-form fall crumble uses, on the same deposit. Single-threaded figures: the
 //! settling is sequential; only the fragmentation uses rayon.
 
-use crate::cycles::Simulation;
-use crate::deposit::Deposit;
+use crate::offlattice::cycles::Simulation;
+use crate::offlattice::deposit::Deposit;
 use crate::output::{peak_rss_bytes, Progress};
 use crate::rng::Rng;
 use crate::scene::{OffLatticeScene, Scene};

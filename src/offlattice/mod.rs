@@ -1,0 +1,25 @@
+//! The off-lattice model of the paper (section "The off-lattice model"), as the paper reads:
+//!
+//! - [`packing`]: the initial packing (random sequential sedimentation, or given discs,
+//!   checked by [`overlaps`]);
+//! - [`fragments`]: the packing cut by a square mesh into portions, and each portion's
+//!   connected fragments;
+//! - [`settling`]: a fragment falls as a rigid body to its first contact, then rolls until
+//!   its centre of mass lies between two contacts; the closed-form contact solvers are in
+//!   [`contact`], one file per geometric question, over the [`deposit`] and its grid;
+//! - [`cycles`]: the fragmentation–reagglomeration cycles and the run directory;
+//! - [`analysis`]: heights, bulk solid fraction, fragment masses; [`picture`]: Fig. 1.
+//!
+//! Dependencies run one way: [`crate::tolerances`] → [`contact`] → [`deposit`] →
+//! [`settling`] → [`fragments`] / [`packing`] → [`cycles`] → [`bench`].
+
+pub mod analysis;
+pub mod bench;
+pub mod contact;
+pub mod cycles;
+pub mod deposit;
+pub mod fragments;
+pub mod overlaps;
+pub mod packing;
+pub mod picture;
+pub mod settling;
