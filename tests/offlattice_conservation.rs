@@ -37,7 +37,7 @@ fn cycles_conserve_discs_radii_and_fragment_shapes() {
         for g in 1..=scene.generations {
             // The cut the generation will make (cut is deterministic): the fragments'
             // discs in the old packing, in settling order.
-            let old = cut(&sim.deposit, scene.mesh).fragments;
+            let old = cut(&sim.deposit, scene.mesh, CONTACT_TOL).fragments;
             let mut k = 0;
             let mut worst = 0.0f64;
             let (stats, masses) = sim.generation_observed(g, &mut |s| {
@@ -116,7 +116,7 @@ fn check_cut(discs: &[Disc], width: f64, mesh: f64, what: &str) {
     for d in discs {
         dep.insert(d.x, d.y, d.r);
     }
-    let got = cut(&dep, mesh);
+    let got = cut(&dep, mesh, CONTACT_TOL);
     // Identify the cut's discs by their exact coordinates.
     let index: BTreeMap<(u64, u64, u64), usize> = discs
         .iter()

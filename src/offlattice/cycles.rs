@@ -97,6 +97,8 @@ pub struct Simulation {
     /// For each disc of the deposit, the index of the fragment it settled in (for pictures).
     pub body: Vec<u32>,
     pub rmax: f64,
+    /// Two discs are bonded in the cut when their gap is below this (see [`fragments::cut`]).
+    pub bond_gap: f64,
     settler: Box<dyn SettlingMethod>,
     /// The container of the next generation, kept empty between generations so that its
     /// cells' memory is reused.
@@ -120,6 +122,7 @@ impl Simulation {
             body: (0..n as u32).collect(),
             deposit,
             rmax,
+            bond_gap: crate::tolerances::CONTACT_TOL,
             settler: method_for(scene),
             spare: None,
         };
@@ -175,7 +178,7 @@ impl Simulation {
         observe: &mut dyn FnMut(&Settled),
     ) -> (GenerationStats, BTreeMap<u64, u64>) {
         let t0 = Instant::now();
-        let cut = fragments::cut(&self.deposit, self.scene.mesh);
+        let cut = fragments::cut(&self.deposit, self.scene.mesh, self.bond_gap);
         let masses = analysis::mass_histogram(cut.fragments.iter().map(|f| f.len() as u64));
         let mut rng = Rng::new(self.scene.seed, g as u64);
         let mut next = self.spare.take().unwrap_or_else(|| {

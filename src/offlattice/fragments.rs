@@ -5,14 +5,14 @@
 //!   the mesh is anchored at x = 0 on the floor. W is a multiple of l, so no portion
 //!   straddles the periodic boundary.
 //! - Fragments: connected components of the contact graph inside a portion; two discs are
-//!   in contact when their gap is below [`CONTACT_TOL`] (the tolerance the settling rule
-//!   uses to make contacts, so every contact it made is a bond and nothing else is).
+//!   in contact when their gap is below the bond gap, by default [`CONTACT_TOL`](crate::tolerances::CONTACT_TOL) (the
+//!   tolerance the settling rule uses to make contacts, so every contact it made is a bond
+//!   and nothing else is).
 //! - Order: portions from the bottom row to the top, each row from left to right; inside a
 //!   portion, fragments in the order of their lowest disc (ties: leftmost). Each fragment
 //!   lists its discs in the same (y, x) order.
 
 use crate::offlattice::deposit::{Deposit, Disc};
-use crate::tolerances::CONTACT_TOL;
 use rayon::prelude::*;
 
 /// The outcome of cutting a packing.
@@ -31,8 +31,10 @@ fn portion_of(d: &Disc, mesh: f64, ncol: usize) -> (usize, usize) {
     (row, col)
 }
 
-/// Cut the packing held by `deposit` with a mesh of size `mesh`.
-pub fn cut(deposit: &Deposit, mesh: f64) -> Cut {
+/// Cut the packing held by `deposit` with a mesh of size `mesh`; two discs are bonded when
+/// their gap is below `bond_gap` (overlaps included): [`CONTACT_TOL`](crate::tolerances::CONTACT_TOL) for packings the
+/// kinematic rule built, a method's or an imported packing's own tolerance otherwise.
+pub fn cut(deposit: &Deposit, mesh: f64, bond_gap: f64) -> Cut {
     let discs = deposit.discs();
     let ncol = (deposit.width() / mesh).round() as usize;
     // Discs ordered by portion (bottom row first, left to right: a counting sort on the
@@ -99,7 +101,7 @@ pub fn cut(deposit: &Deposit, mesh: f64) -> Cut {
         }
         a
     }
-    for (j, k) in deposit.touching_pairs(CONTACT_TOL) {
+    for (j, k) in deposit.touching_pairs(bond_gap) {
         if key[j as usize] != key[k as usize] {
             continue;
         }
