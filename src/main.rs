@@ -68,8 +68,12 @@ fn load(scene: Option<&PathBuf>, overrides: &[String]) -> Result<Scene, String> 
     for o in overrides {
         s.set(o).map_err(|e| e.to_string())?;
     }
-    if let Scene::OffLattice(o) = &s {
-        if overrides
+    if let Scene::OffLattice(o) = &mut s {
+        if o.import_spec().is_some() && !overrides.is_empty() {
+            // An imported packing is checked again against the overridden scene (mesh,
+            // width, the import itself), and a width from its box filled in.
+            o.resolve_packing().map_err(|e| e.to_string())?;
+        } else if overrides
             .iter()
             .any(|o| o.trim_start().starts_with("initial"))
         {
@@ -124,7 +128,16 @@ fn main() -> ExitCode {
             Ok(())
         })(),
         Command::Check { scene, overrides } => {
-            load(Some(&scene), &overrides).map(|s| println!("{}", s.to_ron()))
+            load(Some(&scene), &overrides).and_then(|s| {
+                println!("{}", s.to_ron());
+                // The load report of an imported (File or Import) packing.
+                if let Scene::OffLattice(o) = &s {
+                    if let Some(l) = o.imported_packing().map_err(|e| e.to_string())? {
+                        println!("\n{}", crumble::import::LoadReport::of(&l));
+                    }
+                }
+                Ok(())
+            })
         }
         Command::Bench { model, quick, out } => {
             let report = match model {

@@ -37,7 +37,9 @@ pub struct OffLatticeScene {
     /// Radius distribution; default: Gaussian, mean 1, 10 % relative standard deviation.
     #[serde(default)]
     pub radius: RadiusDistribution,
-    /// Container width in mean radii; a whole multiple of `mesh`.
+    /// Container width in mean radii; a whole multiple of `mesh`. May be left out for an
+    /// `Import` with `width: FromBox` (then taken from the file's box).
+    #[serde(default)]
     pub width: f64,
     #[serde(default)]
     pub boundary: Boundary,
@@ -176,6 +178,9 @@ pub enum InitialPacking {
     File(PathBuf),
     /// Discs listed in the scene, as `(x, y, r)`.
     Discs(Vec<(f64, f64, f64)>),
+    /// A packing written by another program (CSV, LAMMPS/LIGGGHTS dump, columns), brought
+    /// into the scene's frame: see [`crate::import::Import`].
+    Import(crate::import::Import),
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
@@ -307,7 +312,12 @@ impl Scene {
             other => other,
         })?;
         if let Scene::OffLattice(s) = &mut scene {
-            if let InitialPacking::File(p) = &mut s.initial {
+            let p = match &mut s.initial {
+                InitialPacking::File(p) => Some(p),
+                InitialPacking::Import(i) => Some(&mut i.path),
+                _ => None,
+            };
+            if let Some(p) = p {
                 if p.is_relative() {
                     let base = path.parent().unwrap_or(Path::new("."));
                     *p = base.join(&*p);
@@ -317,8 +327,9 @@ impl Scene {
                 if let Ok(abs) = std::fs::canonicalize(&*p) {
                     *p = abs;
                 }
-                // Read and check the packing now, so that `crumble check` reports its errors.
-                s.given_discs()?;
+                // Read and check the packing now, so that `crumble check` reports its
+                // errors (and a width taken from the file's box is filled in).
+                s.resolve_packing()?;
             }
         }
         Ok(scene)
@@ -482,17 +493,26 @@ impl OffLatticeScene {
                 }
             }
         }
-        check_positive_finite("width", self.width)?;
+        // A width taken from an imported file's box is filled in when the file is read.
+        let width_from_file = matches!(&self.initial, InitialPacking::Import(i)
+            if i.width == crate::import::WidthFrom::FromBox && self.width == 0.0);
+        if !width_from_file {
+            check_positive_finite("width", self.width)?;
+        }
         check_positive_finite("mesh", self.mesh)?;
-        // The largest radius: of the listed discs when the scene lists them (a packing
-        // file's are checked when it is read, [`OffLatticeScene::given_discs`]).
+        // The largest radius: of the listed discs when the scene lists them; a packing
+        // file's own radii are checked when it is read ([`OffLatticeScene::given_discs`]),
+        // not against the scene's `radius` distribution.
         let rmax = match &self.initial {
             InitialPacking::Discs(list) if !list.is_empty() => {
-                list.iter().fold(0.0f64, |m, d| m.max(d.2))
+                Some(list.iter().fold(0.0f64, |m, d| m.max(d.2)))
             }
-            _ => self.radius.range().1,
+            InitialPacking::File(_) | InitialPacking::Import(_) => None,
+            _ => Some(self.radius.range().1),
         };
-        self.check_sizes(rmax)?;
+        if let Some(rmax) = rmax {
+            self.check_sizes(rmax)?;
+        }
         match &self.initial {
             InitialPacking::Sedimentation => match self.discs {
                 None => {
@@ -522,6 +542,7 @@ impl OffLatticeScene {
                 }
             }
             InitialPacking::File(_) => {}
+            InitialPacking::Import(i) => i.validate()?,
         }
         if self.max_pivot_steps == 0 {
             return Err(SceneError::field("max_pivot_steps", 0, ">= 1"));
@@ -536,22 +557,76 @@ impl OffLatticeScene {
         let discs = match &self.initial {
             InitialPacking::Sedimentation => return Ok(None),
             InitialPacking::Discs(list) => list.clone(),
-            InitialPacking::File(path) => crate::import::read_packing_file(path)?,
+            InitialPacking::File(_) | InitialPacking::Import(_) => {
+                return Ok(self.imported_packing()?.map(|l| l.discs))
+            }
         };
         check_listed_discs("initial", &discs, self.width)?;
         let rmax = discs.iter().fold(0.0f64, |m, d| m.max(d.2));
         self.check_sizes(rmax)?;
         crate::offlattice::overlaps::check_no_overlaps(&discs, self.width, rmax)?;
+        self.check_disc_count(discs.len())?;
+        Ok(Some(discs))
+    }
+
+    /// The import spec of a `File` or `Import` packing (None otherwise).
+    pub fn import_spec(&self) -> Option<crate::import::Import> {
+        match &self.initial {
+            InitialPacking::File(p) => Some(crate::import::Import::legacy_file(p)),
+            InitialPacking::Import(i) => Some(i.clone()),
+            _ => None,
+        }
+    }
+
+    /// A `File` or `Import` packing read, brought into the scene's frame and checked
+    /// (tolerated overlaps and floor contacts, sizes of its own radii against the mesh and
+    /// width, the number of discs), with what was applied; None for other packings.
+    pub fn imported_packing(&self) -> Result<Option<crate::import::Loaded>, SceneError> {
+        let Some(spec) = self.import_spec() else {
+            return Ok(None);
+        };
+        spec.validate()?;
+        let loaded = crate::import::frame::apply(&spec, spec.read()?, self.width)?;
+        let rmax = loaded.discs.iter().fold(0.0f64, |m, d| m.max(d.2));
+        let mut sized = self.clone();
+        sized.width = loaded.width;
+        sized.check_sizes(rmax).map_err(|e| match e {
+            SceneError::Field {
+                field,
+                value,
+                allowed,
+            } if field == "width" && loaded.width != self.width => SceneError::Field {
+                field: "width (from the file's box)".into(),
+                value,
+                allowed: format!("{allowed}; choose a mesh that divides it"),
+            },
+            other => other,
+        })?;
+        self.check_disc_count(loaded.discs.len())?;
+        Ok(Some(loaded))
+    }
+
+    /// Read a `File` or `Import` packing (as [`Self::imported_packing`]) and fill in the
+    /// width when it comes from the file's box.
+    pub fn resolve_packing(&mut self) -> Result<Option<crate::import::Loaded>, SceneError> {
+        let loaded = self.imported_packing()?;
+        if let Some(l) = &loaded {
+            self.width = l.width;
+        }
+        Ok(loaded)
+    }
+
+    fn check_disc_count(&self, len: usize) -> Result<(), SceneError> {
         if let Some(n) = self.discs {
-            if n != discs.len() {
+            if n != len {
                 return Err(SceneError::field(
                     "discs",
                     n,
-                    format!("the number of discs in the packing ({})", discs.len()),
+                    format!("the number of discs in the packing ({len})"),
                 ));
             }
         }
-        Ok(Some(discs))
+        Ok(())
     }
 
     /// The mesh and the width against the largest disc radius `rmax`.

@@ -14,8 +14,12 @@ fn pre_run_checks(path: &Path) -> Result<Scene, String> {
     let scene = Scene::load(path).map_err(|e| e.to_string())?;
     if let Scene::OffLattice(s) = &scene {
         if let Some(discs) = s.given_discs().map_err(|e| e.to_string())? {
-            let rmax = s.radius_range(&discs).1;
-            check_no_overlaps(&discs, s.width, rmax).map_err(|e| e.to_string())?;
+            // Imported packings (File, Import) may overlap up to their own tolerance,
+            // which `given_discs` checks; listed discs may not overlap at all.
+            if s.import_spec().is_none() {
+                let rmax = s.radius_range(&discs).1;
+                check_no_overlaps(&discs, s.width, rmax).map_err(|e| e.to_string())?;
+            }
         }
     }
     Ok(scene)

@@ -103,6 +103,15 @@ pub struct Simulation {
     /// The container of the next generation, kept empty between generations so that its
     /// cells' memory is reused.
     spare: Option<Deposit>,
+    /// The load report of an imported (`File` or `Import`) packing.
+    pub load_report: Option<crate::import::LoadReport>,
+    /// What the import applied, one line each (for the run directory's `scene.ron`).
+    pub import_notes: Vec<String>,
+    /// The packing is an imported one not cut yet: the next cut bonds every pair with a
+    /// gap below `bond_gap`. Later cuts bond pairs of one body (fragment of the last
+    /// cycle) with a gap below `bond_gap`, and other pairs below `CONTACT_TOL` only
+    /// (see [`Simulation::bonds`]).
+    pub imported_uncut: bool,
 }
 
 impl Simulation {
@@ -112,7 +121,13 @@ impl Simulation {
         progress: &mut Progress,
     ) -> Result<(Simulation, GenerationStats), SceneError> {
         let t0 = Instant::now();
-        let given = scene.given_discs()?;
+        let mut scene = scene.clone();
+        let imported = scene.resolve_packing()?;
+        let scene = &scene;
+        let given = match &imported {
+            Some(l) => Some(l.discs.clone()),
+            None => scene.given_discs()?,
+        };
         let rmax = scene.radius_range(given.as_deref().unwrap_or(&[])).1;
         let (deposit, rests) = packing::initial_packing(scene, given.as_deref(), rmax, progress)?;
         let n = deposit.len();
@@ -122,10 +137,19 @@ impl Simulation {
             body: (0..n as u32).collect(),
             deposit,
             rmax,
-            bond_gap: crate::tolerances::CONTACT_TOL,
+            bond_gap: imported
+                .as_ref()
+                .map_or(crate::tolerances::CONTACT_TOL, |l| {
+                    l.bond_gap.max(crate::tolerances::CONTACT_TOL)
+                }),
             settler: method_for(scene),
             spare: None,
+            load_report: imported.as_ref().map(crate::import::LoadReport::of),
+            import_notes: imported.map(|l| l.notes).unwrap_or_default(),
+            imported_uncut: false,
         };
+        let mut sim = sim;
+        sim.imported_uncut = sim.load_report.is_some();
         let stats = sim.stats(
             0,
             0,
@@ -178,7 +202,12 @@ impl Simulation {
         observe: &mut dyn FnMut(&Settled),
     ) -> (GenerationStats, BTreeMap<u64, u64>) {
         let t0 = Instant::now();
-        let cut = fragments::cut(&self.deposit, self.scene.mesh, self.bond_gap);
+        let cut = if self.bond_gap > crate::tolerances::CONTACT_TOL {
+            fragments::cut_with_bonds(&self.deposit, self.scene.mesh, self.bonds())
+        } else {
+            fragments::cut(&self.deposit, self.scene.mesh, self.bond_gap)
+        };
+        self.imported_uncut = false;
         let masses = analysis::mass_histogram(cut.fragments.iter().map(|f| f.len() as u64));
         let mut rng = Rng::new(self.scene.seed, g as u64);
         let mut next = self.spare.take().unwrap_or_else(|| {
@@ -214,6 +243,26 @@ impl Simulation {
             t0.elapsed().as_secs_f64(),
         );
         (stats, masses)
+    }
+
+    /// The bonds of the next cut when `bond_gap` exceeds `CONTACT_TOL` (an imported
+    /// packing): pairs with a gap below `bond_gap`, of which, after the first cut, only
+    /// those inside one body (a fragment of the last cycle) or with a gap below
+    /// `CONTACT_TOL`. A fragment is carried rigidly, so the gaps inside it are those the
+    /// file gave: the imported contacts stay bonded while the mesh leaves them in one
+    /// portion (overlapping pairs too: their gap is negative), and the settling, whose
+    /// contacts are exact to `CONTACT_TOL`, gets no bonds from pairs it merely left close.
+    pub fn bonds(&self) -> Vec<(u32, u32)> {
+        let mut pairs = self.deposit.touching_pairs(self.bond_gap);
+        if !self.imported_uncut {
+            let discs = self.deposit.discs();
+            pairs.retain(|&(j, k)| {
+                let (a, b) = (discs[j as usize], discs[k as usize]);
+                self.body[j as usize] == self.body[k as usize]
+                    || (a.x - b.x).hypot(a.y - b.y) - (a.r + b.r) < crate::tolerances::CONTACT_TOL
+            });
+        }
+        pairs
     }
 
     /// Picture of the packing, discs to scale, each fragment of the last cycle in its own
@@ -262,6 +311,23 @@ pub fn run(
     let mut progress = Progress::new("initial packing", n_hint as u64, "discs", quiet);
     let (mut sim, stats0) = Simulation::new(s, &mut progress)?;
     progress.finish();
+    if !sim.import_notes.is_empty() {
+        // What the import applied, as comments after the header of `scene.ron`.
+        let path = dir.file("scene.ron");
+        let text = std::fs::read_to_string(&path)?;
+        let split = text
+            .lines()
+            .take_while(|l| l.starts_with("//"))
+            .map(|l| l.len() + 1)
+            .sum::<usize>();
+        let mut out = text[..split].to_string();
+        out.push_str("// Packing import applied:\n");
+        for n in &sim.import_notes {
+            out.push_str(&format!("//   {n}\n"));
+        }
+        out.push_str(&text[split..]);
+        crate::output::write_atomic(&path, out.as_bytes())?;
+    }
     let sediment_rate = stats0.fragments as f64 / stats0.seconds.max(1e-12);
     let mut all = vec![stats0.clone()];
     record(&mut dir, &sim, &stats0, None)?;
@@ -307,6 +373,10 @@ pub fn run(
         } else { None },
         "peak_memory_bytes": crate::output::peak_rss_bytes(),
     });
+    let mut summary = summary;
+    if let Some(report) = &sim.load_report {
+        summary["load_report"] = serde_json::to_value(report)?;
+    }
     dir.write_summary(&summary)?;
     Ok(())
 }

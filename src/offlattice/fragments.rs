@@ -35,6 +35,13 @@ fn portion_of(d: &Disc, mesh: f64, ncol: usize) -> (usize, usize) {
 /// their gap is below `bond_gap` (overlaps included): [`CONTACT_TOL`](crate::tolerances::CONTACT_TOL) for packings the
 /// kinematic rule built, a method's or an imported packing's own tolerance otherwise.
 pub fn cut(deposit: &Deposit, mesh: f64, bond_gap: f64) -> Cut {
+    cut_with_bonds(deposit, mesh, deposit.touching_pairs(bond_gap))
+}
+
+/// [`cut`] with the bonded pairs given (disc indices of the deposit, pairs across the
+/// periodic boundary left out): for an imported packing, whose bonds depend on more than
+/// the gap (see `Simulation::bonds` in `cycles.rs`).
+pub fn cut_with_bonds(deposit: &Deposit, mesh: f64, bonds: Vec<(u32, u32)>) -> Cut {
     let discs = deposit.discs();
     let ncol = (deposit.width() / mesh).round() as usize;
     // Discs ordered by portion (bottom row first, left to right: a counting sort on the
@@ -101,7 +108,7 @@ pub fn cut(deposit: &Deposit, mesh: f64, bond_gap: f64) -> Cut {
         }
         a
     }
-    for (j, k) in deposit.touching_pairs(bond_gap) {
+    for (j, k) in bonds {
         if key[j as usize] != key[k as usize] {
             continue;
         }

@@ -51,3 +51,67 @@ fn worst_overlap(
     }
     (worst, pair)
 }
+
+/// Visit every pair of discs whose gap is below `gap_below`, periodic images included, as
+/// (later index, earlier index, gap) (gap < 0: an overlap): each disc against those before
+/// it, over the deposit grid.
+pub fn for_each_near_pair(
+    discs: &[(f64, f64, f64)],
+    width: f64,
+    rmax: f64,
+    gap_below: f64,
+    mut f: impl FnMut(usize, usize, f64),
+) {
+    let mut dep = Deposit::with_capacity(width, rmax, discs.len());
+    for (i, &(x, y, r)) in discs.iter().enumerate() {
+        dep.for_each_near(x, y, r + rmax + gap_below.max(0.0), |j, xj, d| {
+            let gap = ((xj - x).powi(2) + (d.y - y).powi(2)).sqrt() - (r + d.r);
+            if gap < gap_below {
+                f(i, j as usize, gap);
+            }
+        });
+        dep.insert(x, y, r);
+    }
+}
+
+/// Every pair overlapping by more than `min_overlap`: (later index, earlier index, overlap).
+pub fn overlapping_pairs(
+    discs: &[(f64, f64, f64)],
+    width: f64,
+    rmax: f64,
+    min_overlap: f64,
+) -> Vec<(usize, usize, f64)> {
+    let mut out = Vec::new();
+    for_each_near_pair(discs, width, rmax, -min_overlap, |i, j, gap| {
+        out.push((i, j, -gap))
+    });
+    out
+}
+
+/// Overlaps of a packing split by where they are: between discs of one body (fragment of
+/// the last cycle: inherited from an imported packing, carried rigidly) or of two bodies
+/// (made by the settling, which must never make any).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct BodyOverlaps {
+    /// Largest overlap between discs of different bodies (0 if none).
+    pub between: f64,
+    /// Largest overlap between discs of one body (0 if none).
+    pub within: f64,
+    /// Pairs of one body overlapping by more than the contact tolerance.
+    pub within_pairs: usize,
+}
+
+/// [`BodyOverlaps`] of `discs`, `body[i]` the body of disc i.
+pub fn overlaps_by_body(discs: &[Disc], body: &[u32], width: f64, rmax: f64) -> BodyOverlaps {
+    let list: Vec<(f64, f64, f64)> = discs.iter().map(|d| (d.x, d.y, d.r)).collect();
+    let mut out = BodyOverlaps::default();
+    for_each_near_pair(&list, width, rmax, 0.0, |i, j, gap| {
+        if body[i] == body[j] {
+            out.within = out.within.max(-gap);
+            out.within_pairs += (-gap > CONTACT_TOL) as usize;
+        } else {
+            out.between = out.between.max(-gap);
+        }
+    });
+    out
+}
