@@ -46,6 +46,10 @@ pub fn read(text: &str, path: &Path, timestep: Option<u64>) -> Result<Raw, Scene
     };
     while k < lines.len() {
         let line = lines[k].trim();
+        if line.starts_with('#') {
+            k += 1; // comments (LAMMPS writes none; a file made by hand may have them)
+            continue;
+        }
         let Some(item) = line.strip_prefix("ITEM:") else {
             if snaps.is_empty() && !line.is_empty() {
                 return Err(line_error(
