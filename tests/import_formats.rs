@@ -118,7 +118,10 @@ fn lammps_dump_timestep_chosen_scaled_coordinates_and_diameters() {
     let mut s = spec(p.clone());
     s.format = Some(Format::LammpsDump { timestep: Some(0) });
     s.scale = Scale::Factor(2000.0);
-    let l = scene_with(s, 40.0, 10.0).imported_packing().unwrap().unwrap();
+    let l = scene_with(s, 40.0, 10.0)
+        .imported_packing()
+        .unwrap()
+        .unwrap();
     close(&l.discs, &[(2.0, 20.0, 1.0), (6.0, 20.0, 1.0)], 1e-9);
     // Scaled coordinates (xs = x / 0.02, ys = (y + 0.001) / 0.051) and diameters.
     let scaled = "\
@@ -138,7 +141,10 @@ ITEM: ATOMS id type xs ys diameter
     let mut s = spec(p2);
     s.scale = Scale::Factor(2000.0);
     s.floor = Floor::FromBox;
-    let l = scene_with(s, 40.0, 10.0).imported_packing().unwrap().unwrap();
+    let l = scene_with(s, 40.0, 10.0)
+        .imported_packing()
+        .unwrap()
+        .unwrap();
     // x = 0.001 m and 0.0195 m -> 2 and 39 radii; y = 0.001 m above the wall -> 2... minus
     // nothing: ys * 0.051 = 0.002 m above ylo -> 4 radii; r = 0.0005 m -> 1.
     close(&l.discs, &[(2.0, 4.0, 1.0), (39.0, 4.0, 1.0)], 1e-9);
@@ -148,15 +154,28 @@ ITEM: ATOMS id type xs ys diameter
 
 #[test]
 fn headerless_csv_and_csv_with_a_header_of_diameters_in_another_order() {
-    let (_d, p) = file("a.csv", "# a comment\n1.0, 1.0, 1.0\n3,1,1\n\n2.0,2.7320508075688772,1e0\n");
-    let l = scene_with(spec(p), 20.0, 10.0).imported_packing().unwrap().unwrap();
+    let (_d, p) = file(
+        "a.csv",
+        "# a comment\n1.0, 1.0, 1.0\n3,1,1\n\n2.0,2.7320508075688772,1e0\n",
+    );
+    let l = scene_with(spec(p), 20.0, 10.0)
+        .imported_packing()
+        .unwrap()
+        .unwrap();
     close(
         &l.discs,
-        &[(1.0, 1.0, 1.0), (3.0, 1.0, 1.0), (2.0, 2.7320508075688772, 1.0)],
+        &[
+            (1.0, 1.0, 1.0),
+            (3.0, 1.0, 1.0),
+            (2.0, 2.7320508075688772, 1.0),
+        ],
         0.0,
     );
     let (_d, p) = file("b.csv", "d,x,y\n2,1,1\n2.0,3,1\n");
-    let l = scene_with(spec(p), 20.0, 10.0).imported_packing().unwrap().unwrap();
+    let l = scene_with(spec(p), 20.0, 10.0)
+        .imported_packing()
+        .unwrap()
+        .unwrap();
     close(&l.discs, &[(1.0, 1.0, 1.0), (3.0, 1.0, 1.0)], 0.0);
     assert!(l.source.contains("diameters halved"), "{}", l.source);
 }
@@ -177,14 +196,21 @@ fn rounded_coordinates_load_as_contacts() {
         text.push_str(&format!("{x:.11e},{y:.11e},{r:.11e}\n"));
     }
     let (_d, p) = file("rounded.csv", &text);
-    let l = scene_with(spec(p), 20.0, 10.0).imported_packing().unwrap().unwrap();
+    let l = scene_with(spec(p), 20.0, 10.0)
+        .imported_packing()
+        .unwrap()
+        .unwrap();
     close(&l.discs, &rows, 1e-9);
     let report = crumble::import::LoadReport::of(&l);
     assert_eq!(report.contacts, 3, "{report}");
     assert_eq!(report.coordination_number, 2.0);
     assert_eq!(report.discs_without_contact, 0);
     // 12 digits at 3e2: rounding 5e-10 a number, ~3e-9 on a gap.
-    assert!(report.rounding > 1e-9 && report.rounding < 1e-8, "{}", report.rounding);
+    assert!(
+        report.rounding > 1e-9 && report.rounding < 1e-8,
+        "{}",
+        report.rounding
+    );
 }
 
 #[test]
@@ -194,7 +220,10 @@ fn metres_with_a_factor_and_the_floor_at_the_lowest_point() {
     let mut s = spec(p);
     s.scale = Scale::Factor(1000.0);
     s.floor = Floor::Lowest;
-    let l = scene_with(s, 20.0, 10.0).imported_packing().unwrap().unwrap();
+    let l = scene_with(s, 20.0, 10.0)
+        .imported_packing()
+        .unwrap()
+        .unwrap();
     close(&l.discs, &[(5.0, 1.0, 1.0), (7.0, 1.0, 1.0)], 1e-9);
     assert!((l.floor_at - 0.5).abs() < 1e-15);
 }
@@ -213,7 +242,10 @@ fn yade_columns_with_z_vertical_and_x_wrapped() {
         size: Size::Radius(4),
         skip_lines: 0,
     });
-    let l = scene_with(s, 20.0, 10.0).imported_packing().unwrap().unwrap();
+    let l = scene_with(s, 20.0, 10.0)
+        .imported_packing()
+        .unwrap()
+        .unwrap();
     close(&l.discs, &[(19.0, 1.0, 1.0), (2.0, 1.0, 1.0)], 0.0);
     assert_eq!(l.wrapped, 1);
     // Disc 0 (at 19) and 1 (at 2) are 3 apart through the boundary: no contact.
@@ -227,7 +259,10 @@ fn yade_columns_with_z_vertical_and_x_wrapped() {
         size: Size::Diameter(3),
         skip_lines: 1,
     });
-    let l = scene_with(s, 20.0, 10.0).imported_packing().unwrap().unwrap();
+    let l = scene_with(s, 20.0, 10.0)
+        .imported_packing()
+        .unwrap()
+        .unwrap();
     close(&l.discs, &[(1.0, 2.0, 1.0)], 0.0);
 }
 
@@ -248,7 +283,9 @@ fn legacy_file_is_an_import_in_mean_radii_with_only_rounding_tolerated() {
     std::fs::write(&p, "1,1,1\n2.99999,1,1\n").unwrap();
     let e = s.given_discs().unwrap_err().to_string();
     assert!(
-        e.contains("initial[1]") && e.contains("overlaps initial[0] by") && e.contains("overlap_tolerance (0.000001)"),
+        e.contains("initial[1]")
+            && e.contains("overlaps initial[0] by")
+            && e.contains("overlap_tolerance (0.000001)"),
         "{e}"
     );
 }

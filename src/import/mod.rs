@@ -293,13 +293,14 @@ impl Import {
 
     /// Read the file into a [`Raw`] packing.
     pub fn read(&self) -> Result<Raw, SceneError> {
+        let format = self.format()?;
         let text = std::fs::read_to_string(&self.path).map_err(|e| {
             SceneError::File(format!(
                 "cannot read packing file {}: {e}",
                 self.path.display()
             ))
         })?;
-        let raw = match self.format()? {
+        let raw = match format {
             Format::Csv => csv::read(&text, &self.path)?,
             Format::LammpsDump { timestep } => lammps::read(&text, &self.path, timestep)?,
             Format::Columns {
