@@ -598,7 +598,10 @@ impl OffLatticeScene {
             } if field == "width" && loaded.width != self.width => SceneError::Field {
                 field: "width (from the file's box)".into(),
                 value,
-                allowed: format!("{allowed}; choose a mesh that divides it"),
+                allowed: {
+                    let k = (loaded.width / self.mesh).round().max(1.0);
+                    format!("{allowed}; choose a mesh that divides it, e.g. mesh: {} ({k} cells), or a scale that makes the box a round number", loaded.width / k)
+                },
             },
             other => other,
         })?;

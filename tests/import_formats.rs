@@ -167,7 +167,7 @@ fn headerless_csv_and_csv_with_a_header_of_diameters_in_another_order() {
         &[
             (1.0, 1.0, 1.0),
             (3.0, 1.0, 1.0),
-            (2.0, 2.7320508075688772, 1.0),
+            (2.0, 2.732_050_807_568_877, 1.0),
         ],
         0.0,
     );

@@ -10,7 +10,7 @@ mod common;
 
 use crumble::offlattice::cycles::Simulation;
 use crumble::output::Progress;
-use crumble::scene::{InitialPacking, OffLatticeScene, Scene};
+use crumble::scene::{OffLatticeScene, Scene};
 use crumble::tolerances::CONTACT_TOL;
 
 fn scene(rows: &[(f64, f64, f64)], tol: f64, gap: f64) -> (tempfile::TempDir, OffLatticeScene) {

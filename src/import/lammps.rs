@@ -109,7 +109,7 @@ pub fn read(text: &str, path: &Path, timestep: Option<u64>) -> Result<Raw, Scene
                     .split_whitespace()
                     .filter_map(|s| s.parse().ok())
                     .collect();
-                if v.len() < 2 || !(v[1] > v[0]) {
+                if v.len() < 2 || v[1].partial_cmp(&v[0]) != Some(std::cmp::Ordering::Greater) {
                     return Err(line_error(
                         path,
                         k + 2 + d,

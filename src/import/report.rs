@@ -229,16 +229,27 @@ impl fmt::Display for LoadReport {
         let first = self.gap_histogram.iter().position(|b| b.pairs > 0);
         let last = self.gap_histogram.iter().rposition(|b| b.pairs > 0);
         if let (Some(a), Some(b)) = (first, last) {
-            for bin in &self.gap_histogram[a..=b] {
-                let bar = "#".repeat(
-                    ((bin.pairs as f64).log2().max(0.0) as usize + (bin.pairs > 0) as usize)
-                        .min(40),
-                );
-                writeln!(
-                    f,
-                    "    [{:>9.0e}, {:>9.0e})  {:>8}  {bar}",
-                    bin.lo, bin.hi, bin.pairs
-                )?;
+            let bins = &self.gap_histogram[a..=b];
+            let mut k = 0;
+            while k < bins.len() {
+                // A run of three or more empty bins is one line.
+                let run = bins[k..].iter().take_while(|b| b.pairs == 0).count();
+                if run >= 3 {
+                    let (lo, hi) = (bins[k].lo, bins[k + run - 1].hi);
+                    writeln!(f, "    [{lo:>9.0e}, {hi:>9.0e})  {:>8}", 0)?;
+                    k += run;
+                    continue;
+                }
+                let bin = &bins[k];
+                // Bar: 1 + log2 of the count, so that counts from 1 to 10^5 all show.
+                let bar = if bin.pairs > 0 {
+                    "#".repeat(1 + (bin.pairs as f64).log2() as usize)
+                } else {
+                    String::new()
+                };
+                let (lo, hi, n) = (bin.lo, bin.hi, bin.pairs);
+                writeln!(f, "    [{lo:>9.0e}, {hi:>9.0e})  {n:>8}  {bar}")?;
+                k += 1;
             }
         } else {
             writeln!(f, "    (no pair within {NEAR_CONTACT})")?;
