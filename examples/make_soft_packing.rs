@@ -239,7 +239,12 @@ fn rounded_csv() -> String {
     let scene: OffLatticeScene = scene;
     let mut progress = Progress::new("sedimentation", 0, "discs", true);
     let (sim, _) = Simulation::new(&scene, &mut progress).unwrap();
-    let mut out = String::from("x,y,r\n");
+    let mut out = String::from(
+        "# Written by crumble's examples/make_soft_packing.rs (rounded-csv): crumble's own\n\
+         # sedimentation of 3000 discs (radii Gaussian, mean 1, 10 % sd; seed 12, width 30),\n\
+         # printed with 12 significant digits ({:.11e}) as another program would.\n\
+         x,y,r\n",
+    );
     for d in sim.deposit.discs() {
         writeln!(out, "{:.11e},{:.11e},{:.11e}", d.x, d.y, d.r).unwrap();
     }
