@@ -72,6 +72,15 @@ pub enum Settling {
     /// crumble's closed-form contact solvers (`src/offlattice/settling.rs`).
     #[default]
     Kinematic,
+    /// The same rule with parry2d-f64 doing the geometry: the fragment a `Compound` of
+    /// balls, the fall by parry's linear shape cast against the deposit (a composite shape
+    /// over a `Bvh` of the deposit), contacts by parry's contact queries; the pivot turn in
+    /// closed form (`src/offlattice/kinematic_parry.rs`).
+    KinematicParry,
+    /// As `KinematicParry`, but the pivot turn's first contact found by parry's rotational
+    /// cast (`cast_shapes_nonlinear` about the pivot) instead of the closed form: it misses
+    /// contacts (measured in `results/kinematic_parry.md`); kept to show where it fails.
+    KinematicParryNonlinearPivot,
 }
 
 fn default_max_pivot_steps() -> u32 {

@@ -39,6 +39,7 @@ pub const GENERATION_COLUMNS: &[&str] = &[
     "pivots",
     "own_disc_pivots",
     "seconds",
+    "violations",
 ];
 
 /// One generation's figures.
@@ -75,6 +76,7 @@ impl GenerationStats {
             self.rests.pivots.to_string(),
             self.rests.own_disc_pivots.to_string(),
             format!("{:.3}", self.seconds),
+            self.rests.violations.to_string(),
         ]
     }
 }
@@ -301,6 +303,7 @@ pub fn run(
         "jammed_total": all.iter().map(|a| a.rests.jammed).sum::<u64>(),
         "jammed_hooked_total": all.iter().map(|a| a.rests.jammed_hooked).sum::<u64>(),
         "hanging_total": all.iter().map(|a| a.rests.hanging).sum::<u64>(),
+        "violations_total": all.iter().map(|a| a.rests.violations).sum::<u64>(),
         "seconds_total": t_run.elapsed().as_secs_f64(),
         "microseconds_per_disc_per_generation": if s.generations > 0 {
             Some(all[1..].iter().map(|a| a.seconds).sum::<f64>() * 1e6 / (last.discs as f64 * s.generations as f64))

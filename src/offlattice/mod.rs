@@ -7,6 +7,7 @@
 //! - [`settling`]: a fragment falls as a rigid body to its first contact, then rolls until
 //!   its centre of mass lies between two contacts; the closed-form contact solvers are in
 //!   [`contact`], one file per geometric question, over the [`deposit`] and its grid;
+//! - [`kinematic_parry`]: the same rule with parry2d-f64 doing the fall and the contacts;
 //! - [`cycles`]: the fragmentation–reagglomeration cycles and the run directory;
 //! - [`analysis`]: heights, bulk solid fraction, fragment masses; [`picture`]: Fig. 1.
 //!
@@ -19,6 +20,7 @@ pub mod contact;
 pub mod cycles;
 pub mod deposit;
 pub mod fragments;
+pub mod kinematic_parry;
 pub mod overlaps;
 pub mod packing;
 pub mod picture;

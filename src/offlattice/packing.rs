@@ -18,6 +18,10 @@ pub struct RestCounts {
     pub pivots: u64,
     pub own_disc_pivots: u64,
     pub jammed_hooked: u64,
+    /// Outcome violations the method found in its own results ([`Steps::violations`]).
+    ///
+    /// [`Steps::violations`]: crate::offlattice::settling::Steps::violations
+    pub violations: u64,
 }
 
 impl RestCounts {
@@ -31,6 +35,7 @@ impl RestCounts {
         self.pivots += steps.pivots as u64;
         self.own_disc_pivots += steps.own_disc_pivots as u64;
         self.jammed_hooked += steps.hooked as u64;
+        self.violations += steps.violations as u64;
     }
 }
 

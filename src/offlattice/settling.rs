@@ -115,6 +115,10 @@ pub struct Steps {
     /// Jammed with at least one contact that does not support it (a deposited disc
     /// touched from the side or from above: the fragment is hooked in place).
     pub hooked: bool,
+    /// The method's own check of its outcome: contacts of the settled fragment that overlap
+    /// a deposited disc, or reach below the floor, by more than the method's tolerance
+    /// ([`count_violations`]). Counted, never hidden.
+    pub violations: u32,
 }
 
 /// Where a fragment is released (step 1): its COM at x, its body turned by `angle`; it is
@@ -153,6 +157,18 @@ pub fn method_for(scene: &crate::scene::OffLatticeScene) -> Box<dyn SettlingMeth
         crate::scene::Settling::Kinematic => {
             Box::new(Settler::new(scene.max_pivot_steps).with_own_disc_pivot(scene.own_disc_pivot))
         }
+        crate::scene::Settling::KinematicParry => Box::new(
+            crate::offlattice::kinematic_parry::KinematicParry::new(
+                Settler::new(scene.max_pivot_steps).with_own_disc_pivot(scene.own_disc_pivot),
+                false,
+            ),
+        ),
+        crate::scene::Settling::KinematicParryNonlinearPivot => Box::new(
+            crate::offlattice::kinematic_parry::KinematicParry::new(
+                Settler::new(scene.max_pivot_steps).with_own_disc_pivot(scene.own_disc_pivot),
+                true,
+            ),
+        ),
     }
 }
 
@@ -190,7 +206,8 @@ impl SettlingMethod for Settler {
     /// The closed-form kinematic rule (steps 1–6 above).
     fn settle(&mut self, frag: &Fragment, release: Release, deposit: &Deposit) -> Outcome {
         let mut pose = release_pose(frag, release, deposit);
-        let (rest, steps) = self.settle_from(frag, &mut pose, deposit);
+        let (rest, mut steps) = self.settle_from(frag, &mut pose, deposit);
+        steps.violations = count_violations(&self.world, deposit, CONTACT_TOL);
         Outcome { pose, rest, steps }
     }
 
@@ -250,9 +267,23 @@ impl Settler {
         );
     }
 
-    /// Steps 2–4 from `pose` (the fragment clear of the deposit, or resting on it).
+    /// Steps 2–4 from `pose` (the fragment clear of the deposit, or resting on it), with
+    /// crumble's closed-form geometry.
     pub fn settle_from(
         &mut self,
+        frag: &Fragment,
+        pose: &mut Pose,
+        deposit: &Deposit,
+    ) -> (Rest, Steps) {
+        self.settle_with(&mut ClosedForm, frag, pose, deposit)
+    }
+
+    /// Steps 2–4 from `pose`, the fall, the contacts and the pivot turn's first contact
+    /// answered by `geo` (the rule itself, and the turn's limits, are the same for every
+    /// geometry).
+    pub fn settle_with<G: RuleGeometry>(
+        &mut self,
+        geo: &mut G,
         frag: &Fragment,
         pose: &mut Pose,
         deposit: &Deposit,
@@ -261,13 +292,11 @@ impl Settler {
         'fall: loop {
             // Step 2: fall.
             self.place(frag, pose);
-            let t = self.world.iter().fold(f64::INFINITY, |best, &(x, y, r)| {
-                deposit.fall_distance_within(x, y, r, best)
-            });
+            let t = geo.fall(pose, &self.world, deposit);
             pose.y -= t;
             loop {
                 self.place(frag, pose);
-                find_contacts(&self.world, deposit, &mut self.contacts);
+                geo.contacts(pose, &self.world, deposit, &mut self.contacts);
                 if self.contacts.is_empty() {
                     // Only after a roll-off whose fall found nothing below within rounding;
                     // the fall distance is then positive, fall again.
@@ -315,7 +344,7 @@ impl Settler {
                         if own && !on_floor && !(self.own_disc_pivot && wedged) {
                             break;
                         }
-                        match self.turn(pose, &c, own, side, deposit) {
+                        match self.turn(geo, pose, &c, own, side, deposit) {
                             Turn::Blocked if own => break,
                             Turn::Blocked => continue,
                             other => {
@@ -333,7 +362,7 @@ impl Settler {
                     }
                     Some(Turn::Hanging) => {
                         self.place(frag, pose);
-                        find_contacts(&self.world, deposit, &mut self.contacts);
+                        geo.contacts(pose, &self.world, deposit, &mut self.contacts);
                         let rest = if is_stable(&self.contacts, pose.x) {
                             Rest::Stable
                         } else {
@@ -354,8 +383,9 @@ impl Settler {
     /// contact), the centre of the fragment's own disc; the sense is the one that lowers
     /// the COM about the pivot (clockwise when the COM is right of it; `side`, +1 when the
     /// COM is right of every contact, decides when it is straight above).
-    fn turn(
+    fn turn<G: RuleGeometry>(
         &mut self,
+        geo: &mut G,
         pose: &mut Pose,
         c: &Contact,
         own: bool,
@@ -418,63 +448,9 @@ impl Settler {
             }
         }
         let limit = phi_bottom.min(phi_roll).min(phi_stable);
-        let rmax = deposit.rmax();
-        let mut dmax = 0.0f64;
-        let mut phi_hit = f64::INFINITY;
-        for &(x, y, r) in &self.world {
-            let u = (x - px, y - py);
-            dmax = dmax.max((u.0 * u.0 + u.1 * u.1).sqrt());
-            if let Some(phi) = pivot_disc_floor(u, py, r, sense) {
-                phi_hit = phi_hit.min(phi);
-            }
-        }
+        let phi_hit = geo.pivot_contact(&self.world, (px, py), sense, limit, deposit);
         if phi_hit == 0.0 {
             return Turn::Blocked;
-        }
-        let window = (PIVOT_WINDOW_ARC / dmax.max(1e-300)).min(1.0);
-        let mut a = 0.0f64;
-        let mut rot_a = (0.0, 1.0);
-        loop {
-            let b = (a + window).min(limit);
-            let rot_b = (sense * b).sin_cos();
-            for &(x, y, r) in &self.world {
-                let u = (x - px, y - py);
-                let du = (u.0 * u.0 + u.1 * u.1).sqrt();
-                if du == 0.0 {
-                    continue; // the disc on the pivot does not move
-                }
-                let ua = rotate(u, rot_a);
-                let ub = rotate(u, rot_b);
-                let (lo, hi) = arc_bounds(ua, ub, du, sense);
-                let m = r + rmax + CONTACT_TOL;
-                deposit.for_each_in_box(
-                    px + lo.0 - m,
-                    px + hi.0 + m,
-                    py + lo.1 - m,
-                    py + hi.1 + m,
-                    |_, xj, d| {
-                        let v = (xj - px, d.y - py);
-                        let dd = (v.0 * v.0 + v.1 * v.1).sqrt();
-                        let rr = r + d.r;
-                        if dd == 0.0 || !can_meet_within(ua, ub, v, du, dd, rr, sense) {
-                            return; // the pivot disc itself, or out of reach in this window
-                        }
-                        if let Some(phi) = pivot_disc_disc(u, v, rr, sense) {
-                            if phi < phi_hit {
-                                phi_hit = phi;
-                            }
-                        }
-                    },
-                );
-                if phi_hit == 0.0 {
-                    return Turn::Blocked;
-                }
-            }
-            if phi_hit <= b || b >= limit {
-                break;
-            }
-            a = b;
-            rot_a = rot_b;
         }
         let phi = phi_hit.min(limit);
         // Rotate the pose rigidly about the pivot.
@@ -490,6 +466,141 @@ impl Settler {
             Turn::Hanging
         }
     }
+}
+
+/// The geometric questions of the rule that a settling method may answer its own way: the
+/// fall, the contacts, and the first contact of a pivot turn. The rule itself (rule 3, the
+/// choice of pivot, the turn's sense and limits, roll-off, hanging, the own-disc pivot,
+/// jamming, the cap) is [`Settler::settle_with`], the same for every geometry.
+pub trait RuleGeometry {
+    /// How far the fragment (pose `pose`, discs at `world`) falls straight down before it
+    /// touches the deposit or the floor.
+    fn fall(&mut self, pose: &Pose, world: &[(f64, f64, f64)], deposit: &Deposit) -> f64;
+    /// Every contact (gap below [`CONTACT_TOL`]) of the discs `world` with the deposit and
+    /// the floor, into `out`.
+    fn contacts(
+        &mut self,
+        pose: &Pose,
+        world: &[(f64, f64, f64)],
+        deposit: &Deposit,
+        out: &mut Vec<Contact>,
+    );
+    /// First turning angle in [0, `limit`] at which the discs `world`, turning rigidly about
+    /// `pivot` in `sense`, touch the deposit or the floor (0: blocked at once; above `limit`
+    /// or infinite: nothing within the turn). Default: the closed-form [`pivot_sweep`].
+    #[inline]
+    fn pivot_contact(
+        &mut self,
+        world: &[(f64, f64, f64)],
+        pivot: (f64, f64),
+        sense: f64,
+        limit: f64,
+        deposit: &Deposit,
+    ) -> f64 {
+        pivot_sweep(world, pivot, sense, limit, deposit)
+    }
+}
+
+/// crumble's closed-form geometry: [`Deposit::fall_distance_within`], [`find_contacts`],
+/// [`pivot_sweep`].
+pub struct ClosedForm;
+
+impl RuleGeometry for ClosedForm {
+    #[inline]
+    fn fall(&mut self, _pose: &Pose, world: &[(f64, f64, f64)], deposit: &Deposit) -> f64 {
+        world.iter().fold(f64::INFINITY, |best, &(x, y, r)| {
+            deposit.fall_distance_within(x, y, r, best)
+        })
+    }
+
+    #[inline]
+    fn contacts(
+        &mut self,
+        _pose: &Pose,
+        world: &[(f64, f64, f64)],
+        deposit: &Deposit,
+        out: &mut Vec<Contact>,
+    ) {
+        find_contacts(world, deposit, out)
+    }
+}
+
+/// The first contact of a pivot turn (case 4a), in closed form: the discs `world` turn
+/// rigidly about `pivot` in `sense` (+1 counter-clockwise); returns the first turning angle
+/// at which one of them touches the floor or a deposited disc, 0 if a contact is pressed at
+/// once, or a value above `limit` (possibly infinite) if nothing is met within `limit`.
+///
+/// The sweep is searched in windows of turning angle [a, b], each moving the farthest disc
+/// by about [`PIVOT_WINDOW_ARC`]: for each fragment disc, only deposited discs near the arc
+/// it sweeps in the window are solved ([`pivot_disc_disc`], with an exact bound deciding
+/// which pairs can meet), and the first window with a contact holds the first contact.
+/// Public so that tests can compare it with a brute-force march.
+pub fn pivot_sweep(
+    world: &[(f64, f64, f64)],
+    (px, py): (f64, f64),
+    sense: f64,
+    limit: f64,
+    deposit: &Deposit,
+) -> f64 {
+    let rmax = deposit.rmax();
+    let mut dmax = 0.0f64;
+    let mut phi_hit = f64::INFINITY;
+    for &(x, y, r) in world {
+        let u = (x - px, y - py);
+        dmax = dmax.max((u.0 * u.0 + u.1 * u.1).sqrt());
+        if let Some(phi) = pivot_disc_floor(u, py, r, sense) {
+            phi_hit = phi_hit.min(phi);
+        }
+    }
+    if phi_hit == 0.0 {
+        return 0.0;
+    }
+    let window = (PIVOT_WINDOW_ARC / dmax.max(1e-300)).min(1.0);
+    let mut a = 0.0f64;
+    let mut rot_a = (0.0, 1.0);
+    loop {
+        let b = (a + window).min(limit);
+        let rot_b = (sense * b).sin_cos();
+        for &(x, y, r) in world {
+            let u = (x - px, y - py);
+            let du = (u.0 * u.0 + u.1 * u.1).sqrt();
+            if du == 0.0 {
+                continue; // the disc on the pivot does not move
+            }
+            let ua = rotate(u, rot_a);
+            let ub = rotate(u, rot_b);
+            let (lo, hi) = arc_bounds(ua, ub, du, sense);
+            let m = r + rmax + CONTACT_TOL;
+            deposit.for_each_in_box(
+                px + lo.0 - m,
+                px + hi.0 + m,
+                py + lo.1 - m,
+                py + hi.1 + m,
+                |_, xj, d| {
+                    let v = (xj - px, d.y - py);
+                    let dd = (v.0 * v.0 + v.1 * v.1).sqrt();
+                    let rr = r + d.r;
+                    if dd == 0.0 || !can_meet_within(ua, ub, v, du, dd, rr, sense) {
+                        return; // the pivot disc itself, or out of reach in this window
+                    }
+                    if let Some(phi) = pivot_disc_disc(u, v, rr, sense) {
+                        if phi < phi_hit {
+                            phi_hit = phi;
+                        }
+                    }
+                },
+            );
+            if phi_hit == 0.0 {
+                return 0.0;
+            }
+        }
+        if phi_hit <= b || b >= limit {
+            break;
+        }
+        a = b;
+        rot_a = rot_b;
+    }
+    phi_hit
 }
 
 /// Arc length (in mean radii) that the farthest disc of a pivoting fragment sweeps per
@@ -602,4 +713,24 @@ pub fn is_stable(contacts: &[Contact], com_x: f64) -> bool {
 /// disc does when its centre is below the centre of the fragment's disc touching it.
 fn supports(c: &Contact, world: &[(f64, f64, f64)]) -> bool {
     c.with.is_none_or(|(_, _, py)| world[c.disc].1 > py)
+}
+
+/// The method's own check of a settled fragment (discs `world`, x unwrapped) against the
+/// deposit it settled on: the number of (fragment disc, deposited disc) pairs that overlap
+/// by more than `tol`, plus the fragment discs that reach below the floor by more than
+/// `tol`. Zero for a correct outcome.
+pub fn count_violations(world: &[(f64, f64, f64)], deposit: &Deposit, tol: f64) -> u32 {
+    let mut n = 0;
+    for &(x, y, r) in world {
+        if y - r < -tol {
+            n += 1;
+        }
+        deposit.for_each_near(x, y, r + deposit.rmax(), |_, xj, d| {
+            let (dx, dy) = (xj - x, d.y - y);
+            if (dx * dx + dy * dy).sqrt() < r + d.r - tol {
+                n += 1;
+            }
+        });
+    }
+    n
 }
