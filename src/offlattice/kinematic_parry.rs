@@ -302,8 +302,9 @@ impl ParryGeometry {
                     sense,
                 )
             };
-            if let Some(h) = cast_shapes_nonlinear(&motion(0.0), &ball, &still, &floor, 0.0, end, false)
-                .expect("ball-halfspace nonlinear cast is supported")
+            if let Some(h) =
+                cast_shapes_nonlinear(&motion(0.0), &ball, &still, &floor, 0.0, end, false)
+                    .expect("ball-halfspace nonlinear cast is supported")
             {
                 best = best.min(h.time_of_impact);
             }
@@ -349,9 +350,11 @@ impl RuleGeometry for ParryGeometry {
         if deposit.is_empty() {
             return best;
         }
-        let (xlo, xhi) = world.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), d| {
-            (a.min(d.0 - d.2), b.max(d.0 + d.2))
-        });
+        let (xlo, xhi) = world
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), d| {
+                (a.min(d.0 - d.2), b.max(d.0 + d.2))
+            });
         let shape = self.bvh.shape(deposit);
         for s in image_shifts(xlo, xhi, deposit.rmax(), deposit.width()) {
             let at = PPose::new(Vector::new(pose.x - s, pose.y), pose.angle);
@@ -389,16 +392,15 @@ impl RuleGeometry for ParryGeometry {
             }
             let m = r + CONTACT_TOL;
             for s in image_shifts(x - m, x + m, deposit.rmax(), deposit.width()) {
-                let query_box = Aabb::new(
-                    Vector::new(x - s - m, y - m),
-                    Vector::new(x - s + m, y + m),
-                );
+                let query_box =
+                    Aabb::new(Vector::new(x - s - m, y - m), Vector::new(x - s + m, y + m));
                 for j in self.bvh.bvh.intersect_aabb(&query_box) {
                     let d = discs[j as usize];
                     let (xj, yj) = (d.x + s, d.y);
                     let other = PPose::translation(xj, yj);
-                    if let Some(c) = query::contact(&at, &ball, &other, &Ball::new(d.r), CONTACT_TOL)
-                        .expect("ball-ball contact is supported")
+                    if let Some(c) =
+                        query::contact(&at, &ball, &other, &Ball::new(d.r), CONTACT_TOL)
+                            .expect("ball-ball contact is supported")
                     {
                         if c.dist < CONTACT_TOL {
                             out.push(Contact {

@@ -157,18 +157,18 @@ pub fn method_for(scene: &crate::scene::OffLatticeScene) -> Box<dyn SettlingMeth
         crate::scene::Settling::Kinematic => {
             Box::new(Settler::new(scene.max_pivot_steps).with_own_disc_pivot(scene.own_disc_pivot))
         }
-        crate::scene::Settling::KinematicParry => Box::new(
-            crate::offlattice::kinematic_parry::KinematicParry::new(
+        crate::scene::Settling::KinematicParry => {
+            Box::new(crate::offlattice::kinematic_parry::KinematicParry::new(
                 Settler::new(scene.max_pivot_steps).with_own_disc_pivot(scene.own_disc_pivot),
                 false,
-            ),
-        ),
-        crate::scene::Settling::KinematicParryNonlinearPivot => Box::new(
-            crate::offlattice::kinematic_parry::KinematicParry::new(
+            ))
+        }
+        crate::scene::Settling::KinematicParryNonlinearPivot => {
+            Box::new(crate::offlattice::kinematic_parry::KinematicParry::new(
                 Settler::new(scene.max_pivot_steps).with_own_disc_pivot(scene.own_disc_pivot),
                 true,
-            ),
-        ),
+            ))
+        }
     }
 }
 

@@ -23,6 +23,25 @@ pub fn pivot_disc_disc(u: (f64, f64), v: (f64, f64), rr: f64, sense: f64) -> Opt
     if d == 0.0 || dd == 0.0 {
         return None; // disc i on the pivot does not move; disc j on the pivot is the pivot
     }
+    let dx = u.0 - v.0;
+    let dy = u.1 - v.1;
+    let dist = (dx * dx + dy * dy).sqrt();
+    let touching = (dist - rr).abs() < CONTACT_TOL;
+    if touching {
+        // κ = ±1 within the tolerance: the pair touches on the line through the pivot
+        // (tests/issue_7_collinear_touching_pair_creeps_to_the_cap.rs). There the roots
+        // ±acos κ are ill-conditioned (κ = 1 − 1e-16 gives ±1e-8) and the sign of the
+        // cross product below is rounding, so decide from the distances instead.
+        if (d - dd).abs() > rr - CONTACT_TOL {
+            // Closest approach |d − D| now: any turn separates the pair, and it never
+            // comes closer than the tolerance (its next meeting is a full turn away).
+            return None;
+        }
+        if d + dd < rr + CONTACT_TOL {
+            // Farthest apart now: any turn presses the pair together.
+            return Some(0.0);
+        }
+    }
     let kappa = (d2 + dd2 - rr * rr) / (2.0 * d * dd);
     if !(-1.0..=1.0).contains(&kappa) {
         return None;
@@ -32,10 +51,6 @@ pub fn pivot_disc_disc(u: (f64, f64), v: (f64, f64), rr: f64, sense: f64) -> Opt
     let theta0 = (v.0 * u.1 - v.1 * u.0).atan2(v.0 * u.0 + v.1 * u.1);
     let phi_plus = angle_to(theta0, theta_c, sense);
     let phi_minus = angle_to(theta0, -theta_c, sense);
-    let dx = u.0 - v.0;
-    let dy = u.1 - v.1;
-    let dist = (dx * dx + dy * dy).sqrt();
-    let touching = (dist - rr).abs() < CONTACT_TOL;
     // d(dist²)/dφ = 2 d D sense sin θ0: the pair is pressed together when it is negative.
     // Written with the cross product of u and v (sin θ0 · d · D = v × u) to avoid
     // the rounding of the angles.
@@ -91,5 +106,20 @@ mod tests {
         // Turning the other way separates them: next contact after a full turn less 120°.
         let phi = pivot_disc_disc((2.0, 0.0), v, 2.0, -1.0).unwrap();
         assert!((phi - (2.0 * PI - 2.0 * PI / 3.0)).abs() < 1e-12, "{phi}");
+    }
+
+    #[test]
+    fn collinear_touching_pair_is_left_by_either_turn() {
+        // Disc i at distance 2 from P, disc j on the same ray at 4, touching (R = 2): the
+        // distance is smallest now, either sense separates them. Rays at many angles, so
+        // that κ rounds to 1 − ε, and 1 + ε, and 1.
+        for k in 0..100 {
+            let a = 0.0628 * k as f64;
+            let (c, s) = (a.cos(), a.sin());
+            for sense in [1.0, -1.0] {
+                let phi = pivot_disc_disc((2.0 * c, 2.0 * s), (4.0 * c, 4.0 * s), 2.0, sense);
+                assert_eq!(phi, None, "ray {a}, sense {sense}");
+            }
+        }
     }
 }

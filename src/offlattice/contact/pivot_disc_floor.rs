@@ -16,6 +16,18 @@ pub fn pivot_disc_floor(u: (f64, f64), py: f64, ri: f64, sense: f64) -> Option<f
     if d == 0.0 {
         return None;
     }
+    let touching = (py + u.1 - ri).abs() < CONTACT_TOL;
+    if touching {
+        // κ = ±1 within the tolerance (the disc touching the floor straight below or above
+        // the pivot): the roots are ill-conditioned, decide from the heights (see
+        // `pivot_disc_disc`).
+        if py - d > ri - CONTACT_TOL {
+            return None; // at its lowest now: any turn lifts it off the floor
+        }
+        if py + d < ri + CONTACT_TOL {
+            return Some(0.0); // at its highest now: any turn presses it into the floor
+        }
+    }
     let kappa = (ri - py) / d;
     if !(-1.0..=1.0).contains(&kappa) {
         return None;
@@ -24,7 +36,6 @@ pub fn pivot_disc_floor(u: (f64, f64), py: f64, ri: f64, sense: f64) -> Option<f
     let a = u.1.atan2(u.0);
     let phi1 = angle_to(a, theta_c, sense);
     let phi2 = angle_to(a, PI - theta_c, sense);
-    let touching = (py + u.1 - ri).abs() < CONTACT_TOL;
     // dy/dφ = sense · d cos a = sense · u.x: pressed into the floor when negative.
     let approaching = sense * u.0 < 0.0;
     first_root(phi1, phi2, touching, approaching)
