@@ -54,12 +54,18 @@ fn every_fragment_settles_alike_from_the_same_release_on_the_same_deposit() {
                 let rel = Release { x, angle };
                 let a = kin.settle(&frag, rel, &dep);
                 let b = par.settle(&frag, rel, &dep);
-                assert_eq!(a.rest, b.rest, "seed {seed} generation {g}: rest kinds differ");
+                assert_eq!(
+                    a.rest, b.rest,
+                    "seed {seed} generation {g}: rest kinds differ"
+                );
                 assert_eq!(a.steps.pivots, b.steps.pivots, "seed {seed} generation {g}");
                 for (p, q) in kin.world.iter().zip(par.world()) {
                     let d = (p.0 - q.0).abs().max((p.1 - q.1).abs());
                     worst = worst.max(d);
-                    assert!(d <= POSITION_TOL, "seed {seed} generation {g}: {p:?} vs {q:?}");
+                    assert!(
+                        d <= POSITION_TOL,
+                        "seed {seed} generation {g}: {p:?} vs {q:?}"
+                    );
                 }
                 assert_eq!(b.steps.violations, 0);
                 total += 1;
@@ -105,19 +111,32 @@ fn sedimentation_and_first_cycle_are_the_same_packing() {
                     b.deposit
                         .discs()
                         .iter()
-                        .map(|q| common::periodic_dx(p.x, q.x, w).abs().max((p.y - q.y).abs()))
+                        .map(|q| {
+                            common::periodic_dx(p.x, q.x, w)
+                                .abs()
+                                .max((p.y - q.y).abs())
+                        })
                         .fold(f64::INFINITY, f64::min)
                 })
                 .fold(0.0f64, f64::max)
         };
         let d0 = max_diff(&a, &b);
-        assert!(d0 <= POSITION_TOL, "seed {seed}: sedimentation differs by {d0}");
+        assert!(
+            d0 <= POSITION_TOL,
+            "seed {seed}: sedimentation differs by {d0}"
+        );
         let (sa, _) = a.generation(1);
         let (sb, _) = b.generation(1);
         assert_eq!(sa.fragments, sb.fragments);
-        assert_eq!(sa.rests, sb.rests, "seed {seed}: rest counts of the first cycle");
+        assert_eq!(
+            sa.rests, sb.rests,
+            "seed {seed}: rest counts of the first cycle"
+        );
         let d1 = max_diff(&a, &b);
-        assert!(d1 <= FIRST_CYCLE_TOL, "seed {seed}: first cycle differs by {d1}");
+        assert!(
+            d1 <= FIRST_CYCLE_TOL,
+            "seed {seed}: first cycle differs by {d1}"
+        );
         eprintln!("seed {seed}: sedimentation {d0:e}, first cycle {d1:e}");
     }
 }
