@@ -58,6 +58,8 @@ enum Command {
 enum BenchModel {
     OffLattice,
     Lattice,
+    /// The kinematic rule by closed forms and by parry2d-f64, on the same fragments.
+    KinematicParry,
 }
 
 fn load(scene: Option<&PathBuf>, overrides: &[String]) -> Result<Scene, String> {
@@ -130,6 +132,9 @@ fn main() -> ExitCode {
             let report = match model {
                 BenchModel::OffLattice => crumble::offlattice::bench::offlattice(quick),
                 BenchModel::Lattice => crumble::lattice::bench(quick),
+                BenchModel::KinematicParry => {
+                    crumble::offlattice::bench_kinematic_parry::kinematic_parry(quick)
+                }
             };
             print!("{report}");
             match out {

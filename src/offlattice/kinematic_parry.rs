@@ -34,7 +34,7 @@ use parry2d_f64::query::{
     ShapeCastOptions,
 };
 use parry2d_f64::shape::{
-    Ball, CompositeShape, CompositeShapeRef, Compound, HalfSpace, Shape, SharedShape,
+    Ball, CompositeShape, CompositeShapeRef, Compound, Cuboid, HalfSpace, Shape, SharedShape,
     TypedCompositeShape,
 };
 
@@ -244,7 +244,13 @@ pub struct ParryGeometry {
     compound: Option<Compound>,
     /// Use parry's `cast_shapes_nonlinear` for the pivot turn's first contact.
     pub nonlinear_pivot: bool,
+    /// Solve every pivot turn by the rotational cast too, for [`Self::nonlinear`], but move
+    /// by the closed form (a measurement on the closed form's own turns).
+    pub nonlinear_shadow: bool,
     pub nonlinear: NonlinearStats,
+    /// Time spent in the closed-form sweep and in the rotational casts (when made).
+    pub closed_time: std::time::Duration,
+    pub cast_time: std::time::Duration,
 }
 
 impl ParryGeometry {
@@ -253,7 +259,10 @@ impl ParryGeometry {
             bvh: DepositBvh::default(),
             compound: None,
             nonlinear_pivot,
+            nonlinear_shadow: false,
             nonlinear: NonlinearStats::default(),
+            closed_time: Default::default(),
+            cast_time: Default::default(),
         }
     }
 
@@ -272,7 +281,7 @@ impl ParryGeometry {
     /// First turning angle by parry's rotational cast: each fragment ball turning about the
     /// pivot at unit angular velocity (time = angle), cast by parry's composite-shape
     /// `cast_shape_nonlinear` against the deposit ([`DepositShape`], each periodic image
-    /// its circle can reach) and by `cast_shapes_nonlinear` against the floor, up to
+    /// its circle can reach) and by `cast_shapes_nonlinear` against the floor (a slab), up to
     /// `limit`. Infinite if none.
     pub fn nonlinear_pivot_contact(
         &self,
@@ -283,7 +292,6 @@ impl ParryGeometry {
         deposit: &Deposit,
     ) -> f64 {
         let still = NonlinearRigidMotion::constant_position(PPose::IDENTITY);
-        let floor = HalfSpace::new(Vector::new(0.0, 1.0));
         let shape = self.bvh.shape(deposit);
         let mut best = f64::INFINITY;
         let end = limit.min(std::f64::consts::TAU);
@@ -302,9 +310,13 @@ impl ParryGeometry {
                     sense,
                 )
             };
+            // The floor as a slab under the disc's circle: parry 0.31's nonlinear cast has no
+            // half-space case (`Unsupported`).
+            let slab = Cuboid::new(Vector::new(du + r + 2.0, 1.0));
+            let slab_at = NonlinearRigidMotion::constant_position(PPose::translation(px, -1.0));
             if let Some(h) =
-                cast_shapes_nonlinear(&motion(0.0), &ball, &still, &floor, 0.0, end, false)
-                    .expect("ball-halfspace nonlinear cast is supported")
+                cast_shapes_nonlinear(&motion(0.0), &ball, &slab_at, &slab, 0.0, end, false)
+                    .expect("ball-cuboid nonlinear cast is supported")
             {
                 best = best.min(h.time_of_impact);
             }
@@ -423,11 +435,15 @@ impl RuleGeometry for ParryGeometry {
         limit: f64,
         deposit: &Deposit,
     ) -> f64 {
-        let closed = pivot_sweep(world, pivot, sense, limit, deposit);
-        if !self.nonlinear_pivot {
-            return closed;
+        if !self.nonlinear_pivot && !self.nonlinear_shadow {
+            return pivot_sweep(world, pivot, sense, limit, deposit);
         }
+        let t0 = std::time::Instant::now();
+        let closed = pivot_sweep(world, pivot, sense, limit, deposit);
+        let t1 = std::time::Instant::now();
         let cast = self.nonlinear_pivot_contact(world, pivot, sense, limit, deposit);
+        self.closed_time += t1 - t0;
+        self.cast_time += t1.elapsed();
         let st = &mut self.nonlinear;
         st.turns += 1;
         let cast_in = cast <= limit;
@@ -445,6 +461,9 @@ impl RuleGeometry for ParryGeometry {
         }
         if cast_in && cast < closed - NONLINEAR_ANGLE_TOL {
             st.earlier += 1;
+        }
+        if !self.nonlinear_pivot {
+            return closed;
         }
         // A hit within the angle tolerance of the start is the turn blocked at once (else the
         // rule would creep by turns of that size).

@@ -16,6 +16,7 @@
 
 pub mod analysis;
 pub mod bench;
+pub mod bench_kinematic_parry;
 pub mod contact;
 pub mod cycles;
 pub mod deposit;
