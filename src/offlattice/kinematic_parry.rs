@@ -510,3 +510,69 @@ impl SettlingMethod for KinematicParry {
         &self.settler.contacts
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn single() -> Fragment {
+        Fragment {
+            discs: vec![(0.0, 0.0, 1.0)],
+        }
+    }
+
+    #[test]
+    fn fall_onto_a_disc_across_the_periodic_side() {
+        let mut dep = Deposit::new(20.0, 1.0);
+        dep.insert(19.5, 1.0, 1.0);
+        let mut g = ParryGeometry::new(false);
+        g.begin(&single(), &dep);
+        let pose = Pose {
+            x: 0.5,
+            y: 10.0,
+            angle: 0.0,
+        };
+        let t = g.fall(&pose, &[(0.5, 10.0, 1.0)], &dep);
+        // 1.0 from the image at −0.5: rests at 1 + √3.
+        assert!((10.0 - t - (1.0 + 3f64.sqrt())).abs() < 1e-12, "{t}");
+        let mut out = Vec::new();
+        g.contacts(&pose, &[(0.5, 1.0 + 3f64.sqrt(), 1.0)], &dep, &mut out);
+        assert_eq!(out.len(), 1);
+        assert_eq!(out[0].with.map(|w| (w.0, w.1)), Some((0, -0.5)));
+    }
+
+    #[test]
+    fn the_bvh_follows_a_new_deposit_of_the_same_length() {
+        let mut a = Deposit::new(40.0, 1.0);
+        a.insert(10.0, 1.0, 1.0);
+        let mut b = Deposit::new(40.0, 1.0);
+        b.insert(30.0, 1.0, 1.0);
+        let mut g = ParryGeometry::new(false);
+        let pose = Pose {
+            x: 30.0,
+            y: 10.0,
+            angle: 0.0,
+        };
+        g.begin(&single(), &a);
+        assert!((g.fall(&pose, &[(30.0, 10.0, 1.0)], &a) - 9.0).abs() < 1e-12);
+        g.begin(&single(), &b);
+        assert!((g.fall(&pose, &[(30.0, 10.0, 1.0)], &b) - 7.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn parry_contact_of_a_ball_then_a_half_space_has_a_wrong_distance() {
+        // Pins the parry 0.31 behaviour that `contacts` works round (half-space first). If
+        // this fails, parry has been fixed and the order no longer matters.
+        let floor = HalfSpace::new(Vector::new(0.0, 1.0));
+        let at = PPose::translation(3.0, 2.5);
+        let ball = Ball::new(1.0);
+        let right = query::contact(&PPose::IDENTITY, &floor, &at, &ball, 10.0)
+            .unwrap()
+            .unwrap();
+        assert!((right.dist - 1.5).abs() < 1e-12);
+        let wrong = query::contact(&at, &ball, &PPose::IDENTITY, &floor, 10.0)
+            .unwrap()
+            .unwrap();
+        assert!((wrong.dist - 1.5).abs() > 1.0, "{}", wrong.dist);
+    }
+}
