@@ -12,7 +12,9 @@
 //! violation count). The nonlinear cast is also measured on the closed form's own turns
 //! (a `KinematicParry` whose every pivot turn is solved by both, moving by the closed form):
 //! how often it misses a contact the closed form finds within the turn, reports it later or
-//! earlier. Single-threaded; wall times depend on the machine's load.
+//! earlier. Last, the same scene is run to the end by `Kinematic` and by `KinematicParry`
+//! (each its own packing), to show how far whole runs part. Single-threaded; wall times
+//! depend on the machine's load.
 
 use crate::offlattice::cycles::Simulation;
 use crate::offlattice::deposit::Deposit;
@@ -210,5 +212,95 @@ fn run(quick: bool) -> String {
         shadow.geometry.closed_time.as_secs_f64() * 1e6 / turns,
         shadow.geometry.cast_time.as_secs_f64() * 1e6 / turns
     );
+    let _ = writeln!(out, "\n{}", whole_runs(&ron, warm + measured));
+    out
+}
+
+/// Largest distance from a disc of `a` to the nearest disc of `b` (x periodic): the two
+/// packings compared as sets of discs (their order differs where equal heights tie).
+fn set_distance(a: &[crate::offlattice::deposit::Disc], b: &Deposit) -> f64 {
+    let mut worst = 0.0f64;
+    for p in a {
+        let mut best = f64::INFINITY;
+        b.for_each_near(p.x, p.y, 2.0 * b.rmax(), |_, x, q| {
+            best = best.min((p.x - x).abs().max((p.y - q.y).abs()));
+        });
+        worst = worst.max(best);
+    }
+    worst
+}
+
+/// The same scene run to the end by `Kinematic` and by `KinematicParry`: wall time of the
+/// sedimentation and of the cycles, and how far the packings part, generation by
+/// generation.
+fn whole_runs(ron: &str, generations: u32) -> String {
+    let mut sims = Vec::new();
+    let mut seconds = Vec::new();
+    let mut snaps: Vec<Vec<Vec<crate::offlattice::deposit::Disc>>> = Vec::new();
+    for settling in ["Kinematic", "KinematicParry"] {
+        let text = ron.replacen("seed: 1", &format!("seed: 1, settling: {settling}"), 1);
+        let scene: OffLatticeScene = match Scene::from_ron(&text) {
+            Ok(Scene::OffLattice(s)) => s,
+            _ => unreachable!("the benchmark scene is valid"),
+        };
+        let mut progress = Progress::new("kinematic-parry bench", 0, "discs", true);
+        let (sim, st) = Simulation::new(&scene, &mut progress).expect("scene runs");
+        seconds.push(vec![st.seconds]);
+        snaps.push(vec![sim.deposit.discs().to_vec()]);
+        sims.push((sim, vec![st]));
+    }
+    for g in 1..=generations {
+        for (k, (sim, stats)) in sims.iter_mut().enumerate() {
+            let (st, _) = sim.generation(g);
+            seconds[k].push(st.seconds);
+            snaps[k].push(sim.deposit.discs().to_vec());
+            stats.push(st);
+        }
+    }
+    let mut out = String::new();
+    let n = sims[0].0.deposit.len() as f64;
+    let _ = writeln!(
+        out,
+        "## Whole runs\n\n\
+         The same scene run by each method from the start (its own packing at every step).\n\
+         Sedimentation: Kinematic {:.2} µs per disc, KinematicParry {:.2} µs per disc; cycles:\n\
+         Kinematic {:.2} µs, KinematicParry {:.2} µs per disc per generation (loaded machine).\n\
+         The packings part as the rule amplifies the geometries' rounding (~1e-14): a contact\n\
+         met at a shallow angle moves by δ / sin α, until a decision of the rule (a bond of the\n\
+         cut within CONTACT_TOL, a pivot or rest kind) flips.\n\n\
+         | generation | solid fraction, Kinematic | solid fraction, KinematicParry | fragments (K / KP) | jammed (K / KP) | largest distance between the packings (as sets) |\n|---|---|---|---|---|---|",
+        seconds[0][0] * 1e6 / n,
+        seconds[1][0] * 1e6 / n,
+        seconds[0][1..].iter().sum::<f64>() * 1e6 / (n * generations as f64),
+        seconds[1][1..].iter().sum::<f64>() * 1e6 / (n * generations as f64),
+    );
+    let (a, b) = (&snaps[0], &snaps[1]);
+    for g in 0..=generations as usize {
+        let mut dep = Deposit::new(sims[1].0.scene.width, sims[1].0.rmax);
+        for d in &b[g] {
+            dep.insert(d.x, d.y, d.r);
+        }
+        let (sa, sb) = (&sims[0].1[g], &sims[1].1[g]);
+        let dist = if a[g].len() == b[g].len() {
+            set_distance(&a[g], &dep)
+        } else {
+            f64::INFINITY
+        };
+        let _ = writeln!(
+            out,
+            "| {g} | {:.4} | {:.4} | {} / {} | {} / {} | {} |",
+            sa.solid_fraction_bulk,
+            sb.solid_fraction_bulk,
+            sa.fragments,
+            sb.fragments,
+            sa.rests.jammed,
+            sb.rests.jammed,
+            if dist.is_finite() {
+                format!("{dist:.1e}")
+            } else {
+                "parted (a disc with no counterpart within 2 r_max)".to_string()
+            }
+        );
+    }
     out
 }
