@@ -1,18 +1,20 @@
 //! The kinematic settling rule with parry2d-f64 doing the geometry (scene
 //! `settling: KinematicParry`), as the project's design names it: the fragment is a parry
-//! `Compound` of balls; the fall is parry's linear shape cast of that compound against the
-//! deposit, seen by parry as a composite shape ([`DepositShape`]: one ball per deposited
-//! disc over a `partitioning::Bvh` that grows with the deposit, never rebuilt per
-//! fragment) and against the floor (a `HalfSpace`); the contacts are parry's contact
-//! queries with the same [`CONTACT_TOL`]. The rule itself (rule 3, the choice of pivot,
-//! the turn's sense and limits, roll-off, hanging, the own-disc pivot, jamming, the cap)
-//! is the closed-form rule's own code, [`Settler::settle_with`]; so is the pivot turn's
-//! first contact (law of cosines, [`pivot_sweep`]), because parry's rotational cast misses
-//! contacts.
+//! `Compound` of balls; the deposit is one ball per deposited disc under a
+//! `partitioning::Bvh` that grows with the deposit (never rebuilt per fragment), seen by
+//! parry as a composite shape ([`DepositShape`]); the fall is the `Bvh` traversed for the
+//! best time of impact with parry's linear casts (`query::cast_shapes`) of the fragment's
+//! balls against the deposited balls at its leaves (`cast_down`; a touching pair side
+//! by side is dropped, [`TANGENT_TOL`]) and against the floor (a `HalfSpace`); the
+//! contacts are parry's contact queries with the same [`CONTACT_TOL`]. The rule itself
+//! (rule 3, the choice of pivot, the turn's sense and limits, roll-off, hanging, the
+//! own-disc pivot, jamming, the cap) is the closed-form rule's own code,
+//! [`Settler::settle_with`]; so is the pivot turn's first contact (law of cosines,
+//! [`pivot_sweep`]), because parry's rotational cast misses contacts.
 //!
 //! `settling: KinematicParryNonlinearPivot` finds the pivot turn's first contact by
-//! parry's `cast_shapes_nonlinear` instead (each fragment ball turning about the pivot,
-//! a `NonlinearRigidMotion`, against every deposited ball it can reach and the floor), to
+//! parry's rotational casts instead (each fragment ball turning about the pivot, a
+//! `NonlinearRigidMotion`, cast against the deposit's composite shape and the floor), to
 //! measure how that cast fails: each turn is also solved in closed form and the two are
 //! compared ([`NonlinearStats`]).
 //!
