@@ -83,6 +83,9 @@ pub enum Settling {
     /// cast (`cast_shapes_nonlinear` about the pivot) instead of the closed form: it misses
     /// contacts (measured in `results/kinematic_parry.md`); kept to show where it fails.
     KinematicParryNonlinearPivot,
+    /// Rule variant: the fragment rolls without slipping on its support instead of pivoting
+    /// about the support's centre (`src/offlattice/rolling.rs`; the README, "Rule variants").
+    Rolling,
 }
 
 fn default_max_pivot_steps() -> u32 {

@@ -25,4 +25,5 @@ pub mod kinematic_parry;
 pub mod overlaps;
 pub mod packing;
 pub mod picture;
+pub mod rolling;
 pub mod settling;

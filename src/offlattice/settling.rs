@@ -169,6 +169,9 @@ pub fn method_for(scene: &crate::scene::OffLatticeScene) -> Box<dyn SettlingMeth
                 true,
             ))
         }
+        crate::scene::Settling::Rolling => Box::new(crate::offlattice::rolling::Roller::new(
+            scene.max_pivot_steps,
+        )),
     }
 }
 

@@ -4,7 +4,10 @@
 //! - [`fall_disc_floor`]: how far it falls before it touches the floor y = 0;
 //! - [`pivot_disc_disc`]: by what angle a disc orbiting a pivot turns before it touches
 //!   another disc (law of cosines);
-//! - [`pivot_disc_floor`]: by what angle it turns before it touches the floor.
+//! - [`pivot_disc_floor`]: by what angle it turns before it touches the floor;
+//! - [`roll_path`], [`roll_disc_disc`], [`roll_disc_floor`], [`roll_com_over_contact`]:
+//!   the same questions for a fragment rolling without slipping on its support (bracketed
+//!   roots under a Lipschitz bound; [`crate::offlattice::rolling`]).
 //!
 //! Every solver takes a pair that may already be touching (within
 //! [`CONTACT_TOL`](crate::tolerances::CONTACT_TOL)) and then answers 0 when the motion presses
@@ -15,6 +18,11 @@ pub mod fall_disc_disc;
 pub mod fall_disc_floor;
 pub mod pivot_disc_disc;
 pub mod pivot_disc_floor;
+pub mod roll_com_over_contact;
+pub mod roll_disc_disc;
+pub mod roll_disc_floor;
+pub mod roll_first_contact;
+pub mod roll_path;
 
 pub use fall_disc_disc::fall_disc_disc;
 pub use fall_disc_floor::fall_disc_floor;
