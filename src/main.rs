@@ -52,6 +52,16 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// Quick off-lattice reproduction for each settling rule variant (Kinematic, Rolling):
+    /// α, d_f, M/N_f, solid fraction, jammed/hanging shares, cost; writes OUT (Markdown)
+    /// and OUT's .csv and .svg.
+    RuleVariants {
+        #[arg(long, default_value = "results/rule_variants.md")]
+        out: PathBuf,
+        /// Small sizes only (seconds), for a smoke test of the command.
+        #[arg(long)]
+        quick: bool,
+    },
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -156,6 +166,19 @@ fn main() -> ExitCode {
                 }
                 None => Ok(()),
             }
+        }
+        Command::RuleVariants { out, quick } => {
+            let plan = if quick {
+                crumble::offlattice::rule_variants::Plan::quick()
+            } else {
+                crumble::offlattice::rule_variants::Plan::full()
+            };
+            let command = format!(
+                "crumble rule-variants --out {}{}",
+                out.display(),
+                if quick { " --quick" } else { "" }
+            );
+            crumble::offlattice::rule_variants::run(&plan, &out, &command)
         }
     };
     match result {

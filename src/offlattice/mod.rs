@@ -26,4 +26,5 @@ pub mod overlaps;
 pub mod packing;
 pub mod picture;
 pub mod rolling;
+pub mod rule_variants;
 pub mod settling;

@@ -88,7 +88,12 @@ impl Roller {
     }
 
     /// Fall, then roll until rest, from `pose`.
-    pub fn settle_from(&mut self, frag: &Fragment, pose: &mut Pose, deposit: &Deposit) -> (Rest, Steps) {
+    pub fn settle_from(
+        &mut self,
+        frag: &Fragment,
+        pose: &mut Pose,
+        deposit: &Deposit,
+    ) -> (Rest, Steps) {
         let mut steps = Steps::default();
         'fall: loop {
             self.place(frag, pose);
@@ -106,7 +111,11 @@ impl Roller {
                     return (Rest::Frozen, steps);
                 }
                 steps.pivots += 1;
-                let side = if pose.x > span(&self.contacts).1 { 1.0 } else { -1.0 };
+                let side = if pose.x > span(&self.contacts).1 {
+                    1.0
+                } else {
+                    -1.0
+                };
                 let world = &self.world;
                 let contacts = &self.contacts;
                 self.supports.clear();
@@ -154,7 +163,9 @@ impl Roller {
     /// One roll on the support of contact `c`; `pose` is updated.
     fn roll(&mut self, pose: &mut Pose, c: &Contact, deposit: &Deposit) -> Roll {
         let me = self.world[c.disc];
-        let support = c.with.map(|(j, x, y)| (x, y, deposit.discs()[j as usize].r));
+        let support = c
+            .with
+            .map(|(j, x, y)| (x, y, deposit.discs()[j as usize].r));
         let dx = pose.x - c.x;
         if dx == 0.0 {
             return Roll::Blocked; // the COM over the contact: rule 3 holds already
@@ -184,7 +195,8 @@ impl Roller {
         // (c) the COM over (under) the contact point: within a half orbit on a disc, a
         // full body turn on the floor.
         let search = if support.is_some() { phi_roll } else { TAU };
-        let phi_bottom = roll_com_over_contact(&path, (pose.x, pose.y), search).unwrap_or(f64::INFINITY);
+        let phi_bottom =
+            roll_com_over_contact(&path, (pose.x, pose.y), search).unwrap_or(f64::INFINITY);
         let limit = phi_roll.min(phi_bottom);
         let phi_hit = roll_sweep(&path, &self.world, c, limit, deposit);
         if phi_hit == 0.0 {
@@ -243,18 +255,24 @@ pub fn roll_sweep(
         for (m, &(x, y, r)) in world.iter().enumerate() {
             let p = path.point((x, y), a);
             let reach = path.speed_bound((x, y)) * (b - a) + r + rmax + CONTACT_TOL;
-            deposit.for_each_in_box(p.0 - reach, p.0 + reach, p.1 - reach, p.1 + reach, |j, xj, d| {
-                if m == c.disc && Some(j) == skip {
-                    return;
-                }
-                let end = b.min(best);
-                if let Some(t) = roll_disc_disc(path, (x, y), r, (xj, d.y), d.r, end) {
-                    // Pairs touching now are judged over the whole window from 0.
-                    if t < best {
-                        best = t;
+            deposit.for_each_in_box(
+                p.0 - reach,
+                p.0 + reach,
+                p.1 - reach,
+                p.1 + reach,
+                |j, xj, d| {
+                    if m == c.disc && Some(j) == skip {
+                        return;
                     }
-                }
-            });
+                    let end = b.min(best);
+                    if let Some(t) = roll_disc_disc(path, (x, y), r, (xj, d.y), d.r, end) {
+                        // Pairs touching now are judged over the whole window from 0.
+                        if t < best {
+                            best = t;
+                        }
+                    }
+                },
+            );
             if best == 0.0 {
                 return 0.0;
             }
