@@ -413,7 +413,7 @@ pub fn run(plan: &Plan, out: &Path, command: &str) -> Result<(), String> {
 /// Log-log figure of h_∞(l), one colour per variant, every run a point and the seed mean
 /// joined by a line.
 fn svg(plan: &Plan, runs: &[RunFigures]) -> String {
-    let (w, h, ml, mr, mt, mb) = (640.0, 440.0, 70.0, 170.0, 30.0, 50.0);
+    let (w, h, ml, mr, mt, mb) = (900.0, 440.0, 70.0, 430.0, 30.0, 50.0);
     let lx = |x: f64| x.ln();
     let (x0, x1) = (
         lx(plan.meshes[0] * 0.8),
