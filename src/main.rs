@@ -61,6 +61,9 @@ enum Command {
         /// Small sizes only (seconds), for a smoke test of the command.
         #[arg(long)]
         quick: bool,
+        /// Meshes 20, 40, 80 in a system twice as wide (80,000 discs, width 800).
+        #[arg(long, conflicts_with = "quick")]
+        large: bool,
     },
 }
 
@@ -167,16 +170,24 @@ fn main() -> ExitCode {
                 None => Ok(()),
             }
         }
-        Command::RuleVariants { out, quick } => {
+        Command::RuleVariants { out, quick, large } => {
             let plan = if quick {
                 crumble::offlattice::rule_variants::Plan::quick()
+            } else if large {
+                crumble::offlattice::rule_variants::Plan::large()
             } else {
                 crumble::offlattice::rule_variants::Plan::full()
             };
             let command = format!(
                 "crumble rule-variants --out {}{}",
                 out.display(),
-                if quick { " --quick" } else { "" }
+                if quick {
+                    " --quick"
+                } else if large {
+                    " --large"
+                } else {
+                    ""
+                }
             );
             crumble::offlattice::rule_variants::run(&plan, &out, &command)
         }

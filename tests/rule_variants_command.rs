@@ -59,6 +59,6 @@ fn rule_variants_writes_table_csv_and_figure_and_alpha_matches_the_csv() {
             "α {a:.3} not in {line}"
         );
         // Kinematic methods are exact: no violations.
-        assert!(rows.iter().filter(|r| r[0] == v).all(|r| r[11] == "0"));
+        assert!(rows.iter().filter(|r| r[0] == v).all(|r| r[13] == "0"));
     }
 }

@@ -22,6 +22,7 @@ pub mod cycles;
 pub mod deposit;
 pub mod fragments;
 pub mod kinematic_parry;
+pub mod no_slip;
 pub mod overlaps;
 pub mod packing;
 pub mod picture;

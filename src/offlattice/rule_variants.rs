@@ -79,6 +79,22 @@ impl Plan {
         }
     }
 
+    /// The larger meshes in a twice wider system: does a slope drift with l?
+    /// (`results/rule_variants_large.md`; about 20 minutes on a loaded 2-core machine.)
+    pub fn large() -> Plan {
+        Plan {
+            discs: 80_000,
+            width: 800.0,
+            meshes: vec![20.0, 40.0, 80.0],
+            seeds: vec![1, 2],
+            generations: vec![120, 160, 240],
+            variants: vec![
+                Variant::rule(Settling::Kinematic),
+                Variant::rule(Settling::Rolling),
+            ],
+        }
+    }
+
     /// A smoke test of the command (seconds).
     pub fn quick() -> Plan {
         Plan {
@@ -107,11 +123,17 @@ pub struct RunFigures {
     pub mesh: f64,
     pub seed: u64,
     pub h_inf: f64,
+    /// Mean height over the last quarter of the generations minus that over the quarter
+    /// before it: near zero once the run is in its steady state.
+    pub h_drift: f64,
     /// Steady-state mean of `height_2com` (another height definition).
     pub h_2com: f64,
     pub solid_fraction: f64,
     pub mass_per_fragment: f64,
     pub jammed_share: f64,
+    /// Jammed fragments that are nevertheless static equilibria with unlimited friction
+    /// ([`crate::offlattice::no_slip`]), as a share of all fragments.
+    pub jammed_held_share: f64,
     pub hooked_share: f64,
     pub hanging_share: f64,
     pub frozen_share: f64,
@@ -148,13 +170,30 @@ pub fn run_one(
     let (mut h, mut h2, mut phi, mut mass, mut n) = (0.0, 0.0, 0.0, 0.0, 0.0);
     let (mut frags, mut jam, mut hook, mut hang, mut frozen, mut viol, mut secs) =
         (0u64, 0u64, 0u64, 0u64, 0u64, 0u64, 0.0);
+    let mut jam_held = 0u64;
+    let (mut early, mut late, mut ne, mut nl) = (0.0, 0.0, 0.0, 0.0);
+    let third = first + (generations - first + 1) / 2;
     for g in 1..=generations {
-        let (st, _) = sim.generation(g);
-        if g < first {
+        let steady = g >= first;
+        let (st, _) = sim.generation_observed(g, &mut |s| {
+            if steady && s.rest == crate::offlattice::settling::Rest::Jammed {
+                let com = crate::offlattice::settling::centre_of_mass(s.world);
+                let frames = crate::offlattice::no_slip::contact_frames(s.world, s.contacts);
+                jam_held += crate::offlattice::no_slip::held_no_slip(com, &frames) as u64;
+            }
+        });
+        if !steady {
             continue;
         }
         n += 1.0;
         h += st.height_mean_surface;
+        if g < third {
+            early += st.height_mean_surface;
+            ne += 1.0;
+        } else {
+            late += st.height_mean_surface;
+            nl += 1.0;
+        }
         h2 += st.height_2com;
         phi += st.solid_fraction_bulk;
         mass += st.mean_fragment_mass;
@@ -172,10 +211,12 @@ pub fn run_one(
         mesh,
         seed,
         h_inf: h / n,
+        h_drift: late / nl - early / ne,
         h_2com: h2 / n,
         solid_fraction: phi / n,
         mass_per_fragment: mass / n,
         jammed_share: jam as f64 / f,
+        jammed_held_share: jam_held as f64 / f,
         hooked_share: hook as f64 / f,
         hanging_share: hang as f64 / f,
         frozen_share: frozen as f64 / f,
@@ -248,19 +289,21 @@ pub fn run(plan: &Plan, out: &Path, command: &str) -> Result<(), String> {
     let wall = t0.elapsed().as_secs_f64();
 
     // Per-run table (CSV).
-    let mut csv = String::from("variant,mesh,seed,h_inf,h_2com,solid_fraction_bulk,mass_per_fragment,jammed_share,jammed_hooked_share,hanging_share,frozen_share,violations,seconds_per_disc_generation\n");
+    let mut csv = String::from("variant,mesh,seed,h_inf,h_drift,h_2com,solid_fraction_bulk,mass_per_fragment,jammed_share,jammed_held_share,jammed_hooked_share,hanging_share,frozen_share,violations,seconds_per_disc_generation\n");
     for r in &runs {
         let _ = writeln!(
             csv,
-            "\"{}\",{},{},{},{},{},{},{},{},{},{},{},{:e}",
+            "\"{}\",{},{},{},{},{},{},{},{},{},{},{},{},{},{:e}",
             name(&r.variant),
             r.mesh,
             r.seed,
             r.h_inf,
+            r.h_drift,
             r.h_2com,
             r.solid_fraction,
             r.mass_per_fragment,
             r.jammed_share,
+            r.jammed_held_share,
             r.hooked_share,
             r.hanging_share,
             r.frozen_share,
@@ -279,13 +322,13 @@ pub fn run(plan: &Plan, out: &Path, command: &str) -> Result<(), String> {
         csv_path.file_name().unwrap().to_string_lossy(), svg_path.file_name().unwrap().to_string_lossy());
     let _ = writeln!(md, "Scene: {} discs (radii Gaussian, mean 1, 10 % sd), width {}, meshes {:?}, seeds {:?}, generations {:?} (per mesh); steady state = the second half of each run's generations. α and the M/N_f exponent: least-squares slope of ln(·) against ln l over all meshes, per seed; ± is the standard error over seeds (seed scatter only). Costs: seconds per disc per generation on a loaded 2-core machine shared with other jobs (relative figures only). Wall time of the whole comparison: {:.0} s.\n",
         plan.discs, plan.width, plan.meshes, plan.seeds, plan.generations, wall);
-    let _ = writeln!(md, "| variant | α | d_f = 2 − α | M/N_f exponent | bulk solid fraction (l = {}) | jammed share | of which hooked | hanging share | frozen (cap) | violations | cost µs/disc/gen |", plan.meshes[plan.meshes.len() / 2]);
-    let _ = writeln!(md, "|---|---|---|---|---|---|---|---|---|---|---|");
+    let _ = writeln!(md, "| variant | α | d_f = 2 − α | M/N_f exponent | bulk solid fraction (l = {}) | jammed share | jammed but held with no slip | jammed, hooked | hanging share | frozen (cap) | violations | cost µs/disc/gen |", plan.meshes[plan.meshes.len() / 2]);
+    let _ = writeln!(md, "|---|---|---|---|---|---|---|---|---|---|---|---|");
     let _ = writeln!(
         md,
-        "| paper (Fig. 3, eq. 3) | 0.327 | 1.67 ± 0.03 | 1 | – | – | – | – | – | – | – |"
+        "| paper (Fig. 3, eq. 3) | 0.327 | 1.67 ± 0.03 | 1 | – | – | – | – | – | – | – | – |"
     );
-    let _ = writeln!(md, "| issue 9: Kinematic at 200k discs, width 1600, meshes 5–80 | 0.371 ± 0.001 | 1.63 | 1.005 | – | 2–9 % | – | – | – | – | – |");
+    let _ = writeln!(md, "| issue 9: Kinematic at 200k discs, width 1600, meshes 5–80 | 0.371 ± 0.001 | 1.63 | 1.005 | – | 2–9 % | – | – | – | – | – | – |");
     for v in &plan.variants {
         let mine: Vec<&RunFigures> = runs.iter().filter(|r| &r.variant == v).collect();
         let alphas: Vec<f64> = plan
@@ -338,12 +381,12 @@ pub fn run(plan: &Plan, out: &Path, command: &str) -> Result<(), String> {
         let viol: u64 = mine.iter().map(|r| r.violations).sum();
         let _ = writeln!(
             md,
-            "| {} | {:.3} ± {:.3} | {:.3} ± {:.3} | {:.3} ± {:.3} | {:.4} ± {:.4} | {} | {} | {} | {} | {} | {:.1} |",
+            "| {} | {:.3} ± {:.3} | {:.3} ± {:.3} | {:.3} ± {:.3} | {:.4} ± {:.4} | {} | {} | {} | {} | {} | {} | {:.1} |",
             name(v), a, ae, 2.0 - a, ae, me, mee, phi, phie,
-            share(|r| r.jammed_share), share(|r| r.hooked_share), share(|r| r.hanging_share), share(|r| r.frozen_share), viol, cost
+            share(|r| r.jammed_share), share(|r| r.jammed_held_share), share(|r| r.hooked_share), share(|r| r.hanging_share), share(|r| r.frozen_share), viol, cost
         );
     }
-    let _ = writeln!(md, "\nShares are the lowest–highest over meshes and seeds (fragments of the steady-state generations). h_∞ per mesh (mean over seeds):\n");
+    let _ = writeln!(md, "\nShares are the lowest–highest over meshes and seeds, of all fragments of the steady-state generations. \"Jammed but held with no slip\": jammed fragments whose contacts could hold them with unlimited friction (`src/offlattice/no_slip.rs`), i.e. at rest in the rolling variant's own model rather than stuck. h_∞ per mesh (mean over seeds; drift: mean height of the last quarter of the generations minus that of the quarter before, near 0 in a steady state):\n");
     let _ = write!(md, "| variant |");
     for m in &plan.meshes {
         let _ = write!(md, " l = {m} |");
@@ -359,7 +402,13 @@ pub fn run(plan: &Plan, out: &Path, command: &str) -> Result<(), String> {
                 .map(|r| r.h_inf)
                 .collect();
             let (h, he) = mean_se(&hs);
-            let _ = write!(md, " {h:.2} ± {he:.2} |");
+            let drift = runs
+                .iter()
+                .filter(|r| &r.variant == v && r.mesh == m)
+                .map(|r| r.h_drift)
+                .sum::<f64>()
+                / hs.len() as f64;
+            let _ = write!(md, " {h:.2} ± {he:.2} (drift {drift:+.1}) |");
         }
         let _ = writeln!(md);
     }
