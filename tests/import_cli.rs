@@ -75,11 +75,18 @@ fn run_records_the_report_the_applied_frame_and_generation_0() {
         "--quiet",
     ]);
     assert!(ok, "{err}");
+    // Every column but the wall time, found by its header name.
     let strip = |p: &Path| -> Vec<String> {
-        std::fs::read_to_string(p)
-            .unwrap()
-            .lines()
-            .map(|l| l.rsplit_once(',').map_or(l, |(a, _)| a).to_string())
+        let text = std::fs::read_to_string(p).unwrap();
+        let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+        let seconds = header.iter().position(|c| *c == "seconds").unwrap();
+        text.lines()
+            .map(|l| {
+                let cells: Vec<&str> = l.split(',').collect();
+                [&cells[..seconds], &cells[seconds + 1..]]
+                    .concat()
+                    .join(",")
+            })
             .collect()
     };
     let (a, b) = (
