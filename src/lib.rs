@@ -9,10 +9,13 @@
 //! pictures, progress), [`rng`] (seeded streams) and [`tolerances`] (named tolerances, a
 //! leaf module).
 
+pub mod checkpoint;
 pub mod import;
 pub mod lattice;
 pub mod offlattice;
 pub mod output;
+pub mod resources;
 pub mod rng;
 pub mod scene;
+pub mod signals;
 pub mod tolerances;

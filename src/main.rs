@@ -1,6 +1,7 @@
 //! The `crumble` command line: `crumble run [SCENE]`, `crumble check SCENE`, `crumble bench`.
 
 use clap::{Parser, Subcommand, ValueEnum};
+use crumble::output::{print_out, say};
 use crumble::scene::Scene;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -28,16 +29,24 @@ enum Command {
         /// Override a scene field, as key=value (value in RON), e.g. --set discs=100000.
         #[arg(long = "set", value_name = "KEY=VALUE")]
         overrides: Vec<String>,
-        /// Worker threads (default: all cores). Results do not depend on it.
-        #[arg(long)]
-        threads: Option<usize>,
+        /// Worker threads, >= 1 (default: all cores). Results do not depend on it.
+        #[arg(long, value_parser = clap::value_parser!(u16).range(1..))]
+        threads: Option<u16>,
         /// No progress output.
         #[arg(long)]
         quiet: bool,
+        /// Replace a different run found in --out (removes that run's files, nothing else).
+        #[arg(long, conflicts_with = "resume")]
+        force: bool,
+        /// Continue the interrupted run in DIR from its checkpoint (its scene.ron, unless
+        /// a SCENE or --set is given, which must then resolve to the same scene).
+        #[arg(long, value_name = "DIR")]
+        resume: Option<PathBuf>,
     },
-    /// Check a scene file and print it resolved, with every default filled in.
+    /// Check a scene file (the embedded default scene when SCENE is left out) as `run`
+    /// would, packing file and memory included, and print it resolved.
     Check {
-        scene: PathBuf,
+        scene: Option<PathBuf>,
         #[arg(long = "set", value_name = "KEY=VALUE")]
         overrides: Vec<String>,
     },
@@ -65,19 +74,11 @@ fn load(scene: Option<&PathBuf>, overrides: &[String]) -> Result<Scene, String> 
         Some(p) => Scene::load(p).map_err(|e| e.to_string())?,
         None => Scene::default_scene(),
     };
-    for o in overrides {
-        s.set(o).map_err(|e| e.to_string())?;
-    }
-    if let Scene::OffLattice(o) = &s {
-        if overrides
-            .iter()
-            .any(|o| o.trim_start().starts_with("initial"))
-        {
-            // A packing file named by an override (relative to the working directory) is
-            // read and checked here, as Scene::load does for one named in the file.
-            o.given_discs().map_err(|e| e.to_string())?;
-        }
-    }
+    // Every override first, then one validation (coupled fields change together).
+    s.apply_overrides(overrides).map_err(|e| e.to_string())?;
+    // What `run` checks before it writes anything: the packing file and the memory.
+    crumble::resources::check_runnable(&s, rayon::current_num_threads())
+        .map_err(|e| e.to_string())?;
     Ok(s)
 }
 
@@ -89,7 +90,10 @@ fn main() -> ExitCode {
         overrides: Vec::new(),
         threads: None,
         quiet: false,
+        force: false,
+        resume: None,
     });
+    let mut exit = ExitCode::FAILURE;
     let result: Result<(), String> = match command {
         Command::Run {
             scene,
@@ -97,41 +101,80 @@ fn main() -> ExitCode {
             overrides,
             threads,
             quiet,
+            force,
+            resume,
         } => (|| {
             if let Some(n) = threads {
                 rayon::ThreadPoolBuilder::new()
-                    .num_threads(n.max(1))
+                    .num_threads(n as usize)
                     .build_global()
                     .map_err(|e| e.to_string())?;
             }
-            let s = load(scene.as_ref(), &overrides)?;
-            let name = scene
-                .as_ref()
-                .and_then(|p| p.file_stem())
-                .map(|n| n.to_string_lossy().into_owned())
-                .unwrap_or_else(|| "default".into());
-            let out = out.unwrap_or_else(|| PathBuf::from("runs").join(name));
-            match &s {
-                Scene::OffLattice(_) => {
-                    crumble::offlattice::cycles::run(&s, &overrides, &out, quiet)
+            let out = match (&resume, out) {
+                (Some(r), Some(o)) if r != &o => {
+                    return Err(format!(
+                        "--resume {} and --out {} name different directories",
+                        r.display(),
+                        o.display()
+                    ))
                 }
-                Scene::Lattice(_) => crumble::lattice::run(&s, &overrides, &out, quiet),
+                (Some(r), _) => r.clone(),
+                (None, Some(o)) => o,
+                (None, None) => {
+                    let name = scene
+                        .as_ref()
+                        .and_then(|p| p.file_stem())
+                        .map(|n| n.to_string_lossy().into_owned())
+                        .unwrap_or_else(|| "default".into());
+                    PathBuf::from("runs").join(name)
+                }
+            };
+            let s = match (&resume, &scene) {
+                // A resume without a scene continues the scene the directory records.
+                (Some(dir), None) => {
+                    let recorded = dir.join("scene.ron");
+                    if !recorded.exists() {
+                        return Err(format!(
+                            "nothing to resume: {} does not exist",
+                            recorded.display()
+                        ));
+                    }
+                    load(Some(&recorded), &overrides)?
+                }
+                _ => load(scene.as_ref(), &overrides)?,
+            };
+            crumble::signals::install().map_err(|e| format!("signal handlers: {e}"))?;
+            let opts = crumble::checkpoint::RunOptions {
+                quiet,
+                force,
+                resume: resume.is_some(),
+            };
+            let done = match &s {
+                Scene::OffLattice(_) => {
+                    crumble::offlattice::cycles::run_with(&s, &overrides, &out, opts)
+                }
+                Scene::Lattice(_) => crumble::lattice::run_with(&s, &overrides, &out, opts),
+            };
+            if let Err(e) = done {
+                if let Some(stop) = e.downcast_ref::<crumble::signals::Interrupted>() {
+                    exit = ExitCode::from(stop.exit_code());
+                }
+                return Err(e.to_string());
             }
-            .map_err(|e| e.to_string())?;
             if !quiet {
-                eprintln!("run directory: {}", out.display());
+                say(&format!("run directory: {}", out.display()));
             }
             Ok(())
         })(),
         Command::Check { scene, overrides } => {
-            load(Some(&scene), &overrides).map(|s| println!("{}", s.to_ron()))
+            load(scene.as_ref(), &overrides).map(|s| print_out(&(s.to_ron() + "\n")))
         }
         Command::Bench { model, quick, out } => {
             let report = match model {
                 BenchModel::OffLattice => crumble::offlattice::bench::offlattice(quick),
                 BenchModel::Lattice => crumble::lattice::bench(quick),
             };
-            print!("{report}");
+            print_out(&report);
             match out {
                 Some(p) => {
                     crumble::output::write_atomic(&p, report.as_bytes()).map_err(|e| e.to_string())
@@ -143,8 +186,8 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("crumble: {e}");
-            ExitCode::FAILURE
+            say(&format!("crumble: {e}"));
+            exit
         }
     }
 }

@@ -7,20 +7,65 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 /// Write `bytes` to `path` atomically: a temporary file in the same folder, flushed, then
-/// renamed over `path`. Readers see the old file or the new one, never a part.
+/// renamed over `path`. Readers see the old file or the new one, never a part. The file
+/// gets the permissions of the umask (as `File::create` gives them), and an error names
+/// the path.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    write_atomic_inner(path, bytes).map_err(|e| with_path(path, e))
+}
+
+/// Temporary files of this process get distinct names: `.crumble-<pid>-<n>.tmp`.
+static TMP_COUNTER: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+
+/// Prefix and suffix of crumble's temporary files (removed by a run that finds them).
+pub const TMP_PREFIX: &str = ".crumble-";
+pub const TMP_SUFFIX: &str = ".tmp";
+
+fn write_atomic_inner(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     let dir = path
         .parent()
         .filter(|p| !p.as_os_str().is_empty())
         .unwrap_or(Path::new("."));
-    let mut tmp = tempfile::Builder::new()
-        .prefix(".crumble-")
-        .suffix(".tmp")
-        .tempfile_in(dir)?;
-    tmp.write_all(bytes)?;
-    tmp.as_file().sync_data()?;
-    tmp.persist(path).map_err(|e| e.error)?;
-    Ok(())
+    let n = TMP_COUNTER.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let tmp = dir.join(format!(
+        "{TMP_PREFIX}{}-{n}{TMP_SUFFIX}",
+        std::process::id()
+    ));
+    // create_new: 0666 minus the umask, as any file the user creates (tempfile's 0600
+    // made results unreadable to the user's group, issue 8).
+    let result = (|| {
+        let mut f = std::fs::OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(&tmp)?;
+        f.write_all(bytes)?;
+        f.sync_data()?;
+        drop(f);
+        std::fs::rename(&tmp, path)
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result
+}
+
+/// An I/O error that names its path (the OS's message alone, "File exists (os error 17)",
+/// does not say which file).
+pub fn with_path(path: &Path, e: std::io::Error) -> std::io::Error {
+    std::io::Error::new(e.kind(), format!("{}: {e}", path.display()))
+}
+
+/// Write a line to stderr; a closed stderr (EPIPE: `crumble run 2>&1 | head -1`) or any
+/// other write error is ignored, so that reporting never stops or panics a run.
+pub fn say(line: &str) {
+    let mut e = std::io::stderr().lock();
+    let _ = e.write_all(line.as_bytes()).and_then(|_| e.write_all(b"\n"));
+}
+
+/// Write text to stdout, ignoring a closed pipe (`crumble check X | head -1`).
+pub fn print_out(text: &str) {
+    let mut o = std::io::stdout().lock();
+    let _ = o.write_all(text.as_bytes()).and_then(|_| o.flush());
 }
 
 /// A table written as CSV, rewritten atomically after each row so that the file on disk
@@ -51,6 +96,18 @@ impl CsvTable {
 
     pub fn flush(&self) -> std::io::Result<()> {
         write_atomic(&self.path, self.text.as_bytes())
+    }
+
+    /// The table as written so far (header and rows).
+    pub fn text(&self) -> &str {
+        &self.text
+    }
+
+    /// A table that continues `text` (a checkpoint's copy of the file), rewritten at once.
+    pub fn resume(path: PathBuf, text: String) -> std::io::Result<Self> {
+        let t = CsvTable { path, text };
+        t.flush()?;
+        Ok(t)
     }
 }
 
@@ -164,7 +221,7 @@ impl Progress {
 
     fn line(&self) {
         let s = self.start.elapsed().as_secs_f64();
-        eprintln!(
+        say(&format!(
             "{}: {}/{} {} ({:.0} {}/s, {:.1} s)",
             self.label,
             self.done,
@@ -173,7 +230,7 @@ impl Progress {
             self.done as f64 / s.max(1e-9),
             self.unit,
             s
-        );
+        ));
     }
 
     pub fn finish(self) {
@@ -223,22 +280,23 @@ impl RunDir {
         generation_columns: &[&str],
         quiet: bool,
     ) -> std::io::Result<RunDir> {
-        std::fs::create_dir_all(path)?;
+        std::fs::create_dir_all(path).map_err(|e| with_path(path, e))?;
         // Nothing is ever deleted here (the folder may hold the user's files, or the very
         // packing this run reads). Snapshots of an earlier run that this run will not
         // overwrite are pointed out instead.
-        let mut stale: Vec<String> = std::fs::read_dir(path)?
+        let mut stale: Vec<String> = std::fs::read_dir(path)
+            .map_err(|e| with_path(path, e))?
             .filter_map(|e| e.ok().map(|e| e.file_name().to_string_lossy().into_owned()))
             .filter(|n| is_snapshot_name(n))
             .collect();
         stale.sort();
         if !stale.is_empty() && !quiet {
-            eprintln!(
+            say(&format!(
                 "note: {} already holds {} snapshot file(s) of an earlier run ({} ...); this run replaces those it writes again and leaves the others",
                 path.display(),
                 stale.len(),
                 stale[0]
-            );
+            ));
         }
         let mut text = format!(
             "// Resolved scene written by crumble {} (seed and every default filled in).\n",
@@ -261,6 +319,22 @@ impl RunDir {
                 path.join("fragment_masses.csv"),
                 &["generation", "mass", "count"],
             ),
+            quiet,
+        })
+    }
+
+    /// Reopen the run directory `path` of a run resumed from a checkpoint: its tables
+    /// continue the checkpoint's copies; `scene.ron` stays as the run wrote it.
+    pub fn resume(
+        path: &Path,
+        generations_csv: String,
+        masses_csv: String,
+        quiet: bool,
+    ) -> std::io::Result<RunDir> {
+        Ok(RunDir {
+            path: path.to_path_buf(),
+            generations: CsvTable::resume(path.join("generations.csv"), generations_csv)?,
+            masses: CsvTable::resume(path.join("fragment_masses.csv"), masses_csv)?,
             quiet,
         })
     }
@@ -290,7 +364,7 @@ impl RunDir {
     /// Print a one-line account of a finished generation (always, tty or not).
     pub fn report(&self, line: &str) {
         if !self.quiet {
-            eprintln!("{line}");
+            say(line);
         }
     }
 }

@@ -142,6 +142,16 @@ impl RadiusDistribution {
         }
     }
 
+    /// Mean radius of the distribution (for the Gaussian, of its untruncated form: the
+    /// truncation is symmetric).
+    pub fn mean(&self) -> f64 {
+        match *self {
+            RadiusDistribution::Fixed(r) => r,
+            RadiusDistribution::Uniform { min, max } => 0.5 * (min + max),
+            RadiusDistribution::Gaussian { mean, .. } => mean,
+        }
+    }
+
     pub fn sample(&self, rng: &mut crate::rng::Rng) -> f64 {
         match *self {
             RadiusDistribution::Fixed(r) => r,
@@ -190,6 +200,11 @@ pub struct OutputOptions {
     /// Write a PNG picture of each snapshot.
     #[serde(default = "yes")]
     pub pictures: bool,
+    /// Write a checkpoint (`checkpoint.bin`, for `crumble run --resume`) every this many
+    /// generations; left out: after the first generation that ends at least 60 s after the
+    /// last checkpoint. A checkpoint is also written on SIGINT/SIGTERM.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub checkpoint_every: Option<u32>,
 }
 
 fn yes() -> bool {
@@ -202,6 +217,7 @@ impl Default for OutputOptions {
             snapshots: Vec::new(),
             snapshot_every: 0,
             pictures: true,
+            checkpoint_every: None,
         }
     }
 }
@@ -216,6 +232,13 @@ impl OutputOptions {
     }
 
     fn validate(&self, generations: u32) -> Result<(), SceneError> {
+        if self.checkpoint_every == Some(0) {
+            return Err(SceneError::field(
+                "output.checkpoint_every",
+                0,
+                ">= 1 (leave it out for a checkpoint every 60 s)",
+            ));
+        }
         for &g in &self.snapshots {
             if g > generations {
                 return Err(SceneError::field(
@@ -244,6 +267,8 @@ pub enum SceneError {
     File(String),
     /// A `--set key=value` override names no field or has a bad value.
     Override(String),
+    /// The scene needs more memory than the machine has ([`crate::resources`]).
+    Resources(String),
 }
 
 impl SceneError {
@@ -270,6 +295,7 @@ impl fmt::Display for SceneError {
             ),
             SceneError::File(m) => write!(f, "scene: {m}"),
             SceneError::Override(m) => write!(f, "--set: {m}"),
+            SceneError::Resources(m) => write!(f, "scene too big: {m}"),
         }
     }
 }
@@ -284,6 +310,25 @@ fn check_positive_finite(field: &str, v: f64) -> Result<(), SceneError> {
     }
 }
 
+/// Allowed mean disc radius. Lengths are in mean radii, so the mean radius is 1 up to this
+/// factor of 2 either way; the analysis samples the surface on columns
+/// [`crate::offlattice::analysis::SURFACE_COLUMN_WIDTH`] = 1 wide, which discs much smaller
+/// than that slip between (a scene of radius 0.001 reported height 0, issue 8).
+pub const MEAN_RADIUS_RANGE: (f64, f64) = (0.5, 2.0);
+
+fn check_mean_radius(field: &str, mean: f64) -> Result<(), SceneError> {
+    let (lo, hi) = MEAN_RADIUS_RANGE;
+    if mean.is_finite() && (lo..=hi).contains(&mean) {
+        Ok(())
+    } else {
+        Err(SceneError::field(
+            field,
+            mean,
+            format!("a mean radius in {lo} ..= {hi} (lengths are in mean radii: the mean radius is 1)"),
+        ))
+    }
+}
+
 /// Largest number of discs or sites a scene may ask for (memory, not physics, sets it).
 pub const MAX_DISCS: usize = 50_000_000;
 pub const MAX_PARTICLES: u64 = 1 << 30;
@@ -291,9 +336,11 @@ pub const MAX_PARTICLES: u64 = 1 << 30;
 impl Scene {
     /// Parse and validate a scene from RON text.
     pub fn from_ron(text: &str) -> Result<Scene, SceneError> {
+        // A UTF-8 byte order mark (as some editors write) is not part of the scene.
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let scene: Scene = ron_options()
             .from_str(text)
-            .map_err(|e| SceneError::Parse(e.to_string()))?;
+            .map_err(|e| parse_error(text, &e))?;
         scene.validate()?;
         Ok(scene)
     }
@@ -366,7 +413,26 @@ impl Scene {
         }
     }
 
-    /// Apply a `key=value` override. The value is RON of the field's type.
+    /// Apply every `key=value` override, then validate the result once, so that coupled
+    /// fields (width and mesh, generations and snapshots, initial and discs) change
+    /// together. On any error `self` is left as it was.
+    pub fn apply_overrides(&mut self, overrides: &[String]) -> Result<(), SceneError> {
+        let mut s = self.clone();
+        for o in overrides {
+            s.set(o)?;
+        }
+        s.validate()?;
+        if let Scene::OffLattice(o) = &s {
+            // A packing file is read and checked, as `Scene::load` does.
+            o.given_discs()?;
+        }
+        *self = s;
+        Ok(())
+    }
+
+    /// Apply one `key=value` override, without validating (see [`Scene::apply_overrides`],
+    /// which validates once after all of them). The value is RON of the field's type. A
+    /// relative `File(..)` path is taken from the working directory and recorded absolute.
     pub fn set(&mut self, assignment: &str) -> Result<(), SceneError> {
         let (key, value) = assignment.split_once('=').ok_or_else(|| {
             SceneError::Override(format!(
@@ -393,9 +459,10 @@ impl Scene {
                 "snapshots" => output.snapshots = parse(key, value)?,
                 "snapshot_every" => output.snapshot_every = parse(key, value)?,
                 "pictures" => output.pictures = parse(key, value)?,
+                "checkpoint_every" => output.checkpoint_every = Some(parse(key, value)?),
                 _ => return Err(unknown(OUTPUT_FIELDS)),
             }
-            return self.validate();
+            return Ok(());
         }
         match self {
             Scene::OffLattice(s) => match key {
@@ -404,7 +471,7 @@ impl Scene {
                 // Integers are accepted for the lengths, as written on a command line.
                 "width" => s.width = parse_f64(key, value)?,
                 "mesh" => s.mesh = parse_f64(key, value)?,
-                "initial" => s.initial = parse(key, value)?,
+                "initial" => s.initial = resolve_from_cwd(parse(key, value)?),
                 "generations" => s.generations = parse(key, value)?,
                 "seed" => s.seed = parse(key, value)?,
                 "max_pivot_steps" => s.max_pivot_steps = parse(key, value)?,
@@ -421,12 +488,71 @@ impl Scene {
                 _ => return Err(unknown(&format!("particles, width, mesh, generations, seed, {OUTPUT_FIELDS}"))),
             },
         }
-        self.validate()
+        Ok(())
     }
 }
 
+/// A packing file named on the command line: relative to the working directory, recorded
+/// absolute (as [`Scene::load`] records one named in a scene file).
+fn resolve_from_cwd(initial: InitialPacking) -> InitialPacking {
+    match initial {
+        InitialPacking::File(p) => {
+            let p = if p.is_relative() {
+                std::env::current_dir().map(|d| d.join(&p)).unwrap_or(p)
+            } else {
+                p
+            };
+            InitialPacking::File(std::fs::canonicalize(&p).unwrap_or(p))
+        }
+        other => other,
+    }
+}
+
+/// RON's error, with the field named when RON does not say it (an integer out of the
+/// range of its type: "Integer is out of bounds").
+fn parse_error(text: &str, e: &ron::error::SpannedError) -> SceneError {
+    let mut m = e.to_string();
+    if matches!(e.code, ron::Error::IntegerOutOfBounds) {
+        if let Some(field) = field_before(text, e.position.line, e.position.col) {
+            let allowed = match field.as_str() {
+                "discs" => format!("0 ..= {}", usize::MAX),
+                "particles" | "seed" => format!("0 ..= {}", u64::MAX),
+                "width" | "mesh" | "generations" | "max_pivot_steps" | "snapshot_every"
+                | "snapshots" => format!("0 ..= {}", u32::MAX),
+                _ => "the range of the field's integer type".into(),
+            };
+            m = format!("{m}: field `{field}` (allowed {allowed})");
+        }
+    }
+    SceneError::Parse(m)
+}
+
+/// The name of the field whose value ends at or before 1-based (line, col): the
+/// identifier before the last `:` (the value's digits, sign and spaces skipped).
+fn field_before(text: &str, line: usize, col: usize) -> Option<String> {
+    let mut offset = 0;
+    for (i, l) in text.split_inclusive('\n').enumerate() {
+        if i + 1 == line {
+            offset += l.char_indices().nth(col.saturating_sub(1)).map_or(l.len(), |c| c.0);
+            break;
+        }
+        offset += l.len();
+    }
+    let head = text.get(..offset.min(text.len()))?;
+    let head = head.trim_end_matches(|c: char| {
+        c.is_ascii_alphanumeric() || "+-_.[], \t\r\n".contains(c)
+    });
+    let head = head.strip_suffix(':')?.trim_end();
+    let start = head
+        .rfind(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
+        .map_or(0, |i| i + 1);
+    let name = &head[start..];
+    (!name.is_empty()).then(|| name.to_string())
+}
+
 /// The `--set` keys of [`OutputOptions`], shared by both models.
-const OUTPUT_FIELDS: &str = "output.snapshots, output.snapshot_every, output.pictures";
+const OUTPUT_FIELDS: &str =
+    "output.snapshots, output.snapshot_every, output.pictures, output.checkpoint_every";
 
 /// RON as crumble reads it: `discs: 20000` for an optional field (no `Some(..)` needed),
 /// `OffLattice(discs: ..)` for the model variant (no inner parentheses).
@@ -482,6 +608,7 @@ impl OffLatticeScene {
                 }
             }
         }
+        check_mean_radius("radius", self.radius.mean())?;
         check_positive_finite("width", self.width)?;
         check_positive_finite("mesh", self.mesh)?;
         // The largest radius: of the listed discs when the scene lists them (a packing
@@ -539,6 +666,8 @@ impl OffLatticeScene {
             InitialPacking::File(path) => crate::import::read_packing_file(path)?,
         };
         check_listed_discs("initial", &discs, self.width)?;
+        let mean = discs.iter().map(|d| d.2).sum::<f64>() / discs.len() as f64;
+        check_mean_radius("initial (mean radius of the given discs)", mean)?;
         let rmax = discs.iter().fold(0.0f64, |m, d| m.max(d.2));
         self.check_sizes(rmax)?;
         crate::offlattice::overlaps::check_no_overlaps(&discs, self.width, rmax)?;

@@ -36,6 +36,17 @@ impl Container {
         }
     }
 
+    /// A container holding `lattice` with its column `heights` (a checkpoint's state).
+    pub fn from_state(lattice: Lattice, heights: Vec<u32>) -> Container {
+        Container {
+            lattice,
+            heights,
+            low: Vec::new(),
+            high: Vec::new(),
+            overlaps: 0,
+        }
+    }
+
     /// Deposit the fragment made of `runs` (any common origin; only relative positions
     /// matter) with its leftmost column at container column `offset` (< width), the
     /// columns to its right wrapping around the periodic side. Returns the row on which

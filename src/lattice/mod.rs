@@ -55,7 +55,9 @@ pub mod deposit;
 pub mod fragments;
 pub mod io;
 
+use crate::checkpoint::{self, Checkpoint, Checkpointer, ModelState, RunOptions};
 use crate::output::{num, peak_rss_bytes, Progress, RunDir};
+use crate::signals;
 use crate::rng::Rng;
 use crate::scene::{LatticeScene, Scene};
 use analysis::{box_counts_pow2, state_stats, StateStats};
@@ -135,27 +137,90 @@ pub fn run(
     out: &Path,
     quiet: bool,
 ) -> Result<(), Box<dyn std::error::Error>> {
+    run_with(
+        scene,
+        overrides,
+        out,
+        RunOptions {
+            quiet,
+            ..Default::default()
+        },
+    )
+}
+
+/// `crumble run` with the run directory options (`--force`, `--resume`); the checkpoint
+/// holds the bitset, which is the whole state ([`crate::checkpoint`]).
+pub fn run_with(
+    scene: &Scene,
+    overrides: &[String],
+    out: &Path,
+    opts: RunOptions,
+) -> Result<(), Box<dyn std::error::Error>> {
     let Scene::Lattice(s) = scene else {
         return Err("lattice::run needs a Lattice scene".into());
     };
     s.validate()?;
+    let quiet = opts.quiet;
     let start = Instant::now();
-    let mut dir = RunDir::create(out, scene, overrides, COLUMNS, quiet)?;
     let last = s.generations;
-
-    let t = Instant::now();
-    let mut state = initial_state(s);
-    let mut cut = CutStats {
-        portions: 0,
-        fragments: s.particles,
-        mass_counts: vec![0, s.particles],
+    let resumed = if opts.resume {
+        checkpoint::remove_temporaries(out)?;
+        Checkpoint::read_for(out, scene)?
+    } else {
+        None
     };
-    let mut seconds = t.elapsed().as_secs_f64();
+    let mut seconds = 0.0;
     let mut gen_seconds = 0.0;
-    let mut st = state_stats(&state.lattice, &state.heights);
     let mut densities = Vec::new();
-    let mut progress = Progress::new("lattice", last as u64, "generations", quiet);
-    for g in 0..=last {
+    let (mut dir, mut state, mut cut, first) = match resumed {
+        Some(c) => {
+            let ModelState::Lattice {
+                lattice,
+                heights,
+                portions,
+                fragments,
+                mass_counts,
+                densities: d,
+                gen_seconds: gs,
+            } = c.state
+            else {
+                return Err("the checkpoint is of an off-lattice run".into());
+            };
+            densities = d;
+            gen_seconds = gs;
+            let dir = RunDir::resume(out, c.generations_csv, c.masses_csv, quiet)?;
+            dir.report(&format!("resumed after generation {}", c.generation));
+            let state = Container::from_state(lattice, heights);
+            let cut = CutStats {
+                portions,
+                fragments,
+                mass_counts,
+            };
+            (dir, state, cut, c.generation + 1)
+        }
+        None => {
+            checkpoint::prepare_fresh(out, scene, opts.force)?;
+            let dir = RunDir::create(out, scene, overrides, COLUMNS, quiet)?;
+            let t = Instant::now();
+            let state = initial_state(s);
+            let cut = CutStats {
+                portions: 0,
+                fragments: s.particles,
+                mass_counts: vec![0, s.particles],
+            };
+            seconds = t.elapsed().as_secs_f64();
+            (dir, state, cut, 0)
+        }
+    };
+    let mut st = state_stats(&state.lattice, &state.heights);
+    let mut checkpoints = Checkpointer::new(s.output.checkpoint_every);
+    let mut progress = Progress::new(
+        "lattice",
+        (last + 1).saturating_sub(first.max(1)) as u64,
+        "generations",
+        quiet,
+    );
+    for g in first..=last {
         if g > 0 {
             let t = Instant::now();
             let (next, c) = next_generation(s, g, &state.lattice);
@@ -190,6 +255,35 @@ pub fn run(
             "generation {g}: h_surface {:.1}, h_2com {:.1}, density_bulk {:.4}, fragments {}, {:.2} s",
             st.height_mean_surface, st.height_2com, st.density_bulk, cut.fragments, seconds
         ));
+        let signal = signals::interrupted();
+        if g < last && (checkpoints.due(g) || signal.is_some()) {
+            let state = ModelState::Lattice {
+                lattice: state.lattice.clone(),
+                heights: state.heights.clone(),
+                portions: cut.portions,
+                fragments: cut.fragments,
+                mass_counts: cut.mass_counts.clone(),
+                densities: densities.clone(),
+                gen_seconds,
+            };
+            Checkpoint::new(scene, g, &dir, state).write(out)?;
+            if let Some(signal) = signal {
+                let stop = signals::Interrupted {
+                    signal,
+                    generation: g,
+                    dir: out.to_path_buf(),
+                };
+                dir.write_summary(&serde_json::json!({
+                    "status": "interrupted",
+                    "model": "lattice",
+                    "signal": stop.signal_name(),
+                    "generation": g,
+                    "generations": last,
+                    "resume": format!("crumble run --resume {}", out.display()),
+                }))?;
+                return Err(Box::new(stop));
+            }
+        }
     }
     progress.finish();
     let wall = start.elapsed().as_secs_f64();
@@ -203,6 +297,7 @@ pub fn run(
         .collect();
     let late = half.iter().sum::<f64>() / half.len().max(1) as f64;
     let summary = serde_json::json!({
+        "status": "finished",
         "model": "lattice",
         "particles": s.particles,
         "width": s.width,
@@ -230,6 +325,7 @@ pub fn run(
         },
     });
     dir.write_summary(&summary)?;
+    checkpoint::remove(out)?;
     Ok(())
 }
 

@@ -97,12 +97,12 @@ fn offlattice_one_thread(quick: bool) -> String {
         for g in 1..=c.generations {
             let (st, _) = sim.generation(g);
             per_gen.push(st.seconds * 1e6 / c.discs as f64);
-            eprintln!(
+            crate::output::say(&format!(
                 "bench N={}: generation {g}: {:.3} µs/disc, solid fraction {:.4}",
                 c.discs,
                 per_gen[per_gen.len() - 1],
                 st.solid_fraction_bulk
-            );
+            ));
             last = Some(st);
         }
         let m = c.measured as usize;

@@ -6,7 +6,9 @@
 //! an initially empty container ([`crate::offlattice::settling`]), each turned by a random angle and
 //! released at a random x drawn from stream g of the scene's seed.
 
+use crate::checkpoint::{self, Checkpoint, Checkpointer, ModelState, RunOptions};
 use crate::offlattice::analysis;
+use crate::signals;
 use crate::offlattice::deposit::{Deposit, Disc};
 use crate::offlattice::fragments;
 use crate::offlattice::packing::{self, RestCounts};
@@ -136,6 +138,31 @@ impl Simulation {
         Ok((sim, stats))
     }
 
+    /// The simulation in the state a checkpoint recorded (the resume entry point): the
+    /// discs in deposit order (inserted in that order, the deposit's columns are the same)
+    /// and the fragment id of each.
+    pub fn from_state(
+        scene: &OffLatticeScene,
+        discs: &[(f64, f64, f64)],
+        body: Vec<u32>,
+        rmax: f64,
+        bond_gap: f64,
+    ) -> Simulation {
+        let mut deposit = Deposit::with_capacity(scene.width, rmax, discs.len());
+        for &(x, y, r) in discs {
+            deposit.insert(x, y, r);
+        }
+        Simulation {
+            scene: scene.clone(),
+            deposit,
+            body,
+            rmax,
+            bond_gap,
+            settler: method_for(scene),
+            spare: None,
+        }
+    }
+
     fn stats(
         &self,
         g: u32,
@@ -250,33 +277,123 @@ pub fn run(
     out: &Path,
     quiet: bool,
 ) -> Result<(), Box<dyn std::error::Error>> {
+    run_with(
+        scene,
+        overrides,
+        out,
+        RunOptions {
+            quiet,
+            ..Default::default()
+        },
+    )
+}
+
+/// `crumble run` with the run directory options (`--force`, `--resume`): checkpoints every
+/// `output.checkpoint_every` generations (or by wall time) and on SIGINT/SIGTERM
+/// ([`crate::checkpoint`]).
+pub fn run_with(
+    scene: &Scene,
+    overrides: &[String],
+    out: &Path,
+    opts: RunOptions,
+) -> Result<(), Box<dyn std::error::Error>> {
     let Scene::OffLattice(s) = scene else {
         return Err("cycles::run takes an off-lattice scene".into());
     };
+    let quiet = opts.quiet;
     let t_run = Instant::now();
-    let mut dir = RunDir::create(out, scene, overrides, GENERATION_COLUMNS, quiet)?;
-    let n_hint = match &s.initial {
-        crate::scene::InitialPacking::Discs(list) => list.len(),
-        _ => s.discs.unwrap_or(0),
+    let resumed = if opts.resume {
+        checkpoint::remove_temporaries(out)?;
+        Checkpoint::read_for(out, scene)?
+    } else {
+        None
     };
-    let mut progress = Progress::new("initial packing", n_hint as u64, "discs", quiet);
-    let (mut sim, stats0) = Simulation::new(s, &mut progress)?;
-    progress.finish();
-    let sediment_rate = stats0.fragments as f64 / stats0.seconds.max(1e-12);
-    let mut all = vec![stats0.clone()];
-    record(&mut dir, &sim, &stats0, None)?;
+    let (mut dir, mut sim, mut all) = match resumed {
+        Some(c) => {
+            let ModelState::OffLattice {
+                rmax,
+                bond_gap,
+                discs,
+                body,
+                stats,
+            } = c.state
+            else {
+                return Err("the checkpoint is of a lattice run".into());
+            };
+            let dir = RunDir::resume(out, c.generations_csv, c.masses_csv, quiet)?;
+            let sim = Simulation::from_state(s, &discs, body, rmax, bond_gap);
+            dir.report(&format!("resumed after generation {}", c.generation));
+            (dir, sim, stats)
+        }
+        None => {
+            checkpoint::prepare_fresh(out, scene, opts.force)?;
+            let mut dir = RunDir::create(out, scene, overrides, GENERATION_COLUMNS, quiet)?;
+            let n_hint = match &s.initial {
+                crate::scene::InitialPacking::Discs(list) => list.len(),
+                _ => s.discs.unwrap_or(0),
+            };
+            let mut progress = Progress::new("initial packing", n_hint as u64, "discs", quiet);
+            let (sim, stats0) = Simulation::new(s, &mut progress)?;
+            progress.finish();
+            record(&mut dir, &sim, &stats0, None)?;
+            (dir, sim, vec![stats0])
+        }
+    };
+    let start = all.last().map_or(0, |a| a.generation);
+    let sediment_rate = all[0].fragments as f64 / all[0].seconds.max(1e-12);
+    let mut checkpoints = Checkpointer::new(s.output.checkpoint_every);
+    let save = |dir: &RunDir, sim: &Simulation, all: &[GenerationStats], g: u32| {
+        let state = ModelState::OffLattice {
+            rmax: sim.rmax,
+            bond_gap: sim.bond_gap,
+            discs: sim.deposit.discs().iter().map(|d| (d.x, d.y, d.r)).collect(),
+            body: sim.body.clone(),
+            stats: all.to_vec(),
+        };
+        Checkpoint::new(scene, g, dir, state).write(out)
+    };
     let n = sim.deposit.len() as u64;
-    let mut progress = Progress::new("cycles", n * s.generations as u64, "discs", quiet);
-    for g in 1..=s.generations {
-        let (stats, masses) = sim.generation(g);
-        record(&mut dir, &sim, &stats, Some(&masses))?;
-        progress.inc(n);
-        all.push(stats);
+    let mut progress = Progress::new(
+        "cycles",
+        n * (s.generations - start) as u64,
+        "discs",
+        quiet,
+    );
+    for g in start..=s.generations {
+        if g > start {
+            let (stats, masses) = sim.generation(g);
+            record(&mut dir, &sim, &stats, Some(&masses))?;
+            progress.inc(n);
+            all.push(stats);
+        }
+        let signal = signals::interrupted();
+        if (g > start && g < s.generations && checkpoints.due(g)) || signal.is_some() {
+            save(&dir, &sim, &all, g)?;
+        }
+        if let Some(signal) = signal {
+            if g < s.generations {
+                let stop = signals::Interrupted {
+                    signal,
+                    generation: g,
+                    dir: out.to_path_buf(),
+                };
+                dir.write_summary(&serde_json::json!({
+                    "status": "interrupted",
+                    "model": "OffLattice",
+                    "signal": stop.signal_name(),
+                    "generation": g,
+                    "generations": s.generations,
+                    "resume": format!("crumble run --resume {}", out.display()),
+                }))?;
+                return Err(Box::new(stop));
+            }
+        }
     }
     progress.finish();
     let last = all.last().unwrap();
     let frozen: u64 = all.iter().map(|a| a.rests.frozen + a.rests.jammed).sum();
     let summary = serde_json::json!({
+        "status": "finished",
         "model": "OffLattice",
         "discs": last.discs,
         "width": s.width,
@@ -308,6 +425,7 @@ pub fn run(
         "peak_memory_bytes": crate::output::peak_rss_bytes(),
     });
     dir.write_summary(&summary)?;
+    checkpoint::remove(out)?;
     Ok(())
 }
 
