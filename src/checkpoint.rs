@@ -369,7 +369,7 @@ impl Checkpoint {
                 }
                 let n = r.count(4)?;
                 let body = (0..n).map(|_| r.u32()).collect::<Result<Vec<_>, _>>()?;
-                let n = r.count(8 * 17)?;
+                let n = r.count(4 + 8 * 14)?;
                 let mut stats = Vec::with_capacity(n);
                 for _ in 0..n {
                     let generation = r.u32()?;
@@ -592,6 +592,54 @@ pub fn remove_temporaries(dir: &Path) -> std::io::Result<()> {
         }
     }
     Ok(())
+}
+
+/// How a run starts in its directory.
+#[derive(Debug)]
+pub enum Begin {
+    /// From generation 0 (the directory is ready).
+    Fresh,
+    /// From a checkpoint.
+    Resume(Box<Checkpoint>),
+    /// `--resume` of a run that has finished: nothing to do.
+    Finished,
+}
+
+/// Decide how a run of `scene` in `dir` starts: a resume continues the checkpoint (refused
+/// when it is of another scene or version), or starts from generation 0 when the run was
+/// stopped before its first checkpoint; a fresh run gets the directory ready
+/// ([`prepare_fresh`]).
+pub fn begin(dir: &Path, scene: &Scene, opts: RunOptions) -> Result<Begin, RunDirError> {
+    if !opts.resume {
+        prepare_fresh(dir, scene, opts.force)?;
+        return Ok(Begin::Fresh);
+    }
+    remove_temporaries(dir).map_err(|e| RunDirError::OtherRun(e.to_string()))?;
+    if let Some(c) = Checkpoint::read_for(dir, scene)? {
+        return Ok(Begin::Resume(Box::new(c)));
+    }
+    match recorded_scene(dir) {
+        None => Err(RunDirError::NothingToResume(format!(
+            "{} holds no run of crumble (no scene.ron written by crumble)",
+            dir.display()
+        ))),
+        Some(r) if &r != scene => Err(RunDirError::SceneChanged {
+            dir: dir.to_path_buf(),
+        }),
+        Some(_) => {
+            let finished = std::fs::read_to_string(dir.join("summary.json"))
+                .ok()
+                .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+                .is_some_and(|v| v["status"] == "finished");
+            if finished {
+                Ok(Begin::Finished)
+            } else {
+                // Stopped before its first checkpoint: start again (same files).
+                prepare_fresh(dir, scene, false)?;
+                Ok(Begin::Fresh)
+            }
+        }
+    }
 }
 
 /// Make `dir` ready for a new run of `scene` (not a resume): refuse a directory holding a

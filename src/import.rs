@@ -8,6 +8,8 @@ pub fn read_packing_file(path: &std::path::Path) -> Result<Vec<(f64, f64, f64)>,
     let text = std::fs::read_to_string(path).map_err(|e| {
         SceneError::File(format!("cannot read packing file {}: {e}", path.display()))
     })?;
+    // A UTF-8 byte order mark (spreadsheets write one) is not part of the first line.
+    let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
     let mut out = Vec::new();
     let mut header_allowed = true;
     for (n, line) in text.lines().enumerate() {

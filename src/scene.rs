@@ -244,7 +244,7 @@ impl OutputOptions {
                 return Err(SceneError::field(
                     "output.snapshots",
                     g,
-                    format!("0 ..= generations ({generations})"),
+                    format!("0 ..= generations ({generations}); to change both, give them together, e.g. --set generations={generations} --set 'output.snapshots=[..]'"),
                 ));
             }
         }
@@ -321,9 +321,15 @@ fn check_mean_radius(field: &str, mean: f64) -> Result<(), SceneError> {
     if mean.is_finite() && (lo..=hi).contains(&mean) {
         Ok(())
     } else {
+        // Exponent form for extreme values (Display writes 1e-300 with 300 zeros).
+        let shown = if mean != 0.0 && !(1e-4..1e15).contains(&mean.abs()) {
+            format!("{mean:e}")
+        } else {
+            mean.to_string()
+        };
         Err(SceneError::field(
             field,
-            mean,
+            shown,
             format!("a mean radius in {lo} ..= {hi} (lengths are in mean radii: the mean radius is 1)"),
         ))
     }
@@ -515,8 +521,9 @@ fn parse_error(text: &str, e: &ron::error::SpannedError) -> SceneError {
     if matches!(e.code, ron::Error::IntegerOutOfBounds) {
         if let Some(field) = field_before(text, e.position.line, e.position.col) {
             let allowed = match field.as_str() {
-                "discs" => format!("0 ..= {}", usize::MAX),
-                "particles" | "seed" => format!("0 ..= {}", u64::MAX),
+                "discs" => format!("1 ..= {MAX_DISCS}"),
+                "particles" => format!("1 ..= {MAX_PARTICLES}"),
+                "seed" => format!("0 ..= {}", u64::MAX),
                 "width" | "mesh" | "generations" | "max_pivot_steps" | "snapshot_every"
                 | "snapshots" => format!("0 ..= {}", u32::MAX),
                 _ => "the range of the field's integer type".into(),

@@ -163,11 +163,15 @@ pub fn run_with(
     let quiet = opts.quiet;
     let start = Instant::now();
     let last = s.generations;
-    let resumed = if opts.resume {
-        checkpoint::remove_temporaries(out)?;
-        Checkpoint::read_for(out, scene)?
-    } else {
-        None
+    let resumed = match checkpoint::begin(out, scene, opts)? {
+        checkpoint::Begin::Resume(c) => Some(*c),
+        checkpoint::Begin::Fresh => None,
+        checkpoint::Begin::Finished => {
+            if !quiet {
+                crate::output::say(&format!("{}: the run has finished; nothing to resume", out.display()));
+            }
+            return Ok(());
+        }
     };
     let mut seconds = 0.0;
     let mut gen_seconds = 0.0;
@@ -199,7 +203,6 @@ pub fn run_with(
             (dir, state, cut, c.generation + 1)
         }
         None => {
-            checkpoint::prepare_fresh(out, scene, opts.force)?;
             let dir = RunDir::create(out, scene, overrides, COLUMNS, quiet)?;
             let t = Instant::now();
             let state = initial_state(s);

@@ -302,11 +302,15 @@ pub fn run_with(
     };
     let quiet = opts.quiet;
     let t_run = Instant::now();
-    let resumed = if opts.resume {
-        checkpoint::remove_temporaries(out)?;
-        Checkpoint::read_for(out, scene)?
-    } else {
-        None
+    let resumed = match checkpoint::begin(out, scene, opts)? {
+        checkpoint::Begin::Resume(c) => Some(*c),
+        checkpoint::Begin::Fresh => None,
+        checkpoint::Begin::Finished => {
+            if !quiet {
+                crate::output::say(&format!("{}: the run has finished; nothing to resume", out.display()));
+            }
+            return Ok(());
+        }
     };
     let (mut dir, mut sim, mut all) = match resumed {
         Some(c) => {
@@ -326,7 +330,6 @@ pub fn run_with(
             (dir, sim, stats)
         }
         None => {
-            checkpoint::prepare_fresh(out, scene, opts.force)?;
             let mut dir = RunDir::create(out, scene, overrides, GENERATION_COLUMNS, quiet)?;
             let n_hint = match &s.initial {
                 crate::scene::InitialPacking::Discs(list) => list.len(),
