@@ -4,7 +4,8 @@
 //! the checks `crumble run` makes before it simulates anything — `Scene::load` (parse and
 //! validate) and, for discs given by a list or a file, reading them and checking them for
 //! overlaps (`OffLatticeScene::given_discs`, `overlaps::check_no_overlaps`).
-//! `--set` overrides are tested through `Scene::set`.
+//! `--set` overrides are tested through `Scene::set` and `Scene::apply_overrides` (which
+//! validates).
 
 use crumble::offlattice::overlaps::check_no_overlaps;
 use crumble::scene::{RadiusDistribution, Scene};
@@ -18,6 +19,8 @@ fn pre_run_checks(path: &Path) -> Result<Scene, String> {
             check_no_overlaps(&discs, s.width, rmax).map_err(|e| e.to_string())?;
         }
     }
+    // The memory estimate (issue 8), as `crumble check` and `crumble run` make it.
+    crumble::resources::check_runnable(&scene, 1).map_err(|e| e.to_string())?;
     Ok(scene)
 }
 
@@ -188,7 +191,7 @@ fn set_rejects_unknown_keys_bad_values_and_invalid_results() {
     ];
     for (o, want) in cases {
         let mut s = base();
-        let err = s.set(o).expect_err(o).to_string();
+        let err = s.apply_overrides(&[o.to_string()]).expect_err(o).to_string();
         assert!(
             err.contains(want),
             "--set {o}: `{err}` does not contain `{want}`"
@@ -196,6 +199,9 @@ fn set_rejects_unknown_keys_bad_values_and_invalid_results() {
     }
     let mut l =
         Scene::from_ron("Lattice(particles: 100, width: 64, mesh: 8, generations: 1)").unwrap();
-    let err = l.set("width=60").unwrap_err().to_string();
+    let err = l
+        .apply_overrides(&["width=60".to_string()])
+        .unwrap_err()
+        .to_string();
     assert!(err.contains("multiple of mesh"), "{err}");
 }

@@ -302,6 +302,9 @@ pub fn run_with(
     };
     let quiet = opts.quiet;
     let t_run = Instant::now();
+    // Whatever the caller checked: nothing is allocated or written for a scene that
+    // does not fit (issue 8).
+    crate::resources::check_runnable(scene, rayon::current_num_threads())?;
     let resumed = match checkpoint::begin(out, scene, opts)? {
         checkpoint::Begin::Resume(c) => Some(*c),
         checkpoint::Begin::Fresh => None,
