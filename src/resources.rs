@@ -33,8 +33,12 @@ const BYTES_PER_THREAD: f64 = 8.0 * 1024.0 * 1024.0;
 
 /// Bytes per disc: two containers (the disc, 24 B, and its grid entry, 32 B, each), the
 /// fragment id (4 B), the cut's fragment lists (24 B + list headers) and its sort keys and
-/// order (8 B), with room for the vectors' growth.
-const BYTES_PER_DISC: f64 = 256.0;
+/// order (8 B), the vectors' growth (up to twice their length). Measured: 274 B per disc
+/// (peak RSS of 200,000 and 20,000 discs, 3 generations, no pictures); twice that here.
+const BYTES_PER_DISC: f64 = 512.0;
+
+/// The program itself: code, libraries, allocator arenas.
+const BYTES_BASELINE: f64 = 32.0 * 1024.0 * 1024.0;
 
 /// Largest picture crumble draws (pixels, RGB), with its PNG encoding.
 const PICTURE_BYTES: f64 = 2.0 * 3.0 * 4096.0 * 16000.0;
@@ -134,6 +138,7 @@ pub fn estimate_offlattice(
             ("portions of the cut (mesh cells up to the packing's height)", 16.0 * portions),
             ("pictures", if s.output.pictures { PICTURE_BYTES } else { 0.0 }),
             ("threads", BYTES_PER_THREAD * threads as f64),
+            ("program", BYTES_BASELINE),
         ],
     }
 }
@@ -156,6 +161,7 @@ pub fn estimate_lattice(s: &crate::scene::LatticeScene, threads: usize) -> Estim
             ("mass histogram (mesh^2 masses)", 8.0 * (s.mesh as f64).powi(2).min(n)),
             ("pictures", if s.output.pictures { PICTURE_BYTES } else { 0.0 }),
             ("threads", BYTES_PER_THREAD * threads as f64),
+            ("program", BYTES_BASELINE),
         ],
     }
 }

@@ -643,6 +643,8 @@ impl OffLatticeScene {
             },
             InitialPacking::Discs(list) => {
                 check_listed_discs("initial", list, self.width)?;
+                let mean = list.iter().map(|d| d.2).sum::<f64>() / list.len() as f64;
+                check_mean_radius("initial (mean radius of the given discs)", mean)?;
                 let rmax = list.iter().fold(0.0f64, |m, d| m.max(d.2));
                 crate::offlattice::overlaps::check_no_overlaps(list, self.width, rmax)?;
                 if let Some(n) = self.discs {
