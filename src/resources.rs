@@ -177,6 +177,13 @@ pub fn check(
         Scene::OffLattice(s) => estimate_offlattice(s, given, threads),
         Scene::Lattice(s) => estimate_lattice(s, threads),
     };
+    refuse_if_too_big(est)
+}
+
+/// The estimate, or the named error when it exceeds the machine's memory. Scene
+/// validation calls it before its own allocations (the overlap check of given discs
+/// builds a deposit grid).
+pub fn refuse_if_too_big(est: Estimate) -> Result<Estimate, SceneError> {
     let mem = machine_memory();
     let bytes = est.bytes();
     if !(bytes.is_finite() && bytes <= mem.bytes as f64) {

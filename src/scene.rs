@@ -646,6 +646,12 @@ impl OffLatticeScene {
                 let mean = list.iter().map(|d| d.2).sum::<f64>() / list.len() as f64;
                 check_mean_radius("initial (mean radius of the given discs)", mean)?;
                 let rmax = list.iter().fold(0.0f64, |m, d| m.max(d.2));
+                // The overlap check builds a deposit grid: its size is checked first.
+                crate::resources::refuse_if_too_big(crate::resources::estimate_offlattice(
+                    self,
+                    Some(list),
+                    1,
+                ))?;
                 crate::offlattice::overlaps::check_no_overlaps(list, self.width, rmax)?;
                 if let Some(n) = self.discs {
                     if n != list.len() {
@@ -679,6 +685,11 @@ impl OffLatticeScene {
         check_mean_radius("initial (mean radius of the given discs)", mean)?;
         let rmax = discs.iter().fold(0.0f64, |m, d| m.max(d.2));
         self.check_sizes(rmax)?;
+        crate::resources::refuse_if_too_big(crate::resources::estimate_offlattice(
+            self,
+            Some(&discs),
+            1,
+        ))?;
         crate::offlattice::overlaps::check_no_overlaps(&discs, self.width, rmax)?;
         if let Some(n) = self.discs {
             if n != discs.len() {
