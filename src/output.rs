@@ -59,7 +59,9 @@ pub fn with_path(path: &Path, e: std::io::Error) -> std::io::Error {
 /// other write error is ignored, so that reporting never stops or panics a run.
 pub fn say(line: &str) {
     let mut e = std::io::stderr().lock();
-    let _ = e.write_all(line.as_bytes()).and_then(|_| e.write_all(b"\n"));
+    let _ = e
+        .write_all(line.as_bytes())
+        .and_then(|_| e.write_all(b"\n"));
 }
 
 /// Write text to stdout, ignoring a closed pipe (`crumble check X | head -1`).

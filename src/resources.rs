@@ -129,14 +129,27 @@ pub fn estimate_offlattice(
     let portions = (height / s.mesh).floor().max(1.0) * (w / s.mesh).round().max(1.0);
     Estimate {
         parts: vec![
-            ("deposit grid columns (width / largest diameter)", 2.0 * 32.0 * grid_columns),
+            (
+                "deposit grid columns (width / largest diameter)",
+                2.0 * 32.0 * grid_columns,
+            ),
             (
                 "surface-height columns (width / 1)",
                 8.0 * (w / crate::offlattice::analysis::SURFACE_COLUMN_WIDTH).max(1.0),
             ),
             ("discs", BYTES_PER_DISC * n),
-            ("portions of the cut (mesh cells up to the packing's height)", 16.0 * portions),
-            ("pictures", if s.output.pictures { PICTURE_BYTES } else { 0.0 }),
+            (
+                "portions of the cut (mesh cells up to the packing's height)",
+                16.0 * portions,
+            ),
+            (
+                "pictures",
+                if s.output.pictures {
+                    PICTURE_BYTES
+                } else {
+                    0.0
+                },
+            ),
             ("threads", BYTES_PER_THREAD * threads as f64),
             ("program", BYTES_BASELINE),
         ],
@@ -151,15 +164,31 @@ pub fn estimate_lattice(s: &crate::scene::LatticeScene, threads: usize) -> Estim
     let words = (w / 64.0).ceil();
     Estimate {
         parts: vec![
-            ("two lattices (1 bit per site up to the packing's height)", 2.0 * 8.0 * words * rows),
+            (
+                "two lattices (1 bit per site up to the packing's height)",
+                2.0 * 8.0 * words * rows,
+            ),
             // Column heights of the container and of the next one, the deposition's
             // scratch profiles, the analysis' bands.
             ("column heights and profiles (width)", 32.0 * w),
             // Runs of the cell rows in flight (pipelined: two cell rows), 6 B each, at most
             // one per particle of a cell row.
-            ("fragment runs of two cell rows", 2.0 * 8.0 * (w * s.mesh as f64).min(n)),
-            ("mass histogram (mesh^2 masses)", 8.0 * (s.mesh as f64).powi(2).min(n)),
-            ("pictures", if s.output.pictures { PICTURE_BYTES } else { 0.0 }),
+            (
+                "fragment runs of two cell rows",
+                2.0 * 8.0 * (w * s.mesh as f64).min(n),
+            ),
+            (
+                "mass histogram (mesh^2 masses)",
+                8.0 * (s.mesh as f64).powi(2).min(n),
+            ),
+            (
+                "pictures",
+                if s.output.pictures {
+                    PICTURE_BYTES
+                } else {
+                    0.0
+                },
+            ),
             ("threads", BYTES_PER_THREAD * threads as f64),
             ("program", BYTES_BASELINE),
         ],
@@ -220,10 +249,17 @@ mod tests {
         let s = Scene::default_scene();
         let est = check(&s, None, 2).expect("the default scene fits");
         assert!(est.bytes() > 1e6 && est.bytes() < 1e9, "{}", est.bytes());
-        let Scene::OffLattice(mut o) = s else { panic!() };
+        let Scene::OffLattice(mut o) = s else {
+            panic!()
+        };
         o.width = 1e300;
-        let e = check(&Scene::OffLattice(o), None, 2).unwrap_err().to_string();
-        assert!(e.contains("estimated") && e.contains("machine's memory"), "{e}");
+        let e = check(&Scene::OffLattice(o), None, 2)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("estimated") && e.contains("machine's memory"),
+            "{e}"
+        );
     }
 
     #[test]

@@ -330,7 +330,9 @@ fn check_mean_radius(field: &str, mean: f64) -> Result<(), SceneError> {
         Err(SceneError::field(
             field,
             shown,
-            format!("a mean radius in {lo} ..= {hi} (lengths are in mean radii: the mean radius is 1)"),
+            format!(
+                "a mean radius in {lo} ..= {hi} (lengths are in mean radii: the mean radius is 1)"
+            ),
         ))
     }
 }
@@ -540,15 +542,17 @@ fn field_before(text: &str, line: usize, col: usize) -> Option<String> {
     let mut offset = 0;
     for (i, l) in text.split_inclusive('\n').enumerate() {
         if i + 1 == line {
-            offset += l.char_indices().nth(col.saturating_sub(1)).map_or(l.len(), |c| c.0);
+            offset += l
+                .char_indices()
+                .nth(col.saturating_sub(1))
+                .map_or(l.len(), |c| c.0);
             break;
         }
         offset += l.len();
     }
     let head = text.get(..offset.min(text.len()))?;
-    let head = head.trim_end_matches(|c: char| {
-        c.is_ascii_alphanumeric() || "+-_.[], \t\r\n".contains(c)
-    });
+    let head =
+        head.trim_end_matches(|c: char| c.is_ascii_alphanumeric() || "+-_.[], \t\r\n".contains(c));
     let head = head.strip_suffix(':')?.trim_end();
     let start = head
         .rfind(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))

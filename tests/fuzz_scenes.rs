@@ -17,7 +17,10 @@ fn runner(cases: u32, seed: u8) -> TestRunner {
         max_shrink_iters: 200,
         ..Config::default()
     };
-    TestRunner::new_with_rng(config, TestRng::from_seed(RngAlgorithm::ChaCha, &[seed; 32]))
+    TestRunner::new_with_rng(
+        config,
+        TestRng::from_seed(RngAlgorithm::ChaCha, &[seed; 32]),
+    )
 }
 
 /// Scene texts to mutate: every shipped and test scene.
@@ -38,13 +41,54 @@ fn seeds() -> Vec<String> {
 
 /// Tokens a mutation inserts: numbers at and beyond every limit, RON punctuation, names.
 const TOKENS: &[&str] = &[
-    "0", "-1", "1", "2.5", "1e300", "-1e300", "1e-300", "NaN", "inf", "-inf", "1e12",
-    "4294967296", "18446744073709551616", "100000000000000000000000", "-0.0", "0.001",
-    "(", ")", "[", "]", ",", ":", "\"", "//", "\u{feff}", "Some(", "None", "true",
-    "discs: ", "width: ", "mesh: ", "radius: Fixed(", "initial: Discs([(", "initial: File(\"",
-    "generations: ", "seed: ", "output: (", "snapshots: [", "checkpoint_every: ",
-    "Lattice(", "OffLattice(", "particles: ", "Uniform(min: ", "Gaussian(mean: ",
-    "relative_sd: ", "truncate_sd: ", "max_pivot_steps: ", "settling: ",
+    "0",
+    "-1",
+    "1",
+    "2.5",
+    "1e300",
+    "-1e300",
+    "1e-300",
+    "NaN",
+    "inf",
+    "-inf",
+    "1e12",
+    "4294967296",
+    "18446744073709551616",
+    "100000000000000000000000",
+    "-0.0",
+    "0.001",
+    "(",
+    ")",
+    "[",
+    "]",
+    ",",
+    ":",
+    "\"",
+    "//",
+    "\u{feff}",
+    "Some(",
+    "None",
+    "true",
+    "discs: ",
+    "width: ",
+    "mesh: ",
+    "radius: Fixed(",
+    "initial: Discs([(",
+    "initial: File(\"",
+    "generations: ",
+    "seed: ",
+    "output: (",
+    "snapshots: [",
+    "checkpoint_every: ",
+    "Lattice(",
+    "OffLattice(",
+    "particles: ",
+    "Uniform(min: ",
+    "Gaussian(mean: ",
+    "relative_sd: ",
+    "truncate_sd: ",
+    "max_pivot_steps: ",
+    "settling: ",
 ];
 
 /// Check a scene text as `crumble check` would: load, then the run's checks. Any outcome
@@ -122,7 +166,10 @@ fn mutated_scene_texts_never_panic() {
         .unwrap();
     // The mutations reach the checks after parsing, not only the parser.
     let loaded = loaded.into_inner();
-    assert!(loaded >= 15, "only {loaded} of 600 mutated scenes parsed and validated");
+    assert!(
+        loaded >= 15,
+        "only {loaded} of 600 mutated scenes parsed and validated"
+    );
     println!("{loaded} of 600 mutated scenes loaded");
 }
 
@@ -138,17 +185,57 @@ fn random_bytes_as_scene_text_never_panic() {
 }
 
 const KEYS: &[&str] = &[
-    "discs", "radius", "width", "mesh", "initial", "generations", "seed", "max_pivot_steps",
-    "own_disc_pivot", "settling", "particles", "output.snapshots", "output.snapshot_every",
-    "output.pictures", "output.checkpoint_every", "nope", "output.nope", "",
+    "discs",
+    "radius",
+    "width",
+    "mesh",
+    "initial",
+    "generations",
+    "seed",
+    "max_pivot_steps",
+    "own_disc_pivot",
+    "settling",
+    "particles",
+    "output.snapshots",
+    "output.snapshot_every",
+    "output.pictures",
+    "output.checkpoint_every",
+    "nope",
+    "output.nope",
+    "",
 ];
 
 const VALUES: &[&str] = &[
-    "0", "1", "-1", "3", "10", "15", "45", "1e300", "NaN", "inf", "1e-300", "0.5",
-    "18446744073709551616", "Fixed(1.0)", "Fixed(0.001)", "Uniform(min: 0.5, max: 1.5)",
-    "Gaussian(mean: 1.0, relative_sd: 0.7)", "Sedimentation", "Discs([(1.0, 1.0, 1.0)])",
-    "Discs([])", "File(\"no_such_file.csv\")", "[1, 2]", "[99]", "true", "false", "Kinematic",
-    "(", "\"", "", "1e12",
+    "0",
+    "1",
+    "-1",
+    "3",
+    "10",
+    "15",
+    "45",
+    "1e300",
+    "NaN",
+    "inf",
+    "1e-300",
+    "0.5",
+    "18446744073709551616",
+    "Fixed(1.0)",
+    "Fixed(0.001)",
+    "Uniform(min: 0.5, max: 1.5)",
+    "Gaussian(mean: 1.0, relative_sd: 0.7)",
+    "Sedimentation",
+    "Discs([(1.0, 1.0, 1.0)])",
+    "Discs([])",
+    "File(\"no_such_file.csv\")",
+    "[1, 2]",
+    "[99]",
+    "true",
+    "false",
+    "Kinematic",
+    "(",
+    "\"",
+    "",
+    "1e12",
 ];
 
 #[test]
@@ -239,7 +326,15 @@ fn random_small_valid_scenes_run_without_overlap_or_lost_disc() {
         (0.0f64..0.3).prop_map(|sd| format!("Gaussian(mean: 1.0, relative_sd: {sd:?})")),
         (0.5f64..1.0).prop_map(|lo| format!("Uniform(min: {lo:?}, max: {:?})", 2.0 - lo)),
     ];
-    let strategy = (20usize..400, 3u32..8, prop::sample::select(vec![5.0f64, 6.0, 10.0]), radius, 1u32..4, any::<u64>(), any::<bool>());
+    let strategy = (
+        20usize..400,
+        3u32..8,
+        prop::sample::select(vec![5.0f64, 6.0, 10.0]),
+        radius,
+        1u32..4,
+        any::<u64>(),
+        any::<bool>(),
+    );
     let ran = std::sync::atomic::AtomicUsize::new(0);
     runner(24, 5)
         .run(&strategy, |(discs, cells, mesh, radius, generations, seed, own)| {

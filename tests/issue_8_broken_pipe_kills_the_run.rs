@@ -36,7 +36,11 @@ fn a_closed_stderr_does_not_stop_the_run() {
     let summary = std::fs::read_to_string(dir.path().join("out/summary.json")).unwrap();
     assert!(summary.contains("\"status\": \"finished\""), "{summary}");
     let rows = std::fs::read_to_string(dir.path().join("out/generations.csv")).unwrap();
-    assert_eq!(rows.lines().count(), 1 + 13, "header and generations 0..=12");
+    assert_eq!(
+        rows.lines().count(),
+        1 + 13,
+        "header and generations 0..=12"
+    );
     assert!(dir.path().join("out/packing_0012.csv").exists());
 }
 
@@ -56,6 +60,10 @@ fn check_into_a_closed_pipe_does_not_panic() {
         drop(child.stdout.take());
         let out = child.wait_with_output().unwrap();
         let e = String::from_utf8_lossy(&out.stderr);
-        assert!(out.status.success() && !e.contains("panicked"), "{:?}: {e}", out.status);
+        assert!(
+            out.status.success() && !e.contains("panicked"),
+            "{:?}: {e}",
+            out.status
+        );
     }
 }

@@ -44,7 +44,10 @@ fn initial_and_discs_change_together_in_either_order() {
         s.apply_overrides(&strings(&order))
             .unwrap_or_else(|e| panic!("{order:?}: {e}"));
         let Scene::OffLattice(o) = &s else { panic!() };
-        assert_eq!((o.discs, &o.initial), (Some(50), &InitialPacking::Sedimentation));
+        assert_eq!(
+            (o.discs, &o.initial),
+            (Some(50), &InitialPacking::Sedimentation)
+        );
     }
 }
 
@@ -58,7 +61,10 @@ fn generations_and_snapshots_of_the_paper_scene_change_together() {
         .apply_overrides(&strings(&["generations=3"]))
         .unwrap_err()
         .to_string();
-    assert!(e.contains("output.snapshots") && e.contains("together"), "{e}");
+    assert!(
+        e.contains("output.snapshots") && e.contains("together"),
+        "{e}"
+    );
     s.apply_overrides(&strings(&["generations=3", "output.snapshots=[1, 2]"]))
         .unwrap();
     assert_eq!(s.generations(), 3);
@@ -69,9 +75,9 @@ fn generations_and_snapshots_of_the_paper_scene_change_together() {
 fn a_failed_override_list_leaves_the_scene_unchanged() {
     let before = scene("OffLattice(discs: 100, width: 20.0, mesh: 10.0, generations: 2)");
     for bad in [
-        strings(&["discs=70", "width=45"]),          // invalid result
-        strings(&["discs=70", "no_such_field=1"]),   // unknown key after a good one
-        strings(&["generations=9", "seed=banana"]),  // bad value after a good one
+        strings(&["discs=70", "width=45"]),         // invalid result
+        strings(&["discs=70", "no_such_field=1"]),  // unknown key after a good one
+        strings(&["generations=9", "seed=banana"]), // bad value after a good one
     ] {
         let mut s = before.clone();
         assert!(s.apply_overrides(&bad).is_err(), "{bad:?}");

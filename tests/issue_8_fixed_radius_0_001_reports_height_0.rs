@@ -15,7 +15,10 @@ fn too_small_radius_is_a_named_error() {
         ))
         .unwrap_err()
         .to_string();
-        assert!(e.contains("`radius`") && e.contains("0.5 ..= 2"), "{r}: {e}");
+        assert!(
+            e.contains("`radius`") && e.contains("0.5 ..= 2"),
+            "{r}: {e}"
+        );
     }
     let e = Scene::from_ron(
         "OffLattice(width: 20.0, mesh: 10.0, generations: 1, initial: Discs([(5.0, 0.01, 0.01)]))",
@@ -39,11 +42,19 @@ fn smallest_allowed_radius_gives_the_right_height() {
     let Scene::OffLattice(o) = s else { panic!() };
     let mut progress = crumble::output::Progress::new("t", 0, "discs", true);
     let (_, stats) = crumble::offlattice::cycles::Simulation::new(&o, &mut progress).unwrap();
-    assert!((stats.height_mean_surface - 1.0).abs() < 1e-12, "{}", stats.height_mean_surface);
+    assert!(
+        (stats.height_mean_surface - 1.0).abs() < 1e-12,
+        "{}",
+        stats.height_mean_surface
+    );
     // Solid fraction of the bulk slab [0.25, 0.75] of a row of touching discs: the area of
     // each disc between those heights over its width 1, by the closed form of a circular
     // segment: 2 * ∫_{-1/4}^{1/4} sqrt(1/4 - t²) dt.
     let seg = |t: f64| t * (0.25 - t * t).sqrt() + 0.25 * (2.0 * t).asin();
     let want = (seg(0.25) - seg(-0.25)) / 0.5;
-    assert!((stats.solid_fraction_bulk - want).abs() < 1e-9, "{} vs {want}", stats.solid_fraction_bulk);
+    assert!(
+        (stats.solid_fraction_bulk - want).abs() < 1e-9,
+        "{} vs {want}",
+        stats.solid_fraction_bulk
+    );
 }

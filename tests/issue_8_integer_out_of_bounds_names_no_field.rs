@@ -54,6 +54,9 @@ fn threads_0_is_an_error() {
     let o = run(&["run", "--threads", "0", "--out", "x"], dir.path());
     let e = stderr(&o);
     assert_eq!(o.status.code(), Some(2), "{e}");
-    assert!(e.contains("--threads") && e.contains("0 is not in 1..="), "{e}");
+    assert!(
+        e.contains("--threads") && e.contains("0 is not in 1..="),
+        "{e}"
+    );
     assert!(!dir.path().join("x").exists());
 }

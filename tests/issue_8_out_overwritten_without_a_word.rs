@@ -16,29 +16,68 @@ const A: &str = "OffLattice(discs: 300, width: 40.0, mesh: 10.0, generations: 4,
 fn a_different_run_is_refused_and_force_removes_only_its_files() {
     let dir = tempfile::tempdir().unwrap();
     write(dir.path(), "a.ron", A);
-    assert!(run(&["run", "a.ron", "--out", "out", "--quiet"], dir.path()).status.success());
+    assert!(
+        run(&["run", "a.ron", "--out", "out", "--quiet"], dir.path())
+            .status
+            .success()
+    );
     write(&dir.path().join("out"), "notes.txt", "mine");
-    write(&dir.path().join("out"), "packing_0003.csv", "mine, named like a snapshot");
+    write(
+        &dir.path().join("out"),
+        "packing_0003.csv",
+        "mine, named like a snapshot",
+    );
     let before = names(&dir.path().join("out"));
     // Another scene: refused, nothing changed.
     let o = run(
-        &["run", "a.ron", "--set", "generations=1", "--set", "output.snapshots=[]", "--out", "out", "--quiet"],
+        &[
+            "run",
+            "a.ron",
+            "--set",
+            "generations=1",
+            "--set",
+            "output.snapshots=[]",
+            "--out",
+            "out",
+            "--quiet",
+        ],
         dir.path(),
     );
     assert_named_error(&o, "--force");
     assert_eq!(names(&dir.path().join("out")), before);
     // The same scene again: allowed.
-    assert!(run(&["run", "a.ron", "--out", "out", "--quiet"], dir.path()).status.success());
+    assert!(
+        run(&["run", "a.ron", "--out", "out", "--quiet"], dir.path())
+            .status
+            .success()
+    );
     // --force: the old run's files go (its snapshot of generation 2 included), the
     // user's stay, even one named like a snapshot the old run did not write.
     let o = run(
-        &["run", "a.ron", "--set", "generations=1", "--set", "output.snapshots=[]", "--out", "out", "--quiet", "--force"],
+        &[
+            "run",
+            "a.ron",
+            "--set",
+            "generations=1",
+            "--set",
+            "output.snapshots=[]",
+            "--out",
+            "out",
+            "--quiet",
+            "--force",
+        ],
         dir.path(),
     );
     assert!(o.status.success(), "{}", stderr(&o));
     let after = names(&dir.path().join("out"));
-    assert!(!after.contains(&"packing_0002.csv".to_string()), "{after:?}");
-    assert!(!after.contains(&"packing_0004.csv".to_string()), "{after:?}");
+    assert!(
+        !after.contains(&"packing_0002.csv".to_string()),
+        "{after:?}"
+    );
+    assert!(
+        !after.contains(&"packing_0004.csv".to_string()),
+        "{after:?}"
+    );
     assert!(after.contains(&"notes.txt".to_string()), "{after:?}");
     assert_eq!(
         std::fs::read_to_string(dir.path().join("out/packing_0003.csv")).unwrap(),
@@ -73,7 +112,10 @@ fn io_errors_name_the_path() {
     write(dir.path(), "a.ron", A);
     write(dir.path(), "file", "");
     // --out under a regular file: "Not a directory" with the path.
-    let o = run(&["run", "a.ron", "--out", "file/sub", "--quiet"], dir.path());
+    let o = run(
+        &["run", "a.ron", "--out", "file/sub", "--quiet"],
+        dir.path(),
+    );
     assert_named_error(&o, "file/sub");
     let o = run(&["run", "a.ron", "--out", "file", "--quiet"], dir.path());
     assert_named_error(&o, "file");

@@ -68,7 +68,9 @@ fn checkpointed(dir: &Path) -> std::path::PathBuf {
     assert!(o.status.success());
     // Build the checkpoint after generation 2 from a run of the same scene.
     let scene = Scene::load(&dir.join("s.ron")).unwrap();
-    let Scene::OffLattice(s) = &scene else { panic!() };
+    let Scene::OffLattice(s) = &scene else {
+        panic!()
+    };
     let mut progress = crumble::output::Progress::new("t", 0, "discs", true);
     let (mut sim, st0) = crumble::offlattice::cycles::Simulation::new(s, &mut progress).unwrap();
     let (st1, _) = sim.generation(1);
@@ -81,7 +83,12 @@ fn checkpointed(dir: &Path) -> std::path::PathBuf {
         crumble::checkpoint::ModelState::OffLattice {
             rmax: sim.rmax,
             bond_gap: sim.bond_gap,
-            discs: sim.deposit.discs().iter().map(|d| (d.x, d.y, d.r)).collect(),
+            discs: sim
+                .deposit
+                .discs()
+                .iter()
+                .map(|d| (d.x, d.y, d.r))
+                .collect(),
             body: sim.body.clone(),
             stats: vec![st0, st1, st2],
         },
@@ -95,7 +102,9 @@ fn resume_with_a_changed_scene_is_refused() {
     let dir = tempfile::tempdir().unwrap();
     checkpointed(dir.path());
     let o = run(
-        &["run", "--resume", "out", "s.ron", "--set", "seed=3", "--quiet"],
+        &[
+            "run", "--resume", "out", "s.ron", "--set", "seed=3", "--quiet",
+        ],
         dir.path(),
     );
     assert_named_error(&o, "checkpoint is of another scene");
@@ -133,10 +142,17 @@ fn a_damaged_checkpoint_is_refused() {
 fn resume_of_a_finished_run_does_nothing() {
     let dir = tempfile::tempdir().unwrap();
     write(dir.path(), "s.ron", SCENE);
-    assert!(run(&["run", "s.ron", "--out", "out", "--quiet"], dir.path()).status.success());
+    assert!(
+        run(&["run", "s.ron", "--out", "out", "--quiet"], dir.path())
+            .status
+            .success()
+    );
     let before = std::fs::read(dir.path().join("out/summary.json")).unwrap();
     let o = run(&["run", "--resume", "out"], dir.path());
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(stderr(&o).contains("nothing to resume"), "{}", stderr(&o));
-    assert_eq!(std::fs::read(dir.path().join("out/summary.json")).unwrap(), before);
+    assert_eq!(
+        std::fs::read(dir.path().join("out/summary.json")).unwrap(),
+        before
+    );
 }

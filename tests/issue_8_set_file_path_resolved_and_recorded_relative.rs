@@ -19,7 +19,17 @@ fn a_file_named_by_set_is_recorded_absolute_and_loads_from_anywhere() {
         "OffLattice(discs: 20, width: 20.0, mesh: 10.0, generations: 1, radius: Fixed(1.0))",
     );
     let o = run(
-        &["run", "s.ron", "--out", "out", "--quiet", "--set", "initial=File(\"pack.csv\")", "--set", "discs=2"],
+        &[
+            "run",
+            "s.ron",
+            "--out",
+            "out",
+            "--quiet",
+            "--set",
+            "initial=File(\"pack.csv\")",
+            "--set",
+            "discs=2",
+        ],
         &work,
     );
     assert!(o.status.success(), "{}", stderr(&o));
@@ -30,7 +40,10 @@ fn a_file_named_by_set_is_recorded_absolute_and_loads_from_anywhere() {
         "{recorded}"
     );
     // The recorded scene checks from another directory.
-    let o = run(&["check", work.join("out/scene.ron").to_str().unwrap()], dir.path());
+    let o = run(
+        &["check", work.join("out/scene.ron").to_str().unwrap()],
+        dir.path(),
+    );
     assert!(o.status.success(), "{}", stderr(&o));
 }
 
@@ -47,9 +60,15 @@ fn check_reads_the_packing_as_run_does_and_run_writes_nothing_for_a_bad_one() {
     // A narrower container leaves the disc at x = 35 outside it.
     let o = run(&["check", "s.ron", "--set", "width=30"], dir.path());
     assert_named_error(&o, "initial[1].x");
-    let o = run(&["run", "s.ron", "--set", "width=30", "--out", "out"], dir.path());
+    let o = run(
+        &["run", "s.ron", "--set", "width=30", "--out", "out"],
+        dir.path(),
+    );
     assert_named_error(&o, "initial[1].x");
-    assert!(!dir.path().join("out").exists(), "run wrote files for a scene check rejects");
+    assert!(
+        !dir.path().join("out").exists(),
+        "run wrote files for a scene check rejects"
+    );
 }
 
 #[test]

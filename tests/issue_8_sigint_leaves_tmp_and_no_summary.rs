@@ -49,7 +49,7 @@ fn check_interrupted(dir: &Path, code: Option<i32>, log: &str, want_code: i32, n
     assert_eq!(summary["status"], "interrupted");
     assert_eq!(summary["signal"], name);
     let g = summary["generation"].as_u64().unwrap();
-    assert!(g >= 3 && g < 80, "stopped after generation {g}");
+    assert!((3..80).contains(&g), "stopped after generation {g}");
     assert!(out.join("checkpoint.bin").exists());
     assert!(
         !names(&out).iter().any(|n| n.ends_with(".tmp")),

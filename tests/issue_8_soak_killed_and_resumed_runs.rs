@@ -53,8 +53,14 @@ fn soak(scene: &str, seed: u64, dir: &Path) {
         if status.success() {
             let summary = std::fs::read_to_string(dir.join("cut/summary.json")).unwrap();
             if summary.contains("\"finished\"") {
-                assert!(kills >= 3, "only {kills} interruptions: make the scene longer");
-                assert!(from_checkpoint >= 2, "{from_checkpoint} resumes from a checkpoint");
+                assert!(
+                    kills >= 3,
+                    "only {kills} interruptions: make the scene longer"
+                );
+                assert!(
+                    from_checkpoint >= 2,
+                    "{from_checkpoint} resumes from a checkpoint"
+                );
                 assert_same_run(&dir.join("cut"), &dir.join("whole"));
                 println!(
                     "{kills} interruptions, {} attempts, {from_checkpoint} from a checkpoint",

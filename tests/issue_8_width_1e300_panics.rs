@@ -82,7 +82,10 @@ fn the_error_gives_the_estimate_and_the_machine_memory() {
         "OffLattice(discs: 100, width: 1e12, mesh: 10.0, generations: 1)",
     );
     let e = stderr(&run(&["check", "s.ron"], dir.path()));
-    assert!(e.contains("estimated") && e.contains("TiB") && e.contains("GiB"), "{e}");
+    assert!(
+        e.contains("estimated") && e.contains("TiB") && e.contains("GiB"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -97,7 +100,10 @@ fn the_estimate_of_a_real_run_bounds_its_peak_memory() {
         "s.ron",
         "OffLattice(discs: 100000, width: 200.0, mesh: 20.0, generations: 2, seed: 2, output: (pictures: false))",
     );
-    let o = run(&["run", "s.ron", "--out", "out", "--quiet", "--threads", "2"], dir.path());
+    let o = run(
+        &["run", "s.ron", "--out", "out", "--quiet", "--threads", "2"],
+        dir.path(),
+    );
     assert!(o.status.success(), "{}", stderr(&o));
     let summary: serde_json::Value =
         serde_json::from_slice(&std::fs::read(dir.path().join("out/summary.json")).unwrap())

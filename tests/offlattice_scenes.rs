@@ -191,7 +191,10 @@ fn set_rejects_unknown_keys_bad_values_and_invalid_results() {
     ];
     for (o, want) in cases {
         let mut s = base();
-        let err = s.apply_overrides(&[o.to_string()]).expect_err(o).to_string();
+        let err = s
+            .apply_overrides(&[o.to_string()])
+            .expect_err(o)
+            .to_string();
         assert!(
             err.contains(want),
             "--set {o}: `{err}` does not contain `{want}`"

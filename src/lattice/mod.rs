@@ -57,9 +57,9 @@ pub mod io;
 
 use crate::checkpoint::{self, Checkpoint, Checkpointer, ModelState, RunOptions};
 use crate::output::{num, peak_rss_bytes, Progress, RunDir};
-use crate::signals;
 use crate::rng::Rng;
 use crate::scene::{LatticeScene, Scene};
+use crate::signals;
 use analysis::{box_counts_pow2, state_stats, StateStats};
 use bits::Lattice;
 use deposit::{generation, initial, Container, CutStats};
@@ -171,7 +171,10 @@ pub fn run_with(
         checkpoint::Begin::Fresh => None,
         checkpoint::Begin::Finished => {
             if !quiet {
-                crate::output::say(&format!("{}: the run has finished; nothing to resume", out.display()));
+                crate::output::say(&format!(
+                    "{}: the run has finished; nothing to resume",
+                    out.display()
+                ));
             }
             return Ok(());
         }

@@ -8,7 +8,6 @@
 
 use crate::checkpoint::{self, Checkpoint, Checkpointer, ModelState, RunOptions};
 use crate::offlattice::analysis;
-use crate::signals;
 use crate::offlattice::deposit::{Deposit, Disc};
 use crate::offlattice::fragments;
 use crate::offlattice::packing::{self, RestCounts};
@@ -19,6 +18,7 @@ use crate::offlattice::settling::{
 use crate::output::{num, Picture, Progress, RunDir};
 use crate::rng::Rng;
 use crate::scene::{OffLatticeScene, Scene, SceneError};
+use crate::signals;
 use std::collections::BTreeMap;
 use std::path::Path;
 use std::time::Instant;
@@ -310,7 +310,10 @@ pub fn run_with(
         checkpoint::Begin::Fresh => None,
         checkpoint::Begin::Finished => {
             if !quiet {
-                crate::output::say(&format!("{}: the run has finished; nothing to resume", out.display()));
+                crate::output::say(&format!(
+                    "{}: the run has finished; nothing to resume",
+                    out.display()
+                ));
             }
             return Ok(());
         }
@@ -352,19 +355,19 @@ pub fn run_with(
         let state = ModelState::OffLattice {
             rmax: sim.rmax,
             bond_gap: sim.bond_gap,
-            discs: sim.deposit.discs().iter().map(|d| (d.x, d.y, d.r)).collect(),
+            discs: sim
+                .deposit
+                .discs()
+                .iter()
+                .map(|d| (d.x, d.y, d.r))
+                .collect(),
             body: sim.body.clone(),
             stats: all.to_vec(),
         };
         Checkpoint::new(scene, g, dir, state).write(out)
     };
     let n = sim.deposit.len() as u64;
-    let mut progress = Progress::new(
-        "cycles",
-        n * (s.generations - start) as u64,
-        "discs",
-        quiet,
-    );
+    let mut progress = Progress::new("cycles", n * (s.generations - start) as u64, "discs", quiet);
     for g in start..=s.generations {
         if g > start {
             let (stats, masses) = sim.generation(g);
