@@ -554,10 +554,12 @@ fn snapshot_files(scene: &Scene) -> Vec<String> {
             Scene::OffLattice(_) => {
                 v.push(format!("packing_{g:04}.csv"));
                 v.push(format!("packing_{g:04}.png"));
+                v.push(format!("packing_{g:04}.vtp"));
             }
             Scene::Lattice(_) => {
                 v.push(format!("lattice_{g:04}.bin"));
                 v.push(format!("lattice_{g:04}.png"));
+                v.push(format!("lattice_{g:04}.vtp"));
                 v.push(format!("boxcount_{g:04}.csv"));
             }
         }

@@ -19,3 +19,4 @@ pub mod rng;
 pub mod scene;
 pub mod signals;
 pub mod tolerances;
+pub mod vtk;

@@ -248,8 +248,8 @@ impl Progress {
 /// `packing_NNNN.csv|png`, `lattice_NNNN.bin|png`, `boxcount_NNNN.csv`: the snapshot files.
 fn is_snapshot_name(name: &str) -> bool {
     let kinds: [(&str, &[&str]); 3] = [
-        ("packing_", &["csv", "png"]),
-        ("lattice_", &["bin", "png"]),
+        ("packing_", &["csv", "png", "vtp"]),
+        ("lattice_", &["bin", "png", "vtp"]),
         ("boxcount_", &["csv"]),
     ];
     kinds.iter().any(|(prefix, exts)| {

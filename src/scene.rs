@@ -205,6 +205,14 @@ pub struct OutputOptions {
     /// last checkpoint. A checkpoint is also written on SIGINT/SIGTERM.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub checkpoint_every: Option<u32>,
+    /// Also write each snapshot as VTK PolyData for ParaView (`packing_NNNN.vtp`,
+    /// `lattice_NNNN.vtp`; [`crate::vtk`]).
+    #[serde(default, skip_serializing_if = "is_false")]
+    pub vtk: bool,
+}
+
+fn is_false(b: &bool) -> bool {
+    !*b
 }
 
 fn yes() -> bool {
@@ -218,6 +226,7 @@ impl Default for OutputOptions {
             snapshot_every: 0,
             pictures: true,
             checkpoint_every: None,
+            vtk: false,
         }
     }
 }
@@ -468,6 +477,7 @@ impl Scene {
                 "snapshot_every" => output.snapshot_every = parse(key, value)?,
                 "pictures" => output.pictures = parse(key, value)?,
                 "checkpoint_every" => output.checkpoint_every = Some(parse(key, value)?),
+                "vtk" => output.vtk = parse(key, value)?,
                 _ => return Err(unknown(OUTPUT_FIELDS)),
             }
             return Ok(());
@@ -563,7 +573,7 @@ fn field_before(text: &str, line: usize, col: usize) -> Option<String> {
 
 /// The `--set` keys of [`OutputOptions`], shared by both models.
 const OUTPUT_FIELDS: &str =
-    "output.snapshots, output.snapshot_every, output.pictures, output.checkpoint_every";
+    "output.snapshots, output.snapshot_every, output.pictures, output.checkpoint_every, output.vtk";
 
 /// RON as crumble reads it: `discs: 20000` for an optional field (no `Some(..)` needed),
 /// `OffLattice(discs: ..)` for the model variant (no inner parentheses).

@@ -256,6 +256,10 @@ pub fn run_with(
         dir.push_masses(g, &cut.histogram())?;
         if s.output.is_snapshot(g, last) {
             snapshot(&dir, g, &state.lattice, &st, s.output.pictures)?;
+            if s.output.vtk {
+                let bytes = crate::vtk::lattice_bytes(&state.lattice)?;
+                crate::output::write_atomic(&dir.file(&format!("lattice_{g:04}.vtp")), &bytes)?;
+            }
         }
         if g > 0 {
             progress.inc(1);

@@ -460,6 +460,10 @@ fn record(
             sim.picture()
                 .write_png(&dir.file(&format!("packing_{g:04}.png")))?;
         }
+        if out.vtk {
+            let bytes = crate::vtk::packing_bytes(sim.deposit.discs(), &sim.body)?;
+            crate::output::write_atomic(&dir.file(&format!("packing_{g:04}.vtp")), &bytes)?;
+        }
     }
     dir.report(&format!(
         "generation {g}: height {:.2}, solid fraction {:.4}, {} fragments, {} frozen/jammed, {:.2} s",
