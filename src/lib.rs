@@ -7,7 +7,9 @@
 //! Shared by both: [`scene`] (the RON scene format and its validation), [`import`]
 //! (packings written by other programs), [`output`] (the run directory, atomic files,
 //! pictures, progress), [`rng`] (seeded streams) and [`tolerances`] (named tolerances, a
-//! leaf module).
+//! leaf module). Long runs: [`checkpoint`] (checkpoints, resume, who owns a run
+//! directory), [`signals`] (SIGINT/SIGTERM), [`resources`] (the memory a scene needs,
+//! checked before anything is allocated), [`vtk`] (ParaView snapshots).
 
 pub mod checkpoint;
 pub mod import;

@@ -9,8 +9,9 @@
 //!
 //! Unknown fields are rejected by the parser (with RON's line and column); every value is
 //! then checked by [`Scene::validate`], whose errors name the field, the value and the
-//! allowed range. `--set key=value` overrides go through [`Scene::set`], which parses the
-//! value as RON of the field's own type and validates the result again.
+//! allowed range. `--set key=value` overrides go through [`Scene::apply_overrides`], which
+//! applies each with [`Scene::set`] (the value parsed as RON of the field's own type), then
+//! validates the result once, so that coupled fields change together.
 
 use crate::tolerances::MESH_MULTIPLE_TOL;
 use serde::{Deserialize, Serialize};
