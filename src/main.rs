@@ -70,6 +70,14 @@ enum BenchModel {
 }
 
 fn load(scene: Option<&PathBuf>, overrides: &[String]) -> Result<Scene, String> {
+    load_estimated(scene, overrides).map(|(s, _)| s)
+}
+
+/// [`load`], with the scene's memory estimate.
+fn load_estimated(
+    scene: Option<&PathBuf>,
+    overrides: &[String],
+) -> Result<(Scene, crumble::resources::Estimate), String> {
     let mut s = match scene {
         Some(p) => Scene::load(p).map_err(|e| e.to_string())?,
         None => Scene::default_scene(),
@@ -77,9 +85,9 @@ fn load(scene: Option<&PathBuf>, overrides: &[String]) -> Result<Scene, String> 
     // Every override first, then one validation (coupled fields change together).
     s.apply_overrides(overrides).map_err(|e| e.to_string())?;
     // What `run` checks before it writes anything: the packing file and the memory.
-    crumble::resources::check_runnable(&s, rayon::current_num_threads())
+    let est = crumble::resources::check_runnable(&s, rayon::current_num_threads())
         .map_err(|e| e.to_string())?;
-    Ok(s)
+    Ok((s, est))
 }
 
 fn main() -> ExitCode {
@@ -167,7 +175,15 @@ fn main() -> ExitCode {
             Ok(())
         })(),
         Command::Check { scene, overrides } => {
-            load(scene.as_ref(), &overrides).map(|s| print_out(&(s.to_ron() + "\n")))
+            load_estimated(scene.as_ref(), &overrides).map(|(s, est)| {
+                print_out(&(s.to_ron() + "\n"));
+                let mem = crumble::resources::machine_memory();
+                say(&format!(
+                    "memory estimate (an upper bound): {} of the machine's {}",
+                    crumble::resources::human(est.bytes()),
+                    crumble::resources::human(mem.bytes as f64)
+                ));
+            })
         }
         Command::Bench { model, quick, out } => {
             let report = match model {

@@ -9,9 +9,10 @@
 //! - off-lattice: the deposit's grid columns (two containers: the packing and the next
 //!   one), the surface-height columns of the analysis, the discs (two containers, the cut's
 //!   fragments and its sort keys), the cut's portion index (rows of the mesh up to the
-//!   height a packing can reach, times the cells of a row), the picture;
+//!   height a packing can reach, times the cells of a row), the picture, the VTK file;
 //! - lattice: the two lattices (1 bit per site up to the height a packing can reach), the
-//!   column heights, the fragment runs of a cell row, the mass histogram, the picture;
+//!   column heights, the fragment runs of a cell row, the mass histogram, the picture,
+//!   the VTK file;
 //! - both: a working set per rayon thread.
 //!
 //! The height a packing can reach is bounded by the given discs' top and by the height of
@@ -39,9 +40,6 @@ const BYTES_PER_DISC: f64 = 512.0;
 
 /// The program itself: code, libraries, allocator arenas.
 const BYTES_BASELINE: f64 = 32.0 * 1024.0 * 1024.0;
-
-/// Largest picture crumble draws (pixels, RGB), with its PNG encoding.
-const PICTURE_BYTES: f64 = 2.0 * 3.0 * 4096.0 * 16000.0;
 
 /// Where the machine's memory figure comes from.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -145,7 +143,15 @@ pub fn estimate_offlattice(
             (
                 "pictures",
                 if s.output.pictures {
-                    PICTURE_BYTES
+                    offlattice_picture_bytes(w, height)
+                } else {
+                    0.0
+                },
+            ),
+            (
+                "VTK snapshots",
+                if s.output.vtk {
+                    VTK_BYTES_PER_POINT * n
                 } else {
                     0.0
                 },
@@ -154,6 +160,20 @@ pub fn estimate_offlattice(
             ("program", BYTES_BASELINE),
         ],
     }
+}
+
+/// A point of a VTK snapshot in memory while it is written: its coordinates and arrays
+/// (36 B), their base64 text (4/3 of that) and the XML document holding it.
+const VTK_BYTES_PER_POINT: f64 = 160.0;
+
+/// The picture of an off-lattice packing of height `height` (RGB, and its PNG encoding),
+/// at the scale of [`crate::offlattice::picture`]: at most 2000 pixels across and 4000
+/// high, between 0.25 and 8 pixels per mean radius, at most 16000 pixels high.
+fn offlattice_picture_bytes(width: f64, height: f64) -> f64 {
+    let h = height.max(1.0) * 1.02;
+    let s = (2000.0 / width).min(4000.0 / h).clamp(0.25, 8.0);
+    let (pw, ph) = ((width * s).ceil(), (h * s).ceil().min(16000.0));
+    2.0 * 3.0 * pw * ph
 }
 
 /// Memory of a lattice scene.
@@ -184,7 +204,17 @@ pub fn estimate_lattice(s: &crate::scene::LatticeScene, threads: usize) -> Estim
             (
                 "pictures",
                 if s.output.pictures {
-                    PICTURE_BYTES
+                    // One pixel per s x s sites, no side above 4096 (lattice::io::picture).
+                    let scale = (rows.max(w) / 4096.0).ceil().max(1.0);
+                    2.0 * 3.0 * (w / scale).ceil() * (rows / scale).ceil()
+                } else {
+                    0.0
+                },
+            ),
+            (
+                "VTK snapshots",
+                if s.output.vtk {
+                    VTK_BYTES_PER_POINT * n
                 } else {
                     0.0
                 },
