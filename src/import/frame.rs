@@ -95,8 +95,15 @@ fn name(ids: Option<&[i64]>, i: usize) -> String {
 }
 
 /// Bring `raw` into the scene's frame and check it; `scene_width` is the scene's `width`
-/// (used unless the spec takes the width from the box).
-pub fn apply(spec: &Import, raw: Raw, scene_width: f64) -> Result<Loaded, SceneError> {
+/// (used unless the spec takes the width from the box). `guard` sees the discs in the
+/// scene's frame and the width before the overlap search allocates its grid (the caller's
+/// radius and memory checks: no input may make that search abort).
+pub fn apply(
+    spec: &Import,
+    raw: Raw,
+    scene_width: f64,
+    guard: impl FnOnce(&[(f64, f64, f64)], f64) -> Result<(), SceneError>,
+) -> Result<Loaded, SceneError> {
     let n = raw.discs.len();
     for (i, &(x, y, r)) in raw.discs.iter().enumerate() {
         if !(x.is_finite() && y.is_finite()) {
@@ -244,6 +251,7 @@ pub fn apply(spec: &Import, raw: Raw, scene_width: f64) -> Result<Loaded, SceneE
             below_floor.len()
         ));
     }
+    guard(&discs, width)?;
     let rmax = discs.iter().map(|d| d.2).fold(0.0, f64::max);
     let inherited = overlaps::overlapping_pairs(&discs, width, rmax, CONTACT_TOL);
     if let Some(&(i, j, ov)) = inherited.iter().max_by(|a, b| a.2.total_cmp(&b.2)) {

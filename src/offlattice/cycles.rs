@@ -6,6 +6,7 @@
 //! an initially empty container ([`crate::offlattice::settling`]), each turned by a random angle and
 //! released at a random x drawn from stream g of the scene's seed.
 
+use crate::checkpoint::{self, Checkpoint, Checkpointer, ModelState, RunOptions};
 use crate::offlattice::analysis;
 use crate::offlattice::deposit::{Deposit, Disc};
 use crate::offlattice::fragments;
@@ -17,6 +18,7 @@ use crate::offlattice::settling::{
 use crate::output::{num, Picture, Progress, RunDir};
 use crate::rng::Rng;
 use crate::scene::{OffLatticeScene, Scene, SceneError};
+use crate::signals;
 use std::collections::BTreeMap;
 use std::path::Path;
 use std::time::Instant;
@@ -162,6 +164,34 @@ impl Simulation {
         Ok((sim, stats))
     }
 
+    /// The simulation in the state a checkpoint recorded (the resume entry point): the
+    /// discs in deposit order (inserted in that order, the deposit's columns are the same)
+    /// and the fragment id of each.
+    pub fn from_state(
+        scene: &OffLatticeScene,
+        discs: &[(f64, f64, f64)],
+        body: Vec<u32>,
+        rmax: f64,
+        bond_gap: f64,
+    ) -> Simulation {
+        let mut deposit = Deposit::with_capacity(scene.width, rmax, discs.len());
+        for &(x, y, r) in discs {
+            deposit.insert(x, y, r);
+        }
+        Simulation {
+            scene: scene.clone(),
+            deposit,
+            body,
+            rmax,
+            bond_gap,
+            settler: method_for(scene),
+            spare: None,
+            load_report: None,
+            import_notes: Vec::new(),
+            imported_uncut: false,
+        }
+    }
+
     fn stats(
         &self,
         g: u32,
@@ -301,50 +331,155 @@ pub fn run(
     out: &Path,
     quiet: bool,
 ) -> Result<(), Box<dyn std::error::Error>> {
+    run_with(
+        scene,
+        overrides,
+        out,
+        RunOptions {
+            quiet,
+            ..Default::default()
+        },
+    )
+}
+
+/// `crumble run` with the run directory options (`--force`, `--resume`): checkpoints every
+/// `output.checkpoint_every` generations (or by wall time) and on SIGINT/SIGTERM
+/// ([`crate::checkpoint`]).
+pub fn run_with(
+    scene: &Scene,
+    overrides: &[String],
+    out: &Path,
+    opts: RunOptions,
+) -> Result<(), Box<dyn std::error::Error>> {
     let Scene::OffLattice(s) = scene else {
         return Err("cycles::run takes an off-lattice scene".into());
     };
+    let quiet = opts.quiet;
     let t_run = Instant::now();
-    let mut dir = RunDir::create(out, scene, overrides, GENERATION_COLUMNS, quiet)?;
-    let n_hint = match &s.initial {
-        crate::scene::InitialPacking::Discs(list) => list.len(),
-        _ => s.discs.unwrap_or(0),
-    };
-    let mut progress = Progress::new("initial packing", n_hint as u64, "discs", quiet);
-    let (mut sim, stats0) = Simulation::new(s, &mut progress)?;
-    progress.finish();
-    if !sim.import_notes.is_empty() {
-        // What the import applied, as comments after the header of `scene.ron`.
-        let path = dir.file("scene.ron");
-        let text = std::fs::read_to_string(&path)?;
-        let split = text
-            .lines()
-            .take_while(|l| l.starts_with("//"))
-            .map(|l| l.len() + 1)
-            .sum::<usize>();
-        let mut out = text[..split].to_string();
-        out.push_str("// Packing import applied:\n");
-        for n in &sim.import_notes {
-            out.push_str(&format!("//   {n}\n"));
+    // Whatever the caller checked: nothing is allocated or written for a scene that
+    // does not fit (issue 8).
+    crate::resources::check_runnable(scene, rayon::current_num_threads())?;
+    let resumed = match checkpoint::begin(out, scene, opts)? {
+        checkpoint::Begin::Resume(c) => Some(*c),
+        checkpoint::Begin::Fresh => None,
+        checkpoint::Begin::Finished => {
+            if !quiet {
+                crate::output::say(&format!(
+                    "{}: the run has finished; nothing to resume",
+                    out.display()
+                ));
+            }
+            return Ok(());
         }
-        out.push_str(&text[split..]);
-        crate::output::write_atomic(&path, out.as_bytes())?;
-    }
-    let sediment_rate = stats0.fragments as f64 / stats0.seconds.max(1e-12);
-    let mut all = vec![stats0.clone()];
-    record(&mut dir, &sim, &stats0, None)?;
+    };
+    let (mut dir, mut sim, mut all) = match resumed {
+        Some(c) => {
+            let ModelState::OffLattice {
+                rmax,
+                bond_gap,
+                discs,
+                body,
+                stats,
+            } = c.state
+            else {
+                return Err("the checkpoint is of a lattice run".into());
+            };
+            let dir = RunDir::resume(out, c.generations_csv, c.masses_csv, quiet)?;
+            let mut sim = Simulation::from_state(s, &discs, body, rmax, bond_gap);
+            // An imported packing's report (for summary.json), read again from its file;
+            // its first cut is still to come only when the checkpoint is of generation 0.
+            if let Some(l) = s.imported_packing()? {
+                sim.load_report = Some(crate::import::LoadReport::of(&l));
+                sim.imported_uncut = c.generation == 0;
+            }
+            dir.report(&format!("resumed after generation {}", c.generation));
+            (dir, sim, stats)
+        }
+        None => {
+            let mut dir = RunDir::create(out, scene, overrides, GENERATION_COLUMNS, quiet)?;
+            let n_hint = match &s.initial {
+                crate::scene::InitialPacking::Discs(list) => list.len(),
+                _ => s.discs.unwrap_or(0),
+            };
+            let mut progress = Progress::new("initial packing", n_hint as u64, "discs", quiet);
+            let (sim, stats0) = Simulation::new(s, &mut progress)?;
+            progress.finish();
+            if !sim.import_notes.is_empty() {
+                // What the import applied, as comments after the header of `scene.ron`.
+                let path = dir.file("scene.ron");
+                let text = std::fs::read_to_string(&path)?;
+                let split = text
+                    .lines()
+                    .take_while(|l| l.starts_with("//"))
+                    .map(|l| l.len() + 1)
+                    .sum::<usize>();
+                let mut out = text[..split].to_string();
+                out.push_str("// Packing import applied:\n");
+                for n in &sim.import_notes {
+                    out.push_str(&format!("//   {n}\n"));
+                }
+                out.push_str(&text[split..]);
+                crate::output::write_atomic(&path, out.as_bytes())?;
+            }
+            record(&mut dir, &sim, &stats0, None)?;
+            (dir, sim, vec![stats0])
+        }
+    };
+    let start = all.last().map_or(0, |a| a.generation);
+    let sediment_rate = all[0].fragments as f64 / all[0].seconds.max(1e-12);
+    let mut checkpoints = Checkpointer::new(s.output.checkpoint_every);
+    let save = |dir: &RunDir, sim: &Simulation, all: &[GenerationStats], g: u32| {
+        let state = ModelState::OffLattice {
+            rmax: sim.rmax,
+            bond_gap: sim.bond_gap,
+            discs: sim
+                .deposit
+                .discs()
+                .iter()
+                .map(|d| (d.x, d.y, d.r))
+                .collect(),
+            body: sim.body.clone(),
+            stats: all.to_vec(),
+        };
+        Checkpoint::new(scene, g, dir, state).write(out)
+    };
     let n = sim.deposit.len() as u64;
-    let mut progress = Progress::new("cycles", n * s.generations as u64, "discs", quiet);
-    for g in 1..=s.generations {
-        let (stats, masses) = sim.generation(g);
-        record(&mut dir, &sim, &stats, Some(&masses))?;
-        progress.inc(n);
-        all.push(stats);
+    let mut progress = Progress::new("cycles", n * (s.generations - start) as u64, "discs", quiet);
+    for g in start..=s.generations {
+        if g > start {
+            let (stats, masses) = sim.generation(g);
+            record(&mut dir, &sim, &stats, Some(&masses))?;
+            progress.inc(n);
+            all.push(stats);
+        }
+        let signal = signals::interrupted();
+        if (g > start && g < s.generations && checkpoints.due(g)) || signal.is_some() {
+            save(&dir, &sim, &all, g)?;
+        }
+        if let Some(signal) = signal {
+            if g < s.generations {
+                let stop = signals::Interrupted {
+                    signal,
+                    generation: g,
+                    dir: out.to_path_buf(),
+                };
+                dir.write_summary(&serde_json::json!({
+                    "status": "interrupted",
+                    "model": "OffLattice",
+                    "signal": stop.signal_name(),
+                    "generation": g,
+                    "generations": s.generations,
+                    "resume": format!("crumble run --resume {}", out.display()),
+                }))?;
+                return Err(Box::new(stop));
+            }
+        }
     }
     progress.finish();
     let last = all.last().unwrap();
     let frozen: u64 = all.iter().map(|a| a.rests.frozen + a.rests.jammed).sum();
     let summary = serde_json::json!({
+        "status": "finished",
         "model": "OffLattice",
         "discs": last.discs,
         "width": s.width,
@@ -381,6 +516,7 @@ pub fn run(
         summary["load_report"] = serde_json::to_value(report)?;
     }
     dir.write_summary(&summary)?;
+    checkpoint::remove(out)?;
     Ok(())
 }
 
@@ -405,6 +541,10 @@ fn record(
         if out.pictures {
             sim.picture()
                 .write_png(&dir.file(&format!("packing_{g:04}.png")))?;
+        }
+        if out.vtk {
+            let bytes = crate::vtk::packing_bytes(sim.deposit.discs(), &sim.body)?;
+            crate::output::write_atomic(&dir.file(&format!("packing_{g:04}.vtp")), &bytes)?;
         }
     }
     dir.report(&format!(

@@ -25,6 +25,40 @@ pub struct RestCounts {
 }
 
 impl RestCounts {
+    /// Every counter in a fixed order (a checkpoint stores them so): a new counter is
+    /// added here and in [`Self::from_slice`] only.
+    pub fn to_vec(&self) -> Vec<u64> {
+        vec![
+            self.stable,
+            self.hanging,
+            self.jammed,
+            self.frozen,
+            self.pivots,
+            self.own_disc_pivots,
+            self.jammed_hooked,
+            self.violations,
+        ]
+    }
+
+    /// The counters from [`Self::to_vec`]'s order; None for another number of them.
+    pub fn from_slice(v: &[u64]) -> Option<RestCounts> {
+        let &[stable, hanging, jammed, frozen, pivots, own_disc_pivots, jammed_hooked, violations] =
+            v
+        else {
+            return None;
+        };
+        Some(RestCounts {
+            stable,
+            hanging,
+            jammed,
+            frozen,
+            pivots,
+            own_disc_pivots,
+            jammed_hooked,
+            violations,
+        })
+    }
+
     pub fn add(&mut self, rest: Rest, steps: crate::offlattice::settling::Steps) {
         match rest {
             Rest::Stable => self.stable += 1,
