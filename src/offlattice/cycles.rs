@@ -9,7 +9,7 @@
 use crate::offlattice::analysis;
 use crate::offlattice::deposit::{Deposit, Disc};
 use crate::offlattice::fragments;
-use crate::offlattice::packing::{self, RestCounts};
+use crate::offlattice::packing::{self, RestCounts, RestKind};
 use crate::offlattice::picture::draw_packing;
 use crate::offlattice::settling::{
     method_for, settle_into, Contact, Fragment, Release, Rest, SettlingMethod,
@@ -103,6 +103,8 @@ pub struct Simulation {
     /// The container of the next generation, kept empty between generations so that its
     /// cells' memory is reused.
     spare: Option<Deposit>,
+    /// For each disc of the deposit, how its fragment came to rest (beside [`Self::body`]).
+    pub rest: Vec<RestKind>,
 }
 
 impl Simulation {
@@ -114,7 +116,8 @@ impl Simulation {
         let t0 = Instant::now();
         let given = scene.given_discs()?;
         let rmax = scene.radius_range(given.as_deref().unwrap_or(&[])).1;
-        let (deposit, rests) = packing::initial_packing(scene, given.as_deref(), rmax, progress)?;
+        let (deposit, rests, kinds) =
+            packing::initial_packing(scene, given.as_deref(), rmax, progress)?;
         let n = deposit.len();
         let settled = given.is_none();
         let sim = Simulation {
@@ -125,6 +128,7 @@ impl Simulation {
             bond_gap: crate::tolerances::CONTACT_TOL,
             settler: method_for(scene),
             spare: None,
+            rest: kinds,
         };
         let stats = sim.stats(
             0,
@@ -185,6 +189,7 @@ impl Simulation {
             Deposit::with_capacity(self.scene.width, self.rmax, self.deposit.len())
         });
         let mut body = Vec::with_capacity(self.deposit.len());
+        let mut kinds = Vec::with_capacity(self.deposit.len());
         let mut rests = RestCounts::default();
         for (k, discs) in cut.fragments.iter().enumerate() {
             let frag = Fragment::from_world(discs.iter().copied());
@@ -194,6 +199,7 @@ impl Simulation {
             let rest = out.rest;
             rests.add(rest, out.steps);
             body.extend(std::iter::repeat_n(k as u32, frag.len()));
+            kinds.extend(std::iter::repeat_n(RestKind::of(rest, out.steps), frag.len()));
             observe(&Settled {
                 fragment: &frag,
                 world: self.settler.world(),
@@ -206,6 +212,7 @@ impl Simulation {
         old.clear();
         self.spare = Some(old);
         self.body = body;
+        self.rest = kinds;
         let stats = self.stats(
             g,
             cut.portions,
@@ -228,16 +235,36 @@ impl Simulation {
     }
 }
 
-/// Write `packing_NNNN.csv` (x,y,r in mean radii, x in [0, W)) for generation g.
-pub fn write_packing(dir: &RunDir, g: u32, discs: &[Disc]) -> std::io::Result<()> {
-    let mut s = String::with_capacity(discs.len() * 40 + 8);
-    s.push_str("x,y,r\n");
-    for d in discs {
+/// Columns of `packing_NNNN.csv` (see the README): x, y, r in mean radii (x in [0, W)),
+/// `fragment`, the index of the fragment of the cut that built this generation (its
+/// settling order; generation 0 of a sedimented packing: the disc's own index; a given
+/// packing: -1), and `rest`, how that fragment came to rest ([`RestKind::word`]).
+pub const PACKING_COLUMNS: &[&str] = &["x", "y", "r", "fragment", "rest"];
+
+/// Write `packing_NNNN.csv` for generation g: disc j with `body[j]` and `rest[j]`.
+pub fn write_packing(
+    dir: &RunDir,
+    g: u32,
+    discs: &[Disc],
+    body: &[u32],
+    rest: &[RestKind],
+) -> std::io::Result<()> {
+    let mut s = String::with_capacity(discs.len() * 56 + 24);
+    s.push_str(&PACKING_COLUMNS.join(","));
+    s.push('\n');
+    for (j, d) in discs.iter().enumerate() {
         s.push_str(&num(d.x));
         s.push(',');
         s.push_str(&num(d.y));
         s.push(',');
         s.push_str(&num(d.r));
+        s.push(',');
+        match rest[j] {
+            RestKind::Given => s.push_str("-1"),
+            _ => s.push_str(&body[j].to_string()),
+        }
+        s.push(',');
+        s.push_str(rest[j].word());
         s.push('\n');
     }
     crate::output::write_atomic(&dir.file(&format!("packing_{g:04}.csv")), s.as_bytes())
@@ -328,7 +355,7 @@ fn record(
     }
     let out = &sim.scene.output;
     if out.is_snapshot(g, sim.scene.generations) {
-        write_packing(dir, g, sim.deposit.discs())?;
+        write_packing(dir, g, sim.deposit.discs(), &sim.body, &sim.rest)?;
         if out.pictures {
             sim.picture()
                 .write_png(&dir.file(&format!("packing_{g:04}.png")))?;

@@ -34,14 +34,68 @@ impl RestCounts {
     }
 }
 
+/// How one disc came to rest, as written in the `rest` column of `packing_NNNN.csv`: the
+/// rest of the fragment it settled in ([`Rest`], `jammed` split into `jammed` and `hooked`
+/// as [`RestCounts`] counts them), or `given` for a disc of a given initial packing.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum RestKind {
+    Stable,
+    Hanging,
+    /// Jammed with only supporting contacts.
+    Jammed,
+    /// Jammed with at least one non-supporting contact (`jammed_hooked`).
+    Hooked,
+    Frozen,
+    /// A disc of a given packing (file or list): it was never settled.
+    Given,
+}
+
+impl RestKind {
+    pub const ALL: [RestKind; 6] = [
+        RestKind::Stable,
+        RestKind::Hanging,
+        RestKind::Jammed,
+        RestKind::Hooked,
+        RestKind::Frozen,
+        RestKind::Given,
+    ];
+
+    pub fn of(rest: Rest, steps: crate::offlattice::settling::Steps) -> RestKind {
+        match rest {
+            Rest::Stable => RestKind::Stable,
+            Rest::Hanging => RestKind::Hanging,
+            Rest::Jammed if steps.hooked => RestKind::Hooked,
+            Rest::Jammed => RestKind::Jammed,
+            Rest::Frozen => RestKind::Frozen,
+        }
+    }
+
+    /// The word of the `rest` column.
+    pub fn word(self) -> &'static str {
+        match self {
+            RestKind::Stable => "stable",
+            RestKind::Hanging => "hanging",
+            RestKind::Jammed => "jammed",
+            RestKind::Hooked => "hooked",
+            RestKind::Frozen => "frozen",
+            RestKind::Given => "given",
+        }
+    }
+
+    /// The kind a word of the `rest` column names.
+    pub fn from_word(w: &str) -> Option<RestKind> {
+        RestKind::ALL.into_iter().find(|k| k.word() == w)
+    }
+}
+
 /// Build the initial packing into an empty container; returns it with the rest counts of
-/// the sedimentation (all zero for given discs).
+/// the sedimentation (all zero for given discs) and the rest of each disc.
 pub fn initial_packing(
     scene: &OffLatticeScene,
     given: Option<&[(f64, f64, f64)]>,
     rmax: f64,
     progress: &mut Progress,
-) -> Result<(Deposit, RestCounts), SceneError> {
+) -> Result<(Deposit, RestCounts, Vec<RestKind>), SceneError> {
     let mut counts = RestCounts::default();
     match given {
         Some(discs) => {
@@ -50,7 +104,7 @@ pub fn initial_packing(
                 dep.insert(x, y, r);
             }
             progress.inc(discs.len() as u64);
-            Ok((dep, counts))
+            Ok((dep, counts, vec![RestKind::Given; discs.len()]))
         }
         None => {
             let n = scene
@@ -59,6 +113,7 @@ pub fn initial_packing(
             let mut rng = Rng::new(scene.seed, 0);
             let mut dep = Deposit::with_capacity(scene.width, rmax, n);
             let mut settler = method_for(scene);
+            let mut kinds = Vec::with_capacity(n);
             let mut frag = Fragment {
                 discs: vec![(0.0, 0.0, 1.0)],
             };
@@ -67,12 +122,13 @@ pub fn initial_packing(
                 let x = rng.uniform() * scene.width;
                 let out = settle_into(&mut *settler, &frag, Release { x, angle: 0.0 }, &mut dep);
                 counts.add(out.rest, out.steps);
+                kinds.push(RestKind::of(out.rest, out.steps));
                 if k % 4096 == 4095 {
                     progress.inc(4096);
                 }
             }
             progress.inc((n % 4096) as u64);
-            Ok((dep, counts))
+            Ok((dep, counts, kinds))
         }
     }
 }
