@@ -1,4 +1,5 @@
-//! The `crumble` command line: `crumble run [SCENE]`, `crumble check SCENE`, `crumble bench`.
+//! The `crumble` command line: `crumble run [SCENE]`, `crumble check SCENE`, `crumble bench`,
+//! `crumble structure RUNDIR...`.
 
 use clap::{Parser, Subcommand, ValueEnum};
 use crumble::scene::Scene;
@@ -51,6 +52,34 @@ enum Command {
         /// Also write the report to this file (atomically).
         #[arg(long)]
         out: Option<PathBuf>,
+    },
+    /// Structure of off-lattice packings measured on the snapshots: box counting,
+    /// mass–radius of fragments, sandbox, pair correlation, coordination, porosity profile.
+    /// Writes RUNDIR/structure/ (CSV, SVG, structure.json) for each run directory; with
+    /// --table, also the d_f table of several run directories side by side.
+    Structure {
+        /// Run directories written by `crumble run`.
+        #[arg(required = true)]
+        rundirs: Vec<PathBuf>,
+        /// One generation (default: the last snapshot).
+        #[arg(long, conflicts_with = "generations")]
+        generation: Option<u32>,
+        /// Pool the snapshots of generations a..b (inclusive), e.g. 60..120.
+        #[arg(long)]
+        generations: Option<String>,
+        /// Contact tolerance of the coordination numbers (default: CONTACT_TOL, 1e-9).
+        #[arg(long)]
+        contact_tol: Option<f64>,
+        /// Build the d_f table over the run directories (off-lattice and lattice): each
+        /// off-lattice run pooled over the snapshots of the second half of its generations.
+        #[arg(long)]
+        table: bool,
+        /// Where to write the table (with --table; default: print it).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// A paragraph for the table's header (repeatable), e.g. the commands of the sweep.
+        #[arg(long)]
+        note: Vec<String>,
     },
 }
 
@@ -139,6 +168,38 @@ fn main() -> ExitCode {
                 None => Ok(()),
             }
         }
+        Command::Structure {
+            rundirs,
+            generation,
+            generations,
+            contact_tol,
+            table,
+            out,
+            note,
+        } => (|| {
+            use crumble::offlattice::structure::{report, table as tab};
+            let tol = contact_tol.unwrap_or(crumble::tolerances::CONTACT_TOL);
+            if table {
+                let cmd = std::env::args().collect::<Vec<_>>().join(" ");
+                let md = tab::table(&rundirs, tol, &cmd, &note)?;
+                print!("{md}");
+                if let Some(p) = out {
+                    crumble::output::write_atomic(&p, md.as_bytes()).map_err(|e| e.to_string())?;
+                }
+                return Ok(());
+            }
+            let sel = match (generation, generations) {
+                (Some(g), _) => report::Selection::One(g),
+                (None, Some(r)) => report::Selection::parse(&r)?,
+                (None, None) => report::Selection::Last,
+            };
+            for dir in &rundirs {
+                let r = report::analyse(dir, sel, tol)?;
+                report::write(&dir.join("structure"), &r)?;
+                println!("{}: {}", dir.display(), report::summary(&r));
+            }
+            Ok(())
+        })(),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -22,4 +22,5 @@ pub mod fragments;
 pub mod overlaps;
 pub mod packing;
 pub mod picture;
+pub mod structure;
 pub mod settling;
