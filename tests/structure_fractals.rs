@@ -179,7 +179,10 @@ fn sandbox_and_box_counting_of_a_periodic_sierpinski_carpet() {
     let s = Snapshot::from_discs(w, discs);
     let (a, b) = s.bulk_slab();
     // h = 971 + √(3/4) (tops of the discs sampled half a radius off their centres).
-    assert!((a - 243.0).abs() < 0.1 && (b - 729.0).abs() < 0.2, "{a} {b}");
+    assert!(
+        (a - 243.0).abs() < 0.1 && (b - 729.0).abs() < 0.2,
+        "{a} {b}"
+    );
     // The box counting of the bulk slab: grid not aligned with the carpet.
     let bc = boxcount::of_snapshot(&s, 54.0);
     assert!((bc.fit.unwrap().slope - d).abs() < 0.03, "{:?}", bc.fit);
@@ -190,7 +193,6 @@ fn sandbox_and_box_counting_of_a_periodic_sierpinski_carpet() {
     assert!((sb.fit.unwrap().slope - d).abs() < 0.04, "{:?}", sb.fit);
 }
 
-
 #[test]
 fn sandbox_of_a_filled_slab_is_two() {
     // Square lattice of touching discs, 100 wide (periodic) and 300 high, solid fraction
@@ -200,14 +202,22 @@ fn sandbox_of_a_filled_slab_is_two() {
     let sb = sandbox::of_snapshot(&s, 16.0);
     assert!((sb.fit.unwrap().slope - 2.0).abs() < 0.03, "{:?}", sb.fit);
     let (r, m) = *sb.mass.last().unwrap();
-    assert!((m / (std::f64::consts::FRAC_PI_4 * r * r) - 1.0).abs() < 0.01, "M({r}) = {m}");
+    assert!(
+        (m / (std::f64::consts::FRAC_PI_4 * r * r) - 1.0).abs() < 0.01,
+        "M({r}) = {m}"
+    );
 }
 
 #[test]
 fn lens_area_matches_a_grid_integration() {
     // Area of the intersection of two circles counted on a fine grid (independent of the
     // closed form).
-    for &(a, b, d) in &[(3.0f64, 1.0f64, 2.5f64), (1.0, 1.0, 1.0), (2.0, 1.2, 0.5), (5.0, 0.9, 5.5)] {
+    for &(a, b, d) in &[
+        (3.0f64, 1.0f64, 2.5f64),
+        (1.0, 1.0, 1.0),
+        (2.0, 1.2, 0.5),
+        (5.0, 0.9, 5.5),
+    ] {
         let h = 0.002;
         let mut n = 0u64;
         let (x0, x1) = (-a.max(d + b), a.max(d + b));
@@ -224,6 +234,9 @@ fn lens_area_matches_a_grid_integration() {
         }
         let grid = n as f64 * h * h;
         let exact = sandbox::lens_area(a, b, d);
-        assert!((grid - exact).abs() < 0.01 * exact.max(0.1), "{a} {b} {d}: {grid} vs {exact}");
+        assert!(
+            (grid - exact).abs() < 0.01 * exact.max(0.1),
+            "{a} {b} {d}: {grid} vs {exact}"
+        );
     }
 }

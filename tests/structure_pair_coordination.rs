@@ -9,7 +9,11 @@ use crumble::rng::Rng;
 use crumble::tolerances::CONTACT_TOL;
 
 fn mean_g(pc: &pair_correlation::PairCorrelation, lo: f64, hi: f64) -> f64 {
-    let v: Vec<f64> = pc.g.iter().filter(|p| p.0 >= lo && p.0 < hi).map(|p| p.1).collect();
+    let v: Vec<f64> =
+        pc.g.iter()
+            .filter(|p| p.0 >= lo && p.0 < hi)
+            .map(|p| p.1)
+            .collect();
     v.iter().sum::<f64>() / v.len() as f64
 }
 
@@ -135,7 +139,11 @@ fn square_crystal_has_four_contacts_and_a_gap_above_tolerance_breaks_them() {
 
 #[test]
 fn inside_fraction_matches_counting_points_on_the_circle() {
-    for &(y, r, a, b) in &[(5.0, 3.0, 4.0, 20.0), (5.0, 10.0, 0.0, 8.0), (1.0, 0.5, 0.0, 2.0)] {
+    for &(y, r, a, b) in &[
+        (5.0, 3.0, 4.0, 20.0),
+        (5.0, 10.0, 0.0, 8.0),
+        (1.0, 0.5, 0.0, 2.0),
+    ] {
         let n = 100_000;
         let inside = (0..n)
             .filter(|k| {
@@ -145,6 +153,9 @@ fn inside_fraction_matches_counting_points_on_the_circle() {
             })
             .count();
         let f = pair_correlation::inside_fraction(y, r, a, b);
-        assert!((f - inside as f64 / n as f64).abs() < 1e-4, "{f} vs {inside}");
+        assert!(
+            (f - inside as f64 / n as f64).abs() < 1e-4,
+            "{f} vs {inside}"
+        );
     }
 }

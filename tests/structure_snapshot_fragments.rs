@@ -128,7 +128,10 @@ fn snapshot_fragments_are_the_components_of_the_previous_cut_in_settling_order()
     let w0 = |w: &str| g0.iter().filter(|d| d.rest == w).count() as u64;
     assert_eq!(w0("jammed") + w0("hooked"), jammed[0]);
     assert_eq!((w0("hanging"), w0("frozen")), (hanging[0], frozen[0]));
-    assert_eq!(w0("stable") + w0("hanging") + w0("jammed") + w0("hooked") + w0("frozen"), 3000);
+    assert_eq!(
+        w0("stable") + w0("hanging") + w0("jammed") + w0("hooked") + w0("frozen"),
+        3000
+    );
     let mut prev = g0;
     let mut checked = 0;
     for g in 1..=4u32 {
@@ -156,15 +159,23 @@ fn snapshot_fragments_are_the_components_of_the_previous_cut_in_settling_order()
                     let dx = grp[a].x - grp[b].x;
                     let dx = dx - 80.0 * (dx / 80.0).round();
                     let now = (dx * dx + (grp[a].y - grp[b].y).powi(2)).sqrt();
-                    let then = ((frag[a].0 - frag[b].0).powi(2) + (frag[a].1 - frag[b].1).powi(2)).sqrt();
-                    assert!((now - then).abs() < 1e-9, "generation {g} fragment {k}: {now} vs {then}");
+                    let then =
+                        ((frag[a].0 - frag[b].0).powi(2) + (frag[a].1 - frag[b].1).powi(2)).sqrt();
+                    assert!(
+                        (now - then).abs() < 1e-9,
+                        "generation {g} fragment {k}: {now} vs {then}"
+                    );
                     checked += 1;
                 }
             }
         }
         let n = |w: &str| rests.get(w).copied().unwrap_or(0);
         let gi = g as usize;
-        assert_eq!(n("jammed") + n("hooked"), jammed[gi], "generation {g}: {rests:?}");
+        assert_eq!(
+            n("jammed") + n("hooked"),
+            jammed[gi],
+            "generation {g}: {rests:?}"
+        );
         assert_eq!(n("hooked"), hooked[gi]);
         assert_eq!(n("hanging"), hanging[gi]);
         assert_eq!(n("frozen"), frozen[gi]);

@@ -199,7 +199,10 @@ impl Simulation {
             let rest = out.rest;
             rests.add(rest, out.steps);
             body.extend(std::iter::repeat_n(k as u32, frag.len()));
-            kinds.extend(std::iter::repeat_n(RestKind::of(rest, out.steps), frag.len()));
+            kinds.extend(std::iter::repeat_n(
+                RestKind::of(rest, out.steps),
+                frag.len(),
+            ));
             observe(&Settled {
                 fragment: &frag,
                 world: self.settler.world(),

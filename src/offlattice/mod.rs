@@ -8,7 +8,9 @@
 //!   its centre of mass lies between two contacts; the closed-form contact solvers are in
 //!   [`contact`], one file per geometric question, over the [`deposit`] and its grid;
 //! - [`cycles`]: the fragmentation–reagglomeration cycles and the run directory;
-//! - [`analysis`]: heights, bulk solid fraction, fragment masses; [`picture`]: Fig. 1.
+//! - [`analysis`]: heights, bulk solid fraction, fragment masses; [`picture`]: Fig. 1;
+//! - [`structure`]: the structure measured on snapshots (box counting, mass–radius,
+//!   sandbox, g(r), coordination, porosity) and the d_f table (`crumble structure`).
 //!
 //! Dependencies run one way: [`crate::tolerances`] → [`contact`] → [`deposit`] →
 //! [`settling`] → [`fragments`] / [`packing`] → [`cycles`] → [`bench`].
@@ -22,5 +24,5 @@ pub mod fragments;
 pub mod overlaps;
 pub mod packing;
 pub mod picture;
-pub mod structure;
 pub mod settling;
+pub mod structure;

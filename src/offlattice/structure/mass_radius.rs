@@ -97,8 +97,16 @@ pub fn mass_radius(frags: &[FragmentSize]) -> MassRadius {
         slope,
         slope_se,
         intercept,
-        x_min: chunks.iter().map(|p| p.0).fold(f64::INFINITY, f64::min).exp(),
-        x_max: chunks.iter().map(|p| p.0).fold(f64::NEG_INFINITY, f64::max).exp(),
+        x_min: chunks
+            .iter()
+            .map(|p| p.0)
+            .fold(f64::INFINITY, f64::min)
+            .exp(),
+        x_max: chunks
+            .iter()
+            .map(|p| p.0)
+            .fold(f64::NEG_INFINITY, f64::max)
+            .exp(),
         points: chunks.len(),
     });
     MassRadius {

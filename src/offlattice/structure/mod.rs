@@ -98,8 +98,11 @@ impl Snapshot {
                 );
             }
             if let Some(c) = cs {
-                s.rest
-                    .push(f.get(c).and_then(|v| RestKind::from_word(v)).ok_or_else(bad)?);
+                s.rest.push(
+                    f.get(c)
+                        .and_then(|v| RestKind::from_word(v))
+                        .ok_or_else(bad)?,
+                );
             }
         }
         Ok(s)
@@ -153,7 +156,11 @@ pub fn fit_loglog(points: &[(f64, f64)], lo: f64, hi: f64) -> Option<Fit> {
         slope_se,
         intercept,
         x_min: pts.iter().map(|p| p.0).fold(f64::INFINITY, f64::min).exp(),
-        x_max: pts.iter().map(|p| p.0).fold(f64::NEG_INFINITY, f64::max).exp(),
+        x_max: pts
+            .iter()
+            .map(|p| p.0)
+            .fold(f64::NEG_INFINITY, f64::max)
+            .exp(),
         points: pts.len(),
     })
 }

@@ -39,8 +39,13 @@ const PALETTE: [RGBColor; 6] = [
 ];
 
 fn bounds(series: &[Series], log: bool, axis: usize) -> (f64, f64) {
-    let vals = series.iter().flat_map(|s| s.points.iter()).map(|p| if axis == 0 { p.0 } else { p.1 });
-    let vals: Vec<f64> = vals.filter(|v| v.is_finite() && (!log || *v > 0.0)).collect();
+    let vals = series
+        .iter()
+        .flat_map(|s| s.points.iter())
+        .map(|p| if axis == 0 { p.0 } else { p.1 });
+    let vals: Vec<f64> = vals
+        .filter(|v| v.is_finite() && (!log || *v > 0.0))
+        .collect();
     let lo = vals.iter().copied().fold(f64::INFINITY, f64::min);
     let hi = vals.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     if !lo.is_finite() {
@@ -82,7 +87,9 @@ macro_rules! draw {
                     .draw_series(LineSeries::new(pts, c.stroke_width(2)))
                     .map_err(|e| e.to_string())?
                     .label(s.name.clone())
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2))),
+                    .legend(move |(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2))
+                    }),
                 Style::Points => chart
                     .draw_series(pts.into_iter().map(|p| Circle::new(p, 3, c.filled())))
                     .map_err(|e| e.to_string())?
@@ -121,10 +128,50 @@ pub fn svg(
     {
         let b = &mut buf;
         match (logx, logy) {
-            (true, true) => draw!(b, title, xlabel, ylabel, series, (x0..x1).log_scale(), (y0..y1).log_scale(), true, true),
-            (true, false) => draw!(b, title, xlabel, ylabel, series, (x0..x1).log_scale(), y0..y1, true, false),
-            (false, true) => draw!(b, title, xlabel, ylabel, series, x0..x1, (y0..y1).log_scale(), false, true),
-            (false, false) => draw!(b, title, xlabel, ylabel, series, x0..x1, y0..y1, false, false),
+            (true, true) => draw!(
+                b,
+                title,
+                xlabel,
+                ylabel,
+                series,
+                (x0..x1).log_scale(),
+                (y0..y1).log_scale(),
+                true,
+                true
+            ),
+            (true, false) => draw!(
+                b,
+                title,
+                xlabel,
+                ylabel,
+                series,
+                (x0..x1).log_scale(),
+                y0..y1,
+                true,
+                false
+            ),
+            (false, true) => draw!(
+                b,
+                title,
+                xlabel,
+                ylabel,
+                series,
+                x0..x1,
+                (y0..y1).log_scale(),
+                false,
+                true
+            ),
+            (false, false) => draw!(
+                b,
+                title,
+                xlabel,
+                ylabel,
+                series,
+                x0..x1,
+                y0..y1,
+                false,
+                false
+            ),
         }
     }
     Ok(buf)

@@ -30,7 +30,10 @@ pub fn profile(s: &Snapshot) -> Profile {
         let (z0, z1) = (k as f64 * DZ, (k + 1) as f64 * DZ);
         let from = order.partition_point(|d| d.y - d.r < z0 - 2.0 * rmax);
         let to = order.partition_point(|d| d.y - d.r < z1);
-        out.push((z0, analysis::solid_fraction_in_slab(&order[from..to], s.width, z0, z1)));
+        out.push((
+            z0,
+            analysis::solid_fraction_in_slab(&order[from..to], s.width, z0, z1),
+        ));
     }
     Profile {
         height_mean_surface: s.height(),

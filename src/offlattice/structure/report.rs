@@ -6,7 +6,9 @@
 //! pooled for the mass–radius fit; each snapshot's own fitted dimensions are listed too.
 
 use super::plot::{power_law, write_svg, Series, Style};
-use super::{boxcount, coordination, mass_radius, pair_correlation, porosity, sandbox, Fit, Snapshot};
+use super::{
+    boxcount, coordination, mass_radius, pair_correlation, porosity, sandbox, Fit, Snapshot,
+};
 use std::path::{Path, PathBuf};
 
 /// Which snapshots to analyse.
@@ -26,7 +28,11 @@ impl Selection {
         match s.split_once("..") {
             Some((a, b)) => {
                 let a = a.trim().parse().map_err(|_| bad())?;
-                let b = b.trim().trim_start_matches('=').parse().map_err(|_| bad())?;
+                let b = b
+                    .trim()
+                    .trim_start_matches('=')
+                    .parse()
+                    .map_err(|_| bad())?;
                 if a > b {
                     return Err(bad());
                 }
@@ -60,7 +66,11 @@ pub fn run_info(dir: &Path) -> Result<RunInfo, String> {
     let v: serde_json::Value =
         serde_json::from_str(&text).map_err(|e| format!("{}: {e}", p.display()))?;
     let f = |k: &str| v.get(k).and_then(|x| x.as_f64());
-    let model = v.get("model").and_then(|m| m.as_str()).unwrap_or("").to_string();
+    let model = v
+        .get("model")
+        .and_then(|m| m.as_str())
+        .unwrap_or("")
+        .to_string();
     let width = f("width").ok_or_else(|| format!("{}: no `width`", p.display()))?;
     let mesh = f("mesh").ok_or_else(|| format!("{}: no `mesh`", p.display()))?;
     Ok(RunInfo {
@@ -153,7 +163,10 @@ pub fn analyse_snapshots(info: RunInfo, snaps: &[Snapshot], contact_tol: f64) ->
     let (lo, hi) = boxcount::fit_range(mesh);
     let mut per = Vec::new();
     // Box counting: N(ε) averaged at equal ε over the common ε range.
-    let bcs: Vec<boxcount::BoxCount> = snaps.iter().map(|s| boxcount::of_snapshot(s, mesh)).collect();
+    let bcs: Vec<boxcount::BoxCount> = snaps
+        .iter()
+        .map(|s| boxcount::of_snapshot(s, mesh))
+        .collect();
     let nb = bcs.iter().map(|b| b.counts.len()).min().unwrap_or(0);
     let counts: Vec<(f64, f64)> = (0..nb)
         .map(|k| {
@@ -165,7 +178,10 @@ pub fn analyse_snapshots(info: RunInfo, snaps: &[Snapshot], contact_tol: f64) ->
         .collect();
     let boxcount = boxcount::finish(bcs[0].slab, counts, lo, hi);
     // Sandbox on common radii.
-    let rmax = snaps.iter().map(|s| sandbox::r_max(s, mesh)).fold(f64::INFINITY, f64::min);
+    let rmax = snaps
+        .iter()
+        .map(|s| sandbox::r_max(s, mesh))
+        .fold(f64::INFINITY, f64::min);
     let radii = sandbox::radii(rmax);
     let mut msum = vec![0.0; radii.len()];
     let mut ncent = 0;
@@ -287,11 +303,7 @@ pub fn write(out: &Path, r: &StructureReport) -> Result<(), String> {
         out.join("boxcount.csv"),
         "epsilon,boxes,local_slope",
         bc.counts.iter().enumerate().map(|(k, &(e, c))| {
-            let s = bc
-                .local_slopes
-                .get(k)
-                .map(|s| n(s.1))
-                .unwrap_or_default();
+            let s = bc.local_slopes.get(k).map(|s| n(s.1)).unwrap_or_default();
             format!("{},{},{}", n(e), n(c), s)
         }),
     )?;
@@ -341,7 +353,10 @@ pub fn write(out: &Path, r: &StructureReport) -> Result<(), String> {
     }
     write_svg(
         &out.join("sandbox.svg"),
-        &format!("Sandbox, {} centres of the bulk, mesh {l}, {gens}", sb.centres),
+        &format!(
+            "Sandbox, {} centres of the bulk, mesh {l}, {gens}",
+            sb.centres
+        ),
         "radius R (mean radii)",
         "discs within R",
         true,
@@ -353,9 +368,9 @@ pub fn write(out: &Path, r: &StructureReport) -> Result<(), String> {
         csv(
             out.join("mass_radius.csv"),
             "generation,fragment,mass,radius_of_gyration",
-            r.fragments.iter().map(|(g, f)| {
-                format!("{g},{},{},{}", f.fragment, f.mass, n(f.radius_of_gyration))
-            }),
+            r.fragments
+                .iter()
+                .map(|(g, f)| format!("{g},{},{},{}", f.fragment, f.mass, n(f.radius_of_gyration))),
         )?;
         csv(
             out.join("mass_radius_bins.csv"),
@@ -494,7 +509,10 @@ pub fn write(out: &Path, r: &StructureReport) -> Result<(), String> {
     }
     write_svg(
         &out.join("porosity.svg"),
-        &format!("Solid fraction in slabs of thickness {} against height, mesh {l}", porosity::DZ),
+        &format!(
+            "Solid fraction in slabs of thickness {} against height, mesh {l}",
+            porosity::DZ
+        ),
         "height z (mean radii)",
         "solid fraction",
         false,

@@ -28,8 +28,8 @@ pub const PAPER_2_MINUS_ALPHA: (f64, f64) = (1.67, 0.03);
 pub const PAPER_CHUNK_EXPONENT: f64 = 1.695;
 
 fn read_csv(path: &Path) -> Result<(Vec<String>, Vec<Vec<f64>>), String> {
-    let text =
-        std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
     let mut lines = text.lines();
     let header: Vec<String> = lines
         .next()
@@ -39,7 +39,11 @@ fn read_csv(path: &Path) -> Result<(Vec<String>, Vec<Vec<f64>>), String> {
         .collect();
     let rows = lines
         .filter(|l| !l.trim().is_empty())
-        .map(|l| l.split(',').map(|v| v.trim().parse().unwrap_or(f64::NAN)).collect())
+        .map(|l| {
+            l.split(',')
+                .map(|v| v.trim().parse().unwrap_or(f64::NAN))
+                .collect()
+        })
         .collect();
     Ok((header, rows))
 }
@@ -142,7 +146,12 @@ fn cell(c: Option<(f64, f64, f64, f64)>) -> String {
 
 /// Build the Markdown table over the run directories; each off-lattice run's structure is
 /// also written to `RUNDIR/structure/`. `command` is the table's own command line.
-pub fn table(dirs: &[PathBuf], contact_tol: f64, command: &str, notes: &[String]) -> Result<String, String> {
+pub fn table(
+    dirs: &[PathBuf],
+    contact_tol: f64,
+    command: &str,
+    notes: &[String],
+) -> Result<String, String> {
     let mut off: Vec<OffRun> = Vec::new();
     let mut lat: Vec<LatRun> = Vec::new();
     for dir in dirs {
@@ -194,7 +203,10 @@ pub fn table(dirs: &[PathBuf], contact_tol: f64, command: &str, notes: &[String]
         }
     }
     let mut md = String::new();
-    let _ = writeln!(md, "# Fractal dimension of the packing, measured several ways\n");
+    let _ = writeln!(
+        md,
+        "# Fractal dimension of the packing, measured several ways\n"
+    );
     let _ = writeln!(md, "Written by `{command}`.\n");
     for n in notes {
         let _ = writeln!(md, "{n}\n");
@@ -212,21 +224,48 @@ pub fn table(dirs: &[PathBuf], contact_tol: f64, command: &str, notes: &[String]
     for r in &off {
         by_mesh.entry(r.info.mesh.to_bits()).or_default().push(r);
     }
-    let mut meshes: Vec<(f64, Vec<&OffRun>)> = by_mesh.into_iter().map(|(k, v)| (f64::from_bits(k), v)).collect();
+    let mut meshes: Vec<(f64, Vec<&OffRun>)> = by_mesh
+        .into_iter()
+        .map(|(k, v)| (f64::from_bits(k), v))
+        .collect();
     meshes.sort_by(|a, b| a.0.total_cmp(&b.0));
     if !meshes.is_empty() {
-        let hl: Vec<(f64, f64)> = meshes.iter().map(|(l, v)| (l.ln(), mean(&v.iter().map(|r| r.h_inf).collect::<Vec<_>>()).ln())).collect();
-        let ml: Vec<(f64, f64)> = meshes.iter().map(|(l, v)| (l.ln(), mean(&v.iter().map(|r| r.m_c).collect::<Vec<_>>()).ln())).collect();
+        let hl: Vec<(f64, f64)> = meshes
+            .iter()
+            .map(|(l, v)| {
+                (
+                    l.ln(),
+                    mean(&v.iter().map(|r| r.h_inf).collect::<Vec<_>>()).ln(),
+                )
+            })
+            .collect();
+        let ml: Vec<(f64, f64)> = meshes
+            .iter()
+            .map(|(l, v)| {
+                (
+                    l.ln(),
+                    mean(&v.iter().map(|r| r.m_c).collect::<Vec<_>>()).ln(),
+                )
+            })
+            .collect();
         let lrange = format!("l = {}–{}", meshes[0].0, meshes.last().unwrap().0);
         let _ = writeln!(md, "## Off-lattice model: d_f by estimator\n");
         let _ = writeln!(md, "| estimator | d_f | range | paper |");
         let _ = writeln!(md, "|---|---|---|---|");
         match fit_line(&hl) {
             Some((a, se, _)) => {
-                let _ = writeln!(md, "| 2 − α, h_∞ ∝ l^α (α = {}) | {} | {lrange} | 1.67 ± 0.03 (α = 0.327) |", pm(a, se, 3), pm(2.0 - a, se, 3));
+                let _ = writeln!(
+                    md,
+                    "| 2 − α, h_∞ ∝ l^α (α = {}) | {} | {lrange} | 1.67 ± 0.03 (α = 0.327) |",
+                    pm(a, se, 3),
+                    pm(2.0 - a, se, 3)
+                );
             }
             None => {
-                let _ = writeln!(md, "| 2 − α | — (needs two meshes) | {lrange} | 1.67 ± 0.03 |");
+                let _ = writeln!(
+                    md,
+                    "| 2 − α | — (needs two meshes) | {lrange} | 1.67 ± 0.03 |"
+                );
             }
         }
         match fit_line(&ml) {
@@ -238,11 +277,22 @@ pub fn table(dirs: &[PathBuf], contact_tol: f64, command: &str, notes: &[String]
             }
         }
         let (l, big) = meshes.last().unwrap();
-        let pick = |f: &dyn Fn(&OffRun) -> Option<Fit>| combine(&big.iter().map(|r| f(r)).collect::<Vec<_>>());
+        let pick = |f: &dyn Fn(&OffRun) -> Option<Fit>| {
+            combine(&big.iter().map(|r| f(r)).collect::<Vec<_>>())
+        };
         for (name, c) in [
-            ("box counting of the bulk, ε from a diameter to l", pick(&|r| r.rep.boxcount.fit)),
-            ("sandbox, R from a diameter to l", pick(&|r| r.rep.sandbox.fit)),
-            ("mass–radius of fragments ≥ 10 discs (range: R_g)", pick(&|r| r.rep.mass_radius.as_ref().and_then(|m| m.fit))),
+            (
+                "box counting of the bulk, ε from a diameter to l",
+                pick(&|r| r.rep.boxcount.fit),
+            ),
+            (
+                "sandbox, R from a diameter to l",
+                pick(&|r| r.rep.sandbox.fit),
+            ),
+            (
+                "mass–radius of fragments ≥ 10 discs (range: R_g)",
+                pick(&|r| r.rep.mass_radius.as_ref().and_then(|m| m.fit)),
+            ),
         ] {
             let (v, range) = match c {
                 Some((v, e, lo, hi)) => (pm(v, e, 3), format!("{lo:.2}–{hi:.2} at l = {l}")),
@@ -259,10 +309,30 @@ pub fn table(dirs: &[PathBuf], contact_tol: f64, command: &str, notes: &[String]
             let m: Vec<f64> = v.iter().map(|r| r.m_c).collect();
             let bc = combine(&v.iter().map(|r| r.rep.boxcount.fit).collect::<Vec<_>>());
             let sb = combine(&v.iter().map(|r| r.rep.sandbox.fit).collect::<Vec<_>>());
-            let mr = combine(&v.iter().map(|r| r.rep.mass_radius.as_ref().and_then(|m| m.fit)).collect::<Vec<_>>());
-            let chunks: usize = v.iter().map(|r| r.rep.mass_radius.as_ref().map_or(0, |m| m.chunks)).sum();
-            let z = mean(&v.iter().map(|r| r.rep.coordination.mean).collect::<Vec<_>>());
-            let _ = writeln!(md, "| {l} | {} | {} | {} | {} | {} | {} | {chunks} | {z:.3} |", v.len(), pm(mean(&h), sem(&h), 1), pm(mean(&m), sem(&m), 1), cell(bc), cell(sb), cell(mr));
+            let mr = combine(
+                &v.iter()
+                    .map(|r| r.rep.mass_radius.as_ref().and_then(|m| m.fit))
+                    .collect::<Vec<_>>(),
+            );
+            let chunks: usize = v
+                .iter()
+                .map(|r| r.rep.mass_radius.as_ref().map_or(0, |m| m.chunks))
+                .sum();
+            let z = mean(
+                &v.iter()
+                    .map(|r| r.rep.coordination.mean)
+                    .collect::<Vec<_>>(),
+            );
+            let _ = writeln!(
+                md,
+                "| {l} | {} | {} | {} | {} | {} | {} | {chunks} | {z:.3} |",
+                v.len(),
+                pm(mean(&h), sem(&h), 1),
+                pm(mean(&m), sem(&m), 1),
+                cell(bc),
+                cell(sb),
+                cell(mr)
+            );
         }
         let _ = writeln!(md, "\nh_∞, m_c: mean ± standard error over the runs of a mesh. d_f: mean over the runs of each run's fit (snapshots of its steady state pooled); ± the larger of the standard error over the runs and the fits' standard error. Plots and CSV files of each run: `RUNDIR/structure/`.\n");
     }
@@ -271,10 +341,21 @@ pub fn table(dirs: &[PathBuf], contact_tol: f64, command: &str, notes: &[String]
         for r in &lat {
             lm.entry(r.info.mesh.to_bits()).or_default().push(r);
         }
-        let mut lm: Vec<(f64, Vec<&LatRun>)> = lm.into_iter().map(|(k, v)| (f64::from_bits(k), v)).collect();
+        let mut lm: Vec<(f64, Vec<&LatRun>)> = lm
+            .into_iter()
+            .map(|(k, v)| (f64::from_bits(k), v))
+            .collect();
         lm.sort_by(|a, b| a.0.total_cmp(&b.0));
         let _ = writeln!(md, "## Lattice model: box counting beside ν\n");
-        let nl: Vec<(f64, f64)> = lm.iter().map(|(l, v)| (l.ln(), mean(&v.iter().map(|r| r.nu).collect::<Vec<_>>()).ln())).collect();
+        let nl: Vec<(f64, f64)> = lm
+            .iter()
+            .map(|(l, v)| {
+                (
+                    l.ln(),
+                    mean(&v.iter().map(|r| r.nu).collect::<Vec<_>>()).ln(),
+                )
+            })
+            .collect();
         match fit_line(&nl) {
             Some((b, se, _)) => {
                 let _ = writeln!(md, "Bulk density ν ∝ l^(d_f − 2): exponent {} → d_f = {} over l = {}–{} (paper: ν ∝ l^(−0.387 ± 0.005), d_f = 1.5 ± 0.1 from box counting).\n", pm(b, se, 3), pm(2.0 + b, se, 3), lm[0].0, lm.last().unwrap().0);
@@ -283,12 +364,21 @@ pub fn table(dirs: &[PathBuf], contact_tol: f64, command: &str, notes: &[String]
                 let _ = writeln!(md, "Bulk density exponent: needs two meshes.\n");
             }
         }
-        let _ = writeln!(md, "| l | runs | ν (bulk density) | box counting d_f, ε from 1 to l | ε range |");
+        let _ = writeln!(
+            md,
+            "| l | runs | ν (bulk density) | box counting d_f, ε from 1 to l | ε range |"
+        );
         let _ = writeln!(md, "|---|---|---|---|---|");
         for (l, v) in &lm {
             let nu: Vec<f64> = v.iter().map(|r| r.nu).collect();
             let bc = combine(&v.iter().map(|r| r.boxfit).collect::<Vec<_>>());
-            let _ = writeln!(md, "| {l} | {} | {} | {} |", v.len(), pm(mean(&nu), sem(&nu), 4), cell(bc));
+            let _ = writeln!(
+                md,
+                "| {l} | {} | {} | {} |",
+                v.len(),
+                pm(mean(&nu), sem(&nu), 4),
+                cell(bc)
+            );
         }
         let _ = writeln!(md);
     }
