@@ -80,6 +80,10 @@ enum Command {
         /// A paragraph for the table's header (repeatable), e.g. the commands of the sweep.
         #[arg(long)]
         note: Vec<String>,
+        /// With --table: copy the small CSV files and the SVG plots of each run's
+        /// structure/ into this directory, one folder per run directory.
+        #[arg(long)]
+        plots: Option<PathBuf>,
     },
 }
 
@@ -176,12 +180,33 @@ fn main() -> ExitCode {
             table,
             out,
             note,
+            plots,
         } => (|| {
             use crumble::offlattice::structure::{report, table as tab};
             let tol = contact_tol.unwrap_or(crumble::tolerances::CONTACT_TOL);
             if table {
-                let cmd = std::env::args().collect::<Vec<_>>().join(" ");
-                let md = tab::table(&rundirs, tol, &cmd, &note)?;
+                // The command line, each --note's text left out (it is printed above).
+                let mut args = std::env::args();
+                args.next();
+                let mut cmd = vec!["crumble".to_string()];
+                while let Some(a) = args.next() {
+                    if a == "--note" {
+                        args.next();
+                        cmd.push("--note '…'".into());
+                    } else {
+                        cmd.push(a);
+                    }
+                }
+                let cmd = cmd.join(" ");
+                let mut md = tab::table(&rundirs, tol, &cmd, &note)?;
+                if let Some(dest) = plots {
+                    let copied = tab::copy_plots(&rundirs, &dest)?;
+                    md.push_str("Plots (SVG) and small CSV files of the first run of each mesh (copied from its `structure/`):\n\n");
+                    for c in copied {
+                        md.push_str(&format!("- `{}/`\n", c.display()));
+                    }
+                    md.push('\n');
+                }
                 print!("{md}");
                 if let Some(p) = out {
                     crumble::output::write_atomic(&p, md.as_bytes()).map_err(|e| e.to_string())?;

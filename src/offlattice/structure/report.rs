@@ -11,6 +11,9 @@ use super::{
 };
 use std::path::{Path, PathBuf};
 
+/// Fragments drawn at most in `mass_radius.svg` (the CSV lists them all).
+pub const PLOT_POINTS: usize = 3000;
+
 /// Which snapshots to analyse.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Selection {
@@ -358,7 +361,7 @@ pub fn write(out: &Path, r: &StructureReport) -> Result<(), String> {
             sb.centres
         ),
         "radius R (mean radii)",
-        "discs within R",
+        "disc area within R, over π (≈ discs)",
         true,
         true,
         &series,
@@ -385,6 +388,9 @@ pub fn write(out: &Path, r: &StructureReport) -> Result<(), String> {
             .filter(|f| f.1.mass >= mass_radius::MIN_MASS)
             .map(|f| (f.1.radius_of_gyration, f.1.mass as f64))
             .collect();
+        // At most PLOT_POINTS of them drawn (evenly in fragment order), to keep the SVG small.
+        let step = chunks.len().div_ceil(PLOT_POINTS).max(1);
+        let chunks: Vec<(f64, f64)> = chunks.into_iter().step_by(step).collect();
         let mut series = vec![
             Series::new(
                 format!("fragments of ≥ {} discs", mass_radius::MIN_MASS),

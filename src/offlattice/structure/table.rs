@@ -18,7 +18,7 @@
 //! steady-state mean) against l, ν ∝ l^{d_f − 2}.
 
 use super::report::{self, run_info, snapshot_generations, RunInfo, Selection};
-use super::{fit_line, fit_loglog, Fit};
+use super::{fit_line, fit_loglog, local_slopes, Fit};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -86,12 +86,21 @@ pub fn chunk_mass(dir: &Path, first_gen: u32) -> Result<f64, String> {
     Ok(s2 / s1)
 }
 
+fn seconds_total(dir: &Path) -> f64 {
+    std::fs::read_to_string(dir.join("summary.json"))
+        .ok()
+        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+        .and_then(|v| v.get("seconds_total").and_then(|x| x.as_f64()))
+        .unwrap_or(f64::NAN)
+}
+
 struct OffRun {
     dir: PathBuf,
     info: RunInfo,
     overrides: Vec<String>,
     h_inf: f64,
     m_c: f64,
+    seconds: f64,
     rep: report::StructureReport,
 }
 
@@ -137,6 +146,15 @@ fn combine(fits: &[Option<Fit>]) -> Option<(f64, f64, f64, f64)> {
     Some((mean(&s), se, lo, hi))
 }
 
+/// Smallest local slope at x in [2, l].
+fn smallest_slope(slopes: &[(f64, f64)], mesh: f64) -> f64 {
+    slopes
+        .iter()
+        .filter(|p| p.0 >= 2.0 && p.0 <= mesh)
+        .map(|p| p.1)
+        .fold(f64::NAN, f64::min)
+}
+
 fn cell(c: Option<(f64, f64, f64, f64)>) -> String {
     match c {
         Some((v, e, lo, hi)) => format!("{} | {:.3}–{:.3}", pm(v, e, 3), lo, hi),
@@ -146,6 +164,52 @@ fn cell(c: Option<(f64, f64, f64, f64)>) -> String {
 
 /// Build the Markdown table over the run directories; each off-lattice run's structure is
 /// also written to `RUNDIR/structure/`. `command` is the table's own command line.
+/// Files of `RUNDIR/structure/` copied by [`copy_plots`] (the small ones).
+pub const COPIED: &[&str] = &[
+    "boxcount.csv",
+    "boxcount.svg",
+    "boxcount_slopes.svg",
+    "sandbox.csv",
+    "sandbox.svg",
+    "mass_radius_bins.csv",
+    "mass_radius.svg",
+    "pair_correlation.csv",
+    "pair_correlation.svg",
+    "coordination.csv",
+    "coordination.svg",
+    "porosity.csv",
+    "porosity.svg",
+];
+
+/// Copy the small files of the `structure/` of the first run directory of each mesh (in
+/// the order given) into `dest/<run directory name>/`.
+pub fn copy_plots(dirs: &[PathBuf], dest: &Path) -> Result<Vec<PathBuf>, String> {
+    let mut out = Vec::new();
+    let mut seen = Vec::new();
+    for d in dirs {
+        let src = d.join("structure");
+        if !src.join("structure.json").exists() {
+            continue;
+        }
+        let mesh = run_info(d)?.mesh;
+        if seen.contains(&mesh.to_bits()) {
+            continue;
+        }
+        seen.push(mesh.to_bits());
+        let name = d.file_name().map(|n| n.to_owned()).unwrap_or_default();
+        let to = dest.join(name);
+        std::fs::create_dir_all(&to).map_err(|e| format!("{}: {e}", to.display()))?;
+        for f in COPIED {
+            if let Ok(bytes) = std::fs::read(src.join(f)) {
+                crate::output::write_atomic(&to.join(f), &bytes)
+                    .map_err(|e| format!("{}: {e}", to.display()))?;
+            }
+        }
+        out.push(to);
+    }
+    Ok(out)
+}
+
 pub fn table(
     dirs: &[PathBuf],
     contact_tol: f64,
@@ -168,6 +232,7 @@ pub fn table(
                 overrides: overrides(dir),
                 h_inf: mean(&h),
                 m_c: chunk_mass(dir, g0)?,
+                seconds: seconds_total(dir),
                 info,
                 rep,
             });
@@ -211,12 +276,12 @@ pub fn table(
     for n in notes {
         let _ = writeln!(md, "{n}\n");
     }
-    let _ = writeln!(md, "Run directories (each `crumble run` with these overrides of the resolved scene in its `scene.ron`):\n");
+    let _ = writeln!(md, "Run directories (the overrides of each, as its `scene.ron` records them beside the resolved scene):\n");
     for r in &off {
-        let _ = writeln!(md, "- `{}`: off-lattice, {} discs, W = {}, mesh {}, {} generations, seed {}; `crumble run {} --out {}`", r.dir.display(), r.info.discs, r.info.width, r.info.mesh, r.info.generations, r.info.seed, r.overrides.join(" "), r.dir.display());
+        let _ = writeln!(md, "- `{}`: off-lattice, {} discs, W = {}, mesh {}, {} generations, seed {}, {:.0} s (`summary.json` `seconds_total`, loaded machine); overrides `{}`", r.dir.display(), r.info.discs, r.info.width, r.info.mesh, r.info.generations, r.info.seed, r.seconds, r.overrides.join(" "));
     }
     for r in &lat {
-        let _ = writeln!(md, "- `{}`: lattice, {} particles, W = {}, mesh {}, {} generations, seed {}; `crumble run {} --out {}`", r.dir.display(), r.info.discs, r.info.width, r.info.mesh, r.info.generations, r.info.seed, r.overrides.join(" "), r.dir.display());
+        let _ = writeln!(md, "- `{}`: lattice, {} particles, W = {}, mesh {}, {} generations, seed {}; overrides `{}`", r.dir.display(), r.info.discs, r.info.width, r.info.mesh, r.info.generations, r.info.seed, r.overrides.join(" "));
     }
     let _ = writeln!(md);
     // Off-lattice per mesh.
@@ -302,8 +367,11 @@ pub fn table(
         }
         let _ = writeln!(md, "\nThe direct estimators in this table are those of the largest mesh (l = {l}), whose fractal range (a diameter to l) is the widest; every mesh is below.\n");
         let _ = writeln!(md, "## Off-lattice model: per mesh\n");
-        let _ = writeln!(md, "| l | runs | h_∞ | m_c | box counting d_f | ε range | sandbox d_f | R range | mass–radius d_f | R_g range | chunks | coordination |");
-        let _ = writeln!(md, "|---|---|---|---|---|---|---|---|---|---|---|---|");
+        let _ = writeln!(md, "| l | runs | h_∞ | m_c | box counting d_f | ε range | smallest local slope | sandbox d_f | R range | smallest local slope | mass–radius d_f | R_g range | chunks | coordination |");
+        let _ = writeln!(
+            md,
+            "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+        );
         for (l, v) in &meshes {
             let h: Vec<f64> = v.iter().map(|r| r.h_inf).collect();
             let m: Vec<f64> = v.iter().map(|r| r.m_c).collect();
@@ -323,18 +391,28 @@ pub fn table(
                     .map(|r| r.rep.coordination.mean)
                     .collect::<Vec<_>>(),
             );
+            let bmin = mean(
+                &v.iter()
+                    .map(|r| smallest_slope(&r.rep.boxcount.local_slopes, *l))
+                    .collect::<Vec<_>>(),
+            );
+            let smin = mean(
+                &v.iter()
+                    .map(|r| smallest_slope(&local_slopes(&r.rep.sandbox.mass), *l))
+                    .collect::<Vec<_>>(),
+            );
             let _ = writeln!(
                 md,
-                "| {l} | {} | {} | {} | {} | {} | {} | {chunks} | {z:.3} |",
+                "| {l} | {} | {} | {} | {} | {bmin:.3} | {} | {smin:.3} | {} | {chunks} | {z:.3} |",
                 v.len(),
                 pm(mean(&h), sem(&h), 1),
-                pm(mean(&m), sem(&m), 1),
+                pm(mean(&m), sem(&m), 2),
                 cell(bc),
                 cell(sb),
                 cell(mr)
             );
         }
-        let _ = writeln!(md, "\nh_∞, m_c: mean ± standard error over the runs of a mesh. d_f: mean over the runs of each run's fit (snapshots of its steady state pooled); ± the larger of the standard error over the runs and the fits' standard error. Plots and CSV files of each run: `RUNDIR/structure/`.\n");
+        let _ = writeln!(md, "\nh_∞, m_c: mean ± standard error over the runs of a mesh. d_f: mean over the runs of each run's fit (snapshots of its steady state pooled); ± the larger of the standard error over the runs and the fits' standard error. Smallest local slope: the smallest d ln N / d ln(1/ε) (box counting) or d ln M / d ln R (sandbox) between neighbouring points (factor √2) inside [2, l], mean over the runs: the flattest part of the curve, less pulled towards 2 by the crossover at l than the fit over the whole range. Plots and CSV files of each run: `RUNDIR/structure/`.\n");
     }
     if !lat.is_empty() {
         let mut lm: BTreeMap<u64, Vec<&LatRun>> = BTreeMap::new();
