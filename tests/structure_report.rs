@@ -51,6 +51,7 @@ fn structure_writes_every_file_and_pools_generations() {
         "boxcount_slopes.svg",
         "sandbox.csv",
         "sandbox.svg",
+        "sandbox_slopes.svg",
         "mass_radius.csv",
         "mass_radius_bins.csv",
         "mass_radius.svg",

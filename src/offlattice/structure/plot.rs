@@ -59,6 +59,16 @@ fn bounds(series: &[Series], log: bool, axis: usize) -> (f64, f64) {
     }
 }
 
+/// A tick label: whole numbers without decimals, others with three significant digits.
+fn tick(v: &f64) -> String {
+    if *v == v.round() && v.abs() < 1e7 {
+        format!("{}", *v as i64)
+    } else {
+        let digits = (2 - v.abs().log10().floor() as i32).max(0) as usize;
+        format!("{v:.digits$}")
+    }
+}
+
 macro_rules! draw {
     ($buf:expr, $title:expr, $xl:expr, $yl:expr, $series:expr, $xr:expr, $yr:expr, $logx:expr, $logy:expr) => {{
         let root = SVGBackend::with_string($buf, (720, 480)).into_drawing_area();
@@ -72,6 +82,11 @@ macro_rules! draw {
             .map_err(|e| e.to_string())?;
         chart
             .configure_mesh()
+            .light_line_style(TRANSPARENT)
+            .x_labels(8)
+            .y_labels(8)
+            .x_label_formatter(&tick)
+            .y_label_formatter(&tick)
             .x_desc($xl)
             .y_desc($yl)
             .draw()

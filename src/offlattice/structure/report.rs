@@ -336,7 +336,17 @@ pub fn write(out: &Path, r: &StructureReport) -> Result<(), String> {
         false,
         &[
             Series::new("local slope", bc.local_slopes.clone(), Style::Line),
-            Series::new("mesh l", vec![(l, 1.0), (l, 2.0)], Style::Fit),
+            Series::new(
+                "mesh l",
+                vec![
+                    (
+                        l,
+                        bc.local_slopes.iter().map(|p| p.1).fold(2.0, f64::min) - 0.05,
+                    ),
+                    (l, 2.0),
+                ],
+                Style::Fit,
+            ),
         ],
     )?;
     // Sandbox.
@@ -365,6 +375,26 @@ pub fn write(out: &Path, r: &StructureReport) -> Result<(), String> {
         true,
         true,
         &series,
+    )?;
+    let sl = super::local_slopes(&sb.mass);
+    write_svg(
+        &out.join("sandbox_slopes.svg"),
+        &format!("Local slope d ln M / d ln R of the sandbox, mesh {l} (fit range 2–{l})"),
+        "radius R (mean radii)",
+        "local dimension",
+        true,
+        false,
+        &[
+            Series::new("local slope", sl.clone(), Style::Line),
+            Series::new(
+                "mesh l",
+                vec![
+                    (l, sl.iter().map(|p| p.1).fold(2.0, f64::min) - 0.05),
+                    (l, 2.0),
+                ],
+                Style::Fit,
+            ),
+        ],
     )?;
     // Mass–radius.
     if let Some(mr) = &r.mass_radius {
@@ -501,15 +531,18 @@ pub fn write(out: &Path, r: &StructureReport) -> Result<(), String> {
         .collect();
     if let Some((_, p)) = r.porosity.last() {
         series.push(Series::new(
-            "bulk slab (last), mean surface height",
+            format!("bulk slab, generation {}", r.porosity.last().unwrap().0),
             vec![
                 (p.bulk_slab.0, 0.0),
                 (p.bulk_slab.0, 1.0),
                 (p.bulk_slab.1, 1.0),
                 (p.bulk_slab.1, 0.0),
-                (p.height_mean_surface, 0.0),
-                (p.height_mean_surface, 1.0),
             ],
+            Style::Fit,
+        ));
+        series.push(Series::new(
+            "mean surface height",
+            vec![(p.height_mean_surface, 0.0), (p.height_mean_surface, 1.0)],
             Style::Fit,
         ));
     }

@@ -5,6 +5,8 @@
 //! the generations, g ≥ G/2):
 //! - **2 − α**: h_∞ per run is the mean `height_mean_surface` of `generations.csv` over the
 //!   steady state; α the slope of ln h_∞ (mean over the runs of a mesh) against ln l.
+//! - **2 + β**: the same from the bulk: φ, the steady-state mean `solid_fraction_bulk`,
+//!   against l, φ ∝ l^β = l^{d_f − 2} (the off-lattice twin of the lattice's ν).
 //! - **m_c(l)**: the chunk mass of a run is the mass-weighted mean fragment mass over the
 //!   steady state's fragments (`fragment_masses.csv`), m_c = Σ m² n(m) / Σ m n(m): for
 //!   f(m) = m^−τ f̃(m / m_c) with τ < 2 it is proportional to m_c, whatever τ, and dominated
@@ -99,6 +101,8 @@ struct OffRun {
     info: RunInfo,
     overrides: Vec<String>,
     h_inf: f64,
+    /// Steady-state mean `solid_fraction_bulk`.
+    phi: f64,
     m_c: f64,
     seconds: f64,
     rep: report::StructureReport,
@@ -146,11 +150,16 @@ fn combine(fits: &[Option<Fit>]) -> Option<(f64, f64, f64, f64)> {
     Some((mean(&s), se, lo, hi))
 }
 
-/// Smallest local slope at x in [2, l].
+/// Local slopes are read from two diameters on: below, the sandbox's M(R) oscillates with
+/// the shells of neighbours (the contact peak of g at r = 2, the next near 4), which are
+/// the packing of discs, not its fractal structure.
+pub const LOCAL_SLOPE_FROM: f64 = 4.0;
+
+/// Smallest local slope at x in [[`LOCAL_SLOPE_FROM`], l].
 fn smallest_slope(slopes: &[(f64, f64)], mesh: f64) -> f64 {
     slopes
         .iter()
-        .filter(|p| p.0 >= 2.0 && p.0 <= mesh)
+        .filter(|p| p.0 >= LOCAL_SLOPE_FROM && p.0 <= mesh)
         .map(|p| p.1)
         .fold(f64::NAN, f64::min)
 }
@@ -171,6 +180,7 @@ pub const COPIED: &[&str] = &[
     "boxcount_slopes.svg",
     "sandbox.csv",
     "sandbox.svg",
+    "sandbox_slopes.svg",
     "mass_radius_bins.csv",
     "mass_radius.svg",
     "pair_correlation.csv",
@@ -224,6 +234,7 @@ pub fn table(
         let gen_csv = dir.join("generations.csv");
         if info.model == "OffLattice" {
             let h = column(&gen_csv, "height_mean_surface", g0)?;
+            let phi = column(&gen_csv, "solid_fraction_bulk", g0)?;
             let rep = report::analyse(dir, Selection::Range(g0, info.generations), contact_tol)?;
             report::write(&dir.join("structure"), &rep)?;
             eprintln!("{}: {}", dir.display(), report::summary(&rep));
@@ -231,6 +242,7 @@ pub fn table(
                 dir: dir.clone(),
                 overrides: overrides(dir),
                 h_inf: mean(&h),
+                phi: mean(&phi),
                 m_c: chunk_mass(dir, g0)?,
                 seconds: seconds_total(dir),
                 info,
@@ -304,6 +316,15 @@ pub fn table(
                 )
             })
             .collect();
+        let pl: Vec<(f64, f64)> = meshes
+            .iter()
+            .map(|(l, v)| {
+                (
+                    l.ln(),
+                    mean(&v.iter().map(|r| r.phi).collect::<Vec<_>>()).ln(),
+                )
+            })
+            .collect();
         let ml: Vec<(f64, f64)> = meshes
             .iter()
             .map(|(l, v)| {
@@ -332,6 +353,14 @@ pub fn table(
                     "| 2 − α | — (needs two meshes) | {lrange} | 1.67 ± 0.03 |"
                 );
             }
+        }
+        if let Some((b, se, _)) = fit_line(&pl) {
+            let _ = writeln!(
+                md,
+                "| 2 + β, bulk solid fraction φ ∝ l^β (β = {}) | {} | {lrange} | (lattice: ν ∝ l^(−0.387 ± 0.005)) |",
+                pm(b, se, 3),
+                pm(2.0 + b, se, 3)
+            );
         }
         match fit_line(&ml) {
             Some((b, se, a)) => {
@@ -367,14 +396,15 @@ pub fn table(
         }
         let _ = writeln!(md, "\nThe direct estimators in this table are those of the largest mesh (l = {l}), whose fractal range (a diameter to l) is the widest; every mesh is below.\n");
         let _ = writeln!(md, "## Off-lattice model: per mesh\n");
-        let _ = writeln!(md, "| l | runs | h_∞ | m_c | box counting d_f | ε range | smallest local slope | sandbox d_f | R range | smallest local slope | mass–radius d_f | R_g range | chunks | coordination |");
+        let _ = writeln!(md, "| l | runs | h_∞ | φ | m_c | box counting d_f | ε range | smallest local slope | sandbox d_f | R range | smallest local slope | mass–radius d_f | R_g range | chunks | coordination |");
         let _ = writeln!(
             md,
-            "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+            "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
         );
         for (l, v) in &meshes {
             let h: Vec<f64> = v.iter().map(|r| r.h_inf).collect();
             let m: Vec<f64> = v.iter().map(|r| r.m_c).collect();
+            let phi: Vec<f64> = v.iter().map(|r| r.phi).collect();
             let bc = combine(&v.iter().map(|r| r.rep.boxcount.fit).collect::<Vec<_>>());
             let sb = combine(&v.iter().map(|r| r.rep.sandbox.fit).collect::<Vec<_>>());
             let mr = combine(
@@ -403,16 +433,17 @@ pub fn table(
             );
             let _ = writeln!(
                 md,
-                "| {l} | {} | {} | {} | {} | {bmin:.3} | {} | {smin:.3} | {} | {chunks} | {z:.3} |",
+                "| {l} | {} | {} | {} | {} | {} | {bmin:.3} | {} | {smin:.3} | {} | {chunks} | {z:.3} |",
                 v.len(),
                 pm(mean(&h), sem(&h), 1),
+                pm(mean(&phi), sem(&phi), 4),
                 pm(mean(&m), sem(&m), 2),
                 cell(bc),
                 cell(sb),
                 cell(mr)
             );
         }
-        let _ = writeln!(md, "\nh_∞, m_c: mean ± standard error over the runs of a mesh. d_f: mean over the runs of each run's fit (snapshots of its steady state pooled); ± the larger of the standard error over the runs and the fits' standard error. Smallest local slope: the smallest d ln N / d ln(1/ε) (box counting) or d ln M / d ln R (sandbox) between neighbouring points (factor √2) inside [2, l], mean over the runs: the flattest part of the curve, less pulled towards 2 by the crossover at l than the fit over the whole range. Plots and CSV files of each run: `RUNDIR/structure/`.\n");
+        let _ = writeln!(md, "\nh_∞, φ (steady-state mean `solid_fraction_bulk`), m_c: mean ± standard error over the runs of a mesh. d_f: mean over the runs of each run's fit (snapshots of its steady state pooled); ± the larger of the standard error over the runs and the fits' standard error. Smallest local slope: the smallest d ln N / d ln(1/ε) (box counting) or d ln M / d ln R (sandbox) between neighbouring points (factor √2, slope placed at their geometric mean) inside [4, l], mean over the runs: the flattest part of the curve past the neighbour shells of the discs (below two diameters the sandbox's M(R) oscillates with them), less pulled towards 2 by the crossover at l than the fit over the whole range. Plots and CSV files of each run: `RUNDIR/structure/`.\n");
     }
     if !lat.is_empty() {
         let mut lm: BTreeMap<u64, Vec<&LatRun>> = BTreeMap::new();
