@@ -154,6 +154,8 @@ pub enum ModelState {
         bond_gap: f64,
         discs: Vec<(f64, f64, f64)>,
         body: Vec<u32>,
+        /// How each disc's fragment came to rest (the snapshots' `rest` column).
+        rest: Vec<crate::offlattice::packing::RestKind>,
         /// Per generation: the figures of `generations.csv` (as numbers).
         stats: Vec<crate::offlattice::cycles::GenerationStats>,
     },
@@ -260,6 +262,7 @@ impl Checkpoint {
                 bond_gap,
                 discs,
                 body,
+                rest,
                 stats,
             } => {
                 w.u8(0);
@@ -274,6 +277,10 @@ impl Checkpoint {
                 w.u64(body.len() as u64);
                 for &b in body {
                     w.u32(b);
+                }
+                w.u64(rest.len() as u64);
+                for k in rest {
+                    w.u8(k.index());
                 }
                 w.u64(stats.len() as u64);
                 for s in stats {
@@ -362,6 +369,14 @@ impl Checkpoint {
                 }
                 let n = r.count(4)?;
                 let body = (0..n).map(|_| r.u32()).collect::<Result<Vec<_>, _>>()?;
+                let n = r.count(1)?;
+                let rest = (0..n)
+                    .map(|_| {
+                        let i = r.u8()?;
+                        crate::offlattice::packing::RestKind::from_index(i)
+                            .ok_or_else(|| format!("rest kind {i} unknown"))
+                    })
+                    .collect::<Result<Vec<_>, String>>()?;
                 let n = r.count(4 + 8 * 14)?;
                 let mut stats = Vec::with_capacity(n);
                 for _ in 0..n {
@@ -393,14 +408,15 @@ impl Checkpoint {
                         seconds,
                     });
                 }
-                if body.len() != discs.len() {
-                    return Err("fragment ids and discs differ in number".into());
+                if body.len() != discs.len() || rest.len() != discs.len() {
+                    return Err("fragment ids, rest kinds and discs differ in number".into());
                 }
                 ModelState::OffLattice {
                     rmax,
                     bond_gap,
                     discs,
                     body,
+                    rest,
                     stats,
                 }
             }
@@ -732,6 +748,10 @@ mod tests {
                 bond_gap: 1e-9,
                 discs: vec![(0.1, 1.0 / 3.0, 1e-300), (f64::MIN_POSITIVE, 2.0, 1.0)],
                 body: vec![0, 1],
+                rest: vec![
+                    crate::offlattice::packing::RestKind::Given,
+                    crate::offlattice::packing::RestKind::Hooked,
+                ],
                 stats: vec![],
             },
         };

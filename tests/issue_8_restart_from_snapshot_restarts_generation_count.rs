@@ -47,6 +47,22 @@ fn offlattice_resume_is_byte_identical() {
     );
 }
 
+/// An imported soft-contact packing (issue 10): its first cut bonds the file's contacts,
+/// later cuts keep them inside bodies; a resumed run must do the same, and its summary
+/// must carry the same load report.
+#[test]
+fn imported_packing_resume_is_byte_identical() {
+    let dir = tempfile::tempdir().unwrap();
+    let dump = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/packings/soft_pour_1200.dump");
+    interrupted_copy(
+        &format!(
+            "OffLattice(mesh: 10.0, generations: 30, seed: 4, output: (snapshot_every: 10, checkpoint_every: 1), \
+             initial: Import(path: {dump:?}, scale: Factor(2000.0), floor: FromBox, width: FromBox, overlap_tolerance: 0.25, bond_gap: 1e-3))"
+        ),
+        dir.path(),
+    );
+}
+
 #[test]
 fn lattice_resume_is_byte_identical() {
     let dir = tempfile::tempdir().unwrap();
@@ -90,6 +106,7 @@ fn checkpointed(dir: &Path) -> std::path::PathBuf {
                 .map(|d| (d.x, d.y, d.r))
                 .collect(),
             body: sim.body.clone(),
+            rest: sim.rest.clone(),
             stats: vec![st0, st1, st2],
         },
     );

@@ -10,7 +10,7 @@ use crate::checkpoint::{self, Checkpoint, Checkpointer, ModelState, RunOptions};
 use crate::offlattice::analysis;
 use crate::offlattice::deposit::{Deposit, Disc};
 use crate::offlattice::fragments;
-use crate::offlattice::packing::{self, RestCounts};
+use crate::offlattice::packing::{self, RestCounts, RestKind};
 use crate::offlattice::picture::draw_packing;
 use crate::offlattice::settling::{
     method_for, settle_into, Contact, Fragment, Release, Rest, SettlingMethod,
@@ -116,6 +116,8 @@ pub struct Simulation {
     /// cycle) with a gap below `bond_gap`, and other pairs below `CONTACT_TOL` only
     /// (see [`Simulation::bonds`]).
     pub imported_uncut: bool,
+    /// For each disc of the deposit, how its fragment came to rest (beside [`Self::body`]).
+    pub rest: Vec<RestKind>,
 }
 
 impl Simulation {
@@ -133,7 +135,8 @@ impl Simulation {
             None => scene.given_discs()?,
         };
         let rmax = scene.radius_range(given.as_deref().unwrap_or(&[])).1;
-        let (deposit, rests) = packing::initial_packing(scene, given.as_deref(), rmax, progress)?;
+        let (deposit, rests, kinds) =
+            packing::initial_packing(scene, given.as_deref(), rmax, progress)?;
         let n = deposit.len();
         let settled = given.is_none();
         let sim = Simulation {
@@ -151,6 +154,7 @@ impl Simulation {
             load_report: imported.as_ref().map(crate::import::LoadReport::of),
             import_notes: imported.map(|l| l.notes).unwrap_or_default(),
             imported_uncut: false,
+            rest: kinds,
         };
         let mut sim = sim;
         sim.imported_uncut = sim.load_report.is_some();
@@ -171,6 +175,7 @@ impl Simulation {
         scene: &OffLatticeScene,
         discs: &[(f64, f64, f64)],
         body: Vec<u32>,
+        rest: Vec<RestKind>,
         rmax: f64,
         bond_gap: f64,
     ) -> Simulation {
@@ -189,6 +194,7 @@ impl Simulation {
             load_report: None,
             import_notes: Vec::new(),
             imported_uncut: false,
+            rest,
         }
     }
 
@@ -246,6 +252,7 @@ impl Simulation {
             Deposit::with_capacity(self.scene.width, self.rmax, self.deposit.len())
         });
         let mut body = Vec::with_capacity(self.deposit.len());
+        let mut kinds = Vec::with_capacity(self.deposit.len());
         let mut rests = RestCounts::default();
         for (k, discs) in cut.fragments.iter().enumerate() {
             let frag = Fragment::from_world(discs.iter().copied());
@@ -255,6 +262,10 @@ impl Simulation {
             let rest = out.rest;
             rests.add(rest, out.steps);
             body.extend(std::iter::repeat_n(k as u32, frag.len()));
+            kinds.extend(std::iter::repeat_n(
+                RestKind::of(rest, out.steps),
+                frag.len(),
+            ));
             observe(&Settled {
                 fragment: &frag,
                 world: self.settler.world(),
@@ -267,6 +278,7 @@ impl Simulation {
         old.clear();
         self.spare = Some(old);
         self.body = body;
+        self.rest = kinds;
         let stats = self.stats(
             g,
             cut.portions,
@@ -309,16 +321,36 @@ impl Simulation {
     }
 }
 
-/// Write `packing_NNNN.csv` (x,y,r in mean radii, x in [0, W)) for generation g.
-pub fn write_packing(dir: &RunDir, g: u32, discs: &[Disc]) -> std::io::Result<()> {
-    let mut s = String::with_capacity(discs.len() * 40 + 8);
-    s.push_str("x,y,r\n");
-    for d in discs {
+/// Columns of `packing_NNNN.csv` (see the README): x, y, r in mean radii (x in [0, W)),
+/// `fragment`, the index of the fragment of the cut that built this generation (its
+/// settling order; generation 0 of a sedimented packing: the disc's own index; a given
+/// packing: -1), and `rest`, how that fragment came to rest ([`RestKind::word`]).
+pub const PACKING_COLUMNS: &[&str] = &["x", "y", "r", "fragment", "rest"];
+
+/// Write `packing_NNNN.csv` for generation g: disc j with `body[j]` and `rest[j]`.
+pub fn write_packing(
+    dir: &RunDir,
+    g: u32,
+    discs: &[Disc],
+    body: &[u32],
+    rest: &[RestKind],
+) -> std::io::Result<()> {
+    let mut s = String::with_capacity(discs.len() * 56 + 24);
+    s.push_str(&PACKING_COLUMNS.join(","));
+    s.push('\n');
+    for (j, d) in discs.iter().enumerate() {
         s.push_str(&num(d.x));
         s.push(',');
         s.push_str(&num(d.y));
         s.push(',');
         s.push_str(&num(d.r));
+        s.push(',');
+        match rest[j] {
+            RestKind::Given => s.push_str("-1"),
+            _ => s.push_str(&body[j].to_string()),
+        }
+        s.push(',');
+        s.push_str(rest[j].word());
         s.push('\n');
     }
     crate::output::write_atomic(&dir.file(&format!("packing_{g:04}.csv")), s.as_bytes())
@@ -379,13 +411,14 @@ pub fn run_with(
                 bond_gap,
                 discs,
                 body,
+                rest,
                 stats,
             } = c.state
             else {
                 return Err("the checkpoint is of a lattice run".into());
             };
             let dir = RunDir::resume(out, c.generations_csv, c.masses_csv, quiet)?;
-            let mut sim = Simulation::from_state(s, &discs, body, rmax, bond_gap);
+            let mut sim = Simulation::from_state(s, &discs, body, rest, rmax, bond_gap);
             // An imported packing's report (for summary.json), read again from its file;
             // its first cut is still to come only when the checkpoint is of generation 0.
             if let Some(l) = s.imported_packing()? {
@@ -439,6 +472,7 @@ pub fn run_with(
                 .map(|d| (d.x, d.y, d.r))
                 .collect(),
             body: sim.body.clone(),
+            rest: sim.rest.clone(),
             stats: all.to_vec(),
         };
         Checkpoint::new(scene, g, dir, state).write(out)
@@ -537,7 +571,7 @@ fn record(
     }
     let out = &sim.scene.output;
     if out.is_snapshot(g, sim.scene.generations) {
-        write_packing(dir, g, sim.deposit.discs())?;
+        write_packing(dir, g, sim.deposit.discs(), &sim.body, &sim.rest)?;
         if out.pictures {
             sim.picture()
                 .write_png(&dir.file(&format!("packing_{g:04}.png")))?;
