@@ -324,11 +324,18 @@ fn rolling_run_is_the_same_with_1_and_2_threads() {
             .install(|| crumble::offlattice::cycles::run(&scene, &[], &out, true).unwrap());
         let text = std::fs::read_to_string(out.join("generations.csv")).unwrap();
         let packing = std::fs::read_to_string(out.join("packing_0003.csv")).expect("snapshot");
+        let col = text
+            .lines()
+            .next()
+            .unwrap()
+            .split(',')
+            .position(|c| c == "seconds")
+            .expect("a seconds column");
         let strip: Vec<String> = text
             .lines()
             .map(|l| {
                 let mut c: Vec<&str> = l.split(',').collect();
-                c.remove(15); // seconds
+                c.remove(col); // wall time differs from run to run
                 c.join(",")
             })
             .collect();

@@ -300,15 +300,17 @@ impl Import {
                 self.path.display()
             ))
         })?;
+        // A UTF-8 byte order mark (spreadsheets write one) is not part of the first line.
+        let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
         let raw = match format {
-            Format::Csv => csv::read(&text, &self.path)?,
-            Format::LammpsDump { timestep } => lammps::read(&text, &self.path, timestep)?,
+            Format::Csv => csv::read(text, &self.path)?,
+            Format::LammpsDump { timestep } => lammps::read(text, &self.path, timestep)?,
             Format::Columns {
                 x,
                 y,
                 size,
                 skip_lines,
-            } => columns::read(&text, &self.path, x, y, size, skip_lines)?,
+            } => columns::read(text, &self.path, x, y, size, skip_lines)?,
         };
         if raw.discs.is_empty() {
             return Err(SceneError::File(format!(

@@ -6,10 +6,11 @@
 //! an initially empty container ([`crate::offlattice::settling`]), each turned by a random angle and
 //! released at a random x drawn from stream g of the scene's seed.
 
+use crate::checkpoint::{self, Checkpoint, Checkpointer, ModelState, RunOptions};
 use crate::offlattice::analysis;
 use crate::offlattice::deposit::{Deposit, Disc};
 use crate::offlattice::fragments;
-use crate::offlattice::packing::{self, RestCounts};
+use crate::offlattice::packing::{self, RestCounts, RestKind};
 use crate::offlattice::picture::draw_packing;
 use crate::offlattice::settling::{
     method_for, settle_into, Contact, Fragment, Release, Rest, SettlingMethod,
@@ -17,6 +18,7 @@ use crate::offlattice::settling::{
 use crate::output::{num, Picture, Progress, RunDir};
 use crate::rng::Rng;
 use crate::scene::{OffLatticeScene, Scene, SceneError};
+use crate::signals;
 use std::collections::BTreeMap;
 use std::path::Path;
 use std::time::Instant;
@@ -114,6 +116,8 @@ pub struct Simulation {
     /// cycle) with a gap below `bond_gap`, and other pairs below `CONTACT_TOL` only
     /// (see [`Simulation::bonds`]).
     pub imported_uncut: bool,
+    /// For each disc of the deposit, how its fragment came to rest (beside [`Self::body`]).
+    pub rest: Vec<RestKind>,
 }
 
 impl Simulation {
@@ -131,7 +135,8 @@ impl Simulation {
             None => scene.given_discs()?,
         };
         let rmax = scene.radius_range(given.as_deref().unwrap_or(&[])).1;
-        let (deposit, rests) = packing::initial_packing(scene, given.as_deref(), rmax, progress)?;
+        let (deposit, rests, kinds) =
+            packing::initial_packing(scene, given.as_deref(), rmax, progress)?;
         let n = deposit.len();
         let settled = given.is_none();
         let sim = Simulation {
@@ -149,6 +154,7 @@ impl Simulation {
             load_report: imported.as_ref().map(crate::import::LoadReport::of),
             import_notes: imported.map(|l| l.notes).unwrap_or_default(),
             imported_uncut: false,
+            rest: kinds,
         };
         let mut sim = sim;
         sim.imported_uncut = sim.load_report.is_some();
@@ -160,6 +166,36 @@ impl Simulation {
             t0.elapsed().as_secs_f64(),
         );
         Ok((sim, stats))
+    }
+
+    /// The simulation in the state a checkpoint recorded (the resume entry point): the
+    /// discs in deposit order (inserted in that order, the deposit's columns are the same)
+    /// and the fragment id of each.
+    pub fn from_state(
+        scene: &OffLatticeScene,
+        discs: &[(f64, f64, f64)],
+        body: Vec<u32>,
+        rest: Vec<RestKind>,
+        rmax: f64,
+        bond_gap: f64,
+    ) -> Simulation {
+        let mut deposit = Deposit::with_capacity(scene.width, rmax, discs.len());
+        for &(x, y, r) in discs {
+            deposit.insert(x, y, r);
+        }
+        Simulation {
+            scene: scene.clone(),
+            deposit,
+            body,
+            rmax,
+            bond_gap,
+            settler: method_for(scene),
+            spare: None,
+            load_report: None,
+            import_notes: Vec::new(),
+            imported_uncut: false,
+            rest,
+        }
     }
 
     fn stats(
@@ -216,6 +252,7 @@ impl Simulation {
             Deposit::with_capacity(self.scene.width, self.rmax, self.deposit.len())
         });
         let mut body = Vec::with_capacity(self.deposit.len());
+        let mut kinds = Vec::with_capacity(self.deposit.len());
         let mut rests = RestCounts::default();
         for (k, discs) in cut.fragments.iter().enumerate() {
             let frag = Fragment::from_world(discs.iter().copied());
@@ -225,6 +262,10 @@ impl Simulation {
             let rest = out.rest;
             rests.add(rest, out.steps);
             body.extend(std::iter::repeat_n(k as u32, frag.len()));
+            kinds.extend(std::iter::repeat_n(
+                RestKind::of(rest, out.steps),
+                frag.len(),
+            ));
             observe(&Settled {
                 fragment: &frag,
                 world: self.settler.world(),
@@ -237,6 +278,7 @@ impl Simulation {
         old.clear();
         self.spare = Some(old);
         self.body = body;
+        self.rest = kinds;
         let stats = self.stats(
             g,
             cut.portions,
@@ -279,16 +321,36 @@ impl Simulation {
     }
 }
 
-/// Write `packing_NNNN.csv` (x,y,r in mean radii, x in [0, W)) for generation g.
-pub fn write_packing(dir: &RunDir, g: u32, discs: &[Disc]) -> std::io::Result<()> {
-    let mut s = String::with_capacity(discs.len() * 40 + 8);
-    s.push_str("x,y,r\n");
-    for d in discs {
+/// Columns of `packing_NNNN.csv` (see the README): x, y, r in mean radii (x in [0, W)),
+/// `fragment`, the index of the fragment of the cut that built this generation (its
+/// settling order; generation 0 of a sedimented packing: the disc's own index; a given
+/// packing: -1), and `rest`, how that fragment came to rest ([`RestKind::word`]).
+pub const PACKING_COLUMNS: &[&str] = &["x", "y", "r", "fragment", "rest"];
+
+/// Write `packing_NNNN.csv` for generation g: disc j with `body[j]` and `rest[j]`.
+pub fn write_packing(
+    dir: &RunDir,
+    g: u32,
+    discs: &[Disc],
+    body: &[u32],
+    rest: &[RestKind],
+) -> std::io::Result<()> {
+    let mut s = String::with_capacity(discs.len() * 56 + 24);
+    s.push_str(&PACKING_COLUMNS.join(","));
+    s.push('\n');
+    for (j, d) in discs.iter().enumerate() {
         s.push_str(&num(d.x));
         s.push(',');
         s.push_str(&num(d.y));
         s.push(',');
         s.push_str(&num(d.r));
+        s.push(',');
+        match rest[j] {
+            RestKind::Given => s.push_str("-1"),
+            _ => s.push_str(&body[j].to_string()),
+        }
+        s.push(',');
+        s.push_str(rest[j].word());
         s.push('\n');
     }
     crate::output::write_atomic(&dir.file(&format!("packing_{g:04}.csv")), s.as_bytes())
@@ -301,50 +363,157 @@ pub fn run(
     out: &Path,
     quiet: bool,
 ) -> Result<(), Box<dyn std::error::Error>> {
+    run_with(
+        scene,
+        overrides,
+        out,
+        RunOptions {
+            quiet,
+            ..Default::default()
+        },
+    )
+}
+
+/// `crumble run` with the run directory options (`--force`, `--resume`): checkpoints every
+/// `output.checkpoint_every` generations (or by wall time) and on SIGINT/SIGTERM
+/// ([`crate::checkpoint`]).
+pub fn run_with(
+    scene: &Scene,
+    overrides: &[String],
+    out: &Path,
+    opts: RunOptions,
+) -> Result<(), Box<dyn std::error::Error>> {
     let Scene::OffLattice(s) = scene else {
         return Err("cycles::run takes an off-lattice scene".into());
     };
+    let quiet = opts.quiet;
     let t_run = Instant::now();
-    let mut dir = RunDir::create(out, scene, overrides, GENERATION_COLUMNS, quiet)?;
-    let n_hint = match &s.initial {
-        crate::scene::InitialPacking::Discs(list) => list.len(),
-        _ => s.discs.unwrap_or(0),
-    };
-    let mut progress = Progress::new("initial packing", n_hint as u64, "discs", quiet);
-    let (mut sim, stats0) = Simulation::new(s, &mut progress)?;
-    progress.finish();
-    if !sim.import_notes.is_empty() {
-        // What the import applied, as comments after the header of `scene.ron`.
-        let path = dir.file("scene.ron");
-        let text = std::fs::read_to_string(&path)?;
-        let split = text
-            .lines()
-            .take_while(|l| l.starts_with("//"))
-            .map(|l| l.len() + 1)
-            .sum::<usize>();
-        let mut out = text[..split].to_string();
-        out.push_str("// Packing import applied:\n");
-        for n in &sim.import_notes {
-            out.push_str(&format!("//   {n}\n"));
+    // Whatever the caller checked: nothing is allocated or written for a scene that
+    // does not fit (issue 8).
+    crate::resources::check_runnable(scene, rayon::current_num_threads())?;
+    let resumed = match checkpoint::begin(out, scene, opts)? {
+        checkpoint::Begin::Resume(c) => Some(*c),
+        checkpoint::Begin::Fresh => None,
+        checkpoint::Begin::Finished => {
+            if !quiet {
+                crate::output::say(&format!(
+                    "{}: the run has finished; nothing to resume",
+                    out.display()
+                ));
+            }
+            return Ok(());
         }
-        out.push_str(&text[split..]);
-        crate::output::write_atomic(&path, out.as_bytes())?;
-    }
-    let sediment_rate = stats0.fragments as f64 / stats0.seconds.max(1e-12);
-    let mut all = vec![stats0.clone()];
-    record(&mut dir, &sim, &stats0, None)?;
+    };
+    let (mut dir, mut sim, mut all) = match resumed {
+        Some(c) => {
+            let ModelState::OffLattice {
+                rmax,
+                bond_gap,
+                discs,
+                body,
+                rest,
+                stats,
+            } = c.state
+            else {
+                return Err("the checkpoint is of a lattice run".into());
+            };
+            let dir = RunDir::resume(out, c.generations_csv, c.masses_csv, quiet)?;
+            let mut sim = Simulation::from_state(s, &discs, body, rest, rmax, bond_gap);
+            // An imported packing's report (for summary.json), read again from its file;
+            // its first cut is still to come only when the checkpoint is of generation 0.
+            if let Some(l) = s.imported_packing()? {
+                sim.load_report = Some(crate::import::LoadReport::of(&l));
+                sim.imported_uncut = c.generation == 0;
+            }
+            dir.report(&format!("resumed after generation {}", c.generation));
+            (dir, sim, stats)
+        }
+        None => {
+            let mut dir = RunDir::create(out, scene, overrides, GENERATION_COLUMNS, quiet)?;
+            let n_hint = match &s.initial {
+                crate::scene::InitialPacking::Discs(list) => list.len(),
+                _ => s.discs.unwrap_or(0),
+            };
+            let mut progress = Progress::new("initial packing", n_hint as u64, "discs", quiet);
+            let (sim, stats0) = Simulation::new(s, &mut progress)?;
+            progress.finish();
+            if !sim.import_notes.is_empty() {
+                // What the import applied, as comments after the header of `scene.ron`.
+                let path = dir.file("scene.ron");
+                let text = std::fs::read_to_string(&path)?;
+                let split = text
+                    .lines()
+                    .take_while(|l| l.starts_with("//"))
+                    .map(|l| l.len() + 1)
+                    .sum::<usize>();
+                let mut out = text[..split].to_string();
+                out.push_str("// Packing import applied:\n");
+                for n in &sim.import_notes {
+                    out.push_str(&format!("//   {n}\n"));
+                }
+                out.push_str(&text[split..]);
+                crate::output::write_atomic(&path, out.as_bytes())?;
+            }
+            record(&mut dir, &sim, &stats0, None)?;
+            (dir, sim, vec![stats0])
+        }
+    };
+    let start = all.last().map_or(0, |a| a.generation);
+    let sediment_rate = all[0].fragments as f64 / all[0].seconds.max(1e-12);
+    let mut checkpoints = Checkpointer::new(s.output.checkpoint_every);
+    let save = |dir: &RunDir, sim: &Simulation, all: &[GenerationStats], g: u32| {
+        let state = ModelState::OffLattice {
+            rmax: sim.rmax,
+            bond_gap: sim.bond_gap,
+            discs: sim
+                .deposit
+                .discs()
+                .iter()
+                .map(|d| (d.x, d.y, d.r))
+                .collect(),
+            body: sim.body.clone(),
+            rest: sim.rest.clone(),
+            stats: all.to_vec(),
+        };
+        Checkpoint::new(scene, g, dir, state).write(out)
+    };
     let n = sim.deposit.len() as u64;
-    let mut progress = Progress::new("cycles", n * s.generations as u64, "discs", quiet);
-    for g in 1..=s.generations {
-        let (stats, masses) = sim.generation(g);
-        record(&mut dir, &sim, &stats, Some(&masses))?;
-        progress.inc(n);
-        all.push(stats);
+    let mut progress = Progress::new("cycles", n * (s.generations - start) as u64, "discs", quiet);
+    for g in start..=s.generations {
+        if g > start {
+            let (stats, masses) = sim.generation(g);
+            record(&mut dir, &sim, &stats, Some(&masses))?;
+            progress.inc(n);
+            all.push(stats);
+        }
+        let signal = signals::interrupted();
+        if (g > start && g < s.generations && checkpoints.due(g)) || signal.is_some() {
+            save(&dir, &sim, &all, g)?;
+        }
+        if let Some(signal) = signal {
+            if g < s.generations {
+                let stop = signals::Interrupted {
+                    signal,
+                    generation: g,
+                    dir: out.to_path_buf(),
+                };
+                dir.write_summary(&serde_json::json!({
+                    "status": "interrupted",
+                    "model": "OffLattice",
+                    "signal": stop.signal_name(),
+                    "generation": g,
+                    "generations": s.generations,
+                    "resume": format!("crumble run --resume {}", out.display()),
+                }))?;
+                return Err(Box::new(stop));
+            }
+        }
     }
     progress.finish();
     let last = all.last().unwrap();
     let frozen: u64 = all.iter().map(|a| a.rests.frozen + a.rests.jammed).sum();
     let summary = serde_json::json!({
+        "status": "finished",
         "model": "OffLattice",
         "discs": last.discs,
         "width": s.width,
@@ -381,6 +550,7 @@ pub fn run(
         summary["load_report"] = serde_json::to_value(report)?;
     }
     dir.write_summary(&summary)?;
+    checkpoint::remove(out)?;
     Ok(())
 }
 
@@ -401,10 +571,14 @@ fn record(
     }
     let out = &sim.scene.output;
     if out.is_snapshot(g, sim.scene.generations) {
-        write_packing(dir, g, sim.deposit.discs())?;
+        write_packing(dir, g, sim.deposit.discs(), &sim.body, &sim.rest)?;
         if out.pictures {
             sim.picture()
                 .write_png(&dir.file(&format!("packing_{g:04}.png")))?;
+        }
+        if out.vtk {
+            let bytes = crate::vtk::packing_bytes(sim.deposit.discs(), &sim.body)?;
+            crate::output::write_atomic(&dir.file(&format!("packing_{g:04}.vtp")), &bytes)?;
         }
     }
     dir.report(&format!(

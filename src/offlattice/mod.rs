@@ -9,7 +9,9 @@
 //!   [`contact`], one file per geometric question, over the [`deposit`] and its grid;
 //! - [`kinematic_parry`]: the same rule with parry2d-f64 doing the fall and the contacts;
 //! - [`cycles`]: the fragmentation–reagglomeration cycles and the run directory;
-//! - [`analysis`]: heights, bulk solid fraction, fragment masses; [`picture`]: Fig. 1.
+//! - [`analysis`]: heights, bulk solid fraction, fragment masses; [`picture`]: Fig. 1;
+//! - [`structure`]: the structure measured on snapshots (box counting, mass–radius,
+//!   sandbox, g(r), coordination, porosity) and the d_f table (`crumble structure`).
 //!
 //! Dependencies run one way: [`crate::tolerances`] → [`contact`] → [`deposit`] →
 //! [`settling`] → [`fragments`] / [`packing`] → [`cycles`] → [`bench`].
@@ -29,3 +31,4 @@ pub mod picture;
 pub mod rolling;
 pub mod rule_variants;
 pub mod settling;
+pub mod structure;
