@@ -12,6 +12,9 @@
 
 use crate::offlattice::settling::Contact;
 
+/// A contact as (point, unit normal pointing into the fragment).
+pub type Frame = ((f64, f64), (f64, f64));
+
 type V3 = [f64; 3];
 
 fn dot(a: V3, b: V3) -> f64 {
@@ -35,7 +38,7 @@ const TOL: f64 = 1e-7;
 
 /// Is the fragment (COM `com`) held by contacts at points `p` with normals `n` (into the
 /// fragment), friction unlimited?
-pub fn held_no_slip(com: (f64, f64), contacts: &[((f64, f64), (f64, f64))]) -> bool {
+pub fn held_no_slip(com: (f64, f64), contacts: &[Frame]) -> bool {
     // Rows: the velocity of contact point k along t_k (tangent) and n_k is row · y with
     // row = (t_x, t_y, r × t) and (n_x, n_y, r × n), r = p_k − COM.
     let rows = |d: (f64, f64), p: (f64, f64)| -> V3 {
@@ -119,10 +122,7 @@ pub fn held_no_slip(com: (f64, f64), contacts: &[((f64, f64), (f64, f64))]) -> b
 }
 
 /// The contacts of a settled fragment (discs `world`) as (point, normal into the fragment).
-pub fn contact_frames(
-    world: &[(f64, f64, f64)],
-    contacts: &[Contact],
-) -> Vec<((f64, f64), (f64, f64))> {
+pub fn contact_frames(world: &[(f64, f64, f64)], contacts: &[Contact]) -> Vec<Frame> {
     contacts
         .iter()
         .map(|c| {

@@ -172,7 +172,7 @@ pub fn run_one(
         (0u64, 0u64, 0u64, 0u64, 0u64, 0u64, 0.0);
     let mut jam_held = 0u64;
     let (mut early, mut late, mut ne, mut nl) = (0.0, 0.0, 0.0, 0.0);
-    let third = first + (generations - first + 1) / 2;
+    let third = first + (generations - first).div_ceil(2);
     for g in 1..=generations {
         let steady = g >= first;
         let (st, _) = sim.generation_observed(g, &mut |s| {
