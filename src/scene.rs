@@ -72,6 +72,107 @@ pub enum Settling {
     /// crumble's closed-form contact solvers (`src/offlattice/settling.rs`).
     #[default]
     Kinematic,
+    /// Rigid-body dynamics (rapier2d-f64; crumble built with `--features dynamics`): the
+    /// fragment a dynamic body of one ball per disc, released from the same pose as the
+    /// kinematic rule, falls under gravity onto the deposit's discs near its path (fixed)
+    /// until it sleeps (`src/offlattice/dynamics/`).
+    Dynamics(DynamicsParams),
+}
+
+/// Parameters of [`Settling::Dynamics`]. Lengths in mean radii, time in seconds under a
+/// gravity of [`DYNAMICS_GRAVITY`] radii/s² (so a disc falls its own radius in 0.45 s).
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct DynamicsParams {
+    /// Time step (s).
+    pub dt: f64,
+    /// rapier's solver iterations per step.
+    pub solver_iterations: u32,
+    /// Coulomb friction coefficient of every contact (fragment and deposit alike).
+    pub friction: f64,
+    /// Restitution (0: perfectly inelastic).
+    pub restitution: f64,
+    /// Continuous collision detection of the falling fragment.
+    pub ccd: bool,
+    /// The body may sleep when its speed stays below this (radii/s) ...
+    pub sleep_linear: f64,
+    /// ... and its angular speed below this (rad/s) ...
+    pub sleep_angular: f64,
+    /// ... for this long (s). Asleep = settled.
+    pub time_until_sleep: f64,
+    /// Cap on time steps of one fragment; a fragment reaching it is frozen where it is and
+    /// counted (`step_cap` in generations.csv).
+    pub max_steps: u32,
+    /// Rest/contact tolerance (radii): at the final pose two discs whose gap is below this
+    /// (penetrations included) are in contact; it is also the bond gap of the cut of a
+    /// dynamics run, and an overlap deeper than it is counted as a violation. Default from
+    /// the measured resting penetrations (results/speed_accuracy.md).
+    pub contact_tol: f64,
+}
+
+/// Gravity of [`Settling::Dynamics`], radii/s².
+pub const DYNAMICS_GRAVITY: f64 = 9.81;
+
+impl DynamicsParams {
+    /// The defaults, as a constant (for method lists).
+    pub const DEFAULT: DynamicsParams = DynamicsParams {
+        dt: 1.0 / 60.0,
+        solver_iterations: 4,
+        friction: 0.5,
+        restitution: 0.0,
+        ccd: true,
+        sleep_linear: 0.05,
+        sleep_angular: 0.5,
+        time_until_sleep: 0.5,
+        max_steps: 20_000,
+        contact_tol: 0.02,
+    };
+
+    pub fn validate(&self) -> Result<(), SceneError> {
+        let f = |name: &str| format!("settling.Dynamics.{name}");
+        if !(self.dt.is_finite() && self.dt > 0.0 && self.dt <= 1.0) {
+            return Err(SceneError::field(&f("dt"), self.dt, "0 < dt <= 1 (seconds)"));
+        }
+        if !(1..=1000).contains(&self.solver_iterations) {
+            return Err(SceneError::field(
+                &f("solver_iterations"),
+                self.solver_iterations,
+                "1 ..= 1000",
+            ));
+        }
+        if !(self.friction.is_finite() && self.friction >= 0.0) {
+            return Err(SceneError::field(&f("friction"), self.friction, "a finite number >= 0"));
+        }
+        if !(0.0..=1.0).contains(&self.restitution) {
+            return Err(SceneError::field(&f("restitution"), self.restitution, "0 ..= 1"));
+        }
+        for (name, v) in [
+            ("sleep_linear", self.sleep_linear),
+            ("sleep_angular", self.sleep_angular),
+            ("time_until_sleep", self.time_until_sleep),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(SceneError::field(&f(name), v, "a finite number >= 0"));
+            }
+        }
+        if self.max_steps == 0 {
+            return Err(SceneError::field(&f("max_steps"), 0, ">= 1"));
+        }
+        if !(self.contact_tol.is_finite() && self.contact_tol > 0.0 && self.contact_tol < 0.5) {
+            return Err(SceneError::field(
+                &f("contact_tol"),
+                self.contact_tol,
+                "0 < contact_tol < 0.5 (radii)",
+            ));
+        }
+        Ok(())
+    }
+}
+
+impl Default for DynamicsParams {
+    fn default() -> Self {
+        DynamicsParams::DEFAULT
+    }
 }
 
 fn default_max_pivot_steps() -> u32 {
@@ -525,6 +626,16 @@ impl OffLatticeScene {
         }
         if self.max_pivot_steps == 0 {
             return Err(SceneError::field("max_pivot_steps", 0, ">= 1"));
+        }
+        if let Settling::Dynamics(p) = &self.settling {
+            if !cfg!(feature = "dynamics") {
+                return Err(SceneError::field(
+                    "settling",
+                    "Dynamics(..)",
+                    "Kinematic: this crumble was built without rigid-body dynamics; build with `--features dynamics` (e.g. `cargo run --release --features dynamics -- run SCENE`)",
+                ));
+            }
+            p.validate()?;
         }
         self.output.validate(self.generations)
     }

@@ -116,6 +116,7 @@ fn check_rest(
             }
         }
         Rest::Frozen => seen.frozen += 1,
+        Rest::StepCap => panic!("the kinematic rule has no time steps: StepCap is dynamics only"),
     }
 }
 

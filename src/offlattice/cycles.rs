@@ -39,6 +39,8 @@ pub const GENERATION_COLUMNS: &[&str] = &[
     "pivots",
     "own_disc_pivots",
     "seconds",
+    "step_cap",
+    "violations",
 ];
 
 /// One generation's figures.
@@ -75,6 +77,8 @@ impl GenerationStats {
             self.rests.pivots.to_string(),
             self.rests.own_disc_pivots.to_string(),
             format!("{:.3}", self.seconds),
+            self.rests.step_cap.to_string(),
+            self.rests.violations.to_string(),
         ]
     }
 }
@@ -122,7 +126,7 @@ impl Simulation {
             body: (0..n as u32).collect(),
             deposit,
             rmax,
-            bond_gap: crate::tolerances::CONTACT_TOL,
+            bond_gap: bond_gap_for(scene),
             settler: method_for(scene),
             spare: None,
         };
@@ -190,9 +194,16 @@ impl Simulation {
             let frag = Fragment::from_world(discs.iter().copied());
             let angle = rng.uniform() * std::f64::consts::TAU;
             let x = rng.uniform() * self.scene.width;
+            let first = next.len();
             let out = settle_into(&mut *self.settler, &frag, Release { x, angle }, &mut next);
             let rest = out.rest;
             rests.add(rest, out.steps);
+            rests.violations += crate::offlattice::overlaps::has_violation(
+                self.settler.world(),
+                &next,
+                first,
+                self.settler.tolerance(),
+            ) as u64;
             body.extend(std::iter::repeat_n(k as u32, frag.len()));
             observe(&Settled {
                 fragment: &frag,
@@ -225,6 +236,17 @@ impl Simulation {
             self.scene.width,
             self.scene.mesh,
         )
+    }
+}
+
+/// The bond gap of the cut of a packing settled by the scene's method: the kinematic
+/// rule's [`CONTACT_TOL`](crate::tolerances::CONTACT_TOL), or the dynamics' contact
+/// tolerance (its resting gaps and penetrations are of order 1e-4 to 1e-2 radii, see
+/// `results/speed_accuracy.md`).
+pub fn bond_gap_for(scene: &OffLatticeScene) -> f64 {
+    match &scene.settling {
+        crate::scene::Settling::Kinematic => crate::tolerances::CONTACT_TOL,
+        crate::scene::Settling::Dynamics(p) => p.contact_tol,
     }
 }
 
@@ -301,6 +323,8 @@ pub fn run(
         "jammed_total": all.iter().map(|a| a.rests.jammed).sum::<u64>(),
         "jammed_hooked_total": all.iter().map(|a| a.rests.jammed_hooked).sum::<u64>(),
         "hanging_total": all.iter().map(|a| a.rests.hanging).sum::<u64>(),
+        "step_cap_total": all.iter().map(|a| a.rests.step_cap).sum::<u64>(),
+        "violations_total": all.iter().map(|a| a.rests.violations).sum::<u64>(),
         "seconds_total": t_run.elapsed().as_secs_f64(),
         "microseconds_per_disc_per_generation": if s.generations > 0 {
             Some(all[1..].iter().map(|a| a.seconds).sum::<f64>() * 1e6 / (last.discs as f64 * s.generations as f64))

@@ -18,6 +18,9 @@ pub mod bench;
 pub mod contact;
 pub mod cycles;
 pub mod deposit;
+#[cfg(feature = "dynamics")]
+pub mod dynamics;
+pub mod equilibrium;
 pub mod fragments;
 pub mod overlaps;
 pub mod packing;

@@ -51,3 +51,25 @@ fn worst_overlap(
     }
     (worst, pair)
 }
+
+/// Does a settled fragment (its discs `world`, x unwrapped, deposit indices `first_own`..)
+/// break its method's outcome: a disc below the floor by more than `tol`, or overlapping a
+/// deposited disc that is not its own by more than `tol`?
+pub fn has_violation(
+    world: &[(f64, f64, f64)],
+    deposit: &Deposit,
+    first_own: usize,
+    tol: f64,
+) -> bool {
+    let rmax = deposit.rmax();
+    world.iter().any(|&(x, y, r)| {
+        let mut bad = y - r < -tol;
+        deposit.for_each_near(x, y, r + rmax, |j, xj, d| {
+            if (j as usize) < first_own {
+                let dist = ((xj - x).powi(2) + (d.y - y).powi(2)).sqrt();
+                bad |= r + d.r - dist > tol;
+            }
+        });
+        bad
+    })
+}

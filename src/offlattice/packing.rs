@@ -18,6 +18,11 @@ pub struct RestCounts {
     pub pivots: u64,
     pub own_disc_pivots: u64,
     pub jammed_hooked: u64,
+    /// Dynamics fragments still awake at the step cap.
+    pub step_cap: u64,
+    /// Settled fragments with a disc below the floor or overlapping the deposit by more
+    /// than the method's tolerance.
+    pub violations: u64,
 }
 
 impl RestCounts {
@@ -27,6 +32,7 @@ impl RestCounts {
             Rest::Hanging => self.hanging += 1,
             Rest::Jammed => self.jammed += 1,
             Rest::Frozen => self.frozen += 1,
+            Rest::StepCap => self.step_cap += 1,
         }
         self.pivots += steps.pivots as u64;
         self.own_disc_pivots += steps.own_disc_pivots as u64;
@@ -65,8 +71,15 @@ pub fn initial_packing(
             for k in 0..n {
                 frag.discs[0].2 = scene.radius.sample(&mut rng);
                 let x = rng.uniform() * scene.width;
+                let first = dep.len();
                 let out = settle_into(&mut *settler, &frag, Release { x, angle: 0.0 }, &mut dep);
                 counts.add(out.rest, out.steps);
+                counts.violations += crate::offlattice::overlaps::has_violation(
+                    settler.world(),
+                    &dep,
+                    first,
+                    settler.tolerance(),
+                ) as u64;
                 if k % 4096 == 4095 {
                     progress.inc(4096);
                 }

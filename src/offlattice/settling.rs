@@ -93,6 +93,8 @@ pub enum Rest {
     Jammed,
     /// Reached the cap on pivot steps.
     Frozen,
+    /// Dynamics: still awake at the cap on time steps; frozen where it is and counted.
+    StepCap,
 }
 
 /// A contact of a fragment disc with the deposit or the floor.
@@ -115,6 +117,8 @@ pub struct Steps {
     /// Jammed with at least one contact that does not support it (a deposited disc
     /// touched from the side or from above: the fragment is hooked in place).
     pub hooked: bool,
+    /// Time steps of a dynamics settling (0 for the kinematic rule).
+    pub sim_steps: u32,
 }
 
 /// Where a fragment is released (step 1): its COM at x, its body turned by `angle`; it is
@@ -145,6 +149,11 @@ pub trait SettlingMethod: Send {
     fn world(&self) -> &[(f64, f64, f64)];
     /// Contacts of the fragment settled last, at its final pose.
     fn contacts(&self) -> &[Contact];
+    /// The method's contact tolerance: gaps below it are contacts (and bonds in the cut of
+    /// a packing it built); an overlap deeper than it is a violation.
+    fn tolerance(&self) -> f64 {
+        CONTACT_TOL
+    }
 }
 
 /// The settling method a scene asks for (`settling`).
@@ -152,6 +161,14 @@ pub fn method_for(scene: &crate::scene::OffLatticeScene) -> Box<dyn SettlingMeth
     match scene.settling {
         crate::scene::Settling::Kinematic => {
             Box::new(Settler::new(scene.max_pivot_steps).with_own_disc_pivot(scene.own_disc_pivot))
+        }
+        #[cfg(feature = "dynamics")]
+        crate::scene::Settling::Dynamics(ref p) => {
+            Box::new(crate::offlattice::dynamics::Dynamics::new(p.clone()))
+        }
+        #[cfg(not(feature = "dynamics"))]
+        crate::scene::Settling::Dynamics(_) => {
+            panic!("settling: Dynamics needs crumble built with `--features dynamics` (scene validation reports this)")
         }
     }
 }
