@@ -52,6 +52,37 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// Settle each fragment of one generation of a kinematic run by every settling method
+    /// (the kinematic rule, rigid-body dynamics) from the same release onto the same
+    /// deposit; writes compare.csv, compare.md and equilibrium.md (needs `--features dynamics`).
+    Compare {
+        /// An off-lattice RON scene file (its settling field is ignored: the kinematic run).
+        scene: PathBuf,
+        /// The generation whose fragments are compared (>= 1).
+        #[arg(long)]
+        generation: u32,
+        #[arg(long)]
+        out: PathBuf,
+        /// Also write the equilibrium table here (e.g. results/equilibrium.md).
+        #[arg(long)]
+        equilibrium_out: Option<PathBuf>,
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        overrides: Vec<String>,
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// The speed-accuracy chart of the settling methods and the emergent comparison of
+    /// kinematic and dynamics runs: writes speed_accuracy.{csv,svg,png,md} and
+    /// emergent_dynamics.md into OUT (needs `--features dynamics`).
+    SpeedAccuracy {
+        #[arg(long, default_value = "results")]
+        out: PathBuf,
+        /// Smaller scenes (a smoke test of the command itself).
+        #[arg(long)]
+        quick: bool,
+        #[arg(long)]
+        quiet: bool,
+    },
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -138,6 +169,41 @@ fn main() -> ExitCode {
                 }
                 None => Ok(()),
             }
+        }
+        Command::Compare {
+            scene,
+            generation,
+            out,
+            equilibrium_out,
+            overrides,
+            quiet,
+        } => (|| {
+            let s = load(Some(&scene), &overrides)?;
+            let Scene::OffLattice(o) = &s else {
+                return Err("compare takes an off-lattice scene".to_string());
+            };
+            let mut command = format!(
+                "crumble compare {} --generation {generation} --out {}",
+                scene.display(),
+                out.display()
+            );
+            if let Some(p) = &equilibrium_out {
+                command += &format!(" --equilibrium-out {}", p.display());
+            }
+            for o in &overrides {
+                command += &format!(" --set {o}");
+            }
+            crumble::offlattice::compare::run(
+                o,
+                generation,
+                &out,
+                equilibrium_out.as_deref(),
+                &command,
+                quiet,
+            )
+        })(),
+        Command::SpeedAccuracy { out, quick, quiet } => {
+            crumble::offlattice::speed_accuracy::run(&out, quick, quiet)
         }
     };
     match result {

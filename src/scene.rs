@@ -116,7 +116,9 @@ pub const DYNAMICS_GRAVITY: f64 = 9.81;
 impl DynamicsParams {
     /// The defaults, as a constant (for method lists).
     pub const DEFAULT: DynamicsParams = DynamicsParams {
-        dt: 1.0 / 60.0,
+        // rapier's default is 1/60; at 1/60 about 1 % of fragments end with a penetration
+        // deeper than contact_tol (results/speed_accuracy.md), at 1/120 none measured.
+        dt: 1.0 / 120.0,
         solver_iterations: 4,
         friction: 0.5,
         restitution: 0.0,

@@ -10,10 +10,6 @@ use crumble::offlattice::equilibrium::{
 };
 use crumble::offlattice::settling::{centre_of_mass, Rest};
 
-fn unit(a: f64) -> (f64, f64) {
-    // A unit vector at angle a from the vertical, towards +x.
-    (a.sin(), a.cos())
-}
 
 fn balanced(com: (f64, f64), s: &[Support], mu: f64) -> bool {
     in_equilibrium(com, s, mu, EQUILIBRIUM_TOL)

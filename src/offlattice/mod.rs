@@ -15,6 +15,7 @@
 
 pub mod analysis;
 pub mod bench;
+pub mod compare;
 pub mod contact;
 pub mod cycles;
 pub mod deposit;
@@ -26,3 +27,4 @@ pub mod overlaps;
 pub mod packing;
 pub mod picture;
 pub mod settling;
+pub mod speed_accuracy;
