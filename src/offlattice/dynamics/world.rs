@@ -68,6 +68,11 @@ impl World {
         ip.dt = p.dt;
         ip.num_solver_iterations = p.solver_iterations as usize;
         ip.length_unit = 1.0;
+        // rapier 0.36 also runs CCD automatically for fast bodies against fixed colliders;
+        // `max_ccd_substeps = 0` is its global switch: CCD off means off.
+        if !p.ccd {
+            ip.max_ccd_substeps = 0;
+        }
         let body = physics.insert_body(
             RigidBodyBuilder::dynamic()
                 .translation(Vector::new(pose.0, pose.1))
