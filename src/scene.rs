@@ -108,6 +108,12 @@ pub struct DynamicsParams {
     /// dynamics run, and an overlap deeper than it is counted as a violation. Default from
     /// the measured resting penetrations (results/speed_accuracy.md).
     pub contact_tol: f64,
+    /// Natural frequency (Hz) of rapier's soft contacts with the fixed deposit and floor.
+    /// rapier's default is 60; a fragment wedged by friction between two discs pushed
+    /// almost horizontally then sinks 0.02 radii into them (a monodisperse packing,
+    /// `tests/issue_7_dynamics_exact_ties_with_equal_discs.rs`); 240 cuts the largest
+    /// penetration about tenfold.
+    pub contact_frequency: f64,
 }
 
 /// Gravity of [`Settling::Dynamics`], radii/s².
@@ -128,6 +134,7 @@ impl DynamicsParams {
         time_until_sleep: 0.5,
         max_steps: 20_000,
         contact_tol: 0.02,
+        contact_frequency: 240.0,
     };
 
     pub fn validate(&self) -> Result<(), SceneError> {
@@ -159,6 +166,13 @@ impl DynamicsParams {
         }
         if self.max_steps == 0 {
             return Err(SceneError::field(&f("max_steps"), 0, ">= 1"));
+        }
+        if !(self.contact_frequency.is_finite() && self.contact_frequency > 0.0) {
+            return Err(SceneError::field(
+                &f("contact_frequency"),
+                self.contact_frequency,
+                "a finite frequency > 0 (Hz)",
+            ));
         }
         if !(self.contact_tol.is_finite() && self.contact_tol > 0.0 && self.contact_tol < 0.5) {
             return Err(SceneError::field(

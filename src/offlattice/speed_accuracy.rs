@@ -68,6 +68,13 @@ pub fn settings() -> Vec<Setting> {
                 },
             ));
         }
+        v.push(dynamics(
+            &format!("Dynamics mu={mu} dt=1/120 contacts 60 Hz"),
+            DynamicsParams {
+                contact_frequency: 60.0,
+                ..d.clone()
+            },
+        ));
         for (label, dt) in [("1/60", 1.0 / 60.0), ("1/30", 1.0 / 30.0)] {
             v.push(dynamics(
                 &format!("Dynamics mu={mu} dt={label} no CCD"),

@@ -73,6 +73,7 @@ impl World {
         if !p.ccd {
             ip.max_ccd_substeps = 0;
         }
+        ip.static_contact_softness.natural_frequency = p.contact_frequency;
         let body = physics.insert_body(
             RigidBodyBuilder::dynamic()
                 .translation(Vector::new(pose.0, pose.1))
