@@ -140,7 +140,11 @@ impl DynamicsParams {
     pub fn validate(&self) -> Result<(), SceneError> {
         let f = |name: &str| format!("settling.Dynamics.{name}");
         if !(self.dt.is_finite() && self.dt > 0.0 && self.dt <= 1.0) {
-            return Err(SceneError::field(&f("dt"), self.dt, "0 < dt <= 1 (seconds)"));
+            return Err(SceneError::field(
+                &f("dt"),
+                self.dt,
+                "0 < dt <= 1 (seconds)",
+            ));
         }
         if !(1..=1000).contains(&self.solver_iterations) {
             return Err(SceneError::field(
@@ -150,10 +154,18 @@ impl DynamicsParams {
             ));
         }
         if !(self.friction.is_finite() && self.friction >= 0.0) {
-            return Err(SceneError::field(&f("friction"), self.friction, "a finite number >= 0"));
+            return Err(SceneError::field(
+                &f("friction"),
+                self.friction,
+                "a finite number >= 0",
+            ));
         }
         if !(0.0..=1.0).contains(&self.restitution) {
-            return Err(SceneError::field(&f("restitution"), self.restitution, "0 ..= 1"));
+            return Err(SceneError::field(
+                &f("restitution"),
+                self.restitution,
+                "0 ..= 1",
+            ));
         }
         for (name, v) in [
             ("sleep_linear", self.sleep_linear),
@@ -644,6 +656,7 @@ impl OffLatticeScene {
             return Err(SceneError::field("max_pivot_steps", 0, ">= 1"));
         }
         if let Settling::Dynamics(p) = &self.settling {
+            p.validate()?;
             if !cfg!(feature = "dynamics") {
                 return Err(SceneError::field(
                     "settling",
@@ -651,7 +664,6 @@ impl OffLatticeScene {
                     "Kinematic: this crumble was built without rigid-body dynamics; build with `--features dynamics` (e.g. `cargo run --release --features dynamics -- run SCENE`)",
                 ));
             }
-            p.validate()?;
         }
         self.output.validate(self.generations)
     }

@@ -38,7 +38,12 @@ fn a_larger_corridor_changes_nothing() {
         let x = rng.uniform() * scene.width;
         let a = small.settle(&frag, Release { x, angle }, &dep);
         modelled.0 += small.last.modelled;
-        assert!(!has_violation(small.world(), &dep, dep.len(), p.contact_tol));
+        assert!(!has_violation(
+            small.world(),
+            &dep,
+            dep.len(),
+            p.contact_tol
+        ));
         let b = large.settle(&frag, Release { x, angle }, &dep);
         modelled.1 += large.last.modelled;
         let d = ((a.pose.x - b.pose.x).powi(2) + (a.pose.y - b.pose.y).powi(2)).sqrt();
@@ -54,6 +59,9 @@ fn a_larger_corridor_changes_nothing() {
         modelled.0 as f64 / n as f64,
         modelled.1 as f64 / n as f64
     );
-    assert!(modelled.1 > modelled.0, "the larger corridor models more discs");
+    assert!(
+        modelled.1 > modelled.0,
+        "the larger corridor models more discs"
+    );
     assert!(same as f64 >= 0.95 * n as f64, "{same} of {n}");
 }

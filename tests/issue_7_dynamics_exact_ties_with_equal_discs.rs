@@ -39,7 +39,14 @@ fn disc_in_a_symmetric_pocket_rests_at_the_closed_form() {
         };
         let tol = p.contact_tol;
         let mut m = Dynamics::new(p);
-        let out = m.settle(&single(), Release { x: 20.0, angle: 0.0 }, &dep);
+        let out = m.settle(
+            &single(),
+            Release {
+                x: 20.0,
+                angle: 0.0,
+            },
+            &dep,
+        );
         assert_eq!(out.rest, Rest::Stable);
         let (x, y, _) = m.world()[0];
         assert!((x - 20.0).abs() < 1e-6, "mu {mu}: x {x}");
@@ -60,13 +67,27 @@ fn disc_dropped_on_the_apex_of_an_equal_disc_rests_without_overlap() {
         };
         let tol = p.contact_tol;
         let mut m = Dynamics::new(p);
-        let out = m.settle(&single(), Release { x: 20.0, angle: 0.0 }, &dep);
+        let out = m.settle(
+            &single(),
+            Release {
+                x: 20.0,
+                angle: 0.0,
+            },
+            &dep,
+        );
         assert!(out.rest == Rest::Stable || out.rest == Rest::StepCap);
-        assert!(!has_violation(m.world(), &dep, dep.len(), tol), "{:?}", m.world());
+        assert!(
+            !has_violation(m.world(), &dep, dep.len(), tol),
+            "{:?}",
+            m.world()
+        );
         // Perfect symmetry: nothing pushes it sideways, it balances on the apex (as the
         // kinematic rule's COM exactly above a single contact).
         let (x, y, _) = m.world()[0];
-        assert!((x - 20.0).abs() < 1e-6 && (y - 3.0).abs() < 1e-3, "mu {mu}: {x} {y}");
+        assert!(
+            (x - 20.0).abs() < 1e-6 && (y - 3.0).abs() < 1e-3,
+            "mu {mu}: {x} {y}"
+        );
     }
 }
 

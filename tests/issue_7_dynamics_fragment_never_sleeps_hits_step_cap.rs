@@ -26,12 +26,26 @@ fn awake_fragment_stops_at_the_cap_and_says_so() {
         ..DynamicsParams::DEFAULT
     });
     let frag = Fragment::from_world([(0.0, 0.0, 1.0), (2.0, 0.0, 1.0)]);
-    let out = m.settle(&frag, Release { x: 21.0, angle: 0.3 }, &dep);
+    let out = m.settle(
+        &frag,
+        Release {
+            x: 21.0,
+            angle: 0.3,
+        },
+        &dep,
+    );
     assert_eq!(out.rest, Rest::StepCap);
     assert_eq!(out.steps.sim_steps, 150);
     // The same fragment with the default thresholds sleeps well before the default cap.
     let mut m = Dynamics::new(DynamicsParams::DEFAULT);
-    let out = m.settle(&frag, Release { x: 21.0, angle: 0.3 }, &dep);
+    let out = m.settle(
+        &frag,
+        Release {
+            x: 21.0,
+            angle: 0.3,
+        },
+        &dep,
+    );
     assert_eq!(out.rest, Rest::Stable);
     assert!(out.steps.sim_steps < DynamicsParams::DEFAULT.max_steps);
 }

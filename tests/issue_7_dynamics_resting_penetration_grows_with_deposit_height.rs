@@ -62,5 +62,8 @@ fn resting_penetration_does_not_grow_with_height() {
     eprintln!("max penetration: {max_low:.3e} at the floor, {max_high:.3e} at 1e4 radii; median {med_low:.3e}, {med_high:.3e}");
     assert!(max_high < 1e-3, "{max_high}");
     assert!(max_high <= 2.0 * max_low + 1e-5, "{max_high} vs {max_low}");
-    assert!(med_high.abs() <= 2.0 * med_low.abs() + 1e-5, "{med_high} vs {med_low}");
+    assert!(
+        med_high.abs() <= 2.0 * med_low.abs() + 1e-5,
+        "{med_high} vs {med_low}"
+    );
 }

@@ -51,8 +51,11 @@ fn resting_contacts_come_from_the_final_pose_not_the_manifolds() {
         let angle = rng.uniform() * std::f64::consts::TAU;
         let x = rng.uniform() * scene.width;
         m.settle(&frag, Release { x, angle }, &dep);
-        let mut ours: Vec<(usize, Option<u32>)> =
-            m.contacts().iter().map(|c| (c.disc, c.with.map(|w| w.0))).collect();
+        let mut ours: Vec<(usize, Option<u32>)> = m
+            .contacts()
+            .iter()
+            .map(|c| (c.disc, c.with.map(|w| w.0)))
+            .collect();
         ours.sort();
         assert_eq!(ours, brute(m.world(), &dep, tol), "fragment {checked}");
         assert!(!ours.is_empty(), "a settled fragment touches something");

@@ -44,7 +44,14 @@ fn release_drop(dt: f64, ccd: bool) -> (f64, bool) {
     let frag = Fragment {
         discs: vec![(0.0, 0.0, 1.0)],
     };
-    m.settle(&frag, Release { x: 20.0, angle: 0.0 }, &dep);
+    m.settle(
+        &frag,
+        Release {
+            x: 20.0,
+            angle: 0.0,
+        },
+        &dep,
+    );
     let y = m.world()[0].1;
     (y, has_violation(m.world(), &dep, dep.len(), tol))
 }
@@ -69,7 +76,10 @@ fn high_drop(height: f64, dt: f64, ccd: bool) -> (f64, bool) {
         }
     }
     let x = w.physics.bodies[w.body].translation().x;
-    (y, has_violation(&[(x, y, 1.0)], &dep, dep.len(), p.contact_tol))
+    (
+        y,
+        has_violation(&[(x, y, 1.0)], &dep, dep.len(), p.contact_tol),
+    )
 }
 
 #[test]
@@ -104,4 +114,3 @@ fn fast_body_with_ccd_stops_on_the_column() {
     let (y, bad) = high_drop(400.0, 0.1, true);
     assert!(!bad && (y - 7.0).abs() < 0.05, "y = {y}");
 }
-

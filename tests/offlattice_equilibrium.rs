@@ -10,7 +10,6 @@ use crumble::offlattice::equilibrium::{
 };
 use crumble::offlattice::settling::{centre_of_mass, Rest};
 
-
 fn balanced(com: (f64, f64), s: &[Support], mu: f64) -> bool {
     in_equilibrium(com, s, mu, EQUILIBRIUM_TOL)
 }
@@ -38,12 +37,14 @@ fn disc_in_a_symmetric_v_is_balanced_without_friction() {
     let (f, res) = nnls(&cols, WEIGHT_BALANCE);
     let expect = 1.0 / (2.0 * 40f64.to_radians().cos());
     assert!(res < 1e-12);
-    assert!((f[0] - expect).abs() < 1e-12 && (f[1] - expect).abs() < 1e-12, "{f:?}");
+    assert!(
+        (f[0] - expect).abs() < 1e-12 && (f[1] - expect).abs() < 1e-12,
+        "{f:?}"
+    );
 }
 
 #[test]
-fn disc_in_an_asymmetric_v_is_balanced_without_friction_when_the_vertical_is_between_the_normals(
-) {
+fn disc_in_an_asymmetric_v_is_balanced_without_friction_when_the_vertical_is_between_the_normals() {
     // 10° and −60°: the vertical lies between the normals, all lines through the centre.
     assert!(balanced(
         (0.0, 0.0),
@@ -132,7 +133,10 @@ fn beam_under_a_hook_is_balanced_by_normal_forces() {
     let cols = balance_columns((4.0, 0.0), &s, 0.0);
     let (f, res) = nnls(&cols, WEIGHT_BALANCE);
     assert!(res < 1e-12, "{res}");
-    assert!((f[0] - 1.0).abs() < 1e-12 && (f[1] - 2.0).abs() < 1e-12, "{f:?}");
+    assert!(
+        (f[0] - 1.0).abs() < 1e-12 && (f[1] - 2.0).abs() < 1e-12,
+        "{f:?}"
+    );
     // Without the hook the beam tips over its support.
     assert!(!balanced((4.0, 0.0), &s[1..], 0.0));
     assert!(!balanced((4.0, 0.0), &s[1..], 0.5));

@@ -455,6 +455,35 @@ pub fn summary(rows: &[Row], methods: &[String]) -> String {
     s.push_str("\n## Static equilibrium of the rest states\n\n");
     s.push_str(&equilibrium_note());
     s.push_str(&equilibrium_table(rows, methods));
+    s.push_str(&residual_sensitivity(rows, methods));
+    s
+}
+
+/// Fraction of each method's fragments whose balance residual is at most t, for several
+/// t: how much the equilibrium figures depend on the tolerance.
+pub fn residual_sensitivity(rows: &[Row], methods: &[String]) -> String {
+    let ts = [1e-9, 1e-6, 1e-3, 1e-2, 1e-1];
+    let mut s = String::from("\nSensitivity to the residual tolerance: fraction of all fragments of a method with residual ≤ t.\n\n| method | μ |");
+    for t in ts {
+        s.push_str(&format!(" t = {t:e} |"));
+    }
+    s.push_str("\n|---|---:|");
+    for _ in ts {
+        s.push_str("---:|");
+    }
+    s.push('\n');
+    for m in methods {
+        let sel: Vec<&Row> = rows.iter().filter(|r| &r.method == m).collect();
+        for (i, mu) in EQUILIBRIUM_MUS.iter().enumerate() {
+            s.push_str(&format!("| {m} | {mu} |"));
+            for t in ts {
+                let f = sel.iter().filter(|r| r.residual[i] <= t).count() as f64
+                    / sel.len().max(1) as f64;
+                s.push_str(&format!(" {f:.3} |"));
+            }
+            s.push('\n');
+        }
+    }
     s
 }
 
@@ -491,16 +520,17 @@ pub fn run(
     );
     w("compare.md", &(header.clone() + &summary(&rows, &methods)))?;
     let eq = format!(
-        "# Static equilibrium of rest states, per method and rest kind\n\nWritten by `{command}` (generation {generation}; scene width {}, mesh {}, seed {}).\n\n{}{}",
+        "# Static equilibrium of rest states, per method and rest kind\n\nWritten by `{command}` (generation {generation}; scene width {}, mesh {}, seed {}). Rest kinds are each method's own: the kinematic rule's stable (rule 3, no own-disc turn), own_disc (stable after a turn about its own wedged disc), jammed (no pivot can turn), hooked (jammed with a non-supporting contact), hanging; the dynamics' stable (asleep) and step_cap. How the other methods move each kinematic class: `compare/compare.md`.\n\n{}{}",
         scene.width,
         scene.mesh,
         scene.seed,
         equilibrium_note(),
-        equilibrium_table(&rows, &methods)
+        equilibrium_table(&rows, &methods) + &residual_sensitivity(&rows, &methods)
     );
     w("equilibrium.md", &eq)?;
     if let Some(p) = equilibrium_out {
-        crate::output::write_atomic(p, eq.as_bytes()).map_err(|e| format!("{}: {e}", p.display()))?;
+        crate::output::write_atomic(p, eq.as_bytes())
+            .map_err(|e| format!("{}: {e}", p.display()))?;
     }
     Ok(())
 }

@@ -206,11 +206,12 @@ fn lstsq(cols: &[[f64; 3]], p: &[usize], b: [f64; 3]) -> Option<Vec<f64>> {
             return None;
         }
         m.swap(col, piv);
-        for row in 0..k {
+        let pivot = m[col].clone();
+        for (row, r) in m.iter_mut().enumerate() {
             if row != col {
-                let f = m[row][col] / m[col][col];
-                for c in col..=k {
-                    m[row][c] -= f * m[col][c];
+                let f = r[col] / pivot[col];
+                for (v, p) in r.iter_mut().zip(&pivot).skip(col) {
+                    *v -= f * p;
                 }
             }
         }

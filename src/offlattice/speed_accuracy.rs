@@ -56,8 +56,16 @@ pub fn settings() -> Vec<Setting> {
             friction: mu,
             ..DynamicsParams::DEFAULT
         };
-        for (label, dt) in [("1/30", 1.0 / 30.0), ("1/60", 1.0 / 60.0), ("1/120", 1.0 / 120.0), ("1/240", 1.0 / 240.0)] {
-            v.push(dynamics(&format!("Dynamics mu={mu} dt={label}"), DynamicsParams { dt, ..d.clone() }));
+        for (label, dt) in [
+            ("1/30", 1.0 / 30.0),
+            ("1/60", 1.0 / 60.0),
+            ("1/120", 1.0 / 120.0),
+            ("1/240", 1.0 / 240.0),
+        ] {
+            v.push(dynamics(
+                &format!("Dynamics mu={mu} dt={label}"),
+                DynamicsParams { dt, ..d.clone() },
+            ));
         }
         for it in [1, 2, 8] {
             v.push(dynamics(
@@ -78,7 +86,11 @@ pub fn settings() -> Vec<Setting> {
         for (label, dt) in [("1/60", 1.0 / 60.0), ("1/30", 1.0 / 30.0)] {
             v.push(dynamics(
                 &format!("Dynamics mu={mu} dt={label} no CCD"),
-                DynamicsParams { dt, ccd: false, ..d.clone() },
+                DynamicsParams {
+                    dt,
+                    ccd: false,
+                    ..d.clone()
+                },
             ));
         }
         v.push(dynamics(
@@ -112,7 +124,7 @@ fn error_scene(quick: bool) -> OffLatticeScene {
     let t = if quick {
         "OffLattice(discs: 200, width: 40.0, mesh: 10.0, generations: 2, seed: 1)"
     } else {
-        "OffLattice(discs: 600, width: 40.0, mesh: 10.0, generations: 10, seed: 1)"
+        "OffLattice(discs: 400, width: 40.0, mesh: 10.0, generations: 10, seed: 1)"
     };
     match Scene::from_ron(t) {
         Ok(Scene::OffLattice(s)) => s,
@@ -135,9 +147,9 @@ fn scenes(quick: bool) -> (OffLatticeScene, u32, OffLatticeScene, Vec<u64>) {
         )
     } else {
         (
-            parse("OffLattice(discs: 2000, width: 80.0, mesh: 10.0, generations: 6, seed: 1)"),
+            parse("OffLattice(discs: 1500, width: 60.0, mesh: 10.0, generations: 6, seed: 1)"),
             6,
-            parse("OffLattice(discs: 1500, width: 60.0, mesh: 10.0, generations: 10, seed: 1)"),
+            parse("OffLattice(discs: 1200, width: 60.0, mesh: 10.0, generations: 10, seed: 1)"),
             vec![1, 2, 3],
         )
     }
@@ -212,7 +224,8 @@ pub fn gap_histogram(gaps: &[f64]) -> String {
         0.2,
         0.3,
     ];
-    let mut s = String::from("| gap from | to | pairs | pairs per unit gap |\n|---:|---:|---:|---:|\n");
+    let mut s =
+        String::from("| gap from | to | pairs | pairs per unit gap |\n|---:|---:|---:|---:|\n");
     for w in edges.windows(2) {
         let c = gaps.iter().filter(|&&g| g >= w[0] && g < w[1]).count();
         let density = if w[0].is_finite() {
@@ -281,7 +294,10 @@ pub fn run(out: &Path, quick: bool, quiet: bool) -> Result<(), String> {
         .map(|s| (s.name.as_str(), s.settling.clone()))
         .collect();
     if !quiet {
-        eprintln!("speed-accuracy: settling generation {generation} by {} settings", list.len());
+        eprintln!(
+            "speed-accuracy: settling generation {generation} by {} settings",
+            list.len()
+        );
     }
     let rows = settle_generation(&frag_scene, generation, &list, quiet)?;
     // Emergent errors: the error scene run by the dt series, the rule and the references.
@@ -295,7 +311,10 @@ pub fn run(out: &Path, quick: bool, quiet: bool) -> Result<(), String> {
         }
         let r = run_to_end(&sc)?;
         let last = r.stats.last().unwrap();
-        emergent.insert(s.name.clone(), (last.solid_fraction_bulk, last.height_mean_surface));
+        emergent.insert(
+            s.name.clone(),
+            (last.solid_fraction_bulk, last.height_mean_surface),
+        );
     }
     let mut points = Vec::new();
     for s in &settings {
@@ -309,7 +328,10 @@ pub fn run(out: &Path, quick: bool, quiet: bool) -> Result<(), String> {
         for rf in refs {
             let d = pose_errors(&rows, &s.name, &rf);
             let (phi_r, h_r) = emergent[&rf];
-            let (phi, h) = emergent.get(&s.name).copied().unwrap_or((f64::NAN, f64::NAN));
+            let (phi, h) = emergent
+                .get(&s.name)
+                .copied()
+                .unwrap_or((f64::NAN, f64::NAN));
             points.push(Point {
                 name: s.name.clone(),
                 reference: rf,
@@ -318,7 +340,10 @@ pub fn run(out: &Path, quick: bool, quiet: bool) -> Result<(), String> {
                 pose_median: quantile(&d, 0.5),
                 pose_mean: d.iter().sum::<f64>() / d.len().max(1) as f64,
                 pose_p90: quantile(&d, 0.9),
-                agree: d.iter().filter(|&&v| v <= crate::offlattice::compare::MOVED_TOL).count() as f64
+                agree: d
+                    .iter()
+                    .filter(|&&v| v <= crate::offlattice::compare::MOVED_TOL)
+                    .count() as f64
                     / d.len().max(1) as f64,
                 step_cap: sel.iter().filter(|r| r.class == "step_cap").count(),
                 violations: sel.iter().filter(|r| r.violation).count(),
@@ -335,7 +360,10 @@ pub fn run(out: &Path, quick: bool, quiet: bool) -> Result<(), String> {
     let mut emergent_md = String::new();
     let methods: [(&str, Settling); 3] = [
         ("Kinematic", Settling::Kinematic),
-        ("Dynamics mu=0.5", Settling::Dynamics(DynamicsParams::DEFAULT)),
+        (
+            "Dynamics mu=0.5",
+            Settling::Dynamics(DynamicsParams::DEFAULT),
+        ),
         (
             "Dynamics mu=0",
             Settling::Dynamics(DynamicsParams {
@@ -371,7 +399,11 @@ pub fn run(out: &Path, quick: bool, quiet: bool) -> Result<(), String> {
     let svg = chart_svg(&points)?;
     w("speed_accuracy.svg", svg.as_bytes())?;
     w("speed_accuracy.png", &chart_png(&points)?)?;
-    let kin = points.iter().find(|p| p.name == "Kinematic").map(|p| p.micros).unwrap_or(f64::NAN);
+    let kin = points
+        .iter()
+        .find(|p| p.name == "Kinematic")
+        .map(|p| p.micros)
+        .unwrap_or(f64::NAN);
     let dflt = points
         .iter()
         .find(|p| p.name == "Dynamics mu=0.5 dt=1/120")
@@ -408,11 +440,12 @@ The PNG is drawn with the same labels as the SVG (text by plotters' ab_glyph wit
         dflt,
         kin
     );
-    md.push_str("| setting | reference | µs per fragment | steps | pose error median | mean | p90 | agree | step cap | violations | max penetration | φ error | h error |\n|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
-    for p in &points {
+    md.push_str("| # | setting | reference | µs per fragment | steps | pose error median | mean | p90 | agree | step cap | violations | max penetration | φ error | h error |\n|---:|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+    for (k, p) in points.iter().enumerate() {
         let _ = writeln!(
             md,
-            "| {} | {} | {:.1} | {:.0} | {:.3} | {:.3} | {:.3} | {:.2} | {} | {} | {:.2e} | {} | {} |",
+            "| {} | {} | {} | {:.1} | {:.0} | {:.3} | {:.3} | {:.3} | {:.2} | {} | {} | {:.2e} | {} | {} |",
+            k + 1,
             p.name,
             p.reference,
             p.micros,
@@ -429,7 +462,10 @@ The PNG is drawn with the same labels as the SVG (text by plotters' ab_glyph wit
         );
     }
     // Gap distribution of a dynamics run: the contact tolerance.
-    if let Some((_, _, r)) = runs.iter().find(|(n, s, _)| n == "Dynamics mu=0.5" && *s == seeds[0]) {
+    if let Some((_, _, r)) = runs
+        .iter()
+        .find(|(n, s, _)| n == "Dynamics mu=0.5" && *s == seeds[0])
+    {
         let _ = write!(
             md,
             "\n## Resting gaps of a dynamics packing: the bond gap of its cut\n\nEvery pair of discs of the final packing of the emergent run by Dynamics μ = 0.5 (seed {}) with a gap below 0.3 radii (negative: penetration). The pairs in resting contact form a peak at |gap| < 1e-3 (rapier's resting penetrations and its contact prediction distance, 0.02 radii); above about 0.02 radii the density of pairs per unit gap is flat, the background of pairs that are merely close. The dynamics' contact tolerance `contact_tol` = {} (default) is therefore the bond gap of the cut of a dynamics run (`Simulation.bond_gap`): it keeps the peak and admits about 0.02 × (background density) spurious bonds.\n\n{}",
@@ -438,7 +474,7 @@ The PNG is drawn with the same labels as the SVG (text by plotters' ab_glyph wit
             gap_histogram(&r.gaps)
         );
     }
-    md.push_str(&format!("\nThe emergent comparison of kinematic and dynamics runs is in `emergent_dynamics.md` (same command).\n"));
+    md.push_str("\nThe emergent comparison of kinematic and dynamics runs is in `emergent_dynamics.md` (same command).\n");
     w("speed_accuracy.md", md.as_bytes())?;
     w("emergent_dynamics.md", emergent_md.as_bytes())?;
     Ok(())
@@ -453,11 +489,12 @@ fn signed(v: f64) -> String {
 }
 
 fn csv(points: &[Point]) -> String {
-    let mut s = String::from("setting,reference,micros_per_fragment,steps_per_fragment,pose_error_median,pose_error_mean,pose_error_p90,agree,step_cap,violations,max_penetration,solid_fraction_rel_error,height_rel_error\n");
-    for p in points {
+    let mut s = String::from("point,setting,reference,micros_per_fragment,steps_per_fragment,pose_error_median,pose_error_mean,pose_error_p90,agree,step_cap,violations,max_penetration,solid_fraction_rel_error,height_rel_error\n");
+    for (k, p) in points.iter().enumerate() {
         let _ = writeln!(
             s,
-            "{},{},{:.2},{:.1},{:.6},{:.6},{:.6},{:.4},{},{},{:.3e},{:.6},{:.6}",
+            "{},{},{},{:.2},{:.1},{:.6},{:.6},{:.6},{:.4},{},{},{:.3e},{:.6},{:.6}",
+            k + 1,
             p.name,
             p.reference,
             p.micros,
@@ -498,7 +535,11 @@ fn write_emergent(
         let _ = writeln!(
             md,
             "| {name} | {seed} | {:.4} | {:.2} | {} | {} | {:.2} |",
-            s.solid_fraction_bulk, s.height_mean_surface, s.rests.step_cap, s.rests.violations, s.seconds
+            s.solid_fraction_bulk,
+            s.height_mean_surface,
+            s.rests.step_cap,
+            s.rests.violations,
+            s.seconds
         );
     }
     md.push_str("\n## Final generation, mean over seeds (± standard error)\n\n| method | solid fraction (bulk) | mean surface height h_n | mean fragment mass | step cap (all generations) | violations | seconds per run |\n|---|---:|---:|---:|---:|---:|---:|\n");
@@ -516,15 +557,25 @@ fn write_emergent(
         let (phi, phi_se) = mean_se(&last(&|s| s.solid_fraction_bulk));
         let (h, h_se) = mean_se(&last(&|s| s.height_mean_surface));
         let (m, m_se) = mean_se(&last(&|s| s.mean_fragment_mass));
-        let caps: u64 = sel.iter().flat_map(|r| r.stats.iter()).map(|s| s.rests.step_cap).sum();
-        let viol: u64 = sel.iter().flat_map(|r| r.stats.iter()).map(|s| s.rests.violations).sum();
+        let caps: u64 = sel
+            .iter()
+            .flat_map(|r| r.stats.iter())
+            .map(|s| s.rests.step_cap)
+            .sum();
+        let viol: u64 = sel
+            .iter()
+            .flat_map(|r| r.stats.iter())
+            .map(|s| s.rests.violations)
+            .sum();
         let secs = sel.iter().map(|r| r.seconds).sum::<f64>() / sel.len() as f64;
         let _ = writeln!(
             md,
             "| {name} | {phi:.4} ± {phi_se:.4} | {h:.2} ± {h_se:.2} | {m:.2} ± {m_se:.2} | {caps} | {viol} | {secs:.1} |"
         );
     }
-    md.push_str("\n## h_n and bulk solid fraction by generation (mean over seeds)\n\n| generation |");
+    md.push_str(
+        "\n## h_n and bulk solid fraction by generation (mean over seeds)\n\n| generation |",
+    );
     for (name, _) in methods {
         let _ = write!(md, " {name} h | {name} φ |");
     }
@@ -537,9 +588,18 @@ fn write_emergent(
     for g in 0..ngen {
         let _ = write!(md, "| {g} |");
         for (name, _) in methods {
-            let sel: Vec<&EmergentRun> = runs.iter().filter(|r| r.0 == *name).map(|r| &r.2).collect();
-            let h = sel.iter().map(|r| r.stats[g].height_mean_surface).sum::<f64>() / sel.len() as f64;
-            let p = sel.iter().map(|r| r.stats[g].solid_fraction_bulk).sum::<f64>() / sel.len() as f64;
+            let sel: Vec<&EmergentRun> =
+                runs.iter().filter(|r| r.0 == *name).map(|r| &r.2).collect();
+            let h = sel
+                .iter()
+                .map(|r| r.stats[g].height_mean_surface)
+                .sum::<f64>()
+                / sel.len() as f64;
+            let p = sel
+                .iter()
+                .map(|r| r.stats[g].solid_fraction_bulk)
+                .sum::<f64>()
+                / sel.len() as f64;
             let _ = write!(md, " {h:.2} | {p:.4} |");
         }
         md.push('\n');
@@ -553,7 +613,16 @@ fn write_emergent(
         md.push_str("---:|");
     }
     md.push('\n');
-    for (lo, hi) in [(1, 1), (2, 2), (3, 4), (5, 8), (9, 16), (17, 32), (33, 64), (65, 10_000)] {
+    for (lo, hi) in [
+        (1, 1),
+        (2, 2),
+        (3, 4),
+        (5, 8),
+        (9, 16),
+        (17, 32),
+        (33, 64),
+        (65, 10_000),
+    ] {
         let _ = write!(md, "| {lo}–{hi} |");
         for (name, _) in methods {
             let c: u64 = runs
@@ -581,14 +650,21 @@ where
     use plotters::prelude::*;
     let e = |e: DrawingAreaErrorKind<DB::ErrorType>| format!("chart: {e:?}");
     root.fill(&WHITE).map_err(e)?;
-    let pts: Vec<&Point> = points.iter().filter(|p| !p.name.starts_with("Reference")).collect();
+    let pts: Vec<&Point> = points
+        .iter()
+        .filter(|p| !p.name.starts_with("Reference"))
+        .collect();
     let xmin = pts.iter().map(|p| p.micros).fold(f64::INFINITY, f64::min) / 2.0;
     let xmax = pts.iter().map(|p| p.micros).fold(0.0f64, f64::max) * 2.0;
     let ymax = pts.iter().map(|p| p.pose_mean).fold(0.0f64, f64::max) * 1.15 + 1e-3;
     let mut chart = ChartBuilder::on(&root)
-        .caption("Settling methods: cost against per-fragment pose error", ("sans-serif", 22))
+        .caption(
+            "Settling methods: cost against per-fragment pose error",
+            ("sans-serif", 22),
+        )
         .margin(15)
-        .x_label_area_size(45)
+        .margin_bottom(40)
+        .x_label_area_size(50)
         .y_label_area_size(60)
         .build_cartesian_2d((xmin..xmax).log_scale(), 0.0..ymax)
         .map_err(e)?;
@@ -599,7 +675,10 @@ where
         .label_style(("sans-serif", 14))
         .draw()
         .map_err(e)?;
-    for p in &pts {
+    for (k, p) in points.iter().enumerate() {
+        if p.name.starts_with("Reference") {
+            continue;
+        }
         let colour = if p.name == "Kinematic" {
             BLACK
         } else if p.reference.ends_with("mu=0") {
@@ -607,22 +686,29 @@ where
         } else {
             RED
         };
-        let label = if p.name == "Kinematic" {
-            format!("Kinematic vs {}", p.reference.trim_start_matches("Reference "))
-        } else {
-            p.name.trim_start_matches("Dynamics ").to_string()
-        };
+        // Numbers, not names, beside the points (the table in speed_accuracy.md and the
+        // CSV's `point` column name them): names of settings of similar cost overlap.
         chart
-            .draw_series(std::iter::once(Circle::new((p.micros, p.pose_mean), 4, colour.filled())))
+            .draw_series(std::iter::once(Circle::new(
+                (p.micros, p.pose_mean),
+                4,
+                colour.filled(),
+            )))
             .map_err(e)?;
         chart
             .draw_series(std::iter::once(Text::new(
-                label,
-                (p.micros * 1.05, p.pose_mean),
-                ("sans-serif", 11).into_font().color(&colour),
+                format!("{}", k + 1),
+                (p.micros * 1.06, p.pose_mean),
+                ("sans-serif", 13).into_font().color(&colour),
             )))
             .map_err(e)?;
     }
+    root.draw(&Text::new(
+        "black: Kinematic (vs both references)   red: Dynamics, friction 0.5   blue: Dynamics, friction 0   numbers: rows of speed_accuracy.md",
+        (80, 675),
+        ("sans-serif", 13).into_font(),
+    ))
+    .map_err(e)?;
     root.present().map_err(e)?;
     Ok(())
 }

@@ -185,7 +185,11 @@ pub fn find_contacts_tol(
 
 /// Gaps (negative: penetrations) of every contact of a settled fragment against the
 /// deposit it settled on.
-pub fn gaps_against(world: &[(f64, f64, f64)], contacts: &[Contact], deposit: &Deposit) -> Vec<f64> {
+pub fn gaps_against(
+    world: &[(f64, f64, f64)],
+    contacts: &[Contact],
+    deposit: &Deposit,
+) -> Vec<f64> {
     contacts
         .iter()
         .map(|c| {
