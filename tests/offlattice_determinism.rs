@@ -3,7 +3,7 @@
 //! different packing.
 //!
 //! Wall-time and memory figures differ from run to run by nature and are stripped before
-//! comparing: the last column `seconds` of `generations.csv`, and in `summary.json` the
+//! comparing: the column `seconds` of `generations.csv`, and in `summary.json` the
 //! fields `initial.seconds`, `initial.discs_per_second`, `seconds_total`,
 //! `microseconds_per_disc_per_generation` and `peak_memory_bytes`. Every other byte of
 //! every file (scene.ron, CSVs, PNGs) is compared as is.
@@ -32,19 +32,20 @@ fn run_with_threads(scene: &Scene, threads: usize) -> tempfile::TempDir {
 fn strip_generations_seconds(text: &str) -> String {
     let mut lines = text.lines();
     let header = lines.next().expect("header");
-    assert!(
-        header.ends_with(",seconds"),
-        "last column is `seconds`: {header}"
-    );
-    let mut out = vec![header.rsplit_once(',').unwrap().0.to_string()];
-    for l in lines {
-        out.push(
-            l.rsplit_once(',')
-                .expect("a row with columns")
-                .0
-                .to_string(),
-        );
-    }
+    let col = header
+        .split(',')
+        .position(|h| h == "seconds")
+        .unwrap_or_else(|| panic!("a `seconds` column: {header}"));
+    let drop = |l: &str| {
+        l.split(',')
+            .enumerate()
+            .filter(|&(k, _)| k != col)
+            .map(|(_, c)| c)
+            .collect::<Vec<_>>()
+            .join(",")
+    };
+    let mut out = vec![drop(header)];
+    out.extend(lines.map(drop));
     out.join("\n")
 }
 
