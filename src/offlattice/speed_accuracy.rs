@@ -47,10 +47,16 @@ fn dynamics(name: &str, p: DynamicsParams) -> Setting {
 /// Every setting charted (the parry methods join here, from the same list as
 /// [`crate::offlattice::compare::METHODS`]).
 pub fn settings() -> Vec<Setting> {
-    let mut v = vec![Setting {
-        name: "Kinematic".into(),
-        settling: Settling::Kinematic,
-    }];
+    // Every method of the one list that is not rigid-body dynamics (the kinematic rule,
+    // and any method added to that list), then the dynamics settings.
+    let mut v: Vec<Setting> = crate::offlattice::compare::METHODS
+        .iter()
+        .filter(|(_, s)| !matches!(s, Settling::Dynamics(_)))
+        .map(|(name, s)| Setting {
+            name: name.to_string(),
+            settling: s.clone(),
+        })
+        .collect();
     for mu in [0.5, 0.0] {
         let d = DynamicsParams {
             friction: mu,
@@ -114,7 +120,7 @@ fn friction_of(s: &Settling) -> Option<f64> {
 /// Settings whose emergent error is measured (the dt series, the kinematic rule and the
 /// references; the others would multiply the runtime).
 fn has_emergent_error(name: &str) -> bool {
-    name == "Kinematic"
+    !name.starts_with("Dynamics")
         || name.starts_with("Reference")
         || (name.contains(" dt=") && !name.contains("iterations") && !name.contains("CCD"))
 }
@@ -358,22 +364,10 @@ pub fn run(out: &Path, quick: bool, quiet: bool) -> Result<(), String> {
     }
     // Emergent comparison, several seeds.
     let mut emergent_md = String::new();
-    let methods: [(&str, Settling); 3] = [
-        ("Kinematic", Settling::Kinematic),
-        (
-            "Dynamics mu=0.5",
-            Settling::Dynamics(DynamicsParams::DEFAULT),
-        ),
-        (
-            "Dynamics mu=0",
-            Settling::Dynamics(DynamicsParams {
-                friction: 0.0,
-                ..DynamicsParams::DEFAULT
-            }),
-        ),
-    ];
+    // The methods of the one list (compare::METHODS).
+    let methods = crate::offlattice::compare::METHODS;
     let mut runs: Vec<(String, u64, EmergentRun)> = Vec::new();
-    for (name, st) in &methods {
+    for (name, st) in methods {
         for &seed in &seeds {
             let mut sc = emergent_scene.clone();
             sc.settling = st.clone();
@@ -389,7 +383,7 @@ pub fn run(out: &Path, quick: bool, quiet: bool) -> Result<(), String> {
         out.display(),
         if quick { " --quick" } else { "" }
     );
-    write_emergent(&mut emergent_md, &command, &emergent_scene, &methods, &runs);
+    write_emergent(&mut emergent_md, &command, &emergent_scene, methods, &runs);
     // Files.
     let w = |name: &str, bytes: &[u8]| {
         crate::output::write_atomic(&out.join(name), bytes)
@@ -464,11 +458,11 @@ The PNG is drawn with the same labels as the SVG (text by plotters' ab_glyph wit
     // Gap distribution of a dynamics run: the contact tolerance.
     if let Some((_, _, r)) = runs
         .iter()
-        .find(|(n, s, _)| n == "Dynamics mu=0.5" && *s == seeds[0])
+        .find(|(n, s, _)| n == "Dynamics" && *s == seeds[0])
     {
         let _ = write!(
             md,
-            "\n## Resting gaps of a dynamics packing: the bond gap of its cut\n\nEvery pair of discs of the final packing of the emergent run by Dynamics μ = 0.5 (seed {}) with a gap below 0.3 radii (negative: penetration). The pairs in resting contact form a peak at |gap| < 1e-3 (rapier's resting penetrations and its contact prediction distance, 0.02 radii); above about 0.02 radii the density of pairs per unit gap is flat, the background of pairs that are merely close. The dynamics' contact tolerance `contact_tol` = {} (default) is therefore the bond gap of the cut of a dynamics run (`Simulation.bond_gap`): it keeps the peak and admits about 0.02 × (background density) spurious bonds.\n\n{}",
+            "\n## Resting gaps of a dynamics packing: the bond gap of its cut\n\nEvery pair of discs of the final packing of the emergent run by `Dynamics` (μ = 0.5, seed {}) with a gap below 0.3 radii (negative: penetration). The pairs in resting contact form a peak at |gap| < 1e-3 (rapier's resting penetrations and its contact prediction distance, 0.02 radii); above about 0.02 radii the density of pairs per unit gap is flat, the background of pairs that are merely close. The dynamics' contact tolerance `contact_tol` = {} (default) is therefore the bond gap of the cut of a dynamics run (`Simulation.bond_gap`): it keeps the peak and admits about 0.02 × (background density) spurious bonds.\n\n{}",
             seeds[0],
             DynamicsParams::DEFAULT.contact_tol,
             gap_histogram(&r.gaps)
@@ -681,6 +675,8 @@ where
         }
         let colour = if p.name == "Kinematic" {
             BLACK
+        } else if !p.name.starts_with("Dynamics") {
+            GREEN
         } else if p.reference.ends_with("mu=0") {
             BLUE
         } else {
@@ -704,7 +700,7 @@ where
             .map_err(e)?;
     }
     root.draw(&Text::new(
-        "black: Kinematic (vs both references)   red: Dynamics, friction 0.5   blue: Dynamics, friction 0   numbers: rows of speed_accuracy.md",
+        "black: Kinematic (vs both refs)  green: other rule methods  red: Dynamics mu=0.5  blue: Dynamics mu=0  numbers: rows of speed_accuracy.md",
         (80, 675),
         ("sans-serif", 13).into_font(),
     ))
