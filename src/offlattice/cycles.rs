@@ -41,6 +41,7 @@ pub const GENERATION_COLUMNS: &[&str] = &[
     "pivots",
     "own_disc_pivots",
     "seconds",
+    "step_cap",
     "violations",
 ];
 
@@ -78,6 +79,7 @@ impl GenerationStats {
             self.rests.pivots.to_string(),
             self.rests.own_disc_pivots.to_string(),
             format!("{:.3}", self.seconds),
+            self.rests.step_cap.to_string(),
             self.rests.violations.to_string(),
         ]
     }
@@ -146,9 +148,7 @@ impl Simulation {
             rmax,
             bond_gap: imported
                 .as_ref()
-                .map_or(crate::tolerances::CONTACT_TOL, |l| {
-                    l.bond_gap.max(crate::tolerances::CONTACT_TOL)
-                }),
+                .map_or(bond_gap_for(scene), |l| l.bond_gap.max(bond_gap_for(scene))),
             settler: method_for(scene),
             spare: None,
             load_report: imported.as_ref().map(crate::import::LoadReport::of),
@@ -318,6 +318,17 @@ impl Simulation {
             self.scene.width,
             self.scene.mesh,
         )
+    }
+}
+
+/// The bond gap of the cut of a packing settled by the scene's method: the kinematic
+/// rule's [`CONTACT_TOL`](crate::tolerances::CONTACT_TOL), or the dynamics' contact
+/// tolerance (its resting gaps and penetrations are of order 1e-4 to 1e-2 radii, see
+/// `results/speed_accuracy.md`).
+pub fn bond_gap_for(scene: &OffLatticeScene) -> f64 {
+    match &scene.settling {
+        crate::scene::Settling::Dynamics(p) => p.contact_tol,
+        _ => crate::tolerances::CONTACT_TOL,
     }
 }
 
@@ -538,6 +549,7 @@ pub fn run_with(
         "jammed_total": all.iter().map(|a| a.rests.jammed).sum::<u64>(),
         "jammed_hooked_total": all.iter().map(|a| a.rests.jammed_hooked).sum::<u64>(),
         "hanging_total": all.iter().map(|a| a.rests.hanging).sum::<u64>(),
+        "step_cap_total": all.iter().map(|a| a.rests.step_cap).sum::<u64>(),
         "violations_total": all.iter().map(|a| a.rests.violations).sum::<u64>(),
         "seconds_total": t_run.elapsed().as_secs_f64(),
         "microseconds_per_disc_per_generation": if s.generations > 0 {

@@ -18,6 +18,8 @@ pub struct RestCounts {
     pub pivots: u64,
     pub own_disc_pivots: u64,
     pub jammed_hooked: u64,
+    /// Dynamics fragments still awake at the step cap.
+    pub step_cap: u64,
     /// Outcome violations the method found in its own results ([`Steps::violations`]).
     ///
     /// [`Steps::violations`]: crate::offlattice::settling::Steps::violations
@@ -36,13 +38,14 @@ impl RestCounts {
             self.pivots,
             self.own_disc_pivots,
             self.jammed_hooked,
+            self.step_cap,
             self.violations,
         ]
     }
 
     /// The counters from [`Self::to_vec`]'s order; None for another number of them.
     pub fn from_slice(v: &[u64]) -> Option<RestCounts> {
-        let &[stable, hanging, jammed, frozen, pivots, own_disc_pivots, jammed_hooked, violations] =
+        let &[stable, hanging, jammed, frozen, pivots, own_disc_pivots, jammed_hooked, step_cap, violations] =
             v
         else {
             return None;
@@ -55,6 +58,7 @@ impl RestCounts {
             pivots,
             own_disc_pivots,
             jammed_hooked,
+            step_cap,
             violations,
         })
     }
@@ -65,6 +69,7 @@ impl RestCounts {
             Rest::Hanging => self.hanging += 1,
             Rest::Jammed => self.jammed += 1,
             Rest::Frozen => self.frozen += 1,
+            Rest::StepCap => self.step_cap += 1,
         }
         self.pivots += steps.pivots as u64;
         self.own_disc_pivots += steps.own_disc_pivots as u64;
@@ -87,16 +92,19 @@ pub enum RestKind {
     Frozen,
     /// A disc of a given packing (file or list): it was never settled.
     Given,
+    /// A dynamics fragment still awake at the step cap ([`Rest::StepCap`]).
+    StepCap,
 }
 
 impl RestKind {
-    pub const ALL: [RestKind; 6] = [
+    pub const ALL: [RestKind; 7] = [
         RestKind::Stable,
         RestKind::Hanging,
         RestKind::Jammed,
         RestKind::Hooked,
         RestKind::Frozen,
         RestKind::Given,
+        RestKind::StepCap,
     ];
 
     /// Position in [`Self::ALL`] (a checkpoint stores it).
@@ -115,6 +123,7 @@ impl RestKind {
             Rest::Jammed if steps.hooked => RestKind::Hooked,
             Rest::Jammed => RestKind::Jammed,
             Rest::Frozen => RestKind::Frozen,
+            Rest::StepCap => RestKind::StepCap,
         }
     }
 
@@ -127,6 +136,7 @@ impl RestKind {
             RestKind::Hooked => "hooked",
             RestKind::Frozen => "frozen",
             RestKind::Given => "given",
+            RestKind::StepCap => "step_cap",
         }
     }
 

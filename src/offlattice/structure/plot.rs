@@ -71,6 +71,7 @@ fn tick(v: &f64) -> String {
 
 macro_rules! draw {
     ($buf:expr, $title:expr, $xl:expr, $yl:expr, $series:expr, $xr:expr, $yr:expr, $logx:expr, $logy:expr) => {{
+        crate::plot::register_font();
         let root = SVGBackend::with_string($buf, (720, 480)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| e.to_string())?;
         let mut chart = ChartBuilder::on(&root)
