@@ -16,6 +16,7 @@ pub mod import;
 pub mod lattice;
 pub mod offlattice;
 pub mod output;
+pub mod plot;
 pub mod resources;
 pub mod rng;
 pub mod scene;

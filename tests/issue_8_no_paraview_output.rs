@@ -77,7 +77,13 @@ fn offlattice_snapshots_read_back_as_the_csv_packing() {
         let discs: Vec<Vec<f64>> = csv
             .lines()
             .skip(1)
-            .map(|l| l.split(',').map(|c| c.parse().unwrap()).collect())
+            // x, y, r (the columns `fragment` and `rest` follow, issue 11).
+            .map(|l| l.split(',').take(3).map(|c| c.parse().unwrap()).collect())
+            .collect();
+        let csv_fragment: Vec<i64> = csv
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').nth(3).unwrap().parse().unwrap())
             .collect();
         assert_eq!(poly.points.len(), discs.len());
         assert_eq!(poly.verts, discs.len(), "a vertex cell per disc");
@@ -99,6 +105,9 @@ fn offlattice_snapshots_read_back_as_the_csv_packing() {
             .find(|a| a.0 == "fragment")
             .expect("fragment");
         let IOBuffer::U32(f) = &frag.1 else { panic!() };
+        // The same fragment ids as the CSV snapshot's `fragment` column.
+        let as_i64: Vec<i64> = f.iter().map(|&k| k as i64).collect();
+        assert_eq!(as_i64, csv_fragment);
         let distinct: std::collections::BTreeSet<u32> = f.iter().copied().collect();
         if g == 2 {
             // One id per fragment settled in generation 2 (generations.csv).

@@ -34,7 +34,7 @@ fn strip_generations_seconds(text: &str) -> String {
     let header = lines.next().expect("header");
     let col = header
         .split(',')
-        .position(|c| c == "seconds")
+        .position(|h| h == "seconds")
         .unwrap_or_else(|| panic!("a `seconds` column: {header}"));
     let drop = |l: &str| {
         l.split(',')
@@ -45,9 +45,7 @@ fn strip_generations_seconds(text: &str) -> String {
             .join(",")
     };
     let mut out = vec![drop(header)];
-    for l in lines {
-        out.push(drop(l));
-    }
+    out.extend(lines.map(drop));
     out.join("\n")
 }
 

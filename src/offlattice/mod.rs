@@ -19,9 +19,13 @@
 pub mod analysis;
 pub mod bench;
 pub mod bench_kinematic_parry;
+pub mod compare;
 pub mod contact;
 pub mod cycles;
 pub mod deposit;
+#[cfg(feature = "dynamics")]
+pub mod dynamics;
+pub mod equilibrium;
 pub mod fragments;
 pub mod kinematic_parry;
 pub mod no_slip;
@@ -31,4 +35,5 @@ pub mod picture;
 pub mod rolling;
 pub mod rule_variants;
 pub mod settling;
+pub mod speed_accuracy;
 pub mod structure;

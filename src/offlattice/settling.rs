@@ -93,6 +93,8 @@ pub enum Rest {
     Jammed,
     /// Reached the cap on pivot steps.
     Frozen,
+    /// Dynamics: still awake at the cap on time steps; frozen where it is and counted.
+    StepCap,
 }
 
 /// A contact of a fragment disc with the deposit or the floor.
@@ -119,6 +121,8 @@ pub struct Steps {
     /// a deposited disc, or reach below the floor, by more than the method's tolerance
     /// ([`count_violations`]). Counted, never hidden.
     pub violations: u32,
+    /// Time steps of a dynamics settling (0 for the kinematic rule).
+    pub sim_steps: u32,
 }
 
 /// Where a fragment is released (step 1): its COM at x, its body turned by `angle`; it is
@@ -149,6 +153,11 @@ pub trait SettlingMethod: Send {
     fn world(&self) -> &[(f64, f64, f64)];
     /// Contacts of the fragment settled last, at its final pose.
     fn contacts(&self) -> &[Contact];
+    /// The method's contact tolerance: gaps below it are contacts (and bonds in the cut of
+    /// a packing it built); an overlap deeper than it is a violation.
+    fn tolerance(&self) -> f64 {
+        CONTACT_TOL
+    }
 }
 
 /// The settling method a scene asks for (`settling`).
@@ -172,6 +181,14 @@ pub fn method_for(scene: &crate::scene::OffLatticeScene) -> Box<dyn SettlingMeth
         crate::scene::Settling::Rolling => Box::new(crate::offlattice::rolling::Roller::new(
             scene.max_pivot_steps,
         )),
+        #[cfg(feature = "dynamics")]
+        crate::scene::Settling::Dynamics(ref p) => {
+            Box::new(crate::offlattice::dynamics::Dynamics::new(p.clone()))
+        }
+        #[cfg(not(feature = "dynamics"))]
+        crate::scene::Settling::Dynamics(_) => {
+            panic!("settling: Dynamics needs crumble built with `--features dynamics` (scene validation reports this)")
+        }
     }
 }
 
