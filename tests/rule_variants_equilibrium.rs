@@ -70,3 +70,44 @@ fn rolling_rests_are_no_slip_equilibria() {
         }
     }
 }
+
+/// The no-slip check against the Lawson–Hanson balance of `equilibrium.rs` (issue 7b) with
+/// a large friction coefficient (the closed half-plane is the limit μ → ∞ of the cone):
+/// every stable rest of `Rolling` balances with μ = 1e3, and on stable and jammed
+/// fragments the two checks agree (the count of disagreements is printed and asserted
+/// small: a force needing tangential/normal above 1e3 passes only the no-slip check).
+#[test]
+fn no_slip_check_agrees_with_the_nnls_balance_at_large_friction() {
+    use crumble::offlattice::equilibrium::{
+        in_equilibrium, supports_from_contacts, EQUILIBRIUM_TOL,
+    };
+    let scene = common::offlattice(
+        "discs: 4000, width: 80.0, mesh: 10.0, generations: 4, seed: 21, settling: Rolling",
+    );
+    let mut sim = common::simulation(&scene);
+    let (mut stable, mut stable_ok, mut checked, mut disagree) = (0u64, 0u64, 0u64, 0u64);
+    for g in 1..=scene.generations {
+        sim.generation_observed(g, &mut |s| {
+            if s.rest != Rest::Stable && s.rest != Rest::Jammed {
+                return;
+            }
+            let com = common::com(s.world);
+            let nnls = in_equilibrium(
+                com,
+                &supports_from_contacts(s.world, s.contacts),
+                1e3,
+                EQUILIBRIUM_TOL,
+            );
+            let mine = held_no_slip(com, &contact_frames(s.world, s.contacts));
+            checked += 1;
+            disagree += (nnls != mine) as u64;
+            if s.rest == Rest::Stable {
+                stable += 1;
+                stable_ok += nnls as u64;
+            }
+        });
+    }
+    println!("stable {stable_ok}/{stable} balance at mu = 1e3; checks disagree on {disagree} of {checked}");
+    assert_eq!(stable_ok, stable);
+    assert!(disagree * 100 <= checked, "{disagree} of {checked}");
+}
