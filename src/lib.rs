@@ -12,6 +12,7 @@
 pub mod import;
 pub mod lattice;
 pub mod offlattice;
+pub mod reproduce;
 pub mod output;
 pub mod rng;
 pub mod scene;

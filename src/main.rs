@@ -52,6 +52,55 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// Run a sweep file (a base scene over mesh sizes and seeds) into DIR/<model>/mesh_<l>/seed_<s>/;
+    /// finished runs (summary.json written) are skipped, unfinished ones redone.
+    Sweep {
+        sweep: PathBuf,
+        #[arg(long)]
+        out: PathBuf,
+        /// Runs at once (default: the number of cores).
+        #[arg(long)]
+        jobs: Option<usize>,
+        /// Run only the K-th of M disjoint slices of the runs (0 <= K < M), e.g. for a job array.
+        #[arg(long, value_name = "K/M")]
+        shard: Option<crumble::reproduce::sweep::Shard>,
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Analyse a sweep directory: analysis.json, REPORT.md, tables/ and plots/.
+    Analyse {
+        dir: PathBuf,
+        /// Write the outputs here instead of into DIR.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Also write REPORT.md at this path, its links pointing into the output folder.
+        #[arg(long)]
+        report: Option<PathBuf>,
+    },
+    /// Both sweeps of a profile (quick: minutes; paper: the paper's sizes), then the analysis.
+    Reproduce {
+        #[arg(value_enum, default_value = "quick")]
+        profile: Profile,
+        #[arg(long)]
+        out: PathBuf,
+        #[arg(long)]
+        jobs: Option<usize>,
+        #[arg(long, value_name = "K/M")]
+        shard: Option<crumble::reproduce::sweep::Shard>,
+        #[arg(long)]
+        quiet: bool,
+    },
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum Profile {
+    Quick,
+    Paper,
+}
+
+fn default_jobs(jobs: Option<usize>) -> usize {
+    jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
+        .max(1)
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -139,6 +188,72 @@ fn main() -> ExitCode {
                 None => Ok(()),
             }
         }
+        Command::Sweep {
+            sweep,
+            out,
+            jobs,
+            shard,
+            quiet,
+        } => (|| {
+            let text = std::fs::read_to_string(&sweep)
+                .map_err(|e| format!("cannot read {}: {e}", sweep.display()))?;
+            let s = crumble::reproduce::sweep::SweepFile::from_ron(&text)
+                .map_err(|e| format!("{}: {e}", sweep.display()))?;
+            let shard = shard.unwrap_or(crumble::reproduce::sweep::Shard::ALL);
+            let r = crumble::reproduce::sweep::run_sweep(
+                &s,
+                &text,
+                &out,
+                default_jobs(jobs),
+                shard,
+                quiet,
+            )?;
+            if !quiet {
+                eprintln!(
+                    "sweep: {} runs done, {} skipped as finished; directory {}",
+                    r.ran.len(),
+                    r.skipped.len(),
+                    out.display()
+                );
+            }
+            Ok(())
+        })(),
+        Command::Analyse { dir, out, report } => {
+            let target = out.clone().unwrap_or_else(|| dir.clone());
+            let mut cmd = format!("crumble analyse {}", dir.display());
+            if let Some(o) = &out {
+                cmd.push_str(&format!(" --out {}", o.display()));
+            }
+            if let Some(r) = &report {
+                cmd.push_str(&format!(" --report {}", r.display()));
+            }
+            crumble::reproduce::analyse::analyse_into(
+                &dir,
+                &target,
+                &crumble::reproduce::analyse::Provenance {
+                    command: cmd,
+                    ..Default::default()
+                },
+                report.as_deref(),
+            )
+            .map(|()| eprintln!("report: {}", target.join("REPORT.md").display()))
+        }
+        Command::Reproduce {
+            profile,
+            out,
+            jobs,
+            shard,
+            quiet,
+        } => crumble::reproduce::reproduce(
+            match profile {
+                Profile::Quick => "quick",
+                Profile::Paper => "paper",
+            },
+            &out,
+            default_jobs(jobs),
+            shard.unwrap_or(crumble::reproduce::sweep::Shard::ALL),
+            quiet,
+        ),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
