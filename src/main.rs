@@ -77,6 +77,13 @@ enum Command {
         #[arg(long)]
         report: Option<PathBuf>,
     },
+    /// Write a Markdown summary of one run directory (scene, summary.json, generations, box counts).
+    ReportRun {
+        run: PathBuf,
+        /// Also write the report to this file (atomically).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Both sweeps of a profile (quick: minutes; paper: the paper's sizes), then the analysis.
     Reproduce {
         #[arg(value_enum, default_value = "quick")]
@@ -238,6 +245,20 @@ fn main() -> ExitCode {
             )
             .map(|()| eprintln!("report: {}", target.join("REPORT.md").display()))
         }
+        Command::ReportRun { run, out } => (|| {
+            let mut cmd = format!("crumble report-run {}", run.display());
+            if let Some(o) = &out {
+                cmd.push_str(&format!(" --out {}", o.display()));
+            }
+            let md = crumble::reproduce::report_run::report_run(&run, &cmd)?;
+            print!("{md}");
+            match out {
+                Some(p) => {
+                    crumble::output::write_atomic(&p, md.as_bytes()).map_err(|e| e.to_string())
+                }
+                None => Ok(()),
+            }
+        })(),
         Command::Reproduce {
             profile,
             out,

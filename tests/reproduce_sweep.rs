@@ -209,3 +209,25 @@ fn analysis_of_a_tiny_sweep_writes_the_report_tables_and_every_plot() {
     assert!(md.contains("](../results/plots/fig2_height.png)"), "links into the output folder");
     assert!(std::fs::read_to_string(out.join("REPORT.md")).unwrap().contains("](plots/fig2_height.png)"));
 }
+
+#[test]
+fn report_run_summarises_a_run_directory() {
+    let a = tempfile::tempdir().unwrap();
+    sweep(LAT, a.path(), 2, Shard::ALL);
+    let dir = a.path().join("lattice/mesh_16/seed_2");
+    let md = crumble::reproduce::report_run::report_run(&dir, "crumble report-run X").unwrap();
+    assert!(md.starts_with("Command: `crumble report-run X`"));
+    for want in [
+        "Lattice(",
+        "| `final.density_bulk` |",
+        "| generation | particles | height_mean_surface",
+        "## Box counting of the bulk slab, generation 16",
+        "| 1 | ",
+    ] {
+        assert!(md.contains(want), "missing `{want}` in\n{md}");
+    }
+    // The last generation's row is there: generations.csv's last line, first cell.
+    let gens = std::fs::read_to_string(dir.join("generations.csv")).unwrap();
+    let last = gens.lines().last().unwrap().split(',').next().unwrap().to_string();
+    assert!(md.contains(&format!("\n| {last} | 4096 |")));
+}

@@ -8,6 +8,7 @@
 pub mod analyse;
 pub mod fit;
 pub mod plots;
+pub mod report_run;
 pub mod sweep;
 
 use std::path::Path;

@@ -114,7 +114,8 @@ fn range(panel: &Panel, axis_x: bool, log: bool) -> (f64, f64) {
     }
     if log {
         let (l, h) = (lo.log10(), hi.log10());
-        let pad = ((h - l) * 0.05).max(0.05);
+        // At least a factor 4, so that a base-2 axis shows two labels.
+        let pad = ((h - l) * 0.05).max(0.5 * (4f64.log10() - (h - l))).max(0.03);
         (10f64.powf(l - pad), 10f64.powf(h + pad))
     } else {
         let pad = ((hi - lo) * 0.05).max(1e-9 * hi.abs().max(1.0));
@@ -224,7 +225,11 @@ fn draw_all<DB: DrawingBackend>(
         let (x0, x1) = range(p, true, p.log_x);
         let (y0, y1) = range(p, false, p.log_y);
         let lin = |a: f64, b: f64| -> RangedCoordf64 { (a..b).into() };
-        let log = |a: f64, b: f64| -> LogCoord<f64> { (a..b).log_scale().into() };
+        // Powers of 2 as labels on axes spanning less than two decades, of 10 otherwise.
+        let log = |a: f64, b: f64| -> LogCoord<f64> {
+            let base = if b / a < 100.0 { 2.0 } else { 10.0 };
+            (a..b).log_scale().base(base).into()
+        };
         match (p.log_x, p.log_y) {
             (true, true) => draw_panel(area, p, log(x0, x1), log(y0, y1))?,
             (true, false) => draw_panel(area, p, log(x0, x1), lin(y0, y1))?,
