@@ -163,7 +163,7 @@ fn box_counting_of_random_cantor_dust_covers_its_dimension() {
     // probability p; E N(2^k) = (4p)^(K − k), dimension log2(4 p).
     let (levels, p) = (9u32, 0.8);
     let side = 1u32 << levels;
-    let truth = (4.0 * p as f64).log2();
+    let truth = (4.0 * p).log2();
     let mut rng = Rng::new(64, 0);
     let mut est = Vec::new();
     for _ in 0..6 {

@@ -879,10 +879,13 @@ fn relaxation_plot(
                 .collect::<Vec<_>>(),
         );
         if inf.value.is_finite() && g > 1 {
-            series.push(Series::paper(
-                format!("fitted asymptote, l = {}", n(l)),
+            let mut a = Series::paper(
+                format!("fitted asymptote (mean over seeds), l = {}", n(l)),
                 vec![(1.0, inf.value), ((g - 1) as f64, inf.value)],
-            ));
+            );
+            // One legend entry for all the asymptotes.
+            a.legend = l == meshes[0];
+            series.push(a);
         }
     }
     plots::figure(

@@ -30,6 +30,8 @@ pub struct Series {
     pub errors: Vec<f64>,
     pub line: bool,
     pub dashed: bool,
+    /// Show in the legend (the CSV always names the series).
+    pub legend: bool,
 }
 
 impl Series {
@@ -40,6 +42,7 @@ impl Series {
             errors,
             line: false,
             dashed: false,
+            legend: true,
         }
     }
     pub fn line(label: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
@@ -49,6 +52,7 @@ impl Series {
             errors: vec![],
             line: true,
             dashed: false,
+            legend: true,
         }
     }
     /// The paper's line, drawn dashed in black.
@@ -59,6 +63,7 @@ impl Series {
             errors: vec![],
             line: true,
             dashed: true,
+            legend: true,
         }
     }
 }
@@ -123,6 +128,30 @@ fn range(panel: &Panel, axis_x: bool, log: bool) -> (f64, f64) {
     }
 }
 
+/// A tick label: at most 6 significant digits, trailing zeros dropped, exponent form
+/// outside [0.01, 10^5).
+pub fn tick(v: f64) -> String {
+    fn trim(m: &str) -> &str {
+        if m.contains('.') {
+            m.trim_end_matches('0').trim_end_matches('.')
+        } else {
+            m
+        }
+    }
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let a = v.abs();
+    if (0.01..1e5).contains(&a) {
+        let digits = (5 - a.log10().floor() as i32).clamp(0, 8) as usize;
+        trim(&format!("{v:.digits$}")).to_string()
+    } else {
+        let s = format!("{v:.5e}");
+        let (m, e) = s.split_once('e').unwrap();
+        format!("{}e{e}", trim(m))
+    }
+}
+
 fn draw_panel<DB, X, Y>(
     area: &DrawingArea<DB, plotters::coord::Shift>,
     p: &Panel,
@@ -139,7 +168,7 @@ where
         .caption(&p.title, ("sans-serif", 18))
         .margin(12)
         .x_label_area_size(44)
-        .y_label_area_size(64)
+        .y_label_area_size(76)
         .build_cartesian_2d(x, y)
         .map_err(e)?;
     chart
@@ -149,6 +178,8 @@ where
         .label_style(("sans-serif", 13))
         .axis_desc_style(("sans-serif", 15))
         .light_line_style(RGBColor(235, 235, 235))
+        .x_label_formatter(&|v: &f64| tick(*v))
+        .y_label_formatter(&|v: &f64| tick(*v))
         .draw()
         .map_err(e)?;
     let mut k = 0;
@@ -172,11 +203,13 @@ where
         if s.line {
             let style = colour.stroke_width(2);
             if s.dashed {
-                chart
+                let a = chart
                     .draw_series(DashedLineSeries::new(pts, 8, 5, style))
-                    .map_err(e)?
-                    .label(&s.label)
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
+                    .map_err(e)?;
+                if s.legend {
+                    a.label(&s.label)
+                        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
+                }
             } else {
                 chart
                     .draw_series(LineSeries::new(pts, style))
