@@ -231,6 +231,10 @@ pub struct Quantity {
     pub paper_se: f64,
     pub paper_note: &'static str,
     pub fit_range: String,
+    /// The same quantity over another range (the three largest meshes for an exponent,
+    /// the second-largest mesh for τ and the box-counting dimension): a check of how much
+    /// the choice of range moves it, beyond the statistical ±.
+    pub alt: Option<(Estimate, String)>,
 }
 
 impl Quantity {
@@ -250,6 +254,9 @@ impl Quantity {
             "difference_in_sigmas": finite(self.sigmas()),
             "fit_range": self.fit_range,
             "what": self.what,
+            "other_range": self.alt.as_ref().map(|(e, r)| serde_json::json!({
+                "value": finite(e.value), "se": finite(e.se), "range": r,
+            })),
         })
     }
 }
@@ -315,6 +322,21 @@ fn mesh_range(meshes: &[f64]) -> String {
     )
 }
 
+/// Meshes of the alternative fit range: the three largest (None with fewer than 4 meshes).
+const ALT_MESHES: usize = 3;
+
+/// The last [`ALT_MESHES`] meshes and their per-seed values.
+fn upper(meshes: &[f64], per_seed: &[Vec<f64>]) -> Option<(Vec<f64>, Vec<Vec<f64>>)> {
+    if meshes.len() <= ALT_MESHES {
+        return None;
+    }
+    let k = meshes.len() - ALT_MESHES;
+    Some((
+        meshes[k..].to_vec(),
+        per_seed.iter().map(|y| y[k..].to_vec()).collect(),
+    ))
+}
+
 fn exponent_quantity(
     key: &'static str,
     what: &'static str,
@@ -323,6 +345,9 @@ fn exponent_quantity(
     paper: (f64, f64, &'static str),
 ) -> (Quantity, Estimate) {
     let (e, p) = fit::power_law_over_seeds(meshes, per_seed);
+    let alt = upper(meshes, per_seed).map(|(m, y)| {
+        (fit::power_law_over_seeds(&m, &y).0, mesh_range(&m))
+    });
     (
         Quantity {
             key,
@@ -332,6 +357,7 @@ fn exponent_quantity(
             paper_se: paper.1,
             paper_note: paper.2,
             fit_range: mesh_range(meshes),
+            alt,
         },
         p,
     )
@@ -490,6 +516,15 @@ pub fn offlattice(runs: &[Run], out: &Path) -> Result<ModelAnalysis, String> {
         paper_se: 0.03,
         paper_note: "Eq. (3)",
         fit_range: mesh_range(&meshes),
+        alt: alpha.alt.as_ref().map(|(e, r)| {
+            (
+                Estimate {
+                    value: 2.0 - e.value,
+                    ..*e
+                },
+                r.clone(),
+            )
+        }),
     };
     let (pme, _) = exponent_quantity(
         "portion_mass_exponent",
@@ -520,6 +555,13 @@ pub fn offlattice(runs: &[Run], out: &Path) -> Result<ModelAnalysis, String> {
         paper_se: 0.0,
         paper_note: "from d_f (2 − τ) = 1 with d_f = 1.695",
         fit_range: format!("l = {}, 1 ≤ m ≤ (M/N_p)/10", n(lmax)),
+        alt: (meshes.len() > 1).then(|| {
+            let l2 = meshes[meshes.len() - 2];
+            (
+                fit::mean_se(&seeds.iter().map(|&s| get(&per, l2, s, "tau")).collect::<Vec<_>>()),
+                format!("l = {}", n(l2)),
+            )
+        }),
     };
     let mc_seed = ps("m_c");
     let (mce, mcp) = exponent_quantity(
@@ -537,6 +579,8 @@ pub fn offlattice(runs: &[Run], out: &Path) -> Result<ModelAnalysis, String> {
         paper_se: 0.0,
         paper_note: "m_c = 0.304 l^1.695",
         fit_range: format!("{}, meshes with an interior maximum", mesh_range(&meshes)),
+        alt: upper(&meshes, &mc_seed)
+            .map(|(m, y)| (fit::power_law_over_seeds(&m, &y).1, mesh_range(&m))),
     };
     let scaling: Vec<f64> = seeds
         .iter()
@@ -553,6 +597,16 @@ pub fn offlattice(runs: &[Run], out: &Path) -> Result<ModelAnalysis, String> {
         paper_se: 0.0,
         paper_note: "d_f (2 − τ) = 1",
         fit_range: "as m_c_exponent and tau".into(),
+        alt: upper(&meshes, &mc_seed).map(|(m, y)| {
+            let v: Vec<f64> = seeds
+                .iter()
+                .zip(&y)
+                .map(|(&s, ys)| {
+                    fit::power_law(&m, ys).map_or(f64::NAN, |p| p.exponent * (2.0 - tau_of(s)))
+                })
+                .collect();
+            (fit::mean_se(&v), format!("m_c exponent over {}", mesh_range(&m)))
+        }),
     };
     let (sfe, _) = exponent_quantity(
         "solid_fraction_exponent",
@@ -998,6 +1052,18 @@ pub fn lattice(runs: &[Run], out: &Path) -> Result<ModelAnalysis, String> {
         paper_se: 0.1,
         paper_note: "Fig. 8",
         fit_range: format!("l = {}, 2 ≤ ε ≤ l/2 = {}", n(lmax), n(lmax / 2.0)),
+        alt: (meshes.len() > 1).then(|| {
+            let l2 = meshes[meshes.len() - 2];
+            (
+                fit::mean_se(
+                    &seeds
+                        .iter()
+                        .map(|&s| get(&per, l2, s, "boxcount_d_f"))
+                        .collect::<Vec<_>>(),
+                ),
+                format!("l = {}, 2 ≤ ε ≤ {}", n(l2), n(l2 / 2.0)),
+            )
+        }),
     };
     let (z, z_pref) = exponent_quantity(
         "z",
@@ -1343,8 +1409,8 @@ shared (loaded): they are not benchmarks.\n",
     let cpu: f64 = off_runs.iter().chain(lat_runs).map(|r| r.seconds).sum();
     writeln!(md, "Sum of the runs' own wall times: {cpu:.0} s.\n").unwrap();
     writeln!(md, "## Results\n").unwrap();
-    writeln!(md, "| model | quantity | key | paper | crumble | (crumble − paper)/σ | system | fit range | command |").unwrap();
-    writeln!(md, "|---|---|---|---|---|---|---|---|---|").unwrap();
+    writeln!(md, "| model | quantity | key | paper | crumble | (crumble − paper)/σ | fit range | crumble, other range (check) | system | command |").unwrap();
+    writeln!(md, "|---|---|---|---|---|---|---|---|---|---|").unwrap();
     for m in models {
         for q in &m.quantities {
             let paper = if q.paper_se > 0.0 {
@@ -1353,9 +1419,12 @@ shared (loaded): they are not benchmarks.\n",
                 format!("{}", q.paper)
             };
             let sig = q.sigmas();
+            let alt = q.alt.as_ref().map_or("–".to_string(), |(e, r)| {
+                format!("{} ({r})", fmt_est(e.value, e.se))
+            });
             writeln!(
                 md,
-                "| {} | {} | `{}` | {} ({}) | {} | {} | {} | {} | `{}` |",
+                "| {} | {} | `{}` | {} ({}) | {} | {} | {} | {} | {} | `{}` |",
                 m.model,
                 q.what,
                 q.key,
@@ -1363,8 +1432,9 @@ shared (loaded): they are not benchmarks.\n",
                 q.paper_note,
                 fmt_est(q.value.value, q.value.se),
                 if sig.is_finite() { format!("{sig:+.1}") } else { "n/a".into() },
-                m.system,
                 q.fit_range,
+                alt,
+                m.system,
                 prov.command
             )
             .unwrap();
