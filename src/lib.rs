@@ -12,8 +12,8 @@
 pub mod import;
 pub mod lattice;
 pub mod offlattice;
-pub mod reproduce;
 pub mod output;
+pub mod reproduce;
 pub mod rng;
 pub mod scene;
 pub mod tolerances;

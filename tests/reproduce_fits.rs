@@ -58,9 +58,14 @@ fn relaxation_fit_recovers_h_inf_and_n0_and_its_errors_cover_at_the_stated_rate(
 #[test]
 fn relaxation_fit_is_exact_on_noise_free_data() {
     let n: Vec<f64> = (1..=40).map(|k| k as f64).collect();
-    let h: Vec<f64> = n.iter().map(|&k| 300.0 - 120.0 * (-k / 4.5).exp()).collect();
+    let h: Vec<f64> = n
+        .iter()
+        .map(|&k| 300.0 - 120.0 * (-k / 4.5).exp())
+        .collect();
     let f = fit::relaxation(&n, &h).unwrap();
-    assert!((f.n0 - 4.5).abs() < 1e-6 && (f.h_inf - 300.0).abs() < 1e-6 && (f.a - 120.0).abs() < 1e-4);
+    assert!(
+        (f.n0 - 4.5).abs() < 1e-6 && (f.h_inf - 300.0).abs() < 1e-6 && (f.a - 120.0).abs() < 1e-4
+    );
 }
 
 #[test]
@@ -87,7 +92,10 @@ fn power_law_exponents_over_seeds_cover_the_truth_at_the_t_rate() {
             assert!((pref.value / c - 1.0).abs() < 0.3);
         }
         let r = cov as f64 / groups as f64;
-        assert!((r - p).abs() < rate_tol(p, groups), "{seeds} seeds: coverage {r} against {p}");
+        assert!(
+            (r - p).abs() < rate_tol(p, groups),
+            "{seeds} seeds: coverage {r} against {p}"
+        );
         assert!(mean_err.abs() < 0.003, "bias {mean_err}");
     }
 }
@@ -188,5 +196,8 @@ fn box_counting_of_random_cantor_dust_covers_its_dimension() {
         est.push(fit::box_dimension(&counts, 1.0, 64.0));
     }
     let e = fit::mean_se(&est);
-    assert!((e.value - truth).abs() < 4.0 * e.se.max(1e-3), "{e:?} against {truth}");
+    assert!(
+        (e.value - truth).abs() < 4.0 * e.se.max(1e-3),
+        "{e:?} against {truth}"
+    );
 }

@@ -67,8 +67,21 @@ fn tree(dir: &Path) -> BTreeMap<PathBuf, String> {
     out
 }
 
-fn sweep(text: &str, out: &Path, jobs: usize, shard: Shard) -> crumble::reproduce::sweep::SweepReport {
-    run_sweep(&SweepFile::from_ron(text).unwrap(), text, out, jobs, shard, true).unwrap()
+fn sweep(
+    text: &str,
+    out: &Path,
+    jobs: usize,
+    shard: Shard,
+) -> crumble::reproduce::sweep::SweepReport {
+    run_sweep(
+        &SweepFile::from_ron(text).unwrap(),
+        text,
+        out,
+        jobs,
+        shard,
+        true,
+    )
+    .unwrap()
 }
 
 #[test]
@@ -78,9 +91,12 @@ fn finished_runs_are_skipped_and_an_interrupted_sweep_restarted_gives_the_same_f
     assert_eq!((r.ran.len(), r.skipped.len()), (6, 0));
     sweep(LAT, a.path(), 1, Shard::ALL);
     let reference = tree(a.path());
-    assert!(reference.keys().any(|k| k.ends_with("offlattice/mesh_20/seed_2/summary.json")));
+    assert!(reference
+        .keys()
+        .any(|k| k.ends_with("offlattice/mesh_20/seed_2/summary.json")));
     // Rerunning skips everything and changes nothing (not even the timings).
-    let before: Vec<u8> = std::fs::read(a.path().join("offlattice/mesh_5/seed_1/generations.csv")).unwrap();
+    let before: Vec<u8> =
+        std::fs::read(a.path().join("offlattice/mesh_5/seed_1/generations.csv")).unwrap();
     let r = sweep(OFF, a.path(), 2, Shard::ALL);
     assert_eq!((r.ran.len(), r.skipped.len()), (0, 6));
     assert_eq!(
@@ -120,7 +136,10 @@ fn an_unfinished_run_holding_a_foreign_file_is_not_deleted() {
     let s = SweepFile::from_ron(LAT).unwrap();
     let e = run_sweep(&s, LAT, a.path(), 1, Shard::ALL, true).unwrap_err();
     assert!(e.contains("notes.txt"), "{e}");
-    assert_eq!(std::fs::read_to_string(d.join("notes.txt")).unwrap(), "mine");
+    assert_eq!(
+        std::fs::read_to_string(d.join("notes.txt")).unwrap(),
+        "mine"
+    );
 }
 
 #[test]
@@ -145,7 +164,11 @@ fn shards_together_run_every_run_exactly_once_and_jobs_do_not_change_the_files()
     expect.sort();
     assert_eq!(ran, expect);
     assert_eq!(tree(sharded.path()), tree(all.path()));
-    assert!("3/3".parse::<Shard>().is_err() && "1/0".parse::<Shard>().is_err() && "x".parse::<Shard>().is_err());
+    assert!(
+        "3/3".parse::<Shard>().is_err()
+            && "1/0".parse::<Shard>().is_err()
+            && "x".parse::<Shard>().is_err()
+    );
 }
 
 #[test]
@@ -181,10 +204,16 @@ fn analysis_of_a_tiny_sweep_writes_the_report_tables_and_every_plot() {
         "scaling_relation",
         "solid_fraction_exponent",
     ] {
-        assert!(json["offlattice"]["quantities"].get(k).is_some(), "offlattice {k}");
+        assert!(
+            json["offlattice"]["quantities"].get(k).is_some(),
+            "offlattice {k}"
+        );
     }
     for k in ["nu_exponent", "boxcount_d_f", "z"] {
-        assert!(json["lattice"]["quantities"].get(k).is_some(), "lattice {k}");
+        assert!(
+            json["lattice"]["quantities"].get(k).is_some(),
+            "lattice {k}"
+        );
     }
     for stem in [
         "fig2_height",
@@ -200,14 +229,23 @@ fn analysis_of_a_tiny_sweep_writes_the_report_tables_and_every_plot() {
     ] {
         for ext in ["svg", "png", "csv"] {
             let p = out.join("plots").join(format!("{stem}.{ext}"));
-            assert!(std::fs::metadata(&p).unwrap().len() > 100, "{}", p.display());
+            assert!(
+                std::fs::metadata(&p).unwrap().len() > 100,
+                "{}",
+                p.display()
+            );
         }
     }
     let png = std::fs::read(out.join("plots/fig2_height.png")).unwrap();
     assert_eq!(&png[1..4], b"PNG");
     let md = std::fs::read_to_string(&report).unwrap();
-    assert!(md.contains("](../results/plots/fig2_height.png)"), "links into the output folder");
-    assert!(std::fs::read_to_string(out.join("REPORT.md")).unwrap().contains("](plots/fig2_height.png)"));
+    assert!(
+        md.contains("](../results/plots/fig2_height.png)"),
+        "links into the output folder"
+    );
+    assert!(std::fs::read_to_string(out.join("REPORT.md"))
+        .unwrap()
+        .contains("](plots/fig2_height.png)"));
 }
 
 #[test]
@@ -228,6 +266,13 @@ fn report_run_summarises_a_run_directory() {
     }
     // The last generation's row is there: generations.csv's last line, first cell.
     let gens = std::fs::read_to_string(dir.join("generations.csv")).unwrap();
-    let last = gens.lines().last().unwrap().split(',').next().unwrap().to_string();
+    let last = gens
+        .lines()
+        .last()
+        .unwrap()
+        .split(',')
+        .next()
+        .unwrap()
+        .to_string();
     assert!(md.contains(&format!("\n| {last} | 4096 |")));
 }

@@ -86,8 +86,20 @@ pub fn read_run(dir: &Path) -> Result<Run, String> {
         .map_err(|e| format!("{}: {e}", dir.join("scene.ron").display()))?;
     let scene = Scene::from_ron(&text).map_err(|e| format!("{}: {e}", dir.display()))?;
     let (mesh, seed, generations, width, size) = match &scene {
-        Scene::OffLattice(s) => (s.mesh, s.seed, s.generations, s.width, s.discs.unwrap_or(0) as f64),
-        Scene::Lattice(s) => (s.mesh as f64, s.seed, s.generations, s.width as f64, s.particles as f64),
+        Scene::OffLattice(s) => (
+            s.mesh,
+            s.seed,
+            s.generations,
+            s.width,
+            s.discs.unwrap_or(0) as f64,
+        ),
+        Scene::Lattice(s) => (
+            s.mesh as f64,
+            s.seed,
+            s.generations,
+            s.width as f64,
+            s.particles as f64,
+        ),
     };
     let (header, rows) = read_csv(&dir.join("generations.csv"))?;
     let mut columns = BTreeMap::new();
@@ -134,7 +146,13 @@ pub fn read_model(model_dir: &Path) -> Result<Vec<Run>, String> {
     }
     for m in std::fs::read_dir(model_dir).map_err(|e| e.to_string())? {
         let m = m.map_err(|e| e.to_string())?.path();
-        if !m.is_dir() || !m.file_name().unwrap().to_string_lossy().starts_with("mesh_") {
+        if !m.is_dir()
+            || !m
+                .file_name()
+                .unwrap()
+                .to_string_lossy()
+                .starts_with("mesh_")
+        {
             continue;
         }
         for s in std::fs::read_dir(&m).map_err(|e| e.to_string())? {
@@ -345,9 +363,8 @@ fn exponent_quantity(
     paper: (f64, f64, &'static str),
 ) -> (Quantity, Estimate) {
     let (e, p) = fit::power_law_over_seeds(meshes, per_seed);
-    let alt = upper(meshes, per_seed).map(|(m, y)| {
-        (fit::power_law_over_seeds(&m, &y).0, mesh_range(&m))
-    });
+    let alt =
+        upper(meshes, per_seed).map(|(m, y)| (fit::power_law_over_seeds(&m, &y).0, mesh_range(&m)));
     (
         Quantity {
             key,
@@ -439,11 +456,17 @@ pub fn offlattice(runs: &[Run], out: &Path) -> Result<ModelAnalysis, String> {
         m.insert("steady_start", st as f64);
         m.insert("generations", r.generations as f64);
         m.insert("h_steady", steady_mean(&h, st));
-        m.insert("solid_fraction", steady_mean(&col("solid_fraction_bulk"), st));
+        m.insert(
+            "solid_fraction",
+            steady_mean(&col("solid_fraction_bulk"), st),
+        );
         let pm = steady_mean(&ratio(&discs, &portions), st);
         m.insert("portion_mass", pm);
         m.insert("fragment_mass", steady_mean(&ratio(&discs, &frags), st));
-        m.insert("fragments_per_portion", steady_mean(&ratio(&frags, &portions), st));
+        m.insert(
+            "fragments_per_portion",
+            steady_mean(&ratio(&frags, &portions), st),
+        );
         m.insert("seconds", r.seconds);
         let d = fit::log_binned(&steady_histogram(r, st));
         m.insert("tau", fit::dust_tau(&d, 1.0, pm / 10.0));
@@ -468,7 +491,10 @@ pub fn offlattice(runs: &[Run], out: &Path) -> Result<ModelAnalysis, String> {
     }
     let lmax = *meshes.last().unwrap();
     // τ of each seed from the largest mesh; m_c of every run with its seed's τ.
-    let taus: BTreeMap<u64, f64> = seeds.iter().map(|&s| (s, get(&per, lmax, s, "tau"))).collect();
+    let taus: BTreeMap<u64, f64> = seeds
+        .iter()
+        .map(|&s| (s, get(&per, lmax, s, "tau")))
+        .collect();
     let tau_of = |s: u64| taus.get(&s).copied().unwrap_or(f64::NAN);
     for &l in &meshes {
         for &s in &seeds {
@@ -558,7 +584,12 @@ pub fn offlattice(runs: &[Run], out: &Path) -> Result<ModelAnalysis, String> {
         alt: (meshes.len() > 1).then(|| {
             let l2 = meshes[meshes.len() - 2];
             (
-                fit::mean_se(&seeds.iter().map(|&s| get(&per, l2, s, "tau")).collect::<Vec<_>>()),
+                fit::mean_se(
+                    &seeds
+                        .iter()
+                        .map(|&s| get(&per, l2, s, "tau"))
+                        .collect::<Vec<_>>(),
+                ),
                 format!("l = {}", n(l2)),
             )
         }),
@@ -605,7 +636,10 @@ pub fn offlattice(runs: &[Run], out: &Path) -> Result<ModelAnalysis, String> {
                     fit::power_law(&m, ys).map_or(f64::NAN, |p| p.exponent * (2.0 - tau_of(s)))
                 })
                 .collect();
-            (fit::mean_se(&v), format!("m_c exponent over {}", mesh_range(&m)))
+            (
+                fit::mean_se(&v),
+                format!("m_c exponent over {}", mesh_range(&m)),
+            )
         }),
     };
     let (sfe, _) = exponent_quantity(
@@ -678,7 +712,12 @@ pub fn offlattice(runs: &[Run], out: &Path) -> Result<ModelAnalysis, String> {
     for &l in &meshes {
         let mut s = n(l);
         for k in RUN_KEYS {
-            let e = fit::mean_se(&seeds.iter().map(|&sd| get(&per, l, sd, k)).collect::<Vec<_>>());
+            let e = fit::mean_se(
+                &seeds
+                    .iter()
+                    .map(|&sd| get(&per, l, sd, k))
+                    .collect::<Vec<_>>(),
+            );
             write!(s, ",{},{}", n(e.value), n(e.se)).unwrap();
         }
         mrows.push(s);
@@ -716,7 +755,10 @@ pub fn offlattice(runs: &[Run], out: &Path) -> Result<ModelAnalysis, String> {
                         format!("fit α = {:.3} ± {:.3}", alpha.value.value, alpha.value.se),
                         power_line(alpha_pref.value, alpha.value.value, l0, l1),
                     ),
-                    Series::paper("paper: α = 0.327 (slope only)", anchored(&hp, 0.327, l0, l1)),
+                    Series::paper(
+                        "paper: α = 0.327 (slope only)",
+                        anchored(&hp, 0.327, l0, l1),
+                    ),
                 ],
             },
             Panel {
@@ -764,11 +806,17 @@ pub fn offlattice(runs: &[Run], out: &Path) -> Result<ModelAnalysis, String> {
                 log_y: true,
                 series: vec![
                     Series::points(
-                        format!("crumble, slope {:.3} ± {:.3}", pme.value.value, pme.value.se),
+                        format!(
+                            "crumble, slope {:.3} ± {:.3}",
+                            pme.value.value, pme.value.se
+                        ),
                         pp.clone(),
                         pe,
                     ),
-                    Series::paper("paper: d_f = 1.67 (slope only)", anchored(&pp, 1.67, l0, l1)),
+                    Series::paper(
+                        "paper: d_f = 1.67 (slope only)",
+                        anchored(&pp, 1.67, l0, l1),
+                    ),
                 ],
             },
         ],
@@ -843,10 +891,7 @@ pub fn offlattice(runs: &[Run], out: &Path) -> Result<ModelAnalysis, String> {
             series: vec![
                 Series::points("crumble", cp, ce),
                 Series::line(
-                    format!(
-                        "fit {:.3} l^{:.3}",
-                        mcp.value, mce.value.value
-                    ),
+                    format!("fit {:.3} l^{:.3}", mcp.value, mce.value.value),
                     power_line(mcp.value, mce.value.value, l0, l1),
                 ),
                 Series::paper("paper: 0.304 l^1.695", power_line(0.304, 1.695, l0, l1)),
@@ -864,11 +909,17 @@ pub fn offlattice(runs: &[Run], out: &Path) -> Result<ModelAnalysis, String> {
             log_y: true,
             series: vec![
                 Series::points(
-                    format!("crumble, slope {:.3} ± {:.3}", sfe.value.value, sfe.value.se),
+                    format!(
+                        "crumble, slope {:.3} ± {:.3}",
+                        sfe.value.value, sfe.value.se
+                    ),
                     sp.clone(),
                     se,
                 ),
-                Series::paper("paper (implied): slope d_f − 2 = −0.33", anchored(&sp, -0.33, l0, l1)),
+                Series::paper(
+                    "paper (implied): slope d_f − 2 = −0.33",
+                    anchored(&sp, -0.33, l0, l1),
+                ),
             ],
         }],
     )?;
@@ -886,7 +937,11 @@ pub fn offlattice(runs: &[Run], out: &Path) -> Result<ModelAnalysis, String> {
     let widths = uniq_sorted(runs.iter().map(|r| r.width));
     let system = format!(
         "N = {} discs, W = {}, {}, {} seeds",
-        disc_counts.iter().map(|x| n(*x)).collect::<Vec<_>>().join("/"),
+        disc_counts
+            .iter()
+            .map(|x| n(*x))
+            .collect::<Vec<_>>()
+            .join("/"),
         widths.iter().map(|x| n(*x)).collect::<Vec<_>>().join("/"),
         mesh_range(&meshes),
         seeds.len()
@@ -917,7 +972,11 @@ fn relaxation_plot(
     let mut series = Vec::new();
     for &l in meshes {
         let rs: Vec<&Run> = runs.iter().filter(|r| r.mesh == l).collect();
-        let g = rs.iter().map(|r| r.columns[column].len()).min().unwrap_or(0);
+        let g = rs
+            .iter()
+            .map(|r| r.columns[column].len())
+            .min()
+            .unwrap_or(0);
         let p: Vec<(f64, f64)> = (0..g)
             .map(|k| {
                 (
@@ -1013,20 +1072,31 @@ pub fn lattice(runs: &[Run], out: &Path) -> Result<ModelAnalysis, String> {
         m.insert(
             "h_steady",
             steady_mean(
-                &r.columns.get("height_mean_surface").cloned().unwrap_or_default(),
+                &r.columns
+                    .get("height_mean_surface")
+                    .cloned()
+                    .unwrap_or_default(),
                 rel.steady_start,
             ),
         );
-        let d = r.boxcount.as_ref().map_or(f64::NAN, |c| {
-            fit::box_dimension(c, 2.0, r.mesh / 2.0)
-        });
+        let d = r
+            .boxcount
+            .as_ref()
+            .map_or(f64::NAN, |c| fit::box_dimension(c, 2.0, r.mesh / 2.0));
         m.insert("boxcount_d_f", d);
         m.insert("seconds", r.seconds);
         if let Some(c) = &r.boxcount {
             let slopes = fit::local_slopes(c);
             for (i, &(e, b)) in c.iter().enumerate() {
                 let s = slopes.get(i).map_or(f64::NAN, |x| x.1);
-                bc_rows.push(format!("{},{},{},{},{}", n(r.mesh), r.seed, n(e), n(b), n(s)));
+                bc_rows.push(format!(
+                    "{},{},{},{},{}",
+                    n(r.mesh),
+                    r.seed,
+                    n(e),
+                    n(b),
+                    n(s)
+                ));
             }
         }
         per.insert(key(r.mesh, r.seed), m);
@@ -1127,7 +1197,10 @@ pub fn lattice(runs: &[Run], out: &Path) -> Result<ModelAnalysis, String> {
                     format!("fit slope {:.3} ± {:.3}", nu_e.value.value, nu_e.value.se),
                     power_line(nu_p.value, nu_e.value.value, l0, l1),
                 ),
-                Series::paper("paper: slope −0.387 (slope only)", anchored(&np_, -0.387, l0, l1)),
+                Series::paper(
+                    "paper: slope −0.387 (slope only)",
+                    anchored(&np_, -0.387, l0, l1),
+                ),
             ],
         }],
     )?;
@@ -1136,15 +1209,25 @@ pub fn lattice(runs: &[Run], out: &Path) -> Result<ModelAnalysis, String> {
     let mut slope_series = Vec::new();
     let mut eps_max: f64 = 2.0;
     for &l in &meshes {
-        let rs: Vec<&Run> = runs.iter().filter(|r| r.mesh == l && r.boxcount.is_some()).collect();
+        let rs: Vec<&Run> = runs
+            .iter()
+            .filter(|r| r.mesh == l && r.boxcount.is_some())
+            .collect();
         if rs.is_empty() {
             continue;
         }
-        let k = rs.iter().map(|r| r.boxcount.as_ref().unwrap().len()).min().unwrap();
+        let k = rs
+            .iter()
+            .map(|r| r.boxcount.as_ref().unwrap().len())
+            .min()
+            .unwrap();
         let mean: Vec<(f64, f64)> = (0..k)
             .map(|i| {
                 let e = rs[0].boxcount.as_ref().unwrap()[i].0;
-                let b = rs.iter().map(|r| r.boxcount.as_ref().unwrap()[i].1).sum::<f64>()
+                let b = rs
+                    .iter()
+                    .map(|r| r.boxcount.as_ref().unwrap()[i].1)
+                    .sum::<f64>()
                     / rs.len() as f64;
                 (e, b)
             })
@@ -1325,12 +1408,30 @@ pub fn analyse_into(
     if !lat_runs.is_empty() {
         models.push(lattice(&lat_runs, out)?);
     }
+    // What made the runs, if `crumble reproduce` did.
+    let mut prov = prov.clone();
+    if prov.sweep_seconds.is_none() {
+        if let Ok(t) = std::fs::read_to_string(dir.join("reproduce.json")) {
+            if let Ok(v) = serde_json::from_str::<serde_json::Value>(&t) {
+                prov.sweep_seconds = v["sweep_seconds"].as_f64();
+                prov.jobs = v["jobs"].as_u64().map(|j| j as usize);
+                if let Some(c) = v["command"].as_str() {
+                    prov.command = format!("{c}`, then `{}", prov.command);
+                }
+            }
+        }
+    }
+    let prov = &prov;
     let mut json = serde_json::Map::new();
-    json.insert("command".into(), serde_json::json!(prov.command));
     json.insert("definitions".into(), serde_json::json!(DEFINITIONS));
     for m in &models {
         json.insert(m.model.into(), m.json.clone());
     }
+    json.insert("command".into(), serde_json::json!(prov.command));
+    json.insert(
+        "sweep_seconds".into(),
+        serde_json::json!(prov.sweep_seconds),
+    );
     let text = serde_json::to_string_pretty(&serde_json::Value::Object(json)).unwrap() + "\n";
     crate::output::write_atomic(&out.join("analysis.json"), text.as_bytes())
         .map_err(|e| e.to_string())?;
@@ -1343,7 +1444,10 @@ pub fn analyse_into(
     crate::output::write_atomic(&out.join("REPORT.md"), report("").as_bytes())
         .map_err(|e| e.to_string())?;
     if let Some(p) = extra_report {
-        let base = p.parent().filter(|b| !b.as_os_str().is_empty()).unwrap_or(Path::new("."));
+        let base = p
+            .parent()
+            .filter(|b| !b.as_os_str().is_empty())
+            .unwrap_or(Path::new("."));
         let link = relative(base, out);
         crate::output::write_atomic(p, report(&link).as_bytes()).map_err(|e| e.to_string())?;
     }
@@ -1394,7 +1498,11 @@ fn report_md(
         "Written by `crumble analyse` from the runs of {} (made by `{}`). Paper: Wolf et al., \
 Powders and Grains 2009. Timings are of the project's 2-core machine, which other jobs \
 shared (loaded): they are not benchmarks.\n",
-        if sweeps.is_empty() { "the sweep".into() } else { sweeps.join(" and ") },
+        if sweeps.is_empty() {
+            "the sweep".into()
+        } else {
+            sweeps.join(" and ")
+        },
         prov.command
     )
     .unwrap();
@@ -1402,7 +1510,8 @@ shared (loaded): they are not benchmarks.\n",
         writeln!(
             md,
             "Sweeps: {s:.0} s wall time{} (including any runs skipped as already finished).\n",
-            prov.jobs.map_or(String::new(), |j| format!(", {j} runs at a time"))
+            prov.jobs
+                .map_or(String::new(), |j| format!(", {j} runs at a time"))
         )
         .unwrap();
     }
@@ -1431,7 +1540,11 @@ shared (loaded): they are not benchmarks.\n",
                 paper,
                 q.paper_note,
                 fmt_est(q.value.value, q.value.se),
-                if sig.is_finite() { format!("{sig:+.1}") } else { "n/a".into() },
+                if sig.is_finite() {
+                    format!("{sig:+.1}")
+                } else {
+                    "n/a".into()
+                },
                 q.fit_range,
                 alt,
                 m.system,
@@ -1443,7 +1556,11 @@ shared (loaded): they are not benchmarks.\n",
     writeln!(md, "\n## Definitions\n\n{DEFINITIONS}").unwrap();
     writeln!(md, "## Runs: relaxation times run\n").unwrap();
     writeln!(md, "Generations / n0 of each run (n0 fitted to that run), and the first steady-state generation.\n").unwrap();
-    writeln!(md, "| model | mesh | seed | generations | n0 | relaxation times run | steady from | wall s |").unwrap();
+    writeln!(
+        md,
+        "| model | mesh | seed | generations | n0 | relaxation times run | steady from | wall s |"
+    )
+    .unwrap();
     writeln!(md, "|---|---|---|---|---|---|---|---|").unwrap();
     for m in models {
         for &l in &m.meshes {
@@ -1472,20 +1589,33 @@ shared (loaded): they are not benchmarks.\n",
     writeln!(md, "Each plot is an SVG and a PNG; the CSV beside it holds every series drawn (`panel,series,x,y,y_se`). Tables of every run and mesh: `{link}tables/`. The paper's lines are dashed black; where the paper gives only an exponent, its line has the paper's slope through the geometric mean of crumble's points.\n").unwrap();
     let figs: &[(&str, &str)] = &[
         ("fig2_height", "Fig. 2: h_∞(l) and n0(l), off-lattice"),
-        ("height_relaxation", "h_n against n for every mesh, off-lattice"),
+        (
+            "height_relaxation",
+            "h_n against n for every mesh, off-lattice",
+        ),
         ("fig3_fragment_mass", "Fig. 3: M/N_f(l), and M/N_p(l)"),
         ("fig4_mass_distribution", "Fig. 4: f(m, l) and its collapse"),
         ("fig5_chunk_mass", "Fig. 5: m_c(l)"),
-        ("solid_fraction", "steady-state bulk solid fraction, off-lattice"),
+        (
+            "solid_fraction",
+            "steady-state bulk solid fraction, off-lattice",
+        ),
         ("fig7_density", "Fig. 7: ν(l), lattice"),
-        ("fig8_boxcount", "Fig. 8: box counting and local slopes, lattice"),
+        (
+            "fig8_boxcount",
+            "Fig. 8: box counting and local slopes, lattice",
+        ),
         ("lattice_relaxation_time", "n0(l), lattice"),
-        ("lattice_density_relaxation", "ν_n against n for every mesh, lattice"),
+        (
+            "lattice_density_relaxation",
+            "ν_n against n for every mesh, lattice",
+        ),
     ];
     let has_off = models.iter().any(|m| m.model == "offlattice");
     let has_lat = models.iter().any(|m| m.model == "lattice");
     for (stem, what) in figs {
-        let lat = stem.starts_with("fig7") || stem.starts_with("fig8") || stem.starts_with("lattice");
+        let lat =
+            stem.starts_with("fig7") || stem.starts_with("fig8") || stem.starts_with("lattice");
         if (lat && !has_lat) || (!lat && !has_off) {
             continue;
         }
@@ -1515,9 +1645,15 @@ shared (loaded): they are not benchmarks.\n",
         }
     }
     if !any {
-        writeln!(md, "No quantity differs by more than 2 combined standard errors.").unwrap();
+        writeln!(
+            md,
+            "No quantity differs by more than 2 combined standard errors."
+        )
+        .unwrap();
     }
-    writeln!(md, "\nPossible reasons, as hypotheses to test rather than findings: (1) system size — the \
+    writeln!(
+        md,
+        "\nPossible reasons, as hypotheses to test rather than findings: (1) system size — the \
 quick profile's containers are a few tens of meshes wide and the largest meshes have only a \
 few portions per row, so h_∞ and the chunk statistics at large l carry finite-size effects \
 the paper's 10^6-disc / 2^26-site systems do not; (2) the settling rule's open details \
@@ -1525,6 +1661,12 @@ the paper's 10^6-disc / 2^26-site systems do not; (2) the settling rule's open d
 fragments left in place: README, \"The settling rule\"), which change how loose the packing \
 gets; (3) the fit ranges and the definitions above (τ's dust range, m_c as the maximum of \
 m^τ f, box counting up to l/2), which the paper does not state; (4) few seeds: with 3 seeds \
-the ± is itself uncertain by about 50 %, and a 2–3 σ difference is not rare.").unwrap();
+the ± is itself uncertain by about 50 %, and a 2–3 σ difference is not rare; (5) the ± is \
+statistical only (the spread over seeds): where the \"other range\" column moves a value by \
+more than its ±, the choice of range (corrections to scaling at small l, finite width at \
+large l) dominates, and a difference of many σ from the paper may be within that systematic \
+spread."
+    )
+    .unwrap();
     md
 }

@@ -227,7 +227,9 @@ pub fn log_binned(hist: &[(u64, u64)]) -> MassDistribution {
     };
     for (k, c) in bins {
         // Integer masses in [2^(k/B), 2^((k+1)/B)).
-        let lo = (2f64.powf(k as f64 / BINS_PER_OCTAVE) - 1e-9).ceil().max(1.0);
+        let lo = (2f64.powf(k as f64 / BINS_PER_OCTAVE) - 1e-9)
+            .ceil()
+            .max(1.0);
         let hi = (2f64.powf((k + 1) as f64 / BINS_PER_OCTAVE) - 1e-9).ceil() - 1.0;
         let width = (hi - lo + 1.0).max(1.0);
         out.m.push((lo * hi.max(lo)).sqrt());
@@ -240,13 +242,12 @@ pub fn log_binned(hist: &[(u64, u64)]) -> MassDistribution {
 /// Dust exponent τ: minus the least-squares slope of log f against log m over the bins
 /// with m_lo ≤ m ≤ m_hi (at least 3 bins, else NaN).
 pub fn dust_tau(d: &MassDistribution, m_lo: f64, m_hi: f64) -> f64 {
-    let (x, y): (Vec<f64>, Vec<f64>) = d
-        .m
-        .iter()
-        .zip(&d.f)
-        .filter(|(m, f)| **m >= m_lo && **m <= m_hi && **f > 0.0)
-        .map(|(m, f)| (m.ln(), f.ln()))
-        .unzip();
+    let (x, y): (Vec<f64>, Vec<f64>) =
+        d.m.iter()
+            .zip(&d.f)
+            .filter(|(m, f)| **m >= m_lo && **m <= m_hi && **f > 0.0)
+            .map(|(m, f)| (m.ln(), f.ln()))
+            .unzip();
     if x.len() < 3 {
         return f64::NAN;
     }
@@ -257,13 +258,12 @@ pub fn dust_tau(d: &MassDistribution, m_lo: f64, m_hi: f64) -> f64 {
 /// refined by a parabola through the highest bin and its neighbours in (log m, log m^τ f).
 /// NaN when the maximum is at the first or last bin searched (no interior maximum).
 pub fn chunk_mass(d: &MassDistribution, tau: f64, m_min: f64) -> f64 {
-    let pts: Vec<(f64, f64)> = d
-        .m
-        .iter()
-        .zip(&d.f)
-        .filter(|(m, f)| **m >= m_min && **f > 0.0)
-        .map(|(m, f)| (m.ln(), f.ln() + tau * m.ln()))
-        .collect();
+    let pts: Vec<(f64, f64)> =
+        d.m.iter()
+            .zip(&d.f)
+            .filter(|(m, f)| **m >= m_min && **f > 0.0)
+            .map(|(m, f)| (m.ln(), f.ln() + tau * m.ln()))
+            .collect();
     if pts.len() < 3 || !tau.is_finite() {
         return f64::NAN;
     }

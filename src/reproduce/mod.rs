@@ -50,14 +50,24 @@ pub fn reproduce(
         sweep::run_sweep(&s, text, out, jobs, shard, quiet)?;
     }
     let sweep_seconds = t0.elapsed().as_secs_f64();
-    analyse::analyse(
-        out,
-        &analyse::Provenance {
-            command: format!("crumble reproduce {profile_name} --out {}", out.display()),
-            sweep_seconds: Some(sweep_seconds),
-            jobs: Some(jobs),
-        },
-    )?;
+    let prov = analyse::Provenance {
+        command: format!("crumble reproduce {profile_name} --out {}", out.display()),
+        sweep_seconds: Some(sweep_seconds),
+        jobs: Some(jobs),
+    };
+    // Kept beside the runs, so that a later `crumble analyse DIR` can say what made them.
+    let record = serde_json::json!({
+        "command": prov.command,
+        "sweep_seconds": sweep_seconds,
+        "jobs": jobs,
+        "shard": format!("{}/{}", shard.k, shard.m),
+    });
+    crate::output::write_atomic(
+        &out.join("reproduce.json"),
+        (serde_json::to_string_pretty(&record).unwrap() + "\n").as_bytes(),
+    )
+    .map_err(|e| e.to_string())?;
+    analyse::analyse(out, &prov)?;
     if !quiet {
         eprintln!(
             "reproduce {profile_name}: sweeps {sweep_seconds:.0} s, total {:.0} s; report {}",

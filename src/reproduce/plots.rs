@@ -3,8 +3,8 @@
 //! the PNGs is drawn with DejaVu Sans compiled into the binary (assets/fonts, Bitstream
 //! Vera licence), so no system font library is needed.
 
-use plotters::coord::types::RangedCoordf64;
 use plotters::coord::ranged1d::{Ranged, ValueFormatter};
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use std::path::Path;
 use std::sync::Once;
@@ -104,8 +104,17 @@ fn range(panel: &Panel, axis_x: bool, log: bool) -> (f64, f64) {
     let mut hi = f64::NEG_INFINITY;
     for s in &panel.series {
         for (i, p) in s.points.iter().enumerate() {
-            let e = s.errors.get(i).copied().filter(|e| e.is_finite()).unwrap_or(0.0);
-            let (a, b) = if axis_x { (p.0, p.0) } else { (p.1 - e, p.1 + e) };
+            let e = s
+                .errors
+                .get(i)
+                .copied()
+                .filter(|e| e.is_finite())
+                .unwrap_or(0.0);
+            let (a, b) = if axis_x {
+                (p.0, p.0)
+            } else {
+                (p.1 - e, p.1 + e)
+            };
             for v in [a, b, if axis_x { p.0 } else { p.1 }] {
                 if v.is_finite() && (!log || v > 0.0) {
                     lo = lo.min(v);
@@ -120,7 +129,9 @@ fn range(panel: &Panel, axis_x: bool, log: bool) -> (f64, f64) {
     if log {
         let (l, h) = (lo.log10(), hi.log10());
         // At least a factor 4, so that a base-2 axis shows two labels.
-        let pad = ((h - l) * 0.05).max(0.5 * (4f64.log10() - (h - l))).max(0.03);
+        let pad = ((h - l) * 0.05)
+            .max(0.5 * (4f64.log10() - (h - l)))
+            .max(0.03);
         (10f64.powf(l - pad), 10f64.powf(h + pad))
     } else {
         let pad = ((hi - lo) * 0.05).max(1e-9 * hi.abs().max(1.0));
@@ -299,7 +310,10 @@ pub fn figure(stem: &Path, panels: &[Panel]) -> Result<(), String> {
         .map_err(|e| format!("{}: {e}", stem.display()))?;
     let size = (PANEL.0 * panels.len() as u32, PANEL.1);
     let mut svg = String::new();
-    draw_all(SVGBackend::with_string(&mut svg, size).into_drawing_area(), panels)?;
+    draw_all(
+        SVGBackend::with_string(&mut svg, size).into_drawing_area(),
+        panels,
+    )?;
     let io = |e: std::io::Error| format!("{}: {e}", stem.display());
     crate::output::write_atomic(&stem.with_extension("svg"), svg.as_bytes()).map_err(io)?;
     let mut rgb = vec![0u8; size.0 as usize * size.1 as usize * 3];

@@ -45,8 +45,17 @@ pub fn report_run(dir: &Path, command: &str) -> Result<String, String> {
     )
     .unwrap();
     writeln!(md, "Written whole by `crumble report-run` from the run directory. Timings are of the machine that made the run (see the run's `summary.json`); on the project's shared 2-core machine other jobs may have been running.\n").unwrap();
-    writeln!(md, "## Scene (`scene.ron`)\n\n```ron\n{}\n```\n", scene.trim_end()).unwrap();
-    writeln!(md, "## Summary (`summary.json`)\n\n| figure | value |\n|---|---|").unwrap();
+    writeln!(
+        md,
+        "## Scene (`scene.ron`)\n\n```ron\n{}\n```\n",
+        scene.trim_end()
+    )
+    .unwrap();
+    writeln!(
+        md,
+        "## Summary (`summary.json`)\n\n| figure | value |\n|---|---|"
+    )
+    .unwrap();
     let mut rows = Vec::new();
     flatten("", &summary, &mut rows);
     for (k, v) in rows {
@@ -54,7 +63,11 @@ pub fn report_run(dir: &Path, command: &str) -> Result<String, String> {
     }
     let g = run.generations as usize;
     let step = g.div_ceil(10).max(1);
-    writeln!(md, "\n## Generations (every {step}th, and the last; `generations.csv`)\n").unwrap();
+    writeln!(
+        md,
+        "\n## Generations (every {step}th, and the last; `generations.csv`)\n"
+    )
+    .unwrap();
     let cols: Vec<&String> = run.columns.keys().collect();
     // Columns in the file's order.
     let header = std::fs::read_to_string(dir.join("generations.csv"))
@@ -63,7 +76,10 @@ pub fn report_run(dir: &Path, command: &str) -> Result<String, String> {
         .next()
         .unwrap_or_default()
         .to_string();
-    let order: Vec<&str> = header.split(',').filter(|c| cols.iter().any(|k| k == c)).collect();
+    let order: Vec<&str> = header
+        .split(',')
+        .filter(|c| cols.iter().any(|k| k == c))
+        .collect();
     writeln!(md, "| {} |", order.join(" | ")).unwrap();
     writeln!(md, "|{}", "---|".repeat(order.len())).unwrap();
     let n_rows = run.columns.get("generation").map_or(0, |c| c.len());
@@ -89,7 +105,9 @@ pub fn report_run(dir: &Path, command: &str) -> Result<String, String> {
         .unwrap();
         let slopes = fit::local_slopes(c);
         for (i, (e, b)) in c.iter().enumerate() {
-            let s = slopes.get(i).map_or(String::new(), |s| format!("{:.3}", s.1));
+            let s = slopes
+                .get(i)
+                .map_or(String::new(), |s| format!("{:.3}", s.1));
             writeln!(md, "| {e} | {b} | {s} |").unwrap();
         }
         writeln!(

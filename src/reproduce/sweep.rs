@@ -214,8 +214,7 @@ impl SweepFile {
             if !(l.is_finite() && l > 0.0) {
                 return Err(SweepError::field(&f, l, "a finite number > 0"));
             }
-            if matches!(self.base, Scene::Lattice(_)) && (l.fract() != 0.0 || l > u32::MAX as f64)
-            {
+            if matches!(self.base, Scene::Lattice(_)) && (l.fract() != 0.0 || l > u32::MAX as f64) {
                 return Err(SweepError::field(
                     &f,
                     l,
@@ -229,7 +228,11 @@ impl SweepFile {
         let seeds = self.seeds();
         match &self.seeds {
             Seeds::Count(n) if *n == 0 => {
-                return Err(SweepError::field("seeds", "Count(0)", "Count(n) with n >= 1"))
+                return Err(SweepError::field(
+                    "seeds",
+                    "Count(0)",
+                    "Count(n) with n >= 1",
+                ))
             }
             Seeds::List(v) if v.is_empty() => {
                 return Err(SweepError::field("seeds", "List([])", "at least one seed"))
@@ -422,7 +425,9 @@ fn is_run_file(name: &str) -> bool {
         name.strip_prefix(prefix)
             .and_then(|rest| rest.split_once('.'))
             .is_some_and(|(digits, ext)| {
-                digits.len() == 4 && digits.bytes().all(|b| b.is_ascii_digit()) && exts.contains(&ext)
+                digits.len() == 4
+                    && digits.bytes().all(|b| b.is_ascii_digit())
+                    && exts.contains(&ext)
             })
     })
 }
@@ -438,7 +443,8 @@ fn clear_run_dir(dir: &Path) -> Result<(), String> {
         let e = e.map_err(|e| format!("{}: {e}", dir.display()))?;
         let name = e.file_name().to_string_lossy().into_owned();
         if is_run_file(&name) && e.file_type().is_ok_and(|t| t.is_file()) {
-            std::fs::remove_file(e.path()).map_err(|err| format!("{}: {err}", e.path().display()))?;
+            std::fs::remove_file(e.path())
+                .map_err(|err| format!("{}: {err}", e.path().display()))?;
         } else {
             foreign.push(name);
         }
