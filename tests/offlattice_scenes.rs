@@ -80,6 +80,14 @@ fn shipped_scenes_load_and_their_packing_files_read() {
         "{files:?}"
     );
     for p in files {
+        // scenes/reproduce_*.ron are sweep files of `crumble reproduce` (issue 6), not scenes.
+        if p.file_name()
+            .is_some_and(|n| n.to_string_lossy().starts_with("reproduce_"))
+        {
+            crumble::reproduce::sweep::SweepFile::load(&p)
+                .unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+            continue;
+        }
         if let Err(e) = pre_run_checks(&p) {
             panic!("{}: {e}", p.display());
         }

@@ -169,7 +169,7 @@ fn box_counting_gives_the_dimension_of_a_sierpinski_triangle() {
 fn box_counting_of_random_cantor_dust_covers_its_dimension() {
     // Fractal percolation: each occupied 2^k box keeps each of its 4 sub-boxes with
     // probability p; E N(2^k) = (4p)^(K − k), dimension log2(4 p).
-    let (levels, p) = (9u32, 0.8);
+    let (levels, p) = (9u32, 0.8f64);
     let side = 1u32 << levels;
     let truth = (4.0 * p).log2();
     let mut rng = Rng::new(64, 0);

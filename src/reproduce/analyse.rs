@@ -1555,7 +1555,7 @@ shared (loaded): they are not benchmarks.\n",
     }
     writeln!(md, "\n## Definitions\n\n{DEFINITIONS}").unwrap();
     writeln!(md, "## Runs: relaxation times run\n").unwrap();
-    writeln!(md, "Generations / n0 of each run (n0 fitted to that run), and the first steady-state generation.\n").unwrap();
+    writeln!(md, "Generations / n0 of each run (n0 fitted to that run), and the first steady-state generation. \"not resolved\": the fitted n0 is below 0.5 (the transient is over by generation 1) or longer than the run.\n").unwrap();
     writeln!(
         md,
         "| model | mesh | seed | generations | n0 | relaxation times run | steady from | wall s |"
@@ -1571,13 +1571,21 @@ shared (loaded): they are not benchmarks.\n",
                 }
                 writeln!(
                     md,
-                    "| {} | {} | {} | {} | {:.2} | {:.1} | {} | {:.1} |",
+                    "| {} | {} | {} | {} | {} | {} | {} | {:.1} |",
                     m.model,
                     n(l),
                     s,
                     g("generations"),
-                    g("n0"),
-                    g("relaxation_times"),
+                    if g("n0").is_finite() {
+                        format!("{:.2}", g("n0"))
+                    } else {
+                        "not resolved".into()
+                    },
+                    if g("relaxation_times").is_finite() {
+                        format!("{:.1}", g("relaxation_times"))
+                    } else {
+                        "–".into()
+                    },
                     g("steady_start"),
                     g("seconds")
                 )
