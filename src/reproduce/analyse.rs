@@ -12,8 +12,8 @@
 //! - **Relaxation**: h_n = h_∞ − A exp(−n / n0) fitted by least squares to generations
 //!   n ≥ 1 of each run (generation 0, the dense initial packing, is not on the
 //!   exponential). Lattice: the same form for `density_bulk` ν_n (A < 0).
-//! - **Steady state** of a run: generations n ≥ 3 n0 (where exp(−n/n0) < 5 %), or the
-//!   second half of the run when that window is shorter; every steady-state average is
+//! - **Steady state** of a run: generations n ≥ max(3 n0, G/2 + 1) (exp(−n/n0) < 5 %, and
+//!   the second half of a run of G generations); every steady-state average is
 //!   the mean over those generations.
 //! - M/N_p = discs / `portions`, M/N_f = discs / `fragments`, N_f/N_p, per generation,
 //!   then averaged over the steady state.
@@ -193,11 +193,11 @@ pub fn relax(values: &[f64]) -> Relaxed {
         }
         f
     });
+    // The later of 3 n0 and the run's midpoint: a single exponential can miss a slow tail
+    // (the lattice's ν_n drops fast, then creeps), which the second half leaves out.
     let half = g / 2 + 1;
     let start = match fit {
-        Some(f) if f.n0.is_finite() => ((3.0 * f.n0).ceil().max(1.0) as usize).min(half),
-        // Relaxed before the first sample: the whole run after generation 0 is steady.
-        Some(f) if f.n0.is_nan() && g > 0 && fast(values) => 1,
+        Some(f) if f.n0.is_finite() => ((3.0 * f.n0).ceil() as usize).max(half),
         _ => half,
     };
     Relaxed {
@@ -205,13 +205,6 @@ pub fn relax(values: &[f64]) -> Relaxed {
         relaxation_times: fit.map_or(f64::NAN, |f| g as f64 / f.n0),
         fit,
     }
-}
-
-/// Did the fit put n0 below the resolution (rather than beyond the run)? Re-fit to tell.
-fn fast(values: &[f64]) -> bool {
-    let g = values.len().saturating_sub(1);
-    let n: Vec<f64> = (1..=g).map(|k| k as f64).collect();
-    fit::relaxation(&n, &values[1..]).is_some_and(|f| f.n0 < N0_RESOLVED_MIN)
 }
 
 fn steady_mean(v: &[f64], start: usize) -> f64 {
@@ -1363,11 +1356,12 @@ the same way as a check (`alpha_2com`).
 each run (generation 0, the dense initial packing, is not on the exponential); n0 by a \
 scan and golden-section search, (h_∞, A) linear at each n0. Lattice: the same form for the \
 bulk density ν_n.
-- **Steady state** of a run: generations n ≥ 3 n0, or the second half of the run if that \
-window is shorter. Steady-state values are means over it. A fitted n0 below 0.5 (the \
-transient is over before generation 1) or longer than the run is not a measurement: it is \
-shown as NaN, left out of the z fit, and the steady state is then generations ≥ 1 (fast) \
-or the second half (slow).
+- **Steady state** of a run of G generations: n ≥ max(3 n0, G/2 + 1), after three \
+relaxation times and in the second half of the run (a single exponential can miss a slow \
+tail: the lattice's ν_n drops with n0 ≈ 10 at every l, then creeps for ~l generations). \
+Steady-state values are means over it. A fitted n0 below 0.5 (the transient is over \
+before generation 1) or longer than the run is not a measurement: it is shown as \"not \
+resolved\", left out of the z fit, and the steady state is then the second half.
 - M/N_p = discs / `portions`, M/N_f = discs / `fragments`, N_f/N_p = `fragments` / \
 `portions`, per generation, then averaged over the steady state; the bulk solid fraction \
 is `solid_fraction_bulk` (slab 0.25 h ≤ y ≤ 0.75 h).
