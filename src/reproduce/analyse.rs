@@ -9,9 +9,11 @@
 //!   one radius wide of the highest disc point): it is the filling height that sets the
 //!   number of portions of the next cut, N_p ≈ h W / l², the quantity the paper's argument
 //!   for d_f = 2 − α uses. `height_2com` is fitted the same way as a check (`alpha_2com`).
-//! - **Relaxation**: h_n = h_∞ − A exp(−n / n0) fitted by least squares to generations
-//!   n ≥ 1 of each run (generation 0, the dense initial packing, is not on the
-//!   exponential). Lattice: the same form for `density_bulk` ν_n (A < 0).
+//! - **Relaxation**: h_n = h_∞ − A exp(−(n − n_s) / n0) fitted by least squares to
+//!   generations n ≥ n_s of each run, n_s the generation of 1..G/4 farthest from the
+//!   second-half mean (generation 0, the dense initial packing, is never on the
+//!   exponential; n_s = 1 for a monotone approach). Lattice: the same form for
+//!   `density_bulk` ν_n.
 //! - **Steady state** of a run: generations n ≥ max(3 n0, G/2 + 1) (exp(−n/n0) < 5 %, and
 //!   the second half of a run of G generations); every steady-state average is
 //!   the mean over those generations.
@@ -170,7 +172,9 @@ pub fn read_model(model_dir: &Path) -> Result<Vec<Run>, String> {
 /// The relaxation fit of one column of a run and its steady-state window.
 #[derive(Clone, Debug)]
 pub struct Relaxed {
+    /// Fitted to generations n ≥ `fit_start` as a function of n − `fit_start`.
     pub fit: Option<fit::Relaxation>,
+    pub fit_start: usize,
     /// First generation of the steady state.
     pub steady_start: usize,
     pub relaxation_times: f64,
@@ -186,21 +190,36 @@ pub const N0_RESOLVED_MIN: f64 = 0.5;
 /// asymptote is kept).
 pub fn relax(values: &[f64]) -> Relaxed {
     let g = values.len().saturating_sub(1);
-    let n: Vec<f64> = (1..=g).map(|k| k as f64).collect();
-    let fit = fit::relaxation(&n, &values[1.min(values.len())..]).map(|mut f| {
+    let half = g / 2 + 1;
+    // Start of the fit: the generation of 1..=G/4 farthest from the second-half mean. For a
+    // monotone approach (the off-lattice h_n) that is generation 1; where the first cut of
+    // the dense initial state overshoots and comes back (the lattice's ν_n dips at n = 1,
+    // rises, then decays slowly) it is the turning point, so that the exponential follows
+    // the approach to the steady state rather than the first cut's jump.
+    let late = steady_mean(values, half);
+    let fit_start = (1..=(g / 4).max(1).min(g))
+        .max_by(|&a, &b| {
+            (values[a] - late)
+                .abs()
+                .total_cmp(&(values[b] - late).abs())
+                .then(b.cmp(&a))
+        })
+        .unwrap_or(1);
+    let n: Vec<f64> = (fit_start..=g).map(|k| (k - fit_start) as f64).collect();
+    let fit = fit::relaxation(&n, &values[fit_start.min(values.len())..]).map(|mut f| {
         if !(f.n0 >= N0_RESOLVED_MIN && f.n0 <= g as f64) {
             f.n0 = f64::NAN;
         }
         f
     });
-    // The later of 3 n0 and the run's midpoint: a single exponential can miss a slow tail
-    // (the lattice's ν_n drops fast, then creeps), which the second half leaves out.
-    let half = g / 2 + 1;
+    // The later of fit start + 3 n0 and the run's midpoint: a single exponential can miss a
+    // slow tail, which the second half leaves out.
     let start = match fit {
-        Some(f) if f.n0.is_finite() => ((3.0 * f.n0).ceil() as usize).max(half),
+        Some(f) if f.n0.is_finite() => (fit_start + (3.0 * f.n0).ceil() as usize).max(half),
         _ => half,
     };
     Relaxed {
+        fit_start,
         steady_start: start.min(g.max(1)),
         relaxation_times: fit.map_or(f64::NAN, |f| g as f64 / f.n0),
         fit,
@@ -447,6 +466,7 @@ pub fn offlattice(runs: &[Run], out: &Path) -> Result<ModelAnalysis, String> {
         m.insert("n0_2com", rel2.fit.map_or(f64::NAN, |f| f.n0));
         m.insert("relaxation_times", rel.relaxation_times);
         m.insert("steady_start", st as f64);
+        m.insert("fit_start", rel.fit_start as f64);
         m.insert("generations", r.generations as f64);
         m.insert("h_steady", steady_mean(&h, st));
         m.insert(
@@ -467,8 +487,8 @@ pub fn offlattice(runs: &[Run], out: &Path) -> Result<ModelAnalysis, String> {
         per.insert(key(r.mesh, r.seed), m);
         for (g, v) in h.iter().enumerate() {
             let fitted = f.map_or(f64::NAN, |f| {
-                if g >= 1 {
-                    f.h_inf - f.a * (-(g as f64) / f.n0).exp()
+                if g >= rel.fit_start {
+                    f.h_inf - f.a * (-((g - rel.fit_start) as f64) / f.n0).exp()
                 } else {
                     f64::NAN
                 }
@@ -663,10 +683,11 @@ pub fn offlattice(runs: &[Run], out: &Path) -> Result<ModelAnalysis, String> {
     for d in [&tables, &plots_dir] {
         std::fs::create_dir_all(d).map_err(|e| format!("{}: {e}", d.display()))?;
     }
-    const RUN_KEYS: [&str; 15] = [
+    const RUN_KEYS: [&str; 16] = [
         "generations",
         "n0",
         "relaxation_times",
+        "fit_start",
         "steady_start",
         "h_inf",
         "h_inf_2com",
@@ -1060,6 +1081,7 @@ pub fn lattice(runs: &[Run], out: &Path) -> Result<ModelAnalysis, String> {
         m.insert("n0", rel.fit.map_or(f64::NAN, |f| f.n0));
         m.insert("relaxation_times", rel.relaxation_times);
         m.insert("steady_start", rel.steady_start as f64);
+        m.insert("fit_start", rel.fit_start as f64);
         m.insert("generations", r.generations as f64);
         m.insert("nu", steady_mean(&nu, rel.steady_start));
         m.insert(
@@ -1142,10 +1164,11 @@ pub fn lattice(runs: &[Run], out: &Path) -> Result<ModelAnalysis, String> {
     for d in [&tables, &plots_dir] {
         std::fs::create_dir_all(d).map_err(|e| format!("{}: {e}", d.display()))?;
     }
-    const RUN_KEYS: [&str; 9] = [
+    const RUN_KEYS: [&str; 10] = [
         "generations",
         "n0",
         "relaxation_times",
+        "fit_start",
         "steady_start",
         "nu_inf",
         "nu",
@@ -1352,11 +1375,14 @@ checks that rate on synthetic data. The difference column is (crumble − paper)
 of the highest disc point), the filling height that sets the number of portions of the \
 next cut, N_p ≈ h W / l², on which the paper's d_f = 2 − α rests; `height_2com` is fitted \
 the same way as a check (`alpha_2com`).
-- **Relaxation**: h_n = h_∞ − A exp(−n/n0) by least squares over generations n ≥ 1 of \
-each run (generation 0, the dense initial packing, is not on the exponential); n0 by a \
-scan and golden-section search, (h_∞, A) linear at each n0. Lattice: the same form for the \
-bulk density ν_n.
-- **Steady state** of a run of G generations: n ≥ max(3 n0, G/2 + 1), after three \
+- **Relaxation**: h_n = h_∞ − A exp(−(n − n_s)/n0) by least squares over generations \
+n ≥ n_s of each run; n0 by a scan and golden-section search, (h_∞, A) linear at each n0. \
+Generation 0, the dense initial packing, is never on the exponential; n_s is the \
+generation of 1..G/4 farthest from the second-half mean: 1 for a monotone approach (the \
+off-lattice h_n), the turning point where the first cut overshoots and comes back (the \
+lattice's ν_n dips at n = 1, rises, then decays). Lattice: the same form for the bulk \
+density ν_n. The runs table gives n_s (\"fit from\").
+- **Steady state** of a run of G generations: n ≥ max(n_s + 3 n0, G/2 + 1), after three \
 relaxation times and in the second half of the run (a single exponential can miss a slow \
 tail: the lattice's ν_n drops with n0 ≈ 10 at every l, then creeps for ~l generations). \
 Steady-state values are means over it. A fitted n0 below 0.5 (the transient is over \
@@ -1565,7 +1591,7 @@ shared (loaded): they are not benchmarks.\n",
                 }
                 writeln!(
                     md,
-                    "| {} | {} | {} | {} | {} | {} | {} | {:.1} |",
+                    "| {} | {} | {} | {} | {} | {} | {} | {} | {:.1} |",
                     m.model,
                     n(l),
                     s,
@@ -1580,6 +1606,7 @@ shared (loaded): they are not benchmarks.\n",
                     } else {
                         "–".into()
                     },
+                    g("fit_start"),
                     g("steady_start"),
                     g("seconds")
                 )
