@@ -83,6 +83,9 @@ enum Command {
         /// Also write the report to this file (atomically).
         #[arg(long)]
         out: Option<PathBuf>,
+        /// A line printed under the title (e.g. the machine's load during the run).
+        #[arg(long)]
+        note: Option<String>,
     },
     /// Both sweeps of a profile (quick: minutes; paper: the paper's sizes), then the analysis.
     Reproduce {
@@ -245,12 +248,15 @@ fn main() -> ExitCode {
             )
             .map(|()| eprintln!("report: {}", target.join("REPORT.md").display()))
         }
-        Command::ReportRun { run, out } => (|| {
+        Command::ReportRun { run, out, note } => (|| {
             let mut cmd = format!("crumble report-run {}", run.display());
             if let Some(o) = &out {
                 cmd.push_str(&format!(" --out {}", o.display()));
             }
-            let md = crumble::reproduce::report_run::report_run(&run, &cmd)?;
+            if let Some(n) = &note {
+                cmd.push_str(&format!(" --note {n:?}"));
+            }
+            let md = crumble::reproduce::report_run::report_run(&run, &cmd, note.as_deref())?;
             print!("{md}");
             match out {
                 Some(p) => {

@@ -253,7 +253,9 @@ fn report_run_summarises_a_run_directory() {
     let a = tempfile::tempdir().unwrap();
     sweep(LAT, a.path(), 2, Shard::ALL);
     let dir = a.path().join("lattice/mesh_16/seed_2");
-    let md = crumble::reproduce::report_run::report_run(&dir, "crumble report-run X").unwrap();
+    let md =
+        crumble::reproduce::report_run::report_run(&dir, "crumble report-run X", Some("loaded"))
+            .unwrap();
     assert!(md.starts_with("Command: `crumble report-run X`"));
     for want in [
         "Lattice(",
@@ -261,6 +263,7 @@ fn report_run_summarises_a_run_directory() {
         "| generation | particles | height_mean_surface",
         "## Box counting of the bulk slab, generation 16",
         "| 1 | ",
+        "Note: loaded",
     ] {
         assert!(md.contains(want), "missing `{want}` in\n{md}");
     }

@@ -25,8 +25,9 @@ fn flatten(prefix: &str, v: &serde_json::Value, out: &mut Vec<(String, String)>)
     }
 }
 
-/// The report of the run in `dir`; `command` is quoted at its top.
-pub fn report_run(dir: &Path, command: &str) -> Result<String, String> {
+/// The report of the run in `dir`; `command` is quoted at its top, `note` (e.g. the load of
+/// the machine during the run) printed under the title.
+pub fn report_run(dir: &Path, command: &str, note: Option<&str>) -> Result<String, String> {
     let run = read_run(dir)?;
     let scene = std::fs::read_to_string(dir.join("scene.ron")).map_err(|e| e.to_string())?;
     let summary: serde_json::Value = serde_json::from_str(
@@ -45,6 +46,9 @@ pub fn report_run(dir: &Path, command: &str) -> Result<String, String> {
     )
     .unwrap();
     writeln!(md, "Written whole by `crumble report-run` from the run directory. Timings are of the machine that made the run (see the run's `summary.json`); on the project's shared 2-core machine other jobs may have been running.\n").unwrap();
+    if let Some(n) = note {
+        writeln!(md, "Note: {n}\n").unwrap();
+    }
     writeln!(
         md,
         "## Scene (`scene.ron`)\n\n```ron\n{}\n```\n",
