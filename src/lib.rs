@@ -17,6 +17,7 @@ pub mod lattice;
 pub mod offlattice;
 pub mod output;
 pub mod plot;
+pub mod reproduce;
 pub mod resources;
 pub mod rng;
 pub mod scene;
