@@ -185,25 +185,3 @@ pub fn find_contacts_tol(
         });
     }
 }
-
-/// Gaps (negative: penetrations) of every contact of a settled fragment against the
-/// deposit it settled on.
-pub fn gaps_against(
-    world: &[(f64, f64, f64)],
-    contacts: &[Contact],
-    deposit: &Deposit,
-) -> Vec<f64> {
-    contacts
-        .iter()
-        .map(|c| {
-            let (x, y, r) = world[c.disc];
-            match c.with {
-                None => y - r,
-                Some((j, xj, yj)) => {
-                    let rj = deposit.discs()[j as usize].r;
-                    ((xj - x).powi(2) + (yj - y).powi(2)).sqrt() - r - rj
-                }
-            }
-        })
-        .collect()
-}
