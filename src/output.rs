@@ -245,8 +245,9 @@ impl Progress {
     }
 }
 
-/// `packing_NNNN.csv|png`, `lattice_NNNN.bin|png`, `boxcount_NNNN.csv`: the snapshot files.
-fn is_snapshot_name(name: &str) -> bool {
+/// `packing_NNNN.csv|png|vtp`, `lattice_NNNN.bin|png|vtp`, `boxcount_NNNN.csv`: the
+/// snapshot files.
+pub fn is_snapshot_name(name: &str) -> bool {
     let kinds: [(&str, &[&str]); 3] = [
         ("packing_", &["csv", "png", "vtp"]),
         ("lattice_", &["bin", "png", "vtp"]),
