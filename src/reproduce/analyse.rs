@@ -1578,10 +1578,10 @@ shared (loaded): they are not benchmarks.\n",
     writeln!(md, "Generations / n0 of each run (n0 fitted to that run), and the first steady-state generation. \"not resolved\": the fitted n0 is below 0.5 (the transient is over by generation 1) or longer than the run.\n").unwrap();
     writeln!(
         md,
-        "| model | mesh | seed | generations | n0 | relaxation times run | steady from | wall s |"
+        "| model | mesh | seed | generations | n0 | relaxation times run | fit from | steady from | wall s |"
     )
     .unwrap();
-    writeln!(md, "|---|---|---|---|---|---|---|---|").unwrap();
+    writeln!(md, "|---|---|---|---|---|---|---|---|---|").unwrap();
     for m in models {
         for &l in &m.meshes {
             for &s in &m.seeds {
