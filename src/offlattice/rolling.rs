@@ -29,8 +29,8 @@ use crate::offlattice::contact::roll_disc_floor::roll_disc_floor;
 use crate::offlattice::contact::roll_path::RollPath;
 use crate::offlattice::deposit::Deposit;
 use crate::offlattice::settling::{
-    count_violations, find_contacts, is_stable, release_pose, Contact, Fragment, Outcome, Pose,
-    Release, Rest, SettlingMethod, Steps,
+    contact_span as span, count_violations, find_contacts, is_stable, release_pose, supports,
+    Contact, Fragment, Outcome, Pose, Release, Rest, SettlingMethod, Steps,
 };
 use crate::tolerances::CONTACT_TOL;
 use std::f64::consts::{PI, TAU};
@@ -72,13 +72,7 @@ impl Roller {
     }
 
     fn place(&mut self, frag: &Fragment, pose: &Pose) {
-        let (s, c) = pose.angle.sin_cos();
-        self.world.clear();
-        self.world.extend(
-            frag.discs
-                .iter()
-                .map(|&(x, y, r)| (pose.x + c * x - s * y, pose.y + s * x + c * y, r)),
-        );
+        crate::offlattice::settling::place(frag, pose, &mut self.world);
     }
 
     fn fall(&self, deposit: &Deposit) -> f64 {
@@ -283,20 +277,6 @@ pub fn roll_sweep(
         a = b;
     }
     best
-}
-
-fn span(contacts: &[Contact]) -> (f64, f64) {
-    contacts
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), c| {
-            (a.min(c.x), b.max(c.x))
-        })
-}
-
-/// The default rule's supporting contact: the floor, or a deposited disc whose centre is
-/// below the centre of the fragment's disc touching it.
-fn supports(c: &Contact, world: &[(f64, f64, f64)]) -> bool {
-    c.with.is_none_or(|(_, _, py)| world[c.disc].1 > py)
 }
 
 impl SettlingMethod for Roller {

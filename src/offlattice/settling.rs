@@ -278,13 +278,7 @@ impl Settler {
     }
 
     fn place(&mut self, frag: &Fragment, pose: &Pose) {
-        let (s, c) = pose.angle.sin_cos();
-        self.world.clear();
-        self.world.extend(
-            frag.discs
-                .iter()
-                .map(|&(x, y, r)| (pose.x + c * x - s * y, pose.y + s * x + c * y, r)),
-        );
+        place(frag, pose, &mut self.world);
     }
 
     /// Steps 2–4 from `pose` (the fragment clear of the deposit, or resting on it), with
@@ -687,23 +681,45 @@ enum Turn {
     Hanging,
 }
 
+/// World positions (x unwrapped) of a fragment's discs at `pose`, into `out`.
+pub fn place(frag: &Fragment, pose: &Pose, out: &mut Vec<(f64, f64, f64)>) {
+    let (s, c) = pose.angle.sin_cos();
+    out.clear();
+    out.extend(
+        frag.discs
+            .iter()
+            .map(|&(x, y, r)| (pose.x + c * x - s * y, pose.y + s * x + c * y, r)),
+    );
+}
+
 /// Every contact of the discs `world` with the deposit and the floor (gap below
 /// [`CONTACT_TOL`]).
 pub fn find_contacts(world: &[(f64, f64, f64)], deposit: &Deposit, out: &mut Vec<Contact>) {
+    find_contacts_tol(world, deposit, CONTACT_TOL, out)
+}
+
+/// Every contact of the discs `world` with the deposit and the floor whose gap is below
+/// `tol` (penetrations included), from the geometry alone (a method's own tolerance).
+pub fn find_contacts_tol(
+    world: &[(f64, f64, f64)],
+    deposit: &Deposit,
+    tol: f64,
+    out: &mut Vec<Contact>,
+) {
     out.clear();
     for (i, &(x, y, r)) in world.iter().enumerate() {
-        if y - r < CONTACT_TOL {
+        if y - r < tol {
             out.push(Contact {
                 disc: i,
                 with: None,
                 x,
             });
         }
-        deposit.for_each_near(x, y, r + deposit.rmax() + CONTACT_TOL, |j, xj, d| {
+        deposit.for_each_near(x, y, r + deposit.rmax() + tol, |j, xj, d| {
             let dx = xj - x;
             let dy = d.y - y;
             let dist = (dx * dx + dy * dy).sqrt();
-            if dist - (r + d.r) < CONTACT_TOL {
+            if dist - (r + d.r) < tol {
                 out.push(Contact {
                     disc: i,
                     with: Some((j, xj, d.y)),
@@ -715,7 +731,7 @@ pub fn find_contacts(world: &[(f64, f64, f64)], deposit: &Deposit, out: &mut Vec
 }
 
 /// Leftmost and rightmost contact point x (infinite and empty for no contacts).
-fn contact_span(contacts: &[Contact]) -> (f64, f64) {
+pub(crate) fn contact_span(contacts: &[Contact]) -> (f64, f64) {
     contacts
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), c| {
@@ -731,7 +747,7 @@ pub fn is_stable(contacts: &[Contact], com_x: f64) -> bool {
 
 /// Does contact `c` support the fragment (discs `world`)? The floor does, and a deposited
 /// disc does when its centre is below the centre of the fragment's disc touching it.
-fn supports(c: &Contact, world: &[(f64, f64, f64)]) -> bool {
+pub(crate) fn supports(c: &Contact, world: &[(f64, f64, f64)]) -> bool {
     c.with.is_none_or(|(_, _, py)| world[c.disc].1 > py)
 }
 

@@ -20,7 +20,8 @@ pub mod world;
 
 use crate::offlattice::deposit::Deposit;
 use crate::offlattice::settling::{
-    release_pose, Contact, Fragment, Outcome, Pose, Release, Rest, SettlingMethod, Steps,
+    find_contacts_tol, place, release_pose, Contact, Fragment, Outcome, Pose, Release, Rest,
+    SettlingMethod, Steps,
 };
 use crate::scene::DynamicsParams;
 use world::{World, CORRIDOR_CHECK_STEPS};
@@ -140,48 +141,5 @@ impl SettlingMethod for Dynamics {
 
     fn tolerance(&self) -> f64 {
         self.params.contact_tol
-    }
-}
-
-/// World positions (x unwrapped) of a fragment's discs at `pose`.
-pub fn place(frag: &Fragment, pose: &Pose, out: &mut Vec<(f64, f64, f64)>) {
-    let (s, c) = pose.angle.sin_cos();
-    out.clear();
-    out.extend(
-        frag.discs
-            .iter()
-            .map(|&(x, y, r)| (pose.x + c * x - s * y, pose.y + s * x + c * y, r)),
-    );
-}
-
-/// Every contact of the discs `world` with the deposit and the floor whose gap is below
-/// `tol` (penetrations included), from the geometry alone.
-pub fn find_contacts_tol(
-    world: &[(f64, f64, f64)],
-    deposit: &Deposit,
-    tol: f64,
-    out: &mut Vec<Contact>,
-) {
-    out.clear();
-    for (i, &(x, y, r)) in world.iter().enumerate() {
-        if y - r < tol {
-            out.push(Contact {
-                disc: i,
-                with: None,
-                x,
-            });
-        }
-        deposit.for_each_near(x, y, r + deposit.rmax() + tol, |j, xj, d| {
-            let dx = xj - x;
-            let dy = d.y - y;
-            let dist = (dx * dx + dy * dy).sqrt();
-            if dist - (r + d.r) < tol {
-                out.push(Contact {
-                    disc: i,
-                    with: Some((j, xj, d.y)),
-                    x: x + dx * r / dist,
-                });
-            }
-        });
     }
 }
