@@ -87,6 +87,11 @@ pub enum Settling {
     /// Rule variant: the fragment rolls without slipping on its support instead of pivoting
     /// about the support's centre (`src/offlattice/rolling.rs`; the README, "Rule variants").
     Rolling,
+    /// Rule variant: quasi-static descent without friction: from its first contact the
+    /// fragment moves along the rigid velocity that lowers its COM fastest with no contact
+    /// penetrating, to the next event, until no such motion exists (the frictionless
+    /// equilibrium) (`src/offlattice/quasi_static.rs`; the README, "Rule variants").
+    QuasiStatic,
     /// Rigid-body dynamics (rapier2d-f64; crumble built with `--features dynamics`): the
     /// fragment a dynamic body of one ball per disc, released from the same pose as the
     /// kinematic rule, falls under gravity onto the deposit's discs near its path (fixed)

@@ -32,6 +32,7 @@ pub mod no_slip;
 pub mod overlaps;
 pub mod packing;
 pub mod picture;
+pub mod quasi_static;
 pub mod rolling;
 pub mod rule_variants;
 pub mod settling;

@@ -181,6 +181,9 @@ pub fn method_for(scene: &crate::scene::OffLatticeScene) -> Box<dyn SettlingMeth
         crate::scene::Settling::Rolling => Box::new(crate::offlattice::rolling::Roller::new(
             scene.max_pivot_steps,
         )),
+        crate::scene::Settling::QuasiStatic => Box::new(
+            crate::offlattice::quasi_static::QuasiStatic::new(scene.max_pivot_steps),
+        ),
         #[cfg(feature = "dynamics")]
         crate::scene::Settling::Dynamics(ref p) => {
             Box::new(crate::offlattice::dynamics::Dynamics::new(p.clone()))
