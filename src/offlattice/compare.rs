@@ -31,6 +31,8 @@ pub const METHODS: &[(&str, Settling)] = &[
         "KinematicParryNonlinearPivot",
         Settling::KinematicParryNonlinearPivot,
     ),
+    ("Rolling", Settling::Rolling),
+    ("QuasiStatic", Settling::QuasiStatic),
     ("Dynamics", Settling::Dynamics(DynamicsParams::DEFAULT)),
     (
         "Dynamics mu=0",

@@ -259,7 +259,7 @@ impl QuasiStatic {
             .map(|&(x, y, _)| (x * x + y * y).sqrt())
             .fold(0.0f64, f64::max);
         let speed = (qdot[0] * qdot[0] + qdot[1] * qdot[1]).sqrt() + qdot[2].abs() * reach_body;
-        if !(speed > 0.0) {
+        if speed.is_nan() || speed <= 0.0 {
             return false;
         }
         let mut s = MOVE_MAX / speed;
@@ -512,12 +512,13 @@ fn solve3(mut a: [[f64; 3]; 3], mut b: [f64; 3]) -> Option<[f64; 3]> {
         }
         a.swap(col, p);
         b.swap(col, p);
-        for r in col + 1..3 {
-            let f = a[r][col] / a[col][col];
-            for k in col..3 {
-                a[r][k] -= f * a[col][k];
+        let (pivot_row, pivot_b) = (a[col], b[col]);
+        for (row, br) in a.iter_mut().zip(b.iter_mut()).skip(col + 1) {
+            let f = row[col] / pivot_row[col];
+            for (x, p) in row.iter_mut().zip(pivot_row).skip(col) {
+                *x -= f * p;
             }
-            b[r] -= f * b[col];
+            *br -= f * pivot_b;
         }
     }
     let mut x = [0.0; 3];
