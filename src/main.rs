@@ -469,6 +469,9 @@ fn main() -> ExitCode {
             shard,
             quiet,
         } => (|| {
+            // Runs of a sweep stop at a generation's end on SIGINT/SIGTERM, leaving a
+            // checkpoint that the next sweep continues from.
+            crumble::signals::install().map_err(|e| format!("signal handlers: {e}"))?;
             let text = std::fs::read_to_string(&sweep)
                 .map_err(|e| format!("cannot read {}: {e}", sweep.display()))?;
             let s = crumble::reproduce::sweep::SweepFile::from_ron(&text)
@@ -535,22 +538,31 @@ fn main() -> ExitCode {
             jobs,
             shard,
             quiet,
-        } => crumble::reproduce::reproduce(
-            match profile {
-                Profile::Quick => "quick",
-                Profile::Paper => "paper",
-            },
-            &out,
-            default_jobs(jobs),
-            shard.unwrap_or(crumble::reproduce::sweep::Shard::ALL),
-            quiet,
-        ),
+        } => crumble::signals::install()
+            .map_err(|e| format!("signal handlers: {e}"))
+            .and_then(|()| {
+                crumble::reproduce::reproduce(
+                    match profile {
+                        Profile::Quick => "quick",
+                        Profile::Paper => "paper",
+                    },
+                    &out,
+                    default_jobs(jobs),
+                    shard.unwrap_or(crumble::reproduce::sweep::Shard::ALL),
+                    quiet,
+                )
+            }),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             say(&format!("crumble: {e}"));
-            exit
+            // A command stopped by a signal exits as the shell expects (128 + its number),
+            // whichever layer turned the stop into an error.
+            match crumble::signals::interrupted() {
+                Some(sig) => ExitCode::from((128 + sig).clamp(0, 255) as u8),
+                None => exit,
+            }
         }
     }
 }
