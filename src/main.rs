@@ -62,18 +62,23 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
-    /// Quick off-lattice reproduction for each settling rule variant (Kinematic, Rolling):
-    /// α, d_f, M/N_f, solid fraction, jammed/hanging shares, cost; writes OUT (Markdown)
-    /// and OUT's .csv and .svg.
+    /// The quick off-lattice reproduction for each settling-rule variant of the plan
+    /// `scenes/rule_variants.ron` (embedded), through the sweep and analysis pipeline, side
+    /// by side with the paper, and every rest state of each variant checked against its own
+    /// equilibrium model; writes OUT (Markdown) and the h_∞(l) figure beside it (.svg,
+    /// .png, .csv). Finished runs under RUNS are skipped.
     RuleVariants {
+        /// Runs directory: one sweep per variant in RUNS/<slug>/.
+        #[arg(long, default_value = "runs/rule_variants")]
+        runs: PathBuf,
         #[arg(long, default_value = "results/rule_variants.md")]
         out: PathBuf,
-        /// Small sizes only (seconds), for a smoke test of the command.
+        /// The plan's tiny profile (seconds), for a test of the command.
         #[arg(long)]
         quick: bool,
-        /// Meshes 20, 40, 80 in a system twice as wide (80,000 discs, width 800).
-        #[arg(long, conflicts_with = "quick")]
-        large: bool,
+        /// Runs of a sweep at once (default: the number of cores).
+        #[arg(long)]
+        jobs: Option<usize>,
     },
     /// Structure of off-lattice packings measured on the snapshots: box counting,
     /// mass–radius of fragments, sandbox, pair correlation, coordination, porosity profile.
@@ -353,27 +358,30 @@ fn main() -> ExitCode {
                 None => Ok(()),
             }
         }
-        Command::RuleVariants { out, quick, large } => {
-            let plan = if quick {
-                crumble::offlattice::rule_variants::Plan::quick()
-            } else if large {
-                crumble::offlattice::rule_variants::Plan::large()
-            } else {
-                crumble::offlattice::rule_variants::Plan::full()
-            };
+        Command::RuleVariants {
+            runs,
+            out,
+            quick,
+            jobs,
+        } => (|| {
+            use crumble::reproduce::rule_variants as rv;
+            let plan = rv::Plan::embedded()?;
             let command = format!(
-                "crumble rule-variants --out {}{}",
+                "crumble rule-variants --runs {} --out {}{}",
+                runs.display(),
                 out.display(),
-                if quick {
-                    " --quick"
-                } else if large {
-                    " --large"
-                } else {
-                    ""
-                }
+                if quick { " --quick" } else { "" }
             );
-            crumble::offlattice::rule_variants::run(&plan, &out, &command)
-        }
+            let opts = rv::Options {
+                runs,
+                out,
+                quick,
+                jobs: default_jobs(jobs),
+                quiet: false,
+                command,
+            };
+            rv::run(&plan, &opts).map(|_| ())
+        })(),
         Command::Structure {
             rundirs,
             generation,

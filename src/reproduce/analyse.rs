@@ -239,6 +239,21 @@ fn steady_mean(v: &[f64], start: usize) -> f64 {
     }
 }
 
+/// Sum of `v[start..]`; NaN when that is empty (a column the run did not write).
+fn sum_from(v: &[f64], start: usize) -> f64 {
+    let w = &v[start.min(v.len())..];
+    if w.is_empty() {
+        f64::NAN
+    } else {
+        w.iter().sum()
+    }
+}
+
+/// Σ num / Σ den over generations ≥ `start` (a count as a share of the fragments).
+fn steady_share(num: &[f64], den: &[f64], start: usize) -> f64 {
+    sum_from(num, start) / sum_from(den, start)
+}
+
 /// Steady-state mass histogram of a run: (mass, count) summed over generations ≥ start.
 fn steady_histogram(run: &Run, start: usize) -> Vec<(u64, u64)> {
     let mut h: BTreeMap<u64, u64> = BTreeMap::new();
@@ -409,7 +424,7 @@ fn pts(meshes: &[f64], e: &[Estimate]) -> (Vec<(f64, f64)>, Vec<f64>) {
 
 /// A line of slope `e` through the geometric means of the finite points (for drawing the
 /// paper's exponent when the paper gives no prefactor).
-fn anchored(points: &[(f64, f64)], e: f64, x0: f64, x1: f64) -> Vec<(f64, f64)> {
+pub fn anchored(points: &[(f64, f64)], e: f64, x0: f64, x1: f64) -> Vec<(f64, f64)> {
     let ok: Vec<&(f64, f64)> = points
         .iter()
         .filter(|p| p.0 > 0.0 && p.1 > 0.0 && p.1.is_finite())
@@ -481,6 +496,31 @@ pub fn offlattice(runs: &[Run], out: &Path) -> Result<ModelAnalysis, String> {
             steady_mean(&ratio(&frags, &portions), st),
         );
         m.insert("seconds", r.seconds);
+        // Rest kinds of the steady state as shares of its fragments, the capped and
+        // faulty outcomes as counts over every generation (the initial sedimentation,
+        // generation 0, included), and the cost per disc and
+        // generation (each generation's `seconds`: settling and cutting; generation 0,
+        // the initial packing, left out).
+        for (k, c) in [
+            ("jammed_share", "jammed"),
+            ("jammed_hooked_share", "jammed_hooked"),
+            ("hanging_share", "hanging"),
+            ("frozen_cap_share", "frozen_cap"),
+            ("step_cap_share", "step_cap"),
+        ] {
+            m.insert(k, steady_share(&col(c), &frags, st));
+        }
+        for (k, c) in [
+            ("frozen_cap_count", "frozen_cap"),
+            ("step_cap_count", "step_cap"),
+            ("violations", "violations"),
+        ] {
+            m.insert(k, sum_from(&col(c), 0));
+        }
+        m.insert(
+            "seconds_per_disc_generation",
+            sum_from(&col("seconds"), 1) / sum_from(&discs, 1),
+        );
         let d = fit::log_binned(&steady_histogram(r, st));
         m.insert("tau", fit::dust_tau(&d, 1.0, pm / 10.0));
         dists.insert(key(r.mesh, r.seed), d);
@@ -683,7 +723,7 @@ pub fn offlattice(runs: &[Run], out: &Path) -> Result<ModelAnalysis, String> {
     for d in [&tables, &plots_dir] {
         std::fs::create_dir_all(d).map_err(|e| format!("{}: {e}", d.display()))?;
     }
-    const RUN_KEYS: [&str; 16] = [
+    const RUN_KEYS: [&str; 25] = [
         "generations",
         "n0",
         "relaxation_times",
@@ -700,6 +740,15 @@ pub fn offlattice(runs: &[Run], out: &Path) -> Result<ModelAnalysis, String> {
         "tau",
         "m_c",
         "seconds",
+        "jammed_share",
+        "jammed_hooked_share",
+        "hanging_share",
+        "frozen_cap_share",
+        "step_cap_share",
+        "frozen_cap_count",
+        "step_cap_count",
+        "violations",
+        "seconds_per_disc_generation",
     ];
     let rows: Vec<String> = runs
         .iter()
@@ -1056,6 +1105,23 @@ fn model_json(
             })
         })
         .collect();
+    // Every per-run value as mean ± standard error over the seeds, per mesh (as
+    // tables/<model>_per_mesh.csv).
+    let per_mesh: Vec<serde_json::Value> = meshes
+        .iter()
+        .map(|&l| {
+            let mut o = serde_json::Map::new();
+            o.insert("mesh".into(), serde_json::json!(l));
+            for k in run_keys {
+                let e = fit::mean_se(&seeds.iter().map(|&s| get(per, l, s, k)).collect::<Vec<_>>());
+                o.insert(
+                    (*k).into(),
+                    serde_json::json!({"value": finite(e.value), "se": finite(e.se), "seeds": e.n}),
+                );
+            }
+            serde_json::Value::Object(o)
+        })
+        .collect();
     serde_json::json!({
         "model": model,
         "system": system,
@@ -1063,6 +1129,7 @@ fn model_json(
         "seeds": seeds,
         "quantities": quantities,
         "runs": runs,
+        "per_mesh": per_mesh,
     })
 }
 

@@ -9,6 +9,7 @@ pub mod analyse;
 pub mod fit;
 pub mod plots;
 pub mod report_run;
+pub mod rule_variants;
 pub mod sweep;
 
 use std::path::Path;

@@ -173,6 +173,18 @@ impl SweepFile {
         Ok(s)
     }
 
+    /// The sweep as RON that [`SweepFile::from_ron`] reads back to the same sweep (every
+    /// default of the base scene filled in).
+    pub fn to_ron(&self) -> String {
+        let config = ron::ser::PrettyConfig::default().extensions(
+            ron::extensions::Extensions::IMPLICIT_SOME
+                | ron::extensions::Extensions::UNWRAP_VARIANT_NEWTYPES,
+        );
+        ron_options()
+            .to_string_pretty(self, config)
+            .expect("a sweep serialises")
+    }
+
     pub fn load(path: &Path) -> Result<SweepFile, SweepError> {
         let text = std::fs::read_to_string(path)
             .map_err(|e| SweepError::File(format!("cannot read {}: {e}", path.display())))?;
