@@ -370,7 +370,7 @@ pub fn run(plan: &Plan, opts: &Options) -> Result<Vec<VariantResult>, String> {
     }
     let stem = opts.out.with_extension("");
     figure(&stem, &results)?;
-    let md = report(plan, profile, &base, &results, opts, &stem, t0.elapsed().as_secs_f64());
+    let md = report(profile, &results, opts, &stem, t0.elapsed().as_secs_f64());
     write_atomic(&opts.out, md.as_bytes()).map_err(|e| format!("{}: {e}", opts.out.display()))?;
     Ok(results)
 }
@@ -517,15 +517,12 @@ pub const COLUMNS: [(&str, &str, usize); 9] = [
 ];
 
 fn report(
-    plan: &Plan,
     profile: &Profile,
-    base: &SweepFile,
     results: &[VariantResult],
     opts: &Options,
     stem: &Path,
     wall: f64,
 ) -> String {
-    let _ = plan;
     let mut md = String::new();
     let file = |ext: &str| {
         stem.with_extension(ext)
@@ -544,7 +541,6 @@ fn report(
         if profile.sweep.is_none() { "the embedded quick off-lattice reproduction `scenes/reproduce_offlattice_quick.ron`" } else { "the plan's quick sweep" },
         a0["system"].as_str().unwrap_or("?"),
         results.iter().map(|r| format!("{} ran {}, found {}", r.variant.slug, r.ran, r.skipped)).collect::<Vec<_>>().join("; ")).unwrap();
-    let _ = base;
 
     // The main table.
     let mut head = String::from("| variant |");
@@ -630,7 +626,20 @@ fn report(
     writeln!(md, "\n- ± is the standard error over seeds (each seed an independent run of the whole mesh series; the analysis's definitions, in each variant's `REPORT.md`). (… σ) is (crumble − paper)/√(se² + se_paper²), given where the paper gives an uncertainty (α and d_f from d_f = 1.67 ± 0.03; the solid-fraction exponent d_f − 2 implied by it). The paper's other values are point values (z = 1, M/N_f ∝ l, τ = 1.41 from d_f(2 − τ) = 1, m_c = 0.304 l^1.695).").unwrap();
     writeln!(md, "- Shares: of the fragments of the steady-state generations at l = {ln} (the middle mesh), mean ± se over seeds; every mesh below. Frozen (cap), step cap and violations: counts summed over every generation (the initial sedimentation included) of every run of the sweep.").unwrap();
     writeln!(md, "- Cost: the `seconds` of `generations.csv` (settling and cutting, generations ≥ 1) per disc and generation, mean over the runs of every mesh, and the range of the per-mesh means; on the loaded 2-core machine, 2 runs at a time.").unwrap();
-    writeln!(md, "- Equilibrium failures: from the separate equilibrium run of each variant (table below), not from the sweep.\n").unwrap();
+    writeln!(md, "- Equilibrium failures: from the separate equilibrium run of each variant (table below), not from the sweep.").unwrap();
+    // Which variants reach the paper's α within the combined uncertainty.
+    let within: Vec<String> = results
+        .iter()
+        .filter(|r| num(&r.analysis["quantities"]["alpha"]["difference_in_sigmas"]).abs() <= 1.0)
+        .map(|r| r.variant.label.clone())
+        .collect();
+    let alpha_p = num(&a0["quantities"]["alpha"]["paper"]);
+    let alpha_ps = num(&a0["quantities"]["alpha"]["paper_se"]);
+    if within.is_empty() {
+        writeln!(md, "- No variant's α is within one combined standard error of the paper's {alpha_p} ± {alpha_ps}.\n").unwrap();
+    } else {
+        writeln!(md, "- α within one combined standard error of the paper's {alpha_p} ± {alpha_ps}: {}.\n", within.join("; ")).unwrap();
+    }
 
     // Variants' fields.
     writeln!(md, "## The variants\n").unwrap();
