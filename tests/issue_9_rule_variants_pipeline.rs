@@ -116,7 +116,12 @@ fn quick_plan_end_to_end_writes_every_row_and_the_table_matches_analysis_json() 
             "solid fraction",
         );
         let (j, js) = rv::at_mesh(&a, lref, "jammed_share");
-        close(parse_pm(cells[n + 1]), (100.0 * j, 100.0 * js), 2, "jammed share");
+        close(
+            parse_pm(cells[n + 1]),
+            (100.0 * j, 100.0 * js),
+            2,
+            "jammed share",
+        );
         // Failures "F of N": the tally of equilibrium.json.
         let by: &serde_json::Map<String, Value> = e["tally"]["by_rest"].as_object().unwrap();
         let checked: u64 = by.values().map(|x| x[0].as_u64().unwrap()).sum();

@@ -18,9 +18,7 @@
 //! ([`crate::offlattice::equilibrium::EQUILIBRIUM_TOL`] = 1e-6 for the kinematic methods).
 
 use crate::offlattice::cycles::Settled;
-use crate::offlattice::equilibrium::{
-    equilibrium_tol_for, in_equilibrium, supports_from_contacts,
-};
+use crate::offlattice::equilibrium::{equilibrium_tol_for, in_equilibrium, supports_from_contacts};
 use crate::offlattice::no_slip::{contact_frames, held_no_slip};
 use crate::offlattice::packing::RestKind;
 use crate::offlattice::settling::{centre_of_mass, find_contacts_tol, supports, Contact, Rest};

@@ -158,7 +158,8 @@ impl Profile {
     pub fn base_sweep(&self) -> Result<SweepFile, String> {
         match &self.sweep {
             Some(s) => {
-                s.runs().map_err(|e| format!("rule-variants plan: sweep: {e}"))?;
+                s.runs()
+                    .map_err(|e| format!("rule-variants plan: sweep: {e}"))?;
                 Ok(s.clone())
             }
             None => SweepFile::from_ron(super::OFFLATTICE_QUICK)
@@ -238,7 +239,10 @@ pub struct EquilibriumResult {
 }
 
 /// Run `scene` and check every fragment settled in generations 1..=G against `model`.
-pub fn equilibrium_pass(scene: &Scene, model: EquilibriumModel) -> Result<EquilibriumResult, String> {
+pub fn equilibrium_pass(
+    scene: &Scene,
+    model: EquilibriumModel,
+) -> Result<EquilibriumResult, String> {
     let Scene::OffLattice(s) = scene else {
         return Err("rule-variants: the equilibrium run needs an off-lattice scene".into());
     };
@@ -638,12 +642,21 @@ fn report(
     if within.is_empty() {
         writeln!(md, "- No variant's α is within one combined standard error of the paper's {alpha_p} ± {alpha_ps}.\n").unwrap();
     } else {
-        writeln!(md, "- α within one combined standard error of the paper's {alpha_p} ± {alpha_ps}: {}.\n", within.join("; ")).unwrap();
+        writeln!(
+            md,
+            "- α within one combined standard error of the paper's {alpha_p} ± {alpha_ps}: {}.\n",
+            within.join("; ")
+        )
+        .unwrap();
     }
 
     // Variants' fields.
     writeln!(md, "## The variants\n").unwrap();
-    writeln!(md, "| variant | slug (runs folder) | scene fields set | equilibrium model |").unwrap();
+    writeln!(
+        md,
+        "| variant | slug (runs folder) | scene fields set | equilibrium model |"
+    )
+    .unwrap();
     writeln!(md, "|---|---|---|---|").unwrap();
     for r in results {
         writeln!(
@@ -664,7 +677,11 @@ fn report(
 
     // Equilibrium.
     let e = &profile.equilibrium;
-    writeln!(md, "\n## Every rest state against the equilibrium of its own model\n").unwrap();
+    writeln!(
+        md,
+        "\n## Every rest state against the equilibrium of its own model\n"
+    )
+    .unwrap();
     writeln!(md, "One run per variant (its scene, with {} discs, width {}, mesh {}, {} generations, seed {}), every fragment settled in generations 1–{} checked at the moment it comes to rest, against the deposit at that time: its contacts found again from the geometry (gap below the method's contact tolerance, `CONTACT_TOL` = 1e-9 for the kinematic methods; the method's own contact list is not used), then the balance of its model: `NoSlip` = unlimited friction (`src/offlattice/no_slip.rs`, every contact force in the half-plane f·n ≥ 0, decided by the Farkas dual), `Frictionless` = normal forces only, `Coulomb(μ)` = the friction cone (`src/offlattice/equilibrium.rs`, non-negative least squares, residual ≤ 1e-6 of the weight). Code: `src/offlattice/rest_check.rs`. The initial sedimentation (generation 0) is not checked.\n",
         e.discs, e.width, e.mesh, e.generations, e.seed, e.generations).unwrap();
     writeln!(md, "Kinematic and Rolling are checked with `NoSlip`: rolling without slipping is that model by construction, and the kinematic rule's rest (rule 3: two supports straddling the COM, or a COM above a single contact) is an equilibrium when friction is large enough, not a frictionless one (`results/equilibrium.md`: 41 % of its stable rests are frictionless equilibria). Its jammed and hooked fragments and its hanging ones are not rests by rule 3, so they may fail; the failures are counted by rest kind.\n").unwrap();
@@ -712,7 +729,11 @@ fn report(
     // h_∞ per mesh.
     let ms = meshes(a0);
     writeln!(md, "\n## h_∞ and the rest shares per mesh\n").unwrap();
-    writeln!(md, "h_∞ (the fitted asymptote of `height_mean_surface`), mean ± se over seeds:\n").unwrap();
+    writeln!(
+        md,
+        "h_∞ (the fitted asymptote of `height_mean_surface`), mean ± se over seeds:\n"
+    )
+    .unwrap();
     write!(md, "| variant |").unwrap();
     for l in &ms {
         write!(md, " l = {} |", crate::output::num(*l)).unwrap();
@@ -728,10 +749,17 @@ fn report(
     }
     for (k, what) in [
         ("jammed_share", "Jammed share"),
-        ("jammed_hooked_share", "Hooked share (jammed with a non-supporting contact)"),
+        (
+            "jammed_hooked_share",
+            "Hooked share (jammed with a non-supporting contact)",
+        ),
         ("hanging_share", "Hanging share"),
     ] {
-        writeln!(md, "\n{what} of the steady-state fragments, %, mean ± se over seeds:\n").unwrap();
+        writeln!(
+            md,
+            "\n{what} of the steady-state fragments, %, mean ± se over seeds:\n"
+        )
+        .unwrap();
         write!(md, "| variant |").unwrap();
         for l in &ms {
             write!(md, " l = {} |", crate::output::num(*l)).unwrap();
@@ -783,6 +811,11 @@ fn report(
         }
         writeln!(md).unwrap();
     }
-    writeln!(md, "\n## Figure\n\n![h_∞(l) of every variant]({})\n", file("png")).unwrap();
+    writeln!(
+        md,
+        "\n## Figure\n\n![h_∞(l) of every variant]({})\n",
+        file("png")
+    )
+    .unwrap();
     md
 }
