@@ -639,16 +639,35 @@ fn report(
         .collect();
     let alpha_p = num(&a0["quantities"]["alpha"]["paper"]);
     let alpha_ps = num(&a0["quantities"]["alpha"]["paper_se"]);
-    if within.is_empty() {
-        writeln!(md, "- No variant's α is within one combined standard error of the paper's {alpha_p} ± {alpha_ps}.\n").unwrap();
+    let se_max = results
+        .iter()
+        .map(|r| quantity(&r.analysis, "alpha").1)
+        .fold(0.0f64, f64::max);
+    let sigs: Vec<f64> = results
+        .iter()
+        .map(|r| num(&r.analysis["quantities"]["alpha"]["difference_in_sigmas"]).abs())
+        .collect();
+    let sig_lo = sigs.iter().copied().fold(f64::INFINITY, f64::min);
+    let sig_hi = sigs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let what = if within.is_empty() {
+        format!("No variant's α is within one combined standard error of the paper's {alpha_p} ± {alpha_ps}")
     } else {
-        writeln!(
-            md,
-            "- α within one combined standard error of the paper's {alpha_p} ± {alpha_ps}: {}.\n",
+        format!(
+            "α within one combined standard error of the paper's {alpha_p} ± {alpha_ps}: {}",
             within.join("; ")
         )
-        .unwrap();
-    }
+    };
+    writeln!(md, "- {what}. The paper's ± dominates the combined error: crumble's seed scatter of α is at most {se_max:.3} here, so variants that differ from each other by many of their own standard errors are all {sig_lo:.1}–{sig_hi:.1} combined σ from the paper.").unwrap();
+    writeln!(
+        md,
+        "- The runs' own wall times (`summary.json`), summed per variant: {} (2 runs at a time, loaded machine).\n",
+        results
+            .iter()
+            .map(|r| format!("{} {:.0} s", r.variant.slug, run_sum(&r.analysis, "seconds")))
+            .collect::<Vec<_>>()
+            .join(", ")
+    )
+    .unwrap();
 
     // Variants' fields.
     writeln!(md, "## The variants\n").unwrap();
