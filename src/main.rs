@@ -68,11 +68,13 @@ enum Command {
     /// equilibrium model; writes OUT (Markdown) and the h_∞(l) figure beside it (.svg,
     /// .png, .csv). Finished runs under RUNS are skipped.
     RuleVariants {
-        /// Runs directory: one sweep per variant in RUNS/<slug>/.
-        #[arg(long, default_value = "runs/rule_variants")]
-        runs: PathBuf,
-        #[arg(long, default_value = "results/rule_variants.md")]
-        out: PathBuf,
+        /// Runs directory: one sweep per variant in RUNS/<slug>/ (default
+        /// runs/rule_variants; with --quick, runs/rule_variants_quick).
+        #[arg(long)]
+        runs: Option<PathBuf>,
+        /// The table (default results/rule_variants.md; with --quick, RUNS/rule_variants.md).
+        #[arg(long)]
+        out: Option<PathBuf>,
         /// The plan's tiny profile (seconds), for a test of the command.
         #[arg(long)]
         quick: bool,
@@ -366,6 +368,20 @@ fn main() -> ExitCode {
         } => (|| {
             use crumble::reproduce::rule_variants as rv;
             let plan = rv::Plan::embedded()?;
+            let runs = runs.unwrap_or_else(|| {
+                PathBuf::from(if quick {
+                    "runs/rule_variants_quick"
+                } else {
+                    "runs/rule_variants"
+                })
+            });
+            let out = out.unwrap_or_else(|| {
+                if quick {
+                    runs.join("rule_variants.md")
+                } else {
+                    PathBuf::from("results/rule_variants.md")
+                }
+            });
             let command = format!(
                 "crumble rule-variants --runs {} --out {}{}",
                 runs.display(),
