@@ -95,6 +95,22 @@ fn shipped_scenes_load_and_their_packing_files_read() {
                 .unwrap_or_else(|e| panic!("{}: {e}", p.display()));
             continue;
         }
+        // scenes/rule_variants.ron is the plan of `crumble rule-variants` (issue 9): every
+        // variant's overrides must make a valid scene.
+        if p.file_name().is_some_and(|n| n == "rule_variants.ron") {
+            let text = std::fs::read_to_string(&p).unwrap();
+            let plan = crumble::reproduce::rule_variants::Plan::from_ron(&text)
+                .unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+            for quick in [false, true] {
+                let base = plan.profile(quick).base_sweep().unwrap();
+                for v in &plan.variants {
+                    crumble::reproduce::rule_variants::variant_sweep(&base, v).unwrap_or_else(
+                        |e| panic!("{}: variant {}: {e}", p.display(), v.slug),
+                    );
+                }
+            }
+            continue;
+        }
         if let Err(e) = pre_run_checks(&p) {
             panic!("{}: {e}", p.display());
         }
