@@ -104,9 +104,8 @@ fn shipped_scenes_load_and_their_packing_files_read() {
             for quick in [false, true] {
                 let base = plan.profile(quick).base_sweep().unwrap();
                 for v in &plan.variants {
-                    crumble::reproduce::rule_variants::variant_sweep(&base, v).unwrap_or_else(
-                        |e| panic!("{}: variant {}: {e}", p.display(), v.slug),
-                    );
+                    crumble::reproduce::rule_variants::variant_sweep(&base, v)
+                        .unwrap_or_else(|e| panic!("{}: variant {}: {e}", p.display(), v.slug));
                 }
             }
             continue;
