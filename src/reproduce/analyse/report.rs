@@ -1,0 +1,261 @@
+//! REPORT.md of an analysis: the results beside the paper, the definitions, the runs and
+//! their relaxation times, the plots, and where crumble and the paper differ.
+
+use super::runs::Run;
+use super::table::{get, key, n, ModelAnalysis};
+use super::Provenance;
+use std::fmt::Write as _;
+
+fn fmt_est(v: f64, se: f64) -> String {
+    if !v.is_finite() {
+        return "n/a".into();
+    }
+    // Digits from the uncertainty: two significant digits of se.
+    let digits = if se.is_finite() && se > 0.0 {
+        ((-se.log10()).floor() as i32 + 1).clamp(0, 6) as usize
+    } else {
+        3
+    };
+    if se.is_finite() {
+        format!("{v:.digits$} ± {se:.digits$}")
+    } else {
+        format!("{v:.digits$} (one seed: no ±)")
+    }
+}
+
+pub(super) const DEFINITIONS: &str = "\
+- **Uncertainties**: every quantity is estimated once per seed (an independent run of the \
+whole mesh series) and quoted as the mean over seeds ± its standard error s/√S. For Gaussian \
+per-seed estimates this covers the truth with probability 1/√3 = 58 % for S = 3 seeds, 64 % \
+for 6 (Student's t with S − 1 degrees of freedom inside ±1); `tests/reproduce_fits.rs` \
+checks that rate on synthetic data. The difference column is (crumble − paper) / \
+√(se² + se_paper²), se_paper = 0 where the paper gives no uncertainty.
+- **Exponents**: a least-squares power law (log–log) per seed over every mesh of the sweep.
+- **Height h_n** (off-lattice): `height_mean_surface` (mean over columns one radius wide \
+of the highest disc point), the filling height that sets the number of portions of the \
+next cut, N_p ≈ h W / l², on which the paper's d_f = 2 − α rests; `height_2com` is fitted \
+the same way as a check (`alpha_2com`).
+- **Relaxation**: h_n = h_∞ − A exp(−(n − n_s)/n0) by least squares over generations \
+n ≥ n_s of each run; n0 by a scan and golden-section search, (h_∞, A) linear at each n0. \
+Generation 0, the dense initial packing, is never on the exponential; n_s is the \
+generation of 1..G/4 farthest from the second-half mean: 1 for a monotone approach (the \
+off-lattice h_n), the turning point where the first cut overshoots and comes back (the \
+lattice's ν_n dips at n = 1, rises, then decays). Lattice: the same form for the bulk \
+density ν_n. The runs table gives n_s (\"fit from\").
+- **Steady state** of a run of G generations: n ≥ max(n_s + 3 n0, G/2 + 1), after three \
+relaxation times and in the second half of the run (a single exponential can miss a slow \
+tail: the lattice's ν_n drops with n0 ≈ 10 at every l, then creeps for ~l generations). \
+Steady-state values are means over it. A fitted n0 below 0.5 (the transient is over \
+before generation 1) or longer than the run is not a measurement: it is shown as \"not \
+resolved\", left out of the z fit, and the steady state is then the second half.
+- M/N_p = discs / `portions`, M/N_f = discs / `fragments`, N_f/N_p = `fragments` / \
+`portions`, per generation, then averaged over the steady state; the bulk solid fraction \
+is `solid_fraction_bulk` (slab 0.25 h ≤ y ≤ 0.75 h).
+- **f(m)**: fragments of the steady-state generations, log-binned (4 bins per factor 2), \
+divided by the integer masses in the bin and the total number of fragments.
+- **τ**: minus the slope of log f against log m over the dust range 1 ≤ m ≤ (M/N_p)/10 \
+at the largest mesh.
+- **m_c**: the position of the maximum of m^τ f(m) (τ of the same seed) over \
+m ≥ (M/N_p)/10, refined by a parabola in log–log; the paper's f̃(x) has its maximum at \
+x = 1. Meshes where the maximum lies at the edge of the range give no m_c.
+- **scaling_relation**: d_f (2 − τ) per seed with d_f the m_c exponent (the paper's 1.695).
+- **Box counting** (lattice): the bulk slab of the last generation (`boxcount_<last>.csv`), \
+d_f = −slope of log N(ε) against log ε over 2 ≤ ε ≤ l/2 at the largest mesh.
+";
+
+pub(super) fn report_md(
+    models: &[ModelAnalysis],
+    prov: &Provenance,
+    sweeps: &[String],
+    link: &str,
+    off_runs: &[Run],
+    lat_runs: &[Run],
+) -> String {
+    let mut md = String::new();
+    writeln!(md, "# crumble against the paper\n").unwrap();
+    writeln!(
+        md,
+        "Written by `crumble analyse` from the runs of {} (made by `{}`). Paper: Wolf et al., \
+Powders and Grains 2009. Timings are of the project's 2-core machine, which other jobs \
+shared (loaded): they are not benchmarks.\n",
+        if sweeps.is_empty() {
+            "the sweep".into()
+        } else {
+            sweeps.join(" and ")
+        },
+        prov.command
+    )
+    .unwrap();
+    if let Some(s) = prov.sweep_seconds {
+        writeln!(
+            md,
+            "Sweeps: {s:.0} s wall time{} (including any runs skipped as already finished).\n",
+            prov.jobs
+                .map_or(String::new(), |j| format!(", {j} runs at a time"))
+        )
+        .unwrap();
+    }
+    let cpu: f64 = off_runs.iter().chain(lat_runs).map(|r| r.seconds).sum();
+    writeln!(md, "Sum of the runs' own wall times: {cpu:.0} s.\n").unwrap();
+    writeln!(md, "## Results\n").unwrap();
+    writeln!(md, "| model | quantity | key | paper | crumble | (crumble − paper)/σ | fit range | crumble, other range (check) | system | command |").unwrap();
+    writeln!(md, "|---|---|---|---|---|---|---|---|---|---|").unwrap();
+    for m in models {
+        for q in &m.quantities {
+            let paper = if q.paper_se > 0.0 {
+                format!("{} ± {}", q.paper, q.paper_se)
+            } else {
+                format!("{}", q.paper)
+            };
+            let sig = q.sigmas();
+            let alt = q.alt.as_ref().map_or("–".to_string(), |(e, r)| {
+                format!("{} ({r})", fmt_est(e.value, e.se))
+            });
+            writeln!(
+                md,
+                "| {} | {} | `{}` | {} ({}) | {} | {} | {} | {} | {} | `{}` |",
+                m.model,
+                q.what,
+                q.key,
+                paper,
+                q.paper_note,
+                fmt_est(q.value.value, q.value.se),
+                if sig.is_finite() {
+                    format!("{sig:+.1}")
+                } else {
+                    "n/a".into()
+                },
+                q.fit_range,
+                alt,
+                m.system,
+                prov.command
+            )
+            .unwrap();
+        }
+    }
+    writeln!(md, "\n## Definitions\n\n{DEFINITIONS}").unwrap();
+    writeln!(md, "## Runs: relaxation times run\n").unwrap();
+    writeln!(md, "Generations / n0 of each run (n0 fitted to that run), and the first steady-state generation. \"not resolved\": the fitted n0 is below 0.5 (the transient is over by generation 1) or longer than the run.\n").unwrap();
+    writeln!(
+        md,
+        "| model | mesh | seed | generations | n0 | relaxation times run | fit from | steady from | wall s |"
+    )
+    .unwrap();
+    writeln!(md, "|---|---|---|---|---|---|---|---|---|").unwrap();
+    for m in models {
+        for &l in &m.meshes {
+            for &s in &m.seeds {
+                let g = |k| get(&m.per_run, l, s, k);
+                if !m.per_run.contains_key(&key(l, s)) {
+                    continue;
+                }
+                writeln!(
+                    md,
+                    "| {} | {} | {} | {} | {} | {} | {} | {} | {:.1} |",
+                    m.model,
+                    n(l),
+                    s,
+                    g("generations"),
+                    if g("n0").is_finite() {
+                        format!("{:.2}", g("n0"))
+                    } else {
+                        "not resolved".into()
+                    },
+                    if g("relaxation_times").is_finite() {
+                        format!("{:.1}", g("relaxation_times"))
+                    } else {
+                        "–".into()
+                    },
+                    g("fit_start"),
+                    g("steady_start"),
+                    g("seconds")
+                )
+                .unwrap();
+            }
+        }
+    }
+    writeln!(md, "\n## Plots\n").unwrap();
+    writeln!(md, "Each plot is an SVG and a PNG; the CSV beside it holds every series drawn (`panel,series,x,y,y_se`). Tables of every run and mesh: `{link}tables/`. The paper's lines are dashed black; where the paper gives only an exponent, its line has the paper's slope through the geometric mean of crumble's points.\n").unwrap();
+    let figs: &[(&str, &str)] = &[
+        ("fig2_height", "Fig. 2: h_∞(l) and n0(l), off-lattice"),
+        (
+            "height_relaxation",
+            "h_n against n for every mesh, off-lattice",
+        ),
+        ("fig3_fragment_mass", "Fig. 3: M/N_f(l), and M/N_p(l)"),
+        ("fig4_mass_distribution", "Fig. 4: f(m, l) and its collapse"),
+        ("fig5_chunk_mass", "Fig. 5: m_c(l)"),
+        (
+            "solid_fraction",
+            "steady-state bulk solid fraction, off-lattice",
+        ),
+        ("fig7_density", "Fig. 7: ν(l), lattice"),
+        (
+            "fig8_boxcount",
+            "Fig. 8: box counting and local slopes, lattice",
+        ),
+        ("lattice_relaxation_time", "n0(l), lattice"),
+        (
+            "lattice_density_relaxation",
+            "ν_n against n for every mesh, lattice",
+        ),
+    ];
+    let has_off = models.iter().any(|m| m.model == "offlattice");
+    let has_lat = models.iter().any(|m| m.model == "lattice");
+    for (stem, what) in figs {
+        let lat =
+            stem.starts_with("fig7") || stem.starts_with("fig8") || stem.starts_with("lattice");
+        if (lat && !has_lat) || (!lat && !has_off) {
+            continue;
+        }
+        writeln!(md, "### {what}\n\n![{what}]({link}plots/{stem}.png)\n\n(`{link}plots/{stem}.svg`, `{link}plots/{stem}.csv`)\n").unwrap();
+    }
+    writeln!(md, "## Where crumble and the paper differ\n").unwrap();
+    let mut any = false;
+    for m in models {
+        for q in &m.quantities {
+            let s = q.sigmas();
+            if s.is_finite() && s.abs() > 2.0 {
+                any = true;
+                writeln!(
+                    md,
+                    "- {} `{}`: crumble {} against the paper's {} ({:+.1} σ).",
+                    m.model,
+                    q.key,
+                    fmt_est(q.value.value, q.value.se),
+                    q.paper,
+                    s
+                )
+                .unwrap();
+            } else if !s.is_finite() {
+                any = true;
+                writeln!(md, "- {} `{}`: no uncertainty could be estimated (too few seeds or meshes with a value).", m.model, q.key).unwrap();
+            }
+        }
+    }
+    if !any {
+        writeln!(
+            md,
+            "No quantity differs by more than 2 combined standard errors."
+        )
+        .unwrap();
+    }
+    writeln!(
+        md,
+        "\nPossible reasons, as hypotheses to test rather than findings: (1) system size — the \
+quick profile's containers are a few tens of meshes wide and the largest meshes have only a \
+few portions per row, so h_∞ and the chunk statistics at large l carry finite-size effects \
+the paper's 10^6-disc / 2^26-site systems do not; (2) the settling rule's open details \
+(crumble's pivot about the outermost supporting contact, the own-disc pivot, jammed \
+fragments left in place: README, \"The settling rule\"), which change how loose the packing \
+gets; (3) the fit ranges and the definitions above (τ's dust range, m_c as the maximum of \
+m^τ f, box counting up to l/2), which the paper does not state; (4) few seeds: with 3 seeds \
+the ± is itself uncertain by about 50 %, and a 2–3 σ difference is not rare; (5) the ± is \
+statistical only (the spread over seeds): where the \"other range\" column moves a value by \
+more than its ±, the choice of range (corrections to scaling at small l, finite width at \
+large l) dominates, and a difference of many σ from the paper may be within that systematic \
+spread."
+    )
+    .unwrap();
+    md
+}
