@@ -6,7 +6,10 @@
 //! ([`crate::rng::Rng::new`]), so the generation number determines them. Written
 //! atomically (temporary file, then rename) every `output.checkpoint_every` generations,
 //! or, when that is left out, after the first generation that ends at least
-//! [`DEFAULT_CHECKPOINT_SECONDS`] after the last checkpoint; and always on SIGINT/SIGTERM.
+//! [`DEFAULT_CHECKPOINT_SECONDS`] after the last checkpoint; and always on SIGINT/SIGTERM;
+//! never after the generation a run started from (it holds nothing new) nor after the
+//! last. Both models' run loops share that rule and the stop on a signal ([`Checkpoints`]),
+//! each supplying only its state ([`ModelState`]).
 //! A finished run removes it (its `summary.json` says `"status": "finished"`).
 //!
 //! Layout, integers and f64 bits little-endian, strings as u64 length + UTF-8:
@@ -30,8 +33,9 @@
 //! writes) and nothing else, or `--resume`. A `scene.ron` that crumble did not write is
 //! never overwritten.
 
-use crate::output::{with_path, write_atomic, TMP_PREFIX, TMP_SUFFIX};
+use crate::output::{say, with_path, write_atomic, RunDir, TMP_PREFIX, TMP_SUFFIX};
 use crate::scene::Scene;
+use crate::signals;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
@@ -146,6 +150,70 @@ impl Checkpointer {
     }
 }
 
+/// The checkpoints of a run, generation by generation: when one is written, and what a
+/// SIGINT/SIGTERM does (a checkpoint, `summary.json` saying `"interrupted"`, the stop).
+/// Each model supplies only its state ([`ModelState`]).
+pub struct Checkpoints<'a> {
+    scene: &'a Scene,
+    out: &'a Path,
+    /// The `model` of an interrupted run's `summary.json`.
+    model: &'static str,
+    /// The generation the run started from (0, or the checkpoint's): nothing new to save.
+    start: u32,
+    due: Checkpointer,
+}
+
+impl<'a> Checkpoints<'a> {
+    /// For a run of `scene` into `out` from generation `start`.
+    pub fn new(scene: &'a Scene, out: &'a Path, model: &'static str, start: u32) -> Self {
+        Checkpoints {
+            scene,
+            out,
+            model,
+            start,
+            due: Checkpointer::new(scene.output().checkpoint_every),
+        }
+    }
+
+    /// After generation `g`, recorded in `dir`: write a checkpoint of `state()` when one
+    /// is due ([`Checkpointer`]; never at the generation the run started from) or a
+    /// SIGINT/SIGTERM came, and on the signal write the interrupted `summary.json` and
+    /// return the stop ([`signals::Interrupted`]) as the error. Nothing after the last
+    /// generation: the run finishes there.
+    pub fn after_generation(
+        &mut self,
+        g: u32,
+        dir: &RunDir,
+        state: impl FnOnce() -> ModelState,
+    ) -> Result<(), Box<dyn std::error::Error>> {
+        let last = self.scene.generations();
+        if g >= last {
+            return Ok(());
+        }
+        let signal = signals::interrupted();
+        if signal.is_some() || (g > self.start && self.due.due(g)) {
+            Checkpoint::new(self.scene, g, dir, state()).write(self.out)?;
+        }
+        let Some(signal) = signal else {
+            return Ok(());
+        };
+        let stop = signals::Interrupted {
+            signal,
+            generation: g,
+            dir: self.out.to_path_buf(),
+        };
+        dir.write_summary(&serde_json::json!({
+            "status": "interrupted",
+            "model": self.model,
+            "signal": stop.signal_name(),
+            "generation": g,
+            "generations": last,
+            "resume": format!("crumble run --resume {}", self.out.display()),
+        }))?;
+        Err(Box::new(stop))
+    }
+}
+
 /// The state of the model after a generation.
 #[derive(Clone, Debug, PartialEq)]
 pub enum ModelState {
@@ -200,6 +268,19 @@ impl Writer {
         self.u64(s.len() as u64);
         self.0.extend_from_slice(s.as_bytes());
     }
+    /// A sequence: its length (u64), then its items.
+    fn u32s(&mut self, v: &[u32]) {
+        self.u64(v.len() as u64);
+        v.iter().for_each(|&x| self.u32(x));
+    }
+    fn u64s(&mut self, v: &[u64]) {
+        self.u64(v.len() as u64);
+        v.iter().for_each(|&x| self.u64(x));
+    }
+    fn f64s(&mut self, v: &[f64]) {
+        self.u64(v.len() as u64);
+        v.iter().for_each(|&x| self.f64(x));
+    }
 }
 
 struct Reader<'a> {
@@ -243,6 +324,19 @@ impl Reader<'_> {
         }
         Ok(n as usize)
     }
+    /// A sequence written by `Writer::u32s` (likewise `u64s`, `f64s`).
+    fn u32s(&mut self) -> Result<Vec<u32>, String> {
+        let n = self.count(4)?;
+        (0..n).map(|_| self.u32()).collect()
+    }
+    fn u64s(&mut self) -> Result<Vec<u64>, String> {
+        let n = self.count(8)?;
+        (0..n).map(|_| self.u64()).collect()
+    }
+    fn f64s(&mut self) -> Result<Vec<f64>, String> {
+        let n = self.count(8)?;
+        (0..n).map(|_| self.f64()).collect()
+    }
 }
 
 impl Checkpoint {
@@ -274,10 +368,7 @@ impl Checkpoint {
                     w.f64(y);
                     w.f64(r);
                 }
-                w.u64(body.len() as u64);
-                for &b in body {
-                    w.u32(b);
-                }
+                w.u32s(body);
                 w.u64(rest.len() as u64);
                 for k in rest {
                     w.u8(k.index());
@@ -292,11 +383,7 @@ impl Checkpoint {
                     w.u64(s.portions as u64);
                     w.u64(s.fragments as u64);
                     w.f64(s.mean_fragment_mass);
-                    let counts = s.rests.to_vec();
-                    w.u64(counts.len() as u64);
-                    for v in counts {
-                        w.u64(v);
-                    }
+                    w.u64s(&s.rests.to_vec());
                     w.f64(s.seconds);
                 }
             }
@@ -312,25 +399,12 @@ impl Checkpoint {
                 w.u8(1);
                 w.u32(lattice.width);
                 w.u32(lattice.rows);
-                let words = &lattice.bits[..lattice.rows as usize * lattice.words_per_row];
-                w.u64(words.len() as u64);
-                for &x in words {
-                    w.u64(x);
-                }
-                w.u64(heights.len() as u64);
-                for &h in heights {
-                    w.u32(h);
-                }
+                w.u64s(&lattice.bits[..lattice.rows as usize * lattice.words_per_row]);
+                w.u32s(heights);
                 w.u64(*portions);
                 w.u64(*fragments);
-                w.u64(mass_counts.len() as u64);
-                for &m in mass_counts {
-                    w.u64(m);
-                }
-                w.u64(densities.len() as u64);
-                for &d in densities {
-                    w.f64(d);
-                }
+                w.u64s(mass_counts);
+                w.f64s(densities);
                 w.f64(*gen_seconds);
             }
         }
@@ -367,8 +441,7 @@ impl Checkpoint {
                 for _ in 0..n {
                     discs.push((r.f64()?, r.f64()?, r.f64()?));
                 }
-                let n = r.count(4)?;
-                let body = (0..n).map(|_| r.u32()).collect::<Result<Vec<_>, _>>()?;
+                let body = r.u32s()?;
                 let n = r.count(1)?;
                 let rest = (0..n)
                     .map(|_| {
@@ -388,8 +461,7 @@ impl Checkpoint {
                     let portions = r.u64()? as usize;
                     let fragments = r.u64()? as usize;
                     let mean_fragment_mass = r.f64()?;
-                    let len = r.count(8)?;
-                    let counts = (0..len).map(|_| r.u64()).collect::<Result<Vec<u64>, _>>()?;
+                    let counts = r.u64s()?;
                     let rests = crate::offlattice::packing::RestCounts::from_slice(&counts)
                         .ok_or_else(|| {
                             "the checkpoint's rest counters do not match this crumble".to_string()
@@ -423,23 +495,19 @@ impl Checkpoint {
             1 => {
                 let width = r.u32()?;
                 let rows = r.u32()?;
-                let n = r.count(8)?;
-                let bits = (0..n).map(|_| r.u64()).collect::<Result<Vec<_>, _>>()?;
+                let bits = r.u64s()?;
                 let words_per_row = (width as usize).div_ceil(64);
-                if n != rows as usize * words_per_row {
+                if bits.len() != rows as usize * words_per_row {
                     return Err("lattice words do not fit its width and rows".into());
                 }
-                let n = r.count(4)?;
-                let heights = (0..n).map(|_| r.u32()).collect::<Result<Vec<_>, _>>()?;
-                if n != width as usize {
+                let heights = r.u32s()?;
+                if heights.len() != width as usize {
                     return Err("column heights do not fit the lattice width".into());
                 }
                 let portions = r.u64()?;
                 let fragments = r.u64()?;
-                let n = r.count(8)?;
-                let mass_counts = (0..n).map(|_| r.u64()).collect::<Result<Vec<_>, _>>()?;
-                let n = r.count(8)?;
-                let densities = (0..n).map(|_| r.f64()).collect::<Result<Vec<_>, _>>()?;
+                let mass_counts = r.u64s()?;
+                let densities = r.f64s()?;
                 let gen_seconds = r.f64()?;
                 ModelState::Lattice {
                     lattice: crate::lattice::bits::Lattice {
@@ -473,12 +541,7 @@ impl Checkpoint {
     }
 
     /// A checkpoint of `scene` after generation `generation`.
-    pub fn new(
-        scene: &Scene,
-        generation: u32,
-        dir: &crate::output::RunDir,
-        state: ModelState,
-    ) -> Checkpoint {
+    pub fn new(scene: &Scene, generation: u32, dir: &RunDir, state: ModelState) -> Checkpoint {
         let text = scene.to_ron();
         Checkpoint {
             version: env!("CARGO_PKG_VERSION").to_string(),
@@ -489,6 +552,14 @@ impl Checkpoint {
             masses_csv: dir.masses.text().to_string(),
             state,
         }
+    }
+
+    /// Continue from this checkpoint in `out`: the run directory with its tables as the
+    /// checkpoint recorded them, the generation, and the model's state.
+    pub fn resume(self, out: &Path, quiet: bool) -> std::io::Result<(RunDir, u32, ModelState)> {
+        let dir = RunDir::resume(out, self.generations_csv, self.masses_csv, quiet)?;
+        dir.report(&format!("resumed after generation {}", self.generation));
+        Ok((dir, self.generation, self.state))
     }
 
     pub fn write(&self, dir: &Path) -> std::io::Result<()> {
@@ -611,6 +682,32 @@ pub enum Begin {
     Resume(Box<Checkpoint>),
     /// `--resume` of a run that has finished: nothing to do.
     Finished,
+}
+
+/// How `crumble run` starts, once a finished run is answered ([`start`]).
+pub enum Start {
+    /// From generation 0 (the directory is ready).
+    Fresh,
+    /// From a checkpoint.
+    Resume(Box<Checkpoint>),
+}
+
+/// [`begin`] for `crumble run`: `None` when `--resume` finds the run finished (said on
+/// stderr unless quiet), so that there is nothing to do.
+pub fn start(dir: &Path, scene: &Scene, opts: RunOptions) -> Result<Option<Start>, RunDirError> {
+    Ok(match begin(dir, scene, opts)? {
+        Begin::Fresh => Some(Start::Fresh),
+        Begin::Resume(c) => Some(Start::Resume(c)),
+        Begin::Finished => {
+            if !opts.quiet {
+                say(&format!(
+                    "{}: the run has finished; nothing to resume",
+                    dir.display()
+                ));
+            }
+            None
+        }
+    })
 }
 
 /// Decide how a run of `scene` in `dir` starts: a resume continues the checkpoint (refused
@@ -763,6 +860,66 @@ mod tests {
             assert!(Checkpoint::from_bytes(&d).is_err());
         }
         assert!(Checkpoint::from_bytes(&b[..b.len() - 3]).is_err());
+    }
+
+    #[test]
+    fn lattice_checkpoint_round_trips_in_the_documented_layout() {
+        let (width, rows) = (70u32, 3u32);
+        let words_per_row = (width as usize).div_ceil(64);
+        let c = Checkpoint {
+            version: "0.1.0".into(),
+            scene_hash: 9,
+            scene: "Lattice()".into(),
+            generation: 5,
+            generations_csv: "g\n".into(),
+            masses_csv: "m\n".into(),
+            state: ModelState::Lattice {
+                lattice: crate::lattice::bits::Lattice {
+                    width,
+                    rows,
+                    words_per_row,
+                    bits: vec![1, u64::MAX, 0, 1 << 63, 7, 3],
+                },
+                heights: (0..width).collect(),
+                portions: 11,
+                fragments: 13,
+                mass_counts: vec![0, 4, 2],
+                densities: vec![0.5, f64::MIN_POSITIVE, -0.0],
+                gen_seconds: 1.25,
+            },
+        };
+        let b = c.to_bytes();
+        let back = Checkpoint::from_bytes(&b).unwrap();
+        assert_eq!(back.to_bytes(), b);
+        let ModelState::Lattice { densities, .. } = &back.state else {
+            panic!("a lattice state");
+        };
+        assert!(densities[2].is_sign_negative(), "f64 bits kept: -0.0");
+        // The state's bytes, laid out by hand as the format (module documentation) says:
+        // tag 1, width, rows, then each sequence as its length and its items.
+        let mut want = vec![1u8];
+        want.extend(width.to_le_bytes());
+        want.extend(rows.to_le_bytes());
+        want.extend(6u64.to_le_bytes());
+        for w in [1, u64::MAX, 0, 1 << 63, 7, 3u64] {
+            want.extend(w.to_le_bytes());
+        }
+        want.extend((width as u64).to_le_bytes());
+        for h in 0..width {
+            want.extend(h.to_le_bytes());
+        }
+        want.extend(11u64.to_le_bytes());
+        want.extend(13u64.to_le_bytes());
+        want.extend(3u64.to_le_bytes());
+        for m in [0, 4, 2u64] {
+            want.extend(m.to_le_bytes());
+        }
+        want.extend(3u64.to_le_bytes());
+        for d in [0.5, f64::MIN_POSITIVE, -0.0, 1.25f64] {
+            want.extend(d.to_bits().to_le_bytes());
+        }
+        let body = &b[..b.len() - 8];
+        assert_eq!(&body[body.len() - want.len()..], &want[..]);
     }
 
     #[test]

@@ -55,11 +55,10 @@ pub mod deposit;
 pub mod fragments;
 pub mod io;
 
-use crate::checkpoint::{self, Checkpoint, Checkpointer, ModelState, RunOptions};
+use crate::checkpoint::{self, Checkpoints, ModelState, RunOptions, Start};
 use crate::output::{num, peak_rss_bytes, Progress, RunDir};
 use crate::rng::Rng;
 use crate::scene::{LatticeScene, Scene};
-use crate::signals;
 use analysis::{box_counts_pow2, state_stats, StateStats};
 use bits::Lattice;
 use deposit::{generation, initial, Container, CutStats};
@@ -166,24 +165,15 @@ pub fn run_with(
     // Whatever the caller checked: nothing is allocated or written for a scene that
     // does not fit (issue 8).
     crate::resources::check_runnable(scene, rayon::current_num_threads())?;
-    let resumed = match checkpoint::begin(out, scene, opts)? {
-        checkpoint::Begin::Resume(c) => Some(*c),
-        checkpoint::Begin::Fresh => None,
-        checkpoint::Begin::Finished => {
-            if !quiet {
-                crate::output::say(&format!(
-                    "{}: the run has finished; nothing to resume",
-                    out.display()
-                ));
-            }
-            return Ok(());
-        }
+    let Some(begin) = checkpoint::start(out, scene, opts)? else {
+        return Ok(());
     };
     let mut seconds = 0.0;
     let mut gen_seconds = 0.0;
     let mut densities = Vec::new();
-    let (mut dir, mut state, mut cut, first) = match resumed {
-        Some(c) => {
+    let (mut dir, mut state, mut cut, first) = match begin {
+        Start::Resume(c) => {
+            let (dir, generation, state) = c.resume(out, quiet)?;
             let ModelState::Lattice {
                 lattice,
                 heights,
@@ -192,23 +182,21 @@ pub fn run_with(
                 mass_counts,
                 densities: d,
                 gen_seconds: gs,
-            } = c.state
+            } = state
             else {
                 return Err("the checkpoint is of an off-lattice run".into());
             };
             densities = d;
             gen_seconds = gs;
-            let dir = RunDir::resume(out, c.generations_csv, c.masses_csv, quiet)?;
-            dir.report(&format!("resumed after generation {}", c.generation));
             let state = Container::from_state(lattice, heights);
             let cut = CutStats {
                 portions,
                 fragments,
                 mass_counts,
             };
-            (dir, state, cut, c.generation + 1)
+            (dir, state, cut, generation + 1)
         }
-        None => {
+        Start::Fresh => {
             let dir = RunDir::create(out, scene, overrides, COLUMNS, quiet)?;
             let t = Instant::now();
             let state = initial_state(s);
@@ -222,7 +210,8 @@ pub fn run_with(
         }
     };
     let mut st = state_stats(&state.lattice, &state.heights);
-    let mut checkpoints = Checkpointer::new(s.output.checkpoint_every);
+    // The generation the run starts from: 0, or the checkpoint's.
+    let mut checkpoints = Checkpoints::new(scene, out, "lattice", first.saturating_sub(1));
     let mut progress = Progress::new(
         "lattice",
         (last + 1).saturating_sub(first.max(1)) as u64,
@@ -268,35 +257,15 @@ pub fn run_with(
             "generation {g}: h_surface {:.1}, h_2com {:.1}, density_bulk {:.4}, fragments {}, {:.2} s",
             st.height_mean_surface, st.height_2com, st.density_bulk, cut.fragments, seconds
         ));
-        let signal = signals::interrupted();
-        if g < last && (checkpoints.due(g) || signal.is_some()) {
-            let state = ModelState::Lattice {
-                lattice: state.lattice.clone(),
-                heights: state.heights.clone(),
-                portions: cut.portions,
-                fragments: cut.fragments,
-                mass_counts: cut.mass_counts.clone(),
-                densities: densities.clone(),
-                gen_seconds,
-            };
-            Checkpoint::new(scene, g, &dir, state).write(out)?;
-            if let Some(signal) = signal {
-                let stop = signals::Interrupted {
-                    signal,
-                    generation: g,
-                    dir: out.to_path_buf(),
-                };
-                dir.write_summary(&serde_json::json!({
-                    "status": "interrupted",
-                    "model": "lattice",
-                    "signal": stop.signal_name(),
-                    "generation": g,
-                    "generations": last,
-                    "resume": format!("crumble run --resume {}", out.display()),
-                }))?;
-                return Err(Box::new(stop));
-            }
-        }
+        checkpoints.after_generation(g, &dir, || ModelState::Lattice {
+            lattice: state.lattice.clone(),
+            heights: state.heights.clone(),
+            portions: cut.portions,
+            fragments: cut.fragments,
+            mass_counts: cut.mass_counts.clone(),
+            densities: densities.clone(),
+            gen_seconds,
+        })?;
     }
     progress.finish();
     let wall = start.elapsed().as_secs_f64();

@@ -6,7 +6,7 @@
 //! an initially empty container ([`crate::offlattice::settling`]), each turned by a random angle and
 //! released at a random x drawn from stream g of the scene's seed.
 
-use crate::checkpoint::{self, Checkpoint, Checkpointer, ModelState, RunOptions};
+use crate::checkpoint::{self, Checkpoints, ModelState, RunOptions, Start};
 use crate::offlattice::analysis;
 use crate::offlattice::deposit::{Deposit, Disc};
 use crate::offlattice::fragments;
@@ -18,7 +18,6 @@ use crate::offlattice::settling::{
 use crate::output::{num, Picture, Progress, RunDir};
 use crate::rng::Rng;
 use crate::scene::{OffLatticeScene, Scene, SceneError};
-use crate::signals;
 use std::collections::BTreeMap;
 use std::path::Path;
 use std::time::Instant;
@@ -402,21 +401,12 @@ pub fn run_with(
     // Whatever the caller checked: nothing is allocated or written for a scene that
     // does not fit (issue 8).
     crate::resources::check_runnable(scene, rayon::current_num_threads())?;
-    let resumed = match checkpoint::begin(out, scene, opts)? {
-        checkpoint::Begin::Resume(c) => Some(*c),
-        checkpoint::Begin::Fresh => None,
-        checkpoint::Begin::Finished => {
-            if !quiet {
-                crate::output::say(&format!(
-                    "{}: the run has finished; nothing to resume",
-                    out.display()
-                ));
-            }
-            return Ok(());
-        }
+    let Some(begin) = checkpoint::start(out, scene, opts)? else {
+        return Ok(());
     };
-    let (mut dir, mut sim, mut all) = match resumed {
-        Some(c) => {
+    let (mut dir, mut sim, mut all) = match begin {
+        Start::Resume(c) => {
+            let (dir, generation, state) = c.resume(out, quiet)?;
             let ModelState::OffLattice {
                 rmax,
                 bond_gap,
@@ -424,22 +414,20 @@ pub fn run_with(
                 body,
                 rest,
                 stats,
-            } = c.state
+            } = state
             else {
                 return Err("the checkpoint is of a lattice run".into());
             };
-            let dir = RunDir::resume(out, c.generations_csv, c.masses_csv, quiet)?;
             let mut sim = Simulation::from_state(s, &discs, body, rest, rmax, bond_gap);
             // An imported packing's report (for summary.json), read again from its file;
             // its first cut is still to come only when the checkpoint is of generation 0.
             if let Some(l) = s.imported_packing()? {
                 sim.load_report = Some(crate::import::LoadReport::of(&l));
-                sim.imported_uncut = c.generation == 0;
+                sim.imported_uncut = generation == 0;
             }
-            dir.report(&format!("resumed after generation {}", c.generation));
             (dir, sim, stats)
         }
-        None => {
+        Start::Fresh => {
             let mut dir = RunDir::create(out, scene, overrides, GENERATION_COLUMNS, quiet)?;
             let n_hint = match &s.initial {
                 crate::scene::InitialPacking::Discs(list) => list.len(),
@@ -471,9 +459,17 @@ pub fn run_with(
     };
     let start = all.last().map_or(0, |a| a.generation);
     let sediment_rate = all[0].fragments as f64 / all[0].seconds.max(1e-12);
-    let mut checkpoints = Checkpointer::new(s.output.checkpoint_every);
-    let save = |dir: &RunDir, sim: &Simulation, all: &[GenerationStats], g: u32| {
-        let state = ModelState::OffLattice {
+    let mut checkpoints = Checkpoints::new(scene, out, "OffLattice", start);
+    let n = sim.deposit.len() as u64;
+    let mut progress = Progress::new("cycles", n * (s.generations - start) as u64, "discs", quiet);
+    for g in start..=s.generations {
+        if g > start {
+            let (stats, masses) = sim.generation(g);
+            record(&mut dir, &sim, &stats, Some(&masses))?;
+            progress.inc(n);
+            all.push(stats);
+        }
+        checkpoints.after_generation(g, &dir, || ModelState::OffLattice {
             rmax: sim.rmax,
             bond_gap: sim.bond_gap,
             discs: sim
@@ -484,41 +480,8 @@ pub fn run_with(
                 .collect(),
             body: sim.body.clone(),
             rest: sim.rest.clone(),
-            stats: all.to_vec(),
-        };
-        Checkpoint::new(scene, g, dir, state).write(out)
-    };
-    let n = sim.deposit.len() as u64;
-    let mut progress = Progress::new("cycles", n * (s.generations - start) as u64, "discs", quiet);
-    for g in start..=s.generations {
-        if g > start {
-            let (stats, masses) = sim.generation(g);
-            record(&mut dir, &sim, &stats, Some(&masses))?;
-            progress.inc(n);
-            all.push(stats);
-        }
-        let signal = signals::interrupted();
-        if (g > start && g < s.generations && checkpoints.due(g)) || signal.is_some() {
-            save(&dir, &sim, &all, g)?;
-        }
-        if let Some(signal) = signal {
-            if g < s.generations {
-                let stop = signals::Interrupted {
-                    signal,
-                    generation: g,
-                    dir: out.to_path_buf(),
-                };
-                dir.write_summary(&serde_json::json!({
-                    "status": "interrupted",
-                    "model": "OffLattice",
-                    "signal": stop.signal_name(),
-                    "generation": g,
-                    "generations": s.generations,
-                    "resume": format!("crumble run --resume {}", out.display()),
-                }))?;
-                return Err(Box::new(stop));
-            }
-        }
+            stats: all.clone(),
+        })?;
     }
     progress.finish();
     let last = all.last().unwrap();
