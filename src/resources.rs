@@ -148,18 +148,28 @@ pub fn estimate_offlattice(
                     0.0
                 },
             ),
-            (
-                "VTK snapshots",
-                if s.output.vtk {
-                    VTK_BYTES_PER_POINT * n
-                } else {
-                    0.0
-                },
-            ),
-            ("threads", BYTES_PER_THREAD * threads as f64),
-            ("program", BYTES_BASELINE),
-        ],
+        ]
+        .into_iter()
+        .chain(common_parts(s.output.vtk, n, threads))
+        .collect(),
     }
+}
+
+/// The parts every scene's estimate ends with: VTK snapshots of `points` points (when
+/// `vtk`), the worker threads, the program.
+fn common_parts(vtk: bool, points: f64, threads: usize) -> [(&'static str, f64); 3] {
+    [
+        (
+            "VTK snapshots",
+            if vtk {
+                VTK_BYTES_PER_POINT * points
+            } else {
+                0.0
+            },
+        ),
+        ("threads", BYTES_PER_THREAD * threads as f64),
+        ("program", BYTES_BASELINE),
+    ]
 }
 
 /// A point of a VTK snapshot in memory while it is written: its coordinates and arrays
@@ -211,17 +221,10 @@ pub fn estimate_lattice(s: &crate::scene::LatticeScene, threads: usize) -> Estim
                     0.0
                 },
             ),
-            (
-                "VTK snapshots",
-                if s.output.vtk {
-                    VTK_BYTES_PER_POINT * n
-                } else {
-                    0.0
-                },
-            ),
-            ("threads", BYTES_PER_THREAD * threads as f64),
-            ("program", BYTES_BASELINE),
-        ],
+        ]
+        .into_iter()
+        .chain(common_parts(s.output.vtk, n, threads))
+        .collect(),
     }
 }
 

@@ -27,16 +27,10 @@ impl Container {
         lattice
             .bits
             .reserve(rows_hint as usize * lattice.words_per_row);
-        Container {
-            lattice,
-            heights: vec![0; width as usize],
-            low: Vec::new(),
-            high: Vec::new(),
-            overlaps: 0,
-        }
+        Container::from_state(lattice, vec![0; width as usize])
     }
 
-    /// A container holding `lattice` with its column `heights` (a checkpoint's state).
+    /// A container holding `lattice` with its column `heights` (e.g. a checkpoint's state).
     pub fn from_state(lattice: Lattice, heights: Vec<u32>) -> Container {
         Container {
             lattice,
@@ -235,11 +229,5 @@ pub fn initial(particles: u64, width: u32, column: &mut dyn FnMut(u32) -> u32) -
             lattice.bits[y * wpr + wi] |= bit;
         }
     }
-    Container {
-        lattice,
-        heights,
-        low: Vec::new(),
-        high: Vec::new(),
-        overlaps: 0,
-    }
+    Container::from_state(lattice, heights)
 }
