@@ -31,7 +31,7 @@ pub(super) fn pts(meshes: &[f64], e: &[Estimate]) -> (Vec<(f64, f64)>, Vec<f64>)
 
 /// A line of slope `e` through the geometric means of the finite points (for drawing the
 /// paper's exponent when the paper gives no prefactor).
-pub(super) fn anchored(points: &[(f64, f64)], e: f64, x0: f64, x1: f64) -> Vec<(f64, f64)> {
+pub fn anchored(points: &[(f64, f64)], e: f64, x0: f64, x1: f64) -> Vec<(f64, f64)> {
     let ok: Vec<&(f64, f64)> = points
         .iter()
         .filter(|p| p.0 > 0.0 && p.1 > 0.0 && p.1.is_finite())

@@ -48,6 +48,7 @@ mod report;
 mod runs;
 mod table;
 
+pub use figures::anchored;
 pub use lattice::lattice;
 pub use offlattice::offlattice;
 pub use relax::{relax, Relaxed, N0_RESOLVED_MIN};
