@@ -68,6 +68,16 @@ pub struct RunOptions {
     pub resume: bool,
 }
 
+impl RunOptions {
+    /// A run that neither replaces another run nor resumes one.
+    pub fn plain(quiet: bool) -> RunOptions {
+        RunOptions {
+            quiet,
+            ..Default::default()
+        }
+    }
+}
+
 /// Why a checkpoint or a run directory cannot be used.
 #[derive(Debug, Clone, PartialEq)]
 pub enum RunDirError {

@@ -136,15 +136,7 @@ pub fn run(
     out: &Path,
     quiet: bool,
 ) -> Result<(), Box<dyn std::error::Error>> {
-    run_with(
-        scene,
-        overrides,
-        out,
-        RunOptions {
-            quiet,
-            ..Default::default()
-        },
-    )
+    run_with(scene, overrides, out, RunOptions::plain(quiet))
 }
 
 /// `crumble run` with the run directory options (`--force`, `--resume`); the checkpoint
