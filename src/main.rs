@@ -62,18 +62,25 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
-    /// Quick off-lattice reproduction for each settling rule variant (Kinematic, Rolling):
-    /// α, d_f, M/N_f, solid fraction, jammed/hanging shares, cost; writes OUT (Markdown)
-    /// and OUT's .csv and .svg.
+    /// The quick off-lattice reproduction for each settling-rule variant of the plan
+    /// `scenes/rule_variants.ron` (embedded), through the sweep and analysis pipeline, side
+    /// by side with the paper, and every rest state of each variant checked against its own
+    /// equilibrium model; writes OUT (Markdown) and the h_∞(l) figure beside it (.svg,
+    /// .png, .csv). Finished runs under RUNS are skipped.
     RuleVariants {
-        #[arg(long, default_value = "results/rule_variants.md")]
-        out: PathBuf,
-        /// Small sizes only (seconds), for a smoke test of the command.
+        /// Runs directory: one sweep per variant in RUNS/<slug>/ (default
+        /// runs/rule_variants; with --quick, runs/rule_variants_quick).
+        #[arg(long)]
+        runs: Option<PathBuf>,
+        /// The table (default results/rule_variants.md; with --quick, RUNS/rule_variants.md).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// The plan's tiny profile (seconds), for a test of the command.
         #[arg(long)]
         quick: bool,
-        /// Meshes 20, 40, 80 in a system twice as wide (80,000 discs, width 800).
-        #[arg(long, conflicts_with = "quick")]
-        large: bool,
+        /// Runs of a sweep at once (default: the number of cores).
+        #[arg(long)]
+        jobs: Option<usize>,
     },
     /// Structure of off-lattice packings measured on the snapshots: box counting,
     /// mass–radius of fragments, sandbox, pair correlation, coordination, porosity profile.
@@ -353,27 +360,44 @@ fn main() -> ExitCode {
                 None => Ok(()),
             }
         }
-        Command::RuleVariants { out, quick, large } => {
-            let plan = if quick {
-                crumble::offlattice::rule_variants::Plan::quick()
-            } else if large {
-                crumble::offlattice::rule_variants::Plan::large()
-            } else {
-                crumble::offlattice::rule_variants::Plan::full()
-            };
-            let command = format!(
-                "crumble rule-variants --out {}{}",
-                out.display(),
-                if quick {
-                    " --quick"
-                } else if large {
-                    " --large"
+        Command::RuleVariants {
+            runs,
+            out,
+            quick,
+            jobs,
+        } => (|| {
+            use crumble::reproduce::rule_variants as rv;
+            let plan = rv::Plan::embedded()?;
+            let runs = runs.unwrap_or_else(|| {
+                PathBuf::from(if quick {
+                    "runs/rule_variants_quick"
                 } else {
-                    ""
+                    "runs/rule_variants"
+                })
+            });
+            let out = out.unwrap_or_else(|| {
+                if quick {
+                    runs.join("rule_variants.md")
+                } else {
+                    PathBuf::from("results/rule_variants.md")
                 }
+            });
+            let command = format!(
+                "crumble rule-variants --runs {} --out {}{}",
+                runs.display(),
+                out.display(),
+                if quick { " --quick" } else { "" }
             );
-            crumble::offlattice::rule_variants::run(&plan, &out, &command)
-        }
+            let opts = rv::Options {
+                runs,
+                out,
+                quick,
+                jobs: default_jobs(jobs),
+                quiet: false,
+                command,
+            };
+            rv::run(&plan, &opts).map(|_| ())
+        })(),
         Command::Structure {
             rundirs,
             generation,
@@ -469,6 +493,9 @@ fn main() -> ExitCode {
             shard,
             quiet,
         } => (|| {
+            // Runs of a sweep stop at a generation's end on SIGINT/SIGTERM, leaving a
+            // checkpoint that the next sweep continues from.
+            crumble::signals::install().map_err(|e| format!("signal handlers: {e}"))?;
             let text = std::fs::read_to_string(&sweep)
                 .map_err(|e| format!("cannot read {}: {e}", sweep.display()))?;
             let s = crumble::reproduce::sweep::SweepFile::from_ron(&text)
@@ -535,22 +562,31 @@ fn main() -> ExitCode {
             jobs,
             shard,
             quiet,
-        } => crumble::reproduce::reproduce(
-            match profile {
-                Profile::Quick => "quick",
-                Profile::Paper => "paper",
-            },
-            &out,
-            default_jobs(jobs),
-            shard.unwrap_or(crumble::reproduce::sweep::Shard::ALL),
-            quiet,
-        ),
+        } => crumble::signals::install()
+            .map_err(|e| format!("signal handlers: {e}"))
+            .and_then(|()| {
+                crumble::reproduce::reproduce(
+                    match profile {
+                        Profile::Quick => "quick",
+                        Profile::Paper => "paper",
+                    },
+                    &out,
+                    default_jobs(jobs),
+                    shard.unwrap_or(crumble::reproduce::sweep::Shard::ALL),
+                    quiet,
+                )
+            }),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             say(&format!("crumble: {e}"));
-            exit
+            // A command stopped by a signal exits as the shell expects (128 + its number),
+            // whichever layer turned the stop into an error.
+            match crumble::signals::interrupted() {
+                Some(sig) => ExitCode::from((128 + sig).clamp(0, 255) as u8),
+                None => exit,
+            }
         }
     }
 }

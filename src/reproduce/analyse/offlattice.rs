@@ -7,7 +7,7 @@ use super::figures::{
     anchored, exponent_panel, fit_line, log_log, output_dirs, points, relaxation_plot,
     relaxation_time_panel,
 };
-use super::relax::{relax, steady_histogram, steady_mean};
+use super::relax::{relax, steady_histogram, steady_mean, steady_share, sum_from};
 use super::runs::Run;
 use super::table::{csv_write, key, mesh_range, n, upper, ModelAnalysis, Quantity, Table};
 use crate::reproduce::fit::{self, Estimate};
@@ -16,7 +16,7 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 /// The columns of `tables/offlattice_runs.csv` and of each run in analysis.json.
-const RUN_KEYS: [&str; 16] = [
+const RUN_KEYS: [&str; 25] = [
     "generations",
     "n0",
     "relaxation_times",
@@ -33,6 +33,15 @@ const RUN_KEYS: [&str; 16] = [
     "tau",
     "m_c",
     "seconds",
+    "jammed_share",
+    "jammed_hooked_share",
+    "hanging_share",
+    "frozen_cap_share",
+    "step_cap_share",
+    "frozen_cap_count",
+    "step_cap_count",
+    "violations",
+    "seconds_per_disc_generation",
 ];
 
 const MESH: &str = "mesh size l (mean radii)";
@@ -82,6 +91,31 @@ pub fn offlattice(runs: &[Run], out: &Path) -> Result<ModelAnalysis, String> {
             steady_mean(&ratio(&frags, &portions), st),
         );
         m.insert("seconds", r.seconds);
+        // Rest kinds of the steady state as shares of its fragments, the capped and
+        // faulty outcomes as counts over every generation (the initial sedimentation,
+        // generation 0, included), and the cost per disc and
+        // generation (each generation's `seconds`: settling and cutting; generation 0,
+        // the initial packing, left out).
+        for (k, c) in [
+            ("jammed_share", "jammed"),
+            ("jammed_hooked_share", "jammed_hooked"),
+            ("hanging_share", "hanging"),
+            ("frozen_cap_share", "frozen_cap"),
+            ("step_cap_share", "step_cap"),
+        ] {
+            m.insert(k, steady_share(&col(c), &frags, st));
+        }
+        for (k, c) in [
+            ("frozen_cap_count", "frozen_cap"),
+            ("step_cap_count", "step_cap"),
+            ("violations", "violations"),
+        ] {
+            m.insert(k, sum_from(&col(c), 0));
+        }
+        m.insert(
+            "seconds_per_disc_generation",
+            sum_from(&col("seconds"), 1) / sum_from(&discs, 1),
+        );
         let d = fit::log_binned(&steady_histogram(r, st));
         m.insert("tau", fit::dust_tau(&d, 1.0, pm / 10.0));
         dists.insert(key(r.mesh, r.seed), d);

@@ -74,6 +74,21 @@ pub(super) fn steady_mean(v: &[f64], start: usize) -> f64 {
     }
 }
 
+/// Sum of `v[start..]`; NaN when that is empty (a column the run did not write).
+pub(super) fn sum_from(v: &[f64], start: usize) -> f64 {
+    let w = &v[start.min(v.len())..];
+    if w.is_empty() {
+        f64::NAN
+    } else {
+        w.iter().sum()
+    }
+}
+
+/// Σ num / Σ den over generations ≥ `start` (a count as a share of the fragments).
+pub(super) fn steady_share(num: &[f64], den: &[f64], start: usize) -> f64 {
+    sum_from(num, start) / sum_from(den, start)
+}
+
 /// Steady-state mass histogram of a run: (mass, count) summed over generations ≥ start.
 pub(super) fn steady_histogram(run: &Run, start: usize) -> Vec<(u64, u64)> {
     let mut h: BTreeMap<u64, u64> = BTreeMap::new();

@@ -376,6 +376,24 @@ impl Table {
                 })
             })
             .collect();
+        // Every per-run value as mean ± standard error over the seeds, per mesh (as
+        // tables/<model>_per_mesh.csv).
+        let per_mesh: Vec<serde_json::Value> = self
+            .meshes
+            .iter()
+            .map(|&l| {
+                let mut o = serde_json::Map::new();
+                o.insert("mesh".into(), serde_json::json!(l));
+                for k in run_keys {
+                    let e = self.over_seeds(l, k);
+                    o.insert(
+                        (*k).into(),
+                        serde_json::json!({"value": finite(e.value), "se": finite(e.se), "seeds": e.n}),
+                    );
+                }
+                serde_json::Value::Object(o)
+            })
+            .collect();
         serde_json::json!({
             "model": model,
             "system": system,
@@ -383,6 +401,7 @@ impl Table {
             "seeds": self.seeds,
             "quantities": quantities,
             "runs": runs,
+            "per_mesh": per_mesh,
         })
     }
 }
