@@ -629,7 +629,7 @@ fn report(
     }
     writeln!(md, "\n- ± is the standard error over seeds (each seed an independent run of the whole mesh series; the analysis's definitions, in each variant's `REPORT.md`). (… σ) is (crumble − paper)/√(se² + se_paper²), given where the paper gives an uncertainty (α and d_f from d_f = 1.67 ± 0.03; the solid-fraction exponent d_f − 2 implied by it). The paper's other values are point values (z = 1, M/N_f ∝ l, τ = 1.41 from d_f(2 − τ) = 1, m_c = 0.304 l^1.695).").unwrap();
     writeln!(md, "- Shares: of the fragments of the steady-state generations at l = {ln} (the middle mesh), mean ± se over seeds; every mesh below. Frozen (cap), step cap and violations: counts summed over every generation (the initial sedimentation included) of every run of the sweep.").unwrap();
-    writeln!(md, "- Cost: the `seconds` of `generations.csv` (settling and cutting, generations ≥ 1) per disc and generation, mean over the runs of every mesh, and the range of the per-mesh means; on the loaded 2-core machine, 2 runs at a time.").unwrap();
+    writeln!(md, "- Cost: the `seconds` of `generations.csv` (settling and cutting, generations ≥ 1) per disc and generation, mean over the runs of every mesh, and the range of the per-mesh means; on the loaded 2-core machine, one or two runs at a time, beside other jobs.").unwrap();
     writeln!(md, "- Equilibrium failures: from the separate equilibrium run of each variant (table below), not from the sweep.").unwrap();
     // Which variants reach the paper's α within the combined uncertainty.
     let within: Vec<String> = results
@@ -660,7 +660,7 @@ fn report(
     writeln!(md, "- {what}. The paper's ± dominates the combined error: crumble's seed scatter of α is at most {se_max:.3} here, so variants that differ from each other by many of their own standard errors are all {sig_lo:.1}–{sig_hi:.1} combined σ from the paper.").unwrap();
     writeln!(
         md,
-        "- The runs' own wall times (`summary.json`), summed per variant: {} (2 runs at a time, loaded machine).\n",
+        "- The runs' own wall times (`summary.json`), summed per variant: {} (one or two runs at a time, loaded machine).\n",
         results
             .iter()
             .map(|r| format!("{} {:.0} s", r.variant.slug, run_sum(&r.analysis, "seconds")))
