@@ -87,10 +87,12 @@ fn shipped_scenes_load_and_their_packing_files_read() {
         "{files:?}"
     );
     for p in files {
-        // scenes/reproduce_*.ron are sweep files of `crumble reproduce` (issue 6), not scenes.
-        if p.file_name()
-            .is_some_and(|n| n.to_string_lossy().starts_with("reproduce_"))
-        {
+        // scenes/reproduce_*.ron (the sweeps of `crumble reproduce`, issue 6) and
+        // scenes/sweep_*.ron are sweep files, not scenes.
+        if p.file_name().is_some_and(|n| {
+            let n = n.to_string_lossy();
+            n.starts_with("reproduce_") || n.starts_with("sweep_")
+        }) {
             crumble::reproduce::sweep::SweepFile::load(&p)
                 .unwrap_or_else(|e| panic!("{}: {e}", p.display()));
             continue;

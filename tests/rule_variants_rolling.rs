@@ -310,36 +310,9 @@ fn rolling_runs_never_overlap() {
 
 #[test]
 fn rolling_run_is_the_same_with_1_and_2_threads() {
-    let scene = crumble::scene::Scene::from_ron(
-        "OffLattice(discs: 2000, width: 50.0, mesh: 10.0, generations: 3, seed: 17, settling: Rolling, output: (snapshot_every: 1))",
-    )
-    .unwrap();
-    let run = |threads: usize| {
-        let dir = tempfile::tempdir().unwrap();
-        let out = dir.path().join("run");
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap()
-            .install(|| crumble::offlattice::cycles::run(&scene, &[], &out, true).unwrap());
-        let text = std::fs::read_to_string(out.join("generations.csv")).unwrap();
-        let packing = std::fs::read_to_string(out.join("packing_0003.csv")).expect("snapshot");
-        let col = text
-            .lines()
-            .next()
-            .unwrap()
-            .split(',')
-            .position(|c| c == "seconds")
-            .expect("a seconds column");
-        let strip: Vec<String> = text
-            .lines()
-            .map(|l| {
-                let mut c: Vec<&str> = l.split(',').collect();
-                c.remove(col); // wall time differs from run to run
-                c.join(",")
-            })
-            .collect();
-        (strip, packing)
-    };
-    assert_eq!(run(1), run(2));
+    let scene = "OffLattice(discs: 2000, width: 50.0, mesh: 10.0, generations: 3, seed: 17, settling: Rolling, output: (snapshot_every: 1))";
+    assert_eq!(
+        common::run_with_threads(scene, 1, "packing_0003.csv"),
+        common::run_with_threads(scene, 2, "packing_0003.csv")
+    );
 }

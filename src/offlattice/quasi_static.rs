@@ -40,8 +40,8 @@
 use crate::offlattice::deposit::Deposit;
 use crate::offlattice::equilibrium::nnls;
 use crate::offlattice::settling::{
-    count_violations, find_contacts, place, release_pose, Contact, Fragment, Outcome, Pose,
-    Release, Rest, SettlingMethod, Steps,
+    count_violations, fall_distance, find_contacts, place, release_pose, Contact, Fragment,
+    Outcome, Pose, Release, Rest, SettlingMethod, Steps,
 };
 use crate::tolerances::CONTACT_TOL;
 
@@ -197,12 +197,6 @@ impl QuasiStatic {
         }
     }
 
-    fn fall(&self, deposit: &Deposit) -> f64 {
-        self.world.iter().fold(f64::INFINITY, |best, &(x, y, r)| {
-            deposit.fall_distance_within(x, y, r, best)
-        })
-    }
-
     /// Fall, then descend until rest, from `pose`.
     pub fn settle_from(
         &mut self,
@@ -213,7 +207,7 @@ impl QuasiStatic {
         let mut steps = Steps::default();
         'fall: loop {
             place(frag, pose, &mut self.world);
-            pose.y -= self.fall(deposit);
+            pose.y -= fall_distance(&self.world, deposit);
             loop {
                 place(frag, pose, &mut self.world);
                 find_contacts(&self.world, deposit, &mut self.contacts);

@@ -29,8 +29,8 @@ use crate::offlattice::contact::roll_disc_floor::roll_disc_floor;
 use crate::offlattice::contact::roll_path::RollPath;
 use crate::offlattice::deposit::Deposit;
 use crate::offlattice::settling::{
-    contact_span as span, count_violations, find_contacts, is_stable, release_pose, supports,
-    Contact, Fragment, Outcome, Pose, Release, Rest, SettlingMethod, Steps,
+    contact_span as span, count_violations, fall_distance, find_contacts, is_stable, release_pose,
+    supports, Contact, Fragment, Outcome, Pose, Release, Rest, SettlingMethod, Steps,
 };
 use crate::tolerances::CONTACT_TOL;
 use std::f64::consts::{PI, TAU};
@@ -75,12 +75,6 @@ impl Roller {
         crate::offlattice::settling::place(frag, pose, &mut self.world);
     }
 
-    fn fall(&self, deposit: &Deposit) -> f64 {
-        self.world.iter().fold(f64::INFINITY, |best, &(x, y, r)| {
-            deposit.fall_distance_within(x, y, r, best)
-        })
-    }
-
     /// Fall, then roll until rest, from `pose`.
     pub fn settle_from(
         &mut self,
@@ -91,7 +85,7 @@ impl Roller {
         let mut steps = Steps::default();
         'fall: loop {
             self.place(frag, pose);
-            pose.y -= self.fall(deposit);
+            pose.y -= fall_distance(&self.world, deposit);
             loop {
                 self.place(frag, pose);
                 find_contacts(&self.world, deposit, &mut self.contacts);

@@ -518,6 +518,16 @@ pub trait RuleGeometry {
     }
 }
 
+/// How far the discs `world` of a rigid fragment fall straight down before the first
+/// touches a deposited disc or the floor: the smallest closed-form fall over its discs
+/// ([`Deposit::fall_distance_within`]).
+#[inline]
+pub fn fall_distance(world: &[(f64, f64, f64)], deposit: &Deposit) -> f64 {
+    world.iter().fold(f64::INFINITY, |best, &(x, y, r)| {
+        deposit.fall_distance_within(x, y, r, best)
+    })
+}
+
 /// crumble's closed-form geometry: [`Deposit::fall_distance_within`], [`find_contacts`],
 /// [`pivot_sweep`].
 pub struct ClosedForm;
@@ -525,9 +535,7 @@ pub struct ClosedForm;
 impl RuleGeometry for ClosedForm {
     #[inline]
     fn fall(&mut self, _pose: &Pose, world: &[(f64, f64, f64)], deposit: &Deposit) -> f64 {
-        world.iter().fold(f64::INFINITY, |best, &(x, y, r)| {
-            deposit.fall_distance_within(x, y, r, best)
-        })
+        fall_distance(world, deposit)
     }
 
     #[inline]

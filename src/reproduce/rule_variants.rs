@@ -753,19 +753,23 @@ fn report(
         "h_∞ (the fitted asymptote of `height_mean_surface`), mean ± se over seeds:\n"
     )
     .unwrap();
-    write!(md, "| variant |").unwrap();
-    for l in &ms {
-        write!(md, " l = {} |", crate::output::num(*l)).unwrap();
-    }
-    writeln!(md, "\n|---|{}", "---|".repeat(ms.len())).unwrap();
-    for r in results {
-        write!(md, "| {} |", r.variant.label).unwrap();
-        for &l in &ms {
-            let (v, se) = at_mesh(&r.analysis, l, "h_inf");
-            write!(md, " {} |", pm(v, se, 1)).unwrap();
+    // One row per variant, one column per mesh: key's mean ± se over seeds, × scale.
+    let per_mesh = |md: &mut String, key: &str, scale: f64, digits: usize| {
+        write!(md, "| variant |").unwrap();
+        for l in &ms {
+            write!(md, " l = {} |", crate::output::num(*l)).unwrap();
         }
-        writeln!(md).unwrap();
-    }
+        writeln!(md, "\n|---|{}", "---|".repeat(ms.len())).unwrap();
+        for r in results {
+            write!(md, "| {} |", r.variant.label).unwrap();
+            for &l in &ms {
+                let (v, se) = at_mesh(&r.analysis, l, key);
+                write!(md, " {} |", pm(scale * v, scale * se, digits)).unwrap();
+            }
+            writeln!(md).unwrap();
+        }
+    };
+    per_mesh(&mut md, "h_inf", 1.0, 1);
     for (k, what) in [
         ("jammed_share", "Jammed share"),
         (
@@ -779,19 +783,7 @@ fn report(
             "\n{what} of the steady-state fragments, %, mean ± se over seeds:\n"
         )
         .unwrap();
-        write!(md, "| variant |").unwrap();
-        for l in &ms {
-            write!(md, " l = {} |", crate::output::num(*l)).unwrap();
-        }
-        writeln!(md, "\n|---|{}", "---|".repeat(ms.len())).unwrap();
-        for r in results {
-            write!(md, "| {} |", r.variant.label).unwrap();
-            for &l in &ms {
-                let (v, se) = at_mesh(&r.analysis, l, k);
-                write!(md, " {} |", pm(100.0 * v, 100.0 * se, 2)).unwrap();
-            }
-            writeln!(md).unwrap();
-        }
+        per_mesh(&mut md, k, 100.0, 2);
     }
 
     // α by other readings.

@@ -123,3 +123,36 @@ pub fn radii_multiset(discs: &[Disc]) -> Vec<u64> {
     v.sort_unstable();
     v
 }
+
+/// Run `scene_ron` to its end with a rayon pool of `threads`, and return its
+/// `generations.csv` without the `seconds` column (wall time differs from run to run) and
+/// the text of the snapshot `snapshot` (e.g. "packing_0003.csv"): what must not depend on
+/// the number of threads.
+pub fn run_with_threads(scene_ron: &str, threads: usize, snapshot: &str) -> (Vec<String>, String) {
+    let scene = Scene::from_ron(scene_ron).expect("test scene loads");
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap()
+        .install(|| crumble::offlattice::cycles::run(&scene, &[], &out, true).unwrap());
+    let text = std::fs::read_to_string(out.join("generations.csv")).unwrap();
+    let packing = std::fs::read_to_string(out.join(snapshot)).expect("snapshot");
+    let col = text
+        .lines()
+        .next()
+        .unwrap()
+        .split(',')
+        .position(|c| c == "seconds")
+        .expect("a seconds column");
+    let strip = text
+        .lines()
+        .map(|l| {
+            let mut c: Vec<&str> = l.split(',').collect();
+            c.remove(col);
+            c.join(",")
+        })
+        .collect();
+    (strip, packing)
+}
