@@ -366,11 +366,14 @@ impl QuasiStatic {
         let (s, c) = p0.angle.sin_cos();
         let mut t_min = f64::INFINITY;
         for n in &self.near {
+            // The same pair: the same disc and the same periodic image of the deposited
+            // disc (a fragment as wide as the container may touch one image and approach
+            // another).
             let is_contact = self.contacts.iter().any(|k| {
                 k.disc == n.disc
                     && match k.with {
                         None => n.with == u32::MAX,
-                        Some((j, _, _)) => j == n.with,
+                        Some((j, xj, _)) => j == n.with && (xj - n.x).abs() < 0.5 * n.r,
                     }
             });
             if is_contact {
