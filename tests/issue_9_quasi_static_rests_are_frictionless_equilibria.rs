@@ -6,9 +6,11 @@
 //!   ends on the floor beside it, at exactly one diameter from its centre; a dimer dropped
 //!   tilted onto the floor ends lying flat with its COM straight below its release point
 //!   (no horizontal force acts on it, so its COM cannot move sideways);
-//! - every rest state of real runs is a frictionless equilibrium by two tests that share no
-//!   code with the method: (1) `equilibrium::in_equilibrium` with μ = 0 on contacts found
-//!   by brute force (every deposited disc, nearest image), and (2) Farkas by exhaustion: no
+//! - every rest state of real runs is a frictionless equilibrium by two tests: (1)
+//!   `equilibrium::in_equilibrium` with μ = 0 on contacts found by brute force (every
+//!   deposited disc, nearest image; it shares the NNLS solver with the method, so it checks
+//!   the contacts and the balance's columns, not the solver), and (2), which shares no code
+//!   with the method, Farkas by exhaustion: no
 //!   rigid velocity that opens or keeps every contact (a_k · q ≥ 0) lowers the COM. Every
 //!   face of that cone of velocities is tried (the directions keeping 2, 1 or 0 chosen
 //!   contacts shut: exactly for a line, densely sampled for a plane or the whole space),
@@ -196,11 +198,12 @@ fn steepest_feasible_vy(rows: &[[f64; 3]], arm: f64, slack: f64) -> f64 {
 }
 
 /// Slack of the first-order feasibility test and depth of descent that counts: the method's
-/// rest tolerance is 1e-7 of the weight; directions that lower the COM by less than 1e-5 per
-/// unit speed are rounding of a rest, and a fragment that is not at rest has a descent of
-/// order 1 (the fragment off-centre on one disc below: 0.24).
+/// rest tolerance is 1e-7 of the weight, and directions that lower the COM by less than 1e-6
+/// per unit speed count as a rest. Close to a minimum along a linkage the descent of a state
+/// that is not at rest tends to zero, so this threshold catches wrong rows, signs or contact
+/// sets and states well away from rest, not a rest missed by less than 1e-6.
 const FARKAS_SLACK: f64 = 1e-9;
-const DESCENT_THRESHOLD: f64 = -1e-5;
+const DESCENT_THRESHOLD: f64 = -1e-6;
 
 #[test]
 fn the_farkas_check_catches_a_fragment_that_is_not_at_rest() {

@@ -20,17 +20,24 @@
 //! 3. **Move** along q̇ to the next event: the pose goes along q̇ (COM translated, body turned
 //!    about the COM), then back onto the binding contacts (Gauss–Newton, the smallest
 //!    correction in the same metric, gaps to [`CORRECTION_TOL`]); the move ends at the first
-//!    of (a) a new contact, found with a rigorous second-order lower bound on every pair's
-//!    gap along the move and root of that bound (never by fixed steps:
-//!    [`QuasiStatic::first_touch`]), (b) the COM height no longer decreasing along the move
-//!    (a line search: the descent direction has turned), (c) a displacement of
+//!    of (a) a new contact, found with a rigorous second-order lower bound on every
+//!    non-contact pair's gap along the straight move in pose space and the root of that
+//!    bound (never by fixed steps: [`QuasiStatic::first_touch`]; current contacts are
+//!    checked at the move's end only, and a non-binding one found closing is held shut and
+//!    the move redone); (b) a line search: a move whose COM descends less than a quarter of
+//!    the first-order rate (Armijo) is shortened to the minimum of the parabola through the
+//!    heights at both ends and the initial rate (this tests the end point only: a move may
+//!    overshoot a minimum along a linkage, or pass over a small rise); (c) a displacement of
 //!    [`MOVE_MAX`] for the fastest disc, after which the direction is recomputed because it
 //!    turns continuously on curved contact paths (two binding contacts make a four-bar
 //!    linkage). A contact released (λ_k = 0 and separating) is dropped by the next
 //!    projection; with no contact left the fragment falls in closed form again.
 //! 4. `max_pivot_steps` caps the moves; a fragment at the cap is frozen where it is
-//!    (`Rest::Frozen`, counted). So is one whose every move is refused by the line search
-//!    although the residual is above [`REST_TOL`] (rounding at a degenerate contact set).
+//!    (`Rest::Frozen`, counted). So is one whose every move is refused (by the line search,
+//!    or by a correction that does not converge) although the residual is above
+//!    [`REST_TOL`]; the count does not tell the two apart. Hypothesis for the refusals: near
+//!    a minimum the height drop of a move (~residual²/curvature) falls below the rounding of
+//!    the COM height at large heights, so the line search sees only rounding.
 //!
 //! The rest states are exact frictionless equilibria whatever the path; the path itself
 //! follows the metric's descent flow to first order in [`MOVE_MAX`] (the choice of metric,
@@ -60,9 +67,11 @@ pub const MOVE_MAX: f64 = 0.25;
 /// independent check with margin; far above the NNLS rounding (1e-13).
 pub const REST_TOL: f64 = 1e-7;
 
-/// Binding contacts are brought back to gaps below this after each move (rounding of the
-/// Gauss–Newton correction is ~1e-15 at heights of 10^3; well inside [`CONTACT_TOL`], so a
-/// binding contact stays a contact).
+/// Binding contacts are brought back to gaps below this after each move: well inside
+/// [`CONTACT_TOL`], so a binding contact stays a contact. Coordinates round at ~1e-13 at
+/// heights of 10^3, so this is only a few ulp there, and out of reach at heights of 10^4,
+/// where we expect (not measured) corrections to fail and fragments to freeze: QuasiStatic
+/// has run only at the heights of the quick sweep (mean heights up to ~1,100 radii).
 pub const CORRECTION_TOL: f64 = 1e-12;
 
 /// A contact force counts as pressing (the contact binding) above this share of the weight:
