@@ -1,7 +1,16 @@
 //! Issue 8 soak test: a run killed at random moments (seeded: SIGKILL, which leaves no
 //! chance to clean up, and SIGINT, which checkpoints) and resumed each time, until it
 //! finishes, ends with exactly the files of an uninterrupted run (timing fields aside),
-//! and no temporary file. Both models. A few seconds.
+//! and no temporary file. Both models. Ten to twenty seconds.
+//!
+//! The runs are long against the kill moments: the eight interrupted attempts live at most
+//! 8 × 250 ms = 2 s together, while each run takes roughly 3 s (off-lattice) and 9 s
+//! (lattice) uninterrupted on a quiet 2-core machine (ten times the 0.27 s and 0.86 s
+//! measured at 60 generations with the release binary), so no run can finish before it has
+//! been interrupted eight times, however fast the machine is within a factor of ~1.5. At 60
+//! generations (0.3 s and 0.9 s) the lattice run once finished after two interruptions on
+//! a quiet machine and the test failed on its `kills >= 3` guard: it measured the machine's
+//! speed, not resume.
 
 mod issue_8_support;
 use issue_8_support::*;
@@ -84,7 +93,7 @@ fn soak(scene: &str, seed: u64, dir: &Path) {
 fn offlattice_run_killed_and_resumed_ends_identical() {
     let dir = tempfile::tempdir().unwrap();
     soak(
-        "OffLattice(discs: 2000, width: 50.0, mesh: 10.0, generations: 60, seed: 4, output: (snapshot_every: 20, checkpoint_every: 2, pictures: false))",
+        "OffLattice(discs: 2000, width: 50.0, mesh: 10.0, generations: 600, seed: 4, output: (snapshot_every: 200, checkpoint_every: 2, pictures: false))",
         8,
         dir.path(),
     );
@@ -94,7 +103,7 @@ fn offlattice_run_killed_and_resumed_ends_identical() {
 fn lattice_run_killed_and_resumed_ends_identical() {
     let dir = tempfile::tempdir().unwrap();
     soak(
-        "Lattice(particles: 300000, width: 256, mesh: 8, generations: 60, seed: 4, output: (snapshot_every: 20, checkpoint_every: 3))",
+        "Lattice(particles: 300000, width: 256, mesh: 8, generations: 600, seed: 4, output: (snapshot_every: 200, checkpoint_every: 3))",
         9,
         dir.path(),
     );

@@ -152,6 +152,12 @@ fn unit(a: [f64; 3]) -> Option<[f64; 3]> {
 /// the most negative vy over unit velocities (ω scaled by `arm`) that keep every contact
 /// open or shut to `slack`. Negative: a frictionless motion lowers the COM.
 fn steepest_feasible_vy(rows: &[[f64; 3]], arm: f64, slack: f64) -> f64 {
+    steepest_feasible_vy_with(rows, arm, slack, true)
+}
+
+/// As [`steepest_feasible_vy`], with the faces of dimension 1 and 2 tried or not (`faces`
+/// false: the sphere sampling alone, to show that it is not enough).
+fn steepest_feasible_vy_with(rows: &[[f64; 3]], arm: f64, slack: f64, faces: bool) -> f64 {
     // Work in q' = (vx, vy, ω·arm): rows become (a0, a1, a2/arm).
     let rows: Vec<[f64; 3]> = rows.iter().map(|a| [a[0], a[1], a[2] / arm]).collect();
     let rows: Vec<[f64; 3]> = rows.iter().filter_map(|a| unit(*a)).collect();
@@ -163,7 +169,7 @@ fn steepest_feasible_vy(rows: &[[f64; 3]], arm: f64, slack: f64) -> f64 {
         }
     };
     // Faces of dimension 1: two contacts shut.
-    for i in 0..rows.len() {
+    for i in (0..rows.len()).filter(|_| faces) {
         for j in i + 1..rows.len() {
             if let Some(q) = unit(cross(&rows[i], &rows[j])) {
                 try_q(q);
@@ -172,7 +178,7 @@ fn steepest_feasible_vy(rows: &[[f64; 3]], arm: f64, slack: f64) -> f64 {
         }
     }
     // Faces of dimension 2: one contact shut; a dense circle in its plane.
-    for a in &rows {
+    for a in rows.iter().filter(|_| faces) {
         let e1 = unit(cross(a, &[0.3, 0.5, 0.8])).or_else(|| unit(cross(a, &[1.0, 0.0, 0.0])));
         let e1 = e1.unwrap();
         let e2 = cross(a, &e1);
@@ -236,6 +242,28 @@ fn the_farkas_check_catches_a_fragment_that_is_not_at_rest() {
     let (rows, supports, com) = brute_rows(&world, &dep, 40.0);
     assert_eq!(rows.len(), 2);
     assert!(steepest_feasible_vy(&rows, 1.0, FARKAS_SLACK) < -0.1);
+    assert!(!in_equilibrium(com, &supports, 0.0, EQUILIBRIUM_TOL));
+    // A disc held between two discs level with it (line of centres horizontal): it can only
+    // slide straight down between them, a velocity on a face of measure zero (vx = 0). The
+    // face search finds that descent; sampling the whole sphere alone misses it, which is
+    // why the check tries every face.
+    let world = [(10.0, 5.0, 1.0)];
+    let dep = [
+        Disc {
+            x: 8.0,
+            y: 5.0,
+            r: 1.0,
+        },
+        Disc {
+            x: 12.0,
+            y: 5.0,
+            r: 1.0,
+        },
+    ];
+    let (rows, supports, com) = brute_rows(&world, &dep, 40.0);
+    assert_eq!(rows.len(), 2);
+    assert!(steepest_feasible_vy(&rows, 1.0, FARKAS_SLACK) < -0.99);
+    assert!(steepest_feasible_vy_with(&rows, 1.0, FARKAS_SLACK, false) > -0.1);
     assert!(!in_equilibrium(com, &supports, 0.0, EQUILIBRIUM_TOL));
 }
 
