@@ -253,7 +253,6 @@ fn main() -> ExitCode {
         force: false,
         resume: None,
     });
-    let mut exit = ExitCode::FAILURE;
     let result: Result<(), String> = match command {
         Command::Run {
             scene,
@@ -315,12 +314,8 @@ fn main() -> ExitCode {
                 }
                 Scene::Lattice(_) => crumble::lattice::run_with(&s, &overrides, &out, opts),
             };
-            if let Err(e) = done {
-                if let Some(stop) = e.downcast_ref::<crumble::signals::Interrupted>() {
-                    exit = ExitCode::from(stop.exit_code());
-                }
-                return Err(e.to_string());
-            }
+            // A run stopped by a signal exits 128 + its number (below, as every command).
+            done.map_err(|e| e.to_string())?;
             if !quiet {
                 say(&format!("run directory: {}", out.display()));
             }
@@ -353,12 +348,7 @@ fn main() -> ExitCode {
                 }
             };
             print_out(&report);
-            match out {
-                Some(p) => {
-                    crumble::output::write_atomic(&p, report.as_bytes()).map_err(|e| e.to_string())
-                }
-                None => Ok(()),
-            }
+            write_out(out, &report)
         }
         Command::RuleVariants {
             runs,
@@ -434,10 +424,7 @@ fn main() -> ExitCode {
                     md.push('\n');
                 }
                 print_out(&md);
-                if let Some(p) = out {
-                    crumble::output::write_atomic(&p, md.as_bytes()).map_err(|e| e.to_string())?;
-                }
-                return Ok(());
+                return write_out(out, &md);
             }
             let sel = match (generation, generations) {
                 (Some(g), _) => report::Selection::One(g),
@@ -549,12 +536,7 @@ fn main() -> ExitCode {
             }
             let md = crumble::reproduce::report_run::report_run(&run, &cmd, note.as_deref())?;
             print!("{md}");
-            match out {
-                Some(p) => {
-                    crumble::output::write_atomic(&p, md.as_bytes()).map_err(|e| e.to_string())
-                }
-                None => Ok(()),
-            }
+            write_out(out, &md)
         })(),
         Command::Reproduce {
             profile,
@@ -584,9 +566,18 @@ fn main() -> ExitCode {
             // A command stopped by a signal exits as the shell expects (128 + its number),
             // whichever layer turned the stop into an error.
             match crumble::signals::interrupted() {
-                Some(sig) => ExitCode::from((128 + sig).clamp(0, 255) as u8),
-                None => exit,
+                Some(sig) => ExitCode::from(crumble::signals::exit_code(sig)),
+                None => ExitCode::FAILURE,
             }
         }
+    }
+}
+
+/// Write a command's report to its `--out` file, if it has one (atomically).
+fn write_out(out: Option<PathBuf>, text: &str) -> Result<(), String> {
+    match out {
+        Some(p) => crumble::output::write_atomic(&p, text.as_bytes())
+            .map_err(|e| format!("{}: {e}", p.display())),
+        None => Ok(()),
     }
 }

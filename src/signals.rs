@@ -45,6 +45,11 @@ pub fn interrupted() -> Option<i32> {
     (s != 0).then_some(s as i32)
 }
 
+/// The shell's exit status for a process ended by `signal`: 128 + its number.
+pub fn exit_code(signal: i32) -> u8 {
+    (128 + signal).clamp(0, 255) as u8
+}
+
 /// A run stopped by a signal after its checkpoint and summary were written.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Interrupted {
@@ -57,7 +62,7 @@ pub struct Interrupted {
 impl Interrupted {
     /// The shell's exit status for a process ended by the signal: 128 + its number.
     pub fn exit_code(&self) -> u8 {
-        (128 + self.signal).clamp(0, 255) as u8
+        exit_code(self.signal)
     }
 
     pub fn signal_name(&self) -> &'static str {

@@ -47,8 +47,7 @@
 use crate::offlattice::deposit::Deposit;
 use crate::offlattice::equilibrium::nnls;
 use crate::offlattice::settling::{
-    count_violations, fall_distance, find_contacts, place, release_pose, Contact, Fragment,
-    Outcome, Pose, Release, Rest, SettlingMethod, Steps,
+    fall_distance, find_contacts, place, Contact, Fragment, Pose, Rest, Steps,
 };
 use crate::tolerances::CONTACT_TOL;
 
@@ -538,19 +537,4 @@ fn solve3(mut a: [[f64; 3]; 3], mut b: [f64; 3]) -> Option<[f64; 3]> {
     Some(x)
 }
 
-impl SettlingMethod for QuasiStatic {
-    fn settle(&mut self, frag: &Fragment, release: Release, deposit: &Deposit) -> Outcome {
-        let mut pose = release_pose(frag, release, deposit);
-        let (rest, mut steps) = self.settle_from(frag, &mut pose, deposit);
-        steps.violations = count_violations(&self.world, deposit, CONTACT_TOL);
-        Outcome { pose, rest, steps }
-    }
-
-    fn world(&self) -> &[(f64, f64, f64)] {
-        &self.world
-    }
-
-    fn contacts(&self) -> &[Contact] {
-        &self.contacts
-    }
-}
+crate::offlattice::settling::settling_method_from_pose!(QuasiStatic);

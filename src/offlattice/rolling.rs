@@ -29,8 +29,8 @@ use crate::offlattice::contact::roll_disc_floor::roll_disc_floor;
 use crate::offlattice::contact::roll_path::RollPath;
 use crate::offlattice::deposit::Deposit;
 use crate::offlattice::settling::{
-    contact_span as span, count_violations, fall_distance, find_contacts, is_stable, release_pose,
-    supports, Contact, Fragment, Outcome, Pose, Release, Rest, SettlingMethod, Steps,
+    contact_span as span, fall_distance, find_contacts, is_stable, supports, Contact, Fragment,
+    Pose, Rest, Steps,
 };
 use crate::tolerances::CONTACT_TOL;
 use std::f64::consts::{PI, TAU};
@@ -273,19 +273,4 @@ pub fn roll_sweep(
     best
 }
 
-impl SettlingMethod for Roller {
-    fn settle(&mut self, frag: &Fragment, release: Release, deposit: &Deposit) -> Outcome {
-        let mut pose = release_pose(frag, release, deposit);
-        let (rest, mut steps) = self.settle_from(frag, &mut pose, deposit);
-        steps.violations = count_violations(&self.world, deposit, CONTACT_TOL);
-        Outcome { pose, rest, steps }
-    }
-
-    fn world(&self) -> &[(f64, f64, f64)] {
-        &self.world
-    }
-
-    fn contacts(&self) -> &[Contact] {
-        &self.contacts
-    }
-}
+crate::offlattice::settling::settling_method_from_pose!(Roller);

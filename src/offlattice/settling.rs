@@ -225,23 +225,43 @@ pub fn settle_into(
     outcome
 }
 
-impl SettlingMethod for Settler {
-    /// The closed-form kinematic rule (steps 1–6 above).
-    fn settle(&mut self, frag: &Fragment, release: Release, deposit: &Deposit) -> Outcome {
-        let mut pose = release_pose(frag, release, deposit);
-        let (rest, mut steps) = self.settle_from(frag, &mut pose, deposit);
-        steps.violations = count_violations(&self.world, deposit, CONTACT_TOL);
-        Outcome { pose, rest, steps }
-    }
+/// The seam for a settler that works from a pose (the closed-form rule, `Rolling`,
+/// `QuasiStatic`): release it (step 1), run its inherent `settle_from(frag, &mut pose,
+/// deposit) -> (Rest, Steps)`, and count its own violations at [`CONTACT_TOL`]. The type
+/// keeps the settled fragment in its fields `world` and `contacts`.
+macro_rules! settling_method_from_pose {
+    ($t:ty) => {
+        impl $crate::offlattice::settling::SettlingMethod for $t {
+            fn settle(
+                &mut self,
+                frag: &$crate::offlattice::settling::Fragment,
+                release: $crate::offlattice::settling::Release,
+                deposit: &$crate::offlattice::deposit::Deposit,
+            ) -> $crate::offlattice::settling::Outcome {
+                let mut pose = $crate::offlattice::settling::release_pose(frag, release, deposit);
+                let (rest, mut steps) = self.settle_from(frag, &mut pose, deposit);
+                steps.violations = $crate::offlattice::settling::count_violations(
+                    &self.world,
+                    deposit,
+                    $crate::tolerances::CONTACT_TOL,
+                );
+                $crate::offlattice::settling::Outcome { pose, rest, steps }
+            }
 
-    fn world(&self) -> &[(f64, f64, f64)] {
-        &self.world
-    }
+            fn world(&self) -> &[(f64, f64, f64)] {
+                &self.world
+            }
 
-    fn contacts(&self) -> &[Contact] {
-        &self.contacts
-    }
+            fn contacts(&self) -> &[$crate::offlattice::settling::Contact] {
+                &self.contacts
+            }
+        }
+    };
 }
+pub(crate) use settling_method_from_pose;
+
+// The closed-form kinematic rule (steps 1–6 above).
+settling_method_from_pose!(Settler);
 
 /// The settling machinery with its scratch buffers (reused from fragment to fragment).
 pub struct Settler {
