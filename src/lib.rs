@@ -4,23 +4,18 @@
 //! "Fractal substructures due to fragmentation and reagglomeration", Powders and Grains 2009:
 //! the off-lattice model in [`offlattice`], the lattice model in [`lattice`].
 //!
-//! Shared by both: [`scene`] (the RON scene format and its validation), [`import`]
-//! (packings written by other programs), [`output`] (the run directory, atomic files,
-//! pictures, progress), [`rng`] (seeded streams) and [`tolerances`] (named tolerances, a
-//! leaf module). Long runs: [`checkpoint`] (checkpoints, resume, who owns a run
-//! directory), [`signals`] (SIGINT/SIGTERM), [`resources`] (the memory a scene needs,
-//! checked before anything is allocated), [`vtk`] (ParaView snapshots).
+//! The folders are the architecture, each depending only on those listed before it
+//! (docs/architecture.md draws it): [`core`] (leaves: error type, tolerances, seeded
+//! streams, NNLS) · [`offlattice`] and [`lattice`] (the models) · [`io`] (imports, output
+//! files, pictures, VTK) · [`scene`] (the scene format, its validation and the one
+//! `prepare` step that reads and admits a scene) · [`run`] (`crumble run`: run
+//! directories, checkpoints, signals) · [`studies`] (compare, speed–accuracy, benchmarks,
+//! sweeps and the paper's analysis). The command line is in `src/main.rs` and `src/cli/`.
 
-pub mod checkpoint;
-pub mod import;
+pub mod core;
+pub mod io;
 pub mod lattice;
 pub mod offlattice;
-pub mod output;
-pub mod plot;
-pub mod reproduce;
-pub mod resources;
-pub mod rng;
+pub mod run;
 pub mod scene;
-pub mod signals;
-pub mod tolerances;
-pub mod vtk;
+pub mod studies;

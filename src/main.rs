@@ -2,7 +2,7 @@
 //! `crumble structure RUNDIR...`.
 
 use clap::{Parser, Subcommand, ValueEnum};
-use crumble::output::{print_out, say};
+use crumble::io::output::{print_out, say};
 use crumble::scene::Scene;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -156,7 +156,7 @@ enum Command {
         jobs: Option<usize>,
         /// Run only the K-th of M disjoint slices of the runs (0 <= K < M), e.g. for a job array.
         #[arg(long, value_name = "K/M")]
-        shard: Option<crumble::reproduce::sweep::Shard>,
+        shard: Option<crumble::studies::reproduce::sweep::Shard>,
         #[arg(long)]
         quiet: bool,
     },
@@ -189,7 +189,7 @@ enum Command {
         #[arg(long)]
         jobs: Option<usize>,
         #[arg(long, value_name = "K/M")]
-        shard: Option<crumble::reproduce::sweep::Shard>,
+        shard: Option<crumble::studies::reproduce::sweep::Shard>,
         #[arg(long)]
         quiet: bool,
     },
@@ -222,7 +222,7 @@ fn load(scene: Option<&PathBuf>, overrides: &[String]) -> Result<Scene, String> 
 fn load_estimated(
     scene: Option<&PathBuf>,
     overrides: &[String],
-) -> Result<(Scene, crumble::resources::Estimate), String> {
+) -> Result<(Scene, crumble::core::memory::Estimate), String> {
     let mut s = match scene {
         Some(p) => Scene::load(p).map_err(|e| e.to_string())?,
         None => Scene::default_scene(),
@@ -237,7 +237,7 @@ fn load_estimated(
         }
     }
     // What `run` checks before it writes anything: the packing file and the memory.
-    let est = crumble::resources::check_runnable(&s, rayon::current_num_threads())
+    let est = crumble::run::prepare::check_runnable(&s, rayon::current_num_threads())
         .map_err(|e| e.to_string())?;
     Ok((s, est))
 }
@@ -302,17 +302,17 @@ fn main() -> ExitCode {
                 }
                 _ => load(scene.as_ref(), &overrides)?,
             };
-            crumble::signals::install().map_err(|e| format!("signal handlers: {e}"))?;
-            let opts = crumble::checkpoint::RunOptions {
+            crumble::run::signals::install().map_err(|e| format!("signal handlers: {e}"))?;
+            let opts = crumble::run::checkpoint::RunOptions {
                 quiet,
                 force,
                 resume: resume.is_some(),
             };
             let done = match &s {
                 Scene::OffLattice(_) => {
-                    crumble::offlattice::cycles::run_with(&s, &overrides, &out, opts)
+                    crumble::run::offlattice::run_with(&s, &overrides, &out, opts)
                 }
-                Scene::Lattice(_) => crumble::lattice::run_with(&s, &overrides, &out, opts),
+                Scene::Lattice(_) => crumble::run::lattice::run_with(&s, &overrides, &out, opts),
             };
             // A run stopped by a signal exits 128 + its number (below, as every command).
             done.map_err(|e| e.to_string())?;
@@ -327,24 +327,27 @@ fn main() -> ExitCode {
                 // The load report of an imported (File or Import) packing.
                 if let Scene::OffLattice(o) = &s {
                     if let Some(l) = o.imported_packing().map_err(|e| e.to_string())? {
-                        print_out(&format!("\n{}\n", crumble::import::LoadReport::of(&l)));
+                        print_out(&format!(
+                            "\n{}\n",
+                            crumble::offlattice::model::import_report::LoadReport::of(&l)
+                        ));
                     }
                 }
-                let mem = crumble::resources::machine_memory();
+                let mem = crumble::core::memory::machine_memory();
                 say(&format!(
                     "memory estimate (an upper bound): {} of the machine's {}",
-                    crumble::resources::human(est.bytes()),
-                    crumble::resources::human(mem.bytes as f64)
+                    crumble::core::memory::human(est.bytes()),
+                    crumble::core::memory::human(mem.bytes as f64)
                 ));
                 Ok(())
             })
         }
         Command::Bench { model, quick, out } => {
             let report = match model {
-                BenchModel::OffLattice => crumble::offlattice::bench::offlattice(quick),
-                BenchModel::Lattice => crumble::lattice::bench(quick),
+                BenchModel::OffLattice => crumble::studies::bench_offlattice::offlattice(quick),
+                BenchModel::Lattice => crumble::studies::bench_lattice::bench(quick),
                 BenchModel::KinematicParry => {
-                    crumble::offlattice::bench_kinematic_parry::kinematic_parry(quick)
+                    crumble::studies::bench_kinematic_parry::kinematic_parry(quick)
                 }
             };
             print_out(&report);
@@ -356,7 +359,7 @@ fn main() -> ExitCode {
             quick,
             jobs,
         } => (|| {
-            use crumble::reproduce::rule_variants as rv;
+            use crumble::studies::reproduce::rule_variants as rv;
             let plan = rv::Plan::embedded()?;
             let runs = runs.unwrap_or_else(|| {
                 PathBuf::from(if quick {
@@ -399,7 +402,7 @@ fn main() -> ExitCode {
             plots,
         } => (|| {
             use crumble::offlattice::structure::{report, table as tab};
-            let tol = contact_tol.unwrap_or(crumble::tolerances::CONTACT_TOL);
+            let tol = contact_tol.unwrap_or(crumble::core::tolerances::CONTACT_TOL);
             if table {
                 // The command line, each --note's text left out (it is printed above).
                 let mut args = std::env::args();
@@ -461,7 +464,7 @@ fn main() -> ExitCode {
             for o in &overrides {
                 command += &format!(" --set {o}");
             }
-            crumble::offlattice::compare::run(
+            crumble::studies::compare::run(
                 o,
                 generation,
                 &out,
@@ -471,7 +474,7 @@ fn main() -> ExitCode {
             )
         })(),
         Command::SpeedAccuracy { out, quick, quiet } => {
-            crumble::offlattice::speed_accuracy::run(&out, quick, quiet)
+            crumble::studies::speed_accuracy::run(&out, quick, quiet)
         }
         Command::Sweep {
             sweep,
@@ -482,13 +485,13 @@ fn main() -> ExitCode {
         } => (|| {
             // Runs of a sweep stop at a generation's end on SIGINT/SIGTERM, leaving a
             // checkpoint that the next sweep continues from.
-            crumble::signals::install().map_err(|e| format!("signal handlers: {e}"))?;
+            crumble::run::signals::install().map_err(|e| format!("signal handlers: {e}"))?;
             let text = std::fs::read_to_string(&sweep)
                 .map_err(|e| format!("cannot read {}: {e}", sweep.display()))?;
-            let s = crumble::reproduce::sweep::SweepFile::from_ron(&text)
+            let s = crumble::studies::reproduce::sweep::SweepFile::from_ron(&text)
                 .map_err(|e| format!("{}: {e}", sweep.display()))?;
-            let shard = shard.unwrap_or(crumble::reproduce::sweep::Shard::ALL);
-            let r = crumble::reproduce::sweep::run_sweep(
+            let shard = shard.unwrap_or(crumble::studies::reproduce::sweep::Shard::ALL);
+            let r = crumble::studies::reproduce::sweep::run_sweep(
                 &s,
                 &text,
                 &out,
@@ -515,10 +518,10 @@ fn main() -> ExitCode {
             if let Some(r) = &report {
                 cmd.push_str(&format!(" --report {}", r.display()));
             }
-            crumble::reproduce::analyse::analyse_into(
+            crumble::studies::reproduce::analyse::analyse_into(
                 &dir,
                 &target,
-                &crumble::reproduce::analyse::Provenance {
+                &crumble::studies::reproduce::analyse::Provenance {
                     command: cmd,
                     ..Default::default()
                 },
@@ -534,7 +537,8 @@ fn main() -> ExitCode {
             if let Some(n) = &note {
                 cmd.push_str(&format!(" --note {n:?}"));
             }
-            let md = crumble::reproduce::report_run::report_run(&run, &cmd, note.as_deref())?;
+            let md =
+                crumble::studies::reproduce::report_run::report_run(&run, &cmd, note.as_deref())?;
             print!("{md}");
             write_out(out, &md)
         })(),
@@ -544,17 +548,17 @@ fn main() -> ExitCode {
             jobs,
             shard,
             quiet,
-        } => crumble::signals::install()
+        } => crumble::run::signals::install()
             .map_err(|e| format!("signal handlers: {e}"))
             .and_then(|()| {
-                crumble::reproduce::reproduce(
+                crumble::studies::reproduce::reproduce(
                     match profile {
                         Profile::Quick => "quick",
                         Profile::Paper => "paper",
                     },
                     &out,
                     default_jobs(jobs),
-                    shard.unwrap_or(crumble::reproduce::sweep::Shard::ALL),
+                    shard.unwrap_or(crumble::studies::reproduce::sweep::Shard::ALL),
                     quiet,
                 )
             }),
@@ -565,8 +569,8 @@ fn main() -> ExitCode {
             say(&format!("crumble: {e}"));
             // A command stopped by a signal exits as the shell expects (128 + its number),
             // whichever layer turned the stop into an error.
-            match crumble::signals::interrupted() {
-                Some(sig) => ExitCode::from(crumble::signals::exit_code(sig)),
+            match crumble::run::signals::interrupted() {
+                Some(sig) => ExitCode::from(crumble::run::signals::exit_code(sig)),
                 None => ExitCode::FAILURE,
             }
         }
@@ -576,7 +580,7 @@ fn main() -> ExitCode {
 /// Write a command's report to its `--out` file, if it has one (atomically).
 fn write_out(out: Option<PathBuf>, text: &str) -> Result<(), String> {
     match out {
-        Some(p) => crumble::output::write_atomic(&p, text.as_bytes())
+        Some(p) => crumble::io::output::write_atomic(&p, text.as_bytes())
             .map_err(|e| format!("{}: {e}", p.display())),
         None => Ok(()),
     }

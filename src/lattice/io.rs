@@ -13,7 +13,7 @@
 //! | 32.. | H rows from the floor up, each `words per row` u64 words; column x is bit x % 64 of word x / 64 |
 
 use super::bits::Lattice;
-use crate::output::{write_atomic, Picture};
+use crate::io::output::{write_atomic, Picture};
 use std::path::Path;
 
 pub const MAGIC: &[u8; 8] = b"CRUMBLAT";

@@ -1,8 +1,8 @@
 //! Pictures of an off-lattice packing (as Fig. 1 of the paper): discs to scale, each
 //! fragment of the last cycle in its own colour, the fragmentation mesh in light grey.
 
-use crate::offlattice::deposit::Disc;
-use crate::output::Picture;
+use crate::io::output::Picture;
+use crate::offlattice::model::deposit::Disc;
 
 /// Pixels per mean radius of the pictures: at most 2000 pixels across and 4000 high,
 /// at most 8 (a disc 16 pixels wide), at least 0.25.

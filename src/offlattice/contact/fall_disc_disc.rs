@@ -6,7 +6,7 @@
 //! above disc i (disc i beside or below disc j) never meets on the way down: its distance
 //! only grows, so it is ignored, also when it touches now.
 
-use crate::tolerances::CONTACT_TOL;
+use crate::core::tolerances::CONTACT_TOL;
 
 /// Fall distance t ≥ 0 to the first contact of disc i with disc j, or None if they never
 /// meet while i falls. `dx = xi - xj` (the periodic image already chosen by the caller).

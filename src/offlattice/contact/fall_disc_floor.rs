@@ -1,6 +1,6 @@
 //! A disc falling straight down onto the floor y = 0: it touches at t = yi - ri.
 
-use crate::tolerances::CONTACT_TOL;
+use crate::core::tolerances::CONTACT_TOL;
 
 /// Fall distance to the floor, or None if the disc is below it by more than the tolerance
 /// (which the settling never produces).

@@ -7,10 +7,10 @@
 //! - [`pivot_disc_floor`]: by what angle it turns before it touches the floor;
 //! - [`roll_path`], [`roll_disc_disc`], [`roll_disc_floor`], [`roll_com_over_contact`]:
 //!   the same questions for a fragment rolling without slipping on its support (bracketed
-//!   roots under a Lipschitz bound; [`crate::offlattice::rolling`]).
+//!   roots under a Lipschitz bound; [`crate::offlattice::settle::rolling`]).
 //!
 //! Every solver takes a pair that may already be touching (within
-//! [`CONTACT_TOL`](crate::tolerances::CONTACT_TOL)) and then answers 0 when the motion presses
+//! [`CONTACT_TOL`](crate::core::tolerances::CONTACT_TOL)) and then answers 0 when the motion presses
 //! the pair together and ignores the pair when the motion separates it, as parry's shape
 //! casts do with `stop_at_penetration: false`.
 

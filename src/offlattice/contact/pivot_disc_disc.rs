@@ -11,7 +11,7 @@
 //! reaches either root; a pair touching now is handled as in [`super`].
 
 use super::{angle_to, first_root};
-use crate::tolerances::CONTACT_TOL;
+use crate::core::tolerances::CONTACT_TOL;
 
 /// First turning angle φ in [0, 2π) at which disc i (centre P + u) touches disc j (centre
 /// P + v), turning in `sense` (+1 counter-clockwise, −1 clockwise); `rr` = ri + rj.

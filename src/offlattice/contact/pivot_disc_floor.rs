@@ -6,7 +6,7 @@
 //! the floor (or never rises off it).
 
 use super::{angle_to, first_root};
-use crate::tolerances::CONTACT_TOL;
+use crate::core::tolerances::CONTACT_TOL;
 use std::f64::consts::PI;
 
 /// First turning angle φ in [0, 2π) at which the disc of radius `ri` at P + u touches the

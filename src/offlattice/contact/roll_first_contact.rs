@@ -3,7 +3,7 @@
 //! together now answers 0, a pair separating now is ignored until it has come clear).
 
 use super::roll_path::first_root;
-use crate::tolerances::CONTACT_TOL;
+use crate::core::tolerances::CONTACT_TOL;
 
 /// First θ in [0, `limit`] at which `gap` (Lipschitz with constant `lip`) reaches 0.
 /// `rate0` is dgap/dθ at θ = 0 (used only when the pair touches now, gap(0) < CONTACT_TOL):

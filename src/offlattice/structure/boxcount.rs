@@ -11,7 +11,7 @@
 //! disc diameter to the mesh size ([`fit_range`]).
 
 use super::{fit_loglog, geometric, local_slopes, Fit, Snapshot};
-use crate::offlattice::deposit::Disc;
+use crate::offlattice::model::deposit::Disc;
 
 /// Smallest box: an eighth of a mean diameter, finer than a disc.
 pub const EPS_MIN: f64 = 0.25;

@@ -1,6 +1,6 @@
 //! Coordination numbers: contacts per disc, a contact being a pair whose gap
 //! |c_i − c_j| − r_i − r_j is below the contact tolerance (by default
-//! [`CONTACT_TOL`](crate::tolerances::CONTACT_TOL), the bond gap of the cut; periodic in x).
+//! [`CONTACT_TOL`](crate::core::tolerances::CONTACT_TOL), the bond gap of the cut; periodic in x).
 //! Floor contacts are not counted (the bulk slab never reaches the floor). The
 //! distribution is taken over the discs whose centres are in the bulk slab; their partners
 //! may be anywhere.

@@ -56,7 +56,7 @@ pub fn fragments(s: &Snapshot) -> Vec<FragmentSize> {
 
 /// Area-weighted radius of gyration of discs (x, y, r), each disc's own moment included.
 pub fn radius_of_gyration(discs: &[(f64, f64, f64)]) -> f64 {
-    let (cx, cy) = crate::offlattice::settling::centre_of_mass(discs);
+    let (cx, cy) = crate::offlattice::settle::centre_of_mass(discs);
     let (mut m, mut i) = (0.0, 0.0);
     for &(x, y, r) in discs {
         let w = r * r;

@@ -25,9 +25,9 @@ pub mod report;
 pub mod sandbox;
 pub mod table;
 
-use crate::offlattice::analysis;
-use crate::offlattice::deposit::{Deposit, Disc};
-use crate::offlattice::packing::RestKind;
+use crate::offlattice::cycles::packing::RestKind;
+use crate::offlattice::model::analysis;
+use crate::offlattice::model::deposit::{Deposit, Disc};
 use std::path::Path;
 
 /// The discs of one snapshot (`packing_NNNN.csv`) and what the run directory says about it.

@@ -71,7 +71,7 @@ fn tick(v: &f64) -> String {
 
 macro_rules! draw {
     ($buf:expr, $title:expr, $xl:expr, $yl:expr, $series:expr, $xr:expr, $yr:expr, $logx:expr, $logy:expr) => {{
-        crate::plot::register_font();
+        crate::io::plot::register_font();
         let root = SVGBackend::with_string($buf, (720, 480)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| e.to_string())?;
         let mut chart = ChartBuilder::on(&root)
@@ -204,7 +204,8 @@ pub fn write_svg(
     series: &[Series],
 ) -> Result<(), String> {
     let s = svg(title, xlabel, ylabel, logx, logy, series)?;
-    crate::output::write_atomic(path, s.as_bytes()).map_err(|e| format!("{}: {e}", path.display()))
+    crate::io::output::write_atomic(path, s.as_bytes())
+        .map_err(|e| format!("{}: {e}", path.display()))
 }
 
 /// Points of a fitted power law y = e^a x^b over [x0, x1].

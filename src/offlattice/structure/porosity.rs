@@ -4,7 +4,7 @@
 //! porosity is one minus it.
 
 use super::Snapshot;
-use crate::offlattice::analysis;
+use crate::offlattice::model::analysis;
 
 /// Slab thickness: one mean diameter.
 pub const DZ: f64 = 2.0;

@@ -272,7 +272,8 @@ fn csv(path: PathBuf, header: &str, rows: impl Iterator<Item = String>) -> Resul
         s.push_str(&r);
         s.push('\n');
     }
-    crate::output::write_atomic(&path, s.as_bytes()).map_err(|e| format!("{}: {e}", path.display()))
+    crate::io::output::write_atomic(&path, s.as_bytes())
+        .map_err(|e| format!("{}: {e}", path.display()))
 }
 
 fn fit_label(what: &str, f: &Option<Fit>) -> String {
@@ -288,7 +289,7 @@ fn fit_label(what: &str, f: &Option<Fit>) -> String {
 /// Write the report's CSV files, SVG plots and `structure.json` into `out`.
 pub fn write(out: &Path, r: &StructureReport) -> Result<(), String> {
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
-    let n = crate::output::num;
+    let n = crate::io::output::num;
     let l = r.run.mesh;
     let gens = if r.generations.len() == 1 {
         format!("generation {}", r.generations[0])
@@ -559,7 +560,7 @@ pub fn write(out: &Path, r: &StructureReport) -> Result<(), String> {
         &series,
     )?;
     let json = serde_json::to_string_pretty(r).map_err(|e| e.to_string())?;
-    crate::output::write_atomic(&out.join("structure.json"), json.as_bytes())
+    crate::io::output::write_atomic(&out.join("structure.json"), json.as_bytes())
         .map_err(|e| e.to_string())
 }
 

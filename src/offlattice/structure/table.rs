@@ -211,7 +211,7 @@ pub fn copy_plots(dirs: &[PathBuf], dest: &Path) -> Result<Vec<PathBuf>, String>
         std::fs::create_dir_all(&to).map_err(|e| format!("{}: {e}", to.display()))?;
         for f in COPIED {
             if let Ok(bytes) = std::fs::read(src.join(f)) {
-                crate::output::write_atomic(&to.join(f), &bytes)
+                crate::io::output::write_atomic(&to.join(f), &bytes)
                     .map_err(|e| format!("{}: {e}", to.display()))?;
             }
         }

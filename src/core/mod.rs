@@ -1,0 +1,9 @@
+//! Leaves that every other part uses and that use nothing of crumble: the error type of a
+//! scene, named tolerances, the seeded random streams, the NNLS kernel and the machine's
+//! memory against a scene's estimate.
+
+pub mod error;
+pub mod memory;
+pub mod nnls;
+pub mod rng;
+pub mod tolerances;

@@ -1,0 +1,291 @@
+//! The run directory: every file written atomically (temporary file in the same folder,
+//! then rename), so a crash never leaves a half-written file behind; progress reporting.
+
+use std::fmt::Write as _;
+use std::io::{IsTerminal, Write};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// Write `bytes` to `path` atomically: a temporary file in the same folder, flushed, then
+/// renamed over `path`. Readers see the old file or the new one, never a part. The file
+/// gets the permissions of the umask (as `File::create` gives them), and an error names
+/// the path.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    write_atomic_inner(path, bytes).map_err(|e| with_path(path, e))
+}
+
+/// Temporary files of this process get distinct names: `.crumble-<pid>-<n>.tmp`.
+static TMP_COUNTER: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+
+/// Prefix and suffix of crumble's temporary files (removed by a run that finds them).
+pub const TMP_PREFIX: &str = ".crumble-";
+pub const TMP_SUFFIX: &str = ".tmp";
+
+fn write_atomic_inner(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let n = TMP_COUNTER.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let tmp = dir.join(format!(
+        "{TMP_PREFIX}{}-{n}{TMP_SUFFIX}",
+        std::process::id()
+    ));
+    // create_new: 0666 minus the umask, as any file the user creates (tempfile's 0600
+    // made results unreadable to the user's group, issue 8).
+    let result = (|| {
+        let mut f = std::fs::OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(&tmp)?;
+        f.write_all(bytes)?;
+        f.sync_data()?;
+        drop(f);
+        std::fs::rename(&tmp, path)
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result
+}
+
+/// An I/O error that names its path (the OS's message alone, "File exists (os error 17)",
+/// does not say which file).
+pub fn with_path(path: &Path, e: std::io::Error) -> std::io::Error {
+    std::io::Error::new(e.kind(), format!("{}: {e}", path.display()))
+}
+
+/// Write a line to stderr; a closed stderr (EPIPE: `crumble run 2>&1 | head -1`) or any
+/// other write error is ignored, so that reporting never stops or panics a run.
+pub fn say(line: &str) {
+    let mut e = std::io::stderr().lock();
+    let _ = e
+        .write_all(line.as_bytes())
+        .and_then(|_| e.write_all(b"\n"));
+}
+
+/// Write text to stdout, ignoring a closed pipe (`crumble check X | head -1`).
+pub fn print_out(text: &str) {
+    let mut o = std::io::stdout().lock();
+    let _ = o.write_all(text.as_bytes()).and_then(|_| o.flush());
+}
+
+/// A table written as CSV, rewritten atomically after each row so that the file on disk
+/// always holds every finished row and nothing else.
+pub struct CsvTable {
+    path: PathBuf,
+    text: String,
+}
+
+impl CsvTable {
+    pub fn new(path: PathBuf, columns: &[&str]) -> Self {
+        CsvTable {
+            path,
+            text: columns.join(",") + "\n",
+        }
+    }
+
+    /// Append one row (already formatted cells) and rewrite the file.
+    pub fn push(&mut self, cells: &[String]) -> std::io::Result<()> {
+        self.push_no_flush(cells);
+        self.flush()
+    }
+
+    pub fn push_no_flush(&mut self, cells: &[String]) {
+        self.text.push_str(&cells.join(","));
+        self.text.push('\n');
+    }
+
+    pub fn flush(&self) -> std::io::Result<()> {
+        write_atomic(&self.path, self.text.as_bytes())
+    }
+
+    /// The table as written so far (header and rows).
+    pub fn text(&self) -> &str {
+        &self.text
+    }
+
+    /// A table that continues `text` (a checkpoint's copy of the file), rewritten at once.
+    pub fn resume(path: PathBuf, text: String) -> std::io::Result<Self> {
+        let t = CsvTable { path, text };
+        t.flush()?;
+        Ok(t)
+    }
+}
+
+/// A number as written in result files: shortest round-trip form of the f64, so that
+/// files are byte-identical whenever the values are.
+pub fn num(x: f64) -> String {
+    let mut s = String::new();
+    write!(s, "{x}").unwrap();
+    s
+}
+
+/// An 8-bit greyscale or RGB picture, written as PNG.
+pub struct Picture {
+    pub width: u32,
+    pub height: u32,
+    /// RGB, row-major from the top row.
+    pub rgb: Vec<u8>,
+}
+
+impl Picture {
+    pub fn new(width: u32, height: u32, background: [u8; 3]) -> Self {
+        let mut rgb = Vec::with_capacity(width as usize * height as usize * 3);
+        for _ in 0..(width as usize * height as usize) {
+            rgb.extend_from_slice(&background);
+        }
+        Picture { width, height, rgb }
+    }
+
+    pub fn put(&mut self, x: u32, y_from_top: u32, c: [u8; 3]) {
+        if x < self.width && y_from_top < self.height {
+            let i = 3 * (y_from_top as usize * self.width as usize + x as usize);
+            self.rgb[i..i + 3].copy_from_slice(&c);
+        }
+    }
+
+    pub fn write_png(&self, path: &Path) -> std::io::Result<()> {
+        let mut bytes = Vec::new();
+        {
+            let mut enc = png::Encoder::new(&mut bytes, self.width, self.height);
+            enc.set_color(png::ColorType::Rgb);
+            enc.set_depth(png::BitDepth::Eight);
+            let mut w = enc.write_header().map_err(std::io::Error::other)?;
+            w.write_image_data(&self.rgb)
+                .map_err(std::io::Error::other)?;
+        }
+        write_atomic(path, &bytes)
+    }
+}
+
+/// Peak resident memory of this process (VmHWM), in bytes; None where /proc is missing.
+pub fn peak_rss_bytes() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024)
+}
+
+/// Progress of a long phase: a bar with a rate on a terminal, plain lines otherwise
+/// (at most one every few seconds, and one at the end).
+pub struct Progress {
+    bar: Option<indicatif::ProgressBar>,
+    label: String,
+    unit: &'static str,
+    total: u64,
+    done: u64,
+    start: Instant,
+    last_line: Instant,
+    quiet: bool,
+}
+
+/// Seconds between plain progress lines when stderr is not a terminal.
+const PLAIN_PROGRESS_INTERVAL_S: f64 = 5.0;
+
+impl Progress {
+    pub fn new(label: &str, total: u64, unit: &'static str, quiet: bool) -> Self {
+        let bar = if !quiet && std::io::stderr().is_terminal() {
+            let b = indicatif::ProgressBar::new(total);
+            b.set_style(
+                indicatif::ProgressStyle::with_template(&format!(
+                    "{{prefix}} [{{bar:30}}] {{pos}}/{{len}} {unit} {{per_sec}} eta {{eta}}"
+                ))
+                .unwrap(),
+            );
+            b.set_prefix(label.to_string());
+            Some(b)
+        } else {
+            None
+        };
+        Progress {
+            bar,
+            label: label.to_string(),
+            unit,
+            total,
+            done: 0,
+            start: Instant::now(),
+            last_line: Instant::now(),
+            quiet,
+        }
+    }
+
+    pub fn inc(&mut self, n: u64) {
+        self.done += n;
+        if let Some(b) = &self.bar {
+            b.inc(n);
+        } else if !self.quiet && self.last_line.elapsed().as_secs_f64() > PLAIN_PROGRESS_INTERVAL_S
+        {
+            self.last_line = Instant::now();
+            self.line();
+        }
+    }
+
+    fn line(&self) {
+        let s = self.start.elapsed().as_secs_f64();
+        say(&format!(
+            "{}: {}/{} {} ({:.0} {}/s, {:.1} s)",
+            self.label,
+            self.done,
+            self.total,
+            self.unit,
+            self.done as f64 / s.max(1e-9),
+            self.unit,
+            s
+        ));
+    }
+
+    pub fn finish(self) {
+        if let Some(b) = &self.bar {
+            b.finish_and_clear();
+        }
+        if !self.quiet {
+            self.line();
+        }
+    }
+}
+
+/// `packing_NNNN.csv|png|vtp`, `lattice_NNNN.bin|png|vtp`, `boxcount_NNNN.csv`: the
+/// snapshot files.
+pub fn is_snapshot_name(name: &str) -> bool {
+    let kinds: [(&str, &[&str]); 3] = [
+        ("packing_", &["csv", "png", "vtp"]),
+        ("lattice_", &["bin", "png", "vtp"]),
+        ("boxcount_", &["csv"]),
+    ];
+    kinds.iter().any(|(prefix, exts)| {
+        name.strip_prefix(prefix)
+            .and_then(|rest| rest.split_once('.'))
+            .is_some_and(|(digits, ext)| {
+                digits.len() == 4
+                    && digits.bytes().all(|b| b.is_ascii_digit())
+                    && exts.contains(&ext)
+            })
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn atomic_write_replaces_whole_file_and_leaves_no_temporary() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("a.csv");
+        write_atomic(&p, b"first version, long\n").unwrap();
+        write_atomic(&p, b"second\n").unwrap();
+        assert_eq!(std::fs::read(&p).unwrap(), b"second\n");
+        let names: Vec<_> = std::fs::read_dir(dir.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        assert_eq!(names, vec![std::ffi::OsString::from("a.csv")]);
+    }
+
+    #[test]
+    fn numbers_round_trip() {
+        for x in [0.1, 1.0 / 3.0, 1e-300, 12345.678] {
+            assert_eq!(num(x).parse::<f64>().unwrap(), x);
+        }
+    }
+}

@@ -1,0 +1,334 @@
+//! The fragmentation–reagglomeration cycles of the off-lattice model, and `crumble run`'s
+//! run directory for it.
+//!
+//! Generation 0 is the initial packing. Generation g ≥ 1 cuts the packing of generation
+//! g − 1 into fragments ([`crate::offlattice::model::fragments`]) and settles them one by one, in order, into
+//! an initially empty container ([`crate::offlattice::settle`]), each turned by a random angle and
+//! released at a random x drawn from stream g of the scene's seed.
+
+pub mod packing;
+
+use crate::core::rng::Rng;
+use crate::io::output::{num, Picture, Progress};
+use crate::offlattice::model::analysis;
+use crate::offlattice::model::deposit::Deposit;
+use crate::offlattice::model::fragments;
+use crate::offlattice::picture::draw_packing;
+use crate::offlattice::settle::registry::method_for;
+use crate::offlattice::settle::{settle_into, Contact, Fragment, Release, Rest, SettlingMethod};
+use crate::scene::{OffLatticeScene, SceneError};
+use packing::{RestCounts, RestKind};
+use std::collections::BTreeMap;
+use std::time::Instant;
+
+/// Columns of `generations.csv` (see the README for their definitions).
+pub const GENERATION_COLUMNS: &[&str] = &[
+    "generation",
+    "discs",
+    "height_mean_surface",
+    "height_2com",
+    "solid_fraction_bulk",
+    "portions",
+    "fragments",
+    "mean_fragment_mass",
+    "frozen_unresolved",
+    "frozen_cap",
+    "jammed",
+    "jammed_hooked",
+    "hanging",
+    "pivots",
+    "own_disc_pivots",
+    "seconds",
+    "step_cap",
+    "violations",
+];
+
+/// One generation's figures.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GenerationStats {
+    pub generation: u32,
+    pub discs: usize,
+    pub height_mean_surface: f64,
+    pub height_2com: f64,
+    pub solid_fraction_bulk: f64,
+    pub portions: usize,
+    pub fragments: usize,
+    pub mean_fragment_mass: f64,
+    pub rests: RestCounts,
+    pub seconds: f64,
+}
+
+impl GenerationStats {
+    pub(crate) fn cells(&self) -> Vec<String> {
+        vec![
+            self.generation.to_string(),
+            self.discs.to_string(),
+            num(self.height_mean_surface),
+            num(self.height_2com),
+            num(self.solid_fraction_bulk),
+            self.portions.to_string(),
+            self.fragments.to_string(),
+            num(self.mean_fragment_mass),
+            (self.rests.frozen + self.rests.jammed).to_string(),
+            self.rests.frozen.to_string(),
+            self.rests.jammed.to_string(),
+            self.rests.jammed_hooked.to_string(),
+            self.rests.hanging.to_string(),
+            self.rests.pivots.to_string(),
+            self.rests.own_disc_pivots.to_string(),
+            format!("{:.3}", self.seconds),
+            self.rests.step_cap.to_string(),
+            self.rests.violations.to_string(),
+        ]
+    }
+}
+
+/// What a test may look at after each fragment settles.
+pub struct Settled<'a> {
+    pub fragment: &'a Fragment,
+    /// World positions before wrapping (x unwrapped).
+    pub world: &'a [(f64, f64, f64)],
+    pub contacts: &'a [Contact],
+    pub rest: Rest,
+    /// The deposit, this fragment's discs being its last `fragment.len()` ones.
+    pub deposit: &'a Deposit,
+}
+
+/// An off-lattice simulation: the current packing and what is needed to cycle it.
+pub struct Simulation {
+    pub scene: OffLatticeScene,
+    pub deposit: Deposit,
+    /// For each disc of the deposit, the index of the fragment it settled in (for pictures).
+    pub body: Vec<u32>,
+    pub rmax: f64,
+    /// Two discs are bonded in the cut when their gap is below this (see [`fragments::cut`]).
+    pub bond_gap: f64,
+    settler: Box<dyn SettlingMethod>,
+    /// The container of the next generation, kept empty between generations so that its
+    /// cells' memory is reused.
+    spare: Option<Deposit>,
+    /// The load report of an imported (`File` or `Import`) packing.
+    pub load_report: Option<crate::offlattice::model::import_report::LoadReport>,
+    /// What the import applied, one line each (for the run directory's `scene.ron`).
+    pub import_notes: Vec<String>,
+    /// The packing is an imported one not cut yet: the next cut bonds every pair with a
+    /// gap below `bond_gap`. Later cuts bond pairs of one body (fragment of the last
+    /// cycle) with a gap below `bond_gap`, and other pairs below `CONTACT_TOL` only
+    /// (see [`Simulation::bonds`]).
+    pub imported_uncut: bool,
+    /// For each disc of the deposit, how its fragment came to rest (beside [`Self::body`]).
+    pub rest: Vec<RestKind>,
+}
+
+impl Simulation {
+    /// Build the initial packing (generation 0).
+    pub fn new(
+        scene: &OffLatticeScene,
+        progress: &mut Progress,
+    ) -> Result<(Simulation, GenerationStats), SceneError> {
+        let t0 = Instant::now();
+        let mut scene = scene.clone();
+        let imported = scene.resolve_packing()?;
+        let scene = &scene;
+        let given = match &imported {
+            Some(l) => Some(l.discs.clone()),
+            None => scene.given_discs()?,
+        };
+        let rmax = scene.radius_range(given.as_deref().unwrap_or(&[])).1;
+        let (deposit, rests, kinds) =
+            packing::initial_packing(scene, given.as_deref(), rmax, progress)?;
+        let n = deposit.len();
+        let settled = given.is_none();
+        let sim = Simulation {
+            scene: scene.clone(),
+            body: (0..n as u32).collect(),
+            deposit,
+            rmax,
+            bond_gap: imported
+                .as_ref()
+                .map_or(bond_gap_for(scene), |l| l.bond_gap.max(bond_gap_for(scene))),
+            settler: method_for(scene),
+            spare: None,
+            load_report: imported
+                .as_ref()
+                .map(crate::offlattice::model::import_report::LoadReport::of),
+            import_notes: imported.map(|l| l.notes).unwrap_or_default(),
+            imported_uncut: false,
+            rest: kinds,
+        };
+        let mut sim = sim;
+        sim.imported_uncut = sim.load_report.is_some();
+        let stats = sim.stats(
+            0,
+            0,
+            if settled { n } else { 0 },
+            rests,
+            t0.elapsed().as_secs_f64(),
+        );
+        Ok((sim, stats))
+    }
+
+    /// The simulation in the state a checkpoint recorded (the resume entry point): the
+    /// discs in deposit order (inserted in that order, the deposit's columns are the same)
+    /// and the fragment id of each.
+    pub fn from_state(
+        scene: &OffLatticeScene,
+        discs: &[(f64, f64, f64)],
+        body: Vec<u32>,
+        rest: Vec<RestKind>,
+        rmax: f64,
+        bond_gap: f64,
+    ) -> Simulation {
+        let mut deposit = Deposit::with_capacity(scene.width, rmax, discs.len());
+        for &(x, y, r) in discs {
+            deposit.insert(x, y, r);
+        }
+        Simulation {
+            scene: scene.clone(),
+            deposit,
+            body,
+            rmax,
+            bond_gap,
+            settler: method_for(scene),
+            spare: None,
+            load_report: None,
+            import_notes: Vec::new(),
+            imported_uncut: false,
+            rest,
+        }
+    }
+
+    fn stats(
+        &self,
+        g: u32,
+        portions: usize,
+        fragments: usize,
+        rests: RestCounts,
+        seconds: f64,
+    ) -> GenerationStats {
+        let discs = self.deposit.discs();
+        let w = self.scene.width;
+        let h = analysis::height_mean_surface(discs, w);
+        GenerationStats {
+            generation: g,
+            discs: discs.len(),
+            height_mean_surface: h,
+            height_2com: analysis::height_2com(discs),
+            solid_fraction_bulk: analysis::solid_fraction_bulk(discs, w, h),
+            portions,
+            fragments,
+            mean_fragment_mass: if fragments > 0 {
+                discs.len() as f64 / fragments as f64
+            } else {
+                0.0
+            },
+            rests,
+            seconds,
+        }
+    }
+
+    /// One fragmentation–reagglomeration cycle (generation `g` ≥ 1). Returns its figures and
+    /// the histogram of fragment masses.
+    pub fn generation(&mut self, g: u32) -> (GenerationStats, BTreeMap<u64, u64>) {
+        self.generation_observed(g, &mut |_| {})
+    }
+
+    /// [`Self::generation`], calling `observe` after each fragment settles.
+    pub fn generation_observed(
+        &mut self,
+        g: u32,
+        observe: &mut dyn FnMut(&Settled),
+    ) -> (GenerationStats, BTreeMap<u64, u64>) {
+        let t0 = Instant::now();
+        let cut = if self.bond_gap > crate::core::tolerances::CONTACT_TOL {
+            fragments::cut_with_bonds(&self.deposit, self.scene.mesh, self.bonds())
+        } else {
+            fragments::cut(&self.deposit, self.scene.mesh, self.bond_gap)
+        };
+        self.imported_uncut = false;
+        let masses = analysis::mass_histogram(cut.fragments.iter().map(|f| f.len() as u64));
+        let mut rng = Rng::new(self.scene.seed, g as u64);
+        let mut next = self.spare.take().unwrap_or_else(|| {
+            Deposit::with_capacity(self.scene.width, self.rmax, self.deposit.len())
+        });
+        let mut body = Vec::with_capacity(self.deposit.len());
+        let mut kinds = Vec::with_capacity(self.deposit.len());
+        let mut rests = RestCounts::default();
+        for (k, discs) in cut.fragments.iter().enumerate() {
+            let frag = Fragment::from_world(discs.iter().copied());
+            let angle = rng.uniform() * std::f64::consts::TAU;
+            let x = rng.uniform() * self.scene.width;
+            let out = settle_into(&mut *self.settler, &frag, Release { x, angle }, &mut next);
+            let rest = out.rest;
+            rests.add(rest, out.steps);
+            body.extend(std::iter::repeat_n(k as u32, frag.len()));
+            kinds.extend(std::iter::repeat_n(
+                RestKind::of(rest, out.steps),
+                frag.len(),
+            ));
+            observe(&Settled {
+                fragment: &frag,
+                world: self.settler.world(),
+                contacts: self.settler.contacts(),
+                rest,
+                deposit: &next,
+            });
+        }
+        let mut old = std::mem::replace(&mut self.deposit, next);
+        old.clear();
+        self.spare = Some(old);
+        self.body = body;
+        self.rest = kinds;
+        let stats = self.stats(
+            g,
+            cut.portions,
+            cut.fragments.len(),
+            rests,
+            t0.elapsed().as_secs_f64(),
+        );
+        (stats, masses)
+    }
+
+    /// The bonds of the next cut when `bond_gap` exceeds `CONTACT_TOL` (an imported
+    /// packing): pairs with a gap below `bond_gap`, of which, after the first cut, only
+    /// those inside one body (a fragment of the last cycle) or with a gap below
+    /// `CONTACT_TOL`. A fragment is carried rigidly, so the gaps inside it are those the
+    /// file gave: the imported contacts stay bonded while the mesh leaves them in one
+    /// portion (overlapping pairs too: their gap is negative), and the settling, whose
+    /// contacts are exact to `CONTACT_TOL`, gets no bonds from pairs it merely left close.
+    pub fn bonds(&self) -> Vec<(u32, u32)> {
+        let mut pairs = self.deposit.touching_pairs(self.bond_gap);
+        if !self.imported_uncut {
+            let discs = self.deposit.discs();
+            pairs.retain(|&(j, k)| {
+                let (a, b) = (discs[j as usize], discs[k as usize]);
+                self.body[j as usize] == self.body[k as usize]
+                    || (a.x - b.x).hypot(a.y - b.y) - (a.r + b.r)
+                        < crate::core::tolerances::CONTACT_TOL
+            });
+        }
+        pairs
+    }
+
+    /// Picture of the packing, discs to scale, each fragment of the last cycle in its own
+    /// colour, the fragmentation mesh in light grey.
+    pub fn picture(&self) -> Picture {
+        draw_packing(
+            self.deposit.discs(),
+            &self.body,
+            self.scene.width,
+            self.scene.mesh,
+        )
+    }
+}
+
+/// The bond gap of the cut of a packing settled by the scene's method: the kinematic
+/// rule's [`CONTACT_TOL`](crate::core::tolerances::CONTACT_TOL), or the dynamics' contact
+/// tolerance (its resting gaps and penetrations are of order 1e-4 to 1e-2 radii, see
+/// `results/speed_accuracy.md`).
+pub fn bond_gap_for(scene: &OffLatticeScene) -> f64 {
+    match &scene.settling {
+        crate::scene::Settling::Dynamics(p) => p.contact_tol,
+        _ => crate::core::tolerances::CONTACT_TOL,
+    }
+}

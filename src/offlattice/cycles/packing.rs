@@ -1,0 +1,193 @@
+//! The initial packing of the off-lattice model: random sequential sedimentation of single
+//! discs by the settling rule (Visscher & Bolsterli 1972), or discs given by the user (a
+//! file of `x,y,r` rows, or a list in the scene), checked for overlaps.
+
+use crate::core::rng::Rng;
+use crate::io::output::Progress;
+use crate::offlattice::model::deposit::Deposit;
+use crate::offlattice::settle::registry::method_for;
+use crate::offlattice::settle::{settle_into, Fragment, Release, Rest};
+use crate::scene::{OffLatticeScene, SceneError};
+
+/// How the settlings of a phase ended.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct RestCounts {
+    pub stable: u64,
+    pub hanging: u64,
+    pub jammed: u64,
+    pub frozen: u64,
+    pub pivots: u64,
+    pub own_disc_pivots: u64,
+    pub jammed_hooked: u64,
+    /// Dynamics fragments still awake at the step cap.
+    pub step_cap: u64,
+    /// Outcome violations the method found in its own results ([`Steps::violations`]).
+    ///
+    /// [`Steps::violations`]: crate::offlattice::settle::Steps::violations
+    pub violations: u64,
+}
+
+impl RestCounts {
+    /// Every counter in a fixed order (a checkpoint stores them so): a new counter is
+    /// added here and in [`Self::from_slice`] only.
+    pub fn to_vec(&self) -> Vec<u64> {
+        vec![
+            self.stable,
+            self.hanging,
+            self.jammed,
+            self.frozen,
+            self.pivots,
+            self.own_disc_pivots,
+            self.jammed_hooked,
+            self.step_cap,
+            self.violations,
+        ]
+    }
+
+    /// The counters from [`Self::to_vec`]'s order; None for another number of them.
+    pub fn from_slice(v: &[u64]) -> Option<RestCounts> {
+        let &[stable, hanging, jammed, frozen, pivots, own_disc_pivots, jammed_hooked, step_cap, violations] =
+            v
+        else {
+            return None;
+        };
+        Some(RestCounts {
+            stable,
+            hanging,
+            jammed,
+            frozen,
+            pivots,
+            own_disc_pivots,
+            jammed_hooked,
+            step_cap,
+            violations,
+        })
+    }
+
+    pub fn add(&mut self, rest: Rest, steps: crate::offlattice::settle::Steps) {
+        match rest {
+            Rest::Stable => self.stable += 1,
+            Rest::Hanging => self.hanging += 1,
+            Rest::Jammed => self.jammed += 1,
+            Rest::Frozen => self.frozen += 1,
+            Rest::StepCap => self.step_cap += 1,
+        }
+        self.pivots += steps.pivots as u64;
+        self.own_disc_pivots += steps.own_disc_pivots as u64;
+        self.jammed_hooked += steps.hooked as u64;
+        self.violations += steps.violations as u64;
+    }
+}
+
+/// How one disc came to rest, as written in the `rest` column of `packing_NNNN.csv`: the
+/// rest of the fragment it settled in ([`Rest`], `jammed` split into `jammed` and `hooked`
+/// as [`RestCounts`] counts them), or `given` for a disc of a given initial packing.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum RestKind {
+    Stable,
+    Hanging,
+    /// Jammed with only supporting contacts.
+    Jammed,
+    /// Jammed with at least one non-supporting contact (`jammed_hooked`).
+    Hooked,
+    Frozen,
+    /// A disc of a given packing (file or list): it was never settled.
+    Given,
+    /// A dynamics fragment still awake at the step cap ([`Rest::StepCap`]).
+    StepCap,
+}
+
+impl RestKind {
+    pub const ALL: [RestKind; 7] = [
+        RestKind::Stable,
+        RestKind::Hanging,
+        RestKind::Jammed,
+        RestKind::Hooked,
+        RestKind::Frozen,
+        RestKind::Given,
+        RestKind::StepCap,
+    ];
+
+    /// Position in [`Self::ALL`] (a checkpoint stores it).
+    pub fn index(self) -> u8 {
+        Self::ALL.iter().position(|&k| k == self).unwrap() as u8
+    }
+
+    pub fn from_index(i: u8) -> Option<RestKind> {
+        Self::ALL.get(i as usize).copied()
+    }
+
+    pub fn of(rest: Rest, steps: crate::offlattice::settle::Steps) -> RestKind {
+        match rest {
+            Rest::Stable => RestKind::Stable,
+            Rest::Hanging => RestKind::Hanging,
+            Rest::Jammed if steps.hooked => RestKind::Hooked,
+            Rest::Jammed => RestKind::Jammed,
+            Rest::Frozen => RestKind::Frozen,
+            Rest::StepCap => RestKind::StepCap,
+        }
+    }
+
+    /// The word of the `rest` column.
+    pub fn word(self) -> &'static str {
+        match self {
+            RestKind::Stable => "stable",
+            RestKind::Hanging => "hanging",
+            RestKind::Jammed => "jammed",
+            RestKind::Hooked => "hooked",
+            RestKind::Frozen => "frozen",
+            RestKind::Given => "given",
+            RestKind::StepCap => "step_cap",
+        }
+    }
+
+    /// The kind a word of the `rest` column names.
+    pub fn from_word(w: &str) -> Option<RestKind> {
+        RestKind::ALL.into_iter().find(|k| k.word() == w)
+    }
+}
+
+/// Build the initial packing into an empty container; returns it with the rest counts of
+/// the sedimentation (all zero for given discs) and the rest of each disc.
+pub fn initial_packing(
+    scene: &OffLatticeScene,
+    given: Option<&[(f64, f64, f64)]>,
+    rmax: f64,
+    progress: &mut Progress,
+) -> Result<(Deposit, RestCounts, Vec<RestKind>), SceneError> {
+    let mut counts = RestCounts::default();
+    match given {
+        Some(discs) => {
+            let mut dep = Deposit::with_capacity(scene.width, rmax, discs.len());
+            for &(x, y, r) in discs {
+                dep.insert(x, y, r);
+            }
+            progress.inc(discs.len() as u64);
+            Ok((dep, counts, vec![RestKind::Given; discs.len()]))
+        }
+        None => {
+            let n = scene
+                .discs
+                .expect("validated: discs given for sedimentation");
+            let mut rng = Rng::new(scene.seed, 0);
+            let mut dep = Deposit::with_capacity(scene.width, rmax, n);
+            let mut settler = method_for(scene);
+            let mut kinds = Vec::with_capacity(n);
+            let mut frag = Fragment {
+                discs: vec![(0.0, 0.0, 1.0)],
+            };
+            for k in 0..n {
+                frag.discs[0].2 = scene.radius.sample(&mut rng);
+                let x = rng.uniform() * scene.width;
+                let out = settle_into(&mut *settler, &frag, Release { x, angle: 0.0 }, &mut dep);
+                counts.add(out.rest, out.steps);
+                kinds.push(RestKind::of(out.rest, out.steps));
+                if k % 4096 == 4095 {
+                    progress.inc(4096);
+                }
+            }
+            progress.inc((n % 4096) as u64);
+            Ok((dep, counts, kinds))
+        }
+    }
+}

@@ -1,0 +1,352 @@
+//! The deposit: the discs that have settled in the container, frozen in place, with a
+//! uniform grid over them for the contact searches of the settling rule.
+//!
+//! The container is periodic in x with width W. It is divided into `ncol` columns of
+//! width `cell = W / ncol >= 2 rmax` (rmax: the largest radius), so two touching discs are
+//! in the same or neighbouring columns. Each column keeps its discs (data inline) sorted by
+//! the height of their centre: the searches of the settling rule happen near the surface,
+//! so they start from a column's top and walk down contiguous memory, and a disc settling
+//! near the surface is inserted near the end. A search over an x range that crosses the
+//! periodic boundary visits the wrapped columns and hands back the disc's periodic image
+//! (its x shifted by a multiple of W) nearest to the searched range, so callers work with
+//! plain unwrapped coordinates.
+
+/// ⌊v⌋ as an integer, without a libm call (v well inside the i64 range).
+#[inline]
+fn floor_i64(v: f64) -> i64 {
+    let t = v as i64;
+    if (t as f64) > v {
+        t - 1
+    } else {
+        t
+    }
+}
+
+/// A settled disc.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Disc {
+    pub x: f64,
+    pub y: f64,
+    pub r: f64,
+}
+
+pub struct Deposit {
+    width: f64,
+    rmax: f64,
+    ncol: usize,
+    cell: f64,
+    /// The discs of each column (with their index), sorted by centre height.
+    columns: Vec<Vec<(Disc, u32)>>,
+    /// Highest point (y + r) of the discs of each column (0 when empty): a lower bound on
+    /// how far a disc falls before it can touch anything in the column.
+    col_top: Vec<f64>,
+    discs: Vec<Disc>,
+    /// Highest point of any disc (0 when empty).
+    top: f64,
+}
+
+impl Deposit {
+    /// An empty container of width `width` for discs of radius at most `rmax`.
+    pub fn new(width: f64, rmax: f64) -> Self {
+        assert!(width > 0.0 && rmax > 0.0);
+        // Columns at least one largest diameter (plus the contact tolerance, both sides)
+        // wide: touching discs are in the same or neighbouring columns.
+        let ncol = ((width / (2.0 * rmax + 2.0 * crate::core::tolerances::CONTACT_TOL)).floor()
+            as usize)
+            .max(1);
+        Deposit {
+            width,
+            rmax,
+            ncol,
+            cell: width / ncol as f64,
+            columns: vec![Vec::new(); ncol],
+            col_top: vec![0.0; ncol],
+            discs: Vec::new(),
+            top: 0.0,
+        }
+    }
+
+    pub fn with_capacity(width: f64, rmax: f64, n: usize) -> Self {
+        let mut d = Deposit::new(width, rmax);
+        d.discs.reserve(n);
+        d
+    }
+
+    /// Empty the container, keeping its memory for reuse.
+    pub fn clear(&mut self) {
+        self.columns.iter_mut().for_each(Vec::clear);
+        self.col_top.iter_mut().for_each(|t| *t = 0.0);
+        self.discs.clear();
+        self.top = 0.0;
+    }
+
+    pub fn width(&self) -> f64 {
+        self.width
+    }
+
+    pub fn rmax(&self) -> f64 {
+        self.rmax
+    }
+
+    pub fn len(&self) -> usize {
+        self.discs.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.discs.is_empty()
+    }
+
+    pub fn discs(&self) -> &[Disc] {
+        &self.discs
+    }
+
+    /// Highest point of the deposit (0 for an empty container).
+    pub fn top(&self) -> f64 {
+        self.top
+    }
+
+    /// Add a settled disc; its x is wrapped into [0, W). Returns its index.
+    pub fn insert(&mut self, x: f64, y: f64, r: f64) -> u32 {
+        debug_assert!(
+            r <= self.rmax * (1.0 + 1e-12),
+            "radius {r} above rmax {}",
+            self.rmax
+        );
+        let x = x.rem_euclid(self.width);
+        let x = if x >= self.width { 0.0 } else { x };
+        let col = ((x / self.cell) as usize).min(self.ncol - 1);
+        let idx = self.discs.len() as u32;
+        let disc = Disc { x, y, r };
+        let column = &mut self.columns[col];
+        // After every disc at or below y (equal heights keep their order of insertion).
+        let pos = upper_bound(column, y);
+        column.insert(pos, (disc, idx));
+        self.col_top[col] = self.col_top[col].max(y + r);
+        self.discs.push(disc);
+        self.top = self.top.max(y + r);
+        idx
+    }
+
+    /// Columns covering [xlo, xhi] (unwrapped): (wrapped column, x shift of its images).
+    #[inline]
+    fn columns(&self, xlo: f64, xhi: f64) -> impl Iterator<Item = (usize, f64)> + '_ {
+        let c0 = floor_i64(xlo / self.cell);
+        let c1 = floor_i64(xhi / self.cell);
+        // A range wider than the container visits a column more than once, each time
+        // with another periodic image: every image within the range is handed back.
+        let n = self.ncol as i64;
+        (c0..=c1).map(move |cu| {
+            let c = cu.rem_euclid(n);
+            (c as usize, (cu.div_euclid(n)) as f64 * self.width)
+        })
+    }
+
+    /// Visit every disc whose centre lies in the box [x ± reach] × [y ± reach] (x: the
+    /// columns covering the range), as (index, image x, disc).
+    #[inline]
+    pub fn for_each_near(&self, x: f64, y: f64, reach: f64, f: impl FnMut(u32, f64, &Disc)) {
+        self.for_each_in_box(x - reach, x + reach, y - reach, y + reach, f)
+    }
+
+    /// Visit every disc of the columns covering [xlo, xhi] (x unwrapped) whose centre
+    /// height is in [ylo, yhi], as (index, image x, disc).
+    #[inline]
+    pub fn for_each_in_box(
+        &self,
+        xlo: f64,
+        xhi: f64,
+        ylo: f64,
+        yhi: f64,
+        mut f: impl FnMut(u32, f64, &Disc),
+    ) {
+        for (c, shift) in self.columns(xlo, xhi) {
+            if self.col_top[c] < ylo {
+                continue; // every disc of the column is below ylo
+            }
+            let column = &self.columns[c];
+            let mut k = upper_bound(column, yhi);
+            while k > 0 {
+                k -= 1;
+                let (d, j) = &column[k];
+                if d.y < ylo {
+                    break;
+                }
+                f(*j, d.x + shift, d);
+            }
+        }
+    }
+
+    /// How far a disc (x, y, r) falls straight down before it touches a deposited disc or
+    /// the floor: the smallest fall distance of [`fall_disc_disc`] and [`fall_disc_floor`]
+    /// over all discs. Rows are scanned from the top down and the scan of a column stops
+    /// as soon as no disc in a lower row could stop the disc higher than the best so far.
+    ///
+    /// [`fall_disc_disc`]: crate::offlattice::contact::fall_disc_disc
+    /// [`fall_disc_floor`]: crate::offlattice::contact::fall_disc_floor
+    pub fn fall_distance(&self, x: f64, y: f64, r: f64) -> f64 {
+        self.fall_distance_within(x, y, r, f64::INFINITY)
+    }
+
+    /// [`Self::fall_distance`] if it is below `best`, else `best`: the columns and rows
+    /// that cannot stop the disc within `best` are skipped (for the discs of a fragment,
+    /// whose fall is the smallest over its discs).
+    pub fn fall_distance_within(&self, x: f64, y: f64, r: f64, best: f64) -> f64 {
+        use crate::core::tolerances::CONTACT_TOL;
+        use crate::offlattice::contact::{fall_disc_disc, fall_disc_floor};
+        let mut best = best.min(fall_disc_floor(y, r).unwrap_or(0.0));
+        let reach = r + self.rmax;
+        for (c, shift) in self.columns(x - reach, x + reach) {
+            // Nothing in this column is higher than col_top: the disc falls at least
+            // (y - r) - col_top before it can touch any of it.
+            if y - r - self.col_top[c] >= best {
+                continue;
+            }
+            // Only discs with centre at most y (+ tolerance) can be met on the way down.
+            let column = &self.columns[c];
+            let mut k = upper_bound(column, y + CONTACT_TOL);
+            while k > 0 {
+                k -= 1;
+                let d = &column[k].0;
+                // The highest centre height at which the disc can rest on this disc, or on
+                // any lower one, is d.y + reach.
+                if y - (d.y + reach) >= best {
+                    break;
+                }
+                if let Some(t) = fall_disc_disc(x - (d.x + shift), y, r, d.y, d.r) {
+                    if t < best {
+                        best = t;
+                    }
+                }
+            }
+        }
+        best
+    }
+
+    /// Every pair (j, k) of discs whose gap is below `tol` and that touch directly, not
+    /// through the periodic boundary; each pair once, in a fixed order (by column, then
+    /// height). A sweep of each column against itself and its right neighbour, both
+    /// sorted by height: linear in the number of discs, columns in parallel.
+    pub fn touching_pairs(&self, tol: f64) -> Vec<(u32, u32)> {
+        use rayon::prelude::*;
+        let reach = 2.0 * self.rmax + tol;
+        let touch = |a: &Disc, b: &Disc| {
+            let (dx, dy) = (b.x - a.x, b.y - a.y);
+            let rr = a.r + b.r + tol;
+            dx * dx + dy * dy < rr * rr && (dx * dx + dy * dy).sqrt() - (a.r + b.r) < tol
+        };
+        let per_column: Vec<Vec<(u32, u32)>> = (0..self.ncol)
+            .into_par_iter()
+            .map(|c| {
+                let mut out = Vec::new();
+                let a = &self.columns[c];
+                for (i, (d, j)) in a.iter().enumerate() {
+                    for (e, k) in &a[i + 1..] {
+                        if e.y - d.y > reach {
+                            break;
+                        }
+                        if touch(d, e) {
+                            out.push((*j, *k));
+                        }
+                    }
+                }
+                if c + 1 < self.ncol {
+                    let b = &self.columns[c + 1];
+                    let mut lo = 0;
+                    for (d, j) in a {
+                        while lo < b.len() && b[lo].0.y < d.y - reach {
+                            lo += 1;
+                        }
+                        for (e, k) in &b[lo..] {
+                            if e.y - d.y > reach {
+                                break;
+                            }
+                            if touch(d, e) {
+                                out.push((*j, *k));
+                            }
+                        }
+                    }
+                }
+                out
+            })
+            .collect();
+        per_column.concat()
+    }
+}
+
+/// Index of the first disc of a column (sorted by centre height) above height `y`:
+/// galloping back from the top, where the searches of the settling rule happen, then a
+/// binary search.
+#[inline]
+fn upper_bound(column: &[(Disc, u32)], y: f64) -> usize {
+    let n = column.len();
+    let mut step = 1;
+    let mut hi = n;
+    let mut lo = n;
+    while lo > 0 {
+        let probe = lo.saturating_sub(step);
+        if column[probe].0.y <= y {
+            lo = probe + 1;
+            break;
+        }
+        hi = probe;
+        lo = probe;
+        step *= 2;
+    }
+    // Every disc below lo - 1 is at most y, column[hi..] are above it.
+    let lo = lo.saturating_sub(1).min(hi);
+    lo + column[lo..hi].partition_point(|e| e.0.y <= y)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn upper_bound_equals_a_plain_binary_search() {
+        let mut rng = crate::core::rng::Rng::new(4, 0);
+        for n in 0..70 {
+            // Heights with many repeats, sorted.
+            let mut col: Vec<(Disc, u32)> = (0..n)
+                .map(|k| {
+                    (
+                        Disc {
+                            x: 0.0,
+                            y: (rng.below(20) as f64) * 0.5,
+                            r: 1.0,
+                        },
+                        k,
+                    )
+                })
+                .collect();
+            col.sort_by(|a, b| a.0.y.total_cmp(&b.0.y));
+            for q in -2..25 {
+                let y = q as f64 * 0.5;
+                for y in [y, y + 0.25] {
+                    assert_eq!(
+                        upper_bound(&col, y),
+                        col.partition_point(|e| e.0.y <= y),
+                        "n {n} y {y}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn near_search_finds_periodic_images() {
+        let mut d = Deposit::new(20.0, 1.0);
+        d.insert(19.5, 1.0, 1.0);
+        let mut seen = Vec::new();
+        d.for_each_near(0.5, 1.0, 2.5, |j, x, _| seen.push((j, x)));
+        assert_eq!(seen, vec![(0, -0.5)]);
+    }
+
+    #[test]
+    fn fall_onto_a_disc_across_the_boundary() {
+        let mut d = Deposit::new(20.0, 1.0);
+        d.insert(19.5, 1.0, 1.0);
+        // A disc at x = 0.5 is 1.0 from the image at -0.5: rests at 1 + sqrt(3).
+        let t = d.fall_distance(0.5, 10.0, 1.0);
+        assert!((10.0 - t - (1.0 + 3f64.sqrt())).abs() < 1e-12);
+    }
+}

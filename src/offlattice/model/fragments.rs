@@ -1,0 +1,140 @@
+//! Fragmentation: the packing cut by a square mesh of size l into portions, and each
+//! portion into its connected fragments.
+//!
+//! - Portion of a disc: the mesh cell (column ⌊x / l⌋, row ⌊y / l⌋) that holds its centre;
+//!   the mesh is anchored at x = 0 on the floor. W is a multiple of l, so no portion
+//!   straddles the periodic boundary.
+//! - Fragments: connected components of the contact graph inside a portion; two discs are
+//!   in contact when their gap is below the bond gap, by default [`CONTACT_TOL`](crate::core::tolerances::CONTACT_TOL) (the
+//!   tolerance the settling rule uses to make contacts, so every contact it made is a bond
+//!   and nothing else is).
+//! - Order: portions from the bottom row to the top, each row from left to right; inside a
+//!   portion, fragments in the order of their lowest disc (ties: leftmost). Each fragment
+//!   lists its discs in the same (y, x) order.
+
+use crate::offlattice::model::deposit::{Deposit, Disc};
+use rayon::prelude::*;
+
+/// The outcome of cutting a packing.
+pub struct Cut {
+    /// Non-empty portions.
+    pub portions: usize,
+    /// Fragments in deposition order, discs in world coordinates (x in [0, W)).
+    pub fragments: Vec<Vec<(f64, f64, f64)>>,
+}
+
+/// Portion of a disc: its mesh cell's row and column.
+#[inline]
+fn portion_of(d: &Disc, mesh: f64, ncol: usize) -> (usize, usize) {
+    let col = ((d.x / mesh).floor().max(0.0) as usize).min(ncol - 1);
+    let row = (d.y / mesh).floor().max(0.0) as usize;
+    (row, col)
+}
+
+/// Cut the packing held by `deposit` with a mesh of size `mesh`; two discs are bonded when
+/// their gap is below `bond_gap` (overlaps included): [`CONTACT_TOL`](crate::core::tolerances::CONTACT_TOL) for packings the
+/// kinematic rule built, a method's or an imported packing's own tolerance otherwise.
+pub fn cut(deposit: &Deposit, mesh: f64, bond_gap: f64) -> Cut {
+    cut_with_bonds(deposit, mesh, deposit.touching_pairs(bond_gap))
+}
+
+/// [`cut`] with the bonded pairs given (disc indices of the deposit, pairs across the
+/// periodic boundary left out): for an imported packing, whose bonds depend on more than
+/// the gap (see `Simulation::bonds` in `cycles.rs`).
+pub fn cut_with_bonds(deposit: &Deposit, mesh: f64, bonds: Vec<(u32, u32)>) -> Cut {
+    let discs = deposit.discs();
+    let ncol = (deposit.width() / mesh).round() as usize;
+    // Discs ordered by portion (bottom row first, left to right: a counting sort on the
+    // portion index row * ncol + col), then inside each portion by (y, x).
+    let key: Vec<u32> = discs
+        .iter()
+        .map(|d| {
+            let (row, col) = portion_of(d, mesh, ncol);
+            (row * ncol + col) as u32
+        })
+        .collect();
+    let nport = key.iter().map(|&k| k as usize + 1).max().unwrap_or(0);
+    let mut first = vec![0usize; nport + 1];
+    for &k in &key {
+        first[k as usize + 1] += 1;
+    }
+    for p in 0..nport {
+        first[p + 1] += first[p];
+    }
+    let mut order = vec![0u32; discs.len()];
+    let mut fill = first.clone();
+    for (j, &k) in key.iter().enumerate() {
+        order[fill[k as usize]] = j as u32;
+        fill[k as usize] += 1;
+    }
+    drop(fill);
+    // Non-empty portions, each sorted by (y, x) in parallel.
+    let mut starts: Vec<usize> = (0..nport)
+        .filter(|&p| first[p + 1] > first[p])
+        .map(|p| first[p])
+        .collect();
+    let portions = starts.len();
+    starts.push(order.len());
+    {
+        let mut rest: &mut [u32] = &mut order;
+        let mut pieces = Vec::with_capacity(portions);
+        for p in 0..portions {
+            let (piece, tail) = rest.split_at_mut(starts[p + 1] - starts[p]);
+            pieces.push(piece);
+            rest = tail;
+        }
+        pieces.into_par_iter().for_each(|piece| {
+            piece.sort_unstable_by(|&a, &b| {
+                let (da, db) = (&discs[a as usize], &discs[b as usize]);
+                da.y.total_cmp(&db.y)
+                    .then(da.x.total_cmp(&db.x))
+                    .then(a.cmp(&b))
+            })
+        });
+    }
+    // Position of each disc in that order.
+    let mut rank = vec![0u32; discs.len()];
+    for (k, &j) in order.iter().enumerate() {
+        rank[j as usize] = k as u32;
+    }
+    // Union–find over positions: each component's root is its earliest member, its disc
+    // lowest in (y, x) order. Only pairs inside one portion are joined (pairs across the
+    // periodic boundary never are: no portion straddles it).
+    let mut parent: Vec<u32> = (0..discs.len() as u32).collect();
+    fn find(parent: &mut [u32], mut a: u32) -> u32 {
+        while parent[a as usize] != a {
+            parent[a as usize] = parent[parent[a as usize] as usize];
+            a = parent[a as usize];
+        }
+        a
+    }
+    for (j, k) in bonds {
+        if key[j as usize] != key[k as usize] {
+            continue;
+        }
+        let a = find(&mut parent, rank[j as usize]);
+        let b = find(&mut parent, rank[k as usize]);
+        if a < b {
+            parent[b as usize] = a;
+        } else if b < a {
+            parent[a as usize] = b;
+        }
+    }
+    drop(key);
+    // Fragments portion by portion, each in the order of its first (lowest) disc.
+    let mut slot = vec![u32::MAX; discs.len()];
+    let mut fragments: Vec<Vec<(f64, f64, f64)>> = Vec::new();
+    for pos in 0..order.len() {
+        let root = find(&mut parent, pos as u32) as usize;
+        if slot[root] == u32::MAX {
+            slot[root] = fragments.len() as u32;
+            fragments.push(Vec::new());
+        }
+        let d = discs[order[pos] as usize];
+        fragments[slot[root] as usize].push((d.x, d.y, d.r));
+    }
+    Cut {
+        portions,
+        fragments,
+    }
+}

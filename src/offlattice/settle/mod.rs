@@ -1,0 +1,310 @@
+//! The seam through which a fragment settles: its types (fragment, pose, release, contact,
+//! rest kind, cost), the trait every settling method implements, and the geometric helpers
+//! that every method shares (placing a fragment, finding its contacts, rule 3, the
+//! closed-form fall, counting violations). The methods, one file or folder each, and the
+//! registry that picks one for a scene are beside this file; nothing here imports them.
+
+#[cfg(feature = "dynamics")]
+pub mod dynamics;
+pub mod kinematic;
+pub mod kinematic_parry;
+pub mod quasi_static;
+pub mod registry;
+pub mod rolling;
+
+use crate::core::tolerances::{CONTACT_TOL, STABILITY_TOL};
+use crate::offlattice::model::deposit::Deposit;
+
+/// Gap between the lowest point of a fragment and the highest point of the deposit when
+/// the fragment is released. Any positive value gives the same result (the fall is a
+/// closed-form translation); one radius keeps the start clear of rounding.
+pub const LIFT_CLEARANCE: f64 = 1.0;
+
+/// A rigid fragment: its discs in the body frame, relative to the centre of mass.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Fragment {
+    /// (x, y, r) of each disc relative to the COM (area-weighted: mass ∝ r² in 2D).
+    pub discs: Vec<(f64, f64, f64)>,
+}
+
+impl Fragment {
+    /// A fragment from discs in world coordinates (unwrapped: no periodic jumps inside).
+    pub fn from_world(discs: impl IntoIterator<Item = (f64, f64, f64)>) -> Fragment {
+        let discs: Vec<_> = discs.into_iter().collect();
+        let (cx, cy) = centre_of_mass(&discs);
+        Fragment {
+            discs: discs.iter().map(|&(x, y, r)| (x - cx, y - cy, r)).collect(),
+        }
+    }
+
+    pub fn len(&self) -> usize {
+        self.discs.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.discs.is_empty()
+    }
+}
+
+/// Area-weighted centre of mass of discs (x, y, r).
+pub fn centre_of_mass(discs: &[(f64, f64, f64)]) -> (f64, f64) {
+    let (mut m, mut sx, mut sy) = (0.0, 0.0, 0.0);
+    for &(x, y, r) in discs {
+        let w = r * r;
+        m += w;
+        sx += w * x;
+        sy += w * y;
+    }
+    (sx / m, sy / m)
+}
+
+/// How a fragment came to rest.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Rest {
+    /// COM between two contacts (or above a single one).
+    Stable,
+    /// COM at the bottom of its circle about the pivot (case 4c).
+    Hanging,
+    /// Every possible pivot turn is blocked at once by another contact.
+    Jammed,
+    /// Reached the cap on pivot steps.
+    Frozen,
+    /// Dynamics: still awake at the cap on time steps; frozen where it is and counted.
+    StepCap,
+}
+
+/// A contact of a fragment disc with the deposit or the floor.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Contact {
+    /// Index of the fragment's disc.
+    pub disc: usize,
+    /// The deposited disc (index, and the centre of the image touched), or None: the floor.
+    pub with: Option<(u32, f64, f64)>,
+    /// x of the contact point.
+    pub x: f64,
+}
+
+/// Statistics of one settling.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Steps {
+    pub pivots: u32,
+    /// Pivot turns about the fragment's own disc at a blocked disc contact.
+    pub own_disc_pivots: u32,
+    /// Jammed with at least one contact that does not support it (a deposited disc
+    /// touched from the side or from above: the fragment is hooked in place).
+    pub hooked: bool,
+    /// The method's own check of its outcome: contacts of the settled fragment that overlap
+    /// a deposited disc, or reach below the floor, by more than the method's tolerance
+    /// ([`count_violations`]). Counted, never hidden.
+    pub violations: u32,
+    /// Time steps of a dynamics settling (0 for the kinematic rule).
+    pub sim_steps: u32,
+}
+
+/// Where a fragment is released (step 1): its COM at x, its body turned by `angle`; it is
+/// lifted so that its lowest point is [`LIFT_CLEARANCE`] above the deposit's highest point.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Release {
+    pub x: f64,
+    pub angle: f64,
+}
+
+/// What a settling method reports for one fragment.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Outcome {
+    /// Final pose (COM x unwrapped).
+    pub pose: Pose,
+    pub rest: Rest,
+    /// What the settling cost (pivot steps, and the method's own counters).
+    pub steps: Steps,
+}
+
+/// The seam through which the cycles and the initial packing settle a fragment: given the
+/// deposit (frozen, not modified), the fragment and its release, a method returns the final
+/// pose, rest kind and cost; the fragment's final world positions and contacts stay in the
+/// method's buffers until the next call. Every settling method plugs in here.
+pub trait SettlingMethod: Send {
+    fn settle(&mut self, frag: &Fragment, release: Release, deposit: &Deposit) -> Outcome;
+    /// World positions (x unwrapped) of the discs of the fragment settled last.
+    fn world(&self) -> &[(f64, f64, f64)];
+    /// Contacts of the fragment settled last, at its final pose.
+    fn contacts(&self) -> &[Contact];
+    /// The method's contact tolerance: gaps below it are contacts (and bonds in the cut of
+    /// a packing it built); an overlap deeper than it is a violation.
+    fn tolerance(&self) -> f64 {
+        CONTACT_TOL
+    }
+}
+
+/// The release pose of step 1: COM at `release.x`, turned by `release.angle`, lowest point
+/// [`LIFT_CLEARANCE`] above the deposit's highest point.
+pub fn release_pose(frag: &Fragment, release: Release, deposit: &Deposit) -> Pose {
+    let (s, c) = release.angle.sin_cos();
+    let lowest = frag
+        .discs
+        .iter()
+        .map(|&(x, y, r)| s * x + c * y - r)
+        .fold(f64::INFINITY, f64::min);
+    Pose {
+        x: release.x,
+        y: deposit.top() + LIFT_CLEARANCE - lowest,
+        angle: release.angle,
+    }
+}
+
+/// Settle `frag` by `method` and add it to `deposit`, which it joins.
+pub fn settle_into(
+    method: &mut dyn SettlingMethod,
+    frag: &Fragment,
+    release: Release,
+    deposit: &mut Deposit,
+) -> Outcome {
+    let outcome = method.settle(frag, release, deposit);
+    for &(x, y, r) in method.world() {
+        deposit.insert(x, y, r);
+    }
+    outcome
+}
+
+/// The seam for a settler that works from a pose (the closed-form rule, `Rolling`,
+/// `QuasiStatic`): release it (step 1), run its inherent `settle_from(frag, &mut pose,
+/// deposit) -> (Rest, Steps)`, and count its own violations at [`CONTACT_TOL`]. The type
+/// keeps the settled fragment in its fields `world` and `contacts`.
+macro_rules! settling_method_from_pose {
+    ($t:ty) => {
+        impl $crate::offlattice::settle::SettlingMethod for $t {
+            fn settle(
+                &mut self,
+                frag: &$crate::offlattice::settle::Fragment,
+                release: $crate::offlattice::settle::Release,
+                deposit: &$crate::offlattice::model::deposit::Deposit,
+            ) -> $crate::offlattice::settle::Outcome {
+                let mut pose = $crate::offlattice::settle::release_pose(frag, release, deposit);
+                let (rest, mut steps) = self.settle_from(frag, &mut pose, deposit);
+                steps.violations = $crate::offlattice::settle::count_violations(
+                    &self.world,
+                    deposit,
+                    $crate::core::tolerances::CONTACT_TOL,
+                );
+                $crate::offlattice::settle::Outcome { pose, rest, steps }
+            }
+
+            fn world(&self) -> &[(f64, f64, f64)] {
+                &self.world
+            }
+
+            fn contacts(&self) -> &[$crate::offlattice::settle::Contact] {
+                &self.contacts
+            }
+        }
+    };
+}
+pub(crate) use settling_method_from_pose;
+
+/// The pose of a fragment: COM position and body angle.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Pose {
+    pub x: f64,
+    pub y: f64,
+    pub angle: f64,
+}
+
+/// How far the discs `world` of a rigid fragment fall straight down before the first
+/// touches a deposited disc or the floor: the smallest closed-form fall over its discs
+/// ([`Deposit::fall_distance_within`]).
+#[inline]
+pub fn fall_distance(world: &[(f64, f64, f64)], deposit: &Deposit) -> f64 {
+    world.iter().fold(f64::INFINITY, |best, &(x, y, r)| {
+        deposit.fall_distance_within(x, y, r, best)
+    })
+}
+
+/// World positions (x unwrapped) of a fragment's discs at `pose`, into `out`.
+pub fn place(frag: &Fragment, pose: &Pose, out: &mut Vec<(f64, f64, f64)>) {
+    let (s, c) = pose.angle.sin_cos();
+    out.clear();
+    out.extend(
+        frag.discs
+            .iter()
+            .map(|&(x, y, r)| (pose.x + c * x - s * y, pose.y + s * x + c * y, r)),
+    );
+}
+
+/// Every contact of the discs `world` with the deposit and the floor (gap below
+/// [`CONTACT_TOL`]).
+pub fn find_contacts(world: &[(f64, f64, f64)], deposit: &Deposit, out: &mut Vec<Contact>) {
+    find_contacts_tol(world, deposit, CONTACT_TOL, out)
+}
+
+/// Every contact of the discs `world` with the deposit and the floor whose gap is below
+/// `tol` (penetrations included), from the geometry alone (a method's own tolerance).
+pub fn find_contacts_tol(
+    world: &[(f64, f64, f64)],
+    deposit: &Deposit,
+    tol: f64,
+    out: &mut Vec<Contact>,
+) {
+    out.clear();
+    for (i, &(x, y, r)) in world.iter().enumerate() {
+        if y - r < tol {
+            out.push(Contact {
+                disc: i,
+                with: None,
+                x,
+            });
+        }
+        deposit.for_each_near(x, y, r + deposit.rmax() + tol, |j, xj, d| {
+            let dx = xj - x;
+            let dy = d.y - y;
+            let dist = (dx * dx + dy * dy).sqrt();
+            if dist - (r + d.r) < tol {
+                out.push(Contact {
+                    disc: i,
+                    with: Some((j, xj, d.y)),
+                    x: x + dx * r / dist,
+                });
+            }
+        });
+    }
+}
+
+/// Leftmost and rightmost contact point x (infinite and empty for no contacts).
+pub(crate) fn contact_span(contacts: &[Contact]) -> (f64, f64) {
+    contacts
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), c| {
+            (a.min(c.x), b.max(c.x))
+        })
+}
+
+/// Rule 3: is a fragment at rest, with these contacts and this COM x?
+pub fn is_stable(contacts: &[Contact], com_x: f64) -> bool {
+    let (xmin, xmax) = contact_span(contacts);
+    com_x >= xmin - STABILITY_TOL && com_x <= xmax + STABILITY_TOL
+}
+
+/// Does contact `c` support the fragment (discs `world`)? The floor does, and a deposited
+/// disc does when its centre is below the centre of the fragment's disc touching it.
+pub(crate) fn supports(c: &Contact, world: &[(f64, f64, f64)]) -> bool {
+    c.with.is_none_or(|(_, _, py)| world[c.disc].1 > py)
+}
+
+/// The method's own check of a settled fragment (discs `world`, x unwrapped) against the
+/// deposit it settled on: the number of (fragment disc, deposited disc) pairs that overlap
+/// by more than `tol`, plus the fragment discs that reach below the floor by more than
+/// `tol`. Zero for a correct outcome.
+pub fn count_violations(world: &[(f64, f64, f64)], deposit: &Deposit, tol: f64) -> u32 {
+    let mut n = 0;
+    for &(x, y, r) in world {
+        if y - r < -tol {
+            n += 1;
+        }
+        deposit.for_each_near(x, y, r + deposit.rmax(), |_, xj, d| {
+            let (dx, dy) = (xj - x, d.y - y);
+            if (dx * dx + dy * dy).sqrt() < r + d.r - tol {
+                n += 1;
+            }
+        });
+    }
+    n
+}

@@ -1,0 +1,944 @@
+//! Checkpoints, resume, and who owns a run directory.
+//!
+//! # Checkpoint (`checkpoint.bin` in the run directory)
+//! The state after a finished generation g, lossless: every f64 as its bits. The random
+//! streams need no state: generation g draws from stream g of the seed
+//! ([`crate::core::rng::Rng::new`]), so the generation number determines them. Written
+//! atomically (temporary file, then rename) every `output.checkpoint_every` generations,
+//! or, when that is left out, after the first generation that ends at least
+//! [`DEFAULT_CHECKPOINT_SECONDS`] after the last checkpoint; and always on SIGINT/SIGTERM;
+//! never after the generation a run started from (it holds nothing new) nor after the
+//! last. Both models' run loops share that rule and the stop on a signal ([`Checkpoints`]),
+//! each supplying only its state ([`ModelState`]).
+//! A finished run removes it (its `summary.json` says `"status": "finished"`).
+//!
+//! Layout, integers and f64 bits little-endian, strings as u64 length + UTF-8:
+//! `CRUMBCKP`, format u32, crumble version (string), scene hash u64 (FNV-1a of the
+//! resolved scene's RON), resolved scene (string), generation u32, `generations.csv` and
+//! `fragment_masses.csv` as written so far (strings), the model's state (off-lattice: rmax,
+//! bond gap, the discs `x, y, r` in deposit order and the fragment id of each, the
+//! per-generation figures; lattice: the bitset, the column heights, the last cut's
+//! figures, the bulk densities so far, the generation seconds), and an FNV-1a checksum of
+//! all that precedes it.
+//!
+//! `crumble run --resume DIR` reads it, refuses it when the scene or the crumble version
+//! differ, and continues to the scene's last generation; every file then is byte-identical
+//! to an uninterrupted run's (the timing fields aside: the `seconds` column, and the
+//! timing values of `summary.json`).
+//!
+//! # The run directory
+//! A directory holding another run (a `scene.ron` written by crumble for a different
+//! scene, or crumble's result files without it) is refused unless `--force`, which
+//! removes that run's files (the fixed names, and the snapshots its recorded scene
+//! writes) and nothing else, or `--resume`. A `scene.ron` that crumble did not write is
+//! never overwritten.
+
+use crate::io::output::{say, with_path, write_atomic, TMP_PREFIX, TMP_SUFFIX};
+use crate::run::dir::RunDir;
+use crate::run::signals;
+use crate::scene::Scene;
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+pub const FILE: &str = "checkpoint.bin";
+const MAGIC: &[u8; 8] = b"CRUMBCKP";
+const FORMAT: u32 = 1;
+
+/// Wall time between checkpoints when the scene does not set `output.checkpoint_every`.
+pub const DEFAULT_CHECKPOINT_SECONDS: u64 = 60;
+
+/// The first line of a `scene.ron` crumble writes.
+pub const SCENE_HEADER: &str = "// Resolved scene written by crumble";
+
+/// Files every run writes, whatever its scene.
+pub const RUN_FILES: &[&str] = &[
+    "scene.ron",
+    "generations.csv",
+    "fragment_masses.csv",
+    "summary.json",
+    FILE,
+];
+
+/// How `crumble run` treats the run directory.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct RunOptions {
+    pub quiet: bool,
+    /// Replace a different run found in the directory (its files only).
+    pub force: bool,
+    /// Continue the run the directory holds from its checkpoint.
+    pub resume: bool,
+}
+
+impl RunOptions {
+    /// A run that neither replaces another run nor resumes one.
+    pub fn plain(quiet: bool) -> RunOptions {
+        RunOptions {
+            quiet,
+            ..Default::default()
+        }
+    }
+}
+
+/// Why a checkpoint or a run directory cannot be used.
+#[derive(Debug, Clone, PartialEq)]
+pub enum RunDirError {
+    /// `--out` holds a different run.
+    OtherRun(String),
+    /// The checkpoint is of another scene.
+    SceneChanged { dir: PathBuf },
+    /// The checkpoint was written by another crumble version.
+    Version { dir: PathBuf, found: String },
+    /// The checkpoint file is damaged or not a checkpoint.
+    Corrupt { path: PathBuf, why: String },
+    /// Nothing to resume.
+    NothingToResume(String),
+}
+
+impl std::fmt::Display for RunDirError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            RunDirError::OtherRun(m) => write!(f, "run directory: {m}"),
+            RunDirError::SceneChanged { dir } => write!(
+                f,
+                "cannot resume {}: its checkpoint is of another scene (the scene and overrides given differ from {}/scene.ron); resume without a scene or --set, or start a new run",
+                dir.display(),
+                dir.display()
+            ),
+            RunDirError::Version { dir, found } => write!(
+                f,
+                "cannot resume {}: its checkpoint was written by crumble {found}, this is crumble {}; rerun with --force to start over",
+                dir.display(),
+                env!("CARGO_PKG_VERSION")
+            ),
+            RunDirError::Corrupt { path, why } => {
+                write!(f, "checkpoint {}: {why}", path.display())
+            }
+            RunDirError::NothingToResume(m) => write!(f, "nothing to resume: {m}"),
+        }
+    }
+}
+
+impl std::error::Error for RunDirError {}
+
+/// FNV-1a, 64 bits: a stable hash (no dependence on the std hasher's seed or release).
+pub fn fnv1a(bytes: &[u8]) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for &b in bytes {
+        h ^= b as u64;
+        h = h.wrapping_mul(0x0100_0000_01b3);
+    }
+    h
+}
+
+pub fn scene_hash(scene: &Scene) -> u64 {
+    fnv1a(scene.to_ron().as_bytes())
+}
+
+/// When to write a checkpoint.
+pub struct Checkpointer {
+    every: Option<u32>,
+    last: Instant,
+}
+
+impl Checkpointer {
+    pub fn new(every: Option<u32>) -> Self {
+        Checkpointer {
+            every: every.filter(|&k| k > 0),
+            last: Instant::now(),
+        }
+    }
+
+    /// Is a checkpoint due after generation `g`? (Resets the clock when it is.)
+    pub fn due(&mut self, g: u32) -> bool {
+        let due = match self.every {
+            Some(k) => g.is_multiple_of(k),
+            None => self.last.elapsed() >= Duration::from_secs(DEFAULT_CHECKPOINT_SECONDS),
+        };
+        if due {
+            self.last = Instant::now();
+        }
+        due
+    }
+}
+
+/// The checkpoints of a run, generation by generation: when one is written, and what a
+/// SIGINT/SIGTERM does (a checkpoint, `summary.json` saying `"interrupted"`, the stop).
+/// Each model supplies only its state ([`ModelState`]).
+pub struct Checkpoints<'a> {
+    scene: &'a Scene,
+    out: &'a Path,
+    /// The `model` of an interrupted run's `summary.json`.
+    model: &'static str,
+    /// The generation the run started from (0, or the checkpoint's): nothing new to save.
+    start: u32,
+    due: Checkpointer,
+}
+
+impl<'a> Checkpoints<'a> {
+    /// For a run of `scene` into `out` from generation `start`.
+    pub fn new(scene: &'a Scene, out: &'a Path, model: &'static str, start: u32) -> Self {
+        Checkpoints {
+            scene,
+            out,
+            model,
+            start,
+            due: Checkpointer::new(scene.output().checkpoint_every),
+        }
+    }
+
+    /// After generation `g`, recorded in `dir`: write a checkpoint of `state()` when one
+    /// is due ([`Checkpointer`]; never at the generation the run started from) or a
+    /// SIGINT/SIGTERM came, and on the signal write the interrupted `summary.json` and
+    /// return the stop ([`signals::Interrupted`]) as the error. Nothing after the last
+    /// generation: the run finishes there.
+    pub fn after_generation(
+        &mut self,
+        g: u32,
+        dir: &RunDir,
+        state: impl FnOnce() -> ModelState,
+    ) -> Result<(), Box<dyn std::error::Error>> {
+        let last = self.scene.generations();
+        if g >= last {
+            return Ok(());
+        }
+        let signal = signals::interrupted();
+        if signal.is_some() || (g > self.start && self.due.due(g)) {
+            Checkpoint::new(self.scene, g, dir, state()).write(self.out)?;
+        }
+        let Some(signal) = signal else {
+            return Ok(());
+        };
+        let stop = signals::Interrupted {
+            signal,
+            generation: g,
+            dir: self.out.to_path_buf(),
+        };
+        dir.write_summary(&serde_json::json!({
+            "status": "interrupted",
+            "model": self.model,
+            "signal": stop.signal_name(),
+            "generation": g,
+            "generations": last,
+            "resume": format!("crumble run --resume {}", self.out.display()),
+        }))?;
+        Err(Box::new(stop))
+    }
+}
+
+/// The state of the model after a generation.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ModelState {
+    OffLattice {
+        rmax: f64,
+        bond_gap: f64,
+        discs: Vec<(f64, f64, f64)>,
+        body: Vec<u32>,
+        /// How each disc's fragment came to rest (the snapshots' `rest` column).
+        rest: Vec<crate::offlattice::cycles::packing::RestKind>,
+        /// Per generation: the figures of `generations.csv` (as numbers).
+        stats: Vec<crate::offlattice::cycles::GenerationStats>,
+    },
+    Lattice {
+        lattice: crate::lattice::bits::Lattice,
+        heights: Vec<u32>,
+        portions: u64,
+        fragments: u64,
+        mass_counts: Vec<u64>,
+        densities: Vec<f64>,
+        gen_seconds: f64,
+    },
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Checkpoint {
+    pub version: String,
+    pub scene_hash: u64,
+    pub scene: String,
+    pub generation: u32,
+    pub generations_csv: String,
+    pub masses_csv: String,
+    pub state: ModelState,
+}
+
+struct Writer(Vec<u8>);
+
+impl Writer {
+    fn u8(&mut self, v: u8) {
+        self.0.push(v);
+    }
+    fn u32(&mut self, v: u32) {
+        self.0.extend_from_slice(&v.to_le_bytes());
+    }
+    fn u64(&mut self, v: u64) {
+        self.0.extend_from_slice(&v.to_le_bytes());
+    }
+    fn f64(&mut self, v: f64) {
+        self.u64(v.to_bits());
+    }
+    fn str(&mut self, s: &str) {
+        self.u64(s.len() as u64);
+        self.0.extend_from_slice(s.as_bytes());
+    }
+    /// A sequence: its length (u64), then its items.
+    fn u32s(&mut self, v: &[u32]) {
+        self.u64(v.len() as u64);
+        v.iter().for_each(|&x| self.u32(x));
+    }
+    fn u64s(&mut self, v: &[u64]) {
+        self.u64(v.len() as u64);
+        v.iter().for_each(|&x| self.u64(x));
+    }
+    fn f64s(&mut self, v: &[f64]) {
+        self.u64(v.len() as u64);
+        v.iter().for_each(|&x| self.f64(x));
+    }
+}
+
+struct Reader<'a> {
+    b: &'a [u8],
+    at: usize,
+}
+
+impl Reader<'_> {
+    fn take(&mut self, n: u64) -> Result<&[u8], String> {
+        let n = usize::try_from(n).map_err(|_| "length out of range".to_string())?;
+        let end = self
+            .at
+            .checked_add(n)
+            .filter(|&e| e <= self.b.len())
+            .ok_or_else(|| format!("truncated at byte {}", self.at))?;
+        let s = &self.b[self.at..end];
+        self.at = end;
+        Ok(s)
+    }
+    fn u8(&mut self) -> Result<u8, String> {
+        Ok(self.take(1)?[0])
+    }
+    fn u32(&mut self) -> Result<u32, String> {
+        Ok(u32::from_le_bytes(self.take(4)?.try_into().unwrap()))
+    }
+    fn u64(&mut self) -> Result<u64, String> {
+        Ok(u64::from_le_bytes(self.take(8)?.try_into().unwrap()))
+    }
+    fn f64(&mut self) -> Result<f64, String> {
+        Ok(f64::from_bits(self.u64()?))
+    }
+    fn str(&mut self) -> Result<String, String> {
+        let n = self.u64()?;
+        String::from_utf8(self.take(n)?.to_vec()).map_err(|_| "a string is not UTF-8".into())
+    }
+    /// A count of items of `size` bytes each, checked against the bytes left.
+    fn count(&mut self, size: u64) -> Result<usize, String> {
+        let n = self.u64()?;
+        if n.saturating_mul(size) > (self.b.len() - self.at) as u64 {
+            return Err(format!("count {n} beyond the end of the file"));
+        }
+        Ok(n as usize)
+    }
+    /// A sequence written by `Writer::u32s` (likewise `u64s`, `f64s`).
+    fn u32s(&mut self) -> Result<Vec<u32>, String> {
+        let n = self.count(4)?;
+        (0..n).map(|_| self.u32()).collect()
+    }
+    fn u64s(&mut self) -> Result<Vec<u64>, String> {
+        let n = self.count(8)?;
+        (0..n).map(|_| self.u64()).collect()
+    }
+    fn f64s(&mut self) -> Result<Vec<f64>, String> {
+        let n = self.count(8)?;
+        (0..n).map(|_| self.f64()).collect()
+    }
+}
+
+impl Checkpoint {
+    pub fn to_bytes(&self) -> Vec<u8> {
+        let mut w = Writer(Vec::new());
+        w.0.extend_from_slice(MAGIC);
+        w.u32(FORMAT);
+        w.str(&self.version);
+        w.u64(self.scene_hash);
+        w.str(&self.scene);
+        w.u32(self.generation);
+        w.str(&self.generations_csv);
+        w.str(&self.masses_csv);
+        match &self.state {
+            ModelState::OffLattice {
+                rmax,
+                bond_gap,
+                discs,
+                body,
+                rest,
+                stats,
+            } => {
+                w.u8(0);
+                w.f64(*rmax);
+                w.f64(*bond_gap);
+                w.u64(discs.len() as u64);
+                for &(x, y, r) in discs {
+                    w.f64(x);
+                    w.f64(y);
+                    w.f64(r);
+                }
+                w.u32s(body);
+                w.u64(rest.len() as u64);
+                for k in rest {
+                    w.u8(k.index());
+                }
+                w.u64(stats.len() as u64);
+                for s in stats {
+                    w.u32(s.generation);
+                    w.u64(s.discs as u64);
+                    w.f64(s.height_mean_surface);
+                    w.f64(s.height_2com);
+                    w.f64(s.solid_fraction_bulk);
+                    w.u64(s.portions as u64);
+                    w.u64(s.fragments as u64);
+                    w.f64(s.mean_fragment_mass);
+                    w.u64s(&s.rests.to_vec());
+                    w.f64(s.seconds);
+                }
+            }
+            ModelState::Lattice {
+                lattice,
+                heights,
+                portions,
+                fragments,
+                mass_counts,
+                densities,
+                gen_seconds,
+            } => {
+                w.u8(1);
+                w.u32(lattice.width);
+                w.u32(lattice.rows);
+                w.u64s(&lattice.bits[..lattice.rows as usize * lattice.words_per_row]);
+                w.u32s(heights);
+                w.u64(*portions);
+                w.u64(*fragments);
+                w.u64s(mass_counts);
+                w.f64s(densities);
+                w.f64(*gen_seconds);
+            }
+        }
+        let sum = fnv1a(&w.0);
+        w.u64(sum);
+        w.0
+    }
+
+    pub fn from_bytes(b: &[u8]) -> Result<Checkpoint, String> {
+        if b.len() < 8 + 4 + 8 || &b[..8] != MAGIC {
+            return Err("not a crumble checkpoint (magic CRUMBCKP)".into());
+        }
+        let (body, sum) = b.split_at(b.len() - 8);
+        if fnv1a(body) != u64::from_le_bytes(sum.try_into().unwrap()) {
+            return Err("checksum mismatch: the file is damaged".into());
+        }
+        let mut r = Reader { b: body, at: 8 };
+        let format = r.u32()?;
+        if format != FORMAT {
+            return Err(format!("checkpoint format {format}, expected {FORMAT}"));
+        }
+        let version = r.str()?;
+        let scene_hash = r.u64()?;
+        let scene = r.str()?;
+        let generation = r.u32()?;
+        let generations_csv = r.str()?;
+        let masses_csv = r.str()?;
+        let state = match r.u8()? {
+            0 => {
+                let rmax = r.f64()?;
+                let bond_gap = r.f64()?;
+                let n = r.count(24)?;
+                let mut discs = Vec::with_capacity(n);
+                for _ in 0..n {
+                    discs.push((r.f64()?, r.f64()?, r.f64()?));
+                }
+                let body = r.u32s()?;
+                let n = r.count(1)?;
+                let rest = (0..n)
+                    .map(|_| {
+                        let i = r.u8()?;
+                        crate::offlattice::cycles::packing::RestKind::from_index(i)
+                            .ok_or_else(|| format!("rest kind {i} unknown"))
+                    })
+                    .collect::<Result<Vec<_>, String>>()?;
+                let n = r.count(4 + 8 * 14)?;
+                let mut stats = Vec::with_capacity(n);
+                for _ in 0..n {
+                    let generation = r.u32()?;
+                    let discs = r.u64()? as usize;
+                    let height_mean_surface = r.f64()?;
+                    let height_2com = r.f64()?;
+                    let solid_fraction_bulk = r.f64()?;
+                    let portions = r.u64()? as usize;
+                    let fragments = r.u64()? as usize;
+                    let mean_fragment_mass = r.f64()?;
+                    let counts = r.u64s()?;
+                    let rests = crate::offlattice::cycles::packing::RestCounts::from_slice(&counts)
+                        .ok_or_else(|| {
+                            "the checkpoint's rest counters do not match this crumble".to_string()
+                        })?;
+                    let seconds = r.f64()?;
+                    stats.push(crate::offlattice::cycles::GenerationStats {
+                        generation,
+                        discs,
+                        height_mean_surface,
+                        height_2com,
+                        solid_fraction_bulk,
+                        portions,
+                        fragments,
+                        mean_fragment_mass,
+                        rests,
+                        seconds,
+                    });
+                }
+                if body.len() != discs.len() || rest.len() != discs.len() {
+                    return Err("fragment ids, rest kinds and discs differ in number".into());
+                }
+                ModelState::OffLattice {
+                    rmax,
+                    bond_gap,
+                    discs,
+                    body,
+                    rest,
+                    stats,
+                }
+            }
+            1 => {
+                let width = r.u32()?;
+                let rows = r.u32()?;
+                let bits = r.u64s()?;
+                let words_per_row = (width as usize).div_ceil(64);
+                if bits.len() != rows as usize * words_per_row {
+                    return Err("lattice words do not fit its width and rows".into());
+                }
+                let heights = r.u32s()?;
+                if heights.len() != width as usize {
+                    return Err("column heights do not fit the lattice width".into());
+                }
+                let portions = r.u64()?;
+                let fragments = r.u64()?;
+                let mass_counts = r.u64s()?;
+                let densities = r.f64s()?;
+                let gen_seconds = r.f64()?;
+                ModelState::Lattice {
+                    lattice: crate::lattice::bits::Lattice {
+                        width,
+                        rows,
+                        words_per_row,
+                        bits,
+                    },
+                    heights,
+                    portions,
+                    fragments,
+                    mass_counts,
+                    densities,
+                    gen_seconds,
+                }
+            }
+            m => return Err(format!("unknown model tag {m}")),
+        };
+        if r.at != body.len() {
+            return Err("trailing bytes after the state".into());
+        }
+        Ok(Checkpoint {
+            version,
+            scene_hash,
+            scene,
+            generation,
+            generations_csv,
+            masses_csv,
+            state,
+        })
+    }
+
+    /// A checkpoint of `scene` after generation `generation`.
+    pub fn new(scene: &Scene, generation: u32, dir: &RunDir, state: ModelState) -> Checkpoint {
+        let text = scene.to_ron();
+        Checkpoint {
+            version: env!("CARGO_PKG_VERSION").to_string(),
+            scene_hash: fnv1a(text.as_bytes()),
+            scene: text,
+            generation,
+            generations_csv: dir.generations.text().to_string(),
+            masses_csv: dir.masses.text().to_string(),
+            state,
+        }
+    }
+
+    /// Continue from this checkpoint in `out`: the run directory with its tables as the
+    /// checkpoint recorded them, the generation, and the model's state.
+    pub fn resume(self, out: &Path, quiet: bool) -> std::io::Result<(RunDir, u32, ModelState)> {
+        let dir = RunDir::resume(out, self.generations_csv, self.masses_csv, quiet)?;
+        dir.report(&format!("resumed after generation {}", self.generation));
+        Ok((dir, self.generation, self.state))
+    }
+
+    pub fn write(&self, dir: &Path) -> std::io::Result<()> {
+        write_atomic(&dir.join(FILE), &self.to_bytes())
+    }
+
+    /// Read the checkpoint of `dir` for `scene`: None when there is none; refused when it
+    /// is of another scene or crumble version.
+    pub fn read_for(dir: &Path, scene: &Scene) -> Result<Option<Checkpoint>, RunDirError> {
+        let path = dir.join(FILE);
+        let bytes = match std::fs::read(&path) {
+            Ok(b) => b,
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
+            Err(e) => {
+                return Err(RunDirError::Corrupt {
+                    path,
+                    why: e.to_string(),
+                })
+            }
+        };
+        let c = Checkpoint::from_bytes(&bytes).map_err(|why| RunDirError::Corrupt {
+            path: path.clone(),
+            why,
+        })?;
+        if c.version != env!("CARGO_PKG_VERSION") {
+            return Err(RunDirError::Version {
+                dir: dir.to_path_buf(),
+                found: c.version,
+            });
+        }
+        if c.scene_hash != scene_hash(scene) || c.scene != scene.to_ron() {
+            return Err(RunDirError::SceneChanged {
+                dir: dir.to_path_buf(),
+            });
+        }
+        if c.generation > scene.generations() {
+            return Err(RunDirError::Corrupt {
+                path,
+                why: format!(
+                    "generation {} beyond the scene's last ({})",
+                    c.generation,
+                    scene.generations()
+                ),
+            });
+        }
+        Ok(Some(c))
+    }
+}
+
+/// The scene a run directory records (its `scene.ron`), if crumble wrote one that loads.
+pub fn recorded_scene(dir: &Path) -> Option<Scene> {
+    let text = std::fs::read_to_string(dir.join("scene.ron")).ok()?;
+    if !text.starts_with(SCENE_HEADER) {
+        return None;
+    }
+    Scene::from_ron(&text).ok()
+}
+
+/// The snapshot files a run of `scene` writes.
+fn snapshot_files(scene: &Scene) -> Vec<String> {
+    let out = scene.output();
+    let last = scene.generations();
+    let mut v = Vec::new();
+    for g in 0..=last {
+        if !out.is_snapshot(g, last) {
+            continue;
+        }
+        match scene {
+            Scene::OffLattice(_) => {
+                v.push(format!("packing_{g:04}.csv"));
+                v.push(format!("packing_{g:04}.png"));
+                v.push(format!("packing_{g:04}.vtp"));
+            }
+            Scene::Lattice(_) => {
+                v.push(format!("lattice_{g:04}.bin"));
+                v.push(format!("lattice_{g:04}.png"));
+                v.push(format!("lattice_{g:04}.vtp"));
+                v.push(format!("boxcount_{g:04}.csv"));
+            }
+        }
+    }
+    v
+}
+
+fn is_tmp_name(name: &str) -> bool {
+    name.starts_with(TMP_PREFIX) && name.ends_with(TMP_SUFFIX)
+}
+
+/// Remove the checkpoint of a finished run.
+pub fn remove(dir: &Path) -> std::io::Result<()> {
+    let p = dir.join(FILE);
+    match std::fs::remove_file(&p) {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(with_path(&p, e)),
+        _ => Ok(()),
+    }
+}
+
+/// Remove crumble's temporary files left in `dir` by a killed run.
+pub fn remove_temporaries(dir: &Path) -> std::io::Result<()> {
+    let entries = match std::fs::read_dir(dir) {
+        Ok(e) => e,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
+        Err(e) => return Err(with_path(dir, e)),
+    };
+    for e in entries.flatten() {
+        if is_tmp_name(&e.file_name().to_string_lossy()) {
+            let p = e.path();
+            std::fs::remove_file(&p).map_err(|e| with_path(&p, e))?;
+        }
+    }
+    Ok(())
+}
+
+/// How a run starts in its directory.
+#[derive(Debug)]
+pub enum Begin {
+    /// From generation 0 (the directory is ready).
+    Fresh,
+    /// From a checkpoint.
+    Resume(Box<Checkpoint>),
+    /// `--resume` of a run that has finished: nothing to do.
+    Finished,
+}
+
+/// How `crumble run` starts, once a finished run is answered ([`start`]).
+pub enum Start {
+    /// From generation 0 (the directory is ready).
+    Fresh,
+    /// From a checkpoint.
+    Resume(Box<Checkpoint>),
+}
+
+/// [`begin`] for `crumble run`: `None` when `--resume` finds the run finished (said on
+/// stderr unless quiet), so that there is nothing to do.
+pub fn start(dir: &Path, scene: &Scene, opts: RunOptions) -> Result<Option<Start>, RunDirError> {
+    Ok(match begin(dir, scene, opts)? {
+        Begin::Fresh => Some(Start::Fresh),
+        Begin::Resume(c) => Some(Start::Resume(c)),
+        Begin::Finished => {
+            if !opts.quiet {
+                say(&format!(
+                    "{}: the run has finished; nothing to resume",
+                    dir.display()
+                ));
+            }
+            None
+        }
+    })
+}
+
+/// Decide how a run of `scene` in `dir` starts: a resume continues the checkpoint (refused
+/// when it is of another scene or version), or starts from generation 0 when the run was
+/// stopped before its first checkpoint; a fresh run gets the directory ready
+/// ([`prepare_fresh`]).
+pub fn begin(dir: &Path, scene: &Scene, opts: RunOptions) -> Result<Begin, RunDirError> {
+    if !opts.resume {
+        prepare_fresh(dir, scene, opts.force)?;
+        return Ok(Begin::Fresh);
+    }
+    remove_temporaries(dir).map_err(|e| RunDirError::OtherRun(e.to_string()))?;
+    if let Some(c) = Checkpoint::read_for(dir, scene)? {
+        return Ok(Begin::Resume(Box::new(c)));
+    }
+    match recorded_scene(dir) {
+        None => Err(RunDirError::NothingToResume(format!(
+            "{} holds no run of crumble (no scene.ron written by crumble)",
+            dir.display()
+        ))),
+        Some(r) if &r != scene => Err(RunDirError::SceneChanged {
+            dir: dir.to_path_buf(),
+        }),
+        Some(_) => {
+            let finished = std::fs::read_to_string(dir.join("summary.json"))
+                .ok()
+                .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+                .is_some_and(|v| v["status"] == "finished");
+            if finished {
+                Ok(Begin::Finished)
+            } else {
+                // Stopped before its first checkpoint: start again (same files).
+                prepare_fresh(dir, scene, false)?;
+                Ok(Begin::Fresh)
+            }
+        }
+    }
+}
+
+/// Make `dir` ready for a new run of `scene` (not a resume): refuse a directory holding a
+/// different run unless `force`, in which case that run's files are removed (and nothing
+/// else). A rerun of the same scene is allowed (it rewrites the same files).
+pub fn prepare_fresh(dir: &Path, scene: &Scene, force: bool) -> Result<(), RunDirError> {
+    let io = |e: std::io::Error| RunDirError::OtherRun(e.to_string());
+    if dir.exists() && !dir.is_dir() {
+        return Err(RunDirError::OtherRun(format!(
+            "{} exists and is not a directory",
+            dir.display()
+        )));
+    }
+    remove_temporaries(dir).map_err(io)?;
+    let scene_file = dir.join("scene.ron");
+    let recorded_text = std::fs::read_to_string(&scene_file).ok();
+    if let Some(t) = &recorded_text {
+        if !t.starts_with(SCENE_HEADER) {
+            return Err(RunDirError::OtherRun(format!(
+                "{} was not written by crumble; crumble does not overwrite it: choose another --out",
+                scene_file.display()
+            )));
+        }
+    }
+    let recorded = recorded_scene(dir);
+    let found: Vec<&str> = RUN_FILES
+        .iter()
+        .copied()
+        .filter(|f| dir.join(f).exists())
+        .collect();
+    if found.is_empty() {
+        return Ok(());
+    }
+    if recorded.as_ref() == Some(scene) {
+        return Ok(());
+    }
+    if !force {
+        let what = if recorded_text.is_some() {
+            "a run of another scene (its scene.ron differs)".to_string()
+        } else {
+            format!("files of an earlier run ({})", found.join(", "))
+        };
+        return Err(RunDirError::OtherRun(format!(
+            "{} holds {what}; use --force to replace that run (removes its files only), --resume to continue it, or another --out",
+            dir.display()
+        )));
+    }
+    // --force: the fixed names, and the snapshots the recorded scene writes.
+    let mut remove: Vec<String> = RUN_FILES.iter().map(|s| s.to_string()).collect();
+    if let Some(old) = &recorded {
+        remove.extend(snapshot_files(old));
+    }
+    let reads = match scene {
+        Scene::OffLattice(s) => match &s.initial {
+            crate::scene::InitialPacking::File(p) => std::fs::canonicalize(p).ok(),
+            _ => None,
+        },
+        Scene::Lattice(_) => None,
+    };
+    for name in &remove {
+        let p = dir.join(name);
+        if !p.exists() {
+            continue;
+        }
+        if reads.is_some() && std::fs::canonicalize(&p).ok() == reads {
+            return Err(RunDirError::OtherRun(format!(
+                "--force would remove {}, the packing this run reads; copy it elsewhere first",
+                p.display()
+            )));
+        }
+    }
+    for name in &remove {
+        let p = dir.join(name);
+        match std::fs::remove_file(&p) {
+            Ok(()) => {}
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+            Err(e) => return Err(io(with_path(&p, e))),
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn checkpoints_round_trip_and_detect_damage() {
+        let c = Checkpoint {
+            version: "0.1.0".into(),
+            scene_hash: 7,
+            scene: "OffLattice()".into(),
+            generation: 3,
+            generations_csv: "a\n1\n".into(),
+            masses_csv: "m\n".into(),
+            state: ModelState::OffLattice {
+                rmax: 1.1,
+                bond_gap: 1e-9,
+                discs: vec![(0.1, 1.0 / 3.0, 1e-300), (f64::MIN_POSITIVE, 2.0, 1.0)],
+                body: vec![0, 1],
+                rest: vec![
+                    crate::offlattice::cycles::packing::RestKind::Given,
+                    crate::offlattice::cycles::packing::RestKind::Hooked,
+                ],
+                stats: vec![],
+            },
+        };
+        let b = c.to_bytes();
+        assert_eq!(Checkpoint::from_bytes(&b).unwrap(), c);
+        for i in [0, 9, 20, b.len() - 1] {
+            let mut d = b.clone();
+            d[i] ^= 1;
+            assert!(Checkpoint::from_bytes(&d).is_err());
+        }
+        assert!(Checkpoint::from_bytes(&b[..b.len() - 3]).is_err());
+    }
+
+    #[test]
+    fn lattice_checkpoint_round_trips_in_the_documented_layout() {
+        let (width, rows) = (70u32, 3u32);
+        let words_per_row = (width as usize).div_ceil(64);
+        let c = Checkpoint {
+            version: "0.1.0".into(),
+            scene_hash: 9,
+            scene: "Lattice()".into(),
+            generation: 5,
+            generations_csv: "g\n".into(),
+            masses_csv: "m\n".into(),
+            state: ModelState::Lattice {
+                lattice: crate::lattice::bits::Lattice {
+                    width,
+                    rows,
+                    words_per_row,
+                    bits: vec![1, u64::MAX, 0, 1 << 63, 7, 3],
+                },
+                heights: (0..width).collect(),
+                portions: 11,
+                fragments: 13,
+                mass_counts: vec![0, 4, 2],
+                densities: vec![0.5, f64::MIN_POSITIVE, -0.0],
+                gen_seconds: 1.25,
+            },
+        };
+        let b = c.to_bytes();
+        let back = Checkpoint::from_bytes(&b).unwrap();
+        assert_eq!(back.to_bytes(), b);
+        let ModelState::Lattice { densities, .. } = &back.state else {
+            panic!("a lattice state");
+        };
+        assert!(densities[2].is_sign_negative(), "f64 bits kept: -0.0");
+        // The state's bytes, laid out by hand as the format (module documentation) says:
+        // tag 1, width, rows, then each sequence as its length and its items.
+        let mut want = vec![1u8];
+        want.extend(width.to_le_bytes());
+        want.extend(rows.to_le_bytes());
+        want.extend(6u64.to_le_bytes());
+        for w in [1, u64::MAX, 0, 1 << 63, 7, 3u64] {
+            want.extend(w.to_le_bytes());
+        }
+        want.extend((width as u64).to_le_bytes());
+        for h in 0..width {
+            want.extend(h.to_le_bytes());
+        }
+        want.extend(11u64.to_le_bytes());
+        want.extend(13u64.to_le_bytes());
+        want.extend(3u64.to_le_bytes());
+        for m in [0, 4, 2u64] {
+            want.extend(m.to_le_bytes());
+        }
+        want.extend(3u64.to_le_bytes());
+        for d in [0.5, f64::MIN_POSITIVE, -0.0, 1.25f64] {
+            want.extend(d.to_bits().to_le_bytes());
+        }
+        let body = &b[..b.len() - 8];
+        assert_eq!(&body[body.len() - want.len()..], &want[..]);
+    }
+
+    #[test]
+    fn checkpoint_due_every_k_generations() {
+        let mut c = Checkpointer::new(Some(3));
+        let due: Vec<u32> = (1..=7).filter(|&g| c.due(g)).collect();
+        assert_eq!(due, vec![3, 6]);
+        let mut c = Checkpointer::new(None);
+        assert!(!c.due(1), "the wall-time default is not due at once");
+    }
+}

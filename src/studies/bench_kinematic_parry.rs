@@ -1,0 +1,307 @@
+//! `crumble bench kinematic-parry`: the kinematic rule with crumble's closed forms
+//! (`Kinematic`), with parry2d-f64 doing the fall and the contacts (`KinematicParry`), and
+//! with parry's rotational cast for the pivot turn (`KinematicParryNonlinearPivot`), side
+//! by side on the same fragments.
+//!
+//! A kinematic run of a small scene is taken to generation `warm`; then, for each of the
+//! next generations, every fragment of the cut is released from the same pose (the run's
+//! own random numbers) onto the same deposit (the kinematic one, grown fragment by fragment)
+//! and settled by each method in turn: the cost per fragment is the wall time of each
+//! method's `settle` on identical inputs, and the outcomes are compared per fragment
+//! (rest kind, largest disc position difference against `Kinematic`, the method's own
+//! violation count). The nonlinear cast is also measured on the closed form's own turns
+//! (a `KinematicParry` whose every pivot turn is solved by both, moving by the closed form):
+//! how often it misses a contact the closed form finds within the turn, reports it later or
+//! earlier. Last, the same scene is run to the end by `Kinematic` and by `KinematicParry`
+//! (each its own packing), to show how far whole runs part. Single-threaded; wall times
+//! depend on the machine's load.
+
+use crate::core::rng::Rng;
+use crate::io::output::Progress;
+use crate::offlattice::cycles::Simulation;
+use crate::offlattice::model::deposit::Deposit;
+use crate::offlattice::model::fragments;
+use crate::offlattice::settle::kinematic::Settler;
+use crate::offlattice::settle::kinematic_parry::{KinematicParry, NonlinearStats};
+use crate::offlattice::settle::{Fragment, Release, Rest, SettlingMethod};
+use crate::scene::{OffLatticeScene, Scene};
+use std::fmt::Write;
+use std::time::{Duration, Instant};
+
+#[derive(Default)]
+struct Tally {
+    time: Duration,
+    fragments: u64,
+    discs: u64,
+    pivots: u64,
+    same_rest: u64,
+    /// Fragments whose discs end more than 1e-9 from Kinematic's.
+    moved: u64,
+    worst: f64,
+    violations: u64,
+    jammed: u64,
+    hanging: u64,
+    frozen: u64,
+}
+
+pub fn kinematic_parry(quick: bool) -> String {
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .expect("thread pool");
+    one.install(|| run(quick))
+}
+
+fn run(quick: bool) -> String {
+    let (discs, width, warm, measured) = if quick {
+        (1500, 60.0, 2, 1)
+    } else {
+        (4000, 100.0, 4, 3)
+    };
+    let ron = format!(
+        "OffLattice(discs: {discs}, width: {width:.1}, mesh: 10.0, generations: {}, seed: 1)",
+        warm + measured
+    );
+    let scene: OffLatticeScene = match Scene::from_ron(&ron) {
+        Ok(Scene::OffLattice(s)) => s,
+        _ => unreachable!("the benchmark scene is valid"),
+    };
+    let mut progress = Progress::new("kinematic-parry bench", 0, "discs", true);
+    let (mut sim, _) = Simulation::new(&scene, &mut progress).expect("scene runs");
+    for g in 1..=warm {
+        sim.generation(g);
+    }
+    let names = [
+        "Kinematic",
+        "KinematicParry",
+        "KinematicParryNonlinearPivot",
+    ];
+    let mut kin = Settler::new(scene.max_pivot_steps);
+    let mut par = KinematicParry::new(Settler::new(scene.max_pivot_steps), false);
+    let mut non = KinematicParry::new(Settler::new(scene.max_pivot_steps), true);
+    let mut shadow = KinematicParry::new(Settler::new(scene.max_pivot_steps), false);
+    shadow.geometry.nonlinear_shadow = true;
+    let mut tally: [Tally; 3] = Default::default();
+    for g in warm + 1..=warm + measured {
+        let cut = fragments::cut(&sim.deposit, scene.mesh, sim.bond_gap);
+        let mut rng = Rng::new(scene.seed, g as u64);
+        let mut dep = Deposit::with_capacity(scene.width, sim.rmax, sim.deposit.len());
+        for discs in &cut.fragments {
+            let frag = Fragment::from_world(discs.iter().copied());
+            let angle = rng.uniform() * std::f64::consts::TAU;
+            let x = rng.uniform() * scene.width;
+            let rel = Release { x, angle };
+            let methods: [&mut dyn SettlingMethod; 3] = [&mut kin, &mut par, &mut non];
+            let mut reference: Vec<(f64, f64, f64)> = Vec::new();
+            let mut ref_rest = Rest::Stable;
+            for (k, m) in methods.into_iter().enumerate() {
+                let t0 = Instant::now();
+                let out = m.settle(&frag, rel, &dep);
+                let t = &mut tally[k];
+                t.time += t0.elapsed();
+                t.fragments += 1;
+                t.discs += frag.len() as u64;
+                t.pivots += out.steps.pivots as u64;
+                t.violations += out.steps.violations as u64;
+                t.jammed += (out.rest == Rest::Jammed) as u64;
+                t.hanging += (out.rest == Rest::Hanging) as u64;
+                t.frozen += (out.rest == Rest::Frozen) as u64;
+                if k == 0 {
+                    reference = m.world().to_vec();
+                    ref_rest = out.rest;
+                }
+                let d = reference
+                    .iter()
+                    .zip(m.world())
+                    .map(|(p, q)| (p.0 - q.0).abs().max((p.1 - q.1).abs()))
+                    .fold(0.0f64, f64::max);
+                t.worst = t.worst.max(d);
+                t.moved += (d > 1e-9) as u64;
+                t.same_rest += (out.rest == ref_rest) as u64;
+            }
+            shadow.settle(&frag, rel, &dep);
+            for &(x, y, r) in &reference {
+                dep.insert(x, y, r);
+            }
+        }
+        sim.generation(g);
+    }
+
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "# Kinematic rule: closed forms against parry2d-f64\n\n\
+         Written by `crumble bench kinematic-parry{}` (src/offlattice/bench_kinematic_parry.rs).\n\
+         Scene: {discs} discs, width {width}, mesh 10, seed 1, radii Gaussian (mean 1, 10 % sd);\n\
+         a kinematic run to generation {warm}, then generations {}–{} measured: every fragment\n\
+         released from the same pose onto the same (kinematic) deposit and settled by each\n\
+         method. One thread, release build; **wall times taken on a loaded machine** (six\n\
+         builds and test runs sharing two cores), so compare the ratios, not the absolute\n\
+         figures.\n",
+        if quick { " --quick" } else { "" },
+        warm + 1,
+        warm + measured
+    );
+    let _ = writeln!(
+        out,
+        "| method | fragments | µs per fragment | µs per disc | pivot steps per fragment | rest kind as Kinematic | fragments moved > 1e-9 from Kinematic | largest position difference | jammed | hanging | frozen | violations |\n|---|---|---|---|---|---|---|---|---|---|---|---|"
+    );
+    for (name, t) in names.iter().zip(&tally) {
+        let _ = writeln!(
+            out,
+            "| {name} | {} | {:.1} | {:.2} | {:.2} | {} | {} | {:.1e} | {} | {} | {} | {} |",
+            t.fragments,
+            t.time.as_secs_f64() * 1e6 / t.fragments as f64,
+            t.time.as_secs_f64() * 1e6 / t.discs as f64,
+            t.pivots as f64 / t.fragments as f64,
+            t.same_rest,
+            t.moved,
+            t.worst,
+            t.jammed,
+            t.hanging,
+            t.frozen,
+            t.violations
+        );
+    }
+    let base = tally[0].time.as_secs_f64();
+    let _ = writeln!(
+        out,
+        "\nCost ratio against Kinematic: KinematicParry {:.1}×, KinematicParryNonlinearPivot {:.0}×.\n",
+        tally[1].time.as_secs_f64() / base,
+        tally[2].time.as_secs_f64() / base
+    );
+    let st = |s: &NonlinearStats| {
+        let pct = |a: u64, b: u64| 100.0 * a as f64 / b.max(1) as f64;
+        format!(
+            "| {} | {} | {} ({:.1} %) | {} ({:.1} %) | {} ({:.1} %) | {} | {} ({:.1} %) |",
+            s.turns,
+            s.closed_contacts,
+            s.missed,
+            pct(s.missed, s.closed_contacts),
+            s.later,
+            pct(s.later, s.closed_contacts),
+            s.earlier,
+            pct(s.earlier, s.turns),
+            s.closed_blocked,
+            s.missed_blocked,
+            pct(s.missed_blocked, s.closed_blocked)
+        )
+    };
+    let _ = writeln!(
+        out,
+        "## parry's rotational cast for the pivot turn\n\n\
+         Each pivot turn's first contact solved by the closed form (law of cosines over the\n\
+         windowed sweep) and by parry's `cast_shapes_nonlinear` (each fragment ball turning\n\
+         about the pivot against the deposit's composite shape and the floor). *Missed*: the\n\
+         closed form finds a contact within the turn, the cast none; *later* / *earlier*: the\n\
+         cast's contact more than {:.0e} rad after / before the closed form's. Shadow: on the\n\
+         closed form's own turns (the fragment moves by the closed form); own turns: the\n\
+         `KinematicParryNonlinearPivot` method, which moves by the cast.\n\n\
+         | run | turns solved | closed-form contacts within the turn | missed | later | earlier | closed form blocked at once | of those, cast not at 0 |\n|---|---|---|---|---|---|---|---|",
+        crate::offlattice::settle::kinematic_parry::NONLINEAR_ANGLE_TOL
+    );
+    let _ = writeln!(
+        out,
+        "| shadow (closed form's turns) {}",
+        st(&shadow.geometry.nonlinear)
+    );
+    let _ = writeln!(out, "| own turns {}", st(&non.geometry.nonlinear));
+    let turns = shadow.geometry.nonlinear.turns.max(1) as f64;
+    let _ = writeln!(
+        out,
+        "\nCost per pivot turn (shadow): closed form {:.2} µs, rotational cast {:.0} µs.",
+        shadow.geometry.closed_time.as_secs_f64() * 1e6 / turns,
+        shadow.geometry.cast_time.as_secs_f64() * 1e6 / turns
+    );
+    let _ = writeln!(out, "\n{}", whole_runs(&ron, warm + measured));
+    out
+}
+
+/// Largest distance from a disc of `a` to the nearest disc of `b` (x periodic): the two
+/// packings compared as sets of discs (their order differs where equal heights tie).
+fn set_distance(a: &[crate::offlattice::model::deposit::Disc], b: &Deposit) -> f64 {
+    let mut worst = 0.0f64;
+    for p in a {
+        let mut best = f64::INFINITY;
+        b.for_each_near(p.x, p.y, 2.0 * b.rmax(), |_, x, q| {
+            best = best.min((p.x - x).abs().max((p.y - q.y).abs()));
+        });
+        worst = worst.max(best);
+    }
+    worst
+}
+
+/// The same scene run to the end by `Kinematic` and by `KinematicParry`: wall time of the
+/// sedimentation and of the cycles, and how far the packings part, generation by
+/// generation.
+fn whole_runs(ron: &str, generations: u32) -> String {
+    let mut sims = Vec::new();
+    let mut seconds = Vec::new();
+    let mut snaps: Vec<Vec<Vec<crate::offlattice::model::deposit::Disc>>> = Vec::new();
+    for settling in ["Kinematic", "KinematicParry"] {
+        let text = ron.replacen("seed: 1", &format!("seed: 1, settling: {settling}"), 1);
+        let scene: OffLatticeScene = match Scene::from_ron(&text) {
+            Ok(Scene::OffLattice(s)) => s,
+            _ => unreachable!("the benchmark scene is valid"),
+        };
+        let mut progress = Progress::new("kinematic-parry bench", 0, "discs", true);
+        let (sim, st) = Simulation::new(&scene, &mut progress).expect("scene runs");
+        seconds.push(vec![st.seconds]);
+        snaps.push(vec![sim.deposit.discs().to_vec()]);
+        sims.push((sim, vec![st]));
+    }
+    for g in 1..=generations {
+        for (k, (sim, stats)) in sims.iter_mut().enumerate() {
+            let (st, _) = sim.generation(g);
+            seconds[k].push(st.seconds);
+            snaps[k].push(sim.deposit.discs().to_vec());
+            stats.push(st);
+        }
+    }
+    let mut out = String::new();
+    let n = sims[0].0.deposit.len() as f64;
+    let _ = writeln!(
+        out,
+        "## Whole runs\n\n\
+         The same scene run by each method from the start (its own packing at every step).\n\
+         Sedimentation: Kinematic {:.2} µs per disc, KinematicParry {:.2} µs per disc; cycles:\n\
+         Kinematic {:.2} µs, KinematicParry {:.2} µs per disc per generation (loaded machine).\n\
+         The packings part as the rule amplifies the geometries' rounding (~1e-14): a contact\n\
+         met at a shallow angle moves by δ / sin α, until a decision of the rule (a bond of the\n\
+         cut within CONTACT_TOL, a pivot or rest kind) flips.\n\n\
+         | generation | solid fraction, Kinematic | solid fraction, KinematicParry | fragments (K / KP) | jammed (K / KP) | largest distance between the packings (as sets) |\n|---|---|---|---|---|---|",
+        seconds[0][0] * 1e6 / n,
+        seconds[1][0] * 1e6 / n,
+        seconds[0][1..].iter().sum::<f64>() * 1e6 / (n * generations as f64),
+        seconds[1][1..].iter().sum::<f64>() * 1e6 / (n * generations as f64),
+    );
+    let (a, b) = (&snaps[0], &snaps[1]);
+    for g in 0..=generations as usize {
+        let mut dep = Deposit::new(sims[1].0.scene.width, sims[1].0.rmax);
+        for d in &b[g] {
+            dep.insert(d.x, d.y, d.r);
+        }
+        let (sa, sb) = (&sims[0].1[g], &sims[1].1[g]);
+        let dist = if a[g].len() == b[g].len() {
+            set_distance(&a[g], &dep)
+        } else {
+            f64::INFINITY
+        };
+        let _ = writeln!(
+            out,
+            "| {g} | {:.4} | {:.4} | {} / {} | {} / {} | {} |",
+            sa.solid_fraction_bulk,
+            sb.solid_fraction_bulk,
+            sa.fragments,
+            sb.fragments,
+            sa.rests.jammed,
+            sb.rests.jammed,
+            if dist.is_finite() {
+                format!("{dist:.1e}")
+            } else {
+                "parted (a disc with no counterpart within 2 r_max)".to_string()
+            }
+        );
+    }
+    out
+}

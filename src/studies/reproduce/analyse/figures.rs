@@ -1,0 +1,178 @@
+//! Pieces of the analysis' plots that both models draw: measured points over the meshes,
+//! fitted and paper power laws, the relaxation of a column against the generation.
+
+use super::runs::Run;
+use super::table::{n, Quantity, Table};
+use crate::studies::reproduce::fit::{self, Estimate};
+use crate::studies::reproduce::plots::{self, power_line, Panel, Series};
+use std::path::{Path, PathBuf};
+
+/// `out/tables` and `out/plots`, made.
+pub(super) fn output_dirs(out: &Path) -> Result<(PathBuf, PathBuf), String> {
+    let tables = out.join("tables");
+    let plots_dir = out.join("plots");
+    for d in [&tables, &plots_dir] {
+        std::fs::create_dir_all(d).map_err(|e| format!("{}: {e}", d.display()))?;
+    }
+    Ok((tables, plots_dir))
+}
+
+/// Points (mesh, mean over seeds) of column `k`, and their standard errors.
+pub(super) fn points(t: &Table, k: &str) -> (Vec<(f64, f64)>, Vec<f64>) {
+    pts(&t.meshes, &t.per_mesh(k))
+}
+
+pub(super) fn pts(meshes: &[f64], e: &[Estimate]) -> (Vec<(f64, f64)>, Vec<f64>) {
+    (
+        meshes.iter().zip(e).map(|(&l, e)| (l, e.value)).collect(),
+        e.iter().map(|e| e.se).collect(),
+    )
+}
+
+/// A line of slope `e` through the geometric means of the finite points (for drawing the
+/// paper's exponent when the paper gives no prefactor).
+pub fn anchored(points: &[(f64, f64)], e: f64, x0: f64, x1: f64) -> Vec<(f64, f64)> {
+    let ok: Vec<&(f64, f64)> = points
+        .iter()
+        .filter(|p| p.0 > 0.0 && p.1 > 0.0 && p.1.is_finite())
+        .collect();
+    if ok.is_empty() {
+        return vec![];
+    }
+    let lx = ok.iter().map(|p| p.0.ln()).sum::<f64>() / ok.len() as f64;
+    let ly = ok.iter().map(|p| p.1.ln()).sum::<f64>() / ok.len() as f64;
+    power_line((ly - e * lx).exp(), e, x0, x1)
+}
+
+/// The fitted power law of an exponent quantity `q` with prefactor `pref`, over the
+/// meshes of `t`.
+pub(super) fn fit_line(label: String, q: &Quantity, pref: Estimate, t: &Table) -> Series {
+    Series::line(
+        label,
+        power_line(pref.value, q.value.value, t.meshes[0], t.largest_mesh()),
+    )
+}
+
+/// The paper's exponent `e` drawn through the geometric mean of `points` (the paper gives
+/// no prefactor), over the meshes of `t`.
+pub(super) fn paper_slope(label: &str, points: &[(f64, f64)], e: f64, t: &Table) -> Series {
+    Series::paper(label, anchored(points, e, t.meshes[0], t.largest_mesh()))
+}
+
+/// A panel with both axes logarithmic.
+pub(super) fn log_log(title: &str, x_label: &str, y_label: &str, series: Vec<Series>) -> Panel {
+    Panel {
+        title: title.into(),
+        x_label: x_label.into(),
+        y_label: y_label.into(),
+        log_x: true,
+        log_y: true,
+        series,
+    }
+}
+
+/// Column `column` of the runs against the generation, mean over seeds per mesh, with
+/// the fitted asymptote `inf_key` of each mesh.
+pub(super) fn relaxation_plot(
+    stem: &Path,
+    runs: &[Run],
+    t: &Table,
+    column: &str,
+    title: &str,
+    y_label: &str,
+    inf_key: &str,
+) -> Result<(), String> {
+    let meshes = &t.meshes;
+    let mut series = Vec::new();
+    for &l in meshes {
+        let rs: Vec<&Run> = runs.iter().filter(|r| r.mesh == l).collect();
+        let g = rs
+            .iter()
+            .map(|r| r.columns[column].len())
+            .min()
+            .unwrap_or(0);
+        let p: Vec<(f64, f64)> = (0..g)
+            .map(|k| {
+                (
+                    k as f64,
+                    rs.iter().map(|r| r.columns[column][k]).sum::<f64>() / rs.len() as f64,
+                )
+            })
+            .collect();
+        series.push(Series::line(format!("l = {}", n(l)), p));
+        let inf = fit::mean_se(
+            &rs.iter()
+                .map(|r| t.get(l, r.seed, inf_key))
+                .collect::<Vec<_>>(),
+        );
+        if inf.value.is_finite() && g > 1 {
+            let mut a = Series::paper(
+                format!("fitted asymptote (mean over seeds), l = {}", n(l)),
+                vec![(1.0, inf.value), ((g - 1) as f64, inf.value)],
+            );
+            // One legend entry for all the asymptotes.
+            a.legend = l == meshes[0];
+            series.push(a);
+        }
+    }
+    plots::figure(
+        stem,
+        &[Panel {
+            title: title.into(),
+            x_label: "generation n".into(),
+            y_label: y_label.into(),
+            log_x: false,
+            log_y: false,
+            series,
+        }],
+    )
+}
+
+/// A log–log panel (`labels`: title, x, y) of column `k` over the meshes: crumble's points
+/// (mean ± se over seeds, labelled `crumble`), the fitted power law `fit`, and the paper's
+/// exponent `paper.1` through the points (labelled `paper.0`).
+pub(super) fn exponent_panel(
+    t: &Table,
+    k: &str,
+    labels: [&str; 3],
+    crumble: &str,
+    fit: Series,
+    paper: (&str, f64),
+) -> Panel {
+    let (p, e) = points(t, k);
+    let [title, x_label, y_label] = labels;
+    log_log(
+        title,
+        x_label,
+        y_label,
+        vec![
+            Series::points(crumble, p.clone(), e),
+            fit,
+            paper_slope(paper.0, &p, paper.1, t),
+        ],
+    )
+}
+
+/// The relaxation time n0 over the meshes against the paper's z = 1 (`z`, `z_pref`: the
+/// fitted exponent and prefactor).
+pub(super) fn relaxation_time_panel(
+    t: &Table,
+    title: &str,
+    x_label: &str,
+    z: &Quantity,
+    z_pref: Estimate,
+) -> Panel {
+    exponent_panel(
+        t,
+        "n0",
+        [title, x_label, "n0 (generations)"],
+        "crumble",
+        fit_line(
+            format!("fit z = {:.2} ± {:.2}", z.value.value, z.value.se),
+            z,
+            z_pref,
+            t,
+        ),
+        ("paper: z = 1 (slope only)", 1.0),
+    )
+}

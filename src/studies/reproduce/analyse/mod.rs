@@ -1,0 +1,167 @@
+//! `crumble analyse DIR`: the paper's observables from the run directories of a sweep
+//! (`DIR/offlattice/mesh_<l>/seed_<s>/`, `DIR/lattice/...`), with uncertainties from the
+//! spread over seeds, written as `analysis.json`, `REPORT.md`, `tables/*.csv` and
+//! `plots/*.{svg,png,csv}` (one plot per figure of the paper; each plot's CSV holds every
+//! series drawn).
+//!
+//! # Definitions (also written into REPORT.md)
+//! - **Height h_n** (off-lattice): `height_mean_surface` of generation n (mean over columns
+//!   one radius wide of the highest disc point): it is the filling height that sets the
+//!   number of portions of the next cut, N_p ≈ h W / l², the quantity the paper's argument
+//!   for d_f = 2 − α uses. `height_2com` is fitted the same way as a check (`alpha_2com`).
+//! - **Relaxation**: h_n = h_∞ − A exp(−(n − n_s) / n0) fitted by least squares to
+//!   generations n ≥ n_s of each run, n_s the generation of 1..G/4 farthest from the
+//!   second-half mean (generation 0, the dense initial packing, is never on the
+//!   exponential; n_s = 1 for a monotone approach). Lattice: the same form for
+//!   `density_bulk` ν_n.
+//! - **Steady state** of a run: generations n ≥ max(3 n0, G/2 + 1) (exp(−n/n0) < 5 %, and
+//!   the second half of a run of G generations); every steady-state average is
+//!   the mean over those generations.
+//! - M/N_p = discs / `portions`, M/N_f = discs / `fragments`, N_f/N_p, per generation,
+//!   then averaged over the steady state.
+//! - **f(m)**: fragments of the steady-state generations of a run, log-binned
+//!   ([`BINS_PER_OCTAVE`](super::fit::BINS_PER_OCTAVE) bins per factor 2), divided by the integers per bin and the
+//!   total number of fragments.
+//! - **τ**: minus the slope of log f against log m over the dust range 1 ≤ m ≤ (M/N_p)/10
+//!   of the largest mesh of the sweep, per seed.
+//! - **m_c**: the position of the maximum of m^τ f(m) (τ of the same seed) over
+//!   m ≥ (M/N_p)/10, refined by a parabola in log–log (the paper's f̃ has its maximum at
+//!   m = m_c); NaN when the maximum is at the edge of that range.
+//! - **Box counting** (lattice): `boxcount_<last>.csv` of each run (bulk slab of the last
+//!   generation, in the steady state), d_f = −slope of log N(ε) against log ε over
+//!   2 ≤ ε ≤ l/2; `boxcount_d_f` is that of the largest mesh.
+//! - **Exponents**: one least-squares power law per seed over every mesh of the sweep, then
+//!   the mean ± standard error over the seeds ([`fit`](super::fit)).
+//!
+//! # Files
+//! [`runs`] reads the run directories back; [`relax`] fits the relaxation and picks the
+//! steady state; [`table`] holds what both models share (the per-run table, the
+//! exponent-over-seeds quantities, the CSV tables and the JSON) and [`figures`] the shared
+//! plot pieces; [`offlattice`] and [`lattice`] are each model's physics (observables, fits,
+//! the paper's values); [`report`] writes REPORT.md.
+
+mod figures;
+mod lattice;
+mod offlattice;
+mod relax;
+mod report;
+mod runs;
+mod table;
+
+pub use figures::anchored;
+pub use lattice::lattice;
+pub use offlattice::offlattice;
+pub use relax::{relax, Relaxed, N0_RESOLVED_MIN};
+pub use runs::{read_model, read_run, Run};
+pub use table::{ModelAnalysis, Quantity};
+
+use report::{report_md, DEFINITIONS};
+use std::path::{Path, PathBuf};
+
+/// Who made the sweep, for the report.
+#[derive(Clone, Debug, Default)]
+pub struct Provenance {
+    pub command: String,
+    pub sweep_seconds: Option<f64>,
+    pub jobs: Option<usize>,
+}
+
+/// `crumble analyse DIR`: read both models' runs, write everything into `out`
+/// (analysis.json, REPORT.md, tables/, plots/). `extra_report`: also write REPORT.md
+/// there, its links pointing into `out`.
+pub fn analyse_into(
+    dir: &Path,
+    out: &Path,
+    prov: &Provenance,
+    extra_report: Option<&Path>,
+) -> Result<(), String> {
+    std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let off_runs = read_model(&dir.join("offlattice"))?;
+    let lat_runs = read_model(&dir.join("lattice"))?;
+    if off_runs.is_empty() && lat_runs.is_empty() {
+        return Err(format!(
+            "{}: no finished runs under offlattice/ or lattice/ (run `crumble sweep` first)",
+            dir.display()
+        ));
+    }
+    let mut models = Vec::new();
+    if !off_runs.is_empty() {
+        models.push(offlattice(&off_runs, out)?);
+    }
+    if !lat_runs.is_empty() {
+        models.push(lattice(&lat_runs, out)?);
+    }
+    // What made the runs, if `crumble reproduce` did.
+    let mut prov = prov.clone();
+    if prov.sweep_seconds.is_none() {
+        if let Ok(t) = std::fs::read_to_string(dir.join("reproduce.json")) {
+            if let Ok(v) = serde_json::from_str::<serde_json::Value>(&t) {
+                prov.sweep_seconds = v["sweep_seconds"].as_f64();
+                prov.jobs = v["jobs"].as_u64().map(|j| j as usize);
+                if let Some(c) = v["command"].as_str() {
+                    prov.command = format!("{c}`, then `{}", prov.command);
+                }
+            }
+        }
+    }
+    let prov = &prov;
+    let mut json = serde_json::Map::new();
+    json.insert("definitions".into(), serde_json::json!(DEFINITIONS));
+    for m in &models {
+        json.insert(m.model.into(), m.json.clone());
+    }
+    json.insert("command".into(), serde_json::json!(prov.command));
+    json.insert(
+        "sweep_seconds".into(),
+        serde_json::json!(prov.sweep_seconds),
+    );
+    let text = serde_json::to_string_pretty(&serde_json::Value::Object(json)).unwrap() + "\n";
+    crate::io::output::write_atomic(&out.join("analysis.json"), text.as_bytes())
+        .map_err(|e| e.to_string())?;
+    let sweeps: Vec<String> = ["offlattice", "lattice"]
+        .iter()
+        .filter(|m| dir.join(m).join("sweep.ron").exists())
+        .map(|m| format!("`{}`", dir.join(m).join("sweep.ron").display()))
+        .collect();
+    let report = |link: &str| report_md(&models, prov, &sweeps, link, &off_runs, &lat_runs);
+    crate::io::output::write_atomic(&out.join("REPORT.md"), report("").as_bytes())
+        .map_err(|e| e.to_string())?;
+    if let Some(p) = extra_report {
+        let base = p
+            .parent()
+            .filter(|b| !b.as_os_str().is_empty())
+            .unwrap_or(Path::new("."));
+        let link = relative(base, out);
+        crate::io::output::write_atomic(p, report(&link).as_bytes()).map_err(|e| e.to_string())?;
+    }
+    Ok(())
+}
+
+/// `crumble analyse DIR` writing into DIR itself.
+pub fn analyse(dir: &Path, prov: &Provenance) -> Result<(), String> {
+    analyse_into(dir, dir, prov, None)
+}
+
+/// Path of `to` relative to the folder `from` (both made absolute), with a trailing `/`.
+fn relative(from: &Path, to: &Path) -> String {
+    let abs = |p: &Path| -> PathBuf {
+        std::fs::canonicalize(p).unwrap_or_else(|_| std::env::current_dir().unwrap().join(p))
+    };
+    let (a, b) = (abs(from), abs(to));
+    let ac: Vec<_> = a.components().collect();
+    let bc: Vec<_> = b.components().collect();
+    let common = ac.iter().zip(&bc).take_while(|(x, y)| x == y).count();
+    let mut p = PathBuf::new();
+    for _ in common..ac.len() {
+        p.push("..");
+    }
+    for c in &bc[common..] {
+        p.push(c);
+    }
+    let s = p.to_string_lossy().into_owned();
+    if s.is_empty() {
+        s
+    } else {
+        s + "/"
+    }
+}

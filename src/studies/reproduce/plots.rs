@@ -1,0 +1,318 @@
+//! Figures of `crumble analyse`, drawn with plotters: every figure is written as SVG and as
+//! PNG (an in-memory bitmap encoded with the `png` crate), each file atomically. Text in
+//! the PNGs is drawn with DejaVu Sans compiled into the binary (src/plot.rs, assets/DejaVuSans.ttf; Bitstream
+//! Vera licence), so no system font library is needed.
+
+use plotters::coord::ranged1d::{Ranged, ValueFormatter};
+use plotters::coord::types::RangedCoordf64;
+use plotters::prelude::*;
+use std::path::Path;
+
+/// One data series: points, optionally with vertical error bars (± se), drawn as markers
+/// (`line: false`) or a polyline.
+#[derive(Clone, Debug)]
+pub struct Series {
+    pub label: String,
+    pub points: Vec<(f64, f64)>,
+    pub errors: Vec<f64>,
+    pub line: bool,
+    pub dashed: bool,
+    /// Show in the legend (the CSV always names the series).
+    pub legend: bool,
+}
+
+impl Series {
+    pub fn points(label: impl Into<String>, points: Vec<(f64, f64)>, errors: Vec<f64>) -> Self {
+        Series {
+            label: label.into(),
+            points,
+            errors,
+            line: false,
+            dashed: false,
+            legend: true,
+        }
+    }
+    pub fn line(label: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
+        Series {
+            label: label.into(),
+            points,
+            errors: vec![],
+            line: true,
+            dashed: false,
+            legend: true,
+        }
+    }
+    /// The paper's line, drawn dashed in black.
+    pub fn paper(label: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
+        Series {
+            label: label.into(),
+            points,
+            errors: vec![],
+            line: true,
+            dashed: true,
+            legend: true,
+        }
+    }
+}
+
+#[derive(Clone, Debug)]
+pub struct Panel {
+    pub title: String,
+    pub x_label: String,
+    pub y_label: String,
+    pub log_x: bool,
+    pub log_y: bool,
+    pub series: Vec<Series>,
+}
+
+/// Points of a power law c·x^e at n points log-spaced over [x0, x1].
+pub fn power_line(c: f64, e: f64, x0: f64, x1: f64) -> Vec<(f64, f64)> {
+    (0..=40)
+        .map(|i| {
+            let x = x0 * (x1 / x0).powf(i as f64 / 40.0);
+            (x, c * x.powf(e))
+        })
+        .collect()
+}
+
+const COLOURS: [RGBColor; 8] = [
+    RGBColor(0x1f, 0x77, 0xb4),
+    RGBColor(0xd6, 0x27, 0x28),
+    RGBColor(0x2c, 0xa0, 0x2c),
+    RGBColor(0xff, 0x7f, 0x0e),
+    RGBColor(0x94, 0x67, 0xbd),
+    RGBColor(0x8c, 0x56, 0x4b),
+    RGBColor(0xe3, 0x77, 0xc2),
+    RGBColor(0x17, 0xbe, 0xcf),
+];
+
+fn range(panel: &Panel, axis_x: bool, log: bool) -> (f64, f64) {
+    let mut lo = f64::INFINITY;
+    let mut hi = f64::NEG_INFINITY;
+    for s in &panel.series {
+        for (i, p) in s.points.iter().enumerate() {
+            let e = s
+                .errors
+                .get(i)
+                .copied()
+                .filter(|e| e.is_finite())
+                .unwrap_or(0.0);
+            let (a, b) = if axis_x {
+                (p.0, p.0)
+            } else {
+                (p.1 - e, p.1 + e)
+            };
+            for v in [a, b, if axis_x { p.0 } else { p.1 }] {
+                if v.is_finite() && (!log || v > 0.0) {
+                    lo = lo.min(v);
+                    hi = hi.max(v);
+                }
+            }
+        }
+    }
+    if !lo.is_finite() {
+        return if log { (0.1, 10.0) } else { (0.0, 1.0) };
+    }
+    if log {
+        let (l, h) = (lo.log10(), hi.log10());
+        // At least a factor 4, so that a base-2 axis shows two labels.
+        let pad = ((h - l) * 0.05)
+            .max(0.5 * (4f64.log10() - (h - l)))
+            .max(0.03);
+        (10f64.powf(l - pad), 10f64.powf(h + pad))
+    } else {
+        let pad = ((hi - lo) * 0.05).max(1e-9 * hi.abs().max(1.0));
+        (lo - pad, hi + pad)
+    }
+}
+
+/// A tick label: at most 6 significant digits, trailing zeros dropped, exponent form
+/// outside [0.01, 10^5).
+pub fn tick(v: f64) -> String {
+    fn trim(m: &str) -> &str {
+        if m.contains('.') {
+            m.trim_end_matches('0').trim_end_matches('.')
+        } else {
+            m
+        }
+    }
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let a = v.abs();
+    if (0.01..1e5).contains(&a) {
+        let digits = (5 - a.log10().floor() as i32).clamp(0, 8) as usize;
+        trim(&format!("{v:.digits$}")).to_string()
+    } else {
+        let s = format!("{v:.5e}");
+        let (m, e) = s.split_once('e').unwrap();
+        format!("{}e{e}", trim(m))
+    }
+}
+
+fn draw_panel<DB, X, Y>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    p: &Panel,
+    x: X,
+    y: Y,
+) -> Result<(), String>
+where
+    DB: DrawingBackend,
+    X: Ranged<ValueType = f64> + ValueFormatter<f64>,
+    Y: Ranged<ValueType = f64> + ValueFormatter<f64>,
+{
+    let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    let mut chart = ChartBuilder::on(area)
+        .caption(&p.title, ("sans-serif", 18))
+        .margin(12)
+        .x_label_area_size(44)
+        .y_label_area_size(76)
+        .build_cartesian_2d(x, y)
+        .map_err(e)?;
+    chart
+        .configure_mesh()
+        .x_desc(&p.x_label)
+        .y_desc(&p.y_label)
+        .label_style(("sans-serif", 13))
+        .axis_desc_style(("sans-serif", 15))
+        .light_line_style(RGBColor(235, 235, 235))
+        .x_label_formatter(&|v: &f64| tick(*v))
+        .y_label_formatter(&|v: &f64| tick(*v))
+        .draw()
+        .map_err(e)?;
+    let mut k = 0;
+    for s in &p.series {
+        let colour = if s.dashed {
+            BLACK
+        } else {
+            let c = COLOURS[k % COLOURS.len()];
+            k += 1;
+            c
+        };
+        let pts: Vec<(f64, f64)> = s
+            .points
+            .iter()
+            .copied()
+            .filter(|(a, b)| a.is_finite() && b.is_finite())
+            .collect();
+        if pts.is_empty() {
+            continue;
+        }
+        if s.line {
+            let style = colour.stroke_width(2);
+            if s.dashed {
+                let a = chart
+                    .draw_series(DashedLineSeries::new(pts, 8, 5, style))
+                    .map_err(e)?;
+                if s.legend {
+                    a.label(&s.label)
+                        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
+                }
+            } else {
+                chart
+                    .draw_series(LineSeries::new(pts, style))
+                    .map_err(e)?
+                    .label(&s.label)
+                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
+            }
+        } else {
+            let bars: Vec<(f64, f64, f64)> = s
+                .points
+                .iter()
+                .zip(&s.errors)
+                .filter(|((a, b), err)| a.is_finite() && b.is_finite() && err.is_finite())
+                .map(|(&(a, b), &err)| (a, b, err))
+                .collect();
+            chart
+                .draw_series(bars.iter().map(|&(a, b, err)| {
+                    ErrorBar::new_vertical(a, b - err, b, b + err, colour.stroke_width(1), 6)
+                }))
+                .map_err(e)?;
+            chart
+                .draw_series(pts.iter().map(|&q| Circle::new(q, 4, colour.filled())))
+                .map_err(e)?
+                .label(&s.label)
+                .legend(move |(x, y)| Circle::new((x + 10, y), 4, colour.filled()));
+        }
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperLeft)
+        .label_font(("sans-serif", 12))
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .draw()
+        .map_err(e)?;
+    Ok(())
+}
+
+fn draw_all<DB: DrawingBackend>(
+    root: DrawingArea<DB, plotters::coord::Shift>,
+    panels: &[Panel],
+) -> Result<(), String> {
+    root.fill(&WHITE).map_err(|e| e.to_string())?;
+    let areas = root.split_evenly((1, panels.len()));
+    for (area, p) in areas.iter().zip(panels) {
+        let (x0, x1) = range(p, true, p.log_x);
+        let (y0, y1) = range(p, false, p.log_y);
+        let lin = |a: f64, b: f64| -> RangedCoordf64 { (a..b).into() };
+        // Powers of 2 as labels on axes spanning less than two decades, of 10 otherwise.
+        let log = |a: f64, b: f64| -> LogCoord<f64> {
+            let base = if b / a < 100.0 { 2.0 } else { 10.0 };
+            (a..b).log_scale().base(base).into()
+        };
+        match (p.log_x, p.log_y) {
+            (true, true) => draw_panel(area, p, log(x0, x1), log(y0, y1))?,
+            (true, false) => draw_panel(area, p, log(x0, x1), lin(y0, y1))?,
+            (false, true) => draw_panel(area, p, lin(x0, x1), log(y0, y1))?,
+            (false, false) => draw_panel(area, p, lin(x0, x1), lin(y0, y1))?,
+        }
+    }
+    root.present().map_err(|e| e.to_string())
+}
+
+/// Pixel size of one panel.
+const PANEL: (u32, u32) = (640, 480);
+
+/// Write `stem.svg` and `stem.png`, the panels side by side, and `stem.csv` with every
+/// series drawn (`panel,series,x,y,y_se`).
+pub fn figure(stem: &Path, panels: &[Panel]) -> Result<(), String> {
+    crate::io::plot::register_font();
+    let mut csv = String::from("panel,series,x,y,y_se\n");
+    for (i, p) in panels.iter().enumerate() {
+        for s in &p.series {
+            let label = s.label.replace(['"', ','], ";");
+            for (j, (x, y)) in s.points.iter().enumerate() {
+                let e = s.errors.get(j).copied().unwrap_or(f64::NAN);
+                csv.push_str(&format!(
+                    "{i},{label},{},{},{}\n",
+                    crate::io::output::num(*x),
+                    crate::io::output::num(*y),
+                    crate::io::output::num(e)
+                ));
+            }
+        }
+    }
+    crate::io::output::write_atomic(&stem.with_extension("csv"), csv.as_bytes())
+        .map_err(|e| format!("{}: {e}", stem.display()))?;
+    let size = (PANEL.0 * panels.len() as u32, PANEL.1);
+    let mut svg = String::new();
+    draw_all(
+        SVGBackend::with_string(&mut svg, size).into_drawing_area(),
+        panels,
+    )?;
+    let io = |e: std::io::Error| format!("{}: {e}", stem.display());
+    crate::io::output::write_atomic(&stem.with_extension("svg"), svg.as_bytes()).map_err(io)?;
+    let mut rgb = vec![0u8; size.0 as usize * size.1 as usize * 3];
+    draw_all(
+        BitMapBackend::with_buffer(&mut rgb, size).into_drawing_area(),
+        panels,
+    )?;
+    crate::io::output::Picture {
+        width: size.0,
+        height: size.1,
+        rgb,
+    }
+    .write_png(&stem.with_extension("png"))
+    .map_err(io)
+}

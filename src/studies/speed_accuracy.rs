@@ -1,0 +1,739 @@
+//! `crumble speed-accuracy`: the speed–accuracy chart of the settling methods, and the
+//! emergent comparison of kinematic and dynamics runs.
+//!
+//! **Per-fragment error.** The fragments of one generation of a kinematic run are settled
+//! by every setting from the same release pose onto the same (kinematic) deposit
+//! ([`crate::studies::compare::settle_generation`]). A setting's pose error is the
+//! median over fragments of the distance between its final COM and that of the
+//! *reference*, the finest dynamics setting with the same friction ([`REFERENCE`]: dt =
+//! 1/480 s, 8 solver iterations, CCD on). The kinematic rule (no friction parameter) is
+//! compared with both references. Cost: mean wall time per settled fragment.
+//!
+//! **Emergent error.** A small scene run to its end by a setting: the relative difference
+//! of its final bulk solid fraction and mean surface height from the reference's.
+//!
+//! **Emergent comparison.** The small scene run to the end by Kinematic and Dynamics
+//! (μ = 0.5 and μ = 0), several seeds: h_n, bulk solid fraction, fragment masses, and the
+//! initial sedimentation of single discs (generation 0) by each.
+
+use crate::io::output::Progress;
+use crate::offlattice::cycles::{GenerationStats, Simulation};
+use crate::scene::{DynamicsParams, OffLatticeScene, Scene, Settling};
+use crate::studies::compare::{quantile, settle_generation, Row};
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// The reference of the per-fragment error: the finest dynamics setting.
+pub const REFERENCE: DynamicsParams = DynamicsParams {
+    dt: 1.0 / 480.0,
+    solver_iterations: 8,
+    ..DynamicsParams::DEFAULT
+};
+
+/// A chart setting: name, settling, friction of its reference (None: compared with both).
+pub struct Setting {
+    pub name: String,
+    pub settling: Settling,
+}
+
+fn dynamics(name: &str, p: DynamicsParams) -> Setting {
+    Setting {
+        name: name.to_string(),
+        settling: Settling::Dynamics(p),
+    }
+}
+
+/// Every setting charted (the parry methods join here, from the same list as
+/// [`crate::studies::compare::METHODS`]).
+pub fn settings() -> Vec<Setting> {
+    // Every method of the one list that is not rigid-body dynamics (the kinematic rule,
+    // and any method added to that list), then the dynamics settings.
+    let mut v: Vec<Setting> = crate::studies::compare::METHODS
+        .iter()
+        .filter(|(_, s)| !matches!(s, Settling::Dynamics(_)))
+        .map(|(name, s)| Setting {
+            name: name.to_string(),
+            settling: s.clone(),
+        })
+        .collect();
+    for mu in [0.5, 0.0] {
+        let d = DynamicsParams {
+            friction: mu,
+            ..DynamicsParams::DEFAULT
+        };
+        for (label, dt) in [
+            ("1/30", 1.0 / 30.0),
+            ("1/60", 1.0 / 60.0),
+            ("1/120", 1.0 / 120.0),
+            ("1/240", 1.0 / 240.0),
+        ] {
+            v.push(dynamics(
+                &format!("Dynamics mu={mu} dt={label}"),
+                DynamicsParams { dt, ..d.clone() },
+            ));
+        }
+        for it in [1, 2, 8] {
+            v.push(dynamics(
+                &format!("Dynamics mu={mu} dt=1/120 iterations={it}"),
+                DynamicsParams {
+                    solver_iterations: it,
+                    ..d.clone()
+                },
+            ));
+        }
+        v.push(dynamics(
+            &format!("Dynamics mu={mu} dt=1/120 contacts 60 Hz"),
+            DynamicsParams {
+                contact_frequency: 60.0,
+                ..d.clone()
+            },
+        ));
+        for (label, dt) in [("1/60", 1.0 / 60.0), ("1/30", 1.0 / 30.0)] {
+            v.push(dynamics(
+                &format!("Dynamics mu={mu} dt={label} no CCD"),
+                DynamicsParams {
+                    dt,
+                    ccd: false,
+                    ..d.clone()
+                },
+            ));
+        }
+        v.push(dynamics(
+            &format!("Reference mu={mu}"),
+            DynamicsParams {
+                friction: mu,
+                ..REFERENCE
+            },
+        ));
+    }
+    v
+}
+
+fn friction_of(s: &Settling) -> Option<f64> {
+    match s {
+        Settling::Dynamics(p) => Some(p.friction),
+        _ => None,
+    }
+}
+
+/// Settings whose emergent error is measured (the dt series, the kinematic rule and the
+/// references; the others would multiply the runtime).
+fn has_emergent_error(name: &str) -> bool {
+    !name.starts_with("Dynamics")
+        || name.starts_with("Reference")
+        || (name.contains(" dt=") && !name.contains("iterations") && !name.contains("CCD"))
+}
+
+/// The scene of the emergent errors: small, so that the reference run takes a minute.
+fn error_scene(quick: bool) -> OffLatticeScene {
+    let t = if quick {
+        "OffLattice(discs: 200, width: 40.0, mesh: 10.0, generations: 2, seed: 1)"
+    } else {
+        "OffLattice(discs: 400, width: 40.0, mesh: 10.0, generations: 10, seed: 1)"
+    };
+    match Scene::from_ron(t) {
+        Ok(Scene::OffLattice(s)) => s,
+        other => panic!("built-in scene: {other:?}"),
+    }
+}
+
+/// The small scenes: (per-fragment scene, its generation; emergent scene, seeds).
+fn scenes(quick: bool) -> (OffLatticeScene, u32, OffLatticeScene, Vec<u64>) {
+    let parse = |t: &str| match Scene::from_ron(t) {
+        Ok(Scene::OffLattice(s)) => s,
+        other => panic!("built-in scene: {other:?}"),
+    };
+    if quick {
+        (
+            parse("OffLattice(discs: 400, width: 40.0, mesh: 10.0, generations: 2, seed: 1)"),
+            2,
+            parse("OffLattice(discs: 300, width: 40.0, mesh: 10.0, generations: 3, seed: 1)"),
+            vec![1, 2],
+        )
+    } else {
+        (
+            parse("OffLattice(discs: 1500, width: 60.0, mesh: 10.0, generations: 6, seed: 1)"),
+            6,
+            parse("OffLattice(discs: 1200, width: 60.0, mesh: 10.0, generations: 10, seed: 1)"),
+            vec![1, 2, 3],
+        )
+    }
+}
+
+/// A scene run to its end: the figures of every generation and the fragment masses of the
+/// last cut, and the final packing's pair gaps.
+pub struct EmergentRun {
+    pub stats: Vec<GenerationStats>,
+    pub masses: BTreeMap<u64, u64>,
+    pub gaps: Vec<f64>,
+    pub seconds: f64,
+}
+
+pub fn run_to_end(scene: &OffLatticeScene) -> Result<EmergentRun, String> {
+    let t0 = std::time::Instant::now();
+    let mut progress = Progress::new("run", 0, "discs", true);
+    let (mut sim, s0) = Simulation::new(scene, &mut progress).map_err(|e| e.to_string())?;
+    let mut stats = vec![s0];
+    let mut masses = BTreeMap::new();
+    for g in 1..=scene.generations {
+        let (st, m) = sim.generation(g);
+        stats.push(st);
+        masses = m;
+    }
+    let gaps = pair_gaps(&sim, 0.3);
+    Ok(EmergentRun {
+        stats,
+        masses,
+        gaps,
+        seconds: t0.elapsed().as_secs_f64(),
+    })
+}
+
+/// Gaps below `upto` of every pair of discs of the packing (periodic images included).
+fn pair_gaps(sim: &Simulation, upto: f64) -> Vec<f64> {
+    let d = &sim.deposit;
+    let mut out = Vec::new();
+    for (i, a) in d.discs().iter().enumerate() {
+        d.for_each_near(a.x, a.y, a.r + d.rmax() + upto, |j, xj, b| {
+            if (j as usize) > i {
+                let g = ((xj - a.x).powi(2) + (b.y - a.y).powi(2)).sqrt() - a.r - b.r;
+                if g < upto {
+                    out.push(g);
+                }
+            }
+        });
+    }
+    out
+}
+
+/// Gap histogram in Markdown (counts and counts per unit gap).
+pub fn gap_histogram(gaps: &[f64]) -> String {
+    let edges = [
+        f64::NEG_INFINITY,
+        -0.02,
+        -0.01,
+        -3e-3,
+        -1e-3,
+        -3e-4,
+        -1e-4,
+        0.0,
+        1e-4,
+        3e-4,
+        1e-3,
+        3e-3,
+        0.01,
+        0.02,
+        0.03,
+        0.05,
+        0.1,
+        0.2,
+        0.3,
+    ];
+    let mut s =
+        String::from("| gap from | to | pairs | pairs per unit gap |\n|---:|---:|---:|---:|\n");
+    for w in edges.windows(2) {
+        let c = gaps.iter().filter(|&&g| g >= w[0] && g < w[1]).count();
+        let density = if w[0].is_finite() {
+            format!("{:.0}", c as f64 / (w[1] - w[0]))
+        } else {
+            "–".into()
+        };
+        let _ = writeln!(s, "| {} | {} | {c} | {density} |", w[0], w[1]);
+    }
+    s
+}
+
+/// One point of the chart.
+#[derive(Clone, Debug)]
+pub struct Point {
+    pub name: String,
+    pub reference: String,
+    pub micros: f64,
+    pub steps: f64,
+    pub pose_median: f64,
+    pub pose_mean: f64,
+    pub pose_p90: f64,
+    pub agree: f64,
+    pub step_cap: usize,
+    pub violations: usize,
+    pub max_penetration: f64,
+    pub phi_err: f64,
+    pub h_err: f64,
+}
+
+fn pose_errors(rows: &[Row], a: &str, b: &str) -> Vec<f64> {
+    let n = rows.iter().map(|r| r.fragment + 1).max().unwrap_or(0);
+    let mut pa = vec![None; n];
+    let mut pb = vec![None; n];
+    for r in rows {
+        if r.method == a {
+            pa[r.fragment] = Some((r.x, r.y));
+        }
+        if r.method == b {
+            pb[r.fragment] = Some((r.x, r.y));
+        }
+    }
+    let mut d: Vec<f64> = pa
+        .iter()
+        .zip(&pb)
+        .filter_map(|(p, q)| {
+            let (p, q) = ((*p)?, (*q)?);
+            Some(((p.0 - q.0).powi(2) + (p.1 - q.1).powi(2)).sqrt())
+        })
+        .collect();
+    d.sort_by(f64::total_cmp);
+    d
+}
+
+/// `crumble speed-accuracy --out DIR`.
+pub fn run(out: &Path, quick: bool, quiet: bool) -> Result<(), String> {
+    if !cfg!(feature = "dynamics") {
+        return Err("crumble speed-accuracy charts rigid-body dynamics: build with `--features dynamics` (e.g. `cargo run --release --features dynamics -- speed-accuracy`)".into());
+    }
+    std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let t_all = std::time::Instant::now();
+    let (frag_scene, generation, emergent_scene, seeds) = scenes(quick);
+    let settings = settings();
+    let list: Vec<(&str, Settling)> = settings
+        .iter()
+        .map(|s| (s.name.as_str(), s.settling.clone()))
+        .collect();
+    if !quiet {
+        eprintln!(
+            "speed-accuracy: settling generation {generation} by {} settings",
+            list.len()
+        );
+    }
+    let rows = settle_generation(&frag_scene, generation, &list, quiet)?;
+    // Emergent errors: the error scene run by the dt series, the rule and the references.
+    let err_scene = error_scene(quick);
+    let mut emergent: BTreeMap<String, (f64, f64)> = BTreeMap::new();
+    for s in settings.iter().filter(|s| has_emergent_error(&s.name)) {
+        let mut sc = err_scene.clone();
+        sc.settling = s.settling.clone();
+        if !quiet {
+            eprintln!("speed-accuracy: emergent run by {}", s.name);
+        }
+        let r = run_to_end(&sc)?;
+        let last = r.stats.last().unwrap();
+        emergent.insert(
+            s.name.clone(),
+            (last.solid_fraction_bulk, last.height_mean_surface),
+        );
+    }
+    let mut points = Vec::new();
+    for s in &settings {
+        let refs: Vec<String> = match friction_of(&s.settling) {
+            Some(mu) => vec![format!("Reference mu={mu}")],
+            None => vec!["Reference mu=0.5".into(), "Reference mu=0".into()],
+        };
+        let sel: Vec<&Row> = rows.iter().filter(|r| r.method == s.name).collect();
+        let micros = sel.iter().map(|r| r.micros).sum::<f64>() / sel.len().max(1) as f64;
+        let steps = sel.iter().map(|r| r.steps as f64).sum::<f64>() / sel.len().max(1) as f64;
+        for rf in refs {
+            let d = pose_errors(&rows, &s.name, &rf);
+            let (phi_r, h_r) = emergent[&rf];
+            let (phi, h) = emergent
+                .get(&s.name)
+                .copied()
+                .unwrap_or((f64::NAN, f64::NAN));
+            points.push(Point {
+                name: s.name.clone(),
+                reference: rf,
+                micros,
+                steps,
+                pose_median: quantile(&d, 0.5),
+                pose_mean: d.iter().sum::<f64>() / d.len().max(1) as f64,
+                pose_p90: quantile(&d, 0.9),
+                agree: d
+                    .iter()
+                    .filter(|&&v| v <= crate::studies::compare::MOVED_TOL)
+                    .count() as f64
+                    / d.len().max(1) as f64,
+                step_cap: sel.iter().filter(|r| r.class == "step_cap").count(),
+                violations: sel.iter().filter(|r| r.violation).count(),
+                max_penetration: sel
+                    .iter()
+                    .flat_map(|r| r.gaps.iter())
+                    .fold(0.0f64, |m, &g| m.max(-g)),
+                phi_err: (phi - phi_r) / phi_r,
+                h_err: (h - h_r) / h_r,
+            });
+        }
+    }
+    // Emergent comparison, several seeds.
+    let mut emergent_md = String::new();
+    // The methods of the one list (compare::METHODS).
+    let methods = crate::studies::compare::METHODS;
+    let mut runs: Vec<(String, u64, EmergentRun)> = Vec::new();
+    for (name, st) in methods {
+        for &seed in &seeds {
+            let mut sc = emergent_scene.clone();
+            sc.settling = st.clone();
+            sc.seed = seed;
+            if !quiet {
+                eprintln!("emergent: {name}, seed {seed}");
+            }
+            runs.push((name.to_string(), seed, run_to_end(&sc)?));
+        }
+    }
+    let command = format!(
+        "crumble speed-accuracy --out {}{}",
+        out.display(),
+        if quick { " --quick" } else { "" }
+    );
+    write_emergent(&mut emergent_md, &command, &emergent_scene, methods, &runs);
+    // Files.
+    let w = |name: &str, bytes: &[u8]| {
+        crate::io::output::write_atomic(&out.join(name), bytes)
+            .map_err(|e| format!("{}: {e}", out.join(name).display()))
+    };
+    w("speed_accuracy.csv", csv(&points).as_bytes())?;
+    let svg = chart_svg(&points)?;
+    w("speed_accuracy.svg", svg.as_bytes())?;
+    w("speed_accuracy.png", &chart_png(&points)?)?;
+    let kin = points
+        .iter()
+        .find(|p| p.name == "Kinematic")
+        .map(|p| p.micros)
+        .unwrap_or(f64::NAN);
+    let dflt = points
+        .iter()
+        .find(|p| p.name == "Dynamics mu=0.5 dt=1/120")
+        .map(|p| p.micros)
+        .unwrap_or(f64::NAN);
+    let mut md = format!(
+        "# Speed against accuracy of the settling methods\n\nWritten by `{command}` in {:.0} s (timings on a loaded 2-core machine shared with other jobs: compare ratios, not absolute values).\n\n",
+        t_all.elapsed().as_secs_f64()
+    );
+    let _ = write!(
+        md,
+        "![speed-accuracy chart](speed_accuracy.svg)\n\n## Definitions\n\n\
+- **Per-fragment pose error** (y of the chart): the fragments of generation {generation} of a kinematic run (scene: {} discs, width {}, mesh {}, seed {}; {} fragments) are settled by every setting from the same release pose onto the same deposit (the kinematic deposit as it grows). Error = mean over fragments of |COM − COM_reference| in mean radii (median and p90 in the table: the median is 0 for most settings, as most fragments land where the reference does, so the mean, carried by the fragments that end elsewhere, is charted). The **reference** is the finest dynamics setting with the same friction: dt = 1/480 s, 8 solver iterations, CCD on. The kinematic rule has no friction parameter: it is compared with both references (two points).\n\
+- **Cost** (x, log scale): mean wall time per settled fragment, µs, one thread.\n\
+- **Emergent error**: a small scene ({} discs, width {}, mesh {}, {} generations, seed {}) run to its end by the setting (the dt series only); relative difference of the final bulk solid fraction (φ) and mean surface height (h) from the reference run's. One seed: the seed-to-seed spread of the emergent comparison (`emergent_dynamics.md`) is the noise floor of this error.\n\
+- `agree`: fraction of fragments within {} radii of the reference pose.\n\n\
+The PNG is drawn with the same labels as the SVG (text by plotters' ab_glyph with the embedded DejaVu Sans, `assets/`).\n\n",
+        frag_scene.discs.unwrap_or(0),
+        frag_scene.width,
+        frag_scene.mesh,
+        frag_scene.seed,
+        rows.iter().filter(|r| r.method == "Kinematic").count(),
+        err_scene.discs.unwrap_or(0),
+        err_scene.width,
+        err_scene.mesh,
+        err_scene.generations,
+        err_scene.seed,
+        crate::studies::compare::MOVED_TOL,
+    );
+    let _ = writeln!(
+        md,
+        "**Cost ratio dynamics (μ = 0.5, dt = 1/120, the default) / kinematic: {:.0}** ({:.1} µs against {:.1} µs per fragment).\n",
+        dflt / kin,
+        dflt,
+        kin
+    );
+    md.push_str("| # | setting | reference | µs per fragment | steps | pose error median | mean | p90 | agree | step cap | violations | max penetration | φ error | h error |\n|---:|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+    for (k, p) in points.iter().enumerate() {
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {:.1} | {:.0} | {:.3} | {:.3} | {:.3} | {:.2} | {} | {} | {:.2e} | {} | {} |",
+            k + 1,
+            p.name,
+            p.reference,
+            p.micros,
+            p.steps,
+            p.pose_median,
+            p.pose_mean,
+            p.pose_p90,
+            p.agree,
+            p.step_cap,
+            p.violations,
+            p.max_penetration,
+            signed(p.phi_err),
+            signed(p.h_err)
+        );
+    }
+    // Gap distribution of a dynamics run: the contact tolerance.
+    if let Some((_, _, r)) = runs
+        .iter()
+        .find(|(n, s, _)| n == "Dynamics" && *s == seeds[0])
+    {
+        let _ = write!(
+            md,
+            "\n## Resting gaps of a dynamics packing: the bond gap of its cut\n\nEvery pair of discs of the final packing of the emergent run by `Dynamics` (μ = 0.5, seed {}) with a gap below 0.3 radii (negative: penetration). The pairs in resting contact form a peak at |gap| < 1e-3 (rapier's resting penetrations and its contact prediction distance, 0.02 radii); above about 0.02 radii the density of pairs per unit gap is flat, the background of pairs that are merely close. The dynamics' contact tolerance `contact_tol` = {} (default) is therefore the bond gap of the cut of a dynamics run (`Simulation.bond_gap`): it keeps the peak and admits about 0.02 × (background density) spurious bonds.\n\n{}",
+            seeds[0],
+            DynamicsParams::DEFAULT.contact_tol,
+            gap_histogram(&r.gaps)
+        );
+    }
+    md.push_str("\nThe emergent comparison of kinematic and dynamics runs is in `emergent_dynamics.md` (same command).\n");
+    w("speed_accuracy.md", md.as_bytes())?;
+    w("emergent_dynamics.md", emergent_md.as_bytes())?;
+    Ok(())
+}
+
+fn signed(v: f64) -> String {
+    if v.is_nan() {
+        "–".into()
+    } else {
+        format!("{v:+.4}")
+    }
+}
+
+fn csv(points: &[Point]) -> String {
+    let mut s = String::from("point,setting,reference,micros_per_fragment,steps_per_fragment,pose_error_median,pose_error_mean,pose_error_p90,agree,step_cap,violations,max_penetration,solid_fraction_rel_error,height_rel_error\n");
+    for (k, p) in points.iter().enumerate() {
+        let _ = writeln!(
+            s,
+            "{},{},{},{:.2},{:.1},{:.6},{:.6},{:.6},{:.4},{},{},{:.3e},{:.6},{:.6}",
+            k + 1,
+            p.name,
+            p.reference,
+            p.micros,
+            p.steps,
+            p.pose_median,
+            p.pose_mean,
+            p.pose_p90,
+            p.agree,
+            p.step_cap,
+            p.violations,
+            p.max_penetration,
+            p.phi_err,
+            p.h_err
+        );
+    }
+    s
+}
+
+fn write_emergent(
+    md: &mut String,
+    command: &str,
+    scene: &OffLatticeScene,
+    methods: &[(&str, Settling)],
+    runs: &[(String, u64, EmergentRun)],
+) {
+    let _ = write!(
+        md,
+        "# Emergent packings: kinematic rule against rigid-body dynamics\n\nWritten by `{command}` (timings on a loaded 2-core machine). Scene: {} discs, width {}, mesh {}, {} generations, seeds {:?}; Dynamics at its defaults (dt = 1/120 s, 4 iterations, CCD on), friction 0.5 and 0.\n\n",
+        scene.discs.unwrap_or(0),
+        scene.width,
+        scene.mesh,
+        scene.generations,
+        runs.iter().map(|r| r.1).collect::<std::collections::BTreeSet<_>>()
+    );
+    md.push_str("## Initial sedimentation of single discs (generation 0)\n\n| method | seed | solid fraction (bulk) | mean surface height | step cap | violations | seconds |\n|---|---:|---:|---:|---:|---:|---:|\n");
+    for (name, seed, r) in runs {
+        let s = &r.stats[0];
+        let _ = writeln!(
+            md,
+            "| {name} | {seed} | {:.4} | {:.2} | {} | {} | {:.2} |",
+            s.solid_fraction_bulk,
+            s.height_mean_surface,
+            s.rests.step_cap,
+            s.rests.violations,
+            s.seconds
+        );
+    }
+    md.push_str("\n## Final generation, mean over seeds (± standard error)\n\n| method | solid fraction (bulk) | mean surface height h_n | mean fragment mass | step cap (all generations) | violations | seconds per run |\n|---|---:|---:|---:|---:|---:|---:|\n");
+    let mean_se = |v: &[f64]| {
+        let n = v.len() as f64;
+        let m = v.iter().sum::<f64>() / n;
+        let var = v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1.0).max(1.0);
+        (m, (var / n).sqrt())
+    };
+    for (name, _) in methods {
+        let sel: Vec<&EmergentRun> = runs.iter().filter(|r| r.0 == *name).map(|r| &r.2).collect();
+        let last = |f: &dyn Fn(&GenerationStats) -> f64| -> Vec<f64> {
+            sel.iter().map(|r| f(r.stats.last().unwrap())).collect()
+        };
+        let (phi, phi_se) = mean_se(&last(&|s| s.solid_fraction_bulk));
+        let (h, h_se) = mean_se(&last(&|s| s.height_mean_surface));
+        let (m, m_se) = mean_se(&last(&|s| s.mean_fragment_mass));
+        let caps: u64 = sel
+            .iter()
+            .flat_map(|r| r.stats.iter())
+            .map(|s| s.rests.step_cap)
+            .sum();
+        let viol: u64 = sel
+            .iter()
+            .flat_map(|r| r.stats.iter())
+            .map(|s| s.rests.violations)
+            .sum();
+        let secs = sel.iter().map(|r| r.seconds).sum::<f64>() / sel.len() as f64;
+        let _ = writeln!(
+            md,
+            "| {name} | {phi:.4} ± {phi_se:.4} | {h:.2} ± {h_se:.2} | {m:.2} ± {m_se:.2} | {caps} | {viol} | {secs:.1} |"
+        );
+    }
+    md.push_str(
+        "\n## h_n and bulk solid fraction by generation (mean over seeds)\n\n| generation |",
+    );
+    for (name, _) in methods {
+        let _ = write!(md, " {name} h | {name} φ |");
+    }
+    md.push_str("\n|---:|");
+    for _ in methods {
+        md.push_str("---:|---:|");
+    }
+    md.push('\n');
+    let ngen = runs[0].2.stats.len();
+    for g in 0..ngen {
+        let _ = write!(md, "| {g} |");
+        for (name, _) in methods {
+            let sel: Vec<&EmergentRun> =
+                runs.iter().filter(|r| r.0 == *name).map(|r| &r.2).collect();
+            let h = sel
+                .iter()
+                .map(|r| r.stats[g].height_mean_surface)
+                .sum::<f64>()
+                / sel.len() as f64;
+            let p = sel
+                .iter()
+                .map(|r| r.stats[g].solid_fraction_bulk)
+                .sum::<f64>()
+                / sel.len() as f64;
+            let _ = write!(md, " {h:.2} | {p:.4} |");
+        }
+        md.push('\n');
+    }
+    md.push_str("\n## Fragment masses of the last cut (all seeds pooled)\n\nMass = number of discs; count of fragments in each mass range.\n\n| mass |");
+    for (name, _) in methods {
+        let _ = write!(md, " {name} |");
+    }
+    md.push_str("\n|---|");
+    for _ in methods {
+        md.push_str("---:|");
+    }
+    md.push('\n');
+    for (lo, hi) in [
+        (1, 1),
+        (2, 2),
+        (3, 4),
+        (5, 8),
+        (9, 16),
+        (17, 32),
+        (33, 64),
+        (65, 10_000),
+    ] {
+        let _ = write!(md, "| {lo}–{hi} |");
+        for (name, _) in methods {
+            let c: u64 = runs
+                .iter()
+                .filter(|r| r.0 == *name)
+                .flat_map(|r| r.2.masses.iter())
+                .filter(|(m, _)| **m >= lo && **m <= hi)
+                .map(|(_, c)| *c)
+                .sum();
+            let _ = write!(md, " {c} |");
+        }
+        md.push('\n');
+    }
+}
+
+fn draw<DB: plotters::prelude::DrawingBackend>(
+    root: plotters::prelude::DrawingArea<DB, plotters::coord::Shift>,
+    points: &[Point],
+) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    use plotters::prelude::*;
+    let e = |e: DrawingAreaErrorKind<DB::ErrorType>| format!("chart: {e:?}");
+    root.fill(&WHITE).map_err(e)?;
+    let pts: Vec<&Point> = points
+        .iter()
+        .filter(|p| !p.name.starts_with("Reference"))
+        .collect();
+    let xmin = pts.iter().map(|p| p.micros).fold(f64::INFINITY, f64::min) / 2.0;
+    let xmax = pts.iter().map(|p| p.micros).fold(0.0f64, f64::max) * 2.0;
+    let ymax = pts.iter().map(|p| p.pose_mean).fold(0.0f64, f64::max) * 1.15 + 1e-3;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(
+            "Settling methods: cost against per-fragment pose error",
+            ("sans-serif", 22),
+        )
+        .margin(15)
+        .margin_bottom(40)
+        .x_label_area_size(50)
+        .y_label_area_size(60)
+        .build_cartesian_2d((xmin..xmax).log_scale(), 0.0..ymax)
+        .map_err(e)?;
+    chart
+        .configure_mesh()
+        .x_desc("cost per settled fragment (µs, log scale)")
+        .y_desc("mean |COM − COM_reference| (radii)")
+        .label_style(("sans-serif", 14))
+        .draw()
+        .map_err(e)?;
+    for (k, p) in points.iter().enumerate() {
+        if p.name.starts_with("Reference") {
+            continue;
+        }
+        let colour = if p.name == "Kinematic" {
+            BLACK
+        } else if !p.name.starts_with("Dynamics") {
+            GREEN
+        } else if p.reference.ends_with("mu=0") {
+            BLUE
+        } else {
+            RED
+        };
+        // Numbers, not names, beside the points (the table in speed_accuracy.md and the
+        // CSV's `point` column name them): names of settings of similar cost overlap.
+        chart
+            .draw_series(std::iter::once(Circle::new(
+                (p.micros, p.pose_mean),
+                4,
+                colour.filled(),
+            )))
+            .map_err(e)?;
+        chart
+            .draw_series(std::iter::once(Text::new(
+                format!("{}", k + 1),
+                (p.micros * 1.06, p.pose_mean),
+                ("sans-serif", 13).into_font().color(&colour),
+            )))
+            .map_err(e)?;
+    }
+    root.draw(&Text::new(
+        "black: Kinematic (vs both refs)  green: other rule methods  red: Dynamics mu=0.5  blue: Dynamics mu=0  numbers: rows of speed_accuracy.md",
+        (80, 675),
+        ("sans-serif", 13).into_font(),
+    ))
+    .map_err(e)?;
+    root.present().map_err(e)?;
+    Ok(())
+}
+
+fn chart_svg(points: &[Point]) -> Result<String, String> {
+    crate::io::plot::register_font();
+    let mut s = String::new();
+    {
+        let root = plotters::prelude::SVGBackend::with_string(&mut s, (1000, 700));
+        use plotters::prelude::IntoDrawingArea;
+        draw(root.into_drawing_area(), points)?;
+    }
+    Ok(s)
+}
+
+fn chart_png(points: &[Point]) -> Result<Vec<u8>, String> {
+    crate::io::plot::register_font();
+    let (w, h) = (1000u32, 700u32);
+    let mut buf = vec![0u8; (w * h * 3) as usize];
+    {
+        let root = plotters::prelude::BitMapBackend::with_buffer(&mut buf, (w, h));
+        use plotters::prelude::IntoDrawingArea;
+        draw(root.into_drawing_area(), points)?;
+    }
+    let mut png = Vec::new();
+    {
+        let mut enc = png::Encoder::new(&mut png, w, h);
+        enc.set_color(png::ColorType::Rgb);
+        enc.set_depth(png::BitDepth::Eight);
+        let mut wr = enc.write_header().map_err(|e| e.to_string())?;
+        wr.write_image_data(&buf).map_err(|e| e.to_string())?;
+    }
+    Ok(png)
+}
