@@ -26,9 +26,9 @@
 //! whose rounding (up to about 1e-9 at these heights) makes touching discs overlap or open
 //! by that much.
 
+use crumble::core::rng::Rng;
+use crumble::io::output::Progress;
 use crumble::offlattice::cycles::Simulation;
-use crumble::output::Progress;
-use crumble::rng::Rng;
 use crumble::scene::{OffLatticeScene, Scene};
 use std::fmt::Write;
 
