@@ -1,0 +1,10 @@
+//! Command-line tests: the `crumble` binary, its commands and the scene and sweep files run
+//! and loaded as a user would (tests/scenes, tests/sweeps, tests/golden, scenes/). One test
+//! binary; each file is a module named after it.
+
+mod import_cli;
+mod layout_outputs_unchanged;
+mod offlattice_scenes;
+mod reproduce_sweep;
+mod reproduce_sweep_files;
+mod structure_report;

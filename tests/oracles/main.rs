@@ -1,0 +1,31 @@
+//! Oracle tests: physics and behaviour checked against independent references (closed
+//! forms, brute-force searches, parry2d-f64, hand-worked cases, force balances, synthetic
+//! data with known parameters). One test binary; each file is a module named after it.
+
+#[path = "../common/mod.rs"]
+mod common;
+
+mod fuzz_scenes;
+mod import_formats;
+mod import_tolerances;
+mod lattice_boxcount;
+mod lattice_model;
+mod lattice_output;
+mod offlattice_conservation;
+mod offlattice_contact_closed_forms;
+mod offlattice_determinism;
+mod offlattice_equilibrium;
+mod offlattice_fall_matches_parry;
+mod offlattice_hand_worked;
+mod offlattice_kinematic_parry_matches_kinematic;
+mod offlattice_no_overlap;
+mod offlattice_pivot_sweep_brute_force;
+mod offlattice_stability;
+mod offlattice_violations_are_counted;
+mod reproduce_fits;
+mod rule_variants_equilibrium;
+mod rule_variants_rolling;
+mod structure_fractals;
+mod structure_pair_coordination;
+mod structure_porosity;
+mod structure_snapshot_fragments;

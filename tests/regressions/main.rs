@@ -1,0 +1,45 @@
+//! Regression tests: one module per issue_N_* file, each named after the failure it pins
+//! (the soak test lives in tests/soak/). Some drive the built `crumble` binary
+//! (tests/issue_8_support). The `issue_7_dynamics_*` modules other than
+//! `issue_7_dynamics_scene_needs_the_feature` are built only with `--features dynamics`.
+
+#[path = "../common/mod.rs"]
+mod common;
+#[path = "../issue_8_support/mod.rs"]
+mod issue_8_support;
+
+mod issue_10_soft_packing_run_creates_no_overlaps;
+mod issue_2_pivot_never_hangs_from_a_disc_above;
+mod issue_2_scene_load_rejects_overlapping_listed_discs;
+mod issue_2_wedged_disc_pivots_in_its_pocket;
+mod issue_7_collinear_touching_pair_creeps_to_the_cap;
+#[cfg(feature = "dynamics")]
+mod issue_7_dynamics_compare_sees_the_kinematic_deposit;
+#[cfg(feature = "dynamics")]
+mod issue_7_dynamics_corridor_is_large_enough;
+#[cfg(feature = "dynamics")]
+mod issue_7_dynamics_exact_ties_with_equal_discs;
+#[cfg(feature = "dynamics")]
+mod issue_7_dynamics_fragment_never_sleeps_hits_step_cap;
+#[cfg(feature = "dynamics")]
+mod issue_7_dynamics_resting_penetration_grows_with_deposit_height;
+mod issue_7_dynamics_scene_needs_the_feature;
+#[cfg(feature = "dynamics")]
+mod issue_7_dynamics_stale_contacts_after_sleep;
+#[cfg(feature = "dynamics")]
+mod issue_7_dynamics_tunnels_without_ccd_at_large_step;
+mod issue_7_exact_ties_with_equal_discs;
+mod issue_7_parry_nonlinear_cast_misses_grazing_contacts;
+mod issue_8_broken_pipe_kills_the_run;
+mod issue_8_coupled_overrides_rejected_one_at_a_time;
+mod issue_8_fixed_radius_0_001_reports_height_0;
+mod issue_8_integer_out_of_bounds_names_no_field;
+mod issue_8_no_paraview_output;
+mod issue_8_out_overwritten_without_a_word;
+mod issue_8_restart_from_snapshot_restarts_generation_count;
+mod issue_8_set_file_path_resolved_and_recorded_relative;
+mod issue_8_sigint_leaves_tmp_and_no_summary;
+mod issue_8_sweep_sigint_exits_130_and_resumes;
+mod issue_8_width_1e300_panics;
+mod issue_9_quasi_static_rests_are_frictionless_equilibria;
+mod issue_9_rule_variants_pipeline;

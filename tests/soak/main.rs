@@ -1,0 +1,6 @@
+//! Soak tests: slow (tens of seconds), runs killed at random moments and resumed.
+
+#[path = "../issue_8_support/mod.rs"]
+mod issue_8_support;
+
+mod issue_8_soak_killed_and_resumed_runs;
