@@ -218,28 +218,17 @@ fn load(scene: Option<&PathBuf>, overrides: &[String]) -> Result<Scene, String> 
     load_estimated(scene, overrides).map(|(s, _)| s)
 }
 
-/// [`load`], with the scene's memory estimate.
+/// [`load`], with the scene's memory estimate: the one prepare step of the library.
 fn load_estimated(
     scene: Option<&PathBuf>,
     overrides: &[String],
 ) -> Result<(Scene, crumble::core::memory::Estimate), String> {
-    let mut s = match scene {
-        Some(p) => Scene::load(p).map_err(|e| e.to_string())?,
-        None => Scene::default_scene(),
-    };
-    // Every override first, then one validation (coupled fields change together).
-    s.apply_overrides(overrides).map_err(|e| e.to_string())?;
-    if let Scene::OffLattice(o) = &mut s {
-        if o.import_spec().is_some() && !overrides.is_empty() {
-            // An imported packing is read again against the overridden scene (mesh,
-            // width, the import itself), and a width from its box filled in.
-            o.resolve_packing().map_err(|e| e.to_string())?;
-        }
-    }
-    // What `run` checks before it writes anything: the packing file and the memory.
-    let est = crumble::run::prepare::check_runnable(&s, rayon::current_num_threads())
-        .map_err(|e| e.to_string())?;
-    Ok((s, est))
+    crumble::run::prepare::prepare(
+        scene.map(|p| p.as_path()),
+        overrides,
+        rayon::current_num_threads(),
+    )
+    .map_err(|e| e.to_string())
 }
 
 fn main() -> ExitCode {

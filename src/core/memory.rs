@@ -138,3 +138,15 @@ pub fn refuse_if_too_big(est: Estimate) -> Result<Estimate, SceneError> {
     }
     Ok(est)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn human_sizes() {
+        assert_eq!(human(512.0), "512.0 B");
+        assert_eq!(human(3.0 * 1024.0 * 1024.0), "3.0 MiB");
+        assert!(human(f64::INFINITY).contains("inf"));
+    }
+}

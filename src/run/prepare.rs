@@ -81,11 +81,4 @@ mod tests {
             "{e}"
         );
     }
-
-    #[test]
-    fn human_sizes() {
-        assert_eq!(human(512.0), "512.0 B");
-        assert_eq!(human(3.0 * 1024.0 * 1024.0), "3.0 MiB");
-        assert!(human(f64::INFINITY).contains("inf"));
-    }
 }

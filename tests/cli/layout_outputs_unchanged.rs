@@ -32,21 +32,38 @@ fn cases() -> Vec<(&'static str, Vec<&'static str>)> {
     let mut v = vec![
         ("default.ron", small_off.clone()),
         ("mono.ron", small_off.clone()),
-        ("paper_mesh20.ron", vec!["discs=3000", "width=100.0", "generations=4"]),
+        (
+            "paper_mesh20.ron",
+            vec!["discs=3000", "width=100.0", "generations=4"],
+        ),
         ("compare_small.ron", small_off.clone()),
         ("compare_mesh20.ron", small_off.clone()),
         ("custom_packing.ron", vec!["generations=5"]),
         ("import_csv.ron", vec!["generations=3"]),
         ("import_lammps.ron", vec!["generations=5"]),
         ("rule_rolling.ron", small_off.clone()),
-        ("rule_quasi_static.ron", vec!["discs=1500", "width=60.0", "generations=3"]),
-        ("lattice.ron", vec!["particles=65536", "width=256", "generations=20"]),
-        ("lattice_paper_scale.ron", vec!["particles=65536", "width=256", "mesh=16", "generations=10"]),
+        (
+            "rule_quasi_static.ron",
+            vec!["discs=1500", "width=60.0", "generations=3"],
+        ),
+        (
+            "lattice.ron",
+            vec!["particles=65536", "width=256", "generations=20"],
+        ),
+        (
+            "lattice_paper_scale.ron",
+            vec!["particles=65536", "width=256", "mesh=16", "generations=10"],
+        ),
     ];
     if cfg!(feature = "dynamics") {
         v.push((
             "compare_small.ron",
-            vec!["discs=300", "width=30.0", "generations=2", "settling=Dynamics()"],
+            vec![
+                "discs=300",
+                "width=30.0",
+                "generations=2",
+                "settling=Dynamics()",
+            ],
         ));
     }
     v
@@ -66,11 +83,19 @@ fn fnv(bytes: &[u8]) -> u64 {
 fn volatile_key(k: &str) -> bool {
     let k = k.to_ascii_lowercase();
     [
-        "seconds", "timing", "wall", "rss", "cpu", "elapsed", "threads", "jobs", "per_second",
+        "seconds",
+        "timing",
+        "wall",
+        "rss",
+        "cpu",
+        "elapsed",
+        "threads",
+        "jobs",
+        "per_second",
         "memory",
     ]
-        .iter()
-        .any(|w| k.contains(w))
+    .iter()
+    .any(|w| k.contains(w))
 }
 
 fn strip_json(v: &mut serde_json::Value) {
@@ -128,9 +153,11 @@ fn normalise(path: &Path, bytes: Vec<u8>) -> Vec<u8> {
 /// A header cell of a Markdown table that names a time or a cost.
 fn timing_header(cell: &str) -> bool {
     let c = cell.to_ascii_lowercase();
-    ["wall", "seconds", "cost", "µs", " ms", "cpu", "time (s)", " s"]
-        .iter()
-        .any(|w| c.trim_end().ends_with(w.trim()) || c.contains(w))
+    [
+        "wall", "seconds", "cost", "µs", " ms", "cpu", "time (s)", " s",
+    ]
+    .iter()
+    .any(|w| c.trim_end().ends_with(w.trim()) || c.contains(w))
 }
 
 /// Markdown without what is read off the clock: prose lines that quote wall or CPU time or
@@ -138,9 +165,11 @@ fn timing_header(cell: &str) -> bool {
 fn markdown_without_timings(text: &str) -> String {
     let prose_volatile = |l: &str| {
         let l = l.to_ascii_lowercase();
-        ["wall", "seconds", "cpu", "µs", "load", " s ", " s.", " s,", " s)"]
-            .iter()
-            .any(|w| l.contains(w))
+        [
+            "wall", "seconds", "cpu", "µs", "load", " s ", " s.", " s,", " s)",
+        ]
+        .iter()
+        .any(|w| l.contains(w))
     };
     let mut out = Vec::new();
     let mut drop: Vec<bool> = Vec::new();
@@ -155,7 +184,13 @@ fn markdown_without_timings(text: &str) -> String {
             let kept: Vec<&str> = cells
                 .iter()
                 .enumerate()
-                .map(|(i, c)| if drop.get(i).copied().unwrap_or(false) { "" } else { *c })
+                .map(|(i, c)| {
+                    if drop.get(i).copied().unwrap_or(false) {
+                        ""
+                    } else {
+                        *c
+                    }
+                })
                 .collect();
             out.push(kept.join("|"));
         } else {
@@ -185,7 +220,11 @@ fn hash_tree(root: &Path, tmp: &Path, label: &str, out: &mut BTreeMap<String, St
                 stack.push(p);
                 continue;
             }
-            let rel = p.strip_prefix(root).unwrap().to_string_lossy().replace('\\', "/");
+            let rel = p
+                .strip_prefix(root)
+                .unwrap()
+                .to_string_lossy()
+                .replace('\\', "/");
             if skipped(&rel) {
                 continue;
             }
@@ -243,9 +282,15 @@ fn all_hashes() -> BTreeMap<String, String> {
         for s in &sets {
             c.arg("--set").arg(s);
         }
-        c.args(["--threads", "1", "--quiet", "--out"]).arg(format!("run{k}"));
+        c.args(["--threads", "1", "--quiet", "--out"])
+            .arg(format!("run{k}"));
         run_ok(c, scene);
-        hash_tree(&tmp.path().join(format!("run{k}")), tmp.path(), &format!("{scene} {}", sets.join(" ")), &mut hashes);
+        hash_tree(
+            &tmp.path().join(format!("run{k}")),
+            tmp.path(),
+            &format!("{scene} {}", sets.join(" ")),
+            &mut hashes,
+        );
     }
     // `crumble structure` on the default scene's small run.
     let mut c = crumble();
@@ -254,11 +299,23 @@ fn all_hashes() -> BTreeMap<String, String> {
     // The pipeline: sweep, analyse and the equilibrium check of every variant (tiny plan).
     let rv = tmp.path().join("rule_variants");
     let mut c = crumble();
-    c.args(["rule-variants", "--quick", "--jobs", "1", "--runs", "rule_variants"]);
+    c.args([
+        "rule-variants",
+        "--quick",
+        "--jobs",
+        "1",
+        "--runs",
+        "rule_variants",
+    ]);
     run_ok(c, "rule-variants --quick");
     hash_tree(&rv, tmp.path(), "rule-variants --quick", &mut hashes);
     // structure/ after the run's own files were hashed: hash it alone.
-    hash_tree(&tmp.path().join("run0/structure"), tmp.path(), "structure default.ron", &mut hashes);
+    hash_tree(
+        &tmp.path().join("run0/structure"),
+        tmp.path(),
+        "structure default.ron",
+        &mut hashes,
+    );
     hashes
 }
 
@@ -288,7 +345,10 @@ fn every_shipped_scene_is_in_the_list() {
         let kind = body.trim_start();
         if kind.starts_with("OffLattice") || kind.starts_with("Lattice") {
             let name = p.file_name().unwrap().to_string_lossy().to_string();
-            assert!(listed.contains(&name.as_str()), "{name} is shipped but not pinned");
+            assert!(
+                listed.contains(&name.as_str()),
+                "{name} is shipped but not pinned"
+            );
         }
     }
 }
@@ -332,5 +392,10 @@ fn shipped_scene_outputs_are_byte_identical_to_before_the_redesign() {
             diffs.push(format!("new: {k}"));
         }
     }
-    assert!(diffs.is_empty(), "{} outputs differ:\n{}", diffs.len(), diffs.join("\n"));
+    assert!(
+        diffs.is_empty(),
+        "{} outputs differ:\n{}",
+        diffs.len(),
+        diffs.join("\n")
+    );
 }

@@ -1,31 +1,20 @@
 //! Scene files (lumol style): every file in `tests/scenes/good/` loads; every file in
 //! `tests/scenes/bad/` starts with a line `// error: <substring>` and fails with a message
 //! containing that substring; every scene shipped in `scenes/` loads. "Fails" means: fails
-//! the checks `crumble run` makes before it simulates anything — `Scene::load` (parse and
-//! validate) and, for discs given by a list or a file, reading them and checking them for
-//! overlaps (`OffLatticeScene::given_discs`, `overlaps::check_no_overlaps`).
+//! the checks `crumble run` makes before it simulates anything, the one prepare step
+//! (`run::prepare::prepare`: parse and validate, read the discs given by a list or a file
+//! and check them for overlaps, admit the memory).
 //! `--set` overrides are tested through `Scene::set` and `Scene::apply_overrides` (which
 //! validates).
 
-use crumble::offlattice::overlaps::check_no_overlaps;
 use crumble::scene::{RadiusDistribution, Scene};
 use std::path::{Path, PathBuf};
 
 fn pre_run_checks(path: &Path) -> Result<Scene, String> {
-    let scene = Scene::load(path).map_err(|e| e.to_string())?;
-    if let Scene::OffLattice(s) = &scene {
-        if let Some(discs) = s.given_discs().map_err(|e| e.to_string())? {
-            // Imported packings (File, Import) may overlap up to their own tolerance,
-            // which `given_discs` checks; listed discs may not overlap at all.
-            if s.import_spec().is_none() {
-                let rmax = s.radius_range(&discs).1;
-                check_no_overlaps(&discs, s.width, rmax).map_err(|e| e.to_string())?;
-            }
-        }
-    }
-    // The memory estimate (issue 8), as `crumble check` and `crumble run` make it.
-    crumble::resources::check_runnable(&scene, 1).map_err(|e| e.to_string())?;
-    Ok(scene)
+    // The one prepare step `crumble run` and `crumble check` make before they simulate.
+    crumble::run::prepare::prepare(Some(path), &[], 1)
+        .map(|(s, _)| s)
+        .map_err(|e| e.to_string())
 }
 
 fn ron_files(dir: &str) -> Vec<PathBuf> {
@@ -93,7 +82,7 @@ fn shipped_scenes_load_and_their_packing_files_read() {
             let n = n.to_string_lossy();
             n.starts_with("reproduce_") || n.starts_with("sweep_")
         }) {
-            crumble::reproduce::sweep::SweepFile::load(&p)
+            crumble::studies::reproduce::sweep::SweepFile::load(&p)
                 .unwrap_or_else(|e| panic!("{}: {e}", p.display()));
             continue;
         }
@@ -101,12 +90,12 @@ fn shipped_scenes_load_and_their_packing_files_read() {
         // variant's overrides must make a valid scene.
         if p.file_name().is_some_and(|n| n == "rule_variants.ron") {
             let text = std::fs::read_to_string(&p).unwrap();
-            let plan = crumble::reproduce::rule_variants::Plan::from_ron(&text)
+            let plan = crumble::studies::reproduce::rule_variants::Plan::from_ron(&text)
                 .unwrap_or_else(|e| panic!("{}: {e}", p.display()));
             for quick in [false, true] {
                 let base = plan.profile(quick).base_sweep().unwrap();
                 for v in &plan.variants {
-                    crumble::reproduce::rule_variants::variant_sweep(&base, v)
+                    crumble::studies::reproduce::rule_variants::variant_sweep(&base, v)
                         .unwrap_or_else(|e| panic!("{}: variant {}: {e}", p.display(), v.slug));
                 }
             }

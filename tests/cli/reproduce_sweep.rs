@@ -4,7 +4,7 @@
 //! run every run exactly once; several runs at once change no run's files; and the
 //! analysis of the result writes its report, tables and every plot.
 
-use crumble::reproduce::sweep::{run_sweep, Shard, SweepFile};
+use crumble::studies::reproduce::sweep::{run_sweep, Shard, SweepFile};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
@@ -72,7 +72,7 @@ fn sweep(
     out: &Path,
     jobs: usize,
     shard: Shard,
-) -> crumble::reproduce::sweep::SweepReport {
+) -> crumble::studies::reproduce::sweep::SweepReport {
     run_sweep(
         &SweepFile::from_ron(text).unwrap(),
         text,
@@ -179,10 +179,10 @@ fn analysis_of_a_tiny_sweep_writes_the_report_tables_and_every_plot() {
     let out = a.path().join("results");
     let report = a.path().join("elsewhere/REPORT.md");
     std::fs::create_dir_all(report.parent().unwrap()).unwrap();
-    crumble::reproduce::analyse::analyse_into(
+    crumble::studies::reproduce::analyse::analyse_into(
         a.path(),
         &out,
-        &crumble::reproduce::analyse::Provenance {
+        &crumble::studies::reproduce::analyse::Provenance {
             command: "test".into(),
             ..Default::default()
         },
@@ -253,9 +253,12 @@ fn report_run_summarises_a_run_directory() {
     let a = tempfile::tempdir().unwrap();
     sweep(LAT, a.path(), 2, Shard::ALL);
     let dir = a.path().join("lattice/mesh_16/seed_2");
-    let md =
-        crumble::reproduce::report_run::report_run(&dir, "crumble report-run X", Some("loaded"))
-            .unwrap();
+    let md = crumble::studies::reproduce::report_run::report_run(
+        &dir,
+        "crumble report-run X",
+        Some("loaded"),
+    )
+    .unwrap();
     assert!(md.starts_with("Command: `crumble report-run X`"));
     for want in [
         "Lattice(",
@@ -307,7 +310,7 @@ fn a_sweep_restarted_continues_an_unfinished_run_from_its_checkpoint() {
     let crumble::scene::Scene::OffLattice(s) = &spec.scene else {
         panic!()
     };
-    let mut progress = crumble::output::Progress::new("t", 0, "discs", true);
+    let mut progress = crumble::io::output::Progress::new("t", 0, "discs", true);
     let (mut sim, st0) = crumble::offlattice::cycles::Simulation::new(s, &mut progress).unwrap();
     let (st1, _) = sim.generation(1);
     let (st2, _) = sim.generation(2);
@@ -335,12 +338,12 @@ fn a_sweep_restarted_continues_an_unfinished_run_from_its_checkpoint() {
         .filter(|(i, l)| *i == 0 || l.split(',').next().unwrap().parse::<u32>().unwrap() <= 2)
         .map(|(_, l)| format!("{l}\n"))
         .collect();
-    let rd = crumble::output::RunDir::resume(&partial, gens, masses, true).unwrap();
-    crumble::checkpoint::Checkpoint::new(
+    let rd = crumble::run::dir::RunDir::resume(&partial, gens, masses, true).unwrap();
+    crumble::run::checkpoint::Checkpoint::new(
         &spec.scene,
         2,
         &rd,
-        crumble::checkpoint::ModelState::OffLattice {
+        crumble::run::checkpoint::ModelState::OffLattice {
             rmax: sim.rmax,
             bond_gap: sim.bond_gap,
             discs: sim

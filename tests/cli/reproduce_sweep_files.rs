@@ -3,8 +3,8 @@
 //! contains it (the field named, with its allowed range). The shipped sweep files of
 //! `crumble reproduce` load too, and the paper profiles have the paper's sizes.
 
-use crumble::reproduce::sweep::SweepFile;
 use crumble::scene::Scene;
+use crumble::studies::reproduce::sweep::SweepFile;
 use std::path::PathBuf;
 
 fn ron_files(dir: &str) -> Vec<PathBuf> {
@@ -66,7 +66,7 @@ fn generations_rule_is_clamped_multiple_of_the_relaxation_estimate() {
 #[test]
 fn shipped_sweep_files_load_and_paper_profiles_have_the_papers_sizes() {
     for name in ["quick", "paper"] {
-        for (file, text) in crumble::reproduce::profile(name).unwrap() {
+        for (file, text) in crumble::studies::reproduce::profile(name).unwrap() {
             let s = SweepFile::from_ron(text).unwrap_or_else(|e| panic!("{file}: {e}"));
             // The embedded text is the file in scenes/.
             assert_eq!(std::fs::read_to_string(file).unwrap(), text);

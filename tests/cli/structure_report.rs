@@ -2,10 +2,10 @@
 //! `RUNDIR/structure/` written, pooled generations, errors that name the problem, and the
 //! side-by-side table over two meshes and a lattice run.
 
+use crumble::core::tolerances::CONTACT_TOL;
 use crumble::offlattice::structure::report::{self, Selection};
 use crumble::offlattice::structure::table;
 use crumble::scene::Scene;
-use crumble::tolerances::CONTACT_TOL;
 
 fn offlattice_run(dir: &std::path::Path, mesh: f64) {
     let s = Scene::from_ron(&format!(
@@ -13,7 +13,7 @@ fn offlattice_run(dir: &std::path::Path, mesh: f64) {
          output: (snapshot_every: 2, pictures: false))"
     ))
     .unwrap();
-    crumble::offlattice::cycles::run(&s, &[], dir, true).unwrap();
+    crumble::run::offlattice::run(&s, &[], dir, true).unwrap();
 }
 
 #[test]
@@ -114,7 +114,7 @@ fn table_sets_meshes_and_a_lattice_run_side_by_side() {
         "Lattice(particles: 16384, width: 128, mesh: 8, generations: 6, seed: 1, output: (snapshot_every: 2, pictures: false))",
     )
     .unwrap();
-    crumble::lattice::run(&lat, &[], &c, true).unwrap();
+    crumble::run::lattice::run(&lat, &[], &c, true).unwrap();
     let md = table::table(
         &[a.clone(), b, c],
         CONTACT_TOL,

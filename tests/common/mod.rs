@@ -3,11 +3,11 @@
 //! does not use the engine's spatial grid.
 #![allow(dead_code)]
 
+use crumble::core::tolerances::CONTACT_TOL;
+use crumble::io::output::Progress;
 use crumble::offlattice::cycles::Simulation;
-use crumble::offlattice::deposit::Disc;
-use crumble::output::Progress;
+use crumble::offlattice::model::deposit::Disc;
 use crumble::scene::{OffLatticeScene, Scene};
-use crumble::tolerances::CONTACT_TOL;
 
 /// An off-lattice scene from the inside of `OffLattice(...)`.
 pub fn offlattice(fields: &str) -> OffLatticeScene {
@@ -136,7 +136,7 @@ pub fn run_with_threads(scene_ron: &str, threads: usize, snapshot: &str) -> (Vec
         .num_threads(threads)
         .build()
         .unwrap()
-        .install(|| crumble::offlattice::cycles::run(&scene, &[], &out, true).unwrap());
+        .install(|| crumble::run::offlattice::run(&scene, &[], &out, true).unwrap());
     let text = std::fs::read_to_string(out.join("generations.csv")).unwrap();
     let packing = std::fs::read_to_string(out.join(snapshot)).expect("snapshot");
     let col = text

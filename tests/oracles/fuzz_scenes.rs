@@ -96,7 +96,7 @@ const TOKENS: &[&str] = &[
 fn check_text(text: &str) -> bool {
     match Scene::from_ron(text) {
         Ok(s) => {
-            if let Err(e) = crumble::resources::check_runnable(&s, 2) {
+            if let Err(e) = crumble::run::prepare::check_runnable(&s, 2) {
                 assert!(!e.to_string().is_empty());
             }
             true
@@ -261,7 +261,7 @@ fn random_override_lists_never_panic_and_never_half_change_the_scene() {
             let mut s = bases[b].clone();
             match s.apply_overrides(&overrides) {
                 Ok(()) => {
-                    let _ = crumble::resources::check_runnable(&s, 2);
+                    let _ = crumble::run::prepare::check_runnable(&s, 2);
                 }
                 Err(e) => {
                     prop_assert!(!e.to_string().is_empty());
@@ -308,7 +308,7 @@ fn random_packing_files_never_panic() {
             );
             match Scene::from_ron(&text) {
                 Ok(s) => {
-                    if let Err(e) = crumble::resources::check_runnable(&s, 2) {
+                    if let Err(e) = crumble::run::prepare::check_runnable(&s, 2) {
                         prop_assert!(!e.to_string().is_empty());
                     }
                 }

@@ -4,7 +4,7 @@
 //! diameters, rounded coordinates, lengths in metres, a Yade-style column file with z
 //! vertical. Expected values are written out below, not computed by the reader's code.
 
-use crumble::import::{Floor, Format, Import, Scale, Size, WidthFrom};
+use crumble::io::import::{Floor, Format, Import, Scale, Size, WidthFrom};
 use crumble::scene::{InitialPacking, OffLatticeScene, Scene};
 use std::path::PathBuf;
 
@@ -201,7 +201,7 @@ fn rounded_coordinates_load_as_contacts() {
         .unwrap()
         .unwrap();
     close(&l.discs, &rows, 1e-9);
-    let report = crumble::import::LoadReport::of(&l);
+    let report = crumble::offlattice::model::import_report::LoadReport::of(&l);
     assert_eq!(report.contacts, 3, "{report}");
     assert_eq!(report.coordination_number, 2.0);
     assert_eq!(report.discs_without_contact, 0);

@@ -6,10 +6,10 @@
 //! counting fragments of hand-placed pairs (each in its own mesh cell), not by reading
 //! the bond list.
 
+use crumble::core::tolerances::CONTACT_TOL;
+use crumble::io::output::Progress;
 use crumble::offlattice::cycles::Simulation;
-use crumble::output::Progress;
 use crumble::scene::{OffLatticeScene, Scene};
-use crumble::tolerances::CONTACT_TOL;
 
 fn scene(rows: &[(f64, f64, f64)], tol: f64, gap: f64) -> (tempfile::TempDir, OffLatticeScene) {
     let dir = tempfile::tempdir().unwrap();
@@ -88,7 +88,7 @@ fn a_disc_below_the_floor_within_the_tolerance_loads_as_touching_it_and_then_res
     assert!((l.below_floor[0].1 - 0.24).abs() < 1e-12);
     // Accepted where it is (not lifted), and counted as a floor contact in the report.
     assert_eq!(l.discs[0], rows[0]);
-    let report = crumble::import::LoadReport::of(&l);
+    let report = crumble::offlattice::model::import_report::LoadReport::of(&l);
     assert_eq!(report.floor_contacts, 2, "{report}");
     assert_eq!(report.below_floor, 1);
     // After one cycle every disc is at or above the floor.

@@ -1,11 +1,11 @@
 //! The lattice model's rules: fragment finding, deposition, conservation, initial state,
 //! and a hand-worked generation.
 
+use crumble::core::rng::Rng;
 use crumble::lattice::bits::Lattice;
 use crumble::lattice::deposit::{generation, generation_batched, initial, Container};
 use crumble::lattice::fragments::{cell_row_fragments, cell_rows, Run};
 use crumble::lattice::{initial_state, next_generation};
-use crumble::rng::Rng;
 use crumble::scene::LatticeScene;
 use std::collections::{BTreeSet, HashSet};
 

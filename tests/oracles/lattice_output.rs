@@ -1,9 +1,9 @@
 //! The lattice model's run directory: file round trips, scenes, and thread-count
 //! independence of every output file.
 
+use crumble::core::rng::Rng;
 use crumble::lattice::bits::Lattice;
 use crumble::lattice::io::{lattice_bytes, parse_lattice, picture, read_lattice, write_lattice};
-use crumble::rng::Rng;
 use crumble::scene::Scene;
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -114,7 +114,7 @@ fn same_scene_and_seed_give_identical_files_with_1_and_2_threads() {
             .build()
             .unwrap();
         pool.install(|| {
-            crumble::lattice::run(&scene, &[], dir.path(), true).map_err(|e| e.to_string())
+            crumble::run::lattice::run(&scene, &[], dir.path(), true).map_err(|e| e.to_string())
         })
         .unwrap();
         runs.push((timing_free_files(dir.path()), dir));
@@ -146,7 +146,7 @@ fn same_scene_and_seed_give_identical_files_with_1_and_2_threads() {
 
 #[test]
 fn quick_bench_reports_both_sizes_with_finite_costs() {
-    let md = crumble::lattice::bench(true);
+    let md = crumble::studies::bench_lattice::bench(true);
     assert!(md.starts_with("Command: `cargo run --release -- bench lattice --quick`"));
     for n in ["2^16", "2^18"] {
         let line = md

@@ -6,9 +6,9 @@
 
 use crate::common;
 
-use crumble::offlattice::deposit::Disc;
-use crumble::offlattice::fragments::cut;
-use crumble::tolerances::CONTACT_TOL;
+use crumble::core::tolerances::CONTACT_TOL;
+use crumble::offlattice::model::deposit::Disc;
+use crumble::offlattice::model::fragments::cut;
 use std::collections::BTreeMap;
 
 fn pairwise(discs: &[(f64, f64, f64)]) -> Vec<f64> {
@@ -109,7 +109,7 @@ fn brute_fragments(discs: &[Disc], mesh: f64) -> Vec<(u64, u64, Vec<usize>)> {
 }
 
 fn check_cut(discs: &[Disc], width: f64, mesh: f64, what: &str) {
-    let mut dep = crumble::offlattice::deposit::Deposit::new(
+    let mut dep = crumble::offlattice::model::deposit::Deposit::new(
         width,
         discs.iter().map(|d| d.r).fold(0.0, f64::max),
     );

@@ -8,13 +8,14 @@
 
 use crate::common;
 
+use crumble::core::rng::Rng;
+use crumble::core::tolerances::CONTACT_TOL;
 use crumble::offlattice::contact::{
     fall_disc_disc, fall_disc_floor, pivot_disc_disc, pivot_disc_floor,
 };
-use crumble::offlattice::deposit::Deposit;
-use crumble::offlattice::settling::{settle_into, Fragment, Release, Settler};
-use crumble::rng::Rng;
-use crumble::tolerances::CONTACT_TOL;
+use crumble::offlattice::model::deposit::Deposit;
+use crumble::offlattice::settle::kinematic::Settler;
+use crumble::offlattice::settle::{settle_into, Fragment, Release};
 use std::f64::consts::TAU;
 
 const TURN_STEPS: usize = 200_000;
@@ -334,7 +335,7 @@ fn fall_disc_floor_matches_a_downward_march() {
 /// Brute-force `Deposit::fall_distance`: the smallest per-pair fall over every deposited
 /// disc and its images x − W, x, x + W, and the floor.
 fn brute_fall_distance(
-    discs: &[crumble::offlattice::deposit::Disc],
+    discs: &[crumble::offlattice::model::deposit::Disc],
     w: f64,
     x: f64,
     y: f64,

@@ -23,7 +23,7 @@ fn run_with_threads(scene: &Scene, threads: usize) -> tempfile::TempDir {
         .build()
         .unwrap()
         .install(|| {
-            crumble::offlattice::cycles::run(scene, &[], &out, true).map_err(|e| e.to_string())
+            crumble::run::offlattice::run(scene, &[], &out, true).map_err(|e| e.to_string())
         })
         .expect("run succeeds");
     dir

@@ -2,11 +2,12 @@
 //! force balances and a brute force over subsets of columns (Carathéodory), then on rest
 //! states of the kinematic rule where the answer is known from physics alone.
 
-use crumble::offlattice::equilibrium::{
-    balance_columns, balance_residual, in_equilibrium, nnls, supports_from_contacts, Support,
+use crumble::core::nnls::nnls;
+use crumble::offlattice::checks::equilibrium::{
+    balance_columns, balance_residual, in_equilibrium, supports_from_contacts, Support,
     EQUILIBRIUM_TOL, WEIGHT_BALANCE,
 };
-use crumble::offlattice::settling::{centre_of_mass, Rest};
+use crumble::offlattice::settle::{centre_of_mass, Rest};
 
 fn balanced(com: (f64, f64), s: &[Support], mu: f64) -> bool {
     in_equilibrium(com, s, mu, EQUILIBRIUM_TOL)
@@ -218,7 +219,7 @@ fn brute_feasible(cols: &[[f64; 3]], b: [f64; 3], tol: f64) -> bool {
 
 #[test]
 fn nnls_agrees_with_a_brute_force_over_column_subsets() {
-    let mut rng = crumble::rng::Rng::new(77, 0);
+    let mut rng = crumble::core::rng::Rng::new(77, 0);
     let mut agree = 0;
     let (mut yes, mut no) = (0, 0);
     for case in 0..3000 {
@@ -261,9 +262,10 @@ fn single_discs_in_a_pocket_of_the_kinematic_rule_are_frictionless_equilibria() 
     // rests in a pocket: every normal passes through its centre (its COM), and the
     // vertical lies between them, so it is balanced without friction. Independent of the
     // rule: the force balance only sees the geometry.
-    use crumble::offlattice::deposit::Deposit;
-    use crumble::offlattice::settling::{settle_into, Fragment, Release, Settler, SettlingMethod};
-    let mut rng = crumble::rng::Rng::new(5, 0);
+    use crumble::offlattice::model::deposit::Deposit;
+    use crumble::offlattice::settle::kinematic::Settler;
+    use crumble::offlattice::settle::{settle_into, Fragment, Release, SettlingMethod};
+    let mut rng = crumble::core::rng::Rng::new(5, 0);
     let mut dep = Deposit::new(40.0, 1.2);
     let mut settler = Settler::new(10_000);
     let mut checked = 0;

@@ -6,9 +6,10 @@
 
 use crate::common;
 
-use crumble::offlattice::deposit::Deposit;
-use crumble::offlattice::settling::{settle_into, Fragment, Release, Settler};
-use crumble::rng::Rng;
+use crumble::core::rng::Rng;
+use crumble::offlattice::model::deposit::Deposit;
+use crumble::offlattice::settle::kinematic::Settler;
+use crumble::offlattice::settle::{settle_into, Fragment, Release};
 use parry2d_f64::math::{Pose, Vector};
 use parry2d_f64::query::{cast_shapes, ShapeCastOptions};
 use parry2d_f64::shape::{Compound, HalfSpace, SharedShape};

@@ -5,8 +5,9 @@
 //! the COM's x lies between the outermost contacts). All discs have radius 1; the container
 //! is 100 wide so that periodicity plays no part, except in the last two cases.
 
-use crumble::offlattice::deposit::Deposit;
-use crumble::offlattice::settling::{settle_into, Fragment, Release, Rest, Settler};
+use crumble::offlattice::model::deposit::Deposit;
+use crumble::offlattice::settle::kinematic::Settler;
+use crumble::offlattice::settle::{settle_into, Fragment, Release, Rest};
 use std::f64::consts::{FRAC_PI_2, PI};
 
 const TOL: f64 = 1e-9;

@@ -12,12 +12,13 @@
 
 use crate::common;
 
-use crumble::offlattice::deposit::Deposit;
-use crumble::offlattice::fragments;
-use crumble::offlattice::kinematic_parry::KinematicParry;
-use crumble::offlattice::settling::{Fragment, Release, Settler, SettlingMethod};
-use crumble::rng::Rng;
-use crumble::tolerances::CONTACT_TOL;
+use crumble::core::rng::Rng;
+use crumble::core::tolerances::CONTACT_TOL;
+use crumble::offlattice::model::deposit::Deposit;
+use crumble::offlattice::model::fragments;
+use crumble::offlattice::settle::kinematic::Settler;
+use crumble::offlattice::settle::kinematic_parry::KinematicParry;
+use crumble::offlattice::settle::{Fragment, Release, SettlingMethod};
 
 /// Positions of the two methods agree to this: parry's ball-ball time of impact and the
 /// closed-form root differ by rounding (~1e-14 at these heights); a different decision of

@@ -6,9 +6,9 @@
 
 use crate::common;
 
-use crumble::offlattice::deposit::Disc;
-use crumble::offlattice::overlaps::max_overlap;
-use crumble::tolerances::CONTACT_TOL;
+use crumble::core::tolerances::CONTACT_TOL;
+use crumble::offlattice::model::deposit::Disc;
+use crumble::offlattice::model::overlaps::max_overlap;
 
 fn check(discs: &[Disc], width: f64, rmax: f64, what: &str, brute: bool) {
     for (i, d) in discs.iter().enumerate() {
@@ -111,10 +111,10 @@ fn long_run(fields: &str, what: &str) {
     let scene = common::offlattice(fields);
     let mut sim = common::simulation(&scene);
     let (w, rmax) = (scene.width, sim.rmax);
-    let phi0 = crumble::offlattice::analysis::solid_fraction_bulk(
+    let phi0 = crumble::offlattice::model::analysis::solid_fraction_bulk(
         sim.deposit.discs(),
         w,
-        crumble::offlattice::analysis::height_mean_surface(sim.deposit.discs(), w),
+        crumble::offlattice::model::analysis::height_mean_surface(sim.deposit.discs(), w),
     );
     let mut last = None;
     for g in 1..=scene.generations {

@@ -19,10 +19,10 @@
 
 use crate::common;
 
-use crumble::offlattice::deposit::{Deposit, Disc};
-use crumble::offlattice::settling::pivot_sweep;
-use crumble::rng::Rng;
-use crumble::tolerances::CONTACT_TOL;
+use crumble::core::rng::Rng;
+use crumble::core::tolerances::CONTACT_TOL;
+use crumble::offlattice::model::deposit::{Deposit, Disc};
+use crumble::offlattice::settle::kinematic::pivot_sweep;
 
 /// A contact found by the sweep is a gap of zero to within this (positions are exact to
 /// ~1e-12; the contact tolerance is 1e-9).

@@ -13,10 +13,11 @@
 use crate::common;
 
 use common::BruteContact;
-use crumble::offlattice::deposit::{Deposit, Disc};
-use crumble::offlattice::settling::{settle_into, Contact, Fragment, Release, Rest, Settler};
-use crumble::rng::Rng;
-use crumble::tolerances::STABILITY_TOL;
+use crumble::core::rng::Rng;
+use crumble::core::tolerances::STABILITY_TOL;
+use crumble::offlattice::model::deposit::{Deposit, Disc};
+use crumble::offlattice::settle::kinematic::Settler;
+use crumble::offlattice::settle::{settle_into, Contact, Fragment, Release, Rest};
 
 #[derive(Default, Debug)]
 struct Seen {
@@ -146,7 +147,7 @@ fn turn_presses_a_contact(
         let g1 = gaps(x2, y2, r, before, width);
         g0.iter()
             .zip(&g1)
-            .any(|(&a, &b)| a < crumble::tolerances::CONTACT_TOL && b < a - 1e-13)
+            .any(|(&a, &b)| a < crumble::core::tolerances::CONTACT_TOL && b < a - 1e-13)
     })
 }
 

@@ -7,12 +7,12 @@
 
 use crate::common;
 
+use crumble::core::tolerances::CONTACT_TOL;
 use crumble::offlattice::cycles::GENERATION_COLUMNS;
-use crumble::tolerances::CONTACT_TOL;
 
 fn brute_violations(
     world: &[(f64, f64, f64)],
-    before: &[crumble::offlattice::deposit::Disc],
+    before: &[crumble::offlattice::model::deposit::Disc],
     w: f64,
 ) -> u64 {
     let mut n = 0;

@@ -5,10 +5,10 @@
 //! Student's t with S − 1 degrees of freedom inside ±1: exactly 1/√3 for S = 3 seeds
 //! (closed form of the t distribution with 2 degrees of freedom), 0.6368 for S = 6.
 
+use crumble::core::rng::Rng;
 use crumble::lattice::analysis::box_counts_pow2;
 use crumble::lattice::bits::Lattice;
-use crumble::reproduce::fit;
-use crumble::rng::Rng;
+use crumble::studies::reproduce::fit;
 
 /// Binomial tolerance: 4 standard deviations of a rate p measured from n trials.
 fn rate_tol(p: f64, n: usize) -> f64 {

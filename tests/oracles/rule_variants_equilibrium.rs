@@ -18,8 +18,8 @@
 //! contacts' directions as well; the numbers are printed, not asserted).
 use crate::common;
 
-use crumble::offlattice::no_slip::{contact_frames, held_no_slip};
-use crumble::offlattice::settling::Rest;
+use crumble::offlattice::checks::no_slip::{contact_frames, held_no_slip};
+use crumble::offlattice::settle::Rest;
 
 #[test]
 fn hand_worked_no_slip_equilibria() {
@@ -46,7 +46,7 @@ fn count(settling: &str) -> (u64, u64) {
 /// disc whose centre is below the fragment disc's)? Computed here, not by the engine.
 fn com_over_supports(
     world: &[(f64, f64, f64)],
-    contacts: &[crumble::offlattice::settling::Contact],
+    contacts: &[crumble::offlattice::settle::Contact],
 ) -> bool {
     let com = common::com(world);
     let xs: Vec<f64> = contacts
@@ -110,7 +110,7 @@ fn rolling_rests_are_no_slip_equilibria() {
 /// small: a force needing tangential/normal above 1e3 passes only the no-slip check).
 #[test]
 fn no_slip_check_agrees_with_the_nnls_balance_at_large_friction() {
-    use crumble::offlattice::equilibrium::{
+    use crumble::offlattice::checks::equilibrium::{
         in_equilibrium, supports_from_contacts, EQUILIBRIUM_TOL,
     };
     let scene = common::offlattice(

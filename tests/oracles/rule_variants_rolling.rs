@@ -15,12 +15,13 @@
 
 use crate::common;
 
+use crumble::core::rng::Rng;
+use crumble::core::tolerances::CONTACT_TOL;
 use crumble::offlattice::contact::roll_path::RollPath;
-use crumble::offlattice::deposit::{Deposit, Disc};
-use crumble::offlattice::rolling::{roll_sweep, Roller};
-use crumble::offlattice::settling::{Contact, Fragment, Release, Settler, SettlingMethod};
-use crumble::rng::Rng;
-use crumble::tolerances::CONTACT_TOL;
+use crumble::offlattice::model::deposit::{Deposit, Disc};
+use crumble::offlattice::settle::kinematic::Settler;
+use crumble::offlattice::settle::rolling::{roll_sweep, Roller};
+use crumble::offlattice::settle::{Contact, Fragment, Release, SettlingMethod};
 
 /// Finite-difference step for velocities (radians).
 const FD: f64 = 1e-6;

@@ -4,7 +4,7 @@
 //! The exact box counts are counted by hand from the construction (3^(k−m) blocks of a
 //! level-k gasket at box size 2^m sites, …), not by the code under test.
 
-use crumble::offlattice::deposit::Disc;
+use crumble::offlattice::model::deposit::Disc;
 use crumble::offlattice::structure::{boxcount, mass_radius, sandbox, Snapshot};
 
 /// Discs of radius 1 centred at (2i + 1, 2j + 1) for the given sites (i, j): neighbouring

@@ -3,10 +3,10 @@
 //! inside the exclusion distance), a hexagonal crystal (6 contacts per interior disc,
 //! g's first peak at the lattice spacing) and a square crystal (4).
 
-use crumble::offlattice::deposit::Disc;
+use crumble::core::rng::Rng;
+use crumble::core::tolerances::CONTACT_TOL;
+use crumble::offlattice::model::deposit::Disc;
 use crumble::offlattice::structure::{coordination, pair_correlation, Snapshot};
-use crumble::rng::Rng;
-use crumble::tolerances::CONTACT_TOL;
 
 fn mean_g(pc: &pair_correlation::PairCorrelation, lo: f64, hi: f64) -> f64 {
     let v: Vec<f64> =

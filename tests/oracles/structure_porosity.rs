@@ -2,7 +2,7 @@
 //! discs has solid fraction π/4 in every slab of one row (closed form), zero above it; a
 //! snapshot file of the old `x,y,r` form reads without fragment and rest columns.
 
-use crumble::offlattice::deposit::Disc;
+use crumble::offlattice::model::deposit::Disc;
 use crumble::offlattice::structure::{porosity, Snapshot};
 
 #[test]
@@ -27,7 +27,7 @@ fn square_crystal_has_solid_fraction_pi_over_four_in_every_row_slab() {
     }
     // A slab cut through a disc's centre: [1, 3) holds the upper half of a disc at y = 1.
     assert!(
-        (crumble::offlattice::analysis::solid_fraction_in_slab(
+        (crumble::offlattice::model::analysis::solid_fraction_in_slab(
             &Snapshot::from_discs(
                 40.0,
                 vec![Disc {

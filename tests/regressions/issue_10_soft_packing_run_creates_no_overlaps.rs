@@ -17,12 +17,12 @@
 
 use crate::common;
 
+use crumble::core::tolerances::CONTACT_TOL;
+use crumble::io::output::Progress;
 use crumble::offlattice::cycles::Simulation;
-use crumble::offlattice::deposit::Disc;
-use crumble::offlattice::overlaps::overlaps_by_body;
-use crumble::output::Progress;
+use crumble::offlattice::model::deposit::Disc;
+use crumble::offlattice::model::overlaps::overlaps_by_body;
 use crumble::scene::{OffLatticeScene, Scene};
-use crumble::tolerances::CONTACT_TOL;
 use std::path::Path;
 
 fn load(rel: &str) -> OffLatticeScene {

@@ -5,8 +5,9 @@
 //! Such a fragment must fall. Found in review: the pivot chose the outermost contact
 //! whatever its normal.
 
-use crumble::offlattice::deposit::Deposit;
-use crumble::offlattice::settling::{Fragment, Pose, Rest, Settler};
+use crumble::offlattice::model::deposit::Deposit;
+use crumble::offlattice::settle::kinematic::Settler;
+use crumble::offlattice::settle::{Fragment, Pose, Rest};
 
 #[test]
 fn a_disc_touching_a_deposited_disc_from_below_falls_to_the_floor() {

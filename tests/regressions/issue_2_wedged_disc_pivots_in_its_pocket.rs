@@ -15,8 +15,9 @@
 //! (|a − B| = 2, B at −60° from a) happens with b at 0°, after 30°. Then b = (13, 1 + √3),
 //! COM = (12, 1 + √3), contact points 10.5, 11.5 and 12.5 (b on B): stable.
 
-use crumble::offlattice::deposit::Deposit;
-use crumble::offlattice::settling::{Fragment, Pose, Rest, Settler};
+use crumble::offlattice::model::deposit::Deposit;
+use crumble::offlattice::settle::kinematic::Settler;
+use crumble::offlattice::settle::{Fragment, Pose, Rest};
 
 fn pocket() -> (Deposit, Fragment, Pose) {
     let mut dep = Deposit::new(100.0, 1.0);

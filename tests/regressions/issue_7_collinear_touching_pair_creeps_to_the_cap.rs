@@ -17,9 +17,10 @@
 //! left by either turn (and one at its farthest, d + D ≤ r_i + r_j + CONTACT_TOL, blocks
 //! it); the same for a disc touching the floor straight below the pivot.
 
-use crumble::offlattice::deposit::Deposit;
-use crumble::offlattice::settling::{Fragment, Pose, Rest, Settler};
-use crumble::tolerances::CONTACT_TOL;
+use crumble::core::tolerances::CONTACT_TOL;
+use crumble::offlattice::model::deposit::Deposit;
+use crumble::offlattice::settle::kinematic::Settler;
+use crumble::offlattice::settle::{Fragment, Pose, Rest};
 
 /// Fragment disc i on pivot disc k (centre P) at polar angle `alpha`, deposited disc j on
 /// the same ray touching i from beyond, and a second fragment disc o right of i, so that

@@ -9,8 +9,8 @@
 
 use crate::common;
 
-use crumble::offlattice::compare::{settle_generation, METHODS};
-use crumble::offlattice::settling::centre_of_mass;
+use crumble::offlattice::settle::centre_of_mass;
+use crumble::studies::compare::{settle_generation, METHODS};
 
 #[test]
 fn kinematic_rows_reproduce_the_run_and_every_method_settles_every_fragment() {

@@ -11,11 +11,11 @@
 
 use crate::common;
 
-use crumble::offlattice::deposit::Deposit;
-use crumble::offlattice::dynamics::Dynamics;
-use crumble::offlattice::fragments;
-use crumble::offlattice::settling::count_violations;
-use crumble::offlattice::settling::{Fragment, Release, SettlingMethod};
+use crumble::offlattice::model::deposit::Deposit;
+use crumble::offlattice::model::fragments;
+use crumble::offlattice::settle::count_violations;
+use crumble::offlattice::settle::dynamics::Dynamics;
+use crumble::offlattice::settle::{Fragment, Release, SettlingMethod};
 use crumble::scene::DynamicsParams;
 
 #[test]
@@ -27,7 +27,7 @@ fn a_larger_corridor_changes_nothing() {
     let mut small = Dynamics::new(p.clone());
     let mut large = Dynamics::new(p.clone());
     large.corridor_scale = 3.0;
-    let mut rng = crumble::rng::Rng::new(6, 1);
+    let mut rng = crumble::core::rng::Rng::new(6, 1);
     let mut dep = Deposit::new(scene.width, sim.rmax);
     let (mut same, mut n, mut worst) = (0, 0, 0.0f64);
     let mut modelled = (0usize, 0usize);

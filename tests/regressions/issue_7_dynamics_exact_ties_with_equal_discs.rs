@@ -14,10 +14,10 @@
 
 use crate::common;
 
-use crumble::offlattice::deposit::Deposit;
-use crumble::offlattice::dynamics::Dynamics;
-use crumble::offlattice::settling::count_violations;
-use crumble::offlattice::settling::{Fragment, Release, Rest, SettlingMethod};
+use crumble::offlattice::model::deposit::Deposit;
+use crumble::offlattice::settle::count_violations;
+use crumble::offlattice::settle::dynamics::Dynamics;
+use crumble::offlattice::settle::{Fragment, Release, Rest, SettlingMethod};
 use crumble::scene::DynamicsParams;
 
 fn single() -> Fragment {

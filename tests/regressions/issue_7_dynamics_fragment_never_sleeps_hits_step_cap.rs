@@ -7,9 +7,9 @@
 //! summary.json's `step_cap_total`); it still joins the deposit (no disc is lost), and the
 //! outcome check still runs on it.
 
-use crumble::offlattice::deposit::Deposit;
-use crumble::offlattice::dynamics::Dynamics;
-use crumble::offlattice::settling::{Fragment, Release, Rest, SettlingMethod};
+use crumble::offlattice::model::deposit::Deposit;
+use crumble::offlattice::settle::dynamics::Dynamics;
+use crumble::offlattice::settle::{Fragment, Release, Rest, SettlingMethod};
 use crumble::scene::{DynamicsParams, Scene};
 
 #[test]
@@ -55,7 +55,7 @@ fn a_run_counts_every_capped_fragment_in_generations_csv() {
     let scene = Scene::from_ron(text).expect("scene loads");
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("run");
-    crumble::offlattice::cycles::run(&scene, &[], &out, true).expect("run");
+    crumble::run::offlattice::run(&scene, &[], &out, true).expect("run");
     let csv = std::fs::read_to_string(out.join("generations.csv")).unwrap();
     let mut lines = csv.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();

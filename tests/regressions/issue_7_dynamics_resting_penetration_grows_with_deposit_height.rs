@@ -9,9 +9,9 @@
 //! heights, median 3.7e-6, with 240 Hz contacts; 2.9e-3 with rapier's 60 Hz) and within a factor 2
 //! (+1e-5) of the one at the floor.
 
-use crumble::offlattice::deposit::Deposit;
-use crumble::offlattice::dynamics::Dynamics;
-use crumble::offlattice::settling::{settle_into, Fragment, Release, SettlingMethod};
+use crumble::offlattice::model::deposit::Deposit;
+use crumble::offlattice::settle::dynamics::Dynamics;
+use crumble::offlattice::settle::{settle_into, Fragment, Release, SettlingMethod};
 use crumble::scene::DynamicsParams;
 
 /// Sediment 120 single discs onto a row of equal discs centred at height `base`; the
@@ -23,7 +23,7 @@ fn penetrations(base: f64) -> (f64, f64) {
         dep.insert(1.0 + 2.0 * k as f64, base, 1.0);
     }
     let mut m = Dynamics::new(DynamicsParams::DEFAULT);
-    let mut rng = crumble::rng::Rng::new(9, 0);
+    let mut rng = crumble::core::rng::Rng::new(9, 0);
     let mut pen = Vec::new();
     for _ in 0..120 {
         let r = 0.9 + 0.2 * rng.uniform();

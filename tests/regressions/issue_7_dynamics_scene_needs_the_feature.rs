@@ -50,12 +50,9 @@ fn dynamics_scene_loads_only_with_the_feature() {
 #[test]
 fn compare_and_speed_accuracy_need_the_feature() {
     if !cfg!(feature = "dynamics") {
-        let e = crumble::offlattice::speed_accuracy::run(
-            std::path::Path::new("/nonexistent"),
-            true,
-            true,
-        )
-        .expect_err("refused");
+        let e =
+            crumble::studies::speed_accuracy::run(std::path::Path::new("/nonexistent"), true, true)
+                .expect_err("refused");
         assert!(e.contains("--features dynamics"), "{e}");
     }
 }

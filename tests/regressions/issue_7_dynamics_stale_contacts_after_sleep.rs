@@ -9,10 +9,10 @@
 
 use crate::common;
 
-use crumble::offlattice::deposit::Deposit;
-use crumble::offlattice::dynamics::Dynamics;
-use crumble::offlattice::fragments;
-use crumble::offlattice::settling::{Fragment, Release, SettlingMethod};
+use crumble::offlattice::model::deposit::Deposit;
+use crumble::offlattice::model::fragments;
+use crumble::offlattice::settle::dynamics::Dynamics;
+use crumble::offlattice::settle::{Fragment, Release, SettlingMethod};
 use crumble::scene::DynamicsParams;
 
 fn brute(world: &[(f64, f64, f64)], dep: &Deposit, tol: f64) -> Vec<(usize, Option<u32>)> {
@@ -42,7 +42,7 @@ fn resting_contacts_come_from_the_final_pose_not_the_manifolds() {
     let p = DynamicsParams::DEFAULT;
     let tol = p.contact_tol;
     let mut m = Dynamics::new(p);
-    let mut rng = crumble::rng::Rng::new(4, 1);
+    let mut rng = crumble::core::rng::Rng::new(4, 1);
     let mut dep = Deposit::new(scene.width, sim.rmax);
     let (mut checked, mut manifold_differs) = (0, 0);
     for discs in &cut.fragments {

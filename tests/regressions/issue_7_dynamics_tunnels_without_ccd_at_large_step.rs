@@ -14,11 +14,11 @@
 //! overlapping beyond the tolerance, counted in generations.csv's `violations`) flags it,
 //! and with CCD (the default) the same drop stops on the column.
 
-use crumble::offlattice::deposit::Deposit;
-use crumble::offlattice::dynamics::world::World;
-use crumble::offlattice::dynamics::Dynamics;
-use crumble::offlattice::settling::count_violations;
-use crumble::offlattice::settling::{Fragment, Release, SettlingMethod};
+use crumble::offlattice::model::deposit::Deposit;
+use crumble::offlattice::settle::count_violations;
+use crumble::offlattice::settle::dynamics::world::World;
+use crumble::offlattice::settle::dynamics::Dynamics;
+use crumble::offlattice::settle::{Fragment, Release, SettlingMethod};
 use crumble::scene::DynamicsParams;
 
 fn column() -> Deposit {

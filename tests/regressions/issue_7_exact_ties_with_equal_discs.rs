@@ -9,12 +9,11 @@
 
 use crate::common;
 
-use crumble::offlattice::deposit::{Deposit, Disc};
-use crumble::offlattice::kinematic_parry::KinematicParry;
-use crumble::offlattice::settling::{
-    settle_into, Fragment, Release, Rest, Settler, SettlingMethod,
-};
-use crumble::tolerances::CONTACT_TOL;
+use crumble::core::tolerances::CONTACT_TOL;
+use crumble::offlattice::model::deposit::{Deposit, Disc};
+use crumble::offlattice::settle::kinematic::Settler;
+use crumble::offlattice::settle::kinematic_parry::KinematicParry;
+use crumble::offlattice::settle::{settle_into, Fragment, Release, Rest, SettlingMethod};
 
 fn methods() -> Vec<(&'static str, Box<dyn SettlingMethod>)> {
     vec![
@@ -152,7 +151,7 @@ fn monodisperse_runs_never_overlap() {
 
 #[test]
 fn the_methods_own_check_counts_overlaps_and_discs_below_the_floor() {
-    use crumble::offlattice::settling::count_violations;
+    use crumble::offlattice::settle::count_violations;
     let mut dep = Deposit::new(40.0, 1.0);
     dep.insert(39.5, 1.0, 1.0);
     // Touching (gap 0) and clear: no violation.

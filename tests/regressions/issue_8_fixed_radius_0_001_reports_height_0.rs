@@ -40,7 +40,7 @@ fn smallest_allowed_radius_gives_the_right_height() {
     ))
     .unwrap();
     let Scene::OffLattice(o) = s else { panic!() };
-    let mut progress = crumble::output::Progress::new("t", 0, "discs", true);
+    let mut progress = crumble::io::output::Progress::new("t", 0, "discs", true);
     let (_, stats) = crumble::offlattice::cycles::Simulation::new(&o, &mut progress).unwrap();
     assert!(
         (stats.height_mean_surface - 1.0).abs() < 1e-12,

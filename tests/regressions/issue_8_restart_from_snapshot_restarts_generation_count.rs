@@ -7,7 +7,7 @@
 //! with a named error.
 
 use crate::issue_8_support;
-use crumble::checkpoint::Checkpoint;
+use crumble::run::checkpoint::Checkpoint;
 use crumble::scene::Scene;
 use issue_8_support::*;
 use std::path::Path;
@@ -87,16 +87,16 @@ fn checkpointed(dir: &Path) -> std::path::PathBuf {
     let Scene::OffLattice(s) = &scene else {
         panic!()
     };
-    let mut progress = crumble::output::Progress::new("t", 0, "discs", true);
+    let mut progress = crumble::io::output::Progress::new("t", 0, "discs", true);
     let (mut sim, st0) = crumble::offlattice::cycles::Simulation::new(s, &mut progress).unwrap();
     let (st1, _) = sim.generation(1);
     let (st2, _) = sim.generation(2);
-    let rd = crumble::output::RunDir::resume(&out, "g\n".into(), "m\n".into(), true).unwrap();
+    let rd = crumble::run::dir::RunDir::resume(&out, "g\n".into(), "m\n".into(), true).unwrap();
     let c = Checkpoint::new(
         &scene,
         2,
         &rd,
-        crumble::checkpoint::ModelState::OffLattice {
+        crumble::run::checkpoint::ModelState::OffLattice {
             rmax: sim.rmax,
             bond_gap: sim.bond_gap,
             discs: sim

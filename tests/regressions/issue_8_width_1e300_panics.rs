@@ -2,7 +2,7 @@
 //! (capacity overflow in `Deposit::new`), `width: 1e12` and `radius: Fixed(1e-300)`
 //! aborted on allocation, a packing-file disc at y = 1e11 aborted in the cut after
 //! generation 0 was written, a lattice 2^30 wide aborted. Guards: `check` and `run` both
-//! estimate the memory first (`crumble::resources`) and refuse with a named error giving
+//! estimate the memory first (`crumble::core::memory`) and refuse with a named error giving
 //! the estimate and the machine's memory (or a range error for the radius); `run` writes
 //! nothing. The estimate is an upper bound: the limit is the machine's memory, so the
 //! scenes here are all far beyond any machine (10^4 times and more).
@@ -112,6 +112,8 @@ fn the_estimate_of_a_real_run_bounds_its_peak_memory() {
         return;
     };
     let s = crumble::scene::Scene::load(&dir.path().join("s.ron")).unwrap();
-    let est = crumble::resources::check_runnable(&s, 2).unwrap().bytes();
+    let est = crumble::run::prepare::check_runnable(&s, 2)
+        .unwrap()
+        .bytes();
     assert!(peak < est, "peak RSS {peak} above the estimate {est}");
 }

@@ -23,11 +23,11 @@
 
 use crate::common;
 
-use crumble::offlattice::deposit::{Deposit, Disc};
-use crumble::offlattice::equilibrium::{in_equilibrium, Support, EQUILIBRIUM_TOL};
-use crumble::offlattice::quasi_static::QuasiStatic;
-use crumble::offlattice::settling::{Fragment, Release, Rest, SettlingMethod};
-use crumble::rng::Rng;
+use crumble::core::rng::Rng;
+use crumble::offlattice::checks::equilibrium::{in_equilibrium, Support, EQUILIBRIUM_TOL};
+use crumble::offlattice::model::deposit::{Deposit, Disc};
+use crumble::offlattice::settle::quasi_static::QuasiStatic;
+use crumble::offlattice::settle::{Fragment, Release, Rest, SettlingMethod};
 
 fn deposit_of(width: f64, discs: &[(f64, f64, f64)]) -> Deposit {
     let mut d = Deposit::new(width, 1.0);

@@ -15,12 +15,12 @@
 //!   two discs, a disc off the top of one disc, a dimer on the floor and a steep disc) whose
 //!   balance is worked out by hand below, counted or not as they fail or pass.
 
+use crumble::offlattice::checks::rest_check::{EquilibriumModel, Tally};
 use crumble::offlattice::cycles::Settled;
-use crumble::offlattice::deposit::Deposit;
-use crumble::offlattice::rest_check::{EquilibriumModel, Tally};
-use crumble::offlattice::settling::{Fragment, Rest};
-use crumble::reproduce::rule_variants::{self as rv, Options, Plan, Variant};
-use crumble::reproduce::sweep::SweepFile;
+use crumble::offlattice::model::deposit::Deposit;
+use crumble::offlattice::settle::{Fragment, Rest};
+use crumble::studies::reproduce::rule_variants::{self as rv, Options, Plan, Variant};
+use crumble::studies::reproduce::sweep::SweepFile;
 use serde_json::Value;
 use std::path::Path;
 

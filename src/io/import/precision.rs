@@ -32,3 +32,20 @@ impl Precision {
         0.5 * 10f64.powf(e - self.digits as f64 + 1.0)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn precision_of_printed_numbers() {
+        let mut p = Precision::default();
+        for s in ["123.456789012", "0.5", "1e-3", "-4.20000000000e+02"] {
+            p.observe(s, s.parse().unwrap());
+        }
+        assert_eq!(p.digits, 12);
+        assert_eq!(p.largest, 420.0);
+        // 420 printed with 12 digits: 420.000000000, last digit 1e-9, rounding 5e-10.
+        assert!((p.rounding() - 5e-10).abs() < 1e-22, "{}", p.rounding());
+    }
+}
