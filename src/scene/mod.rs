@@ -71,30 +71,30 @@ pub struct OffLatticeScene {
 #[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
 pub enum Settling {
     /// The paper's rule (fall, then pivot until the COM is between two contacts), with
-    /// crumble's closed-form contact solvers (`src/offlattice/settling.rs`).
+    /// crumble's closed-form contact solvers (`src/offlattice/settle/kinematic.rs`).
     #[default]
     Kinematic,
     /// The same rule with parry2d-f64 doing the geometry: the fragment a `Compound` of
     /// balls, the fall by parry's linear shape cast against the deposit (a composite shape
     /// over a `Bvh` of the deposit), contacts by parry's contact queries; the pivot turn in
-    /// closed form (`src/offlattice/kinematic_parry.rs`).
+    /// closed form (`src/offlattice/settle/kinematic_parry.rs`).
     KinematicParry,
     /// As `KinematicParry`, but the pivot turn's first contact found by parry's rotational
     /// cast (`cast_shapes_nonlinear` about the pivot) instead of the closed form: it misses
     /// contacts (measured in `results/kinematic_parry.md`); kept to show where it fails.
     KinematicParryNonlinearPivot,
     /// Rule variant: the fragment rolls without slipping on its support instead of pivoting
-    /// about the support's centre (`src/offlattice/rolling.rs`; the README, "Rule variants").
+    /// about the support's centre (`src/offlattice/settle/rolling.rs`; the README, "Rule variants").
     Rolling,
     /// Rule variant: quasi-static descent without friction: from its first contact the
     /// fragment moves along the rigid velocity that lowers its COM fastest with no contact
     /// penetrating, to the next event, until no such motion exists (the frictionless
-    /// equilibrium) (`src/offlattice/quasi_static.rs`; the README, "Rule variants").
+    /// equilibrium) (`src/offlattice/settle/quasi_static.rs`; the README, "Rule variants").
     QuasiStatic,
     /// Rigid-body dynamics (rapier2d-f64; crumble built with `--features dynamics`): the
     /// fragment a dynamic body of one ball per disc, released from the same pose as the
     /// kinematic rule, falls under gravity onto the deposit's discs near its path (fixed)
-    /// until it sleeps (`src/offlattice/dynamics/`).
+    /// until it sleeps (`src/offlattice/settle/dynamics/`).
     Dynamics(DynamicsParams),
 }
 
@@ -130,7 +130,7 @@ pub struct DynamicsParams {
     /// Natural frequency (Hz) of rapier's soft contacts with the fixed deposit and floor.
     /// rapier's default is 60; a fragment wedged by friction between two discs pushed
     /// almost horizontally then sinks 0.02 radii into them (a monodisperse packing,
-    /// `tests/issue_7_dynamics_exact_ties_with_equal_discs.rs`); 240 cuts the largest
+    /// `tests/regressions/issue_7_dynamics_exact_ties_with_equal_discs.rs`); 240 cuts the largest
     /// penetration about tenfold.
     pub contact_frequency: f64,
 }

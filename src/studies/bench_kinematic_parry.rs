@@ -131,7 +131,7 @@ fn run(quick: bool) -> String {
     let _ = writeln!(
         out,
         "# Kinematic rule: closed forms against parry2d-f64\n\n\
-         Written by `crumble bench kinematic-parry{}` (src/offlattice/bench_kinematic_parry.rs).\n\
+         Written by `crumble bench kinematic-parry{}` (src/studies/bench_kinematic_parry.rs).\n\
          Scene: {discs} discs, width {width}, mesh 10, seed 1, radii Gaussian (mean 1, 10 % sd);\n\
          a kinematic run to generation {warm}, then generations {}–{} measured: every fragment\n\
          released from the same pose onto the same (kinematic) deposit and settled by each\n\

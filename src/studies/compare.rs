@@ -493,7 +493,7 @@ pub fn residual_sensitivity(rows: &[Row], methods: &[String]) -> String {
 /// How the equilibrium table is computed.
 pub fn equilibrium_note() -> String {
     format!(
-        "Non-negative contact forces balancing weight and torque (`src/offlattice/equilibrium.rs`, NNLS), from the contacts found geometrically at the final pose; balanced when the residual is at most {EQUILIBRIUM_TOL:e} (kinematic, exact geometry) or {DYNAMICS_EQUILIBRIUM_TOL:e} (dynamics, contacts located to its resting penetration). Friction: the Coulomb cone's two edge rays.\n\n"
+        "Non-negative contact forces balancing weight and torque (`src/offlattice/checks/equilibrium.rs`, NNLS), from the contacts found geometrically at the final pose; balanced when the residual is at most {EQUILIBRIUM_TOL:e} (kinematic, exact geometry) or {DYNAMICS_EQUILIBRIUM_TOL:e} (dynamics, contacts located to its resting penetration). Friction: the Coulomb cone's two edge rays.\n\n"
     )
 }
 

@@ -1,4 +1,4 @@
-//! The static-equilibrium check (`src/offlattice/equilibrium.rs`) against hand-worked
+//! The static-equilibrium check (`src/offlattice/checks/equilibrium.rs`) against hand-worked
 //! force balances and a brute force over subsets of columns (Carathéodory), then on rest
 //! states of the kinematic rule where the answer is known from physics alone.
 

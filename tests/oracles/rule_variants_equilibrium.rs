@@ -3,7 +3,7 @@
 //! f·n ≥ 0, the limit μ → ∞ of the Coulomb cone): the contacts can carry the fragment's weight by
 //! forces that press on it (f·n ≥ 0, tangential part unlimited) with no net force or torque.
 //!
-//! The check (`src/offlattice/no_slip.rs`) is independent of the engine's rule 3: it is the
+//! The check (`src/offlattice/checks/no_slip.rs`) is independent of the engine's rule 3: it is the
 //! Farkas dual of the force balance (no rigid no-slip virtual motion lowers the COM), and
 //! is itself tested on hand-worked cases below.
 //!

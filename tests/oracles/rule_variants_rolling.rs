@@ -1,4 +1,4 @@
-//! The rolling-without-slipping variant (`settling: Rolling`, `src/offlattice/rolling.rs`):
+//! The rolling-without-slipping variant (`settling: Rolling`, `src/offlattice/settle/rolling.rs`):
 //!
 //! - kinematics, against what rolling without slipping means and not against the code's
 //!   formula: along the path the material point of the rolling disc at the contact has zero

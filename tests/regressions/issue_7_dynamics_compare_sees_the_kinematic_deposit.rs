@@ -36,7 +36,7 @@ fn kinematic_rows_reproduce_the_run_and_every_method_settles_every_fragment() {
     }
     // The kinematic rule's exact rest states carry no penetration, the dynamics' only
     // penetrations within their tolerance. Parry's rotational cast misses pivot contacts
-    // (tests/issue_7_parry_nonlinear_cast_misses_grazing_contacts.rs): that method is in
+    // (tests/regressions/issue_7_parry_nonlinear_cast_misses_grazing_contacts.rs): that method is in
     // the list to show it, so its violations are expected, not excluded by design.
     assert!(
         rows.iter()

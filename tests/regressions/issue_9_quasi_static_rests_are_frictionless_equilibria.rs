@@ -1,5 +1,5 @@
 //! The frictionless quasi-static descent (`settling: QuasiStatic`,
-//! `src/offlattice/quasi_static.rs`), checked against things independent of its code:
+//! `src/offlattice/settle/quasi_static.rs`), checked against things independent of its code:
 //!
 //! - hand-worked rests: a disc dropped into a V of two equal discs ends at the bottom of the
 //!   pocket (closed form); a disc dropped off-centre on a single disc slides round it and

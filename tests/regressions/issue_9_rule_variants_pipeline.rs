@@ -7,8 +7,8 @@
 //!   variant's analysis; each number of the table equals the one in the `analysis.json` or
 //!   `equilibrium.json` it was read from. This is a **consistency** test (the table against
 //!   its own inputs), not a test of the physics: the fits are tested in
-//!   `tests/reproduce_fits.rs`, the equilibrium checks below and in
-//!   `tests/offlattice_equilibrium.rs`, `tests/rule_variants_equilibrium.rs`.
+//!   `tests/oracles/reproduce_fits.rs`, the equilibrium checks below and in
+//!   `tests/oracles/offlattice_equilibrium.rs`, `tests/oracles/rule_variants_equilibrium.rs`.
 //! - Rerunning skips every finished run; adding a variant runs only its runs; a finished
 //!   run of another scene stops the command.
 //! - The equilibrium counter, independently: hand-worked fragment states (a disc in a V of

@@ -1,6 +1,6 @@
 //! Regression tests: one module per issue_N_* file, each named after the failure it pins
 //! (the soak test lives in tests/soak/). Some drive the built `crumble` binary
-//! (tests/issue_8_support). The `issue_7_dynamics_*` modules other than
+//! (tests/regressions/issue_8_support). The `issue_7_dynamics_*` modules other than
 //! `issue_7_dynamics_scene_needs_the_feature` are built only with `--features dynamics`.
 
 #[path = "../common/mod.rs"]

@@ -15,7 +15,7 @@
 //! f ≥ 0. It is solved as non-negative least squares (Lawson & Hanson 1974, chapter 23:
 //! [`nnls`]), and the fragment is in equilibrium when the residual |A f − b| is at most
 //! [`EQUILIBRIUM_TOL`] (forces in units of the weight, torques in weight × mean radius).
-//! `tests/offlattice_equilibrium.rs` checks it on hand-worked cases and against a brute
+//! `tests/oracles/offlattice_equilibrium.rs` checks it on hand-worked cases and against a brute
 //! force over every subset of at most three columns (Carathéodory: a point of a cone in
 //! R³ is a non-negative combination of at most three of its generators).
 

@@ -1,6 +1,6 @@
 //! Figures of `crumble analyse`, drawn with plotters: every figure is written as SVG and as
 //! PNG (an in-memory bitmap encoded with the `png` crate), each file atomically. Text in
-//! the PNGs is drawn with DejaVu Sans compiled into the binary (src/plot.rs, assets/DejaVuSans.ttf; Bitstream
+//! the PNGs is drawn with DejaVu Sans compiled into the binary (src/io/plot.rs, assets/DejaVuSans.ttf; Bitstream
 //! Vera licence), so no system font library is needed.
 
 use plotters::coord::ranged1d::{Ranged, ValueFormatter};

@@ -27,7 +27,7 @@ pub(super) const DEFINITIONS: &str = "\
 - **Uncertainties**: every quantity is estimated once per seed (an independent run of the \
 whole mesh series) and quoted as the mean over seeds ± its standard error s/√S. For Gaussian \
 per-seed estimates this covers the truth with probability 1/√3 = 58 % for S = 3 seeds, 64 % \
-for 6 (Student's t with S − 1 degrees of freedom inside ±1); `tests/reproduce_fits.rs` \
+for 6 (Student's t with S − 1 degrees of freedom inside ±1); `tests/oracles/reproduce_fits.rs` \
 checks that rate on synthetic data. The difference column is (crumble − paper) / \
 √(se² + se_paper²), se_paper = 0 where the paper gives no uncertainty.
 - **Exponents**: a least-squares power law (log–log) per seed over every mesh of the sweep.
