@@ -3,6 +3,7 @@
 //! binary; each file is a module named after it.
 
 mod import_cli;
+mod layout_dependencies_run_one_way;
 mod layout_outputs_unchanged;
 mod offlattice_scenes;
 mod reproduce_sweep;

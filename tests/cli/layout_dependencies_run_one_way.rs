@@ -1,0 +1,193 @@
+//! Issue 15: the README and the module docs claimed in three places that the dependencies
+//! ran one way while the code had three module cycles (scene ↔ import ↔ overlaps ↔
+//! resources, checkpoint ↔ cycles, settling ↔ every settling method). This reads every
+//! `crate::…` path in the code of `src/` (comments left out) and checks the layers of
+//! `docs/architecture.md`: a folder imports only folders of lower layers, the two models
+//! never import each other, inside the off-lattice model the same holds for its folders,
+//! and no settling method imports the checks that judge it. It also checks that
+//! `docs/architecture.md` names every folder and file of `src/`, so the page cannot fall
+//! behind the code unnoticed.
+
+use std::collections::BTreeSet;
+use std::path::{Path, PathBuf};
+
+/// The layers of `src/`, lowest first; a folder may import its own layer's folder only if
+/// it is itself, and any folder of a lower layer.
+const LAYERS: &[&[&str]] = &[
+    &["core"],
+    &["io"],
+    &["scene"],
+    &["lattice", "offlattice"],
+    &["run"],
+    &["studies"],
+];
+
+/// The folders of `src/offlattice/`, lowest first, with the same rule.
+const OFFLATTICE_LAYERS: &[&[&str]] = &[
+    &["contact"],
+    &["model"],
+    &["picture", "settle"],
+    &["cycles"],
+    &["checks", "structure"],
+];
+
+fn rank(layers: &[&[&str]], name: &str) -> Option<usize> {
+    layers.iter().position(|l| l.contains(&name))
+}
+
+fn rs_files(dir: &Path, out: &mut Vec<PathBuf>) {
+    for e in std::fs::read_dir(dir).unwrap() {
+        let p = e.unwrap().path();
+        if p.is_dir() {
+            rs_files(&p, out);
+        } else if p.extension().is_some_and(|x| x == "rs") {
+            out.push(p);
+        }
+    }
+}
+
+/// Every `crate::a::b` path in the code lines of `text` (line and block comments removed,
+/// doc comments included), as (a, b).
+fn crate_paths(text: &str) -> Vec<(String, String)> {
+    let mut code = String::new();
+    let mut in_block = false;
+    for line in text.lines() {
+        let mut l = line;
+        if in_block {
+            match l.find("*/") {
+                Some(i) => {
+                    l = &l[i + 2..];
+                    in_block = false;
+                }
+                None => continue,
+            }
+        }
+        if let Some(i) = l.find("/*") {
+            in_block = !l[i..].contains("*/");
+            l = &l[..i];
+        }
+        if let Some(i) = l.find("//") {
+            l = &l[..i];
+        }
+        code.push_str(l);
+        code.push('\n');
+    }
+    let mut out = Vec::new();
+    let mut rest = code.as_str();
+    while let Some(i) = rest.find("crate::") {
+        let after = &rest[i + 7..];
+        let ident = |s: &str| -> String {
+            s.chars()
+                .take_while(|c| c.is_alphanumeric() || *c == '_')
+                .collect()
+        };
+        let a = ident(after);
+        let b = after[a.len()..]
+            .strip_prefix("::")
+            .map(ident)
+            .unwrap_or_default();
+        out.push((a, b));
+        rest = &after[..];
+    }
+    out
+}
+
+#[test]
+fn every_import_runs_down_the_layers() {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let mut files = Vec::new();
+    rs_files(&src, &mut files);
+    let mut wrong = Vec::new();
+    let mut seen = 0;
+    for f in &files {
+        let rel = f.strip_prefix(&src).unwrap();
+        let parts: Vec<String> = rel
+            .iter()
+            .map(|c| c.to_string_lossy().trim_end_matches(".rs").to_string())
+            .collect();
+        if parts.len() < 2 {
+            continue; // lib.rs, main.rs: the roots may name everything.
+        }
+        if parts[0] == "cli" {
+            continue; // the binary's commands sit above every layer.
+        }
+        let top = parts[0].as_str();
+        let my = rank(LAYERS, top).unwrap_or_else(|| panic!("{top}: folder in no layer"));
+        let text = std::fs::read_to_string(f).unwrap();
+        for (a, b) in crate_paths(&text) {
+            seen += 1;
+            let theirs = rank(LAYERS, &a).unwrap_or_else(|| panic!("{a}: folder in no layer"));
+            if a != top && theirs >= my {
+                wrong.push(format!(
+                    "{}: imports crate::{a} (layer {theirs} >= {my})",
+                    rel.display()
+                ));
+            }
+            if top == "offlattice" && a == "offlattice" && parts.len() >= 3 {
+                let mine = parts[1].as_str();
+                let my_sub = rank(OFFLATTICE_LAYERS, mine)
+                    .unwrap_or_else(|| panic!("offlattice/{mine}: in no layer"));
+                let their_sub = rank(OFFLATTICE_LAYERS, &b)
+                    .unwrap_or_else(|| panic!("offlattice/{b}: in no layer"));
+                if b != mine && their_sub >= my_sub {
+                    wrong.push(format!(
+                        "{}: imports crate::offlattice::{b} (layer {their_sub} >= {my_sub})",
+                        rel.display()
+                    ));
+                }
+            }
+        }
+    }
+    // The checker must have read the code's imports (a broken reader finds none).
+    assert!(seen > 200, "only {seen} crate paths found");
+    assert!(wrong.is_empty(), "{}", wrong.join("\n"));
+}
+
+#[test]
+fn the_reader_sees_a_wrong_import() {
+    // The checker can fail: a model file that imports the run loop is caught, a comment
+    // that names it is not.
+    let bad = "use crate::run::checkpoint::Checkpoint;\n// crate::studies::compare\n";
+    let paths = crate_paths(bad);
+    assert_eq!(paths, vec![("run".into(), "checkpoint".into())]);
+    assert!(rank(LAYERS, "run").unwrap() > rank(LAYERS, "offlattice").unwrap());
+}
+
+#[test]
+fn architecture_page_names_every_folder_and_file() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let page = std::fs::read_to_string(root.join("docs/architecture.md")).unwrap();
+    let src = root.join("src");
+    let mut files = Vec::new();
+    rs_files(&src, &mut files);
+    let mut missing = BTreeSet::new();
+    for f in &files {
+        let rel = f
+            .strip_prefix(root)
+            .unwrap()
+            .to_string_lossy()
+            .replace('\\', "/");
+        let name = f.file_name().unwrap().to_string_lossy().to_string();
+        let dir = f
+            .parent()
+            .unwrap()
+            .strip_prefix(root)
+            .unwrap()
+            .to_string_lossy()
+            .replace('\\', "/");
+        // A folder by its path, a file by its name under its folder's entry (mod.rs aside).
+        if !page.contains(&format!("`{dir}/`")) && dir != "src" {
+            missing.insert(format!("{dir}/"));
+        }
+        if name != "mod.rs"
+            && !page.contains(&format!("`{}`", name.trim_end_matches(".rs")))
+            && !page.contains(&rel)
+        {
+            missing.insert(rel);
+        }
+    }
+    assert!(
+        missing.is_empty(),
+        "docs/architecture.md does not name: {missing:?}"
+    );
+}
