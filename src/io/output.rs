@@ -264,6 +264,67 @@ pub fn is_snapshot_name(name: &str) -> bool {
     })
 }
 
+/// Where a results file comes from: the commit crumble was built from and the machine's
+/// load while the command ran, read at its start and its end. Every command that writes a
+/// results file prints [`Stamp::line`] under its title, so that a timing is never
+/// read without the load it was taken under (issue 15).
+pub struct Stamp {
+    load_at_start: Option<f64>,
+}
+
+/// The 1-minute load average of /proc/loadavg (None where the machine has none).
+pub fn load_average() -> Option<f64> {
+    std::fs::read_to_string("/proc/loadavg")
+        .ok()?
+        .split_whitespace()
+        .next()?
+        .parse()
+        .ok()
+}
+
+impl Stamp {
+    /// Read the load now, at the start of the command.
+    pub fn start() -> Stamp {
+        Stamp {
+            load_at_start: load_average(),
+        }
+    }
+
+    /// The commit crumble was built from (`+uncommitted` when the tree had changes).
+    pub fn commit() -> &'static str {
+        env!("CRUMBLE_COMMIT")
+    }
+
+    /// `md` with [`Stamp::line`] as the paragraph under its title (the first `# ` line;
+    /// at the top when it has none).
+    pub fn stamp(&self, md: &str) -> String {
+        let line = self.line();
+        let at = md.lines().position(|l| l.starts_with("# ")).map(|i| {
+            md.lines()
+                .take(i + 1)
+                .map(|l| l.len() + 1)
+                .sum::<usize>()
+                .min(md.len())
+        });
+        match at {
+            Some(i) => format!("{}\n{line}\n{}", &md[..i], &md[i..]),
+            None => format!("{line}\n\n{md}"),
+        }
+    }
+
+    /// One Markdown line: commit, cores, and the load at the start and now.
+    pub fn line(&self) -> String {
+        let cores = std::thread::available_parallelism().map_or(0, |n| n.get());
+        let load = |l: Option<f64>| l.map_or("unknown".to_string(), |l| format!("{l:.2}"));
+        format!(
+            "Stamp: crumble commit `{}`, written on a machine with {cores} cores at load average (1 min) {} at the start of the command and {} at its end; any timing it took was taken under that load.",
+            Self::commit(),
+            load(self.load_at_start),
+            load(load_average()),
+        )
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -280,6 +341,18 @@ mod tests {
             .map(|e| e.unwrap().file_name())
             .collect();
         assert_eq!(names, vec![std::ffi::OsString::from("a.csv")]);
+    }
+
+    #[test]
+    fn provenance_names_the_commit_and_the_load() {
+        let line = Stamp::start().line();
+        assert!(line.contains(Stamp::commit()), "{line}");
+        assert!(!Stamp::commit().is_empty());
+        // On Linux the load is read (a number, not "unknown"), at the start and the end.
+        if std::path::Path::new("/proc/loadavg").exists() {
+            assert!(!line.contains("unknown"), "{line}");
+            assert!(load_average().is_some_and(|l| l >= 0.0));
+        }
     }
 
     #[test]

@@ -45,11 +45,12 @@ struct Tally {
 }
 
 pub fn kinematic_parry(quick: bool) -> String {
+    let stamp = crate::io::output::Stamp::start();
     let one = rayon::ThreadPoolBuilder::new()
         .num_threads(1)
         .build()
         .expect("thread pool");
-    one.install(|| run(quick))
+    stamp.stamp(&one.install(|| run(quick)))
 }
 
 fn run(quick: bool) -> String {
@@ -135,9 +136,8 @@ fn run(quick: bool) -> String {
          Scene: {discs} discs, width {width}, mesh 10, seed 1, radii Gaussian (mean 1, 10 % sd);\n\
          a kinematic run to generation {warm}, then generations {}–{} measured: every fragment\n\
          released from the same pose onto the same (kinematic) deposit and settled by each\n\
-         method. One thread, release build; **wall times taken on a loaded machine** (six\n\
-         builds and test runs sharing two cores), so compare the ratios, not the absolute\n\
-         figures.\n",
+         method. One thread, release build; wall times taken under the load the stamp\n\
+         above gives: where it is high, compare the ratios, not the absolute figures.\n",
         if quick { " --quick" } else { "" },
         warm + 1,
         warm + measured
@@ -265,7 +265,7 @@ fn whole_runs(ron: &str, generations: u32) -> String {
         "## Whole runs\n\n\
          The same scene run by each method from the start (its own packing at every step).\n\
          Sedimentation: Kinematic {:.2} µs per disc, KinematicParry {:.2} µs per disc; cycles:\n\
-         Kinematic {:.2} µs, KinematicParry {:.2} µs per disc per generation (loaded machine).\n\
+         Kinematic {:.2} µs, KinematicParry {:.2} µs per disc per generation.\n\
          The packings part as the rule amplifies the geometries' rounding (~1e-14): a contact\n\
          met at a shallow angle moves by δ / sin α, until a decision of the rule (a bond of the\n\
          cut within CONTACT_TOL, a pivot or rest kind) flips.\n\n\

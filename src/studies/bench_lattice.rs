@@ -56,6 +56,7 @@ fn bench_size(particles: u64, width: u32, mesh: u32, warmup: u32, measured: u32)
 }
 
 pub fn bench(quick: bool) -> String {
+    let stamp = crate::io::output::Stamp::start();
     let (width, mesh) = (4096u32, 32u32);
     let (sizes, warmup, measured): (&[u64], u32, u32) = if quick {
         (&[1 << 16, 1 << 18], 2, 3)
@@ -99,5 +100,5 @@ pub fn bench(quick: bool) -> String {
         )
         .unwrap();
     }
-    md
+    stamp.stamp(&md)
 }

@@ -24,13 +24,14 @@ struct Case {
 }
 
 pub fn offlattice(quick: bool) -> String {
+    let stamp = crate::io::output::Stamp::start();
     // The targets are for one core: everything but the last column runs in a pool of one
     // thread; the last column times a few more generations with two.
     let one = rayon::ThreadPoolBuilder::new()
         .num_threads(1)
         .build()
         .expect("thread pool");
-    one.install(|| offlattice_one_thread(quick))
+    stamp.stamp(&one.install(|| offlattice_one_thread(quick)))
 }
 
 fn offlattice_one_thread(quick: bool) -> String {

@@ -360,7 +360,7 @@ pub fn summary(rows: &[Row], methods: &[String]) -> String {
         kin.iter().flatten().map(|r| r.discs).sum::<usize>()
     ));
     // Cost.
-    s.push_str("## Cost per fragment (loaded 2-core machine, one thread)\n\n| method | mean µs | median µs | mean steps | step cap | violations |\n|---|---:|---:|---:|---:|---:|\n");
+    s.push_str("## Cost per fragment (one thread; the load is in the stamp at the top)\n\n| method | mean µs | median µs | mean steps | step cap | violations |\n|---|---:|---:|---:|---:|---:|\n");
     for m in methods {
         let sel: Vec<&Row> = rows.iter().filter(|r| &r.method == m).collect();
         let us = sorted(sel.iter().map(|r| r.micros).collect());
@@ -506,6 +506,7 @@ pub fn run(
     command: &str,
     quiet: bool,
 ) -> Result<(), String> {
+    let stamp = crate::io::output::Stamp::start();
     if !cfg!(feature = "dynamics") {
         return Err("crumble compare settles by rigid-body dynamics too: build with `--features dynamics` (e.g. `cargo run --release --features dynamics -- compare ...`)".into());
     }
@@ -518,10 +519,13 @@ pub fn run(
     };
     w("compare.csv", &csv(&rows))?;
     let header = format!(
-        "# Settling methods compared, generation {generation}\n\nWritten by `{command}` (timings on a loaded 2-core machine shared with other jobs). Scene: width {}, mesh {}, seed {}.\nEach fragment of generation {generation} of the kinematic run is settled by every method from the same release pose onto the same deposit (the kinematic deposit as it grows); per-fragment rows in `compare.csv`.\n\n",
+        "# Settling methods compared, generation {generation}\n\nWritten by `{command}`. Scene: width {}, mesh {}, seed {}.\nEach fragment of generation {generation} of the kinematic run is settled by every method from the same release pose onto the same deposit (the kinematic deposit as it grows); per-fragment rows in `compare.csv`.\n\n",
         scene.width, scene.mesh, scene.seed
     );
-    w("compare.md", &(header.clone() + &summary(&rows, &methods)))?;
+    w(
+        "compare.md",
+        &stamp.stamp(&(header.clone() + &summary(&rows, &methods))),
+    )?;
     let eq = format!(
         "# Static equilibrium of rest states, per method and rest kind\n\nWritten by `{command}` (generation {generation}; scene width {}, mesh {}, seed {}). Rest kinds are each method's own: the kinematic rule's stable (rule 3, no own-disc turn), own_disc (stable after a turn about its own wedged disc), jammed (no pivot can turn), hooked (jammed with a non-supporting contact), hanging; the dynamics' stable (asleep) and step_cap. How the other methods move each kinematic class: `compare/compare.md`.\n\n{}{}",
         scene.width,
@@ -530,6 +534,7 @@ pub fn run(
         equilibrium_note(),
         equilibrium_table(&rows, &methods) + &residual_sensitivity(&rows, &methods)
     );
+    let eq = stamp.stamp(&eq);
     w("equilibrium.md", &eq)?;
     if let Some(p) = equilibrium_out {
         crate::io::output::write_atomic(p, eq.as_bytes())

@@ -288,6 +288,7 @@ fn pose_errors(rows: &[Row], a: &str, b: &str) -> Vec<f64> {
 
 /// `crumble speed-accuracy --out DIR`.
 pub fn run(out: &Path, quick: bool, quiet: bool) -> Result<(), String> {
+    let stamp = crate::io::output::Stamp::start();
     if !cfg!(feature = "dynamics") {
         return Err("crumble speed-accuracy charts rigid-body dynamics: build with `--features dynamics` (e.g. `cargo run --release --features dynamics -- speed-accuracy`)".into());
     }
@@ -404,7 +405,7 @@ pub fn run(out: &Path, quick: bool, quiet: bool) -> Result<(), String> {
         .map(|p| p.micros)
         .unwrap_or(f64::NAN);
     let mut md = format!(
-        "# Speed against accuracy of the settling methods\n\nWritten by `{command}` in {:.0} s (timings on a loaded 2-core machine shared with other jobs: compare ratios, not absolute values).\n\n",
+        "# Speed against accuracy of the settling methods\n\nWritten by `{command}` in {:.0} s.\n\n",
         t_all.elapsed().as_secs_f64()
     );
     let _ = write!(
@@ -469,8 +470,8 @@ The PNG is drawn with the same labels as the SVG (text by plotters' ab_glyph wit
         );
     }
     md.push_str("\nThe emergent comparison of kinematic and dynamics runs is in `emergent_dynamics.md` (same command).\n");
-    w("speed_accuracy.md", md.as_bytes())?;
-    w("emergent_dynamics.md", emergent_md.as_bytes())?;
+    w("speed_accuracy.md", stamp.stamp(&md).as_bytes())?;
+    w("emergent_dynamics.md", stamp.stamp(&emergent_md).as_bytes())?;
     Ok(())
 }
 
@@ -516,7 +517,7 @@ fn write_emergent(
 ) {
     let _ = write!(
         md,
-        "# Emergent packings: kinematic rule against rigid-body dynamics\n\nWritten by `{command}` (timings on a loaded 2-core machine). Scene: {} discs, width {}, mesh {}, {} generations, seeds {:?}; Dynamics at its defaults (dt = 1/120 s, 4 iterations, CCD on), friction 0.5 and 0.\n\n",
+        "# Emergent packings: kinematic rule against rigid-body dynamics\n\nWritten by `{command}`. Scene: {} discs, width {}, mesh {}, {} generations, seeds {:?}; Dynamics at its defaults (dt = 1/120 s, 4 iterations, CCD on), friction 0.5 and 0.\n\n",
         scene.discs.unwrap_or(0),
         scene.width,
         scene.mesh,

@@ -163,6 +163,17 @@ fn timing_header(cell: &str) -> bool {
 /// Markdown without what is read off the clock: prose lines that quote wall or CPU time or
 /// the machine's load, and the cells of table columns whose header names a time or a cost.
 fn markdown_without_timings(text: &str) -> String {
+    // The stamp paragraph under the title (commit and load, `io::output::Stamp`, added
+    // after the golden files were written): the line and the blank line that closes it.
+    let unstamped;
+    let text = match text.find("\nStamp: crumble commit") {
+        Some(i) => {
+            let end = text[i + 1..].find("\n\n").map_or(text.len(), |j| i + 1 + j + 1);
+            unstamped = format!("{}{}", &text[..i + 1], &text[end + 1..]);
+            unstamped.as_str()
+        }
+        None => text,
+    };
     let prose_volatile = |l: &str| {
         let l = l.to_ascii_lowercase();
         [

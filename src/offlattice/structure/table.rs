@@ -226,6 +226,7 @@ pub fn table(
     command: &str,
     notes: &[String],
 ) -> Result<String, String> {
+    let stamp = crate::io::output::Stamp::start();
     let mut off: Vec<OffRun> = Vec::new();
     let mut lat: Vec<LatRun> = Vec::new();
     for dir in dirs {
@@ -290,7 +291,7 @@ pub fn table(
     }
     let _ = writeln!(md, "Run directories (the overrides of each, as its `scene.ron` records them beside the resolved scene):\n");
     for r in &off {
-        let _ = writeln!(md, "- `{}`: off-lattice, {} discs, W = {}, mesh {}, {} generations, seed {}, {:.0} s (`summary.json` `seconds_total`, loaded machine); overrides `{}`", r.dir.display(), r.info.discs, r.info.width, r.info.mesh, r.info.generations, r.info.seed, r.seconds, r.overrides.join(" "));
+        let _ = writeln!(md, "- `{}`: off-lattice, {} discs, W = {}, mesh {}, {} generations, seed {}, {:.0} s (`summary.json` `seconds_total`); overrides `{}`", r.dir.display(), r.info.discs, r.info.width, r.info.mesh, r.info.generations, r.info.seed, r.seconds, r.overrides.join(" "));
     }
     for r in &lat {
         let _ = writeln!(md, "- `{}`: lattice, {} particles, W = {}, mesh {}, {} generations, seed {}; overrides `{}`", r.dir.display(), r.info.discs, r.info.width, r.info.mesh, r.info.generations, r.info.seed, r.overrides.join(" "));
@@ -491,5 +492,5 @@ pub fn table(
         }
         let _ = writeln!(md);
     }
-    Ok(md)
+    Ok(stamp.stamp(&md))
 }

@@ -28,6 +28,7 @@ fn flatten(prefix: &str, v: &serde_json::Value, out: &mut Vec<(String, String)>)
 /// The report of the run in `dir`; `command` is quoted at its top, `note` (e.g. the load of
 /// the machine during the run) printed under the title.
 pub fn report_run(dir: &Path, command: &str, note: Option<&str>) -> Result<String, String> {
+    let stamp = crate::io::output::Stamp::start();
     let run = read_run(dir)?;
     let scene = std::fs::read_to_string(dir.join("scene.ron")).map_err(|e| e.to_string())?;
     let summary: serde_json::Value = serde_json::from_str(
@@ -121,5 +122,5 @@ pub fn report_run(dir: &Path, command: &str, note: Option<&str>) -> Result<Strin
         )
         .unwrap();
     }
-    Ok(md)
+    Ok(stamp.stamp(&md))
 }

@@ -294,6 +294,7 @@ pub struct VariantResult {
 /// Run the comparison: each variant's sweep and analysis, its equilibrium check, then the
 /// table and the figure.
 pub fn run(plan: &Plan, opts: &Options) -> Result<Vec<VariantResult>, String> {
+    let stamp = crate::io::output::Stamp::start();
     let profile = plan.profile(opts.quick);
     let base = profile.base_sweep()?;
     let t0 = Instant::now();
@@ -375,7 +376,8 @@ pub fn run(plan: &Plan, opts: &Options) -> Result<Vec<VariantResult>, String> {
     let stem = opts.out.with_extension("");
     figure(&stem, &results)?;
     let md = report(profile, &results, opts, &stem, t0.elapsed().as_secs_f64());
-    write_atomic(&opts.out, md.as_bytes()).map_err(|e| format!("{}: {e}", opts.out.display()))?;
+    write_atomic(&opts.out, stamp.stamp(&md).as_bytes())
+        .map_err(|e| format!("{}: {e}", opts.out.display()))?;
     Ok(results)
 }
 
@@ -541,7 +543,7 @@ fn report(
     writeln!(md, "# Rule variants: the quick off-lattice reproduction of each, side by side with the paper\n").unwrap();
     writeln!(md, "Written by `{}` (`src/studies/reproduce/rule_variants.rs`, plan `scenes/rule_variants.ron`); every number below is read from the `analysis.json` that `crumble analyse` wrote for each variant's sweep, or from the variant's `equilibrium.json`. Runs: `{}/<slug>/` (each with its own `REPORT.md`, tables and plots). Figure: `{}` (`{}`, `{}`).\n",
         opts.command, opts.runs.display(), file("png"), file("svg"), file("csv")).unwrap();
-    writeln!(md, "Sweep of every variant: {} (the base scene's fields: {}), each variant's fields set on it (below). Machine: the project's 2-core machine, shared with other jobs (loaded): costs are relative figures, not benchmarks. Wall time of this command: {wall:.0} s (runs found finished are not rerun: {}).\n",
+    writeln!(md, "Sweep of every variant: {} (the base scene's fields: {}), each variant's fields set on it (below). Costs are relative figures, not benchmarks (the stamp above gives the load they were taken under). Wall time of this command: {wall:.0} s (runs found finished are not rerun: {}).\n",
         if profile.sweep.is_none() { "the embedded quick off-lattice reproduction `scenes/reproduce_offlattice_quick.ron`" } else { "the plan's quick sweep" },
         a0["system"].as_str().unwrap_or("?"),
         results.iter().map(|r| format!("{} ran {}, found {}", r.variant.slug, r.ran, r.skipped)).collect::<Vec<_>>().join("; ")).unwrap();
@@ -660,7 +662,7 @@ fn report(
     writeln!(md, "- {what}. The paper's ± dominates the combined error: crumble's seed scatter of α is at most {se_max:.3} here, so variants that differ from each other by many of their own standard errors are all {sig_lo:.1}–{sig_hi:.1} combined σ from the paper.").unwrap();
     writeln!(
         md,
-        "- The runs' own wall times (`summary.json`), summed per variant: {} (one or two runs at a time, loaded machine).\n",
+        "- The runs' own wall times (`summary.json`), summed per variant: {} (one or two runs at a time).\n",
         results
             .iter()
             .map(|r| format!("{} {:.0} s", r.variant.slug, run_sum(&r.analysis, "seconds")))

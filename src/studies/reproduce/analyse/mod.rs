@@ -75,6 +75,7 @@ pub fn analyse_into(
     prov: &Provenance,
     extra_report: Option<&Path>,
 ) -> Result<(), String> {
+    let stamp = crate::io::output::Stamp::start();
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
     let off_runs = read_model(&dir.join("offlattice"))?;
     let lat_runs = read_model(&dir.join("lattice"))?;
@@ -123,7 +124,11 @@ pub fn analyse_into(
         .filter(|m| dir.join(m).join("sweep.ron").exists())
         .map(|m| format!("`{}`", dir.join(m).join("sweep.ron").display()))
         .collect();
-    let report = |link: &str| report_md(&models, prov, &sweeps, link, &off_runs, &lat_runs);
+    let report = |link: &str| {
+        stamp.stamp(&report_md(
+            &models, prov, &sweeps, link, &off_runs, &lat_runs,
+        ))
+    };
     crate::io::output::write_atomic(&out.join("REPORT.md"), report("").as_bytes())
         .map_err(|e| e.to_string())?;
     if let Some(p) = extra_report {

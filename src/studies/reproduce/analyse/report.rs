@@ -76,8 +76,8 @@ pub(super) fn report_md(
     writeln!(
         md,
         "Written by `crumble analyse` from the runs of {} (made by `{}`). Paper: Wolf et al., \
-Powders and Grains 2009. Timings are of the project's 2-core machine, which other jobs \
-shared (loaded): they are not benchmarks.\n",
+Powders and Grains 2009. Timings are the runs' own (`summary.json`), taken under the load \
+of the machine that ran them: they are not benchmarks.\n",
         if sweeps.is_empty() {
             "the sweep".into()
         } else {
