@@ -297,12 +297,7 @@ fn main() -> ExitCode {
                 force,
                 resume: resume.is_some(),
             };
-            let done = match &s {
-                Scene::OffLattice(_) => {
-                    crumble::run::offlattice::run_with(&s, &overrides, &out, opts)
-                }
-                Scene::Lattice(_) => crumble::run::lattice::run_with(&s, &overrides, &out, opts),
-            };
+            let done = crumble::run::run_with(&s, &overrides, &out, opts);
             // A run stopped by a signal exits 128 + its number (below, as every command).
             done.map_err(|e| e.to_string())?;
             if !quiet {

@@ -1,5 +1,6 @@
-//! `crumble run` for the lattice model: the run directory, generations.csv, snapshots,
-//! checkpoints and summary.json around the lattice's generations.
+//! The lattice model in the run loop ([`crate::run::driver`]): generation 0, each
+//! generation's row, fragment masses and snapshots, the checkpoint state and the fields of
+//! `summary.json`.
 
 use crate::io::output::{peak_rss_bytes, Progress};
 use crate::lattice::analysis::state_stats;
@@ -8,185 +9,206 @@ use crate::lattice::bits::Lattice;
 use crate::lattice::deposit::{Container, CutStats};
 use crate::lattice::io;
 use crate::lattice::{initial_state, next_generation, row, COLUMNS};
-use crate::run::checkpoint::{self, Checkpoints, ModelState, RunOptions, Start};
+use crate::run::checkpoint::ModelState;
 use crate::run::dir::RunDir;
-use crate::scene::Scene;
+use crate::run::driver::Model;
+use crate::scene::{LatticeScene, Scene};
+use std::error::Error;
 use std::fmt::Write as _;
-use std::path::Path;
 use std::time::Instant;
 
-/// `crumble run` for a lattice scene.
-pub fn run(
-    scene: &Scene,
-    overrides: &[String],
-    out: &Path,
-    quiet: bool,
-) -> Result<(), Box<dyn std::error::Error>> {
-    run_with(scene, overrides, out, RunOptions::plain(quiet))
+/// A lattice run as the run loop drives it: the container, the cut that built it, and
+/// what the summary needs of every generation so far (also the checkpoint's).
+pub struct LatticeRun {
+    s: LatticeScene,
+    state: Container,
+    cut: CutStats,
+    st: StateStats,
+    densities: Vec<f64>,
+    gen_seconds: f64,
 }
 
-/// `crumble run` with the run directory options (`--force`, `--resume`); the checkpoint
-/// holds the bitset, which is the whole state ([`crate::run::checkpoint`]).
-pub fn run_with(
-    scene: &Scene,
-    overrides: &[String],
-    out: &Path,
-    opts: RunOptions,
-) -> Result<(), Box<dyn std::error::Error>> {
-    let Scene::Lattice(s) = scene else {
-        return Err("lattice::run needs a Lattice scene".into());
-    };
-    s.validate()?;
-    let quiet = opts.quiet;
-    let start = Instant::now();
-    let last = s.generations;
-    // Whatever the caller checked: nothing is allocated or written for a scene that
-    // does not fit (issue 8).
-    crate::run::prepare::check_runnable(scene, rayon::current_num_threads())?;
-    let Some(begin) = checkpoint::start(out, scene, opts)? else {
-        return Ok(());
-    };
-    let mut seconds = 0.0;
-    let mut gen_seconds = 0.0;
-    let mut densities = Vec::new();
-    let (mut dir, mut state, mut cut, first) = match begin {
-        Start::Resume(c) => {
-            let (dir, generation, state) = c.resume(out, quiet)?;
-            let ModelState::Lattice {
-                lattice,
-                heights,
-                portions,
-                fragments,
-                mass_counts,
-                densities: d,
-                gen_seconds: gs,
-            } = state
-            else {
-                return Err("the checkpoint is of an off-lattice run".into());
-            };
-            densities = d;
-            gen_seconds = gs;
-            let state = Container::from_state(lattice, heights);
-            let cut = CutStats {
-                portions,
-                fragments,
-                mass_counts,
-            };
-            (dir, state, cut, generation + 1)
-        }
-        Start::Fresh => {
-            let dir = RunDir::create(out, scene, overrides, COLUMNS, quiet)?;
-            let t = Instant::now();
-            let state = initial_state(s);
-            let cut = CutStats {
-                portions: 0,
-                fragments: s.particles,
-                mass_counts: vec![0, s.particles],
-            };
-            seconds = t.elapsed().as_secs_f64();
-            (dir, state, cut, 0)
-        }
-    };
-    let mut st = state_stats(&state.lattice, &state.heights);
-    // The generation the run starts from: 0, or the checkpoint's.
-    let mut checkpoints = Checkpoints::new(scene, out, "lattice", first.saturating_sub(1));
-    let mut progress = Progress::new(
-        "lattice",
-        (last + 1).saturating_sub(first.max(1)) as u64,
-        "generations",
-        quiet,
-    );
-    for g in first..=last {
-        if g > 0 {
-            let t = Instant::now();
-            let (next, c) = next_generation(s, g, &state.lattice);
-            if next.overlaps != 0 {
-                return Err(
-                    format!("generation {g}: {} sites occupied twice", next.overlaps).into(),
-                );
-            }
-            state = next;
-            cut = c;
-            seconds = t.elapsed().as_secs_f64();
-            gen_seconds += seconds;
-            st = state_stats(&state.lattice, &state.heights);
-            if st.particles != s.particles {
-                return Err(format!(
-                    "generation {g}: {} particles, expected {}",
-                    st.particles, s.particles
-                )
-                .into());
-            }
-        }
-        densities.push(st.density_bulk);
-        dir.generations.push(&row(g, &st, &cut, seconds))?;
+impl LatticeRun {
+    /// Record generation `g` (built in `seconds`) in `dir`.
+    fn record(&mut self, g: u32, seconds: f64, dir: &mut RunDir) -> Result<(), Box<dyn Error>> {
+        let (s, st, cut) = (&self.s, &self.st, &self.cut);
+        self.densities.push(st.density_bulk);
+        dir.generations.push(&row(g, st, cut, seconds))?;
         dir.push_masses(g, &cut.histogram())?;
-        if s.output.is_snapshot(g, last) {
-            snapshot(&dir, g, &state.lattice, &st, s.output.pictures)?;
+        if s.output.is_snapshot(g, s.generations) {
+            snapshot(dir, g, &self.state.lattice, st, s.output.pictures)?;
             if s.output.vtk {
-                let bytes = crate::run::vtk::lattice_bytes(&state.lattice)?;
+                let bytes = crate::run::vtk::lattice_bytes(&self.state.lattice)?;
                 crate::io::output::write_atomic(&dir.file(&format!("lattice_{g:04}.vtp")), &bytes)?;
             }
-        }
-        if g > 0 {
-            progress.inc(1);
         }
         dir.report(&format!(
             "generation {g}: h_surface {:.1}, h_2com {:.1}, density_bulk {:.4}, fragments {}, {:.2} s",
             st.height_mean_surface, st.height_2com, st.density_bulk, cut.fragments, seconds
         ));
-        checkpoints.after_generation(g, &dir, || ModelState::Lattice {
-            lattice: state.lattice.clone(),
-            heights: state.heights.clone(),
-            portions: cut.portions,
-            fragments: cut.fragments,
-            mass_counts: cut.mass_counts.clone(),
-            densities: densities.clone(),
-            gen_seconds,
-        })?;
+        Ok(())
     }
-    progress.finish();
-    let wall = start.elapsed().as_secs_f64();
-    let peak = peak_rss_bytes();
-    let pg = s.particles as f64 * last as f64;
-    // Mean bulk density over the second half of the run (a steady-state estimate).
-    let half: Vec<f64> = densities[densities.len() / 2..]
-        .iter()
-        .copied()
-        .filter(|d| d.is_finite())
-        .collect();
-    let late = half.iter().sum::<f64>() / half.len().max(1) as f64;
-    let summary = serde_json::json!({
-        "status": "finished",
-        "model": "lattice",
-        "particles": s.particles,
-        "width": s.width,
-        "mesh": s.mesh,
-        "generations": last,
-        "seed": s.seed,
-        "final": {
-            "height_mean_surface": st.height_mean_surface,
-            "height_2com": st.height_2com,
-            "height_max": st.height_max,
-            "density_bulk": st.density_bulk,
-            "bulk_slab_rows": [st.slab.0, st.slab.1],
-            "fragments": cut.fragments,
-            "portions": cut.portions,
-        },
-        "density_bulk_mean_second_half": late,
-        "timing": {
-            "wall_seconds": wall,
+}
+
+fn lat(scene: &Scene) -> Result<&LatticeScene, Box<dyn Error>> {
+    match scene {
+        Scene::Lattice(s) => Ok(s),
+        Scene::OffLattice(_) => Err("the lattice run loop takes a lattice scene".into()),
+    }
+}
+
+impl Model for LatticeRun {
+    const NAME: &'static str = "Lattice";
+    const COLUMNS: &'static [&'static str] = COLUMNS;
+
+    fn fresh(scene: &Scene, dir: &mut RunDir, _quiet: bool) -> Result<Self, Box<dyn Error>> {
+        let s = lat(scene)?;
+        let t = Instant::now();
+        let state = initial_state(s);
+        let cut = CutStats {
+            portions: 0,
+            fragments: s.particles,
+            mass_counts: vec![0, s.particles],
+        };
+        let seconds = t.elapsed().as_secs_f64();
+        let st = state_stats(&state.lattice, &state.heights);
+        let mut run = LatticeRun {
+            s: s.clone(),
+            state,
+            cut,
+            st,
+            densities: Vec::new(),
+            gen_seconds: 0.0,
+        };
+        run.record(0, seconds, dir)?;
+        Ok(run)
+    }
+
+    fn resume(scene: &Scene, _generation: u32, state: ModelState) -> Result<Self, Box<dyn Error>> {
+        let s = lat(scene)?;
+        let ModelState::Lattice {
+            lattice,
+            heights,
+            portions,
+            fragments,
+            mass_counts,
+            densities,
+            gen_seconds,
+        } = state
+        else {
+            return Err("the checkpoint is of an off-lattice run".into());
+        };
+        let state = Container::from_state(lattice, heights);
+        let st = state_stats(&state.lattice, &state.heights);
+        Ok(LatticeRun {
+            s: s.clone(),
+            state,
+            cut: CutStats {
+                portions,
+                fragments,
+                mass_counts,
+            },
+            st,
+            densities,
+            gen_seconds,
+        })
+    }
+
+    fn progress(&self, scene: &Scene, from: u32, quiet: bool) -> Progress {
+        Progress::new(
+            "lattice",
+            scene.generations().saturating_sub(from) as u64,
+            "generations",
+            quiet,
+        )
+    }
+
+    fn advance(
+        &mut self,
+        g: u32,
+        dir: &mut RunDir,
+        progress: &mut Progress,
+    ) -> Result<(), Box<dyn Error>> {
+        let t = Instant::now();
+        let (next, c) = next_generation(&self.s, g, &self.state.lattice);
+        if next.overlaps != 0 {
+            return Err(format!("generation {g}: {} sites occupied twice", next.overlaps).into());
+        }
+        self.state = next;
+        self.cut = c;
+        let seconds = t.elapsed().as_secs_f64();
+        self.gen_seconds += seconds;
+        self.st = state_stats(&self.state.lattice, &self.state.heights);
+        if self.st.particles != self.s.particles {
+            return Err(format!(
+                "generation {g}: {} particles, expected {}",
+                self.st.particles, self.s.particles
+            )
+            .into());
+        }
+        self.record(g, seconds, dir)?;
+        progress.inc(1);
+        Ok(())
+    }
+
+    fn state(&self) -> ModelState {
+        ModelState::Lattice {
+            lattice: self.state.lattice.clone(),
+            heights: self.state.heights.clone(),
+            portions: self.cut.portions,
+            fragments: self.cut.fragments,
+            mass_counts: self.cut.mass_counts.clone(),
+            densities: self.densities.clone(),
+            gen_seconds: self.gen_seconds,
+        }
+    }
+
+    fn summary(
+        &self,
+    ) -> (
+        serde_json::Value,
+        serde_json::Map<String, serde_json::Value>,
+    ) {
+        let (s, st, cut) = (&self.s, &self.st, &self.cut);
+        let last = s.generations;
+        let pg = s.particles as f64 * last as f64;
+        // Mean bulk density over the second half of the run (a steady-state estimate).
+        let half: Vec<f64> = self.densities[self.densities.len() / 2..]
+            .iter()
+            .copied()
+            .filter(|d| d.is_finite())
+            .collect();
+        let late = half.iter().sum::<f64>() / half.len().max(1) as f64;
+        let fields = serde_json::json!({
+            "particles": s.particles,
+            "width": s.width,
+            "mesh": s.mesh,
+            "generations": last,
+            "seed": s.seed,
+            "final": {
+                "height_mean_surface": st.height_mean_surface,
+                "height_2com": st.height_2com,
+                "height_max": st.height_max,
+                "density_bulk": st.density_bulk,
+                "bulk_slab_rows": [st.slab.0, st.slab.1],
+                "fragments": cut.fragments,
+                "portions": cut.portions,
+            },
+            "density_bulk_mean_second_half": late,
+        });
+        let peak = peak_rss_bytes();
+        let gen_seconds = self.gen_seconds;
+        let timing = serde_json::json!({
             "generation_seconds": gen_seconds,
             "ns_per_particle_generation": if pg > 0.0 { gen_seconds * 1e9 / pg } else { f64::NAN },
-            "threads": rayon::current_num_threads(),
-            "peak_rss_bytes": peak,
             "peak_rss_bytes_per_particle": peak.map(|p| p as f64 / s.particles as f64),
             "target_bytes": 8.0 * s.particles as f64 + (s.width as f64 * st.height_max as f64) / 8.0,
-        },
-    });
-    dir.write_summary(&summary)?;
-    checkpoint::remove(out)?;
-    Ok(())
+        });
+        let serde_json::Value::Object(timing) = timing else {
+            unreachable!()
+        };
+        (fields, timing)
+    }
 }
 
 /// Write the snapshot files of generation `g`.

@@ -1,9 +1,12 @@
 //! `crumble run` for both models: the run directory, its checkpoints and resume
-//! ([`checkpoint`]), SIGINT/SIGTERM ([`signals`]), and the run loop of each model
-//! ([`offlattice`], [`lattice`]) that writes generations.csv, snapshots and summary.json.
+//! ([`checkpoint`]), SIGINT/SIGTERM ([`signals`]), the one run loop ([`driver`]) and each
+//! model's part in it ([`offlattice`], [`lattice`]).
+
+pub use driver::{run, run_with};
 
 pub mod checkpoint;
 pub mod dir;
+pub mod driver;
 pub mod lattice;
 pub mod offlattice;
 pub mod prepare;

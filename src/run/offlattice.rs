@@ -1,16 +1,17 @@
-//! `crumble run` for the off-lattice model: the run directory, generations.csv, snapshots,
-//! checkpoints and summary.json around [`Simulation`]'s cycles.
+//! The off-lattice model in the run loop ([`crate::run::driver`]): generation 0, each
+//! generation's row, fragment masses and snapshots, the checkpoint state and the fields of
+//! `summary.json`, around [`Simulation`]'s cycles.
 
 use crate::io::output::{num, Progress};
 use crate::offlattice::cycles::packing::RestKind;
 use crate::offlattice::cycles::{GenerationStats, Simulation, GENERATION_COLUMNS};
 use crate::offlattice::model::deposit::Disc;
-use crate::run::checkpoint::{self, Checkpoints, ModelState, RunOptions, Start};
+use crate::run::checkpoint::ModelState;
 use crate::run::dir::RunDir;
-use crate::scene::Scene;
+use crate::run::driver::Model;
+use crate::scene::{OffLatticeScene, Scene};
 use std::collections::BTreeMap;
-use std::path::Path;
-use std::time::Instant;
+use std::error::Error;
 
 /// Columns of `packing_NNNN.csv` (see the README): x, y, r in mean radii (x in [0, W)),
 /// `fragment`, the index of the fragment of the cut that built this generation (its
@@ -47,159 +48,178 @@ pub fn write_packing(
     crate::io::output::write_atomic(&dir.file(&format!("packing_{g:04}.csv")), s.as_bytes())
 }
 
-/// `crumble run` for an off-lattice scene.
-pub fn run(
-    scene: &Scene,
-    overrides: &[String],
-    out: &Path,
-    quiet: bool,
-) -> Result<(), Box<dyn std::error::Error>> {
-    run_with(scene, overrides, out, RunOptions::plain(quiet))
+/// An off-lattice run as the run loop drives it: the simulation and the statistics of
+/// every generation so far (they are the checkpoint's too).
+pub struct OffLatticeRun {
+    s: OffLatticeScene,
+    sim: Simulation,
+    all: Vec<GenerationStats>,
 }
 
-/// `crumble run` with the run directory options (`--force`, `--resume`): checkpoints every
-/// `output.checkpoint_every` generations (or by wall time) and on SIGINT/SIGTERM
-/// ([`crate::run::checkpoint`]).
-pub fn run_with(
-    scene: &Scene,
-    overrides: &[String],
-    out: &Path,
-    opts: RunOptions,
-) -> Result<(), Box<dyn std::error::Error>> {
-    let Scene::OffLattice(s) = scene else {
-        return Err("cycles::run takes an off-lattice scene".into());
-    };
-    let quiet = opts.quiet;
-    let t_run = Instant::now();
-    // Whatever the caller checked: nothing is allocated or written for a scene that
-    // does not fit (issue 8).
-    crate::run::prepare::check_runnable(scene, rayon::current_num_threads())?;
-    let Some(begin) = checkpoint::start(out, scene, opts)? else {
-        return Ok(());
-    };
-    let (mut dir, mut sim, mut all) = match begin {
-        Start::Resume(c) => {
-            let (dir, generation, state) = c.resume(out, quiet)?;
-            let ModelState::OffLattice {
-                rmax,
-                bond_gap,
-                discs,
-                body,
-                rest,
-                stats,
-            } = state
-            else {
-                return Err("the checkpoint is of a lattice run".into());
-            };
-            let mut sim = Simulation::from_state(s, &discs, body, rest, rmax, bond_gap);
-            // An imported packing's report (for summary.json), read again from its file;
-            // its first cut is still to come only when the checkpoint is of generation 0.
-            if let Some(l) = s.imported_packing()? {
-                sim.load_report = Some(crate::offlattice::model::import_report::LoadReport::of(&l));
-                sim.imported_uncut = generation == 0;
+impl Model for OffLatticeRun {
+    const NAME: &'static str = "OffLattice";
+    const COLUMNS: &'static [&'static str] = GENERATION_COLUMNS;
+
+    fn fresh(scene: &Scene, dir: &mut RunDir, quiet: bool) -> Result<Self, Box<dyn Error>> {
+        let s = off(scene)?;
+        let n_hint = match &s.initial {
+            crate::scene::InitialPacking::Discs(list) => list.len(),
+            _ => s.discs.unwrap_or(0),
+        };
+        let mut progress = Progress::new("initial packing", n_hint as u64, "discs", quiet);
+        let (sim, stats0) = Simulation::new(s, &mut progress)?;
+        progress.finish();
+        if !sim.import_notes.is_empty() {
+            // What the import applied, as comments after the header of `scene.ron`.
+            let path = dir.file("scene.ron");
+            let text = std::fs::read_to_string(&path)?;
+            let split = text
+                .lines()
+                .take_while(|l| l.starts_with("//"))
+                .map(|l| l.len() + 1)
+                .sum::<usize>();
+            let mut out = text[..split].to_string();
+            out.push_str("// Packing import applied:\n");
+            for n in &sim.import_notes {
+                out.push_str(&format!("//   {n}\n"));
             }
-            (dir, sim, stats)
+            out.push_str(&text[split..]);
+            crate::io::output::write_atomic(&path, out.as_bytes())?;
         }
-        Start::Fresh => {
-            let mut dir = RunDir::create(out, scene, overrides, GENERATION_COLUMNS, quiet)?;
-            let n_hint = match &s.initial {
-                crate::scene::InitialPacking::Discs(list) => list.len(),
-                _ => s.discs.unwrap_or(0),
-            };
-            let mut progress = Progress::new("initial packing", n_hint as u64, "discs", quiet);
-            let (sim, stats0) = Simulation::new(s, &mut progress)?;
-            progress.finish();
-            if !sim.import_notes.is_empty() {
-                // What the import applied, as comments after the header of `scene.ron`.
-                let path = dir.file("scene.ron");
-                let text = std::fs::read_to_string(&path)?;
-                let split = text
-                    .lines()
-                    .take_while(|l| l.starts_with("//"))
-                    .map(|l| l.len() + 1)
-                    .sum::<usize>();
-                let mut out = text[..split].to_string();
-                out.push_str("// Packing import applied:\n");
-                for n in &sim.import_notes {
-                    out.push_str(&format!("//   {n}\n"));
-                }
-                out.push_str(&text[split..]);
-                crate::io::output::write_atomic(&path, out.as_bytes())?;
-            }
-            record(&mut dir, &sim, &stats0, None)?;
-            (dir, sim, vec![stats0])
+        record(dir, &sim, &stats0, None)?;
+        Ok(OffLatticeRun {
+            s: s.clone(),
+            sim,
+            all: vec![stats0],
+        })
+    }
+
+    fn resume(scene: &Scene, generation: u32, state: ModelState) -> Result<Self, Box<dyn Error>> {
+        let s = off(scene)?;
+        let ModelState::OffLattice {
+            rmax,
+            bond_gap,
+            discs,
+            body,
+            rest,
+            stats,
+        } = state
+        else {
+            return Err("the checkpoint is of a lattice run".into());
+        };
+        let mut sim = Simulation::from_state(s, &discs, body, rest, rmax, bond_gap);
+        // An imported packing's report (for summary.json), read again from its file;
+        // its first cut is still to come only when the checkpoint is of generation 0.
+        if let Some(l) = s.imported_packing()? {
+            sim.load_report = Some(crate::offlattice::model::import_report::LoadReport::of(&l));
+            sim.imported_uncut = generation == 0;
         }
-    };
-    let start = all.last().map_or(0, |a| a.generation);
-    let sediment_rate = all[0].fragments as f64 / all[0].seconds.max(1e-12);
-    let mut checkpoints = Checkpoints::new(scene, out, "OffLattice", start);
-    let n = sim.deposit.len() as u64;
-    let mut progress = Progress::new("cycles", n * (s.generations - start) as u64, "discs", quiet);
-    for g in start..=s.generations {
-        if g > start {
-            let (stats, masses) = sim.generation(g);
-            record(&mut dir, &sim, &stats, Some(&masses))?;
-            progress.inc(n);
-            all.push(stats);
-        }
-        checkpoints.after_generation(g, &dir, || ModelState::OffLattice {
-            rmax: sim.rmax,
-            bond_gap: sim.bond_gap,
-            discs: sim
+        Ok(OffLatticeRun {
+            s: s.clone(),
+            sim,
+            all: stats,
+        })
+    }
+
+    fn progress(&self, scene: &Scene, from: u32, quiet: bool) -> Progress {
+        let n = self.sim.deposit.len() as u64;
+        Progress::new(
+            "cycles",
+            n * (scene.generations() - from) as u64,
+            "discs",
+            quiet,
+        )
+    }
+
+    fn advance(
+        &mut self,
+        g: u32,
+        dir: &mut RunDir,
+        progress: &mut Progress,
+    ) -> Result<(), Box<dyn Error>> {
+        let (stats, masses) = self.sim.generation(g);
+        record(dir, &self.sim, &stats, Some(&masses))?;
+        progress.inc(self.sim.deposit.len() as u64);
+        self.all.push(stats);
+        Ok(())
+    }
+
+    fn state(&self) -> ModelState {
+        ModelState::OffLattice {
+            rmax: self.sim.rmax,
+            bond_gap: self.sim.bond_gap,
+            discs: self
+                .sim
                 .deposit
                 .discs()
                 .iter()
                 .map(|d| (d.x, d.y, d.r))
                 .collect(),
-            body: sim.body.clone(),
-            rest: sim.rest.clone(),
-            stats: all.clone(),
-        })?;
+            body: self.sim.body.clone(),
+            rest: self.sim.rest.clone(),
+            stats: self.all.clone(),
+        }
     }
-    progress.finish();
-    let last = all.last().unwrap();
-    let frozen: u64 = all.iter().map(|a| a.rests.frozen + a.rests.jammed).sum();
-    let summary = serde_json::json!({
-        "status": "finished",
-        "model": "OffLattice",
-        "discs": last.discs,
-        "width": s.width,
-        "mesh": s.mesh,
-        "generations": s.generations,
-        "seed": s.seed,
-        "initial": {
-            "height_mean_surface": all[0].height_mean_surface,
-            "solid_fraction_bulk": all[0].solid_fraction_bulk,
-            "seconds": all[0].seconds,
-            "discs_per_second": if all[0].fragments > 0 { Some(sediment_rate) } else { None },
-        },
-        "final": {
-            "height_mean_surface": last.height_mean_surface,
-            "height_2com": last.height_2com,
-            "solid_fraction_bulk": last.solid_fraction_bulk,
-            "fragments": last.fragments,
-            "mean_fragment_mass": last.mean_fragment_mass,
-        },
-        "frozen_unresolved_total": frozen,
-        "frozen_cap_total": all.iter().map(|a| a.rests.frozen).sum::<u64>(),
-        "jammed_total": all.iter().map(|a| a.rests.jammed).sum::<u64>(),
-        "jammed_hooked_total": all.iter().map(|a| a.rests.jammed_hooked).sum::<u64>(),
-        "hanging_total": all.iter().map(|a| a.rests.hanging).sum::<u64>(),
-        "step_cap_total": all.iter().map(|a| a.rests.step_cap).sum::<u64>(),
-        "violations_total": all.iter().map(|a| a.rests.violations).sum::<u64>(),
-        "seconds_total": t_run.elapsed().as_secs_f64(),
-        "microseconds_per_disc_per_generation": if s.generations > 0 {
-            Some(all[1..].iter().map(|a| a.seconds).sum::<f64>() * 1e6 / (last.discs as f64 * s.generations as f64))
-        } else { None },
-        "peak_memory_bytes": crate::io::output::peak_rss_bytes(),
-    });
-    let mut summary = summary;
-    if let Some(report) = &sim.load_report {
-        summary["load_report"] = serde_json::to_value(report)?;
+
+    fn summary(
+        &self,
+    ) -> (
+        serde_json::Value,
+        serde_json::Map<String, serde_json::Value>,
+    ) {
+        let (s, all) = (&self.s, &self.all);
+        let last = all.last().unwrap();
+        let frozen: u64 = all.iter().map(|a| a.rests.frozen + a.rests.jammed).sum();
+        let mut fields = serde_json::json!({
+            "discs": last.discs,
+            "width": s.width,
+            "mesh": s.mesh,
+            "generations": s.generations,
+            "seed": s.seed,
+            "initial": {
+                "height_mean_surface": all[0].height_mean_surface,
+                "solid_fraction_bulk": all[0].solid_fraction_bulk,
+            },
+            "final": {
+                "height_mean_surface": last.height_mean_surface,
+                "height_2com": last.height_2com,
+                "solid_fraction_bulk": last.solid_fraction_bulk,
+                "fragments": last.fragments,
+                "mean_fragment_mass": last.mean_fragment_mass,
+            },
+            "frozen_unresolved_total": frozen,
+            "frozen_cap_total": all.iter().map(|a| a.rests.frozen).sum::<u64>(),
+            "jammed_total": all.iter().map(|a| a.rests.jammed).sum::<u64>(),
+            "jammed_hooked_total": all.iter().map(|a| a.rests.jammed_hooked).sum::<u64>(),
+            "hanging_total": all.iter().map(|a| a.rests.hanging).sum::<u64>(),
+            "step_cap_total": all.iter().map(|a| a.rests.step_cap).sum::<u64>(),
+            "violations_total": all.iter().map(|a| a.rests.violations).sum::<u64>(),
+        });
+        if let Some(report) = &self.sim.load_report {
+            fields["load_report"] = serde_json::to_value(report).unwrap_or_default();
+        }
+        let generation_seconds: f64 = all[1..].iter().map(|a| a.seconds).sum();
+        let sediment_rate = all[0].fragments as f64 / all[0].seconds.max(1e-12);
+        let timing = serde_json::json!({
+            "initial_seconds": all[0].seconds,
+            "initial_discs_per_second": if all[0].fragments > 0 { Some(sediment_rate) } else { None },
+            "generation_seconds": generation_seconds,
+            "microseconds_per_disc_per_generation": if s.generations > 0 {
+                Some(generation_seconds * 1e6 / (last.discs as f64 * s.generations as f64))
+            } else { None },
+        });
+        let serde_json::Value::Object(timing) = timing else {
+            unreachable!()
+        };
+        (fields, timing)
     }
-    dir.write_summary(&summary)?;
-    checkpoint::remove(out)?;
-    Ok(())
+}
+
+fn off(scene: &Scene) -> Result<&OffLatticeScene, Box<dyn Error>> {
+    match scene {
+        Scene::OffLattice(s) => Ok(s),
+        Scene::Lattice(_) => Err("the off-lattice run loop takes an off-lattice scene".into()),
+    }
 }
 
 fn record(

@@ -168,7 +168,9 @@ fn markdown_without_timings(text: &str) -> String {
     let unstamped;
     let text = match text.find("\nStamp: crumble commit") {
         Some(i) => {
-            let end = text[i + 1..].find("\n\n").map_or(text.len(), |j| i + 1 + j + 1);
+            let end = text[i + 1..]
+                .find("\n\n")
+                .map_or(text.len(), |j| i + 1 + j + 1);
             unstamped = format!("{}{}", &text[..i + 1], &text[end + 1..]);
             unstamped.as_str()
         }

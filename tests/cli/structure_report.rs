@@ -13,7 +13,7 @@ fn offlattice_run(dir: &std::path::Path, mesh: f64) {
          output: (snapshot_every: 2, pictures: false))"
     ))
     .unwrap();
-    crumble::run::offlattice::run(&s, &[], dir, true).unwrap();
+    crumble::run::run(&s, &[], dir, true).unwrap();
 }
 
 #[test]
@@ -114,7 +114,7 @@ fn table_sets_meshes_and_a_lattice_run_side_by_side() {
         "Lattice(particles: 16384, width: 128, mesh: 8, generations: 6, seed: 1, output: (snapshot_every: 2, pictures: false))",
     )
     .unwrap();
-    crumble::run::lattice::run(&lat, &[], &c, true).unwrap();
+    crumble::run::run(&lat, &[], &c, true).unwrap();
     let md = table::table(
         &[a.clone(), b, c],
         CONTACT_TOL,

@@ -136,7 +136,7 @@ pub fn run_with_threads(scene_ron: &str, threads: usize, snapshot: &str) -> (Vec
         .num_threads(threads)
         .build()
         .unwrap()
-        .install(|| crumble::run::offlattice::run(&scene, &[], &out, true).unwrap());
+        .install(|| crumble::run::run(&scene, &[], &out, true).unwrap());
     let text = std::fs::read_to_string(out.join("generations.csv")).unwrap();
     let packing = std::fs::read_to_string(out.join(snapshot)).expect("snapshot");
     let col = text

@@ -114,7 +114,7 @@ fn same_scene_and_seed_give_identical_files_with_1_and_2_threads() {
             .build()
             .unwrap();
         pool.install(|| {
-            crumble::run::lattice::run(&scene, &[], dir.path(), true).map_err(|e| e.to_string())
+            crumble::run::run(&scene, &[], dir.path(), true).map_err(|e| e.to_string())
         })
         .unwrap();
         runs.push((timing_free_files(dir.path()), dir));

@@ -4,8 +4,7 @@
 //!
 //! Wall-time and memory figures differ from run to run by nature and are stripped before
 //! comparing: the column `seconds` of `generations.csv`, and in `summary.json` the
-//! fields `initial.seconds`, `initial.discs_per_second`, `seconds_total`,
-//! `microseconds_per_disc_per_generation` and `peak_memory_bytes`. Every other byte of
+//! `timing` object. Every other byte of
 //! every file (scene.ron, CSVs, PNGs) is compared as is.
 
 use crumble::scene::Scene;
@@ -22,9 +21,7 @@ fn run_with_threads(scene: &Scene, threads: usize) -> tempfile::TempDir {
         .num_threads(threads)
         .build()
         .unwrap()
-        .install(|| {
-            crumble::run::offlattice::run(scene, &[], &out, true).map_err(|e| e.to_string())
-        })
+        .install(|| crumble::run::run(scene, &[], &out, true).map_err(|e| e.to_string()))
         .expect("run succeeds");
     dir
 }
@@ -52,19 +49,17 @@ fn strip_generations_seconds(text: &str) -> String {
 fn strip_summary(text: &str) -> serde_json::Value {
     let mut v: serde_json::Value = serde_json::from_str(text).expect("summary.json parses");
     let o = v.as_object_mut().unwrap();
+    // Every reading of the clock and the machine is in `timing` (one schema for both
+    // models since issue 15), and only there.
+    let timing = o.remove("timing").expect("summary.json has `timing`");
     for k in [
-        "seconds_total",
+        "wall_seconds",
         "microseconds_per_disc_per_generation",
-        "peak_memory_bytes",
+        "peak_rss_bytes",
+        "initial_seconds",
+        "initial_discs_per_second",
     ] {
-        assert!(o.remove(k).is_some(), "summary.json has `{k}`");
-    }
-    let init = o
-        .get_mut("initial")
-        .and_then(|i| i.as_object_mut())
-        .expect("initial");
-    for k in ["seconds", "discs_per_second"] {
-        assert!(init.remove(k).is_some(), "summary.json has `initial.{k}`");
+        assert!(timing.get(k).is_some(), "summary.json has `timing.{k}`");
     }
     v
 }

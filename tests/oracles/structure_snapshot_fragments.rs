@@ -113,7 +113,7 @@ fn snapshot_fragments_are_the_components_of_the_previous_cut_in_settling_order()
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("run");
     let scene = Scene::from_ron(SCENE).unwrap();
-    crumble::run::offlattice::run(&scene, &[], &dir, true).unwrap();
+    crumble::run::run(&scene, &[], &dir, true).unwrap();
     let gens = std::fs::read_to_string(dir.join("generations.csv")).unwrap();
     let (jammed, hooked, hanging, frozen, nfrag) = (
         column(&gens, "jammed"),
@@ -211,7 +211,7 @@ fn a_given_packing_has_no_fragment_and_rest_given() {
     ))
     .unwrap();
     let dir = tmp.path().join("run");
-    crumble::run::offlattice::run(&scene, &[], &dir, true).unwrap();
+    crumble::run::run(&scene, &[], &dir, true).unwrap();
     let g0 = read_rows(&dir.join("packing_0000.csv"));
     assert!(g0.iter().all(|d| d.fragment == -1 && d.rest == "given"));
     let g1 = read_rows(&dir.join("packing_0001.csv"));

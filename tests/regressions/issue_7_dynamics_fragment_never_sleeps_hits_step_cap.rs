@@ -55,7 +55,7 @@ fn a_run_counts_every_capped_fragment_in_generations_csv() {
     let scene = Scene::from_ron(text).expect("scene loads");
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("run");
-    crumble::run::offlattice::run(&scene, &[], &out, true).expect("run");
+    crumble::run::run(&scene, &[], &out, true).expect("run");
     let csv = std::fs::read_to_string(out.join("generations.csv")).unwrap();
     let mut lines = csv.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();

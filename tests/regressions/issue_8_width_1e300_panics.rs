@@ -108,7 +108,7 @@ fn the_estimate_of_a_real_run_bounds_its_peak_memory() {
     let summary: serde_json::Value =
         serde_json::from_slice(&std::fs::read(dir.path().join("out/summary.json")).unwrap())
             .unwrap();
-    let Some(peak) = summary["peak_memory_bytes"].as_f64() else {
+    let Some(peak) = summary["timing"]["peak_rss_bytes"].as_f64() else {
         return;
     };
     let s = crumble::scene::Scene::load(&dir.path().join("s.ron")).unwrap();

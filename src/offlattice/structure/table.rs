@@ -92,7 +92,12 @@ fn seconds_total(dir: &Path) -> f64 {
     std::fs::read_to_string(dir.join("summary.json"))
         .ok()
         .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
-        .and_then(|v| v.get("seconds_total").and_then(|x| x.as_f64()))
+        // `timing.wall_seconds` since issue 15; `seconds_total` in older run directories.
+        .and_then(|v| {
+            v["timing"]["wall_seconds"]
+                .as_f64()
+                .or_else(|| v.get("seconds_total").and_then(|x| x.as_f64()))
+        })
         .unwrap_or(f64::NAN)
 }
 

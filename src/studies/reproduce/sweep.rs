@@ -476,8 +476,8 @@ fn run_one(spec: &RunSpec, out: &Path) -> Result<(), String> {
         ..Default::default()
     };
     let res = match &spec.scene {
-        Scene::OffLattice(_) => crate::run::offlattice::run_with(&spec.scene, &[], &partial, opts),
-        Scene::Lattice(_) => crate::run::lattice::run_with(&spec.scene, &[], &partial, opts),
+        Scene::OffLattice(_) => crate::run::run_with(&spec.scene, &[], &partial, opts),
+        Scene::Lattice(_) => crate::run::run_with(&spec.scene, &[], &partial, opts),
     };
     res.map_err(|e| format!("{}: {e}", spec.rel_dir.display()))?;
     std::fs::rename(&partial, &final_dir).map_err(|e| format!("{}: {e}", final_dir.display()))

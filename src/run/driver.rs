@@ -1,0 +1,131 @@
+//! The one run loop of `crumble run`, for both models: admit the scene, own or resume the
+//! run directory, build generation 0 (or take the checkpoint's state), then for every
+//! generation build it, record it and checkpoint when due or on SIGINT/SIGTERM, and finish
+//! with `summary.json` (one schema: the model's own fields, and a `timing` object that
+//! holds every reading of the clock and the machine). A model plugs in through [`Model`].
+
+use crate::io::output::Progress;
+use crate::run::checkpoint::{self, Checkpoints, ModelState, RunOptions, Start};
+use crate::run::dir::RunDir;
+use crate::scene::Scene;
+use std::error::Error;
+use std::path::Path;
+use std::time::Instant;
+
+/// A model as the run loop drives it. Generation `g` of a run is built from generation
+/// `g − 1` by [`Model::advance`]; everything a model writes for a generation (a row of
+/// `generations.csv`, its fragment masses, snapshots) it writes there, or for generation
+/// 0 in [`Model::fresh`].
+pub trait Model: Sized {
+    /// The scene's name of the model (`summary.json` `model`, the checkpoint's label).
+    const NAME: &'static str;
+    /// The columns of `generations.csv`.
+    const COLUMNS: &'static [&'static str];
+
+    /// Generation 0 of a fresh run, recorded in `dir`.
+    fn fresh(scene: &Scene, dir: &mut RunDir, quiet: bool) -> Result<Self, Box<dyn Error>>;
+    /// The state a checkpoint of `generation` holds.
+    fn resume(scene: &Scene, generation: u32, state: ModelState) -> Result<Self, Box<dyn Error>>;
+    /// The progress bar of generations `from + 1 ..= last`.
+    fn progress(&self, scene: &Scene, from: u32, quiet: bool) -> Progress;
+    /// Build generation `g` from the current one and record it in `dir`.
+    fn advance(
+        &mut self,
+        g: u32,
+        dir: &mut RunDir,
+        progress: &mut Progress,
+    ) -> Result<(), Box<dyn Error>>;
+    /// The whole state, for a checkpoint.
+    fn state(&self) -> ModelState;
+    /// The model's fields of `summary.json` (without `status`, `model` and `timing`) and
+    /// its own entries of the `timing` object, after the last generation.
+    fn summary(
+        &self,
+    ) -> (
+        serde_json::Value,
+        serde_json::Map<String, serde_json::Value>,
+    );
+}
+
+/// `crumble run` of `scene` into `out` by model `M`, with the run directory options
+/// (`--force`, `--resume`).
+pub fn run_model<M: Model>(
+    scene: &Scene,
+    overrides: &[String],
+    out: &Path,
+    opts: RunOptions,
+) -> Result<(), Box<dyn Error>> {
+    let quiet = opts.quiet;
+    let t_run = Instant::now();
+    // Whatever the caller checked: nothing is allocated or written for a scene that
+    // does not fit (issue 8).
+    crate::run::prepare::check_runnable(scene, rayon::current_num_threads())?;
+    let Some(begin) = checkpoint::start(out, scene, opts)? else {
+        return Ok(());
+    };
+    let (mut dir, mut model, start) = match begin {
+        Start::Resume(c) => {
+            let (dir, generation, state) = c.resume(out, quiet)?;
+            (dir, M::resume(scene, generation, state)?, generation)
+        }
+        Start::Fresh => {
+            let mut dir = RunDir::create(out, scene, overrides, M::COLUMNS, quiet)?;
+            let model = M::fresh(scene, &mut dir, quiet)?;
+            (dir, model, 0)
+        }
+    };
+    let mut checkpoints = Checkpoints::new(scene, out, M::NAME, start);
+    let mut progress = model.progress(scene, start, quiet);
+    for g in start..=scene.generations() {
+        if g > start {
+            model.advance(g, &mut dir, &mut progress)?;
+        }
+        checkpoints.after_generation(g, &dir, || model.state())?;
+    }
+    progress.finish();
+    let (fields, own_timing) = model.summary();
+    let mut summary = serde_json::json!({ "status": "finished", "model": M::NAME });
+    if let (Some(s), serde_json::Value::Object(f)) = (summary.as_object_mut(), fields) {
+        s.extend(f);
+    }
+    let mut timing = serde_json::Map::new();
+    timing.insert("wall_seconds".into(), t_run.elapsed().as_secs_f64().into());
+    timing.insert("threads".into(), rayon::current_num_threads().into());
+    timing.insert(
+        "peak_rss_bytes".into(),
+        crate::io::output::peak_rss_bytes().into(),
+    );
+    timing.extend(own_timing);
+    summary["timing"] = serde_json::Value::Object(timing);
+    dir.write_summary(&summary)?;
+    checkpoint::remove(out)?;
+    Ok(())
+}
+
+/// `crumble run` with the run directory options, for either model.
+pub fn run_with(
+    scene: &Scene,
+    overrides: &[String],
+    out: &Path,
+    opts: RunOptions,
+) -> Result<(), Box<dyn Error>> {
+    match scene {
+        Scene::OffLattice(_) => {
+            run_model::<crate::run::offlattice::OffLatticeRun>(scene, overrides, out, opts)
+        }
+        Scene::Lattice(_) => {
+            run_model::<crate::run::lattice::LatticeRun>(scene, overrides, out, opts)
+        }
+    }
+}
+
+/// `crumble run` of `scene` into `out` (a fresh run directory, or the same run found
+/// finished there).
+pub fn run(
+    scene: &Scene,
+    overrides: &[String],
+    out: &Path,
+    quiet: bool,
+) -> Result<(), Box<dyn Error>> {
+    run_with(scene, overrides, out, RunOptions::plain(quiet))
+}
