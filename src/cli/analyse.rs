@@ -1,0 +1,36 @@
+//! `crumble analyse`: analyse a sweep directory into analysis.json, REPORT.md, tables/ and
+//! plots/.
+
+use super::push_flag;
+use crumble::studies::reproduce::analyse::{analyse_into, Provenance};
+use std::path::PathBuf;
+
+/// Analyse a sweep directory: analysis.json, REPORT.md, tables/ and plots/.
+#[derive(clap::Args)]
+pub struct Args {
+    dir: PathBuf,
+    /// Write the outputs here instead of into DIR.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Also write REPORT.md at this path, its links pointing into the output folder.
+    #[arg(long)]
+    report: Option<PathBuf>,
+}
+
+pub fn run(args: Args) -> Result<(), String> {
+    let Args { dir, out, report } = args;
+    let target = out.clone().unwrap_or_else(|| dir.clone());
+    let mut cmd = format!("crumble analyse {}", dir.display());
+    push_flag(&mut cmd, "--out", out.as_deref());
+    push_flag(&mut cmd, "--report", report.as_deref());
+    analyse_into(
+        &dir,
+        &target,
+        &Provenance {
+            command: cmd,
+            ..Default::default()
+        },
+        report.as_deref(),
+    )
+    .map(|()| eprintln!("report: {}", target.join("REPORT.md").display()))
+}

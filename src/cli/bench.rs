@@ -1,0 +1,41 @@
+//! `crumble bench`: the speed and memory benchmark of a model, printed as Markdown (and
+//! written to `--out`).
+
+use super::write_out;
+use clap::ValueEnum;
+use crumble::io::output::print_out;
+use std::path::PathBuf;
+
+/// Speed and memory benchmark of a model; prints a Markdown report.
+#[derive(clap::Args)]
+pub struct Args {
+    #[arg(value_enum)]
+    model: BenchModel,
+    /// Small sizes only (a minute), for a smoke test of the benchmark itself.
+    #[arg(long)]
+    quick: bool,
+    /// Also write the report to this file (atomically).
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum BenchModel {
+    OffLattice,
+    Lattice,
+    /// The kinematic rule by closed forms and by parry2d-f64, on the same fragments.
+    KinematicParry,
+}
+
+pub fn run(args: Args) -> Result<(), String> {
+    let quick = args.quick;
+    let report = match args.model {
+        BenchModel::OffLattice => crumble::studies::bench_offlattice::offlattice(quick),
+        BenchModel::Lattice => crumble::studies::bench_lattice::bench(quick),
+        BenchModel::KinematicParry => {
+            crumble::studies::bench_kinematic_parry::kinematic_parry(quick)
+        }
+    };
+    print_out(&report);
+    write_out(args.out, &report)
+}

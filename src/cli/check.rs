@@ -1,0 +1,37 @@
+//! `crumble check`: check a scene as `run` would (packing file and memory included) and
+//! print it resolved, with the load report of an imported packing.
+
+use super::load_estimated;
+use crumble::io::output::{print_out, say};
+use crumble::scene::Scene;
+use std::path::PathBuf;
+
+/// Check a scene file (the embedded default scene when SCENE is left out) as `run`
+/// would, packing file and memory included, and print it resolved.
+#[derive(clap::Args)]
+pub struct Args {
+    scene: Option<PathBuf>,
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    overrides: Vec<String>,
+}
+
+pub fn run(args: Args) -> Result<(), String> {
+    let (s, est) = load_estimated(args.scene.as_ref(), &args.overrides)?;
+    print_out(&(s.to_ron() + "\n"));
+    // The load report of an imported (File or Import) packing.
+    if let Scene::OffLattice(o) = &s {
+        if let Some(l) = o.imported_packing().map_err(|e| e.to_string())? {
+            print_out(&format!(
+                "\n{}\n",
+                crumble::offlattice::model::import_report::LoadReport::of(&l)
+            ));
+        }
+    }
+    let mem = crumble::core::memory::machine_memory();
+    say(&format!(
+        "memory estimate (an upper bound): {} of the machine's {}",
+        crumble::core::memory::human(est.bytes()),
+        crumble::core::memory::human(mem.bytes as f64)
+    ));
+    Ok(())
+}

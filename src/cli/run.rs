@@ -1,0 +1,100 @@
+//! `crumble run`: run a scene (the embedded default scene when none is given) into a run
+//! directory, or resume an interrupted run from its checkpoint.
+
+use super::{install_signals, load};
+use crumble::io::output::say;
+use crumble::scene::Scene;
+use std::path::PathBuf;
+
+/// Run a scene (the embedded default scene when SCENE is left out) into a run directory.
+#[derive(clap::Args, Default)]
+pub struct Args {
+    /// A RON scene file.
+    scene: Option<PathBuf>,
+    /// The run directory (default: runs/<scene name>).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Override a scene field, as key=value (value in RON), e.g. --set discs=100000.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    overrides: Vec<String>,
+    /// Worker threads, >= 1 (default: all cores). Results do not depend on it.
+    #[arg(long, value_parser = clap::value_parser!(u16).range(1..))]
+    threads: Option<u16>,
+    /// No progress output.
+    #[arg(long)]
+    quiet: bool,
+    /// Replace a different run found in --out (removes that run's files, nothing else).
+    #[arg(long, conflicts_with = "resume")]
+    force: bool,
+    /// Continue the interrupted run in DIR from its checkpoint (its scene.ron, unless
+    /// a SCENE or --set is given, which must then resolve to the same scene).
+    #[arg(long, value_name = "DIR")]
+    resume: Option<PathBuf>,
+}
+
+pub fn run(args: Args) -> Result<(), String> {
+    let Args {
+        scene,
+        out,
+        overrides,
+        threads,
+        quiet,
+        force,
+        resume,
+    } = args;
+    if let Some(n) = threads {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n as usize)
+            .build_global()
+            .map_err(|e| e.to_string())?;
+    }
+    let out = match (&resume, out) {
+        (Some(r), Some(o)) if r != &o => {
+            return Err(format!(
+                "--resume {} and --out {} name different directories",
+                r.display(),
+                o.display()
+            ))
+        }
+        (Some(r), _) => r.clone(),
+        (None, Some(o)) => o,
+        (None, None) => {
+            let name = scene
+                .as_ref()
+                .and_then(|p| p.file_stem())
+                .map(|n| n.to_string_lossy().into_owned())
+                .unwrap_or_else(|| "default".into());
+            PathBuf::from("runs").join(name)
+        }
+    };
+    let s = match (&resume, &scene) {
+        // A resume without a scene continues the scene the directory records.
+        (Some(dir), None) => {
+            let recorded = dir.join("scene.ron");
+            if !recorded.exists() {
+                return Err(format!(
+                    "nothing to resume: {} does not exist",
+                    recorded.display()
+                ));
+            }
+            load(Some(&recorded), &overrides)?
+        }
+        _ => load(scene.as_ref(), &overrides)?,
+    };
+    install_signals()?;
+    let opts = crumble::run::checkpoint::RunOptions {
+        quiet,
+        force,
+        resume: resume.is_some(),
+    };
+    let done = match &s {
+        Scene::OffLattice(_) => crumble::run::offlattice::run_with(&s, &overrides, &out, opts),
+        Scene::Lattice(_) => crumble::run::lattice::run_with(&s, &overrides, &out, opts),
+    };
+    // A run stopped by a signal exits 128 + its number (in `main`, as every command).
+    done.map_err(|e| e.to_string())?;
+    if !quiet {
+        say(&format!("run directory: {}", out.display()));
+    }
+    Ok(())
+}
