@@ -7,7 +7,7 @@
 
 use crumble::offlattice::model::deposit::Deposit;
 use crumble::offlattice::settle::kinematic::Settler;
-use crumble::offlattice::settle::{Fragment, Pose, Rest};
+use crumble::offlattice::settle::{Fragment, FromPose, Pose, Rest};
 
 #[test]
 fn a_disc_touching_a_deposited_disc_from_below_falls_to_the_floor() {

@@ -17,7 +17,7 @@
 
 use crumble::offlattice::model::deposit::Deposit;
 use crumble::offlattice::settle::kinematic::Settler;
-use crumble::offlattice::settle::{Fragment, Pose, Rest};
+use crumble::offlattice::settle::{Fragment, FromPose, Pose, Rest};
 
 fn pocket() -> (Deposit, Fragment, Pose) {
     let mut dep = Deposit::new(100.0, 1.0);

@@ -20,7 +20,7 @@
 use crumble::core::tolerances::CONTACT_TOL;
 use crumble::offlattice::model::deposit::Deposit;
 use crumble::offlattice::settle::kinematic::Settler;
-use crumble::offlattice::settle::{Fragment, Pose, Rest};
+use crumble::offlattice::settle::{Fragment, FromPose, Pose, Rest};
 
 /// Fragment disc i on pivot disc k (centre P) at polar angle `alpha`, deposited disc j on
 /// the same ray touching i from beyond, and a second fragment disc o right of i, so that

@@ -34,76 +34,84 @@
 //! 6. A fragment that has made `max_pivot_steps` pivot steps (passes through 4) is frozen
 //!    where it is (counted).
 //!
-//! The rule is written here once, generic over the geometry that answers its questions
-//! ([`RuleGeometry`]: crumble's closed forms, [`ClosedForm`], or parry's casts in
-//! `kinematic_parry.rs`).
+//! The rule is written here once ([`Rule::settle_with`]), generic over the geometry that
+//! answers its questions ([`RuleGeometry`]: crumble's closed forms, [`ClosedForm`], or
+//! parry's casts in `kinematic_parry.rs`) and over the motion of step 4 on a support
+//! ([`SupportMotion`]: the pivot turn about the support disc's centre described above,
+//! [`Pivot`], or rolling without slipping, `rolling.rs`).
 
 use super::{
-    contact_span, fall_distance, find_contacts, is_stable, place, settling_method_from_pose,
-    supports, Contact, Fragment, Pose, Rest, Steps,
+    contact_span, fall_distance, find_contacts, is_stable, place, supports, Contact, Fragment,
+    FromPose, Pose, Rest, Steps,
 };
 use crate::core::tolerances::CONTACT_TOL;
 use crate::offlattice::contact::{angle_to, pivot_disc_disc, pivot_disc_floor};
 use crate::offlattice::model::deposit::Deposit;
 use std::f64::consts::{FRAC_PI_2, PI};
 
-// The closed-form kinematic rule (steps 1–6 above).
-settling_method_from_pose!(Settler);
-
-/// The settling machinery with its scratch buffers (reused from fragment to fragment).
-pub struct Settler {
+/// The kinematic rule (steps 2–6 above) with its scratch buffers (reused from fragment to
+/// fragment); `M` is the motion on a support in step 4.
+pub struct Rule<M> {
+    /// Cap on the passes through step 4 (step 6), counted in [`Steps::pivots`].
     pub max_pivot_steps: u32,
-    /// When a turn about a deposited disc is blocked at once, try the turn about the
-    /// centre of the fragment's own disc of that contact (see [`Settler::turn`]).
-    pub own_disc_pivot: bool,
+    /// How the fragment moves on a support (step 4).
+    pub motion: M,
     /// World positions of the current fragment's discs (x unwrapped).
     pub world: Vec<(f64, f64, f64)>,
     pub contacts: Vec<Contact>,
-    pivots: Vec<usize>,
+    /// The supporting contacts, outermost on the COM's side first.
+    supports: Vec<usize>,
 }
+
+/// The closed-form kinematic rule of the paper: step 4 is the pivot turn.
+pub type Settler = Rule<Pivot>;
 
 impl Settler {
     /// A settler with the own-disc pivot on (the scene default).
     pub fn new(max_pivot_steps: u32) -> Self {
-        Settler {
+        Rule::with_motion(
             max_pivot_steps,
-            own_disc_pivot: true,
-            world: Vec::new(),
-            contacts: Vec::new(),
-            pivots: Vec::new(),
-        }
+            Pivot {
+                own_disc_pivot: true,
+            },
+        )
     }
 
     pub fn with_own_disc_pivot(mut self, on: bool) -> Self {
-        self.own_disc_pivot = on;
+        self.motion.own_disc_pivot = on;
         self
+    }
+}
+
+impl<M> Rule<M> {
+    /// The rule with `motion` on a support, capped at `max_pivot_steps` passes through 4.
+    pub fn with_motion(max_pivot_steps: u32, motion: M) -> Self {
+        Rule {
+            max_pivot_steps,
+            motion,
+            world: Vec::new(),
+            contacts: Vec::new(),
+            supports: Vec::new(),
+        }
     }
 
     fn place(&mut self, frag: &Fragment, pose: &Pose) {
         place(frag, pose, &mut self.world);
     }
 
-    /// Steps 2–4 from `pose` (the fragment clear of the deposit, or resting on it), with
-    /// crumble's closed-form geometry.
-    pub fn settle_from(
-        &mut self,
-        frag: &Fragment,
-        pose: &mut Pose,
-        deposit: &Deposit,
-    ) -> (Rest, Steps) {
-        self.settle_with(&mut ClosedForm, frag, pose, deposit)
-    }
-
-    /// Steps 2–4 from `pose`, the fall, the contacts and the pivot turn's first contact
-    /// answered by `geo` (the rule itself, and the turn's limits, are the same for every
-    /// geometry).
+    /// Steps 2–4 from `pose`, the fall, the contacts and the first contact of a move on a
+    /// support answered by `geo`, the move itself by the motion `M` (the rule itself, and
+    /// the pivot turn's limits, are the same for every geometry).
     pub fn settle_with<G: RuleGeometry>(
         &mut self,
         geo: &mut G,
         frag: &Fragment,
         pose: &mut Pose,
         deposit: &Deposit,
-    ) -> (Rest, Steps) {
+    ) -> (Rest, Steps)
+    where
+        M: SupportMotion<G>,
+    {
         let mut steps = Steps::default();
         'fall: loop {
             // Step 2: fall.
@@ -122,12 +130,13 @@ impl Settler {
                 if is_stable(&self.contacts, pose.x) {
                     return (Rest::Stable, steps);
                 }
+                // Step 6: the cap.
                 if steps.pivots >= self.max_pivot_steps {
                     return (Rest::Frozen, steps);
                 }
                 steps.pivots += 1;
-                // Step 4: pivot about the outermost contact on the COM's side; if that turn
-                // is blocked at once, the next contact inward.
+                // Step 4: move on the outermost support on the COM's side; if that move is
+                // blocked at once, the next support inward.
                 let side = if pose.x > contact_span(&self.contacts).1 {
                     1.0
                 } else {
@@ -137,36 +146,43 @@ impl Settler {
                 // whose centre lies below the centre of the fragment's disc touching it. A
                 // fragment held only from the side or from above falls.
                 let world = &self.world;
-                self.pivots.clear();
-                self.pivots.extend(
+                self.supports.clear();
+                self.supports.extend(
                     (0..self.contacts.len()).filter(|&k| supports(&self.contacts[k], world)),
                 );
-                if self.pivots.is_empty() {
+                if self.supports.is_empty() {
                     continue 'fall;
                 }
                 let contacts = &self.contacts;
-                self.pivots
+                self.supports
                     .sort_by(|&a, &b| (side * contacts[b].x).total_cmp(&(side * contacts[a].x)));
+                let at = Touching {
+                    world: &self.world,
+                    contacts: &self.contacts,
+                    deposit,
+                };
                 let mut moved = None;
-                'pivots: for k in 0..self.pivots.len() {
-                    let c = self.contacts[self.pivots[k]];
-                    // About the deposited disc's centre; if blocked (or for the floor), about
-                    // the centre of the fragment's own disc.
-                    let on_floor = c.with.is_none();
-                    // Its own disc is a pivot only if it cannot move: wedged by two or more
-                    // contacts (a pocket), or on the floor.
-                    let wedged = self.contacts.iter().filter(|d| d.disc == c.disc).count() >= 2;
-                    for own in [on_floor, true] {
-                        if own && !on_floor && !(self.own_disc_pivot && wedged) {
+                for &k in &self.supports {
+                    let c = at.contacts[k];
+                    // About (on) the deposited disc, or on the floor.
+                    match self.motion.on_support(geo, &at, pose, &c, side) {
+                        Move::Blocked => {}
+                        other => {
+                            moved = Some(other);
                             break;
                         }
-                        match self.turn(geo, pose, &c, own, side, deposit) {
-                            Turn::Blocked if own => break,
-                            Turn::Blocked => continue,
+                    }
+                    // Blocked at once on a deposited disc: the own-disc pivot, if the motion
+                    // has it. Its own disc is a pivot only if it cannot move: wedged by two
+                    // or more contacts (a pocket).
+                    let wedged = || at.contacts.iter().filter(|d| d.disc == c.disc).count() >= 2;
+                    if c.with.is_some() && self.motion.own_disc_pivot() && wedged() {
+                        match turn(geo, &at, pose, &c, true, side) {
+                            Move::Blocked => {}
                             other => {
-                                steps.own_disc_pivots += (own && !on_floor) as u32;
+                                steps.own_disc_pivots += 1;
                                 moved = Some(other);
-                                break 'pivots;
+                                break;
                             }
                         }
                     }
@@ -176,7 +192,7 @@ impl Settler {
                         steps.hooked = self.contacts.iter().any(|c| !supports(c, &self.world));
                         return (Rest::Jammed, steps);
                     }
-                    Some(Turn::Hanging) => {
+                    Some(Move::Bottom) => {
                         self.place(frag, pose);
                         geo.contacts(pose, &self.world, deposit, &mut self.contacts);
                         let rest = if is_stable(&self.contacts, pose.x) {
@@ -186,108 +202,204 @@ impl Settler {
                         };
                         return (rest, steps);
                     }
-                    Some(Turn::RollOff) => continue 'fall,
-                    Some(Turn::Contact) => continue,
-                    Some(Turn::Blocked) => unreachable!(),
+                    Some(Move::RollOff) => continue 'fall,
+                    Some(Move::Contact) => continue,
+                    Some(Move::Blocked) => unreachable!(),
                 }
             }
         }
     }
+}
 
-    /// One pivot turn about the contact `c` (step 4); `pose` is updated. The pivot is the
-    /// centre of the deposited disc of the contact or, with `own` (and always for a floor
-    /// contact), the centre of the fragment's own disc; the sense is the one that lowers
-    /// the COM about the pivot (clockwise when the COM is right of it; `side`, +1 when the
-    /// COM is right of every contact, decides when it is straight above).
-    fn turn<G: RuleGeometry>(
+/// The rule with crumble's closed-form geometry, from a pose (steps 2–6).
+impl<M: SupportMotion<ClosedForm>> FromPose for Rule<M> {
+    fn settle_from(
+        &mut self,
+        frag: &Fragment,
+        pose: &mut Pose,
+        deposit: &Deposit,
+    ) -> (Rest, Steps) {
+        self.settle_with(&mut ClosedForm, frag, pose, deposit)
+    }
+
+    fn world(&self) -> &[(f64, f64, f64)] {
+        &self.world
+    }
+
+    fn contacts(&self) -> &[Contact] {
+        &self.contacts
+    }
+}
+
+/// The fragment as a move on a support (step 4) starts from: its discs and contacts at the
+/// current pose, and the deposit it touches.
+pub struct Touching<'a> {
+    /// World positions of the fragment's discs (x unwrapped).
+    pub world: &'a [(f64, f64, f64)],
+    pub contacts: &'a [Contact],
+    pub deposit: &'a Deposit,
+}
+
+/// How one move on a support (step 4) ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Move {
+    /// Pressed at once by another contact: no move on this support.
+    Blocked,
+    /// (a) A new contact (or, for the own-disc pivot, the COM over the kept contacts):
+    /// back to rule 3.
+    Contact,
+    /// (b) The support contact's normal turned horizontal: the fragment leaves its support
+    /// and falls again.
+    RollOff,
+    /// (c) The COM at the lowest point of its path on this support (pivot: the bottom of
+    /// its circle about the pivot; roll: straight over or under the contact point): at rest,
+    /// stable if rule 3 holds there, else hanging.
+    Bottom,
+}
+
+/// The motion of step 4 on one support: how the fragment moves on the contact chosen by the
+/// rule, up to the first of (a), (b), (c) ([`Move`]). The choice of the support, the cap,
+/// jamming and what follows each outcome are the rule's ([`Rule::settle_with`]).
+pub trait SupportMotion<G: RuleGeometry> {
+    /// One move on the support of contact `c` (a deposited disc, or the floor), in the
+    /// sense that lowers the COM (`side`, +1 when the COM is right of every contact,
+    /// decides when it is straight above the pivot); `pose` is updated.
+    fn on_support(
         &mut self,
         geo: &mut G,
+        at: &Touching,
         pose: &mut Pose,
         c: &Contact,
-        own: bool,
         side: f64,
-        deposit: &Deposit,
-    ) -> Turn {
-        let me = self.world[c.disc];
-        let (px, py) = match c.with {
-            Some((_, x, y)) if !own => (x, y),
-            _ => (me.0, me.1),
-        };
-        let gx = pose.x - px;
-        let gy = pose.y - py;
-        if gx == 0.0 && gy == 0.0 {
-            return Turn::Blocked; // the COM on the pivot: no turn about it lowers the COM
+    ) -> Move;
+
+    /// Whether a move on a deposited disc that is blocked at once may give way to the pivot
+    /// turn about the centre of the fragment's own disc of that contact when that disc is
+    /// wedged (step 4, the own-disc pivot; counted in [`Steps::own_disc_pivots`]).
+    fn own_disc_pivot(&self) -> bool;
+}
+
+/// Step 4's motion in the paper's rule: the pivot turn about the centre of the deposited disc
+/// of the support contact (about the centre of the fragment's own disc on the floor).
+#[derive(Clone, Copy, Debug)]
+pub struct Pivot {
+    /// When a turn about a deposited disc is blocked at once, try the turn about the
+    /// centre of the fragment's own disc of that contact when that disc is wedged (scene
+    /// option `own_disc_pivot`).
+    pub own_disc_pivot: bool,
+}
+
+impl<G: RuleGeometry> SupportMotion<G> for Pivot {
+    fn on_support(
+        &mut self,
+        geo: &mut G,
+        at: &Touching,
+        pose: &mut Pose,
+        c: &Contact,
+        side: f64,
+    ) -> Move {
+        // About the deposited disc's centre; for the floor, about the centre of the
+        // fragment's own disc.
+        turn(geo, at, pose, c, c.with.is_none(), side)
+    }
+
+    fn own_disc_pivot(&self) -> bool {
+        self.own_disc_pivot
+    }
+}
+
+/// One pivot turn about the contact `c` (step 4); `pose` is updated. The pivot is the
+/// centre of the deposited disc of the contact or, with `own` (and always for a floor
+/// contact), the centre of the fragment's own disc; the sense is the one that lowers
+/// the COM about the pivot (clockwise when the COM is right of it; `side`, +1 when the
+/// COM is right of every contact, decides when it is straight above).
+fn turn<G: RuleGeometry>(
+    geo: &mut G,
+    at: &Touching,
+    pose: &mut Pose,
+    c: &Contact,
+    own: bool,
+    side: f64,
+) -> Move {
+    let me = at.world[c.disc];
+    let (px, py) = match c.with {
+        Some((_, x, y)) if !own => (x, y),
+        _ => (me.0, me.1),
+    };
+    let gx = pose.x - px;
+    let gy = pose.y - py;
+    if gx == 0.0 && gy == 0.0 {
+        return Move::Blocked; // the COM on the pivot: no turn about it lowers the COM
+    }
+    let lowering = if gx > 0.0 {
+        -1.0
+    } else if gx < 0.0 {
+        1.0
+    } else if gy > 0.0 {
+        -side
+    } else {
+        return Move::Bottom; // COM straight below the pivot: at the bottom already
+    };
+    let sense = lowering;
+    // (c) COM at the bottom of its circle.
+    let g = gy.atan2(gx);
+    let phi_bottom = angle_to(g, -FRAC_PI_2, sense);
+    // (b) roll-off: the pivot contact's normal turns horizontal (disc pivots only, and
+    // only when the fragment's disc sits on the upper half of the pivot disc).
+    let mut phi_roll = f64::INFINITY;
+    if c.with.is_some() && !own {
+        let a = (me.1 - py).atan2(me.0 - px);
+        if a > 0.0 && a < PI {
+            phi_roll = if sense < 0.0 { a } else { PI - a };
         }
-        let lowering = if gx > 0.0 {
-            -1.0
-        } else if gx < 0.0 {
-            1.0
-        } else if gy > 0.0 {
-            -side
-        } else {
-            return Turn::Hanging; // COM straight below the pivot: at the bottom already
-        };
-        let sense = lowering;
-        // (c) COM at the bottom of its circle.
-        let g = gy.atan2(gx);
-        let phi_bottom = angle_to(g, -FRAC_PI_2, sense);
-        // (b) roll-off: the pivot contact's normal turns horizontal (disc pivots only, and
-        // only when the fragment's disc sits on the upper half of the pivot disc).
-        let mut phi_roll = f64::INFINITY;
-        if c.with.is_some() && !own {
-            let a = (me.1 - py).atan2(me.0 - px);
-            if a > 0.0 && a < PI {
-                phi_roll = if sense < 0.0 { a } else { PI - a };
-            }
+    }
+    // (a) first new contact. The sweep is searched in windows of turning angle
+    // [a, b], each moving the farthest disc by about [PIVOT_WINDOW_ARC]: for each
+    // fragment disc, only deposited discs near the arc it sweeps in the window are
+    // solved, and the first window with a contact holds the first contact.
+    // With its own disc as the pivot, that disc keeps all its contacts: rule 3 holds as
+    // soon as the COM's x reaches the nearest of their contact points.
+    let mut phi_stable = f64::INFINITY;
+    if own {
+        let (lo, hi) = at
+            .contacts
+            .iter()
+            .filter(|k| k.disc == c.disc)
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), k| {
+                (l.min(k.x), h.max(k.x))
+            });
+        let edge = if pose.x > hi { hi } else { lo };
+        let rho = (gx * gx + gy * gy).sqrt();
+        let kappa = (edge - px) / rho;
+        if (-1.0..=1.0).contains(&kappa) {
+            let t = kappa.acos();
+            phi_stable = angle_to(g, t, sense).min(angle_to(g, -t, sense));
         }
-        // (a) first new contact. The sweep is searched in windows of turning angle
-        // [a, b], each moving the farthest disc by about [PIVOT_WINDOW_ARC]: for each
-        // fragment disc, only deposited discs near the arc it sweeps in the window are
-        // solved, and the first window with a contact holds the first contact.
-        // With its own disc as the pivot, that disc keeps all its contacts: rule 3 holds as
-        // soon as the COM's x reaches the nearest of their contact points.
-        let mut phi_stable = f64::INFINITY;
-        if own {
-            let (lo, hi) = self
-                .contacts
-                .iter()
-                .filter(|k| k.disc == c.disc)
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), k| {
-                    (l.min(k.x), h.max(k.x))
-                });
-            let edge = if pose.x > hi { hi } else { lo };
-            let rho = (gx * gx + gy * gy).sqrt();
-            let kappa = (edge - px) / rho;
-            if (-1.0..=1.0).contains(&kappa) {
-                let t = kappa.acos();
-                phi_stable = angle_to(g, t, sense).min(angle_to(g, -t, sense));
-            }
-        }
-        let limit = phi_bottom.min(phi_roll).min(phi_stable);
-        let phi_hit = geo.pivot_contact(&self.world, (px, py), sense, limit, deposit);
-        if phi_hit == 0.0 {
-            return Turn::Blocked;
-        }
-        let phi = phi_hit.min(limit);
-        // Rotate the pose rigidly about the pivot.
-        let (s, co) = (sense * phi).sin_cos();
-        pose.x = px + co * gx - s * gy;
-        pose.y = py + s * gx + co * gy;
-        pose.angle += sense * phi;
-        if phi_hit <= limit || phi_stable <= phi_bottom.min(phi_roll) {
-            Turn::Contact // a new contact, or the COM over the kept contacts: back to rule 3
-        } else if phi_roll < phi_bottom {
-            Turn::RollOff
-        } else {
-            Turn::Hanging
-        }
+    }
+    let limit = phi_bottom.min(phi_roll).min(phi_stable);
+    let phi_hit = geo.pivot_contact(at.world, (px, py), sense, limit, at.deposit);
+    if phi_hit == 0.0 {
+        return Move::Blocked;
+    }
+    let phi = phi_hit.min(limit);
+    // Rotate the pose rigidly about the pivot.
+    let (s, co) = (sense * phi).sin_cos();
+    pose.x = px + co * gx - s * gy;
+    pose.y = py + s * gx + co * gy;
+    pose.angle += sense * phi;
+    if phi_hit <= limit || phi_stable <= phi_bottom.min(phi_roll) {
+        Move::Contact // a new contact, or the COM over the kept contacts: back to rule 3
+    } else if phi_roll < phi_bottom {
+        Move::RollOff
+    } else {
+        Move::Bottom
     }
 }
 
 /// The geometric questions of the rule that a settling method may answer its own way: the
 /// fall, the contacts, and the first contact of a pivot turn. The rule itself (rule 3, the
 /// choice of pivot, the turn's sense and limits, roll-off, hanging, the own-disc pivot,
-/// jamming, the cap) is [`Settler::settle_with`], the same for every geometry.
+/// jamming, the cap) is [`Rule::settle_with`], the same for every geometry.
 pub trait RuleGeometry {
     /// How far the fragment (pose `pose`, discs at `world`) falls straight down before it
     /// touches the deposit or the floor.
@@ -472,11 +584,4 @@ fn can_meet_within(
     let dist2 = du * du + dd * dd - 2.0 * du * dd * best_cos;
     let reach = rr + CONTACT_TOL;
     dist2 <= reach * reach
-}
-
-enum Turn {
-    Blocked,
-    Contact,
-    RollOff,
-    Hanging,
 }

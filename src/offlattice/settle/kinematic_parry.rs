@@ -9,7 +9,7 @@
 //! contacts are parry's contact queries with the same [`CONTACT_TOL`]. The rule itself
 //! (rule 3, the choice of pivot, the turn's sense and limits, roll-off, hanging, the
 //! own-disc pivot, jamming, the cap) is the closed-form rule's own code,
-//! [`Settler::settle_with`]; so is the pivot turn's first contact (law of cosines,
+//! [`Rule::settle_with`](crate::offlattice::settle::kinematic::Rule::settle_with); so is the pivot turn's first contact (law of cosines,
 //! [`pivot_sweep`]), because parry's rotational cast misses contacts.
 //!
 //! `settling: KinematicParryNonlinearPivot` finds the pivot turn's first contact by
@@ -24,9 +24,7 @@
 use crate::core::tolerances::CONTACT_TOL;
 use crate::offlattice::model::deposit::{Deposit, Disc};
 use crate::offlattice::settle::kinematic::{pivot_sweep, RuleGeometry, Settler};
-use crate::offlattice::settle::{
-    count_violations, release_pose, Contact, Fragment, Outcome, Pose, Release, SettlingMethod,
-};
+use crate::offlattice::settle::{Contact, Fragment, FromPose, Pose, Rest, Steps};
 use parry2d_f64::bounding_volume::Aabb;
 use parry2d_f64::math::{Pose as PPose, Vector};
 use parry2d_f64::partitioning::{Bvh, BvhNode};
@@ -493,15 +491,18 @@ impl KinematicParry {
     }
 }
 
-impl SettlingMethod for KinematicParry {
-    fn settle(&mut self, frag: &Fragment, release: Release, deposit: &Deposit) -> Outcome {
-        let mut pose = release_pose(frag, release, deposit);
+/// Released as every method (the blanket [`crate::offlattice::settle::SettlingMethod`]
+/// impl); parry's view of the deposit and of the fragment is brought up to date first.
+impl FromPose for KinematicParry {
+    fn settle_from(
+        &mut self,
+        frag: &Fragment,
+        pose: &mut Pose,
+        deposit: &Deposit,
+    ) -> (Rest, Steps) {
         self.geometry.begin(frag, deposit);
-        let (rest, mut steps) =
-            self.settler
-                .settle_with(&mut self.geometry, frag, &mut pose, deposit);
-        steps.violations = count_violations(&self.settler.world, deposit, CONTACT_TOL);
-        Outcome { pose, rest, steps }
+        self.settler
+            .settle_with(&mut self.geometry, frag, pose, deposit)
     }
 
     fn world(&self) -> &[(f64, f64, f64)] {

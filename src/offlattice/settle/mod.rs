@@ -1,5 +1,6 @@
 //! The seam through which a fragment settles: its types (fragment, pose, release, contact,
-//! rest kind, cost), the trait every settling method implements, and the geometric helpers
+//! rest kind, cost), the trait every settling method implements (directly, or through
+//! [`FromPose`] for a method that settles from the released pose), and the geometric helpers
 //! that every method shares (placing a fragment, finding its contacts, rule 3, the
 //! closed-form fall, counting violations). The methods, one file or folder each, and the
 //! registry that picks one for a scene are beside this file; nothing here imports them.
@@ -166,40 +167,49 @@ pub fn settle_into(
     outcome
 }
 
-/// The seam for a settler that works from a pose (the closed-form rule, `Rolling`,
-/// `QuasiStatic`): release it (step 1), run its inherent `settle_from(frag, &mut pose,
-/// deposit) -> (Rest, Steps)`, and count its own violations at [`CONTACT_TOL`]. The type
-/// keeps the settled fragment in its fields `world` and `contacts`.
-macro_rules! settling_method_from_pose {
-    ($t:ty) => {
-        impl $crate::offlattice::settle::SettlingMethod for $t {
-            fn settle(
-                &mut self,
-                frag: &$crate::offlattice::settle::Fragment,
-                release: $crate::offlattice::settle::Release,
-                deposit: &$crate::offlattice::model::deposit::Deposit,
-            ) -> $crate::offlattice::settle::Outcome {
-                let mut pose = $crate::offlattice::settle::release_pose(frag, release, deposit);
-                let (rest, mut steps) = self.settle_from(frag, &mut pose, deposit);
-                steps.violations = $crate::offlattice::settle::count_violations(
-                    &self.world,
-                    deposit,
-                    $crate::core::tolerances::CONTACT_TOL,
-                );
-                $crate::offlattice::settle::Outcome { pose, rest, steps }
-            }
-
-            fn world(&self) -> &[(f64, f64, f64)] {
-                &self.world
-            }
-
-            fn contacts(&self) -> &[$crate::offlattice::settle::Contact] {
-                &self.contacts
-            }
-        }
-    };
+/// A settling method that works from a pose (the kinematic rule with either geometry,
+/// `Rolling`, `QuasiStatic`): it takes the fragment released by step 1 and settles it,
+/// keeping the settled fragment's world positions and contacts. Implementing it is all
+/// a new method of this kind needs: the blanket [`SettlingMethod`] impl below releases the
+/// fragment, runs [`FromPose::settle_from`] and counts its violations.
+pub trait FromPose {
+    /// Settle `frag` from `pose` (released above the deposit, or resting on it); `pose` is
+    /// updated to the final pose.
+    fn settle_from(&mut self, frag: &Fragment, pose: &mut Pose, deposit: &Deposit)
+        -> (Rest, Steps);
+    /// World positions (x unwrapped) of the discs of the fragment settled last.
+    fn world(&self) -> &[(f64, f64, f64)];
+    /// Contacts of the fragment settled last, at its final pose.
+    fn contacts(&self) -> &[Contact];
+    /// The method's contact tolerance (its [`SettlingMethod::tolerance`]): overlaps deeper
+    /// than it are counted as violations.
+    fn violation_tol(&self) -> f64 {
+        CONTACT_TOL
+    }
 }
-pub(crate) use settling_method_from_pose;
+
+/// Every method that works from a pose is a settling method: release (step 1),
+/// [`FromPose::settle_from`], then its own violations counted at its tolerance.
+impl<T: FromPose + Send> SettlingMethod for T {
+    fn settle(&mut self, frag: &Fragment, release: Release, deposit: &Deposit) -> Outcome {
+        let mut pose = release_pose(frag, release, deposit);
+        let (rest, mut steps) = self.settle_from(frag, &mut pose, deposit);
+        steps.violations = count_violations(FromPose::world(self), deposit, self.violation_tol());
+        Outcome { pose, rest, steps }
+    }
+
+    fn world(&self) -> &[(f64, f64, f64)] {
+        FromPose::world(self)
+    }
+
+    fn contacts(&self) -> &[Contact] {
+        FromPose::contacts(self)
+    }
+
+    fn tolerance(&self) -> f64 {
+        self.violation_tol()
+    }
+}
 
 /// The pose of a fragment: COM position and body angle.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -48,7 +48,7 @@ use crate::core::nnls::nnls;
 use crate::core::tolerances::CONTACT_TOL;
 use crate::offlattice::model::deposit::Deposit;
 use crate::offlattice::settle::{
-    fall_distance, find_contacts, place, Contact, Fragment, Pose, Rest, Steps,
+    fall_distance, find_contacts, place, Contact, Fragment, FromPose, Pose, Rest, Steps,
 };
 
 /// Largest displacement (mean radii) of any disc of the fragment in one move, after which
@@ -204,9 +204,11 @@ impl QuasiStatic {
             near: Vec::new(),
         }
     }
+}
 
+impl FromPose for QuasiStatic {
     /// Fall, then descend until rest, from `pose`.
-    pub fn settle_from(
+    fn settle_from(
         &mut self,
         frag: &Fragment,
         pose: &mut Pose,
@@ -246,6 +248,16 @@ impl QuasiStatic {
         }
     }
 
+    fn world(&self) -> &[(f64, f64, f64)] {
+        &self.world
+    }
+
+    fn contacts(&self) -> &[Contact] {
+        &self.contacts
+    }
+}
+
+impl QuasiStatic {
     /// One move along `qdot` (step 3); `pose` is updated. False if no move lowers the COM.
     fn advance(
         &mut self,
@@ -536,5 +548,3 @@ fn solve3(mut a: [[f64; 3]; 3], mut b: [f64; 3]) -> Option<[f64; 3]> {
     }
     Some(x)
 }
-
-crate::offlattice::settle::settling_method_from_pose!(QuasiStatic);

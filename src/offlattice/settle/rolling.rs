@@ -14,7 +14,8 @@
 //!   [`roll_disc_floor`]: conservative Lipschitz bound and bisection to 1e-12 along the
 //!   non-circular path) → rule 3 again; (b) roll-off: the contact normal turning horizontal
 //!   → the fragment falls again; (c) the COM straight above the contact point (at rest on it
-//!   by rule 3, [`Rest::Stable`]) or straight below ([`Rest::Hanging`])
+//!   by rule 3, [`Rest::Stable`](super::Rest::Stable)) or straight below
+//!   ([`Rest::Hanging`](super::Rest::Hanging))
 //!   ([`roll_com_over_contact`]);
 //! - the supports tried, outermost on the COM's side first, are those of the default rule
 //!   (the floor, or a deposited disc whose centre is below the fragment's disc's); there is
@@ -22,6 +23,9 @@
 //!   slipping), so a fragment whose every roll is blocked at once is jammed (counted, and
 //!   hooked when one of its contacts does not support it), as in the default rule;
 //! - `max_pivot_steps` caps the rolls (counted in `pivots`; `own_disc_pivots` stays 0).
+//!
+//! The rule's loop is the default rule's own ([`Rule::settle_with`], with the closed-form
+//! geometry); this file is its motion on a support, [`Roll`].
 
 use crate::core::tolerances::CONTACT_TOL;
 use crate::offlattice::contact::roll_com_over_contact::roll_com_over_contact;
@@ -29,10 +33,8 @@ use crate::offlattice::contact::roll_disc_disc::roll_disc_disc;
 use crate::offlattice::contact::roll_disc_floor::roll_disc_floor;
 use crate::offlattice::contact::roll_path::RollPath;
 use crate::offlattice::model::deposit::Deposit;
-use crate::offlattice::settle::{
-    contact_span as span, fall_distance, find_contacts, is_stable, supports, Contact, Fragment,
-    Pose, Rest, Steps,
-};
+use crate::offlattice::settle::kinematic::{ClosedForm, Move, Rule, SupportMotion, Touching};
+use crate::offlattice::settle::{Contact, Pose};
 use std::f64::consts::{PI, TAU};
 
 /// Arc length (mean radii) that the fastest disc of a rolling fragment may sweep per search
@@ -40,123 +42,41 @@ use std::f64::consts::{PI, TAU};
 /// gives the same contacts; it only sets the cost.
 pub const ROLL_WINDOW_ARC: f64 = 4.0;
 
-/// The rolling settler, with its scratch buffers.
-pub struct Roller {
-    pub max_steps: u32,
-    pub world: Vec<(f64, f64, f64)>,
-    pub contacts: Vec<Contact>,
-    supports: Vec<usize>,
-}
-
-/// How one roll ended.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Roll {
-    /// Pressed at once by another contact: no roll on this support.
-    Blocked,
-    /// A new contact.
-    Contact,
-    /// The contact normal turned horizontal: the fragment leaves its support.
-    RollOff,
-    /// The COM came over or under the contact point.
-    Bottom,
-}
+/// The rolling settler: the rule with [`Roll`] on a support, and its scratch buffers.
+pub type Roller = Rule<Roll>;
 
 impl Roller {
+    /// A rolling settler capped at `max_steps` rolls.
     pub fn new(max_steps: u32) -> Self {
-        Roller {
-            max_steps,
-            world: Vec::new(),
-            contacts: Vec::new(),
-            supports: Vec::new(),
-        }
+        Rule::with_motion(max_steps, Roll)
     }
+}
 
-    fn place(&mut self, frag: &Fragment, pose: &Pose) {
-        crate::offlattice::settle::place(frag, pose, &mut self.world);
-    }
+/// Step 4's motion in this variant: rolling without slipping on the support. Its first new
+/// contact is found in closed form ([`roll_sweep`]), so it pairs with the closed-form
+/// geometry only.
+#[derive(Clone, Copy, Debug)]
+pub struct Roll;
 
-    /// Fall, then roll until rest, from `pose`.
-    pub fn settle_from(
+impl SupportMotion<ClosedForm> for Roll {
+    /// One roll on the support of contact `c`; `pose` is updated. (The sense follows from
+    /// the COM's side of the contact point, so `side` is not needed.)
+    fn on_support(
         &mut self,
-        frag: &Fragment,
+        _geo: &mut ClosedForm,
+        at: &Touching,
         pose: &mut Pose,
-        deposit: &Deposit,
-    ) -> (Rest, Steps) {
-        let mut steps = Steps::default();
-        'fall: loop {
-            self.place(frag, pose);
-            pose.y -= fall_distance(&self.world, deposit);
-            loop {
-                self.place(frag, pose);
-                find_contacts(&self.world, deposit, &mut self.contacts);
-                if self.contacts.is_empty() {
-                    continue 'fall;
-                }
-                if is_stable(&self.contacts, pose.x) {
-                    return (Rest::Stable, steps);
-                }
-                if steps.pivots >= self.max_steps {
-                    return (Rest::Frozen, steps);
-                }
-                steps.pivots += 1;
-                let side = if pose.x > span(&self.contacts).1 {
-                    1.0
-                } else {
-                    -1.0
-                };
-                let world = &self.world;
-                let contacts = &self.contacts;
-                self.supports.clear();
-                self.supports
-                    .extend((0..contacts.len()).filter(|&k| supports(&contacts[k], world)));
-                if self.supports.is_empty() {
-                    continue 'fall;
-                }
-                self.supports
-                    .sort_by(|&a, &b| (side * contacts[b].x).total_cmp(&(side * contacts[a].x)));
-                let mut moved = None;
-                for k in 0..self.supports.len() {
-                    let c = self.contacts[self.supports[k]];
-                    match self.roll(pose, &c, deposit) {
-                        Roll::Blocked => continue,
-                        other => {
-                            moved = Some(other);
-                            break;
-                        }
-                    }
-                }
-                match moved {
-                    None => {
-                        steps.hooked = self.contacts.iter().any(|c| !supports(c, &self.world));
-                        return (Rest::Jammed, steps);
-                    }
-                    Some(Roll::Bottom) => {
-                        self.place(frag, pose);
-                        find_contacts(&self.world, deposit, &mut self.contacts);
-                        let rest = if is_stable(&self.contacts, pose.x) {
-                            Rest::Stable
-                        } else {
-                            Rest::Hanging
-                        };
-                        return (rest, steps);
-                    }
-                    Some(Roll::RollOff) => continue 'fall,
-                    Some(Roll::Contact) => continue,
-                    Some(Roll::Blocked) => unreachable!(),
-                }
-            }
-        }
-    }
-
-    /// One roll on the support of contact `c`; `pose` is updated.
-    fn roll(&mut self, pose: &mut Pose, c: &Contact, deposit: &Deposit) -> Roll {
-        let me = self.world[c.disc];
+        c: &Contact,
+        _side: f64,
+    ) -> Move {
+        let deposit = at.deposit;
+        let me = at.world[c.disc];
         let support = c
             .with
             .map(|(j, x, y)| (x, y, deposit.discs()[j as usize].r));
         let dx = pose.x - c.x;
         if dx == 0.0 {
-            return Roll::Blocked; // the COM over the contact: rule 3 holds already
+            return Move::Blocked; // the COM over the contact: rule 3 holds already
         }
         let path = RollPath {
             support,
@@ -186,9 +106,9 @@ impl Roller {
         let phi_bottom =
             roll_com_over_contact(&path, (pose.x, pose.y), search).unwrap_or(f64::INFINITY);
         let limit = phi_roll.min(phi_bottom);
-        let phi_hit = roll_sweep(&path, &self.world, c, limit, deposit);
+        let phi_hit = roll_sweep(&path, at.world, c, limit, deposit);
         if phi_hit == 0.0 {
-            return Roll::Blocked;
+            return Move::Blocked;
         }
         let phi = phi_hit.min(limit);
         let com = path.point((pose.x, pose.y), phi);
@@ -196,12 +116,17 @@ impl Roller {
         pose.y = com.1;
         pose.angle += path.sense * path.k() * phi;
         if phi_hit <= limit {
-            Roll::Contact
+            Move::Contact
         } else if phi_bottom <= phi_roll {
-            Roll::Bottom
+            Move::Bottom
         } else {
-            Roll::RollOff
+            Move::RollOff
         }
+    }
+
+    /// False: a disc wedged in a pocket cannot turn about its own centre without slipping.
+    fn own_disc_pivot(&self) -> bool {
+        false
     }
 }
 
@@ -272,5 +197,3 @@ pub fn roll_sweep(
     }
     best
 }
-
-crate::offlattice::settle::settling_method_from_pose!(Roller);
