@@ -22,27 +22,24 @@ use crate::offlattice::settle::{centre_of_mass, Fragment, Outcome, Release, Rest
 use crate::scene::{DynamicsParams, OffLatticeScene, Settling};
 use std::time::Instant;
 
-/// The methods `crumble compare` and the equilibrium table compare, in ONE place: the
-/// first must be the kinematic rule (the deposit grows by its results). The parry-based
-/// methods join this list.
-pub const METHODS: &[(&str, Settling)] = &[
-    ("Kinematic", Settling::Kinematic),
-    ("KinematicParry", Settling::KinematicParry),
-    (
-        "KinematicParryNonlinearPivot",
-        Settling::KinematicParryNonlinearPivot,
-    ),
-    ("Rolling", Settling::Rolling),
-    ("QuasiStatic", Settling::QuasiStatic),
-    ("Dynamics", Settling::Dynamics(DynamicsParams::DEFAULT)),
-    (
+/// The methods `crumble compare` and the equilibrium table compare: every method of the
+/// registry with its default settings (`offlattice::settle::registry::METHODS`; the first
+/// must be the kinematic rule, the deposit grows by its results), and the dynamics once
+/// more without friction.
+pub fn methods() -> Vec<(&'static str, Settling)> {
+    let mut v: Vec<(&'static str, Settling)> = crate::offlattice::settle::registry::METHODS
+        .iter()
+        .map(|m| (m.name, m.default.clone()))
+        .collect();
+    v.push((
         "Dynamics mu=0",
         Settling::Dynamics(DynamicsParams {
             friction: 0.0,
             ..DynamicsParams::DEFAULT
         }),
-    ),
-];
+    ));
+    v
+}
 
 /// Friction coefficients of the equilibrium check.
 pub const EQUILIBRIUM_MUS: [f64; 2] = [0.0, 0.5];
@@ -511,8 +508,9 @@ pub fn run(
         return Err("crumble compare settles by rigid-body dynamics too: build with `--features dynamics` (e.g. `cargo run --release --features dynamics -- compare ...`)".into());
     }
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
-    let rows = settle_generation(scene, generation, METHODS, quiet)?;
-    let methods: Vec<String> = METHODS.iter().map(|(n, _)| n.to_string()).collect();
+    let all = methods();
+    let rows = settle_generation(scene, generation, &all, quiet)?;
+    let methods: Vec<String> = all.iter().map(|(n, _)| n.to_string()).collect();
     let w = |name: &str, text: &str| {
         crate::io::output::write_atomic(&out.join(name), text.as_bytes())
             .map_err(|e| format!("{}: {e}", out.join(name).display()))

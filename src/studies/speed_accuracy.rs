@@ -45,11 +45,11 @@ fn dynamics(name: &str, p: DynamicsParams) -> Setting {
 }
 
 /// Every setting charted (the parry methods join here, from the same list as
-/// [`crate::studies::compare::METHODS`]).
+/// [`crate::studies::compare::methods`]).
 pub fn settings() -> Vec<Setting> {
     // Every method of the one list that is not rigid-body dynamics (the kinematic rule,
     // and any method added to that list), then the dynamics settings.
-    let mut v: Vec<Setting> = crate::studies::compare::METHODS
+    let mut v: Vec<Setting> = crate::studies::compare::methods()
         .iter()
         .filter(|(_, s)| !matches!(s, Settling::Dynamics(_)))
         .map(|(name, s)| Setting {
@@ -366,7 +366,7 @@ pub fn run(out: &Path, quick: bool, quiet: bool) -> Result<(), String> {
     // Emergent comparison, several seeds.
     let mut emergent_md = String::new();
     // The methods of the one list (compare::METHODS).
-    let methods = crate::studies::compare::METHODS;
+    let methods = &crate::studies::compare::methods();
     let mut runs: Vec<(String, u64, EmergentRun)> = Vec::new();
     for (name, st) in methods {
         for &seed in &seeds {

@@ -10,12 +10,13 @@
 use crate::common;
 
 use crumble::offlattice::settle::centre_of_mass;
-use crumble::studies::compare::{settle_generation, METHODS};
+use crumble::studies::compare::{methods, settle_generation};
 
 #[test]
 fn kinematic_rows_reproduce_the_run_and_every_method_settles_every_fragment() {
     let scene = common::offlattice("discs: 400, width: 40.0, mesh: 10.0, generations: 2, seed: 8");
-    let rows = settle_generation(&scene, 2, METHODS, true).expect("compare");
+    let methods = methods();
+    let rows = settle_generation(&scene, 2, &methods, true).expect("compare");
     let mut sim = common::simulation(&scene);
     sim.generation(1);
     let mut coms = Vec::new();
@@ -30,7 +31,7 @@ fn kinematic_rows_reproduce_the_run_and_every_method_settles_every_fragment() {
             "{r:?} vs {c:?}"
         );
     }
-    for (name, _) in METHODS {
+    for (name, _) in &methods {
         let n = rows.iter().filter(|r| r.method == *name).count();
         assert_eq!(n, coms.len(), "{name}");
     }

@@ -1,40 +1,108 @@
-//! The registry of settling methods: the scene's `settling` field to the method that
-//! settles its fragments. A new method is one file beside this one plus one arm here.
+//! The registry of settling methods: one line per method — its name in the scene's
+//! `settling` field, its default settings, and how it is built for a scene. A new method
+//! is one file beside this one, one variant of `scene::Settling` (the scene format), and
+//! one line in [`METHODS`]; `crumble compare` and the speed–accuracy chart take the list
+//! from here.
 
 use super::kinematic::Settler;
 use super::SettlingMethod;
+use crate::scene::{DynamicsParams, OffLatticeScene, Settling};
+
+/// A settling method as the registry knows it.
+pub struct Method {
+    /// Its name: the variant of `settling` in a scene file.
+    pub name: &'static str,
+    /// The method with its default settings.
+    pub default: Settling,
+    /// The method for a scene whose `settling` is this variant (with its settings).
+    pub build: fn(&OffLatticeScene) -> Box<dyn SettlingMethod>,
+}
+
+/// Every settling method, the paper's rule first.
+pub const METHODS: &[Method] = &[
+    Method {
+        name: "Kinematic",
+        default: Settling::Kinematic,
+        build: |s| Box::new(Settler::new(s.max_pivot_steps).with_own_disc_pivot(s.own_disc_pivot)),
+    },
+    Method {
+        name: "KinematicParry",
+        default: Settling::KinematicParry,
+        build: |s| Box::new(kinematic_parry(s, false)),
+    },
+    Method {
+        name: "KinematicParryNonlinearPivot",
+        default: Settling::KinematicParryNonlinearPivot,
+        build: |s| Box::new(kinematic_parry(s, true)),
+    },
+    Method {
+        name: "Rolling",
+        default: Settling::Rolling,
+        build: |s| Box::new(super::rolling::Roller::new(s.max_pivot_steps)),
+    },
+    Method {
+        name: "QuasiStatic",
+        default: Settling::QuasiStatic,
+        build: |s| Box::new(super::quasi_static::QuasiStatic::new(s.max_pivot_steps)),
+    },
+    Method {
+        name: "Dynamics",
+        default: Settling::Dynamics(DynamicsParams::DEFAULT),
+        build: dynamics,
+    },
+];
+
+fn kinematic_parry(s: &OffLatticeScene, nonlinear: bool) -> super::kinematic_parry::KinematicParry {
+    super::kinematic_parry::KinematicParry::new(
+        Settler::new(s.max_pivot_steps).with_own_disc_pivot(s.own_disc_pivot),
+        nonlinear,
+    )
+}
+
+#[cfg(feature = "dynamics")]
+fn dynamics(s: &OffLatticeScene) -> Box<dyn SettlingMethod> {
+    match &s.settling {
+        Settling::Dynamics(p) => Box::new(super::dynamics::Dynamics::new(p.clone())),
+        _ => unreachable!("the registry builds Dynamics for a Dynamics scene only"),
+    }
+}
+
+#[cfg(not(feature = "dynamics"))]
+fn dynamics(_: &OffLatticeScene) -> Box<dyn SettlingMethod> {
+    panic!("settling: Dynamics needs crumble built with `--features dynamics` (scene validation reports this)")
+}
+
+/// The registry's entry of a scene's `settling` (its variant; the settings may differ).
+pub fn method(settling: &Settling) -> &'static Method {
+    METHODS
+        .iter()
+        .find(|m| std::mem::discriminant(&m.default) == std::mem::discriminant(settling))
+        .expect("every variant of Settling is in METHODS (tested)")
+}
 
 /// The settling method a scene asks for (`settling`).
-pub fn method_for(scene: &crate::scene::OffLatticeScene) -> Box<dyn SettlingMethod> {
-    match scene.settling {
-        crate::scene::Settling::Kinematic => {
-            Box::new(Settler::new(scene.max_pivot_steps).with_own_disc_pivot(scene.own_disc_pivot))
-        }
-        crate::scene::Settling::KinematicParry => Box::new(
-            crate::offlattice::settle::kinematic_parry::KinematicParry::new(
-                Settler::new(scene.max_pivot_steps).with_own_disc_pivot(scene.own_disc_pivot),
-                false,
-            ),
-        ),
-        crate::scene::Settling::KinematicParryNonlinearPivot => Box::new(
-            crate::offlattice::settle::kinematic_parry::KinematicParry::new(
-                Settler::new(scene.max_pivot_steps).with_own_disc_pivot(scene.own_disc_pivot),
-                true,
-            ),
-        ),
-        crate::scene::Settling::Rolling => Box::new(
-            crate::offlattice::settle::rolling::Roller::new(scene.max_pivot_steps),
-        ),
-        crate::scene::Settling::QuasiStatic => Box::new(
-            crate::offlattice::settle::quasi_static::QuasiStatic::new(scene.max_pivot_steps),
-        ),
-        #[cfg(feature = "dynamics")]
-        crate::scene::Settling::Dynamics(ref p) => Box::new(
-            crate::offlattice::settle::dynamics::Dynamics::new(p.clone()),
-        ),
-        #[cfg(not(feature = "dynamics"))]
-        crate::scene::Settling::Dynamics(_) => {
-            panic!("settling: Dynamics needs crumble built with `--features dynamics` (scene validation reports this)")
+pub fn method_for(scene: &OffLatticeScene) -> Box<dyn SettlingMethod> {
+    (method(&scene.settling).build)(scene)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_variant_is_registered_once_under_its_scene_name() {
+        for m in METHODS {
+            // The name is the variant as a scene file writes it.
+            let ron = ron::to_string(&m.default).unwrap();
+            assert!(ron.starts_with(m.name), "{} written as {ron}", m.name);
+            let same = METHODS
+                .iter()
+                .filter(|n| {
+                    std::mem::discriminant(&n.default) == std::mem::discriminant(&m.default)
+                })
+                .count();
+            assert_eq!(same, 1, "{} registered {same} times", m.name);
+            assert_eq!(method(&m.default).name, m.name);
         }
     }
 }
