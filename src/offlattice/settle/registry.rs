@@ -105,4 +105,25 @@ mod tests {
             assert_eq!(method(&m.default).name, m.name);
         }
     }
+
+    /// Every variant of `Settling`: this match stops compiling when a variant is added,
+    /// which is the reminder to add its line to [`METHODS`] (checked below).
+    fn variant_name(s: &Settling) -> &'static str {
+        match s {
+            Settling::Kinematic => "Kinematic",
+            Settling::KinematicParry => "KinematicParry",
+            Settling::KinematicParryNonlinearPivot => "KinematicParryNonlinearPivot",
+            Settling::Rolling => "Rolling",
+            Settling::QuasiStatic => "QuasiStatic",
+            Settling::Dynamics(_) => "Dynamics",
+        }
+    }
+
+    #[test]
+    fn every_variant_of_the_scene_format_is_registered() {
+        assert_eq!(METHODS.len(), 6, "a variant of Settling without a registry line?");
+        for m in METHODS {
+            assert_eq!(variant_name(&m.default), m.name);
+        }
+    }
 }
