@@ -101,31 +101,3 @@ pub fn run_model<M: Model>(
     checkpoint::remove(out)?;
     Ok(())
 }
-
-/// `crumble run` with the run directory options, for either model.
-pub fn run_with(
-    scene: &Scene,
-    overrides: &[String],
-    out: &Path,
-    opts: RunOptions,
-) -> Result<(), Box<dyn Error>> {
-    match scene {
-        Scene::OffLattice(_) => {
-            run_model::<crate::run::offlattice::OffLatticeRun>(scene, overrides, out, opts)
-        }
-        Scene::Lattice(_) => {
-            run_model::<crate::run::lattice::LatticeRun>(scene, overrides, out, opts)
-        }
-    }
-}
-
-/// `crumble run` of `scene` into `out` (a fresh run directory, or the same run found
-/// finished there).
-pub fn run(
-    scene: &Scene,
-    overrides: &[String],
-    out: &Path,
-    quiet: bool,
-) -> Result<(), Box<dyn Error>> {
-    run_with(scene, overrides, out, RunOptions::plain(quiet))
-}

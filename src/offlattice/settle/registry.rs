@@ -121,7 +121,11 @@ mod tests {
 
     #[test]
     fn every_variant_of_the_scene_format_is_registered() {
-        assert_eq!(METHODS.len(), 6, "a variant of Settling without a registry line?");
+        assert_eq!(
+            METHODS.len(),
+            6,
+            "a variant of Settling without a registry line?"
+        );
         for m in METHODS {
             assert_eq!(variant_name(&m.default), m.name);
         }
