@@ -4,7 +4,8 @@
 //! `crate::…` path in the code of `src/` (comments left out) and checks the layers of
 //! `docs/architecture.md`: a folder imports only folders of lower layers, the two models
 //! never import each other, inside the off-lattice model the same holds for its folders,
-//! and no settling method imports the checks that judge it. It also checks that
+//! and no settling method imports the checks that judge it; and no files import each
+//! other round a circle (the module cycles of before). It also checks that
 //! `docs/architecture.md` names every folder and file of `src/`, so the page cannot fall
 //! behind the code unnoticed.
 
@@ -141,6 +142,114 @@ fn every_import_runs_down_the_layers() {
     // The checker must have read the code's imports (a broken reader finds none).
     assert!(seen > 200, "only {seen} crate paths found");
     assert!(wrong.is_empty(), "{}", wrong.join("\n"));
+}
+
+/// Every `crate::a::b::…` path in the code lines of `text`, as its segments.
+fn crate_paths_full(text: &str) -> Vec<Vec<String>> {
+    let mut out = Vec::new();
+    let code: String = text
+        .lines()
+        .map(|l| l.split("//").next().unwrap_or(""))
+        .collect::<Vec<_>>()
+        .join("\n");
+    let mut rest = code.as_str();
+    while let Some(i) = rest.find("crate::") {
+        let after = &rest[i + 7..];
+        let mut segs = Vec::new();
+        let mut t = after;
+        loop {
+            let id: String = t
+                .chars()
+                .take_while(|c| c.is_alphanumeric() || *c == '_')
+                .collect();
+            if id.is_empty() {
+                break;
+            }
+            t = &t[id.len()..];
+            segs.push(id);
+            match t.strip_prefix("::") {
+                Some(r) => t = r,
+                None => break,
+            }
+        }
+        out.push(segs);
+        rest = after;
+    }
+    out
+}
+
+/// The file of `src/` that a path's module prefix names: the longest prefix that is a
+/// file (`a/b.rs` or `a/b/mod.rs`).
+fn file_of(src: &Path, segs: &[String]) -> Option<PathBuf> {
+    (1..=segs.len()).rev().find_map(|k| {
+        let base = segs[..k].iter().fold(src.to_path_buf(), |p, s| p.join(s));
+        let f = base.with_extension("rs");
+        if f.is_file() {
+            return Some(f);
+        }
+        let m = base.join("mod.rs");
+        m.is_file().then_some(m)
+    })
+}
+
+#[test]
+fn no_two_files_import_each_other_round_a_circle() {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let mut files = Vec::new();
+    rs_files(&src, &mut files);
+    files.sort();
+    let index = |f: &Path| files.iter().position(|g| g == f).unwrap();
+    let mut edges: Vec<BTreeSet<usize>> = vec![BTreeSet::new(); files.len()];
+    for (i, f) in files.iter().enumerate() {
+        let text = std::fs::read_to_string(f).unwrap();
+        for segs in crate_paths_full(&text) {
+            if let Some(to) = file_of(&src, &segs) {
+                let j = index(&to);
+                // A module's own mod.rs declares its children: that is not an import.
+                if j != i && !(to.ends_with("mod.rs") && f.starts_with(to.parent().unwrap())) {
+                    edges[i].insert(j);
+                }
+            }
+        }
+    }
+    // Depth-first search for a back edge.
+    fn visit(
+        v: usize,
+        edges: &[BTreeSet<usize>],
+        state: &mut [u8],
+        stack: &mut Vec<usize>,
+    ) -> Option<Vec<usize>> {
+        state[v] = 1;
+        stack.push(v);
+        for &w in &edges[v] {
+            if state[w] == 1 {
+                let at = stack.iter().position(|&x| x == w).unwrap();
+                return Some(stack[at..].to_vec());
+            }
+            if state[w] == 0 {
+                if let Some(c) = visit(w, edges, state, stack) {
+                    return Some(c);
+                }
+            }
+        }
+        stack.pop();
+        state[v] = 2;
+        None
+    }
+    let mut state = vec![0u8; files.len()];
+    let n_edges: usize = edges.iter().map(|e| e.len()).sum();
+    assert!(n_edges > 150, "only {n_edges} imports between files found");
+    for v in 0..files.len() {
+        if state[v] == 0 {
+            if let Some(c) = visit(v, &edges, &mut state, &mut Vec::new()) {
+                let names: Vec<String> = c
+                    .iter()
+                    .map(|&i| files[i].strip_prefix(&src).unwrap().display().to_string())
+                    .collect();
+                panic!("module cycle: {}", names.join(" -> "));
+            }
+        }
+    }
 }
 
 #[test]
