@@ -19,6 +19,17 @@ pub struct Args {
 
 pub fn run(args: Args) -> Result<(), String> {
     let Args { dir, out, report } = args;
+    if !dir.is_dir() {
+        return Err(format!(
+            "{}: not a sweep directory ({}); give the directory `crumble sweep --out` wrote",
+            dir.display(),
+            if dir.exists() {
+                "a file"
+            } else {
+                "it does not exist"
+            }
+        ));
+    }
     let target = out.clone().unwrap_or_else(|| dir.clone());
     let mut cmd = format!("crumble analyse {}", dir.display());
     push_flag(&mut cmd, "--out", out.as_deref());

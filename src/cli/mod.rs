@@ -65,10 +65,16 @@ pub fn dispatch(cli: Cli) -> Result<(), String> {
     }
 }
 
-/// The number of runs at once of `--jobs` (default: the number of cores), at least 1.
-fn default_jobs(jobs: Option<usize>) -> usize {
-    jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
-        .max(1)
+/// The number of runs at once of `--jobs` (default: the number of cores); `--jobs 0` is
+/// refused (it used to mean 1 without a word).
+fn default_jobs(jobs: Option<usize>) -> Result<usize, String> {
+    match jobs {
+        Some(0) => {
+            Err("--jobs: 0 runs at once; allowed >= 1 (default: the number of cores)".into())
+        }
+        Some(n) => Ok(n),
+        None => Ok(std::thread::available_parallelism().map_or(1, |n| n.get())),
+    }
 }
 
 /// A scene file (the embedded default scene when `None`) with its `--set` overrides,

@@ -35,7 +35,7 @@ pub fn run(args: Args) -> Result<(), String> {
             Profile::Paper => "paper",
         },
         &args.out,
-        default_jobs(args.jobs),
+        default_jobs(args.jobs)?,
         args.shard.unwrap_or(Shard::ALL),
         args.quiet,
     )

@@ -59,7 +59,7 @@ pub fn run(args: Args) -> Result<(), String> {
         runs,
         out,
         quick,
-        jobs: default_jobs(jobs),
+        jobs: default_jobs(jobs)?,
         quiet: false,
         command,
     };

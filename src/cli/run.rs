@@ -3,6 +3,7 @@
 
 use super::{install_signals, load};
 use crumble::io::output::say;
+use crumble::run::checkpoint::RunDirError;
 use std::path::PathBuf;
 
 /// Run a scene (the embedded default scene when SCENE is left out) into a run directory.
@@ -88,7 +89,18 @@ pub fn run(args: Args) -> Result<(), String> {
     };
     let done = crumble::run::run_with(&s, &overrides, &out, opts);
     // A run stopped by a signal exits 128 + its number (in `main`, as every command).
-    done.map_err(|e| e.to_string())?;
+    done.map_err(|e| match e.downcast_ref::<RunDirError>() {
+        // Nothing was given but the directory: its own scene.ron was edited.
+        Some(RunDirError::SceneChanged { dir }) if scene.is_none() && overrides.is_empty() => {
+            format!(
+                "cannot resume {}: {} no longer matches its checkpoint {} (edited since the run stopped?); restore it, or start a new run",
+                dir.display(),
+                dir.join("scene.ron").display(),
+                dir.join(crumble::run::checkpoint::FILE).display()
+            )
+        }
+        _ => e.to_string(),
+    })?;
     if !quiet {
         say(&format!("run directory: {}", out.display()));
     }

@@ -44,6 +44,15 @@ pub fn run(args: Args) -> Result<(), String> {
     let tol = args
         .contact_tol
         .unwrap_or(crumble::core::tolerances::CONTACT_TOL);
+    // Gaps below the tolerance count as contacts (mean radii): it must be > 0 (0 or less
+    // counts only overlaps, NaN nothing) and at most the largest bond gap of an import,
+    // half a mean radius (a gap that wide is no contact in any model).
+    let max = crumble::io::import::MAX_BOND_GAP;
+    if !(tol.is_finite() && tol > 0.0 && tol <= max) {
+        return Err(format!(
+            "--contact-tol: {tol:?}; allowed a finite number in (0, {max}] (mean radii)"
+        ));
+    }
     if args.table {
         return table(args, tol);
     }

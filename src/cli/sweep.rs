@@ -40,7 +40,7 @@ pub fn run(args: Args) -> Result<(), String> {
         &s,
         &text,
         &out,
-        default_jobs(jobs),
+        default_jobs(jobs)?,
         shard.unwrap_or(Shard::ALL),
         quiet,
     )?;

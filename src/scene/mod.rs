@@ -639,20 +639,32 @@ fn resolve_from_cwd(initial: InitialPacking) -> InitialPacking {
 /// range of its type: "Integer is out of bounds").
 fn parse_error(text: &str, e: &ron::error::SpannedError) -> SceneError {
     let mut m = e.to_string();
-    if matches!(e.code, ron::Error::IntegerOutOfBounds) {
-        if let Some(field) = field_before(text, e.position.line, e.position.col) {
-            let allowed = match field.as_str() {
-                "discs" => format!("1 ..= {MAX_DISCS}"),
-                "particles" => format!("1 ..= {MAX_PARTICLES}"),
-                "seed" => format!("0 ..= {}", u64::MAX),
-                "width" | "mesh" | "generations" | "max_pivot_steps" | "snapshot_every"
-                | "snapshots" => format!("0 ..= {}", u32::MAX),
-                _ => "the range of the field's integer type".into(),
-            };
-            m = format!("{m}: field `{field}` (allowed {allowed})");
-        }
+    if let Some(field) = integer_out_of_bounds_field(text, e) {
+        m = format!("{m}: field `{field}` (allowed {})", integer_allowed(&field));
     }
     SceneError::Parse(m)
+}
+
+/// The field of an "Integer is out of bounds" error of RON (which names none), found in
+/// the text before the error's position; None for other errors.
+pub fn integer_out_of_bounds_field(text: &str, e: &ron::error::SpannedError) -> Option<String> {
+    if !matches!(e.code, ron::Error::IntegerOutOfBounds) {
+        return None;
+    }
+    field_before(text, e.position.line, e.position.col)
+}
+
+/// The allowed range of an integer field of a scene, in words.
+pub fn integer_allowed(field: &str) -> String {
+    match field {
+        "discs" => format!("1 ..= {MAX_DISCS}"),
+        "particles" => format!("1 ..= {MAX_PARTICLES}"),
+        "seed" => format!("0 ..= {}", u64::MAX),
+        "width" | "mesh" | "generations" | "max_pivot_steps" | "snapshot_every" | "snapshots" => {
+            format!("0 ..= {}", u32::MAX)
+        }
+        _ => "the range of the field's integer type".into(),
+    }
 }
 
 /// The name of the field whose value ends at or before 1-based (line, col): the
@@ -669,9 +681,17 @@ fn field_before(text: &str, line: usize, col: usize) -> Option<String> {
         }
         offset += l.len();
     }
-    let head = text.get(..offset.min(text.len()))?;
-    let head =
-        head.trim_end_matches(|c: char| c.is_ascii_alphanumeric() || "+-_.[], \t\r\n".contains(c));
+    let mut head = text.get(..offset.min(text.len()))?;
+    // The value's digits, sign, list brackets and spaces, and the variants it is wrapped
+    // in (`seeds: Count(-3)`, `seeds: List([1, -2])`).
+    loop {
+        head = head
+            .trim_end_matches(|c: char| c.is_ascii_alphanumeric() || "+-_.[], \t\r\n".contains(c));
+        match head.strip_suffix('(') {
+            Some(h) => head = h,
+            None => break,
+        }
+    }
     let head = head.strip_suffix(':')?.trim_end();
     let start = head
         .rfind(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))

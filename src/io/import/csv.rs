@@ -103,6 +103,30 @@ fn header(
             ),
         )
     };
+    // A column named twice (`x,y,r,r`, or `r` and `radius`) is ambiguous: the first one
+    // used to be taken without a word.
+    let key = |f: &str| {
+        let group = [&["x"][..], &["y"], &["r", "radius"], &["d", "diameter"]]
+            .into_iter()
+            .position(|g| g.iter().any(|n| f.eq_ignore_ascii_case(n)));
+        group.map_or_else(|| f.to_ascii_lowercase(), |g| format!("\0{g}"))
+    };
+    let mut seen = std::collections::HashMap::new();
+    for (b, fb) in record.iter().enumerate().filter(|(_, f)| !f.is_empty()) {
+        if let Some(a) = seen.insert(key(fb), b) {
+            let fa = &record[a];
+            return Err(line_error(
+                path,
+                line,
+                format!(
+                    "header `{}` names column `{fa}` twice (column {} `{fa}` and column {} `{fb}`): name each column once",
+                    join(record),
+                    a + 1,
+                    b + 1,
+                ),
+            ));
+        }
+    }
     let x = find(&["x"]).ok_or_else(missing)?;
     let y = find(&["y"]).ok_or_else(missing)?;
     if let Some(r) = find(&["r", "radius"]) {

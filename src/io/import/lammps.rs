@@ -26,6 +26,19 @@ use super::{line_error, BoxBounds, Raw};
 use crate::core::error::SceneError;
 use std::path::Path;
 
+/// The fewest bytes one atom line of a dump can take: the `ITEM: ATOMS` line names at
+/// least three columns (x, y and radius or diameter), each value at least one character
+/// followed by a space or the line's end: `1 1 1\n` is 6 bytes. A file of `len` bytes
+/// therefore holds at most `(len + 1) / 6` atom lines (the last may lack its newline): a
+/// declared `NUMBER OF ATOMS` above that is a broken or hostile header, refused before
+/// anything is allocated for it (10^12 atoms aborted on an 8 TB allocation).
+pub const MIN_BYTES_PER_ATOM_LINE: usize = 6;
+
+/// The most atom lines a dump of `len` bytes can hold (see [`MIN_BYTES_PER_ATOM_LINE`]).
+pub fn max_atoms_in(len: usize) -> usize {
+    (len + 1) / MIN_BYTES_PER_ATOM_LINE
+}
+
 struct Snapshot {
     timestep: u64,
     natoms: usize,
@@ -34,7 +47,14 @@ struct Snapshot {
     atoms_at: Option<usize>,
 }
 
-pub fn read(text: &str, path: &Path, timestep: Option<u64>) -> Result<Raw, SceneError> {
+/// Read the snapshot `timestep` (the last if None); `admit` is asked about its declared
+/// number of atoms before anything is allocated for them.
+pub fn read(
+    text: &str,
+    path: &Path,
+    timestep: Option<u64>,
+    admit: &dyn Fn(usize) -> Result<(), SceneError>,
+) -> Result<Raw, SceneError> {
     let lines: Vec<&str> = text.lines().collect();
     let mut snaps: Vec<Snapshot> = Vec::new();
     let mut k = 0;
@@ -92,6 +112,18 @@ pub fn read(text: &str, path: &Path, timestep: Option<u64>) -> Result<Raw, Scene
                     format!("number of atoms `{t}` is not a whole number"),
                 )
             })?;
+            let most = max_atoms_in(text.len());
+            if snap.natoms > most {
+                return Err(line_error(
+                    path,
+                    k + 2,
+                    format!(
+                        "`ITEM: NUMBER OF ATOMS` declares {} atoms; a file of {} bytes holds at most {most} (an atom line is at least {MIN_BYTES_PER_ATOM_LINE} bytes)",
+                        snap.natoms,
+                        text.len()
+                    ),
+                ));
+            }
             k += 2;
         } else if let Some(flags) = item.strip_prefix("BOX BOUNDS") {
             let flags: Vec<&str> = flags.split_whitespace().collect();
@@ -161,6 +193,24 @@ pub fn read(text: &str, path: &Path, timestep: Option<u64>) -> Result<Raw, Scene
     let names: Vec<&str> = lines[at].trim()["ITEM:".len()..].trim()["ATOMS".len()..]
         .split_whitespace()
         .collect();
+    let mut seen = std::collections::HashMap::new();
+    if let Some((a, b)) = names
+        .iter()
+        .enumerate()
+        .find_map(|(b, n)| seen.insert(*n, b).map(|a| (a, b)))
+    {
+        return Err(line_error(
+            path,
+            at + 1,
+            format!(
+                "`ITEM: ATOMS {}` names column `{}` twice (columns {} and {}): each column once",
+                names.join(" "),
+                names[a],
+                a + 1,
+                b + 1
+            ),
+        ));
+    }
     fn col(names: &[&str], cands: &[&'static str]) -> Option<(usize, &'static str)> {
         cands
             .iter()
@@ -180,11 +230,16 @@ pub fn read(text: &str, path: &Path, timestep: Option<u64>) -> Result<Raw, Scene
     let (cs, ns) =
         col(&names, &["radius", "diameter"]).ok_or_else(|| missing("radius or diameter"))?;
     let cid = col(&names, &["id"]).map(|c| c.0);
+    // z is dropped (crumble is 2D): a 3D dump is projected onto the x–y plane, said in
+    // the load report with the largest |z| (a 2D pour, `dimension 2`, writes z = 0).
+    let cz = col(&names, &["z", "zu", "zs", "zsu"]);
+    let mut max_z = (0.0f64, 0usize);
     let scaled_x = nx.starts_with("xs");
     let scaled_y = ny.starts_with("ys");
     if (scaled_x || scaled_y) && snap.bounds.is_none() {
         return Err(missing("box (ITEM: BOX BOUNDS) for the scaled coordinates"));
     }
+    admit(snap.natoms)?;
     let b = snap.bounds;
     let mut raw = Raw::default();
     let mut precision = Precision::default();
@@ -231,6 +286,13 @@ pub fn read(text: &str, path: &Path, timestep: Option<u64>) -> Result<Raw, Scene
         if scaled_y {
             y = b.unwrap().ylo + y * ly;
         }
+        if let Some((c, _)) = cz {
+            if let Ok(z) = f[c].parse::<f64>() {
+                if z.abs() > max_z.0 || z.is_nan() {
+                    max_z = (z.abs(), k + 1);
+                }
+            }
+        }
         if let (Some(ids), Some(c)) = (ids.as_mut(), cid) {
             ids.push(f[c].parse::<i64>().map_err(|_| {
                 line_error(
@@ -244,6 +306,14 @@ pub fn read(text: &str, path: &Path, timestep: Option<u64>) -> Result<Raw, Scene
             .push((x, y, if ns == "diameter" { 0.5 * s } else { s }));
     }
     raw.ids = ids;
+    if let Some((_, nz)) = cz {
+        if max_z.0 != 0.0 {
+            raw.notes.push(format!(
+                "note: column {nz} is not 0: the discs are projected onto the x–y plane (z dropped); the largest |{nz}| is {} (line {})",
+                max_z.0, max_z.1
+            ));
+        }
+    }
     raw.bounds = b;
     raw.precision = precision;
     raw.source = format!(

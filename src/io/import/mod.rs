@@ -168,6 +168,9 @@ pub struct Raw {
     pub source: String,
     /// The printed precision of the numbers.
     pub precision: precision::Precision,
+    /// What the reader dropped or assumed, in words, for the load report (e.g. a dump's
+    /// non-zero z, projected onto the plane).
+    pub notes: Vec<String>,
 }
 
 /// A LAMMPS box (`ITEM: BOX BOUNDS`), in the file's units.
@@ -289,6 +292,16 @@ impl Import {
 
     /// Read the file into a [`Raw`] packing.
     pub fn read(&self) -> Result<Raw, SceneError> {
+        self.read_admitting(&|_| Ok(()))
+    }
+
+    /// [`Self::read`], with `admit` asked about a count of discs the file declares (a
+    /// dump's `NUMBER OF ATOMS`) before anything is allocated for them: the caller's
+    /// memory estimate.
+    pub fn read_admitting(
+        &self,
+        admit: &dyn Fn(usize) -> Result<(), SceneError>,
+    ) -> Result<Raw, SceneError> {
         let format = self.format()?;
         let text = std::fs::read_to_string(&self.path).map_err(|e| {
             SceneError::File(format!(
@@ -300,7 +313,7 @@ impl Import {
         let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
         let raw = match format {
             Format::Csv => csv::read(text, &self.path)?,
-            Format::LammpsDump { timestep } => lammps::read(text, &self.path, timestep)?,
+            Format::LammpsDump { timestep } => lammps::read(text, &self.path, timestep, admit)?,
             Format::Columns {
                 x,
                 y,

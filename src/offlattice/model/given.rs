@@ -49,8 +49,25 @@ impl OffLatticeScene {
             sized.width = width;
             refuse_if_too_big(estimate_offlattice(&sized, Some(discs), 1)).map(|_| ())
         };
-        let loaded =
-            crate::offlattice::model::import_frame::apply(&spec, spec.read()?, self.width, guard)?;
+        // A declared count (a dump's NUMBER OF ATOMS) against the memory its discs alone
+        // need, before the reader allocates for them.
+        let admit = |n: usize| {
+            refuse_if_too_big(crate::offlattice::model::memory::estimate_declared_discs(n))
+                .map(|_| ())
+                .map_err(|e| match e {
+                    SceneError::Resources(m) => SceneError::Resources(format!(
+                        "{}: `ITEM: NUMBER OF ATOMS` declares {n} atoms: {m}",
+                        spec.path.display()
+                    )),
+                    other => other,
+                })
+        };
+        let loaded = crate::offlattice::model::import_frame::apply(
+            &spec,
+            spec.read_admitting(&admit)?,
+            self.width,
+            guard,
+        )?;
         let rmax = loaded.discs.iter().fold(0.0f64, |m, d| m.max(d.2));
         let mut sized = self.clone();
         sized.width = loaded.width;

@@ -89,6 +89,7 @@ pub fn apply(
         }
     }
     let mut notes = vec![format!("read {n} discs: {}", raw.source)];
+    notes.extend(raw.notes.iter().cloned());
     let mean_r = raw.discs.iter().map(|d| d.2).sum::<f64>() / n as f64;
     let factor = match spec.scale {
         Scale::MeanRadius => {
@@ -220,19 +221,20 @@ pub fn apply(
     }
     guard(&discs, width)?;
     let rmax = discs.iter().map(|d| d.2).fold(0.0, f64::max);
-    let inherited = overlaps::overlapping_pairs(&discs, width, rmax, CONTACT_TOL);
-    if let Some(&(i, j, ov)) = inherited.iter().max_by(|a, b| a.2.total_cmp(&b.2)) {
-        if ov > tol {
-            let (x, y, r) = discs[i];
-            return Err(SceneError::field(
-                &name(raw.ids.as_deref(), i),
-                format!("({x}, {y}, {r})"),
-                format!(
-                    "overlaps up to overlap_tolerance ({tol}); overlaps {} by {ov:e} (mean radii, after the frame)",
-                    name(raw.ids.as_deref(), j)
-                ),
-            ));
-        }
+    let found = overlaps::search_overlaps(&discs, width, rmax, CONTACT_TOL, tol.max(CONTACT_TOL));
+    if let Some((i, j, ov)) = found.beyond {
+        let (x, y, r) = discs[i];
+        return Err(SceneError::field(
+            &name(raw.ids.as_deref(), i),
+            format!("({x}, {y}, {r})"),
+            format!(
+                "overlaps up to overlap_tolerance ({tol}); overlaps {} by {ov:e} (mean radii, after the frame)",
+                name(raw.ids.as_deref(), j)
+            ),
+        ));
+    }
+    let inherited = found.pairs;
+    if let Some(&(_, _, ov)) = inherited.iter().max_by(|a, b| a.2.total_cmp(&b.2)) {
         notes.push(format!(
             "{} overlapping pairs (up to {ov:.4}) accepted as contacts (overlap_tolerance {tol}); they stay inside their fragments",
             inherited.len()

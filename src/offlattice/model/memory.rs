@@ -10,6 +10,17 @@ use crate::scene::OffLatticeScene;
 /// (peak RSS of 200,000 and 20,000 discs, 3 generations, no pictures); twice that here.
 const BYTES_PER_DISC: f64 = 512.0;
 
+/// A lower bound on the memory of `n` discs a packing file declares (the discs alone, no
+/// grid or picture), to refuse a declared count before reading it.
+pub fn estimate_declared_discs(n: usize) -> Estimate {
+    Estimate {
+        parts: vec![(
+            "discs (as many as the file declares)",
+            BYTES_PER_DISC * n as f64,
+        )],
+    }
+}
+
 /// Memory of an off-lattice scene; `given`: its discs (packing file or list), if any.
 pub fn estimate_offlattice(
     s: &OffLatticeScene,

@@ -88,6 +88,62 @@ pub fn overlapping_pairs(
     out
 }
 
+/// What [`search_overlaps`] found.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct OverlapSearch {
+    /// Pairs overlapping by more than `min_overlap` and at most `refuse_above`, in the
+    /// order found: (later index, earlier index, overlap).
+    pub pairs: Vec<(usize, usize, f64)>,
+    /// The first pair found overlapping by more than `refuse_above`, where the search
+    /// stopped: (later index, earlier index, overlap).
+    pub beyond: Option<(usize, usize, f64)>,
+    /// How many pairs were examined (their distance computed): the cost of the search.
+    pub pairs_examined: u64,
+}
+
+/// Every pair overlapping by more than `min_overlap`, periodic images included, each disc
+/// against those before it over the deposit grid, stopping at the first pair that
+/// overlaps by more than `refuse_above` (a file is refused for it; the bound below needs
+/// `refuse_above < 2 rmin`).
+///
+/// Why this is O(N) pairs whatever the input: until the search stops, no two of the discs
+/// already in the grid overlap by more than `refuse_above`, so the discs shrunk by
+/// `refuse_above / 2` are disjoint, and a disc's neighbourhood (the three columns of
+/// width `2 rmax` around it, `2 (r + rmax)` high) holds at most as many of them as fit in
+/// it by area; a neighbourhood holding more is itself proof of an overlap beyond the limit,
+/// found on the first pair examined with the next disc. Duplicated lines stop at the
+/// second disc; before this search collected every pair (20,000 identical atoms: 2·10^8
+/// pairs, 4.7 GB) and only then looked at the worst.
+pub fn search_overlaps(
+    discs: &[(f64, f64, f64)],
+    width: f64,
+    rmax: f64,
+    min_overlap: f64,
+    refuse_above: f64,
+) -> OverlapSearch {
+    let mut out = OverlapSearch::default();
+    let mut dep = Deposit::with_capacity(width, rmax, discs.len());
+    for (i, &(x, y, r)) in discs.iter().enumerate() {
+        dep.for_each_near(x, y, r + rmax, |j, xj, d| {
+            if out.beyond.is_some() {
+                return;
+            }
+            out.pairs_examined += 1;
+            let overlap = r + d.r - ((xj - x).powi(2) + (d.y - y).powi(2)).sqrt();
+            if overlap > refuse_above {
+                out.beyond = Some((i, j as usize, overlap));
+            } else if overlap > min_overlap {
+                out.pairs.push((i, j as usize, overlap));
+            }
+        });
+        if out.beyond.is_some() {
+            break;
+        }
+        dep.insert(x, y, r);
+    }
+    out
+}
+
 /// Overlaps of a packing split by where they are: between discs of one body (fragment of
 /// the last cycle: inherited from an imported packing, carried rigidly) or of two bodies
 /// (made by the settling, which must never make any).

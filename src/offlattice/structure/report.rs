@@ -69,6 +69,16 @@ pub fn run_info(dir: &Path) -> Result<RunInfo, String> {
     let v: serde_json::Value =
         serde_json::from_str(&text).map_err(|e| format!("{}: {e}", p.display()))?;
     let f = |k: &str| v.get(k).and_then(|x| x.as_f64());
+    if v.get("status").and_then(|s| s.as_str()) == Some("interrupted") {
+        let resume = v.get("resume").and_then(|r| r.as_str());
+        return Err(format!(
+            "{}: the run is interrupted (summary.json: status \"interrupted\" after generation {} of {}); finish it first with `{}`",
+            dir.display(),
+            f("generation").unwrap_or(0.0),
+            f("generations").unwrap_or(0.0),
+            resume.map_or_else(|| format!("crumble run --resume {}", dir.display()), str::to_string)
+        ));
+    }
     let model = v
         .get("model")
         .and_then(|m| m.as_str())

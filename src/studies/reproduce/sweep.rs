@@ -78,6 +78,12 @@ pub enum Generations {
     },
 }
 
+/// Two meshes of a sweep closer than this (relative) are the same mesh twice: their runs
+/// sample one size, and a fit over ln l between them is all noise (`[5.0, 5.0000000001]`
+/// was analysed to α = 0.0). Mesh sizes of a sweep are spread over decades; 1e-6 is far
+/// below any spacing that measures anything and far above the rounding of a printed f64.
+pub const MESH_REL_SEPARATION: f64 = 1e-6;
+
 /// Largest number of runs a sweep may have (a guard against a typo such as Count(10000)).
 pub const MAX_RUNS: usize = 10_000;
 /// Largest number of generations a run of a sweep may have.
@@ -168,7 +174,18 @@ impl SweepFile {
     pub fn from_ron(text: &str) -> Result<SweepFile, SweepError> {
         let s: SweepFile = ron_options()
             .from_str(text)
-            .map_err(|e| SweepError::Parse(e.to_string()))?;
+            .map_err(|e| {
+                let mut m = e.to_string();
+                if let Some(field) = crate::scene::integer_out_of_bounds_field(text, &e) {
+                    let allowed = match field.as_str() {
+                        "seeds" => format!("Count(n) with 1 <= n <= {} (at most {MAX_RUNS} runs in all), or List([..]) of seeds in 0 ..= {}", u32::MAX, u64::MAX),
+                        "min" | "cap" => format!("generations 0 ..= {MAX_GENERATIONS}"),
+                        other => crate::scene::integer_allowed(other),
+                    };
+                    m = format!("{m}: field `{field}` (allowed {allowed})");
+                }
+                SweepError::Parse(m)
+            })?;
         s.runs()?;
         Ok(s)
     }
@@ -235,8 +252,18 @@ impl SweepFile {
                     "a whole number of sites for a lattice sweep",
                 ));
             }
-            if self.meshes[..i].contains(&l) {
-                return Err(SweepError::field(&f, l, "mesh sizes without repeats"));
+            // Meshes closer than MESH_REL_SEPARATION are one mesh twice: two runs of the
+            // same size, which the fit over ln l then reads as a slope of 0.
+            if let Some((k, &m)) = self.meshes[..i]
+                .iter()
+                .enumerate()
+                .find(|(_, &m)| (l - m).abs() <= MESH_REL_SEPARATION * l.abs().max(m.abs()))
+            {
+                return Err(SweepError::field(
+                    &f,
+                    l,
+                    format!("mesh sizes without repeats: meshes[{k}] = {m} and meshes[{i}] = {l} differ by less than a relative {MESH_REL_SEPARATION:e}"),
+                ));
             }
         }
         let seeds = self.seeds();
