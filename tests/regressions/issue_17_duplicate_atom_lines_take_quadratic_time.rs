@@ -4,7 +4,8 @@
 //! the search stops at the first pair beyond the overlap tolerance and names it, and the
 //! pairs it examines are O(N) whatever the input (counted, never timed): until it stops,
 //! no two discs in its grid overlap beyond the tolerance, so a neighbourhood holds a
-//! bounded number of them.
+//! bounded number of them. The same for discs listed in a scene (10^5 identical discs
+//! took 14 s to find the pair that overlaps most).
 
 use crate::issue_8_support::*;
 use crumble::offlattice::model::overlaps::search_overlaps;
@@ -70,5 +71,21 @@ fn pairs_examined_are_linear_in_the_discs() {
         s.pairs_examined < 20 * n,
         "{} pairs examined for {n} discs",
         s.pairs_examined
+    );
+}
+
+#[test]
+fn listed_duplicates_are_refused_at_the_first_pair() {
+    let dir = tempfile::tempdir().unwrap();
+    let list = vec!["(5.0, 1.0, 1.0)"; N].join(", ");
+    write(
+        dir.path(),
+        "s.ron",
+        &format!("OffLattice(width: 20.0, mesh: 10.0, generations: 1, initial: Discs([{list}]))"),
+    );
+    let o = run(&["check", "s.ron"], dir.path());
+    assert_named_error(
+        &o,
+        "`initial[1]` = (5, 1, 1) is out of range: allowed no overlap with other discs; overlaps initial[0] by 2e0",
     );
 }

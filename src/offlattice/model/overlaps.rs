@@ -4,16 +4,15 @@ use crate::core::error::SceneError;
 use crate::core::tolerances::CONTACT_TOL;
 use crate::offlattice::model::deposit::{Deposit, Disc};
 
-/// Given discs must not overlap (beyond the contact tolerance): name the pair that
-/// overlaps most.
+/// Given discs must not overlap (beyond the contact tolerance): name the first pair found
+/// that does (the search stops there: O(N) pairs, see [`search_overlaps`]).
 pub fn check_no_overlaps(
     discs: &[(f64, f64, f64)],
     width: f64,
     rmax: f64,
 ) -> Result<(), SceneError> {
-    let (overlap, pair) = worst_overlap(discs.iter().copied(), width, rmax);
-    match pair {
-        Some((i, j)) if overlap > CONTACT_TOL => {
+    match search_overlaps(discs, width, rmax, CONTACT_TOL, CONTACT_TOL).beyond {
+        Some((i, j, overlap)) => {
             let (x, y, r) = discs[i];
             Err(SceneError::field(
                 &format!("initial[{i}]"),
@@ -21,7 +20,7 @@ pub fn check_no_overlaps(
                 format!("no overlap with other discs; overlaps initial[{j}] by {overlap:e}"),
             ))
         }
-        _ => Ok(()),
+        None => Ok(()),
     }
 }
 
