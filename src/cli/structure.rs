@@ -1,10 +1,11 @@
 //! `crumble structure`: structure measures (fractal dimension, correlations, coordination,
 //! porosity) of run directories' snapshots, or with `--table` the d_f table over them.
 
-use super::write_out;
+use super::{install_signals, write_out};
 use crumble::io::output::print_out;
 use crumble::offlattice::structure::{report, table as tab};
-use std::path::PathBuf;
+use crumble::run::signals;
+use std::path::{Path, PathBuf};
 
 /// Structure of off-lattice packings measured on the snapshots: box counting,
 /// mass–radius of fragments, sandbox, pair correlation, coordination, porosity profile.
@@ -52,12 +53,27 @@ pub fn run(args: Args) -> Result<(), String> {
         (None, Some(r)) => report::Selection::parse(r)?,
         (None, None) => report::Selection::Last,
     };
+    // SIGINT/SIGTERM stop the command with no partial output; it exits 128 + the signal.
+    install_signals()?;
     for dir in &args.rundirs {
-        let r = report::analyse(dir, sel, tol)?;
-        report::write(&dir.join("structure"), &r)?;
+        let r = one(dir, sel, tol)?;
         print_out(&format!("{}: {}\n", dir.display(), report::summary(&r)));
     }
     Ok(())
+}
+
+/// One run directory's structure, written to its `structure/` whole (the directory
+/// locked, the old folder replaced only at the end); a signal stops it with no partial
+/// output.
+fn one(dir: &Path, sel: report::Selection, tol: f64) -> Result<report::StructureReport, String> {
+    let stopped = || match signals::interrupted() {
+        Some(sig) => Err(format!(
+            "interrupted by signal {sig}; {} left as it was",
+            dir.join("structure").display()
+        )),
+        None => Ok(()),
+    };
+    report::measure(dir, sel, tol, &stopped)
 }
 
 /// `--table`: the d_f table over the run directories, printed and written to `--out`.

@@ -1,7 +1,9 @@
 //! What crosses the file system: packings written by other programs ([`import`]), the run
-//! atomic writes, tables, progress and pictures ([`output`]) and the font of the plots
-//! ([`plot`]). It knows no model and no scene.
+//! atomic writes, tables, progress and pictures ([`output`]), who owns a directory and
+//! output folders replaced whole ([`lock`]) and the font of the plots ([`plot`]). It knows
+//! no model and no scene.
 
 pub mod import;
+pub mod lock;
 pub mod output;
 pub mod plot;

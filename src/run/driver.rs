@@ -60,6 +60,14 @@ pub fn run_model<M: Model>(
     // Whatever the caller checked: nothing is allocated or written for a scene that
     // does not fit (issue 8).
     crate::run::prepare::check_runnable(scene, rayon::current_num_threads())?;
+    // The directory is this process's until it ends (issue 17): a second run into it is
+    // refused before it looks at, removes or writes anything. A path that is not a
+    // directory, or a resume of nothing, is left to `start` to refuse.
+    let _owner = if out.is_dir() || (!out.exists() && !opts.resume) {
+        Some(crate::io::lock::lock_dir(out)?)
+    } else {
+        None
+    };
     let Some(begin) = checkpoint::start(out, scene, opts)? else {
         return Ok(());
     };

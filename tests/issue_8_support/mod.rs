@@ -4,6 +4,7 @@
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
 
 pub fn crumble() -> Command {
     Command::new(env!("CARGO_BIN_EXE_crumble"))
@@ -101,11 +102,13 @@ pub fn comparable(path: &Path) -> Vec<u8> {
     }
 }
 
-/// The file names of a directory, sorted.
+/// The file names of a directory, sorted; the lock file (`.crumble.lock`, whose content
+/// is the owner's pid) left out: it is not part of what a run directory holds.
 pub fn names(dir: &Path) -> Vec<String> {
     let mut v: Vec<String> = std::fs::read_dir(dir)
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| !n.ends_with(".lock"))
         .collect();
     v.sort();
     v
@@ -122,4 +125,63 @@ pub fn assert_same_run(a: &Path, b: &Path) {
             b.display()
         );
     }
+}
+
+/// The lock file of a directory crumble owns.
+pub const LOCK_FILE: &str = ".crumble.lock";
+
+/// Wait until the process `pid` holds the lock of `dir`: its lock file records `pid` (the
+/// owner writes it only once it holds the lock) and a `try_lock` from here fails. Panics
+/// after `timeout`, or if the process ended first.
+pub fn wait_until_locked_by(dir: &Path, child: &mut std::process::Child, timeout: Duration) {
+    let path = dir.join(LOCK_FILE);
+    let mark = format!("pid {}\n", child.id());
+    let start = Instant::now();
+    loop {
+        if let Ok(text) = std::fs::read_to_string(&path) {
+            if text.starts_with(&mark) {
+                let f = std::fs::File::open(&path).unwrap();
+                match f.try_lock_shared() {
+                    Err(std::fs::TryLockError::WouldBlock) => return,
+                    // Not held (the owner ended): the shared lock goes with `f`.
+                    _ => {}
+                }
+            }
+        }
+        if let Some(status) = child.try_wait().unwrap() {
+            panic!(
+                "process {} ended ({status}) before it was seen holding {}",
+                child.id(),
+                dir.display()
+            );
+        }
+        assert!(
+            start.elapsed() < timeout,
+            "{} was not locked by {} in time",
+            dir.display(),
+            child.id()
+        );
+        std::thread::sleep(Duration::from_millis(10));
+    }
+}
+
+/// Every file under `root` (relative path → comparable bytes), the lock files left out.
+pub fn tree(root: &Path) -> std::collections::BTreeMap<String, Vec<u8>> {
+    let mut out = std::collections::BTreeMap::new();
+    let mut stack = vec![root.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                stack.push(p);
+                continue;
+            }
+            let rel = p.strip_prefix(root).unwrap().to_string_lossy().into_owned();
+            if rel.ends_with(".lock") {
+                continue;
+            }
+            out.insert(rel, comparable(&p));
+        }
+    }
+    out
 }

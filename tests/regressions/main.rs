@@ -9,6 +9,9 @@ mod common;
 mod issue_8_support;
 
 mod issue_10_soft_packing_run_creates_no_overlaps;
+mod issue_17_structure_killed_mixes_old_and_new_files;
+mod issue_17_two_runs_into_one_out_mix_their_files;
+mod issue_17_two_sweeps_on_one_directory_leave_a_run_half_written;
 mod issue_2_pivot_never_hangs_from_a_disc_above;
 mod issue_2_scene_load_rejects_overlapping_listed_discs;
 mod issue_2_wedged_disc_pivots_in_its_pocket;

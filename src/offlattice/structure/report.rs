@@ -287,6 +287,32 @@ fn fit_label(what: &str, f: &Option<Fit>) -> String {
 }
 
 /// Write the report's CSV files, SVG plots and `structure.json` into `out`.
+/// [`analyse`] of the run directory `dir`, written to `dir/structure/` whole (issue 17):
+/// `dir` locked for the while ([`crate::io::lock`]), the files written in a temporary
+/// sibling that replaces the old `structure/` only at the end. `stopped` is asked before
+/// and after writing; its error (a signal) ends the command with the old `structure/`
+/// left as it was and no temporary folder.
+pub fn measure(
+    dir: &Path,
+    sel: Selection,
+    contact_tol: f64,
+    stopped: &dyn Fn() -> Result<(), String>,
+) -> Result<StructureReport, String> {
+    if !dir.is_dir() {
+        // The analysis says what is wrong with the path; nothing is locked or written.
+        return analyse(dir, sel, contact_tol);
+    }
+    let _owner = crate::io::lock::lock_dir(dir)?;
+    let r = analyse(dir, sel, contact_tol)?;
+    stopped()?;
+    let staged =
+        crate::io::lock::Staged::begin(&dir.join("structure")).map_err(|e| e.to_string())?;
+    write(&staged.tmp, &r)?;
+    stopped()?;
+    staged.commit().map_err(|e| e.to_string())?;
+    Ok(r)
+}
+
 pub fn write(out: &Path, r: &StructureReport) -> Result<(), String> {
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
     let n = crate::io::output::num;

@@ -241,8 +241,12 @@ pub fn table(
         if info.model == "OffLattice" {
             let h = column(&gen_csv, "height_mean_surface", g0)?;
             let phi = column(&gen_csv, "solid_fraction_bulk", g0)?;
-            let rep = report::analyse(dir, Selection::Range(g0, info.generations), contact_tol)?;
-            report::write(&dir.join("structure"), &rep)?;
+            let rep = report::measure(
+                dir,
+                Selection::Range(g0, info.generations),
+                contact_tol,
+                &|| Ok(()),
+            )?;
             eprintln!("{}: {}", dir.display(), report::summary(&rep));
             off.push(OffRun {
                 dir: dir.clone(),

@@ -423,6 +423,7 @@ pub struct SweepReport {
 fn is_run_file(name: &str) -> bool {
     crate::run::checkpoint::RUN_FILES.contains(&name)
         || crate::io::output::is_snapshot_name(name)
+        || name == crate::io::lock::LOCK_FILE
         || (name.starts_with(".crumble-") && name.ends_with(".tmp"))
 }
 
@@ -499,6 +500,9 @@ pub fn run_sweep(
     quiet: bool,
 ) -> Result<SweepReport, String> {
     let runs = sweep.runs().map_err(|e| e.to_string())?;
+    // The sweep directory is this sweep's for its whole duration (issue 17); each run
+    // also locks its own run directory.
+    let _owner = crate::io::lock::lock_dir(out)?;
     let model_dir = out.join(model_name(&sweep.base));
     std::fs::create_dir_all(&model_dir).map_err(|e| format!("{}: {e}", model_dir.display()))?;
     crate::io::output::write_atomic(&model_dir.join("sweep.ron"), text.as_bytes())

@@ -76,7 +76,13 @@ pub fn analyse_into(
     extra_report: Option<&Path>,
 ) -> Result<(), String> {
     let stamp = crate::io::output::Stamp::start();
-    std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    // The output directory is this command's while it runs, and its outputs are written
+    // aside and moved into place only at the end (issue 17): a killed analysis leaves the
+    // old outputs, or the new ones.
+    let _owner = crate::io::lock::lock_dir(out)?;
+    let staged = crate::io::lock::StagedSet::begin(out, OUTPUTS).map_err(|e| e.to_string())?;
+    let final_out = out;
+    let out = staged.tmp.as_path();
     let off_runs = read_model(&dir.join("offlattice"))?;
     let lat_runs = read_model(&dir.join("lattice"))?;
     if off_runs.is_empty() && lat_runs.is_empty() {
@@ -131,6 +137,8 @@ pub fn analyse_into(
     };
     crate::io::output::write_atomic(&out.join("REPORT.md"), report("").as_bytes())
         .map_err(|e| e.to_string())?;
+    staged.commit().map_err(|e| e.to_string())?;
+    let out = final_out;
     if let Some(p) = extra_report {
         let base = p
             .parent()
@@ -141,6 +149,9 @@ pub fn analyse_into(
     }
     Ok(())
 }
+
+/// What the analysis writes in its output directory.
+const OUTPUTS: &[&str] = &["tables", "plots", "analysis.json", "REPORT.md"];
 
 /// `crumble analyse DIR` writing into DIR itself.
 pub fn analyse(dir: &Path, prov: &Provenance) -> Result<(), String> {

@@ -1,0 +1,78 @@
+//! Issue 17: two `crumble sweep`s on one sweep directory, started a second apart, left a
+//! run with `summary.json` but no `scene.ron` or `packing_0000.csv` (each sweep cleared
+//! and renamed the other's run folders). Guards: a sweep owns its directory through an OS
+//! lock for its whole duration; a second sweep on it is refused at once (exit 1, a message
+//! naming the directory and the holder's pid), and the first sweep's result is whole: the
+//! same files as a sweep run alone (timing fields aside).
+
+use crate::issue_8_support;
+use issue_8_support::*;
+use std::process::Stdio;
+use std::time::Duration;
+
+const SWEEP: &str = "Sweep(
+    base: OffLattice(discs: 600, width: 30.0, mesh: 10.0, generations: 1, seed: 1),
+    meshes: [10.0],
+    seeds: Count(2),
+    generations: Fixed(100),
+)";
+
+#[test]
+fn a_second_sweep_on_a_running_sweep_directory_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    write(dir.path(), "s.ron", SWEEP);
+    let args = ["sweep", "s.ron", "--out", "out", "--jobs", "1", "--quiet"];
+    let mut first = crumble()
+        .args(args)
+        .current_dir(dir.path())
+        .stdin(Stdio::null())
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let out = dir.path().join("out");
+    wait_until_locked_by(&out, &mut first, Duration::from_secs(120));
+    // Frozen while the second sweep is tried: the lock decides, not the speed.
+    kill(first.id(), "STOP");
+    let before = tree(&out);
+    let o = run(&args, dir.path());
+    let after = tree(&out);
+    kill(first.id(), "CONT");
+    assert_named_error(&o, "out is in use by another crumble process");
+    assert!(
+        stderr(&o).contains(&format!("pid {}", first.id())),
+        "{}",
+        stderr(&o)
+    );
+    assert!(
+        before == after,
+        "the refused sweep changed {}",
+        out.display()
+    );
+    let done = first.wait_with_output().unwrap();
+    assert!(done.status.success(), "{}", stderr(&done));
+    let o = run(
+        &["sweep", "s.ron", "--out", "alone", "--jobs", "1", "--quiet"],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (a, b) = (tree(&out), tree(&dir.path().join("alone")));
+    assert_eq!(
+        a.keys().collect::<Vec<_>>(),
+        b.keys().collect::<Vec<_>>(),
+        "the files of the contested sweep and of a sweep alone"
+    );
+    for (k, v) in &a {
+        assert!(v == &b[k], "{k} differs from a sweep run alone");
+    }
+    for seed in ["seed_1", "seed_2"] {
+        let run_dir = out.join("offlattice/mesh_10").join(seed);
+        for f in ["scene.ron", "summary.json", "packing_0000.csv"] {
+            assert!(
+                run_dir.join(f).is_file(),
+                "{}/{f} missing",
+                run_dir.display()
+            );
+        }
+    }
+}
