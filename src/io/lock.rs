@@ -82,11 +82,22 @@ fn this_command() -> String {
         .join(" ")
 }
 
-/// Lock `dir` (created if missing) for this process, or say who holds it.
+/// Lock `dir` (created if missing) for this process alone, or say who holds it.
 pub fn lock_dir(dir: &Path) -> Result<DirLock, LockError> {
+    lock_file(dir, LOCK_FILE, false)
+}
+
+/// Lock `dir` shared with other processes that take it shared (the shards of one sweep),
+/// excluding any that take it alone ([`lock_dir`]).
+pub fn lock_dir_shared(dir: &Path) -> Result<DirLock, LockError> {
+    lock_file(dir, LOCK_FILE, true)
+}
+
+/// Lock the file `name` (its name ends `.lock`) in `dir`, alone or shared.
+pub fn lock_file(dir: &Path, name: &str, shared: bool) -> Result<DirLock, LockError> {
     let io = |p: &Path, e: std::io::Error| LockError::Io(crate::io::output::with_path(p, e));
     std::fs::create_dir_all(dir).map_err(|e| io(dir, e))?;
-    let path = dir.join(LOCK_FILE);
+    let path = dir.join(name);
     // No truncation: a refused process must not erase the holder's record.
     let mut file = OpenOptions::new()
         .read(true)
@@ -95,7 +106,12 @@ pub fn lock_dir(dir: &Path) -> Result<DirLock, LockError> {
         .truncate(false)
         .open(&path)
         .map_err(|e| io(&path, e))?;
-    match file.try_lock() {
+    let got = if shared {
+        file.try_lock_shared()
+    } else {
+        file.try_lock()
+    };
+    match got {
         Ok(()) => {}
         Err(std::fs::TryLockError::WouldBlock) => {
             let mut text = String::new();
@@ -108,6 +124,7 @@ pub fn lock_dir(dir: &Path) -> Result<DirLock, LockError> {
         }
         Err(std::fs::TryLockError::Error(e)) => return Err(io(&path, e)),
     }
+    // The record, for the message of a refused process (of shared holders, the last one's).
     let record = format!("pid {}\ncommand {}\n", std::process::id(), this_command());
     (|| -> std::io::Result<()> {
         file.set_len(0)?;

@@ -26,6 +26,10 @@ fn tree(dir: &Path) -> BTreeMap<PathBuf, String> {
                 continue;
             }
             let rel = p.strip_prefix(dir).unwrap().to_path_buf();
+            if rel.to_string_lossy().ends_with(".lock") {
+                // A directory's lock (its owner's pid), not part of the output.
+                continue;
+            }
             let bytes = std::fs::read(&p).unwrap();
             let name = rel.file_name().unwrap().to_string_lossy().into_owned();
             let text = match name.as_str() {

@@ -134,17 +134,22 @@ pub const LOCK_FILE: &str = ".crumble.lock";
 /// owner writes it only once it holds the lock) and a `try_lock` from here fails. Panics
 /// after `timeout`, or if the process ended first.
 pub fn wait_until_locked_by(dir: &Path, child: &mut std::process::Child, timeout: Duration) {
-    let path = dir.join(LOCK_FILE);
+    wait_until_file_locked_by(&dir.join(LOCK_FILE), child, timeout)
+}
+
+/// [`wait_until_locked_by`] for the lock file `path` (held alone or shared by `child`).
+pub fn wait_until_file_locked_by(path: &Path, child: &mut std::process::Child, timeout: Duration) {
+    let dir = path;
     let mark = format!("pid {}\n", child.id());
     let start = Instant::now();
     loop {
-        if let Ok(text) = std::fs::read_to_string(&path) {
+        if let Ok(text) = std::fs::read_to_string(path) {
             if text.starts_with(&mark) {
-                let f = std::fs::File::open(&path).unwrap();
-                match f.try_lock_shared() {
-                    Err(std::fs::TryLockError::WouldBlock) => return,
-                    // Not held (the owner ended): the shared lock goes with `f`.
-                    _ => {}
+                let f = std::fs::File::open(path).unwrap();
+                // Held, alone or shared, by `child` (the record is written once held);
+                // got, the owner has ended, and the lock goes with `f`.
+                if let Err(std::fs::TryLockError::WouldBlock) = f.try_lock() {
+                    return;
                 }
             }
         }

@@ -76,6 +76,10 @@ fn timing_free_files(dir: &Path) -> BTreeMap<String, Vec<u8>> {
     for e in std::fs::read_dir(dir).unwrap() {
         let e = e.unwrap();
         let name = e.file_name().into_string().unwrap();
+        if name.ends_with(".lock") {
+            // The run's lock (its owner's pid), not part of its output.
+            continue;
+        }
         let bytes = std::fs::read(e.path()).unwrap();
         let bytes = match name.as_str() {
             "generations.csv" => {

@@ -67,6 +67,14 @@ fn strip_summary(text: &str) -> serde_json::Value {
 fn files(dir: &Path) -> BTreeMap<String, Vec<u8>> {
     std::fs::read_dir(dir)
         .unwrap()
+        // The run's lock (its owner's pid) is not part of its output.
+        .filter(|e| {
+            !e.as_ref()
+                .unwrap()
+                .file_name()
+                .to_string_lossy()
+                .ends_with(".lock")
+        })
         .map(|e| {
             let e = e.unwrap();
             (

@@ -3,7 +3,9 @@
 //! and renamed the other's run folders). Guards: a sweep owns its directory through an OS
 //! lock for its whole duration; a second sweep on it is refused at once (exit 1, a message
 //! naming the directory and the holder's pid), and the first sweep's result is whole: the
-//! same files as a sweep run alone (timing fields aside).
+//! same files as a sweep run alone (timing fields aside). The shards of one sweep (a job
+//! array into one directory, docs/cluster.md) still run side by side; the same shard
+//! twice, or an unsharded sweep beside shards, is refused.
 
 use crate::issue_8_support;
 use issue_8_support::*;
@@ -75,4 +77,49 @@ fn a_second_sweep_on_a_running_sweep_directory_is_refused() {
             );
         }
     }
+}
+
+#[test]
+fn shards_share_the_sweep_directory_but_a_shard_runs_once() {
+    let dir = tempfile::tempdir().unwrap();
+    write(dir.path(), "s.ron", SWEEP);
+    fn shard(k: &str) -> [&str; 9] {
+        [
+            "sweep", "s.ron", "--out", "out", "--jobs", "1", "--quiet", "--shard", k,
+        ]
+    }
+    let mut first = crumble()
+        .args(shard("0/2"))
+        .current_dir(dir.path())
+        .stdin(Stdio::null())
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let out = dir.path().join("out");
+    let slice = out.join(".crumble-sweep-offlattice-shard-0-of-2.lock");
+    wait_until_file_locked_by(&slice, &mut first, Duration::from_secs(120));
+    kill(first.id(), "STOP");
+    let again = run(&shard("0/2"), dir.path());
+    let unsharded = run(
+        &["sweep", "s.ron", "--out", "out", "--jobs", "1", "--quiet"],
+        dir.path(),
+    );
+    // The other shard runs while the first is frozen.
+    let other = run(&shard("1/2"), dir.path());
+    kill(first.id(), "CONT");
+    assert_named_error(&again, "out is in use by another crumble process");
+    assert_named_error(&unsharded, "out is in use by another crumble process");
+    assert!(other.status.success(), "{}", stderr(&other));
+    let done = first.wait_with_output().unwrap();
+    assert!(done.status.success(), "{}", stderr(&done));
+    let o = run(
+        &["sweep", "s.ron", "--out", "alone", "--jobs", "1", "--quiet"],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        tree(&out) == tree(&dir.path().join("alone")),
+        "the shards' sweep differs from a sweep alone"
+    );
 }

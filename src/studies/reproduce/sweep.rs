@@ -501,8 +501,22 @@ pub fn run_sweep(
 ) -> Result<SweepReport, String> {
     let runs = sweep.runs().map_err(|e| e.to_string())?;
     // The sweep directory is this sweep's for its whole duration (issue 17); each run
-    // also locks its own run directory.
-    let _owner = crate::io::lock::lock_dir(out)?;
+    // also locks its own run directory. The shards of a sweep (a job array) share it,
+    // each shard locking its own slice; an unsharded sweep has it alone.
+    let _owner = if shard.m > 1 {
+        let slice = format!(
+            ".crumble-sweep-{}-shard-{}-of-{}.lock",
+            model_name(&sweep.base),
+            shard.k,
+            shard.m
+        );
+        vec![
+            crate::io::lock::lock_dir_shared(out)?,
+            crate::io::lock::lock_file(out, &slice, false)?,
+        ]
+    } else {
+        vec![crate::io::lock::lock_dir(out)?]
+    };
     let model_dir = out.join(model_name(&sweep.base));
     std::fs::create_dir_all(&model_dir).map_err(|e| format!("{}: {e}", model_dir.display()))?;
     crate::io::output::write_atomic(&model_dir.join("sweep.ron"), text.as_bytes())
