@@ -68,7 +68,13 @@ pub fn run(args: Args) -> Result<(), String> {
 fn one(dir: &Path, sel: report::Selection, tol: f64) -> Result<report::StructureReport, String> {
     let stopped = || match signals::interrupted() {
         Some(sig) => Err(format!(
-            "interrupted by signal {sig}; {} left as it was",
+            "interrupted by {}; {} left as it was",
+            signals::Interrupted {
+                signal: sig,
+                generation: 0,
+                dir: dir.to_path_buf(),
+            }
+            .signal_name(),
             dir.join("structure").display()
         )),
         None => Ok(()),
