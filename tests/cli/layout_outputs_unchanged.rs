@@ -25,8 +25,29 @@ fn repo() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
+/// The shipped scenes that need the `dynamics` feature, with their overrides: pinned in the
+/// golden file of the build with the feature.
+fn dynamics_cases() -> Vec<(&'static str, Vec<&'static str>)> {
+    vec![
+        (
+            "compare_small.ron",
+            vec![
+                "discs=300",
+                "width=30.0",
+                "generations=2",
+                "settling=Dynamics()",
+            ],
+        ),
+        (
+            "dynamics_small.ron",
+            vec!["discs=300", "width=30.0", "generations=2"],
+        ),
+    ]
+}
+
 /// The shipped scenes and the overrides that make each a few-second run. Every scene file
-/// in `scenes/` that is a scene (not a sweep or a plan) must be listed: checked below.
+/// in `scenes/` that is a scene (not a sweep or a plan) must be listed here or in
+/// [`dynamics_cases`]: checked below.
 fn cases() -> Vec<(&'static str, Vec<&'static str>)> {
     let small_off = vec!["discs=2500", "width=60.0", "generations=4"];
     let mut v = vec![
@@ -56,15 +77,7 @@ fn cases() -> Vec<(&'static str, Vec<&'static str>)> {
         ),
     ];
     if cfg!(feature = "dynamics") {
-        v.push((
-            "compare_small.ron",
-            vec![
-                "discs=300",
-                "width=30.0",
-                "generations=2",
-                "settling=Dynamics()",
-            ],
-        ));
+        v.extend(dynamics_cases());
     }
     v
 }
@@ -343,7 +356,11 @@ fn golden_path() -> PathBuf {
 
 #[test]
 fn every_shipped_scene_is_in_the_list() {
-    let listed: Vec<&str> = cases().iter().map(|c| c.0).collect();
+    let listed: Vec<&str> = cases()
+        .iter()
+        .chain(dynamics_cases().iter())
+        .map(|c| c.0)
+        .collect();
     for e in std::fs::read_dir(repo().join("scenes")).unwrap() {
         let p = e.unwrap().path();
         if p.extension().is_none_or(|x| x != "ron") {

@@ -56,3 +56,22 @@ fn compare_and_speed_accuracy_need_the_feature() {
         assert!(e.contains("--features dynamics"), "{e}");
     }
 }
+
+#[test]
+fn the_shipped_dynamics_scene_needs_the_feature_too() {
+    // `scenes/dynamics_small.ron`, the README's dynamics command: refused by name without
+    // the feature, loaded with it.
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/dynamics_small.ron");
+    let r = Scene::load(&path);
+    if cfg!(feature = "dynamics") {
+        let s = r.expect("loads with the feature");
+        let Scene::OffLattice(o) = &s else { panic!() };
+        assert!(matches!(o.settling, Settling::Dynamics(ref p) if p.friction == 0.5));
+    } else {
+        let e = r.expect_err("refused without the feature").to_string();
+        assert!(
+            e.contains("settling") && e.contains("--features dynamics"),
+            "{e}"
+        );
+    }
+}
