@@ -2,7 +2,7 @@
 //! plots/.
 
 use super::push_flag;
-use crumble::studies::reproduce::analyse::{analyse_into, Provenance};
+use crumble::studies::reproduce::analyse::{analyse_into_partial, Provenance};
 use std::path::PathBuf;
 
 /// Analyse a sweep directory: analysis.json, REPORT.md, tables/ and plots/.
@@ -15,10 +15,20 @@ pub struct Args {
     /// Also write REPORT.md at this path, its links pointing into the output folder.
     #[arg(long)]
     report: Option<PathBuf>,
+    /// Analyse a sweep with runs missing (a killed or unfinished sweep): REPORT.md names
+    /// them in its first lines and analysis.json lists them (`missing_runs`). Without it,
+    /// missing runs are an error listing them.
+    #[arg(long)]
+    partial: bool,
 }
 
 pub fn run(args: Args) -> Result<(), String> {
-    let Args { dir, out, report } = args;
+    let Args {
+        dir,
+        out,
+        report,
+        partial,
+    } = args;
     if !dir.is_dir() {
         return Err(format!(
             "{}: not a sweep directory ({}); give the directory `crumble sweep --out` wrote",
@@ -34,7 +44,10 @@ pub fn run(args: Args) -> Result<(), String> {
     let mut cmd = format!("crumble analyse {}", dir.display());
     push_flag(&mut cmd, "--out", out.as_deref());
     push_flag(&mut cmd, "--report", report.as_deref());
-    analyse_into(
+    if partial {
+        cmd.push_str(" --partial");
+    }
+    analyse_into_partial(
         &dir,
         &target,
         &Provenance {
@@ -42,6 +55,7 @@ pub fn run(args: Args) -> Result<(), String> {
             ..Default::default()
         },
         report.as_deref(),
+        partial,
     )
     .map(|()| eprintln!("report: {}", target.join("REPORT.md").display()))
 }

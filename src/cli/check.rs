@@ -1,7 +1,6 @@
 //! `crumble check`: check a scene as `run` would (packing file and memory included) and
 //! print it resolved, with the load report of an imported packing.
 
-use super::load_estimated;
 use crumble::io::output::{print_out, say};
 use crumble::scene::Scene;
 use std::path::PathBuf;
@@ -13,10 +12,25 @@ pub struct Args {
     scene: Option<PathBuf>,
     #[arg(long = "set", value_name = "KEY=VALUE")]
     overrides: Vec<String>,
+    /// The run directory `crumble run` would write (default: runs/<scene name>): the
+    /// estimate of what the run writes is checked against the free space of its
+    /// filesystem.
+    #[arg(long)]
+    out: Option<PathBuf>,
 }
 
 pub fn run(args: Args) -> Result<(), String> {
-    let (s, est) = load_estimated(args.scene.as_ref(), &args.overrides)?;
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| super::default_run_dir(args.scene.as_ref()));
+    let (s, est, (disk, free)) = crumble::run::prepare::prepare_into(
+        args.scene.as_deref(),
+        &args.overrides,
+        rayon::current_num_threads(),
+        &out,
+    )
+    .map_err(|e| e.to_string())?;
     print_out(&(s.to_ron() + "\n"));
     // The load report of an imported (File or Import) packing.
     if let Scene::OffLattice(o) = &s {
@@ -32,6 +46,15 @@ pub fn run(args: Args) -> Result<(), String> {
         "memory estimate (an upper bound): {} of the machine's {}",
         crumble::core::memory::human(est.bytes()),
         crumble::core::memory::human(mem.bytes as f64)
+    ));
+    let human = crumble::core::memory::human;
+    say(&format!(
+        "disk estimate (an upper bound): {} in {:.0} snapshots into {}, of the {} free on its filesystem ({})",
+        human(disk.bytes()),
+        disk.snapshots,
+        out.display(),
+        free.bytes.map_or("unknown".into(), human),
+        free.at.display()
     ));
     Ok(())
 }

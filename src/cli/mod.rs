@@ -96,6 +96,15 @@ fn load_estimated(
     .map_err(|e| e.to_string())
 }
 
+/// The run directory of `crumble run` without `--out`: `runs/<scene name>`.
+fn default_run_dir(scene: Option<&PathBuf>) -> PathBuf {
+    let name = scene
+        .and_then(|p| p.file_stem())
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "default".into());
+    PathBuf::from("runs").join(name)
+}
+
 /// Install the SIGINT/SIGTERM handlers: a run stops at a generation's end with a
 /// checkpoint, and the command exits 128 + the signal's number (see `main`).
 fn install_signals() -> Result<(), String> {

@@ -58,14 +58,7 @@ pub fn run(args: Args) -> Result<(), String> {
         }
         (Some(r), _) => r.clone(),
         (None, Some(o)) => o,
-        (None, None) => {
-            let name = scene
-                .as_ref()
-                .and_then(|p| p.file_stem())
-                .map(|n| n.to_string_lossy().into_owned())
-                .unwrap_or_else(|| "default".into());
-            PathBuf::from("runs").join(name)
-        }
+        (None, None) => super::default_run_dir(scene.as_ref()),
     };
     let s = match (&resume, &scene) {
         // A resume without a scene continues the scene the directory records.

@@ -1,7 +1,8 @@
 //! Leaves that every other part uses and that use nothing of crumble: the error type of a
-//! scene, named tolerances, the seeded random streams, the NNLS kernel and the machine's
-//! memory against a scene's estimate.
+//! scene, named tolerances, the seeded random streams, the NNLS kernel, the machine's
+//! memory against a scene's estimate and the disk a run writes against the free space.
 
+pub mod disk;
 pub mod error;
 pub mod memory;
 pub mod nnls;

@@ -1,13 +1,89 @@
 //! The memory a lattice scene needs, estimated before anything is allocated (the parts
-//! are listed in `core/memory.rs`).
+//! are listed in `core/memory.rs`), and the disk its run writes (`core/disk.rs`).
 
+use crate::core::disk::{self, DiskEstimate, DiskPart};
 use crate::core::memory::{common_parts, Estimate, MIN_SOLID_FRACTION};
+
+/// Rows above any packing of the run: its particles spread over the width at
+/// [`MIN_SOLID_FRACTION`] (never more than all stacked), plus two meshes.
+fn rows_bound(s: &crate::scene::LatticeScene) -> f64 {
+    let (w, n) = (s.width as f64, s.particles as f64);
+    (n / (w * MIN_SOLID_FRACTION)).min(n) + 2.0 * s.mesh as f64
+}
+
+/// The disk a run of a lattice scene writes (an upper bound, `core/disk.rs`); `columns`:
+/// the columns of its `generations.csv`, `scene_bytes`: its `scene.ron`.
+pub fn disk_lattice(
+    s: &crate::scene::LatticeScene,
+    columns: usize,
+    scene_bytes: f64,
+) -> DiskEstimate {
+    let (w, n) = (s.width as f64, s.particles as f64);
+    let rows = rows_bound(s);
+    let words = (w / 64.0).ceil();
+    let o = &s.output;
+    let snapshots = disk::snapshot_count(&o.snapshots, o.snapshot_every, s.generations);
+    let lines = s.generations as f64 + 1.0;
+    // lattice_NNNN.bin: the header and the rows of bits.
+    let bin = 32.0 + 8.0 * words * rows;
+    // One pixel per scale × scale sites, no side above 4096 (lattice::io::picture).
+    let scale = (rows.max(w) / 4096.0).ceil().max(1.0);
+    let png = disk::png_bytes((w / scale).ceil().max(1.0), (rows / scale).ceil().max(1.0));
+    // boxcount_NNNN.csv: one line per power of 2 up to the larger side.
+    let boxcount = 32.0 + (rows.max(w).log2().ceil() + 2.0) * 2.0 * disk::CELL_CHARS;
+    let number = disk::num_chars(0.0, rows.max(n));
+    let generations_csv = 1024.0 + lines * columns as f64 * disk::CELL_CHARS.max(number + 1.0);
+    // A generation's masses: distinct masses m with Σ m ≤ n, at most √(2n) of them.
+    let masses_csv = 64.0 + lines * (2.0 * n).sqrt().ceil().min(n).max(1.0) * 63.0;
+    let checkpoint =
+        4096.0 + scene_bytes + generations_csv + masses_csv + bin + 8.0 * w + 64.0 * lines;
+    let snapshot_change =
+        "output.snapshot_every or output.snapshots (fewer snapshots), or generations";
+    DiskEstimate {
+        snapshots,
+        parts: vec![
+            DiskPart {
+                what: "lattice .bin and box-count snapshots",
+                bytes: snapshots * (bin + boxcount),
+                change: snapshot_change,
+            },
+            DiskPart {
+                what: "PNG pictures of the snapshots",
+                bytes: if o.pictures { snapshots * png } else { 0.0 },
+                change: "output.pictures (false), or output.snapshot_every",
+            },
+            DiskPart {
+                what: "VTK snapshots",
+                bytes: if o.vtk {
+                    snapshots * (4096.0 + disk::VTK_DISK_BYTES_PER_POINT * n)
+                } else {
+                    0.0
+                },
+                change: "output.vtk (false), or output.snapshot_every",
+            },
+            DiskPart {
+                what: "generations.csv and fragment_masses.csv",
+                bytes: generations_csv + masses_csv,
+                change: "generations",
+            },
+            DiskPart {
+                what: "scene.ron, summary.json and two checkpoints",
+                bytes: scene_bytes
+                    + disk::SUMMARY_BYTES
+                    + disk::SUMMARY_BYTES_PER_GENERATION * lines
+                    + 2.0 * checkpoint
+                    + disk::SLACK_BYTES,
+                change: "particles or generations",
+            },
+        ],
+    }
+}
 
 /// Memory of a lattice scene.
 pub fn estimate_lattice(s: &crate::scene::LatticeScene, threads: usize) -> Estimate {
     let w = s.width as f64;
     let n = s.particles as f64;
-    let rows = (n / (w * MIN_SOLID_FRACTION)).min(n) + 2.0 * s.mesh as f64;
+    let rows = rows_bound(s);
     let words = (w / 64.0).ceil();
     Estimate {
         parts: vec![

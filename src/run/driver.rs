@@ -58,8 +58,8 @@ pub fn run_model<M: Model>(
     let quiet = opts.quiet;
     let t_run = Instant::now();
     // Whatever the caller checked: nothing is allocated or written for a scene that
-    // does not fit (issue 8).
-    crate::run::prepare::check_runnable(scene, rayon::current_num_threads())?;
+    // does not fit the memory (issue 8) or whose output does not fit the disk (issue 17).
+    crate::run::prepare::check_runnable_into(scene, rayon::current_num_threads(), out)?;
     // The directory is this process's until it ends (issue 17): a second run into it is
     // refused before it looks at, removes or writes anything. A path that is not a
     // directory, or a resume of nothing, is left to `start` to refuse.

@@ -1,12 +1,14 @@
 //! The one step between a scene file and a run: parse and validate the scene
 //! ([`Scene::load`], pure), apply `--set` overrides, then read what it names (a packing
 //! file, an import, listed discs checked for overlaps) and admit it against the machine's
-//! memory. `crumble run`, `crumble check`, sweeps and the tests all go through here, so
-//! each accepts exactly what `run` accepts.
+//! memory, and the disk its run writes against the free space of the run directory's
+//! filesystem. `crumble run`, `crumble check`, sweeps and the tests all go through here,
+//! so each accepts exactly what `run` accepts.
 
+use crate::core::disk::{refuse_if_disk_too_small, DiskEstimate, FreeSpace};
 use crate::core::memory::{refuse_if_too_big, Estimate};
-use crate::lattice::memory::estimate_lattice;
-use crate::offlattice::model::memory::estimate_offlattice;
+use crate::lattice::memory::{disk_lattice, estimate_lattice};
+use crate::offlattice::model::memory::{disk_offlattice, estimate_offlattice};
 use crate::scene::{Scene, SceneError};
 use std::path::Path;
 
@@ -17,6 +19,13 @@ pub fn prepare(
     overrides: &[String],
     threads: usize,
 ) -> Result<(Scene, Estimate), SceneError> {
+    let s = load_with(path, overrides)?;
+    let est = check_runnable(&s, threads)?;
+    Ok((s, est))
+}
+
+/// The scene of `path` (the embedded default for `None`) with `overrides` applied.
+fn load_with(path: Option<&Path>, overrides: &[String]) -> Result<Scene, SceneError> {
     let mut s = match path {
         Some(p) => Scene::load(p)?,
         None => Scene::default_scene(),
@@ -30,8 +39,51 @@ pub fn prepare(
             o.resolve_packing()?;
         }
     }
-    let est = check_runnable(&s, threads)?;
-    Ok((s, est))
+    Ok(s)
+}
+
+/// [`prepare`], and the disk the run into `out` writes admitted against the free space of
+/// `out`'s filesystem (issue 17).
+pub fn prepare_into(
+    path: Option<&Path>,
+    overrides: &[String],
+    threads: usize,
+    out: &Path,
+) -> Result<(Scene, Estimate, (DiskEstimate, FreeSpace)), SceneError> {
+    let s = load_with(path, overrides)?;
+    let (est, disk) = check_runnable_into(&s, threads, out)?;
+    Ok((s, est, disk))
+}
+
+/// [`check_runnable`], then the disk the run into `out` writes against the free space of
+/// its filesystem.
+pub fn check_runnable_into(
+    scene: &Scene,
+    threads: usize,
+    out: &Path,
+) -> Result<(Estimate, (DiskEstimate, FreeSpace)), SceneError> {
+    scene.validate()?;
+    let given = match scene {
+        Scene::OffLattice(s) => s.given_discs()?,
+        Scene::Lattice(_) => None,
+    };
+    let est = check(scene, given.as_deref(), threads)?;
+    let disk = refuse_if_disk_too_small(disk_estimate(scene, given.as_deref()), out)?;
+    Ok((est, disk))
+}
+
+/// The disk a run of `scene` writes (an upper bound); `given`: its given discs.
+pub fn disk_estimate(scene: &Scene, given: Option<&[(f64, f64, f64)]>) -> DiskEstimate {
+    let scene_bytes = scene.to_ron().len() as f64 + 1.0;
+    match scene {
+        Scene::OffLattice(s) => disk_offlattice(
+            s,
+            given,
+            crate::offlattice::cycles::GENERATION_COLUMNS.len(),
+            scene_bytes,
+        ),
+        Scene::Lattice(s) => disk_lattice(s, crate::lattice::COLUMNS.len(), scene_bytes),
+    }
 }
 
 /// Everything `crumble run` checks before it writes a file, in the order it does: the

@@ -2,6 +2,7 @@
 //! and loaded as a user would (tests/scenes, tests/sweeps, tests/golden, scenes/). One test
 //! binary; each file is a module named after it.
 
+mod disk_estimate_bounds_a_run;
 mod import_cli;
 mod layout_dependencies_run_one_way;
 mod layout_outputs_unchanged;

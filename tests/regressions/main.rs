@@ -10,6 +10,8 @@ mod issue_8_support;
 
 mod issue_10_soft_packing_run_creates_no_overlaps;
 mod issue_17_analyse_a_file_says_file_exists;
+mod issue_17_analyse_folds_a_foreign_run_into_the_fits;
+mod issue_17_analyse_of_a_killed_sweep_reports_na_without_a_word;
 mod issue_17_contact_tol_nan_accepted;
 mod issue_17_csv_duplicate_column_taken_silently;
 mod issue_17_dump_declaring_10e12_atoms_aborts;
@@ -17,6 +19,7 @@ mod issue_17_dump_z_projected_without_a_word;
 mod issue_17_duplicate_atom_lines_take_quadratic_time;
 mod issue_17_jobs_0_accepted;
 mod issue_17_resume_of_edited_scene_blames_overrides_never_given;
+mod issue_17_snapshot_every_5_of_10e9_generations_fills_the_disk;
 mod issue_17_structure_killed_mixes_old_and_new_files;
 mod issue_17_structure_of_interrupted_run_says_no_width;
 mod issue_17_sweep_meshes_1e_minus_10_apart_give_alpha_0;

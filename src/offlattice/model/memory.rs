@@ -1,6 +1,8 @@
 //! The memory an off-lattice scene needs, estimated before anything is allocated
-//! (the parts are listed in `core/memory.rs`).
+//! (the parts are listed in `core/memory.rs`), and the disk its run writes
+//! (`core/disk.rs`).
 
+use crate::core::disk::{self, DiskEstimate, DiskPart};
 use crate::core::memory::{common_parts, Estimate, MIN_SOLID_FRACTION};
 use crate::scene::OffLatticeScene;
 
@@ -27,23 +29,11 @@ pub fn estimate_offlattice(
     given: Option<&[(f64, f64, f64)]>,
     threads: usize,
 ) -> Estimate {
-    let discs = given.unwrap_or(&[]);
-    let n = match given {
-        Some(d) => d.len() as f64,
-        None => s.discs.unwrap_or(0) as f64,
-    };
-    let rmax = s.radius_range(discs).1;
-    let rmean = if discs.is_empty() {
-        s.radius.mean()
-    } else {
-        discs.iter().map(|d| d.2).sum::<f64>() / n
-    };
+    let Bounds {
+        n, rmax, height, ..
+    } = bounds(s, given);
     let w = s.width;
     let grid_columns = (w / (2.0 * rmax)).floor().max(1.0);
-    let given_top = discs.iter().map(|d| d.1 + d.2).fold(0.0f64, f64::max);
-    let spread = n * std::f64::consts::PI * rmean * rmean / (w * MIN_SOLID_FRACTION);
-    let stacked = n * 2.0 * rmax;
-    let height = given_top.max(spread.min(stacked)) + 2.0 * s.mesh;
     let portions = (height / s.mesh).floor().max(1.0) * (w / s.mesh).round().max(1.0);
     Estimate {
         parts: vec![
@@ -75,12 +65,122 @@ pub fn estimate_offlattice(
     }
 }
 
+/// What bounds a scene's packing: its discs, their radii, the height it can reach.
+struct Bounds {
+    n: f64,
+    rmin: f64,
+    rmax: f64,
+    /// Above the top of any packing of the run (the given discs' top, or its discs spread
+    /// over the width at [`MIN_SOLID_FRACTION`], never more than all stacked), plus two
+    /// meshes.
+    height: f64,
+}
+
+fn bounds(s: &OffLatticeScene, given: Option<&[(f64, f64, f64)]>) -> Bounds {
+    let discs = given.unwrap_or(&[]);
+    let n = match given {
+        Some(d) => d.len() as f64,
+        None => s.discs.unwrap_or(0) as f64,
+    };
+    let (rmin, rmax) = s.radius_range(discs);
+    let rmean = if discs.is_empty() {
+        s.radius.mean()
+    } else {
+        discs.iter().map(|d| d.2).sum::<f64>() / n
+    };
+    let w = s.width;
+    let given_top = discs.iter().map(|d| d.1 + d.2).fold(0.0f64, f64::max);
+    let spread = n * std::f64::consts::PI * rmean * rmean / (w * MIN_SOLID_FRACTION);
+    let stacked = n * 2.0 * rmax;
+    let height = given_top.max(spread.min(stacked)) + 2.0 * s.mesh;
+    Bounds {
+        n,
+        rmin,
+        rmax,
+        height,
+    }
+}
+
 /// The picture of an off-lattice packing of height `height` (RGB, and its PNG encoding),
 /// at the scale of `offlattice/picture.rs`: at most 2000 pixels across and 4000
 /// high, between 0.25 and 8 pixels per mean radius, at most 16000 pixels high.
 fn offlattice_picture_bytes(width: f64, height: f64) -> f64 {
+    let (pw, ph) = picture_pixels(width, height);
+    2.0 * 3.0 * pw * ph
+}
+
+/// Pixels across and high of the picture of a packing of height `height`.
+fn picture_pixels(width: f64, height: f64) -> (f64, f64) {
     let h = height.max(1.0) * 1.02;
     let s = (2000.0 / width).min(4000.0 / h).clamp(0.25, 8.0);
-    let (pw, ph) = ((width * s).ceil(), (h * s).ceil().min(16000.0));
-    2.0 * 3.0 * pw * ph
+    ((width * s).ceil(), (h * s).ceil().min(16000.0))
+}
+
+/// The disk a run of an off-lattice scene writes (an upper bound, `core/disk.rs`);
+/// `columns`: the columns of its `generations.csv`, `scene_bytes`: its `scene.ron`.
+pub fn disk_offlattice(
+    s: &OffLatticeScene,
+    given: Option<&[(f64, f64, f64)]>,
+    columns: usize,
+    scene_bytes: f64,
+) -> DiskEstimate {
+    let Bounds {
+        n, rmin, height, ..
+    } = bounds(s, given);
+    let w = s.width;
+    let o = &s.output;
+    let snapshots = disk::snapshot_count(&o.snapshots, o.snapshot_every, s.generations);
+    let rows = s.generations as f64 + 1.0;
+    let number = disk::num_chars(rmin, w.max(height));
+    // x, y, r, the fragment (u32, or -1), the rest's word (8 at most), 5 separators.
+    let packing = 64.0 + n * (3.0 * number + 10.0 + 8.0 + 5.0);
+    let (pw, ph) = picture_pixels(w, height);
+    let generations_csv = 1024.0 + rows * columns as f64 * disk::CELL_CHARS.max(number + 1.0);
+    // A generation's masses: distinct masses m with Σ m ≤ n, at most √(2n) of them.
+    let masses_csv = 64.0 + rows * (2.0 * n).sqrt().ceil().min(n).max(1.0) * 63.0;
+    let checkpoint = 4096.0 + scene_bytes + generations_csv + masses_csv + 40.0 * n + 512.0 * rows;
+    let snapshot_change =
+        "output.snapshot_every or output.snapshots (fewer snapshots), or generations";
+    DiskEstimate {
+        snapshots,
+        parts: vec![
+            DiskPart {
+                what: "packing CSV snapshots",
+                bytes: snapshots * packing,
+                change: snapshot_change,
+            },
+            DiskPart {
+                what: "PNG pictures of the snapshots",
+                bytes: if o.pictures {
+                    snapshots * disk::png_bytes(pw, ph)
+                } else {
+                    0.0
+                },
+                change: "output.pictures (false), or output.snapshot_every",
+            },
+            DiskPart {
+                what: "VTK snapshots",
+                bytes: if o.vtk {
+                    snapshots * (4096.0 + disk::VTK_DISK_BYTES_PER_POINT * n)
+                } else {
+                    0.0
+                },
+                change: "output.vtk (false), or output.snapshot_every",
+            },
+            DiskPart {
+                what: "generations.csv and fragment_masses.csv",
+                bytes: generations_csv + masses_csv,
+                change: "generations",
+            },
+            DiskPart {
+                what: "scene.ron, summary.json and two checkpoints",
+                bytes: scene_bytes
+                    + disk::SUMMARY_BYTES
+                    + disk::SUMMARY_BYTES_PER_GENERATION * rows
+                    + 2.0 * checkpoint
+                    + disk::SLACK_BYTES,
+                change: "discs or generations",
+            },
+        ],
+    }
 }

@@ -52,7 +52,7 @@ pub use figures::anchored;
 pub use lattice::lattice;
 pub use offlattice::offlattice;
 pub use relax::{relax, Relaxed, N0_RESOLVED_MIN};
-pub use runs::{read_model, read_run, Run};
+pub use runs::{read_model, read_run, read_sweep_model, Run, SweepRuns};
 pub use table::{ModelAnalysis, Quantity};
 
 use report::{report_md, DEFINITIONS};
@@ -75,6 +75,48 @@ pub fn analyse_into(
     prov: &Provenance,
     extra_report: Option<&Path>,
 ) -> Result<(), String> {
+    analyse_into_partial(dir, out, prov, extra_report, false)
+}
+
+/// Most missing runs a message lists by name.
+const MISSING_LISTED: usize = 20;
+
+/// `runs` as a list for a message, the first [`MISSING_LISTED`] by name.
+fn list_runs(runs: &[String]) -> String {
+    let mut s = runs
+        .iter()
+        .take(MISSING_LISTED)
+        .map(|r| format!("`{r}`"))
+        .collect::<Vec<_>>()
+        .join(", ");
+    if runs.len() > MISSING_LISTED {
+        s += &format!(" and {} more", runs.len() - MISSING_LISTED);
+    }
+    s
+}
+
+/// [`analyse_into`]; `partial`: analyse a sweep with runs missing (`crumble analyse
+/// --partial`), naming them in REPORT.md's first lines and in analysis.json
+/// (`missing_runs`), where without it the analysis refuses and lists them (issue 17).
+pub fn analyse_into_partial(
+    dir: &Path,
+    out: &Path,
+    prov: &Provenance,
+    extra_report: Option<&Path>,
+    partial: bool,
+) -> Result<(), String> {
+    // Every run must belong to its sweep (its sweep.ron), before anything is written.
+    let off = read_sweep_model(dir, "offlattice")?;
+    let lat = read_sweep_model(dir, "lattice")?;
+    let missing: Vec<String> = off.missing.iter().chain(&lat.missing).cloned().collect();
+    if !missing.is_empty() && !partial {
+        return Err(format!(
+            "{}: {} of the sweep's runs are missing ({}); finish the sweep (rerun `crumble sweep`, it resumes), or give --partial to analyse the runs there are",
+            dir.display(),
+            missing.len(),
+            list_runs(&missing)
+        ));
+    }
     let stamp = crate::io::output::Stamp::start();
     // The output directory is this command's while it runs, and its outputs are written
     // aside and moved into place only at the end (issue 17): a killed analysis leaves the
@@ -83,8 +125,7 @@ pub fn analyse_into(
     let staged = crate::io::lock::StagedSet::begin(out, OUTPUTS).map_err(|e| e.to_string())?;
     let final_out = out;
     let out = staged.tmp.as_path();
-    let off_runs = read_model(&dir.join("offlattice"))?;
-    let lat_runs = read_model(&dir.join("lattice"))?;
+    let (off_runs, lat_runs) = (off.runs, lat.runs);
     if off_runs.is_empty() && lat_runs.is_empty() {
         return Err(format!(
             "{}: no finished runs under offlattice/ or lattice/ (run `crumble sweep` first)",
@@ -117,6 +158,9 @@ pub fn analyse_into(
     for m in &models {
         json.insert(m.model.into(), m.json.clone());
     }
+    if !missing.is_empty() {
+        json.insert("missing_runs".into(), serde_json::json!(missing));
+    }
     json.insert("command".into(), serde_json::json!(prov.command));
     json.insert(
         "sweep_seconds".into(),
@@ -130,10 +174,23 @@ pub fn analyse_into(
         .filter(|m| dir.join(m).join("sweep.ron").exists())
         .map(|m| format!("`{}`", dir.join(m).join("sweep.ron").display()))
         .collect();
+    let notice = (!missing.is_empty()).then(|| {
+        format!(
+            "**Partial analysis** (`--partial`): {} of the sweep's runs are missing and not in any number below: {}.",
+            missing.len(),
+            list_runs(&missing)
+        )
+    });
     let report = |link: &str| {
-        stamp.stamp(&report_md(
-            &models, prov, &sweeps, link, &off_runs, &lat_runs,
-        ))
+        let md = report_md(&models, prov, &sweeps, link, &off_runs, &lat_runs);
+        let md = match &notice {
+            Some(n) => match md.split_once('\n') {
+                Some((title, rest)) => format!("{title}\n\n{n}\n{rest}"),
+                None => format!("{n}\n\n{md}"),
+            },
+            None => md,
+        };
+        stamp.stamp(&md)
     };
     crate::io::output::write_atomic(&out.join("REPORT.md"), report("").as_bytes())
         .map_err(|e| e.to_string())?;

@@ -124,3 +124,184 @@ pub fn read_model(model_dir: &Path) -> Result<Vec<Run>, String> {
     runs.sort_by(|a, b| a.mesh.total_cmp(&b.mesh).then(a.seed.cmp(&b.seed)));
     Ok(runs)
 }
+
+/// The finished runs of one model's sweep that belong to it, and the runs it lacks.
+#[derive(Clone, Debug, Default)]
+pub struct SweepRuns {
+    pub runs: Vec<Run>,
+    /// Runs of `sweep.ron` with no finished directory, as `<model>/mesh_<l>/seed_<s>`.
+    pub missing: Vec<String>,
+}
+
+/// Fields where two scenes differ (dotted paths, `model` when they are not of one model).
+fn differing_fields(a: &Scene, b: &Scene) -> Vec<String> {
+    fn walk(a: &serde_json::Value, b: &serde_json::Value, path: &str, out: &mut Vec<String>) {
+        use serde_json::Value::Object;
+        match (a, b) {
+            (Object(x), Object(y)) => {
+                let keys: std::collections::BTreeSet<&String> = x.keys().chain(y.keys()).collect();
+                for k in keys {
+                    let p = if path.is_empty() {
+                        k.clone()
+                    } else {
+                        format!("{path}.{k}")
+                    };
+                    let null = serde_json::Value::Null;
+                    walk(
+                        x.get(k).unwrap_or(&null),
+                        y.get(k).unwrap_or(&null),
+                        &p,
+                        out,
+                    );
+                }
+            }
+            _ if a != b => out.push(if path.is_empty() {
+                "scene".into()
+            } else {
+                path.into()
+            }),
+            _ => {}
+        }
+    }
+    if std::mem::discriminant(a) != std::mem::discriminant(b) {
+        return vec!["model".into()];
+    }
+    let (va, vb) = (
+        serde_json::to_value(a).unwrap_or_default(),
+        serde_json::to_value(b).unwrap_or_default(),
+    );
+    // One key: the model's variant; the fields are below it.
+    let inner = |v: &serde_json::Value| v.as_object().and_then(|m| m.values().next().cloned());
+    let mut out = Vec::new();
+    match (inner(&va), inner(&vb)) {
+        (Some(x), Some(y)) => walk(&x, &y, "", &mut out),
+        _ => walk(&va, &vb, "", &mut out),
+    }
+    if out.is_empty() && a != b {
+        out.push("scene".into());
+    }
+    out
+}
+
+/// The finished run directories under `model_dir` (`mesh_*/seed_*` with `summary.json`),
+/// relative to `model_dir`.
+fn finished_dirs(model_dir: &Path) -> Result<Vec<std::path::PathBuf>, String> {
+    let mut dirs = Vec::new();
+    for m in std::fs::read_dir(model_dir).map_err(|e| format!("{}: {e}", model_dir.display()))? {
+        let m = m.map_err(|e| e.to_string())?.path();
+        let mname = m.file_name().unwrap().to_string_lossy().into_owned();
+        if !m.is_dir() || !mname.starts_with("mesh_") {
+            continue;
+        }
+        for s in std::fs::read_dir(&m).map_err(|e| format!("{}: {e}", m.display()))? {
+            let s = s.map_err(|e| e.to_string())?.path();
+            let name = s.file_name().unwrap().to_string_lossy().into_owned();
+            if s.is_dir() && name.starts_with("seed_") && s.join("summary.json").is_file() {
+                dirs.push(Path::new(&mname).join(name));
+            }
+        }
+    }
+    dirs.sort();
+    Ok(dirs)
+}
+
+/// Every finished run under `DIR/<model>/`, each checked against the sweep it belongs to,
+/// `DIR/<model>/sweep.ron` (issue 17): its `scene.ron` must be the scene the sweep gives
+/// its mesh and seed ([`SweepFile::runs`](crate::studies::reproduce::sweep::SweepFile::runs),
+/// the resolution `crumble sweep` runs). A run of another scene (foreign) or a second copy
+/// of a run (duplicate) is an error naming its directory and the fields that differ; the
+/// sweep's runs without a finished directory are returned as missing.
+pub fn read_sweep_model(dir: &Path, model: &str) -> Result<SweepRuns, String> {
+    use crate::studies::reproduce::sweep::{model_name, SweepFile};
+    let model_dir = dir.join(model);
+    if !model_dir.is_dir() {
+        return Ok(SweepRuns::default());
+    }
+    let found = finished_dirs(&model_dir)?;
+    let sweep_path = model_dir.join("sweep.ron");
+    if !sweep_path.is_file() {
+        if found.is_empty() {
+            return Ok(SweepRuns::default());
+        }
+        return Err(format!(
+            "{}: no sweep.ron, so no run under it can be told to belong to a sweep; analyse the directory `crumble sweep --out` wrote",
+            model_dir.display()
+        ));
+    }
+    let sweep =
+        SweepFile::load(&sweep_path).map_err(|e| format!("{}: {e}", sweep_path.display()))?;
+    if model_name(&sweep.base) != model {
+        return Err(format!(
+            "{}: a sweep of the {} model under {model}/",
+            sweep_path.display(),
+            model_name(&sweep.base)
+        ));
+    }
+    let specs = sweep
+        .runs()
+        .map_err(|e| format!("{}: {e}", sweep_path.display()))?;
+    let mut runs = Vec::new();
+    let mut taken = std::collections::BTreeSet::new();
+    for rel in &found {
+        let run_dir = model_dir.join(rel);
+        let p = run_dir.join("scene.ron");
+        let text = std::fs::read_to_string(&p).map_err(|e| format!("{}: {e}", p.display()))?;
+        let theirs = Scene::from_ron(&text).map_err(|e| format!("{}: {e}", p.display()))?;
+        let full_rel = Path::new(model).join(rel);
+        match specs.iter().position(|s| s.rel_dir == full_rel) {
+            Some(i) if specs[i].scene == theirs => {
+                taken.insert(i);
+            }
+            Some(i) => {
+                return Err(format!(
+                    "{} is not a run of {}: its scene.ron differs from the sweep's scene for mesh {} and seed {} in {}; move it away and rerun",
+                    run_dir.display(),
+                    sweep_path.display(),
+                    crate::io::output::num(specs[i].mesh),
+                    specs[i].seed,
+                    differing_fields(&specs[i].scene, &theirs)
+                        .iter()
+                        .map(|f| format!("`{f}`"))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ))
+            }
+            None => {
+                // Not a directory the sweep makes: a copy of one of its runs, or foreign.
+                let closest = specs
+                    .iter()
+                    .map(|s| (differing_fields(&s.scene, &theirs), s))
+                    .min_by_key(|(d, _)| d.len());
+                let why = match closest {
+                    Some((d, s)) if d.is_empty() => format!(
+                        "a duplicate of the sweep's run {} (the same scene)",
+                        s.rel_dir.display()
+                    ),
+                    Some((d, s)) => format!(
+                        "not a directory of the sweep, and its scene.ron differs from the nearest run of the sweep ({}) in {}",
+                        s.rel_dir.display(),
+                        d.iter()
+                            .map(|f| format!("`{f}`"))
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    ),
+                    None => "not a directory of the sweep".into(),
+                };
+                return Err(format!(
+                    "{} is not a run of {}: {why}; move it away and rerun",
+                    run_dir.display(),
+                    sweep_path.display()
+                ));
+            }
+        }
+        runs.push(read_run(&run_dir)?);
+    }
+    runs.sort_by(|a, b| a.mesh.total_cmp(&b.mesh).then(a.seed.cmp(&b.seed)));
+    let missing = specs
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| !taken.contains(i))
+        .map(|(_, s)| s.rel_dir.display().to_string())
+        .collect();
+    Ok(SweepRuns { runs, missing })
+}
