@@ -167,16 +167,31 @@ pub fn free_space(out: &Path) -> FreeSpace {
     FreeSpace { at, bytes }
 }
 
-/// The estimate, or the named error when it exceeds the free space of `out`'s filesystem
-/// (not refused where the free space cannot be read).
+/// Bytes of the files directly in `dir` (0 when it is not a directory).
+fn files_bytes(dir: &Path) -> f64 {
+    std::fs::read_dir(dir).map_or(0.0, |entries| {
+        entries
+            .filter_map(|e| e.ok()?.metadata().ok())
+            .filter(|m| m.is_file())
+            .map(|m| m.len() as f64)
+            .sum()
+    })
+}
+
+/// The estimate, or the named error when what it leaves to write (the estimate less the
+/// files `out` holds already) exceeds the free space of `out`'s filesystem (not refused
+/// where the free space cannot be read).
 pub fn refuse_if_disk_too_small(
     est: DiskEstimate,
     out: &Path,
 ) -> Result<(DiskEstimate, FreeSpace), SceneError> {
     let free = free_space(out);
     let bytes = est.bytes();
+    // What `out` holds already (a run resumed, or found finished) is part of the estimate
+    // and takes no more space.
+    let need = (bytes - files_bytes(out)).max(0.0);
     let fits = match free.bytes {
-        Some(f) => bytes.is_finite() && bytes <= f,
+        Some(f) => bytes.is_finite() && need <= f,
         None => bytes.is_finite(),
     };
     if !fits {

@@ -28,7 +28,10 @@ fn run(ron: &str) -> (f64, f64) {
     crumble::run::run(&scene, &[], &out, true).unwrap();
     let est = crumble::run::prepare::disk_estimate(&scene, None).bytes();
     let size = dir_bytes(&out) as f64;
-    eprintln!("{ron}: {size} B written, estimated {est} B ({:.1} times)", est / size);
+    eprintln!(
+        "{ron}: {size} B written, estimated {est} B ({:.1} times)",
+        est / size
+    );
     (size, est)
 }
 
