@@ -49,6 +49,27 @@ pub fn kill(pid: u32, signal: &str) {
         .expect("kill runs")
         .success();
     assert!(ok, "kill -{signal} {pid}");
+    if signal == "STOP" {
+        // A signal is delivered asynchronously: wait until the kernel reports the process
+        // stopped (state T in /proc/PID/stat), so that nothing it writes can land after
+        // the caller looks at its files.
+        let stat = format!("/proc/{pid}/stat");
+        let start = Instant::now();
+        loop {
+            let state = std::fs::read_to_string(&stat)
+                .ok()
+                .and_then(|t| t.rsplit(')').next().map(|r| r.trim_start().chars().next()))
+                .flatten();
+            if state == Some('T') || state.is_none() {
+                break;
+            }
+            assert!(
+                start.elapsed() < Duration::from_secs(10),
+                "{pid} did not stop"
+            );
+            std::thread::sleep(Duration::from_millis(1));
+        }
+    }
 }
 
 /// Values of `summary.json` that measure time or memory, not the run.
