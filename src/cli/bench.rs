@@ -25,6 +25,8 @@ enum BenchModel {
     Lattice,
     /// The kinematic rule by closed forms and by parry2d-f64, on the same fragments.
     KinematicParry,
+    /// `crumble run` of a tiny scene, short and long: a generation's cost stays flat.
+    RunTables,
 }
 
 pub fn run(args: Args) -> Result<(), String> {
@@ -35,6 +37,7 @@ pub fn run(args: Args) -> Result<(), String> {
         BenchModel::KinematicParry => {
             crumble::studies::bench_kinematic_parry::kinematic_parry(quick)
         }
+        BenchModel::RunTables => crumble::studies::bench_run_tables::bench(quick),
     };
     print_out(&report);
     write_out(args.out, &report)

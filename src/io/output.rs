@@ -1,5 +1,6 @@
 //! The run directory: every file written atomically (temporary file in the same folder,
-//! then rename), so a crash never leaves a half-written file behind; progress reporting.
+//! then rename), so a crash never leaves a half-written file behind, but the tables,
+//! which are appended to a generation at a time ([`CsvTable`]); progress reporting.
 
 use std::fmt::Write as _;
 use std::io::{IsTerminal, Write};
@@ -70,11 +71,22 @@ pub fn print_out(text: &str) {
     let _ = o.write_all(text.as_bytes()).and_then(|_| o.flush());
 }
 
-/// A table written as CSV, rewritten atomically after each row so that the file on disk
-/// always holds every finished row and nothing else.
+/// A table written as CSV, one row at a time: the first write creates the file whole
+/// (atomically: header and the rows so far), every later one appends only the new rows
+/// in one write and syncs them (`fdatasync`) before the run goes on, so a generation
+/// costs its own rows, not the table's length (issue 17). A run killed after a row may
+/// leave rows beyond its checkpoint (or, killed inside the write itself, the start of
+/// one): a resume restores the file to the checkpoint's copy ([`CsvTable::resume`]).
 pub struct CsvTable {
     path: PathBuf,
+    /// The whole table, header and rows (a checkpoint copies it).
     text: String,
+    /// How much of `text` is on disk.
+    written: usize,
+    /// The file, open for appending, once it has been created.
+    file: Option<std::fs::File>,
+    /// Bytes written to the file by this table, every write counted.
+    bytes_written: u64,
 }
 
 impl CsvTable {
@@ -82,10 +94,13 @@ impl CsvTable {
         CsvTable {
             path,
             text: columns.join(",") + "\n",
+            written: 0,
+            file: None,
+            bytes_written: 0,
         }
     }
 
-    /// Append one row (already formatted cells) and rewrite the file.
+    /// Append one row (already formatted cells) and write it.
     pub fn push(&mut self, cells: &[String]) -> std::io::Result<()> {
         self.push_no_flush(cells);
         self.flush()
@@ -96,8 +111,33 @@ impl CsvTable {
         self.text.push('\n');
     }
 
-    pub fn flush(&self) -> std::io::Result<()> {
-        write_atomic(&self.path, self.text.as_bytes())
+    /// Put the rows pushed since the last flush on disk: the whole table, atomically, the
+    /// first time; then only the new rows, appended in one write and synced.
+    pub fn flush(&mut self) -> std::io::Result<()> {
+        match &mut self.file {
+            None => {
+                write_atomic(&self.path, self.text.as_bytes())?;
+                self.file = Some(
+                    std::fs::OpenOptions::new()
+                        .append(true)
+                        .open(&self.path)
+                        .map_err(|e| with_path(&self.path, e))?,
+                );
+                self.bytes_written += self.text.len() as u64;
+            }
+            Some(f) => {
+                let new = &self.text.as_bytes()[self.written..];
+                if new.is_empty() {
+                    return Ok(());
+                }
+                f.write_all(new)
+                    .and_then(|_| f.sync_data())
+                    .map_err(|e| with_path(&self.path, e))?;
+                self.bytes_written += new.len() as u64;
+            }
+        }
+        self.written = self.text.len();
+        Ok(())
     }
 
     /// The table as written so far (header and rows).
@@ -105,9 +145,23 @@ impl CsvTable {
         &self.text
     }
 
-    /// A table that continues `text` (a checkpoint's copy of the file), rewritten at once.
+    /// Bytes this table has written to its file so far (each row once: the file's length,
+    /// unless it was created from a checkpoint's copy, which counts whole).
+    pub fn bytes_written(&self) -> u64 {
+        self.bytes_written
+    }
+
+    /// A table that continues `text` (a checkpoint's copy of the file): the file is put
+    /// back to that copy at once (atomically; rows a killed run wrote after its checkpoint
+    /// go), then appended to.
     pub fn resume(path: PathBuf, text: String) -> std::io::Result<Self> {
-        let t = CsvTable { path, text };
+        let mut t = CsvTable {
+            path,
+            text,
+            written: 0,
+            file: None,
+            bytes_written: 0,
+        };
         t.flush()?;
         Ok(t)
     }

@@ -565,8 +565,9 @@ impl Checkpoint {
         }
     }
 
-    /// Continue from this checkpoint in `out`: the run directory with its tables as the
-    /// checkpoint recorded them, the generation, and the model's state.
+    /// Continue from this checkpoint in `out`: the run directory with its tables put back
+    /// to the checkpoint's copies (rows a killed run appended after it go), the
+    /// generation, and the model's state.
     pub fn resume(self, out: &Path, quiet: bool) -> std::io::Result<(RunDir, u32, ModelState)> {
         let dir = RunDir::resume(out, self.generations_csv, self.masses_csv, quiet)?;
         dir.report(&format!("resumed after generation {}", self.generation));
@@ -627,6 +628,72 @@ pub fn recorded_scene(dir: &Path) -> Option<Scene> {
         return None;
     }
     Scene::from_ron(&text).ok()
+}
+
+/// Is the run of `scene` in `dir` finished, every file it must have there? `scene.ron`
+/// recording `scene`, `generations.csv` with one whole row per generation up to the
+/// last, `fragment_masses.csv`, `summary.json` saying `"status": "finished"`, the last
+/// generation's snapshot, and no checkpoint left (a finished run removes it). `Err` says
+/// what is missing. A sweep counts a run finished by this, never by `summary.json` alone
+/// (issue 17).
+pub fn verify_finished(dir: &Path, scene: &crate::scene::Scene) -> Result<(), String> {
+    let file = |n: &str| dir.join(n);
+    match recorded_scene(dir) {
+        Some(r) if &r == scene => {}
+        Some(_) => return Err("its scene.ron records another scene".into()),
+        None => return Err("no scene.ron written by crumble".into()),
+    }
+    let summary = std::fs::read_to_string(file("summary.json"))
+        .ok()
+        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok());
+    if !summary.is_some_and(|v| v["status"] == "finished") {
+        return Err("no summary.json saying \"status\": \"finished\"".into());
+    }
+    if file(FILE).exists() {
+        return Err("its checkpoint is still there".into());
+    }
+    let last = scene.generations();
+    let table = std::fs::read_to_string(file("generations.csv"))
+        .map_err(|_| "no generations.csv".to_string())?;
+    let rows: Vec<&str> = table.lines().skip(1).collect();
+    let whole = table.ends_with('\n')
+        && rows.len() == last as usize + 1
+        && rows
+            .iter()
+            .enumerate()
+            .all(|(g, r)| r.split(',').next() == Some(g.to_string().as_str()));
+    if !whole {
+        return Err(format!(
+            "generations.csv does not hold one whole row for each generation 0..={last}"
+        ));
+    }
+    if !file("fragment_masses.csv").is_file() {
+        return Err("no fragment_masses.csv".into());
+    }
+    let out = scene.output();
+    let mut snapshot = vec![match scene {
+        crate::scene::Scene::OffLattice(_) => format!("packing_{last:04}.csv"),
+        crate::scene::Scene::Lattice(_) => format!("lattice_{last:04}.bin"),
+    }];
+    if matches!(scene, crate::scene::Scene::Lattice(_)) {
+        snapshot.push(format!("boxcount_{last:04}.csv"));
+    }
+    if out.pictures {
+        snapshot.push(match scene {
+            crate::scene::Scene::OffLattice(_) => format!("packing_{last:04}.png"),
+            crate::scene::Scene::Lattice(_) => format!("lattice_{last:04}.png"),
+        });
+    }
+    if out.vtk {
+        snapshot.push(match scene {
+            crate::scene::Scene::OffLattice(_) => format!("packing_{last:04}.vtp"),
+            crate::scene::Scene::Lattice(_) => format!("lattice_{last:04}.vtp"),
+        });
+    }
+    match snapshot.iter().find(|n| !file(n).is_file()) {
+        Some(n) => Err(format!("no {n} (the last generation's snapshot)")),
+        None => Ok(()),
+    }
 }
 
 /// The snapshot files a run of `scene` writes.

@@ -85,7 +85,8 @@ impl RunDir {
         self.path.join(name)
     }
 
-    /// Append the fragment mass histogram of generation `g` (mass ascending) and rewrite.
+    /// Append the fragment mass histogram of generation `g` (mass ascending), written in
+    /// one append.
     pub fn push_masses(
         &mut self,
         g: u32,

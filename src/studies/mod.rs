@@ -1,11 +1,13 @@
 //! Studies built on the models: settling methods compared fragment by fragment
 //! ([`compare`]) and charted speed against accuracy ([`speed_accuracy`]), the benchmarks
-//! ([`bench_offlattice`], [`bench_lattice`], [`bench_kinematic_parry`]), and the paper's
+//! ([`bench_offlattice`], [`bench_lattice`], [`bench_kinematic_parry`], [`bench_run_tables`]),
+//! and the paper's
 //! reproduction: sweeps, fits, figures and the rule variants ([`reproduce`]).
 
 pub mod bench_kinematic_parry;
 pub mod bench_lattice;
 pub mod bench_offlattice;
+pub mod bench_run_tables;
 pub mod compare;
 pub mod reproduce;
 pub mod speed_accuracy;

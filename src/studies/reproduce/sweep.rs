@@ -21,13 +21,19 @@
 //! with a floor so that small meshes still sample the steady state and a cap on cost. The
 //! analysis measures n0 for each run and reports how many relaxation times it ran.
 //!
-//! Resuming: a run is finished when its `summary.json` exists, and is then skipped. An
-//! unfinished run runs in `mesh_<l>/.seed_<s>.partial/` and is renamed to `seed_<s>` only
-//! once `summary.json` is written; restarted, it continues from the checkpoint it left
-//! there (`checkpoint.bin`, as `crumble run --resume`), or is redone from scratch (the
-//! folder cleared first) when it left none, so a sweep killed at any moment and restarted
-//! ends with the same files as one never interrupted (timing fields aside).
-//! A `seed_<s>` directory without `summary.json` (made by hand, or by an older crumble)
+//! Resuming: a run is finished when its directory holds every file it must have
+//! ([`crate::run::checkpoint::verify_finished`]: `scene.ron`, every row of `generations.csv`,
+//! `fragment_masses.csv`, `summary.json` saying finished, the last snapshot), and is then
+//! skipped; `summary.json` alone proves nothing. An unfinished run runs in
+//! `mesh_<l>/.seed_<s>.partial/` and is renamed to `seed_<s>` only once it has finished;
+//! restarted, it continues from the checkpoint it left there (`checkpoint.bin`, as
+//! `crumble run --resume`, whether it was stopped by SIGINT or SIGKILLed, with its tables
+//! put back to the checkpoint's generation), is renamed into place when it had finished
+//! there already, or is redone from scratch (the folder cleared first) when it left no
+//! checkpoint, so a sweep killed at any moment and restarted ends with the same files as
+//! one never interrupted (timing fields aside). The sweep's progress line of a resumed
+//! run names the generation it resumed after.
+//! A `seed_<s>` directory that is not a finished run (made by hand, or by an older crumble)
 //! has the files a run writes removed before the run is redone; any other file in it
 //! stops the sweep with an error, as crumble never deletes files it did not write.
 
@@ -482,7 +488,18 @@ fn clear_run_dir(dir: &Path) -> Result<(), String> {
     std::fs::remove_dir(dir).map_err(|e| format!("{}: {e}", dir.display()))
 }
 
-fn run_one(spec: &RunSpec, out: &Path) -> Result<(), String> {
+/// How a run of a sweep started.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Began {
+    /// From generation 0.
+    Fresh,
+    /// From the checkpoint its `.partial` folder held, after this generation.
+    Resumed(u32),
+    /// Its `.partial` folder held the finished run (killed before the rename): renamed.
+    Renamed,
+}
+
+fn run_one(spec: &RunSpec, out: &Path) -> Result<Began, String> {
     let final_dir = out.join(&spec.rel_dir);
     let parent = final_dir.parent().expect("run dir has a parent");
     std::fs::create_dir_all(parent).map_err(|e| format!("{}: {e}", parent.display()))?;
@@ -490,30 +507,43 @@ fn run_one(spec: &RunSpec, out: &Path) -> Result<(), String> {
         ".{}.partial",
         final_dir.file_name().unwrap().to_string_lossy()
     ));
-    // An unfinished run that left a checkpoint continues from it (the same mechanism as
-    // `crumble run --resume`, byte-identical to an uninterrupted run); one without a
-    // checkpoint starts again.
-    let resume = partial.join(crate::run::checkpoint::FILE).is_file();
-    if !resume {
-        clear_run_dir(&partial)?;
-    }
+    // A run that finished in its `.partial` folder but was killed before the rename
+    // (every file there, checked) is put in place as it is.
     clear_run_dir(&final_dir)?;
+    if crate::run::checkpoint::verify_finished(&partial, &spec.scene).is_ok() {
+        std::fs::rename(&partial, &final_dir)
+            .map_err(|e| format!("{}: {e}", final_dir.display()))?;
+        return Ok(Began::Renamed);
+    }
+    // An unfinished run that left a checkpoint continues from it (the same mechanism as
+    // `crumble run --resume`, byte-identical to an uninterrupted run: its tables are put
+    // back to the checkpoint's generation, whatever a SIGKILL left after it); one
+    // without a checkpoint starts again.
+    let checkpoint = crate::run::checkpoint::Checkpoint::read_for(&partial, &spec.scene)
+        .map_err(|e| format!("{}: {e}", spec.rel_dir.display()))?;
+    let began = match &checkpoint {
+        Some(c) => Began::Resumed(c.generation),
+        None => {
+            clear_run_dir(&partial)?;
+            Began::Fresh
+        }
+    };
     let opts = crate::run::checkpoint::RunOptions {
         quiet: true,
-        resume,
+        resume: checkpoint.is_some(),
         ..Default::default()
     };
-    let res = match &spec.scene {
-        Scene::OffLattice(_) => crate::run::run_with(&spec.scene, &[], &partial, opts),
-        Scene::Lattice(_) => crate::run::run_with(&spec.scene, &[], &partial, opts),
-    };
-    res.map_err(|e| format!("{}: {e}", spec.rel_dir.display()))?;
-    std::fs::rename(&partial, &final_dir).map_err(|e| format!("{}: {e}", final_dir.display()))
+    drop(checkpoint);
+    crate::run::run_with(&spec.scene, &[], &partial, opts)
+        .map_err(|e| format!("{}: {e}", spec.rel_dir.display()))?;
+    std::fs::rename(&partial, &final_dir).map_err(|e| format!("{}: {e}", final_dir.display()))?;
+    Ok(began)
 }
 
-/// Is the run finished (its `summary.json` written)?
+/// Is the run finished: every file it must have in its directory
+/// ([`crate::run::checkpoint::verify_finished`]), not only a `summary.json`?
 pub fn is_finished(out: &Path, spec: &RunSpec) -> bool {
-    out.join(&spec.rel_dir).join("summary.json").is_file()
+    crate::run::checkpoint::verify_finished(&out.join(&spec.rel_dir), &spec.scene).is_ok()
 }
 
 /// Run the runs of `shard` that are not finished, `jobs` at a time. `text` is the sweep
@@ -598,12 +628,19 @@ pub fn run_sweep(
                 let Some(r) = todo.get(i) else { return };
                 let t = Instant::now();
                 match run_one(r, out) {
-                    Ok(()) => {
+                    Ok(began) => {
                         let mut d = done.lock().unwrap();
                         d.push(r.rel_dir.clone());
                         if !quiet {
+                            let how = match began {
+                                Began::Fresh => String::new(),
+                                Began::Resumed(g) => {
+                                    format!(", resumed from its checkpoint after generation {g}")
+                                }
+                                Began::Renamed => ", found finished in its .partial folder".into(),
+                            };
                             eprintln!(
-                                "[{}/{}] {} ({} generations) in {:.1} s ({:.0} s since start)",
+                                "[{}/{}] {} ({} generations{how}) in {:.1} s ({:.0} s since start)",
                                 d.len(),
                                 todo.len(),
                                 r.rel_dir.display(),
