@@ -64,7 +64,7 @@ fn sweeps_killed_at_seeded_moments_end_as_uninterrupted() {
     assert!(o.status.success(), "{}", stderr(&o));
     let whole = tree(&dir.path().join("whole"));
     let config = Config {
-        cases: 4,
+        cases: 8,
         failure_persistence: None,
         max_shrink_iters: 0,
         ..Config::default()
@@ -73,22 +73,30 @@ fn sweeps_killed_at_seeded_moments_end_as_uninterrupted() {
         TestRunner::new_with_rng(config, TestRng::from_seed(RngAlgorithm::ChaCha, &[17; 32]));
     let moments = prop::collection::vec((0usize..2, 1usize..31), 1..4);
     let case = std::cell::Cell::new(0);
+    let (kills, resumed) = (std::cell::Cell::new(0), std::cell::Cell::new(0));
     runner
         .run(&moments, |moments| {
             case.set(case.get() + 1);
             let out = format!("cut_{}", case.get());
             for &(k, n) in &moments {
-                sweep_killed_at(dir.path(), &out, k, n);
+                kills.set(kills.get() + sweep_killed_at(dir.path(), &out, k, n) as u32);
             }
             let o = run(
-                &["sweep", "s.ron", "--out", &out, "--jobs", "1", "--quiet"],
+                &["sweep", "s.ron", "--out", &out, "--jobs", "1"],
                 dir.path(),
             );
             prop_assert!(o.status.success(), "{}", stderr(&o));
+            if stderr(&o).contains("resumed from its checkpoint after generation") {
+                resumed.set(resumed.get() + 1);
+            }
             let got = tree(&dir.path().join(&out));
             prop_assert!(got == whole, "{moments:?}: the files differ");
             std::fs::remove_dir_all(dir.path().join(&out)).unwrap();
             Ok(())
         })
         .unwrap();
+    // The moments were met: runs were killed, and some final reruns resumed from a
+    // checkpoint (others found the run killed before its first one, or finished).
+    assert!(kills.get() >= 4, "{} kills", kills.get());
+    assert!(resumed.get() >= 1, "no rerun resumed from a checkpoint");
 }
