@@ -209,7 +209,7 @@ pub fn equilibrium_scene(
 /// changed since): stop rather than mix it in.
 fn check_finished_runs(sweep: &SweepFile, dir: &Path) -> Result<(), String> {
     for r in sweep.runs().map_err(|e| e.to_string())? {
-        if !sweep::is_finished(dir, &r) {
+        if !sweep::holds_finished_run(dir, &r) {
             continue;
         }
         let p = dir.join(&r.rel_dir).join("scene.ron");

@@ -546,6 +546,14 @@ pub fn is_finished(out: &Path, spec: &RunSpec) -> bool {
     crate::run::checkpoint::verify_finished(&out.join(&spec.rel_dir), &spec.scene).is_ok()
 }
 
+/// Does the run's directory hold a finished run, of whatever scene its `scene.ron`
+/// records (every file of that run there)?
+pub fn holds_finished_run(out: &Path, spec: &RunSpec) -> bool {
+    let dir = out.join(&spec.rel_dir);
+    crate::run::checkpoint::recorded_scene(&dir)
+        .is_some_and(|s| crate::run::checkpoint::verify_finished(&dir, &s).is_ok())
+}
+
 /// Run the runs of `shard` that are not finished, `jobs` at a time. `text` is the sweep
 /// file's text, copied to `DIR/<model>/sweep.ron` for the analysis.
 pub fn run_sweep(
@@ -589,6 +597,12 @@ pub fn run_sweep(
     for r in mine {
         if is_finished(out, r) {
             report.skipped.push(r.rel_dir.clone());
+        } else if holds_finished_run(out, r) {
+            // Never removed to be redone, never mixed in.
+            return Err(format!(
+                "{} is a finished run of another scene than this sweep's; move it away (or give another --out) and rerun",
+                out.join(&r.rel_dir).display()
+            ));
         } else {
             todo.push(r);
         }
