@@ -90,7 +90,12 @@ fn sweeps_killed_at_seeded_moments_end_as_uninterrupted() {
                 resumed.set(resumed.get() + 1);
             }
             let got = tree(&dir.path().join(&out));
-            prop_assert!(got == whole, "{moments:?}: the files differ");
+            let differ: Vec<&String> = got
+                .keys()
+                .chain(whole.keys())
+                .filter(|k| got.get(*k) != whole.get(*k))
+                .collect();
+            prop_assert!(differ.is_empty(), "{moments:?}: files differ: {differ:?}");
             std::fs::remove_dir_all(dir.path().join(&out)).unwrap();
             Ok(())
         })

@@ -584,6 +584,8 @@ pub fn run_sweep(
     };
     let model_dir = out.join(model_name(&sweep.base));
     std::fs::create_dir_all(&model_dir).map_err(|e| format!("{}: {e}", model_dir.display()))?;
+    // A sweep killed while it wrote `sweep.ron` left its temporary file here.
+    crate::run::checkpoint::remove_temporaries(&model_dir).map_err(|e| e.to_string())?;
     crate::io::output::write_atomic(&model_dir.join("sweep.ron"), text.as_bytes())
         .map_err(|e| e.to_string())?;
     let mine: Vec<&RunSpec> = runs
