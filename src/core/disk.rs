@@ -30,6 +30,48 @@ pub struct DiskPart {
     pub change: &'static str,
 }
 
+/// What a run of either model writes besides its snapshot files and pictures: the VTK
+/// snapshots (`vtk`: `snapshots` of `points` points), the two tables, and `scene.ron`,
+/// `summary.json` (growing with the `rows` of the run) and two checkpoints of `checkpoint`
+/// bytes. `size_field` names the scene field that sets the size (`discs`, `particles`).
+#[allow(clippy::too_many_arguments)]
+pub fn common_parts(
+    vtk: bool,
+    snapshots: f64,
+    points: f64,
+    tables: f64,
+    scene_bytes: f64,
+    rows: f64,
+    checkpoint: f64,
+    size_field: &'static str,
+) -> [DiskPart; 3] {
+    [
+        DiskPart {
+            what: "VTK snapshots",
+            bytes: if vtk {
+                snapshots * (4096.0 + VTK_DISK_BYTES_PER_POINT * points)
+            } else {
+                0.0
+            },
+            change: "output.vtk (false), or output.snapshot_every",
+        },
+        DiskPart {
+            what: "generations.csv and fragment_masses.csv",
+            bytes: tables,
+            change: "generations",
+        },
+        DiskPart {
+            what: "scene.ron, summary.json and two checkpoints",
+            bytes: scene_bytes
+                + SUMMARY_BYTES
+                + SUMMARY_BYTES_PER_GENERATION * rows
+                + 2.0 * checkpoint
+                + SLACK_BYTES,
+            change: size_field,
+        },
+    ]
+}
+
 /// The bytes a run writes, by part (f64: never overflows).
 #[derive(Clone, Debug, PartialEq)]
 pub struct DiskEstimate {

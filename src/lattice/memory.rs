@@ -52,30 +52,19 @@ pub fn disk_lattice(
                 bytes: if o.pictures { snapshots * png } else { 0.0 },
                 change: "output.pictures (false), or output.snapshot_every",
             },
-            DiskPart {
-                what: "VTK snapshots",
-                bytes: if o.vtk {
-                    snapshots * (4096.0 + disk::VTK_DISK_BYTES_PER_POINT * n)
-                } else {
-                    0.0
-                },
-                change: "output.vtk (false), or output.snapshot_every",
-            },
-            DiskPart {
-                what: "generations.csv and fragment_masses.csv",
-                bytes: generations_csv + masses_csv,
-                change: "generations",
-            },
-            DiskPart {
-                what: "scene.ron, summary.json and two checkpoints",
-                bytes: scene_bytes
-                    + disk::SUMMARY_BYTES
-                    + disk::SUMMARY_BYTES_PER_GENERATION * lines
-                    + 2.0 * checkpoint
-                    + disk::SLACK_BYTES,
-                change: "particles or generations",
-            },
-        ],
+        ]
+        .into_iter()
+        .chain(disk::common_parts(
+            o.vtk,
+            snapshots,
+            n,
+            generations_csv + masses_csv,
+            scene_bytes,
+            lines,
+            checkpoint,
+            "particles or generations",
+        ))
+        .collect(),
     }
 }
 
