@@ -256,7 +256,10 @@ impl Drop for Staged {
 
 /// Outputs of a directory `out` (named files and folders, e.g. `analysis.json`, `tables/`)
 /// written in a temporary folder inside it and moved into place at [`StagedSet::commit`]:
-/// each folder replaced whole by [`replace_dir`], each file by one rename. Dropped without
+/// each folder replaced whole by [`replace_dir`], each file by one rename. The last name
+/// is the set's completion marker: removed first and put in place last, so that whenever
+/// the marker is there the others beside it are of the same set (a command killed during
+/// the commit leaves no marker, and the next one writes the set again). Dropped without
 /// commit, the temporary folder is removed and `out` is left as it was.
 #[derive(Debug)]
 pub struct StagedSet {
@@ -285,6 +288,12 @@ impl StagedSet {
 
     pub fn commit(mut self) -> std::io::Result<()> {
         self.committed = true;
+        if let Some(marker) = self.names.last() {
+            let m = self.out.join(marker);
+            if m.is_file() {
+                std::fs::remove_file(&m).map_err(|e| crate::io::output::with_path(&m, e))?;
+            }
+        }
         for n in &self.names {
             let src = self.tmp.join(n);
             let dest = self.out.join(n);

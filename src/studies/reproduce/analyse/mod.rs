@@ -208,7 +208,9 @@ pub fn analyse_into_partial(
 }
 
 /// What the analysis writes in its output directory.
-const OUTPUTS: &[&str] = &["tables", "plots", "analysis.json", "REPORT.md"];
+/// What `analyse` writes, as one set; `analysis.json`, last, is its completion marker
+/// (`io::lock::StagedSet`): the other outputs beside it are of the same analysis.
+const OUTPUTS: &[&str] = &["tables", "plots", "REPORT.md", "analysis.json"];
 
 /// `crumble analyse DIR` writing into DIR itself.
 pub fn analyse(dir: &Path, prov: &Provenance) -> Result<(), String> {
