@@ -101,8 +101,15 @@ fn shipped_scenes_load_and_their_packing_files_read() {
             }
             continue;
         }
-        if let Err(e) = pre_run_checks(&p) {
-            panic!("{}: {e}", p.display());
+        match pre_run_checks(&p) {
+            Ok(_) => {}
+            // A shipped scene that settles by rigid-body dynamics is refused by name by a
+            // build without the feature (and must load with it).
+            Err(e)
+                if !cfg!(feature = "dynamics")
+                    && e.contains("settling")
+                    && e.contains("--features dynamics") => {}
+            Err(e) => panic!("{}: {e}", p.display()),
         }
     }
     // The embedded default is scenes/default.ron.
