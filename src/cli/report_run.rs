@@ -24,6 +24,8 @@ pub fn run(args: Args) -> Result<(), String> {
         cmd.push_str(&format!(" --note {n:?}"));
     }
     let md = crumble::studies::reproduce::report_run::report_run(&run, &cmd, note.as_deref())?;
-    print!("{md}");
-    write_out(out, &md)
+    // The file first, then stdout, where a closed pipe (`| head -1`) is not an error.
+    write_out(out, &md)?;
+    crumble::io::output::print_out(&md);
+    Ok(())
 }

@@ -9,21 +9,31 @@ use std::path::PathBuf;
 /// Both sweeps of a profile (quick: minutes; paper: the paper's sizes), then the analysis.
 #[derive(clap::Args)]
 pub struct Args {
+    /// Which sizes: the quick profile (minutes on 2 cores) or the paper's (hours).
     #[arg(value_enum, default_value = "quick")]
     profile: Profile,
+    /// The directory of both sweeps (OUT/offlattice, OUT/lattice) and the analysis
+    /// (OUT/REPORT.md, analysis.json, tables/, plots/). Finished runs in it are skipped,
+    /// interrupted ones resumed from their checkpoints.
     #[arg(long)]
     out: PathBuf,
+    /// Runs at once (default: the number of cores).
     #[arg(long)]
     jobs: Option<usize>,
+    /// Run only slice K of M of each sweep's runs (0 <= K < M), e.g. one task of a job
+    /// array; the analysis is then left out: `crumble analyse OUT` once every slice is done.
     #[arg(long, value_name = "K/M")]
     shard: Option<Shard>,
+    /// No progress on stderr (errors are still reported).
     #[arg(long)]
     quiet: bool,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
 enum Profile {
+    /// scenes/reproduce_offlattice_quick.ron and scenes/reproduce_lattice_quick.ron.
     Quick,
+    /// scenes/reproduce_offlattice_paper.ron and scenes/reproduce_lattice_paper.ron.
     Paper,
 }
 

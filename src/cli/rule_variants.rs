@@ -25,6 +25,9 @@ pub struct Args {
     /// Runs of a sweep at once (default: the number of cores).
     #[arg(long)]
     jobs: Option<usize>,
+    /// No progress on stderr (errors are still reported).
+    #[arg(long)]
+    quiet: bool,
 }
 
 pub fn run(args: Args) -> Result<(), String> {
@@ -33,6 +36,7 @@ pub fn run(args: Args) -> Result<(), String> {
         out,
         quick,
         jobs,
+        quiet,
     } = args;
     let plan = rv::Plan::embedded()?;
     let runs = runs.unwrap_or_else(|| {
@@ -60,7 +64,7 @@ pub fn run(args: Args) -> Result<(), String> {
         out,
         quick,
         jobs: default_jobs(jobs)?,
-        quiet: false,
+        quiet,
         command,
     };
     rv::run(&plan, &opts).map(|_| ())

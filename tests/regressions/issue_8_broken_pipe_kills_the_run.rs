@@ -2,6 +2,8 @@
 //! after generation 0; `crumble check X | head -1` panicked the same way. Guards: with
 //! stderr (and stdout) a pipe whose reader has gone after the first line, the run goes on
 //! to its last generation and writes every file, and `check` exits 0 without a panic.
+//! `crumble report-run DIR | head -1` still panicked (exit 101) after that fix, found when
+//! the command line was split one file per command: it printed its report with `print!`.
 
 use crate::issue_8_support;
 use issue_8_support::*;
@@ -66,4 +68,40 @@ fn check_into_a_closed_pipe_does_not_panic() {
             out.status
         );
     }
+}
+
+#[test]
+fn report_run_into_a_closed_pipe_does_not_panic() {
+    let dir = tempfile::tempdir().unwrap();
+    write(
+        dir.path(),
+        "s.ron",
+        "OffLattice(discs: 400, width: 20.0, mesh: 10.0, generations: 2, seed: 1)",
+    );
+    let st = crumble()
+        .args(["run", "s.ron", "--out", "out", "--quiet"])
+        .current_dir(dir.path())
+        .status()
+        .unwrap();
+    assert!(st.success());
+    let mut child = crumble()
+        .args(["report-run", "out", "--out", "report.md"])
+        .current_dir(dir.path())
+        .stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Closed before crumble has read the run directory: its write gets EPIPE.
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let e = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        out.status.success() && !e.contains("panicked"),
+        "{:?}: {e}",
+        out.status
+    );
+    // The report file is still written whole.
+    let md = std::fs::read_to_string(dir.path().join("report.md")).unwrap();
+    assert!(md.starts_with("Command: `crumble report-run out"), "{md}");
 }

@@ -68,6 +68,19 @@ pub fn reproduce(
         (serde_json::to_string_pretty(&record).unwrap() + "\n").as_bytes(),
     )
     .map_err(|e| e.to_string())?;
+    if shard != sweep::Shard::ALL {
+        // One slice of a job array: the other slices' runs are not here yet, and the
+        // analysis would refuse them as missing; it runs once, after every slice.
+        if !quiet {
+            eprintln!(
+                "reproduce {profile_name}: slice {}/{} done; once every slice has finished: crumble analyse {}",
+                shard.k,
+                shard.m,
+                out.display()
+            );
+        }
+        return Ok(());
+    }
     analyse::analyse(out, &prov)?;
     if !quiet {
         eprintln!(
