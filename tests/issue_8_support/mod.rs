@@ -211,3 +211,67 @@ pub fn tree(root: &Path) -> std::collections::BTreeMap<String, Vec<u8>> {
     }
     out
 }
+
+/// Start the binary in `cwd` in the background: no stdin, stdout discarded, stderr piped
+/// (read it with `wait_with_output`).
+pub fn spawn(args: &[&str], cwd: &Path) -> std::process::Child {
+    crumble()
+        .args(args)
+        .current_dir(cwd)
+        .stdin(Stdio::null())
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("crumble starts")
+}
+
+/// Run `second` while `first`, which holds `out`, is frozen (SIGSTOP), so that the race
+/// is decided by the lock and not by which process is faster; then let `first` go on.
+/// Asserts that `second` was refused by name with `first`'s pid and changed nothing in
+/// `out`.
+pub fn assert_refused_while_frozen(
+    first: &std::process::Child,
+    out: &Path,
+    second: &[&str],
+    cwd: &Path,
+) {
+    kill(first.id(), "STOP");
+    let before = tree(out);
+    let o = run(second, cwd);
+    let after = tree(out);
+    kill(first.id(), "CONT");
+    let name = out.file_name().unwrap().to_string_lossy();
+    assert_named_error(&o, &format!("{name} is in use by another crumble process"));
+    assert!(
+        stderr(&o).contains(&format!("pid {}", first.id())),
+        "{}",
+        stderr(&o)
+    );
+    assert!(
+        before == after,
+        "the refused command changed {}",
+        out.display()
+    );
+}
+
+/// Run the binary with its stdout a pipe closed before it gets to write (as `| head -0`
+/// would): a closed pipe must be no error and no panic.
+pub fn run_into_closed_stdout(args: &[&str], cwd: &Path) -> Output {
+    let mut child = crumble()
+        .args(args)
+        .current_dir(cwd)
+        .stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("crumble starts");
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let e = stderr(&out);
+    assert!(
+        out.status.success() && !e.contains("panicked"),
+        "{:?}: {e}",
+        out.status
+    );
+    out
+}

@@ -8,7 +8,6 @@
 
 use crate::issue_8_support;
 use issue_8_support::*;
-use std::process::Stdio;
 use std::time::Duration;
 
 const SCENE: &str =
@@ -21,28 +20,13 @@ fn race(second: &[&str]) {
     let dir = tempfile::tempdir().unwrap();
     write(dir.path(), "a.ron", SCENE);
     write(dir.path(), "b.ron", OTHER);
-    let mut first = crumble()
-        .args(["run", "a.ron", "--out", "out", "--quiet", "--threads", "1"])
-        .current_dir(dir.path())
-        .stdin(Stdio::null())
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
+    let mut first = spawn(
+        &["run", "a.ron", "--out", "out", "--quiet", "--threads", "1"],
+        dir.path(),
+    );
     let out = dir.path().join("out");
     wait_until_locked_by(&out, &mut first, Duration::from_secs(120));
-    kill(first.id(), "STOP");
-    let before = tree(&out);
-    let o = run(second, dir.path());
-    let after = tree(&out);
-    kill(first.id(), "CONT");
-    assert_named_error(&o, "out is in use by another crumble process");
-    assert!(
-        stderr(&o).contains(&format!("pid {}", first.id())),
-        "{}",
-        stderr(&o)
-    );
-    assert!(before == after, "the refused run changed {}", out.display());
+    assert_refused_while_frozen(&first, &out, second, dir.path());
     let done = first.wait_with_output().unwrap();
     assert!(done.status.success(), "{}", stderr(&done));
     let solo = run(

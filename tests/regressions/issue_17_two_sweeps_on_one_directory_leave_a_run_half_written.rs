@@ -5,11 +5,14 @@
 //! naming the directory and the holder's pid), and the first sweep's result is whole: the
 //! same files as a sweep run alone (timing fields aside). The shards of one sweep (a job
 //! array into one directory, docs/cluster.md) still run side by side; the same shard
-//! twice, or an unsharded sweep beside shards, is refused.
+//! twice, or an unsharded sweep beside shards, is refused. The shards' test also pins a
+//! later failure (found while sweeps were readied for SLURM, issue 19): a shard frozen
+//! between writing its `sweep.ron` temporary file and renaming it failed with
+//! `out/offlattice/sweep.ron: No such file or directory`, because the other shard removed
+//! every temporary file it found there; on a loaded machine it failed every time.
 
 use crate::issue_8_support;
 use issue_8_support::*;
-use std::process::Stdio;
 use std::time::Duration;
 
 const SWEEP: &str = "Sweep(
@@ -24,33 +27,10 @@ fn a_second_sweep_on_a_running_sweep_directory_is_refused() {
     let dir = tempfile::tempdir().unwrap();
     write(dir.path(), "s.ron", SWEEP);
     let args = ["sweep", "s.ron", "--out", "out", "--jobs", "1", "--quiet"];
-    let mut first = crumble()
-        .args(args)
-        .current_dir(dir.path())
-        .stdin(Stdio::null())
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
+    let mut first = spawn(&args, dir.path());
     let out = dir.path().join("out");
     wait_until_locked_by(&out, &mut first, Duration::from_secs(120));
-    // Frozen while the second sweep is tried: the lock decides, not the speed.
-    kill(first.id(), "STOP");
-    let before = tree(&out);
-    let o = run(&args, dir.path());
-    let after = tree(&out);
-    kill(first.id(), "CONT");
-    assert_named_error(&o, "out is in use by another crumble process");
-    assert!(
-        stderr(&o).contains(&format!("pid {}", first.id())),
-        "{}",
-        stderr(&o)
-    );
-    assert!(
-        before == after,
-        "the refused sweep changed {}",
-        out.display()
-    );
+    assert_refused_while_frozen(&first, &out, &args, dir.path());
     let done = first.wait_with_output().unwrap();
     assert!(done.status.success(), "{}", stderr(&done));
     let o = run(
@@ -88,14 +68,7 @@ fn shards_share_the_sweep_directory_but_a_shard_runs_once() {
             "sweep", "s.ron", "--out", "out", "--jobs", "1", "--quiet", "--shard", k,
         ]
     }
-    let mut first = crumble()
-        .args(shard("0/2"))
-        .current_dir(dir.path())
-        .stdin(Stdio::null())
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
+    let mut first = spawn(&shard("0/2"), dir.path());
     let out = dir.path().join("out");
     let slice = out.join(".crumble-sweep-offlattice-shard-0-of-2.lock");
     wait_until_file_locked_by(&slice, &mut first, Duration::from_secs(120));

@@ -50,23 +50,8 @@ fn a_closed_stderr_does_not_stop_the_run() {
 fn check_into_a_closed_pipe_does_not_panic() {
     let dir = tempfile::tempdir().unwrap();
     for _ in 0..5 {
-        let mut child = crumble()
-            .args(["check"])
-            .current_dir(dir.path())
-            .stdin(Stdio::null())
-            .stdout(Stdio::piped())
-            .stderr(Stdio::piped())
-            .spawn()
-            .unwrap();
-        // Close stdout before crumble gets to write (it checks the scene first).
-        drop(child.stdout.take());
-        let out = child.wait_with_output().unwrap();
-        let e = String::from_utf8_lossy(&out.stderr);
-        assert!(
-            out.status.success() && !e.contains("panicked"),
-            "{:?}: {e}",
-            out.status
-        );
+        // crumble checks the scene first: stdout is closed before it writes.
+        run_into_closed_stdout(&["check"], dir.path());
     }
 }
 
@@ -84,23 +69,8 @@ fn report_run_into_a_closed_pipe_does_not_panic() {
         .status()
         .unwrap();
     assert!(st.success());
-    let mut child = crumble()
-        .args(["report-run", "out", "--out", "report.md"])
-        .current_dir(dir.path())
-        .stdin(Stdio::null())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
     // Closed before crumble has read the run directory: its write gets EPIPE.
-    drop(child.stdout.take());
-    let out = child.wait_with_output().unwrap();
-    let e = String::from_utf8_lossy(&out.stderr);
-    assert!(
-        out.status.success() && !e.contains("panicked"),
-        "{:?}: {e}",
-        out.status
-    );
+    run_into_closed_stdout(&["report-run", "out", "--out", "report.md"], dir.path());
     // The report file is still written whole.
     let md = std::fs::read_to_string(dir.path().join("report.md")).unwrap();
     assert!(md.starts_with("Command: `crumble report-run out"), "{md}");
