@@ -584,14 +584,8 @@ pub fn run_sweep(
     };
     let model_dir = out.join(model_name(&sweep.base));
     std::fs::create_dir_all(&model_dir).map_err(|e| format!("{}: {e}", model_dir.display()))?;
-    // A sweep killed while it wrote `sweep.ron` left its temporary file here. Only a sweep
-    // that has the directory alone may remove such files: the other shards of a job array
-    // write their own `sweep.ron` beside it, and removing a temporary file one of them is
-    // about to rename made that shard fail (issue 19: found under load, a shard frozen
-    // between the write and the rename). A leftover is a hidden file nothing reads.
-    if shard.m == 1 {
-        crate::run::checkpoint::remove_temporaries(&model_dir).map_err(|e| e.to_string())?;
-    }
+    // A sweep killed while it wrote `sweep.ron` left its temporary file here.
+    crate::run::checkpoint::remove_temporaries(&model_dir).map_err(|e| e.to_string())?;
     crate::io::output::write_atomic(&model_dir.join("sweep.ron"), text.as_bytes())
         .map_err(|e| e.to_string())?;
     let mine: Vec<&RunSpec> = runs
