@@ -4,6 +4,10 @@
 //! same kind while the first is being handled ends the process at once (the default
 //! action), for a user who does not want to wait for the generation to end.
 //!
+//! A host that catches the signal itself (the Python module, where Python owns SIGINT and
+//! turns it into KeyboardInterrupt) installs no handler: it sets the same flag with
+//! [`request`], so the run stops exactly as on the signal, and [`clear`]s it afterwards.
+//!
 //! A closed stdout or stderr is not a signal matter: Rust ignores SIGPIPE, so writes to a
 //! closed pipe return EPIPE, which [`crate::io::output::say`] drops.
 
@@ -17,26 +21,46 @@ struct Flags {
 }
 
 static FLAGS: OnceLock<Flags> = OnceLock::new();
+static INSTALLED: OnceLock<()> = OnceLock::new();
 
-/// Install the handlers (once per process; later calls do nothing). Until then
-/// [`interrupted`] is always None, so library users and tests that do not install them
-/// keep the default behaviour.
-pub fn install() -> std::io::Result<()> {
-    if FLAGS.get().is_some() {
-        return Ok(());
-    }
-    let flags = Flags {
+fn flags() -> &'static Flags {
+    FLAGS.get_or_init(|| Flags {
         signal: Arc::new(AtomicUsize::new(0)),
         seen: Arc::new(AtomicBool::new(false)),
-    };
+    })
+}
+
+/// Install the handlers (once per process; later calls do nothing). Until then (or a
+/// [`request`]) [`interrupted`] is always None, so library users and tests that do not
+/// install them keep the default behaviour.
+pub fn install() -> std::io::Result<()> {
+    if INSTALLED.get().is_some() {
+        return Ok(());
+    }
+    let flags = flags();
     for sig in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
         // Registered first, so it runs before the flag is set: the second signal exits.
         signal_hook::flag::register_conditional_default(sig, Arc::clone(&flags.seen))?;
         signal_hook::flag::register(sig, Arc::clone(&flags.seen))?;
         signal_hook::flag::register_usize(sig, Arc::clone(&flags.signal), sig as usize)?;
     }
-    let _ = FLAGS.set(flags);
+    let _ = INSTALLED.set(());
     Ok(())
+}
+
+/// Stop as if `signal` had come: every run loop of this process finishes its generation,
+/// checkpoints and returns [`Interrupted`]. For a host that owns the signal itself.
+pub fn request(signal: i32) {
+    flags().signal.store(signal.max(0) as usize, Ordering::SeqCst);
+}
+
+/// Forget a stop that has been handled, so that the next run in this process goes on
+/// (the Python module after a KeyboardInterrupt). A no-op while none is pending.
+pub fn clear() {
+    if let Some(f) = FLAGS.get() {
+        f.signal.store(0, Ordering::SeqCst);
+        f.seen.store(false, Ordering::SeqCst);
+    }
 }
 
 /// The signal received since [`install`], if any (SIGINT = 2, SIGTERM = 15).
