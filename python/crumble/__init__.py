@@ -45,9 +45,10 @@ MODELS = ("OffLattice", "Lattice")
 def _ron(value: Any) -> str:
     """A Python value as the RON text of ``--set key=VALUE``.
 
-    ``str`` is taken as RON already (``"Walls"``, ``'File("p.csv")'``,
+    ``str`` is taken as RON already (``'File("p.csv")'``,
     ``"Gaussian(mean: 1.0, rel_sd: 0.1)"``); numbers, booleans, ``None``, lists and
-    tuples are written out; a float that is whole keeps its ``.0``.
+    tuples are written out; a float that is whole keeps its ``.0``.  (``"Periodic"``,
+    ``"Sedimentation"``, ``'Uniform(min: 0.9, max: 1.1)'`` are RON as they stand.)
     """
     if isinstance(value, bool):
         return "true" if value else "false"
@@ -76,7 +77,7 @@ class Scene:
     ``Scene(model="OffLattice", discs=2000, width=60.0, mesh=20.0, generations=5)``
     builds one from its fields (``model`` defaults to ``"OffLattice"``; the other
     fields and their defaults are those of a scene file, docs/scenes.md). Values are the
-    scene's JSON form: numbers, booleans, strings for unit variants (``"Walls"``), and
+    scene's JSON form: numbers, booleans, strings for unit variants (``"Sedimentation"``), and
     one-key dicts for the others (``{"File": "packing.csv"}``,
     ``{"Gaussian": {"mean": 1.0, "rel_sd": 0.1}}``).  ``Scene.from_file(path)`` reads a
     RON file, ``Scene.from_dict(d)`` a dict (either ``{"OffLattice": {...}}`` or the

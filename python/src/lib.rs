@@ -75,10 +75,11 @@ fn scene_err(py: Python<'_>, e: &RSceneError) -> PyErr {
     err
 }
 
-/// The field a parse error names: RON's and serde's "unknown field `x`", "missing field
-/// `x`", or the scene's "field `x` (allowed …)" of an integer out of bounds.
+/// The field a parse error names: serde_json's "unknown field `x`" and "missing field
+/// `x`", RON's "field named `x`", or the scene's "field `x` (allowed …)" of an integer out
+/// of bounds.
 fn field_of_parse(m: &str) -> Option<String> {
-    for key in ["unknown field `", "missing field `", "field `"] {
+    for key in ["unknown field `", "missing field `", "field named `", "field `"] {
         if let Some(i) = m.find(key) {
             return backticked(&m[i + key.len() - 1..]);
         }
