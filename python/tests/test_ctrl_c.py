@@ -64,7 +64,7 @@ def test_sigint_checkpoints_and_resume_finishes_identically(tmp_path):
     stdout, stderr = child.communicate(timeout=STOP_TIMEOUT_S)
     # KeyboardInterrupt reached the script (uncaught, Python ends by SIGINT) with the
     # run's message; the run did not finish.
-    assert "finished\n" not in stdout
+    assert "finished" not in stdout.splitlines()
     assert "next run: finished" in stdout, (stdout, stderr)
     assert "KeyboardInterrupt" in stderr and "checkpoint written" in stderr, stderr
     assert child.returncode == -signal.SIGINT, (child.returncode, stderr)
