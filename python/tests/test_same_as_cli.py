@@ -84,3 +84,16 @@ def test_sweep_and_analyse_from_python_write_the_cli_files(tmp_path, crumble_bin
     # A second sweep finds every run finished.
     again = crumble.sweep(tmp_path / "sweep.ron", "sweep", jobs=2, progress=False)
     assert again["ran"] == [] and sorted(again["skipped"]) == sorted(r["ran"])
+
+
+def test_structure_from_python_writes_the_cli_files(tmp_path, crumble_bin):
+    sets = ["discs=2500", "width=60.0", "generations=4"]
+    for d in ("cli", "py"):
+        cli(crumble_bin, "run", SCENES / "default.ron", "--out", tmp_path / d, "--quiet",
+            *[x for s in sets for x in ("--set", s)])
+    cli(crumble_bin, "structure", tmp_path / "cli", "--generations", "2..4")
+    r = crumble.structure(tmp_path / "py", generations="2..4")
+    assert r == json.loads((tmp_path / "py" / "structure" / "structure.json").read_text())
+    # The scene snapshots generations 0 and 4 only: 2..4 selects the last.
+    assert r["generations"] == [4]
+    assert_same_tree(tmp_path / "cli" / "structure", tmp_path / "py" / "structure")
