@@ -48,10 +48,35 @@ def normalised(path: Path) -> bytes:
         return "\n".join(",".join(c for c, k in zip(l.split(","), keep) if k) if l else l
                          for l in lines).encode()
     if name.endswith(".md"):
-        words = ("wall", "seconds", "cpu", "µs", "load", " s ", " s.", " s,", " s)", "stamp:")
-        return "\n".join(l for l in data.decode().split("\n")
-                         if not any(w in l.lower() for w in words)).encode()
+        return markdown_without_timings(data.decode()).encode()
     return data
+
+
+def _timing_header(cell: str) -> bool:
+    c = cell.lower()
+    words = ("wall", "seconds", "cost", "µs", " ms", "cpu", "time (s)", " s")
+    return any(c.rstrip().endswith(w.strip()) or w in c for w in words)
+
+
+def markdown_without_timings(text: str) -> str:
+    """Markdown without what is read off the clock: prose lines that quote wall or CPU
+    time or the machine's load (the Stamp line among them), and the cells of table columns
+    whose header names a time or a cost (the rule of layout_outputs_unchanged.rs)."""
+    prose = ("wall", "seconds", "cpu", "µs", "load", " s ", " s.", " s,", " s)")
+    out, drop, in_table = [], [], False
+    for line in text.split("\n"):
+        if line.startswith("|"):
+            cells = line.strip("|").split("|")
+            if not in_table:
+                drop = [_timing_header(c) for c in cells]
+                in_table = True
+            out.append("|".join("" if i < len(drop) and drop[i] else c
+                                for i, c in enumerate(cells)))
+        else:
+            in_table = False
+            if not any(w in line.lower() for w in prose):
+                out.append(line)
+    return "\n".join(out)
 
 
 def tree(d: Path) -> dict:
