@@ -14,8 +14,9 @@ python3 -m venv "$work/venv"
 # The README's command (pip's build isolation fetches maturin; numpy and pandas come as
 # dependencies), plus what the tests and the example need.
 "$work/venv/bin/pip" install --quiet --disable-pip-version-check ./python pytest matplotlib
-CRUMBLE_BIN="$target/debug/crumble" "$work/venv/bin/pytest" -q -p no:cacheprovider python/tests
 # The README's example, on its small sweep (about 20 s on 2 cores): it must run as written.
-(cd "$work" && "$work/venv/bin/python" "$OLDPWD/examples/python/fig2_height.py" --out "$work/fig2" --jobs 2 \
+repo="$PWD"
+(cd "$work" && "$work/venv/bin/python" "$repo/examples/python/fig2_height.py" --out "$work/fig2" --jobs 2 \
     | tail -n 4)
 test -s "$work/fig2/fig2_height.png"
+CRUMBLE_BIN="$target/debug/crumble" "$work/venv/bin/pytest" -q -p no:cacheprovider python/tests
