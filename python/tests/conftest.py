@@ -96,7 +96,7 @@ def assert_same_tree(a: Path, b: Path) -> None:
 def crumble_bin() -> Path:
     """The command line: $CRUMBLE_BIN, else target/debug/crumble of the repository
     (scripts/ci/python.sh builds it)."""
-    p = Path(os.environ.get("CRUMBLE_BIN", REPO / "target" / "debug" / "crumble"))
+    p = Path(os.environ.get("CRUMBLE_BIN", REPO / "target" / "debug" / "crumble")).resolve()
     if not p.exists():
         pytest.fail(f"{p}: no crumble binary; build it (cargo build --profile test) or set CRUMBLE_BIN")
     return p
