@@ -584,10 +584,19 @@ pub fn run_sweep(
     };
     let model_dir = out.join(model_name(&sweep.base));
     std::fs::create_dir_all(&model_dir).map_err(|e| format!("{}: {e}", model_dir.display()))?;
-    // A sweep killed while it wrote `sweep.ron` left its temporary file here.
-    crate::run::checkpoint::remove_temporaries(&model_dir).map_err(|e| e.to_string())?;
-    crate::io::output::write_atomic(&model_dir.join("sweep.ron"), text.as_bytes())
-        .map_err(|e| e.to_string())?;
+    {
+        // The shards of a job array start together and share MODEL/: one at a time, each
+        // removes what a sweep killed while it wrote `sweep.ron` left there, then writes
+        // it. Without this turn a shard removed another's temporary file before its
+        // rename, which then failed (issue 19: most tasks of an array started at once).
+        let _turn = crate::io::lock::lock_file_waiting(
+            out,
+            &format!(".crumble-sweep-{}-files.lock", model_name(&sweep.base)),
+        )?;
+        crate::run::checkpoint::remove_temporaries(&model_dir).map_err(|e| e.to_string())?;
+        crate::io::output::write_atomic(&model_dir.join("sweep.ron"), text.as_bytes())
+            .map_err(|e| e.to_string())?;
+    }
     let mine: Vec<&RunSpec> = runs
         .iter()
         .enumerate()
