@@ -41,9 +41,12 @@ if ! command -v slurmctld >/dev/null || ! command -v slurmd >/dev/null \
         chmod 755 /usr/sbin/policy-rc.d
         made_policy=1
     fi
-    apt-get update -qq
-    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq slurm-wlm munge >/dev/null
-    [[ -n $made_policy ]] && rm -f /usr/sbin/policy-rc.d
+    installed=0
+    apt-get update -qq \
+        && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq slurm-wlm munge >/dev/null \
+        || installed=$?
+    if [[ -n $made_policy ]]; then rm -f /usr/sbin/policy-rc.d; fi
+    [[ $installed == 0 ]] || fail "apt-get install slurm-wlm munge failed (exit $installed)"
 fi
 command -v python3 >/dev/null || fail "python3 is needed by scripts/slurm/compare_dirs.py"
 say "$(slurmd -V), $(munged -V 2>&1 | head -1)"
