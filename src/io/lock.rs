@@ -95,7 +95,17 @@ pub fn lock_dir_shared(dir: &Path) -> Result<DirLock, LockError> {
 
 /// Lock the file `name` (its name ends `.lock`) in `dir`, alone or shared.
 pub fn lock_file(dir: &Path, name: &str, shared: bool) -> Result<DirLock, LockError> {
-    let (path, mut file) = open_lock_file(dir, name)?;
+    let io = |p: &Path, e: std::io::Error| LockError::Io(crate::io::output::with_path(p, e));
+    std::fs::create_dir_all(dir).map_err(|e| io(dir, e))?;
+    let path = dir.join(name);
+    // No truncation: a refused process must not erase the holder's record.
+    let mut file = OpenOptions::new()
+        .read(true)
+        .write(true)
+        .create(true)
+        .truncate(false)
+        .open(&path)
+        .map_err(|e| io(&path, e))?;
     let got = if shared {
         file.try_lock_shared()
     } else {
@@ -112,42 +122,8 @@ pub fn lock_file(dir: &Path, name: &str, shared: bool) -> Result<DirLock, LockEr
                 holder,
             });
         }
-        Err(std::fs::TryLockError::Error(e)) => return Err(lock_io(&path, e)),
+        Err(std::fs::TryLockError::Error(e)) => return Err(io(&path, e)),
     }
-    holding(dir, &path, file)
-}
-
-/// Lock the file `name` (its name ends `.lock`) in `dir` for this process alone, waiting
-/// while another holds it: for a short step that processes sharing `dir` take in turn
-/// (the shards of one sweep writing the sweep's own files, issue 19), never for a
-/// command's whole duration.
-pub fn lock_file_waiting(dir: &Path, name: &str) -> Result<DirLock, LockError> {
-    let (path, file) = open_lock_file(dir, name)?;
-    file.lock().map_err(|e| lock_io(&path, e))?;
-    holding(dir, &path, file)
-}
-
-fn lock_io(p: &Path, e: std::io::Error) -> LockError {
-    LockError::Io(crate::io::output::with_path(p, e))
-}
-
-/// `dir` (created if missing) and its lock file `name`, opened (created if missing).
-fn open_lock_file(dir: &Path, name: &str) -> Result<(PathBuf, File), LockError> {
-    std::fs::create_dir_all(dir).map_err(|e| lock_io(dir, e))?;
-    let path = dir.join(name);
-    // No truncation: a refused process must not erase the holder's record.
-    let file = OpenOptions::new()
-        .read(true)
-        .write(true)
-        .create(true)
-        .truncate(false)
-        .open(&path)
-        .map_err(|e| lock_io(&path, e))?;
-    Ok((path, file))
-}
-
-/// The lock on `file` is held: record the holder and keep the file open.
-fn holding(dir: &Path, path: &Path, mut file: File) -> Result<DirLock, LockError> {
     // The record, for the message of a refused process (of shared holders, the last one's).
     let record = format!("pid {}\ncommand {}\n", std::process::id(), this_command());
     (|| -> std::io::Result<()> {
@@ -156,7 +132,7 @@ fn holding(dir: &Path, path: &Path, mut file: File) -> Result<DirLock, LockError
         file.write_all(record.as_bytes())?;
         file.flush()
     })()
-    .map_err(|e| lock_io(path, e))?;
+    .map_err(|e| io(&path, e))?;
     Ok(DirLock {
         _file: file,
         dir: dir.to_path_buf(),

@@ -751,6 +751,29 @@ pub fn remove_temporaries(dir: &Path) -> std::io::Result<()> {
     Ok(())
 }
 
+/// [`remove_temporaries`] in a directory that other processes may be writing into at the
+/// same time (the shards of a sweep in `MODEL/`): a temporary file gone before its removal
+/// (renamed in place or removed by another) is no error.
+pub fn remove_temporaries_left(dir: &Path) -> std::io::Result<()> {
+    let entries = match std::fs::read_dir(dir) {
+        Ok(e) => e,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
+        Err(e) => return Err(with_path(dir, e)),
+    };
+    for e in entries.flatten() {
+        if is_tmp_name(&e.file_name().to_string_lossy()) {
+            let p = e.path();
+            match std::fs::remove_file(&p) {
+                Err(err) if err.kind() != std::io::ErrorKind::NotFound => {
+                    return Err(with_path(&p, err))
+                }
+                _ => {}
+            }
+        }
+    }
+    Ok(())
+}
+
 /// How a run starts in its directory.
 #[derive(Debug)]
 pub enum Begin {

@@ -6,9 +6,11 @@
 //! scripts/slurm/ci-test.sh under a real single-node SLURM: 1 of 4 tasks of an array
 //! failed; 8 shards started together here failed 119 times in 160 before the fix.
 //! Guards: shards started together into one directory all succeed, and the sweep they
-//! leave holds the same files as one unsharded sweep (timing fields aside). The shards
-//! now take turns (a waited-for lock, `.crumble-sweep-MODEL-files.lock`) to clean
-//! `MODEL/` and write `sweep.ron`.
+//! leave holds the same files as one unsharded sweep (timing fields aside). A shard now
+//! takes a temporary file already gone as no error, and writes `sweep.ron` again when its
+//! temporary file was taken before the rename. (A lock waited for, tried first, made a
+//! shard frozen by SIGSTOP in that step hold every other: the frozen-shard case of
+//! `issue_17_two_sweeps_on_one_directory_leave_a_run_half_written` hung on it.)
 //!
 //! Limit: a race, so a statistical test. Processes are spawned one after the other (a
 //! fraction of a millisecond apart), `ROUNDS` times; before the fix each round had most of
@@ -75,7 +77,10 @@ fn shards_started_together_all_finish_the_sweep() {
             "round {round}: the files of the sharded sweep and of the sweep alone"
         );
         for (k, v) in &sharded {
-            assert!(v == &alone[k], "round {round}: {k} differs from the sweep alone");
+            assert!(
+                v == &alone[k],
+                "round {round}: {k} differs from the sweep alone"
+            );
         }
     }
 }

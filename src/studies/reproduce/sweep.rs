@@ -554,6 +554,33 @@ pub fn holds_finished_run(out: &Path, spec: &RunSpec) -> bool {
         .is_some_and(|s| crate::run::checkpoint::verify_finished(&dir, &s).is_ok())
 }
 
+/// How many times a shard writes `sweep.ron` again when another shard removed its
+/// temporary file before the rename: each shard removes temporaries once, at its start, so
+/// this bounds the shards starting within the same few milliseconds, not the array's size.
+const SWEEP_RON_ATTEMPTS: usize = 1000;
+
+/// Remove what a sweep killed while it wrote `MODEL/sweep.ron` left in `model_dir`, then
+/// write it. The shards of a job array start together and share `model_dir` without a lock
+/// that would make one wait for another (a shard frozen by SIGSTOP or `scontrol suspend`
+/// would hold the others): one shard's removal may take another's temporary file, live, so
+/// a file already gone is no error, and a write whose temporary file was taken before its
+/// rename is made again (issue 19: most tasks of an array started at once failed with
+/// `sweep.ron: No such file or directory`).
+fn write_sweep_ron(model_dir: &Path, text: &str) -> Result<(), String> {
+    crate::run::checkpoint::remove_temporaries_left(model_dir).map_err(|e| e.to_string())?;
+    let path = model_dir.join("sweep.ron");
+    let mut attempt = 0;
+    loop {
+        attempt += 1;
+        match crate::io::output::write_atomic(&path, text.as_bytes()) {
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound && attempt < SWEEP_RON_ATTEMPTS => {
+                continue
+            }
+            r => return r.map_err(|e| e.to_string()),
+        }
+    }
+}
+
 /// Run the runs of `shard` that are not finished, `jobs` at a time. `text` is the sweep
 /// file's text, copied to `DIR/<model>/sweep.ron` for the analysis.
 pub fn run_sweep(
@@ -584,19 +611,7 @@ pub fn run_sweep(
     };
     let model_dir = out.join(model_name(&sweep.base));
     std::fs::create_dir_all(&model_dir).map_err(|e| format!("{}: {e}", model_dir.display()))?;
-    {
-        // The shards of a job array start together and share MODEL/: one at a time, each
-        // removes what a sweep killed while it wrote `sweep.ron` left there, then writes
-        // it. Without this turn a shard removed another's temporary file before its
-        // rename, which then failed (issue 19: most tasks of an array started at once).
-        let _turn = crate::io::lock::lock_file_waiting(
-            out,
-            &format!(".crumble-sweep-{}-files.lock", model_name(&sweep.base)),
-        )?;
-        crate::run::checkpoint::remove_temporaries(&model_dir).map_err(|e| e.to_string())?;
-        crate::io::output::write_atomic(&model_dir.join("sweep.ron"), text.as_bytes())
-            .map_err(|e| e.to_string())?;
-    }
+    write_sweep_ron(&model_dir, text)?;
     let mine: Vec<&RunSpec> = runs
         .iter()
         .enumerate()
