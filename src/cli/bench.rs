@@ -27,6 +27,10 @@ enum BenchModel {
     KinematicParry,
     /// `crumble run` of a tiny scene, short and long: a generation's cost stays flat.
     RunTables,
+    /// Rigid-body dynamics (needs `--features dynamics`): where its steps and time go,
+    /// before and after issue 16, against the kinematic rule on the same fragments; and
+    /// how often whole runs' rests are static equilibria.
+    Dynamics,
 }
 
 pub fn run(args: Args) -> Result<(), String> {
@@ -38,6 +42,7 @@ pub fn run(args: Args) -> Result<(), String> {
             crumble::studies::bench_kinematic_parry::kinematic_parry(quick)
         }
         BenchModel::RunTables => crumble::studies::bench_run_tables::bench(quick),
+        BenchModel::Dynamics => crumble::studies::bench_dynamics::bench(quick),
     };
     print_out(&report);
     write_out(args.out, &report)

@@ -416,3 +416,23 @@ mod tests {
         }
     }
 }
+
+/// This thread's CPU time (s): the cost of a call without the time the thread waited for a
+/// core on a loaded machine (CLOCK_THREAD_CPUTIME_ID; wall time since the thread's first
+/// call where the OS has no thread clock). Benchmarks and the speed–accuracy chart time
+/// settlings with it.
+pub fn thread_cpu_seconds() -> f64 {
+    #[cfg(target_os = "linux")]
+    {
+        let mut t = libc::timespec {
+            tv_sec: 0,
+            tv_nsec: 0,
+        };
+        // SAFETY: clock_gettime only writes the timespec it is given.
+        if unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut t) } == 0 {
+            return t.tv_sec as f64 + t.tv_nsec as f64 * 1e-9;
+        }
+    }
+    thread_local!(static T0: std::time::Instant = std::time::Instant::now());
+    T0.with(|t0| t0.elapsed().as_secs_f64())
+}

@@ -194,6 +194,7 @@ impl Model for OffLatticeRun {
             "hanging_total": all.iter().map(|a| a.rests.hanging).sum::<u64>(),
             "step_cap_total": all.iter().map(|a| a.rests.step_cap).sum::<u64>(),
             "violations_total": all.iter().map(|a| a.rests.violations).sum::<u64>(),
+            "wakeups_total": all.iter().map(|a| a.rests.wakeups).sum::<u64>(),
         });
         if let Some(report) = &self.sim.load_report {
             fields["load_report"] = serde_json::to_value(report).unwrap_or_default();

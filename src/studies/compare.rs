@@ -20,7 +20,6 @@ use crate::offlattice::model::fragments;
 use crate::offlattice::settle::registry::method_for;
 use crate::offlattice::settle::{centre_of_mass, Fragment, Outcome, Release, Rest, SettlingMethod};
 use crate::scene::{DynamicsParams, OffLatticeScene, Settling};
-use std::time::Instant;
 
 /// The methods `crumble compare` and the equilibrium table compare: every method of the
 /// registry with its default settings (`offlattice::settle::registry::METHODS`; the first
@@ -160,9 +159,10 @@ pub fn settle_generation(
         let release = Release { x, angle };
         let mut kin_class = "";
         for (name, m) in ms.iter_mut() {
-            let t0 = Instant::now();
+            // CPU time of this thread: the machine's load does not inflate it.
+            let t0 = crate::io::output::thread_cpu_seconds();
             let out = m.settle(&frag, release, &next);
-            let micros = t0.elapsed().as_secs_f64() * 1e6;
+            let micros = (crate::io::output::thread_cpu_seconds() - t0) * 1e6;
             let class = class_of(&out);
             if kin_class.is_empty() {
                 kin_class = class;

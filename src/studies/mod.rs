@@ -4,6 +4,7 @@
 //! and the paper's
 //! reproduction: sweeps, fits, figures and the rule variants ([`reproduce`]).
 
+pub mod bench_dynamics;
 pub mod bench_kinematic_parry;
 pub mod bench_lattice;
 pub mod bench_offlattice;

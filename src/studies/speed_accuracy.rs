@@ -24,12 +24,29 @@ use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::Path;
 
-/// The reference of the per-fragment error: the finest dynamics setting.
+/// The reference of the per-fragment error: the finest dynamics setting, with the strict
+/// sleep of rapier's order (0.05 radii/s, 0.5 rad/s, 0.5 s: the defaults before issue 16).
 pub const REFERENCE: DynamicsParams = DynamicsParams {
     dt: 1.0 / 480.0,
     solver_iterations: 8,
+    ..STRICT_SLEEP
+};
+
+/// The defaults with the strict sleep of before issue 16 (the dt, iterations, CCD and
+/// contact series are charted at it, as before).
+pub const STRICT_SLEEP: DynamicsParams = DynamicsParams {
+    dt: 1.0 / 120.0,
+    solver_iterations: 4,
+    sleep_linear: 0.05,
+    sleep_angular: 0.5,
+    time_until_sleep: 0.5,
     ..DynamicsParams::DEFAULT
 };
+
+/// The name of the default dynamics setting's point at friction `mu`.
+pub fn default_name(mu: f64) -> String {
+    format!("Dynamics mu={mu} default")
+}
 
 /// A chart setting: name, settling, friction of its reference (None: compared with both).
 pub struct Setting {
@@ -58,9 +75,16 @@ pub fn settings() -> Vec<Setting> {
         })
         .collect();
     for mu in [0.5, 0.0] {
+        v.push(dynamics(
+            &default_name(mu),
+            DynamicsParams {
+                friction: mu,
+                ..DynamicsParams::DEFAULT
+            },
+        ));
         let d = DynamicsParams {
             friction: mu,
-            ..DynamicsParams::DEFAULT
+            ..STRICT_SLEEP
         };
         for (label, dt) in [
             ("1/30", 1.0 / 30.0),
@@ -99,6 +123,38 @@ pub fn settings() -> Vec<Setting> {
                 },
             ));
         }
+        // Looser sleep (the equilibrium gate keeps it from freezing a body that is not
+        // at rest), the candidates for the default (issue 16).
+        for (label, dt, sleep, thr, it) in [
+            ("1/120 sleep 0.1 s", 1.0 / 120.0, 0.1, 1.0, 4),
+            ("1/120 sleep 0.1 s thresholds x10", 1.0 / 120.0, 0.1, 10.0, 4),
+            ("1/60 sleep 0.1 s", 1.0 / 60.0, 0.1, 1.0, 4),
+            ("1/60 sleep 0.1 s thresholds x4", 1.0 / 60.0, 0.1, 4.0, 4),
+            ("1/60 sleep 0.1 s thresholds x10", 1.0 / 60.0, 0.1, 10.0, 4),
+            ("1/60 sleep 0.1 s thresholds x10 iterations=2", 1.0 / 60.0, 0.1, 10.0, 2),
+            ("1/30 sleep 0.1 s thresholds x10 iterations=2", 1.0 / 30.0, 0.1, 10.0, 2),
+        ] {
+            v.push(dynamics(
+                &format!("Dynamics mu={mu} dt={label}"),
+                DynamicsParams {
+                    dt,
+                    time_until_sleep: sleep,
+                    sleep_linear: d.sleep_linear * thr,
+                    sleep_angular: d.sleep_angular * thr,
+                    solver_iterations: it,
+                    ..d.clone()
+                },
+            ));
+        }
+        // The noise of the reference: the same setting at twice its step.
+        v.push(dynamics(
+            &format!("Reference dt=1/240 mu={mu}"),
+            DynamicsParams {
+                friction: mu,
+                dt: 1.0 / 240.0,
+                ..REFERENCE
+            },
+        ));
         v.push(dynamics(
             &format!("Reference mu={mu}"),
             DynamicsParams {
@@ -121,7 +177,9 @@ fn friction_of(s: &Settling) -> Option<f64> {
 /// references; the others would multiply the runtime).
 fn has_emergent_error(name: &str) -> bool {
     !name.starts_with("Dynamics")
-        || name.starts_with("Reference")
+        || name.starts_with("Reference mu=")
+        || name.ends_with(" default")
+        || name.contains("sleep")
         || (name.contains(" dt=") && !name.contains("iterations") && !name.contains("CCD"))
 }
 
@@ -399,11 +457,12 @@ pub fn run(out: &Path, quick: bool, quiet: bool) -> Result<(), String> {
         .find(|p| p.name == "Kinematic")
         .map(|p| p.micros)
         .unwrap_or(f64::NAN);
-    let dflt = points
-        .iter()
-        .find(|p| p.name == "Dynamics mu=0.5 dt=1/120")
-        .map(|p| p.micros)
-        .unwrap_or(f64::NAN);
+    let find = |name: &str, rf: &str| {
+        points
+            .iter()
+            .find(|p| p.name == name && p.reference == rf)
+            .cloned()
+    };
     let mut md = format!(
         "# Speed against accuracy of the settling methods\n\nWritten by `{command}` in {:.0} s.\n\n",
         t_all.elapsed().as_secs_f64()
@@ -411,9 +470,9 @@ pub fn run(out: &Path, quick: bool, quiet: bool) -> Result<(), String> {
     let _ = write!(
         md,
         "![speed-accuracy chart](speed_accuracy.svg)\n\n## Definitions\n\n\
-- **Per-fragment pose error** (y of the chart): the fragments of generation {generation} of a kinematic run (scene: {} discs, width {}, mesh {}, seed {}; {} fragments) are settled by every setting from the same release pose onto the same deposit (the kinematic deposit as it grows). Error = mean over fragments of |COM − COM_reference| in mean radii (median and p90 in the table: the median is 0 for most settings, as most fragments land where the reference does, so the mean, carried by the fragments that end elsewhere, is charted). The **reference** is the finest dynamics setting with the same friction: dt = 1/480 s, 8 solver iterations, CCD on. The kinematic rule has no friction parameter: it is compared with both references (two points).\n\
-- **Cost** (x, log scale): mean wall time per settled fragment, µs, one thread.\n\
-- **Emergent error**: a small scene ({} discs, width {}, mesh {}, {} generations, seed {}) run to its end by the setting (the dt series only); relative difference of the final bulk solid fraction (φ) and mean surface height (h) from the reference run's. One seed: the seed-to-seed spread of the emergent comparison (`emergent_dynamics.md`) is the noise floor of this error.\n\
+- **Per-fragment pose error** (y of the chart): the fragments of generation {generation} of a kinematic run (scene: {} discs, width {}, mesh {}, seed {}; {} fragments) are settled by every setting from the same release pose onto the same deposit (the kinematic deposit as it grows). Error = mean over fragments of |COM − COM_reference| in mean radii (median and p90 in the table: the median is 0 for most settings, as most fragments land where the reference does, so the mean, carried by the fragments that end elsewhere, is charted). The **reference** is the finest dynamics setting with the same friction: dt = 1/480 s, 8 solver iterations, CCD on, the strict sleep (0.05 radii/s, 0.5 rad/s for 0.5 s). Its **noise** is the error of the same setting at dt = 1/240 (`Reference dt=1/240`): a setting whose error is no larger is as good as the reference can tell. Rows without `sleep` in their name have the strict sleep; `thresholds xN` multiplies both sleep thresholds. Every dynamics row has the issue-16 method: ballistic start, the world kept between fragments, the equilibrium gate before freezing. The kinematic rule has no friction parameter: it is compared with both references (two points).\n\
+- **Cost** (x, log scale): mean CPU time of the settling thread per settled fragment, µs, one thread (the time the thread waited for a core on the loaded machine is not in it).\n\
+- **Emergent error**: a small scene ({} discs, width {}, mesh {}, {} generations, seed {}) run to its end by the setting (the dt series, the defaults, the sleep candidates and the references); relative difference of the final bulk solid fraction (φ) and mean surface height (h) from the reference run's. One seed: the seed-to-seed spread of the emergent comparison (`emergent_dynamics.md`) is the noise floor of this error.\n\
 - `agree`: fraction of fragments within {} radii of the reference pose.\n\n\
 The PNG is drawn with the same labels as the SVG (text by plotters' ab_glyph with the embedded DejaVu Sans, `assets/`).\n\n",
         frag_scene.discs.unwrap_or(0),
@@ -428,13 +487,35 @@ The PNG is drawn with the same labels as the SVG (text by plotters' ab_glyph wit
         err_scene.seed,
         crate::studies::compare::MOVED_TOL,
     );
-    let _ = writeln!(
-        md,
-        "**Cost ratio dynamics (μ = 0.5, dt = 1/120, the default) / kinematic: {:.0}** ({:.1} µs against {:.1} µs per fragment).\n",
-        dflt / kin,
-        dflt,
-        kin
-    );
+    for mu in [0.5, 0.0] {
+        let rf = format!("Reference mu={mu}");
+        let (Some(d), Some(noise)) = (
+            find(&default_name(mu), &rf),
+            find(&format!("Reference dt=1/240 mu={mu}"), &rf),
+        ) else {
+            continue;
+        };
+        let _ = writeln!(
+            md,
+            "**Cost ratio dynamics (μ = {mu}, the default: dt = {:.4} s, {} iterations, sleep after {} s below {} radii/s and {} rad/s, equilibrium gate) / kinematic: {:.0}** ({:.1} µs against {:.1} µs per fragment, CPU time of the settling thread). Its pose error against the reference: mean {:.3}, median {:.3}, p90 {:.3}, agree {:.2}; the noise of the reference (the reference's own setting at twice its step, `Reference dt=1/240`): mean {:.3}, median {:.3}, p90 {:.3}, agree {:.2}.\n",
+            DynamicsParams::DEFAULT.dt,
+            DynamicsParams::DEFAULT.solver_iterations,
+            DynamicsParams::DEFAULT.time_until_sleep,
+            DynamicsParams::DEFAULT.sleep_linear,
+            DynamicsParams::DEFAULT.sleep_angular,
+            d.micros / kin,
+            d.micros,
+            kin,
+            d.pose_mean,
+            d.pose_median,
+            d.pose_p90,
+            d.agree,
+            noise.pose_mean,
+            noise.pose_median,
+            noise.pose_p90,
+            noise.agree,
+        );
+    }
     md.push_str("| # | setting | reference | µs per fragment | steps | pose error median | mean | p90 | agree | step cap | violations | max penetration | φ error | h error |\n|---:|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
     for (k, p) in points.iter().enumerate() {
         let _ = writeln!(
@@ -517,12 +598,13 @@ fn write_emergent(
 ) {
     let _ = write!(
         md,
-        "# Emergent packings: kinematic rule against rigid-body dynamics\n\nWritten by `{command}`. Scene: {} discs, width {}, mesh {}, {} generations, seeds {:?}; Dynamics at its defaults (dt = 1/120 s, 4 iterations, CCD on), friction 0.5 and 0.\n\n",
+        "# Emergent packings: kinematic rule against rigid-body dynamics\n\nWritten by `{command}`. Scene: {} discs, width {}, mesh {}, {} generations, seeds {:?}; Dynamics at its defaults (`{:?}`), friction 0.5 and 0.\n\n",
         scene.discs.unwrap_or(0),
         scene.width,
         scene.mesh,
         scene.generations,
-        runs.iter().map(|r| r.1).collect::<std::collections::BTreeSet<_>>()
+        runs.iter().map(|r| r.1).collect::<std::collections::BTreeSet<_>>(),
+        DynamicsParams::DEFAULT
     );
     md.push_str("## Initial sedimentation of single discs (generation 0)\n\n| method | seed | solid fraction (bulk) | mean surface height | step cap | violations | seconds |\n|---|---:|---:|---:|---:|---:|---:|\n");
     for (name, seed, r) in runs {

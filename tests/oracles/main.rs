@@ -22,6 +22,7 @@ mod offlattice_no_overlap;
 mod offlattice_pivot_sweep_brute_force;
 mod offlattice_stability;
 mod offlattice_violations_are_counted;
+mod offlattice_vertex_balance;
 mod reproduce_fits;
 mod rule_variants_equilibrium;
 mod rule_variants_rolling;

@@ -28,7 +28,7 @@ fn brute_violations(
 
 #[test]
 fn violations_column_is_the_brute_force_count() {
-    assert_eq!(GENERATION_COLUMNS.last(), Some(&"violations"));
+    assert!(GENERATION_COLUMNS.contains(&"violations"));
     for (settling, expect_some) in [
         ("KinematicParryNonlinearPivot", true),
         ("Kinematic", false),

@@ -40,6 +40,9 @@ fn release_drop(dt: f64, ccd: bool) -> (f64, bool) {
     };
     let tol = p.contact_tol;
     let mut m = Dynamics::new(p);
+    // The release fall stepped, as the limit above describes (issue 16's ballistic start
+    // would skip it: it starts 0.1 radii above the contact at the same landing speed).
+    m.ballistic = false;
     let frag = Fragment {
         discs: vec![(0.0, 0.0, 1.0)],
     };
@@ -64,17 +67,18 @@ fn high_drop(height: f64, dt: f64, ccd: bool) -> (f64, bool) {
         ccd,
         ..DynamicsParams::DEFAULT
     };
-    let mut w = World::new(&[(0.0, 0.0, 1.0)], (20.0, height, 0.0), &dep, &p, 1.0);
+    let mut w = World::new(&dep, &p, 1.0);
+    w.begin(&[(0.0, 0.0, 1.0)], (20.0, height, 0.0), 0.0, true, &dep);
     let mut y = height;
     for _ in 0..3000 {
         w.physics.step();
-        let b = &w.physics.bodies[w.body];
+        let b = w.body();
         y = b.translation().y;
         if b.is_sleeping() || y < -5.0 {
             break;
         }
     }
-    let x = w.physics.bodies[w.body].translation().x;
+    let x = w.body().translation().x;
     (y, count_violations(&[(x, y, 1.0)], &dep, p.contact_tol) > 0)
 }
 

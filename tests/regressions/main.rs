@@ -48,6 +48,10 @@ mod issue_7_dynamics_scene_needs_the_feature;
 mod issue_7_dynamics_stale_contacts_after_sleep;
 #[cfg(feature = "dynamics")]
 mod issue_7_dynamics_tunnels_without_ccd_at_large_step;
+#[cfg(feature = "dynamics")]
+mod issue_16_dynamics_ballistic_start_lands_as_the_stepped_fall;
+#[cfg(feature = "dynamics")]
+mod issue_16_dynamics_never_freezes_off_equilibrium;
 mod issue_7_exact_ties_with_equal_discs;
 mod issue_7_parry_nonlinear_cast_misses_grazing_contacts;
 mod issue_8_broken_pipe_kills_the_run;

@@ -6,3 +6,4 @@
 pub mod equilibrium;
 pub mod no_slip;
 pub mod rest_check;
+pub mod vertex_balance;

@@ -41,6 +41,7 @@ pub const GENERATION_COLUMNS: &[&str] = &[
     "seconds",
     "step_cap",
     "violations",
+    "wakeups",
 ];
 
 /// One generation's figures.
@@ -79,6 +80,7 @@ impl GenerationStats {
             format!("{:.3}", self.seconds),
             self.rests.step_cap.to_string(),
             self.rests.violations.to_string(),
+            self.rests.wakeups.to_string(),
         ]
     }
 }

@@ -25,6 +25,8 @@ pub struct RestCounts {
     ///
     /// [`Steps::violations`]: crate::offlattice::settle::Steps::violations
     pub violations: u64,
+    /// Dynamics: bodies woken because they fell asleep out of static equilibrium.
+    pub wakeups: u64,
 }
 
 impl RestCounts {
@@ -41,11 +43,18 @@ impl RestCounts {
             self.jammed_hooked,
             self.step_cap,
             self.violations,
+            self.wakeups,
         ]
     }
 
-    /// The counters from [`Self::to_vec`]'s order; None for another number of them.
+    /// The counters from [`Self::to_vec`]'s order; None for another number of them (a
+    /// checkpoint written before `wakeups` was counted has one fewer: it reads as 0).
     pub fn from_slice(v: &[u64]) -> Option<RestCounts> {
+        let (v, wakeups) = match v.len() {
+            9 => (v, 0),
+            10 => (&v[..9], v[9]),
+            _ => return None,
+        };
         let &[stable, hanging, jammed, frozen, pivots, own_disc_pivots, jammed_hooked, step_cap, violations] =
             v
         else {
@@ -61,6 +70,7 @@ impl RestCounts {
             jammed_hooked,
             step_cap,
             violations,
+            wakeups,
         })
     }
 
@@ -76,6 +86,7 @@ impl RestCounts {
         self.own_disc_pivots += steps.own_disc_pivots as u64;
         self.jammed_hooked += steps.hooked as u64;
         self.violations += steps.violations as u64;
+        self.wakeups += steps.wakeups as u64;
     }
 }
 

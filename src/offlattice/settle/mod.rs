@@ -10,6 +10,7 @@ pub mod dynamics;
 pub mod kinematic;
 pub mod kinematic_parry;
 pub mod quasi_static;
+pub mod balance;
 pub mod registry;
 pub mod rolling;
 
@@ -100,6 +101,9 @@ pub struct Steps {
     pub violations: u32,
     /// Time steps of a dynamics settling (0 for the kinematic rule).
     pub sim_steps: u32,
+    /// Dynamics: times the body fell asleep out of static equilibrium and was woken
+    /// (0 for every other method).
+    pub wakeups: u32,
 }
 
 /// Where a fragment is released (step 1): its COM at x, its body turned by `angle`; it is

@@ -6,8 +6,17 @@
 //! ([`release_pose`]: the same random numbers give the same start), with zero velocity,
 //! under gravity [`crate::scene::DYNAMICS_GRAVITY`]. The deposit's discs near its path are fixed
 //! colliders ([`world`]: a corridor around the fall column, grown when the body nears its
-//! edges). It is settled when rapier puts it to sleep (speed below the scene's thresholds
-//! for `time_until_sleep`); it is then frozen into the deposit at its final pose. A body
+//! edges; the world is kept between the fragments of one growing deposit). The vertical
+//! free fall from the release to the first contact is not stepped: the body starts
+//! [`BALLISTIC_GAP`] above the closed-form first contact with the speed √(2 g d) of that
+//! fall (no rotation: released at rest, gravity exerts no torque about the COM). It is
+//! settled when it has been slow for `time_until_sleep` (COM speed below `sleep_linear`,
+//! angular speed below `sleep_angular`: the method's own countdown, rapier never puts the
+//! body to sleep) *and* it is in static equilibrium at the scene's friction on its
+//! contacts at that pose ([`crate::offlattice::settle::balance`]); slow but out of
+//! equilibrium it is stepped on with its velocity unchanged (counted: `wakeups` in
+//! generations.csv). It is
+//! then frozen into the deposit at its final pose. A body
 //! still awake after `max_steps` steps is frozen where it is and reported as
 //! [`Rest::StepCap`] (counted in generations.csv's `step_cap`), never silently kept.
 //!
@@ -19,22 +28,56 @@
 pub mod world;
 
 use crate::offlattice::model::deposit::Deposit;
+use crate::offlattice::settle::balance::{equilibrium_tol_for, in_equilibrium, supports_from_contacts};
 use crate::offlattice::settle::{
-    find_contacts_tol, place, release_pose, Contact, Fragment, Outcome, Pose, Release, Rest,
-    SettlingMethod, Steps,
+    centre_of_mass, fall_distance, find_contacts_tol, place, release_pose, Contact, Fragment,
+    Outcome, Pose, Release, Rest, SettlingMethod, Steps,
 };
-use crate::scene::DynamicsParams;
+use crate::scene::{DynamicsParams, DYNAMICS_GRAVITY};
+use std::time::Instant;
 use world::{World, CORRIDOR_CHECK_STEPS};
 
 /// Far below the floor: a body there has tunnelled through it; the run stops it and the
 /// outcome check counts the violation.
 const BELOW_FLOOR: f64 = -10.0;
 
-/// The dynamics settling method, with the buffers of the fragment settled last.
+/// The ballistic start stops this far (radii) above the closed-form first contact, and
+/// rapier steps the rest of the fall: the impact itself (contact detection, CCD, the
+/// solver's first contact impulse) is then rapier's as in a stepped fall. 0.1 radii is one
+/// or two steps of the landing speed at the default dt, and far above rapier's contact
+/// prediction distance (0.002 radii at length_unit 1).
+pub const BALLISTIC_GAP: f64 = 0.1;
+
+/// A velocity change below this (radii/s) from one step to the next, beyond gravity's
+/// g·dt, is no contact: the body is still in free fall (a measured phase, `LastRun`).
+const FREE_FALL_TOL: f64 = 1e-9;
+
+/// Steps slower than this multiple of both sleep thresholds count as creeping (a measured
+/// phase, `LastRun::creep_steps`).
+pub const CREEP: f64 = 10.0;
+
+/// The dynamics settling method, with the rapier world of the deposit it settled onto last.
 pub struct Dynamics {
     pub params: DynamicsParams,
     /// Corridor scale (1 in runs; tests use larger to show it changes nothing).
     pub corridor_scale: f64,
+    /// Start the body at the closed-form first contact of its vertical fall with the
+    /// velocity √(2 g d) of that fall (true in runs; false steps the fall, for the
+    /// measurement and the test that both land alike).
+    pub ballistic: bool,
+    /// Keep the rapier world between fragments settled onto one growing deposit (true in
+    /// runs; false builds one per fragment, as before issue 16).
+    pub reuse: bool,
+    /// Before freezing a sleeping body, check its static equilibrium at the scene's
+    /// friction and wake it if it fails (true in runs; false freezes whatever sleeps).
+    pub equilibrium_gate: bool,
+    /// Let rapier decide when the body sleeps (its island manager; sleep zeroes the
+    /// velocity) instead of crumble's own countdown (`time_until_sleep` of consecutive
+    /// steps with the COM speed below `sleep_linear` and the angular speed below
+    /// `sleep_angular`, the body never put to sleep by rapier). false in runs; true is the
+    /// method as it was before issue 16, for the measurement.
+    pub rapier_sleep: bool,
+    cache: Option<World>,
     world: Vec<(f64, f64, f64)>,
     contacts: Vec<Contact>,
     /// Figures of the last settling.
@@ -51,6 +94,29 @@ pub struct LastRun {
     /// Contacts rapier's narrow phase reports at the end (manifold points with distance
     /// below `contact_tol`), for comparison with the geometric ones.
     pub manifold_contacts: usize,
+    /// The world was built for this fragment (not reused).
+    pub built: bool,
+    /// Fall distance (radii) skipped by the ballistic start.
+    pub ballistic_drop: f64,
+    /// Steps in free fall (before the first contact changes the velocity).
+    pub fall_steps: u32,
+    /// Steps of the last stretch below the sleep thresholds (the sleep tail).
+    pub tail_steps: u32,
+    /// Steps after the first contact, outside the tail, slower than [`CREEP`] times the
+    /// sleep thresholds (creeping).
+    pub creep_steps: u32,
+    /// Times the body fell asleep out of equilibrium and was woken.
+    pub wakeups: u32,
+    /// Seconds building or checking the world and putting the body in.
+    pub build_secs: f64,
+    /// Seconds in rapier's steps.
+    pub step_secs: f64,
+    /// Seconds growing the corridor.
+    pub grow_secs: f64,
+    /// Seconds of the equilibrium checks of sleeping bodies.
+    pub gate_secs: f64,
+    /// Seconds of the rest (final contacts, violations).
+    pub finish_secs: f64,
 }
 
 impl Dynamics {
@@ -58,39 +124,144 @@ impl Dynamics {
         Dynamics {
             params,
             corridor_scale: 1.0,
+            ballistic: true,
+            reuse: true,
+            equilibrium_gate: true,
+            rapier_sleep: false,
+            cache: None,
             world: Vec::new(),
             contacts: Vec::new(),
             last: LastRun::default(),
         }
     }
+
+    /// Is the fragment (discs `world`) in static equilibrium on `deposit` at the scene's
+    /// friction (the gate before freezing)?
+    fn balanced(&mut self, deposit: &Deposit) -> bool {
+        let tol = self.params.contact_tol;
+        find_contacts_tol(&self.world, deposit, tol, &mut self.contacts);
+        let sup = supports_from_contacts(&self.world, &self.contacts);
+        in_equilibrium(
+            centre_of_mass(&self.world),
+            &sup,
+            self.params.friction,
+            equilibrium_tol_for(tol),
+        )
+    }
+}
+
+fn pose_of(b: &rapier2d_f64::prelude::RigidBody) -> Pose {
+    let t = b.translation();
+    Pose {
+        x: t.x,
+        y: t.y,
+        angle: b.rotation().angle(),
+    }
 }
 
 impl SettlingMethod for Dynamics {
     fn settle(&mut self, frag: &Fragment, release: Release, deposit: &Deposit) -> Outcome {
-        let p = &self.params;
-        let start = release_pose(frag, release, deposit);
-        let mut w = World::new(
+        let t_build = Instant::now();
+        let p = self.params.clone();
+        let mut start = release_pose(frag, release, deposit);
+        let mut vy = 0.0;
+        let mut drop = 0.0;
+        if self.ballistic {
+            // The fall is vertical and without rotation (released at rest, gravity only):
+            // its first contact is the closed-form one of the kinematic rule.
+            place(frag, &start, &mut self.world);
+            let d = fall_distance(&self.world, deposit);
+            if d.is_finite() && d > BALLISTIC_GAP {
+                drop = d - BALLISTIC_GAP;
+                start.y -= drop;
+                vy = -(2.0 * DYNAMICS_GRAVITY * drop).sqrt();
+            }
+        }
+        let reuse = self.reuse && self.cache.as_ref().is_some_and(|w| w.fits(deposit));
+        let built = !reuse;
+        if !reuse {
+            self.cache = Some(World::new(deposit, &p, self.corridor_scale));
+        }
+        let mut w = self.cache.take().expect("the world was just made");
+        w.begin(
             &frag.discs,
             (start.x, start.y, start.angle),
+            vy,
+            self.rapier_sleep,
             deposit,
-            p,
-            self.corridor_scale,
         );
         let reach = frag
             .discs
             .iter()
             .map(|&(x, y, r)| (x * x + y * y).sqrt() + r)
             .fold(0.0f64, f64::max);
+        let build_secs = t_build.elapsed().as_secs_f64();
+        let (mut step_secs, mut grow_secs, mut gate_secs) = (0.0, 0.0, 0.0);
         let mut steps = Steps::default();
         let mut rest = Rest::StepCap;
         let mut grew = 0;
+        let (mut fall_steps, mut in_fall) = (0u32, true);
+        let mut tail = 0u32;
+        let mut wakeups = 0u32;
+        let mut creep = 0u32;
+        let mut prev_vy = vy;
+        let g_dt = DYNAMICS_GRAVITY * p.dt;
+        // The sleep countdown: this many consecutive steps below both thresholds.
+        let sleep_steps = ((p.time_until_sleep / p.dt).round() as u32).max(1);
         while steps.sim_steps < p.max_steps {
+            let t = Instant::now();
             w.physics.step();
+            step_secs += t.elapsed().as_secs_f64();
             steps.sim_steps += 1;
-            let b = &w.physics.bodies[w.body];
-            if b.is_sleeping() {
-                rest = Rest::Stable;
-                break;
+            let b = w.body();
+            let (v, om) = (b.linvel(), b.angvel());
+            if in_fall {
+                if (v.y - (prev_vy - g_dt)).abs() < FREE_FALL_TOL && v.x == 0.0 && om == 0.0 {
+                    fall_steps += 1;
+                    prev_vy = v.y;
+                } else {
+                    in_fall = false;
+                }
+            }
+            let speed = v.length();
+            if speed < p.sleep_linear && om.abs() < p.sleep_angular {
+                tail += 1;
+            } else {
+                tail = 0;
+                if !in_fall && speed < CREEP * p.sleep_linear && om.abs() < CREEP * p.sleep_angular {
+                    creep += 1;
+                }
+            }
+            let asleep = if self.rapier_sleep {
+                b.is_sleeping()
+            } else {
+                tail >= sleep_steps
+            };
+            if asleep {
+                if !self.equilibrium_gate {
+                    rest = Rest::Stable;
+                    break;
+                }
+                let t = Instant::now();
+                let pose = pose_of(b);
+                place(frag, &pose, &mut self.world);
+                let ok = self.balanced(deposit);
+                gate_secs += t.elapsed().as_secs_f64();
+                if ok {
+                    rest = Rest::Stable;
+                    break;
+                }
+                // Slow for long enough but not in equilibrium (a balance on one contact
+                // beside the COM, within the sleep thresholds): not frozen, stepped on with
+                // its velocity as it is (no nudge: its unbalanced weight or torque moves it
+                // on by itself). Under rapier's own sleep (`rapier_sleep`) sleep has zeroed
+                // the velocity; it is woken from rest.
+                wakeups += 1;
+                tail = 0;
+                if self.rapier_sleep {
+                    w.body_mut().wake_up(true);
+                }
+                continue;
             }
             let t = b.translation();
             if t.y < BELOW_FLOOR {
@@ -99,16 +270,13 @@ impl SettlingMethod for Dynamics {
             }
             if steps.sim_steps % CORRIDOR_CHECK_STEPS == 0 {
                 let com = (t.x, t.y);
+                let t = Instant::now();
                 grew += w.keep_inside(deposit, com, reach) as u32;
+                grow_secs += t.elapsed().as_secs_f64();
             }
         }
-        let b = &w.physics.bodies[w.body];
-        let t = b.translation();
-        let pose = Pose {
-            x: t.x,
-            y: t.y,
-            angle: b.rotation().angle(),
-        };
+        let t_finish = Instant::now();
+        let pose = pose_of(w.body());
         place(frag, &pose, &mut self.world);
         find_contacts_tol(&self.world, deposit, p.contact_tol, &mut self.contacts);
         let tol = p.contact_tol;
@@ -120,14 +288,30 @@ impl SettlingMethod for Dynamics {
             .flat_map(|m| m.points.iter())
             .filter(|pt| pt.dist < tol)
             .count();
-        self.last = LastRun {
-            modelled: w.modelled(),
-            grew,
-            manifold_contacts,
-        };
+        let modelled = w.modelled();
+        if self.reuse {
+            self.cache = Some(w);
+        }
+        steps.wakeups = wakeups;
         // The outcome check (a disc below the floor, an overlap with the deposit, beyond
         // this method's tolerance): counted, never hidden.
         steps.violations = crate::offlattice::settle::count_violations(&self.world, deposit, tol);
+        self.last = LastRun {
+            modelled,
+            grew,
+            manifold_contacts,
+            built,
+            ballistic_drop: drop,
+            fall_steps,
+            tail_steps: tail,
+            creep_steps: creep,
+            wakeups,
+            build_secs,
+            step_secs,
+            grow_secs,
+            gate_secs,
+            finish_secs: t_finish.elapsed().as_secs_f64(),
+        };
         Outcome { pose, rest, steps }
     }
 

@@ -39,29 +39,33 @@ pub struct Corridor {
     pub ylo: f64,
 }
 
-/// One dynamics settling's world.
+/// The rapier world of a deposit: its floor, the deposited discs modelled so far (fixed
+/// colliders), and the fragment being settled (one dynamic body). It is kept between the
+/// fragments settled onto one growing deposit (issue 16: the world, broad phase and narrow
+/// phase are not rebuilt per fragment); [`World::fits`] says whether a deposit is the one
+/// it models (every modelled disc still there, unchanged), else a new one is built.
 pub struct World {
     pub physics: PhysicsWorld,
-    pub body: RigidBodyHandle,
+    /// The fragment's body (None between fragments).
+    pub body: Option<RigidBodyHandle>,
+    /// The region modelled completely for the current fragment.
     pub corridor: Corridor,
     /// Deposited discs (index, periodic image) already modelled.
     included: HashSet<(u32, i64)>,
+    /// The deposited discs modelled, as they were (index, x, y, r): the check of a reuse.
+    seen: Vec<(u32, f64, f64, f64)>,
     /// Multiplies the corridor's margin and depth (1 in runs; larger in the test that
     /// shows a larger region changes nothing).
     pub scale: f64,
     friction: f64,
+    restitution: f64,
+    ccd: bool,
+    sleep: (f64, f64, f64),
 }
 
 impl World {
-    /// The world of a fragment (body-frame discs `discs`) released at `pose` (COM x, y,
-    /// angle) above `deposit`.
-    pub fn new(
-        discs: &[(f64, f64, f64)],
-        pose: (f64, f64, f64),
-        deposit: &Deposit,
-        p: &DynamicsParams,
-        scale: f64,
-    ) -> World {
+    /// An empty world for `deposit` (the floor only) with the parameters `p`.
+    pub fn new(deposit: &Deposit, p: &DynamicsParams, scale: f64) -> World {
         let mut physics = PhysicsWorld::new();
         physics.gravity = Vector::new(0.0, -DYNAMICS_GRAVITY);
         let ip = &mut physics.integration_parameters;
@@ -74,59 +78,112 @@ impl World {
             ip.max_ccd_substeps = 0;
         }
         ip.static_contact_softness.natural_frequency = p.contact_frequency;
-        let body = physics.insert_body(
-            RigidBodyBuilder::dynamic()
-                .translation(Vector::new(pose.0, pose.1))
-                .rotation(pose.2)
-                .ccd_enabled(p.ccd),
-        );
-        for &(x, y, r) in discs {
-            physics.insert_collider(
-                ColliderBuilder::ball(r)
-                    .translation(Vector::new(x, y))
-                    .density(1.0) // mass ∝ area ∝ r²: equal density
-                    .friction(p.friction)
-                    .restitution(p.restitution),
-                Some(body),
-            );
-        }
-        {
-            let a = physics.bodies[body].activation_mut();
-            a.normalized_linear_threshold = p.sleep_linear;
-            a.angular_threshold = p.sleep_angular;
-            a.time_until_sleep = p.time_until_sleep;
-        }
-        // The floor: a fixed slab below y = 0, far wider than any corridor.
+        // The floor: a fixed slab below y = 0, far wider than any corridor (every release
+        // x lies in [0, width], and a fragment never travels further than a few widths).
         let half = deposit.width() * 4.0 + 1e3;
         physics.insert_collider(
             ColliderBuilder::cuboid(half, 1.0)
-                .translation(Vector::new(pose.0, -1.0))
+                .translation(Vector::new(0.5 * deposit.width(), -1.0))
                 .friction(p.friction)
                 .restitution(p.restitution),
             None,
         );
-        let reach = discs
-            .iter()
-            .map(|&(x, y, r)| (x * x + y * y).sqrt() + r)
-            .fold(0.0f64, f64::max);
-        let mut w = World {
+        World {
             physics,
-            body,
+            body: None,
             corridor: Corridor {
                 xlo: f64::INFINITY,
                 xhi: f64::NEG_INFINITY,
                 ylo: f64::INFINITY,
             },
             included: HashSet::new(),
+            seen: Vec::new(),
             scale,
             friction: p.friction,
-        };
-        let m = CORRIDOR_MARGIN * scale;
+            restitution: p.restitution,
+            ccd: p.ccd,
+            sleep: (p.sleep_linear, p.sleep_angular, p.time_until_sleep),
+        }
+    }
+
+    /// Is this the world of `deposit`: every disc modelled is still in it, at the same
+    /// index, unchanged (the deposit only grew since)? A new generation's container, or a
+    /// deposit grown by other discs than were settled here, is not.
+    pub fn fits(&self, deposit: &Deposit) -> bool {
+        let discs = deposit.discs();
+        self.seen.iter().all(|&(j, x, y, r)| {
+            discs
+                .get(j as usize)
+                .is_some_and(|d| d.x == x && d.y == y && d.r == r)
+        })
+    }
+
+    /// Put the fragment (body-frame discs `discs`) in the world at `pose` (COM x, y,
+    /// angle) moving down at `vy` (≤ 0), and model the corridor of its fall. With
+    /// `rapier_sleep` rapier may put the body to sleep at the scene's thresholds; else it
+    /// never sleeps (the method counts down itself).
+    pub fn begin(
+        &mut self,
+        discs: &[(f64, f64, f64)],
+        pose: (f64, f64, f64),
+        vy: f64,
+        rapier_sleep: bool,
+        deposit: &Deposit,
+    ) {
+        if let Some(b) = self.body.take() {
+            self.physics.remove_body(b);
+        }
+        let body = self.physics.insert_body(
+            RigidBodyBuilder::dynamic()
+                .translation(Vector::new(pose.0, pose.1))
+                .rotation(pose.2)
+                .linvel(Vector::new(0.0, vy))
+                .can_sleep(rapier_sleep)
+                .ccd_enabled(self.ccd),
+        );
+        for &(x, y, r) in discs {
+            self.physics.insert_collider(
+                ColliderBuilder::ball(r)
+                    .translation(Vector::new(x, y))
+                    .density(1.0) // mass ∝ area ∝ r²: equal density
+                    .friction(self.friction)
+                    .restitution(self.restitution),
+                Some(body),
+            );
+        }
+        if rapier_sleep {
+            let a = self.physics.bodies[body].activation_mut();
+            a.normalized_linear_threshold = self.sleep.0;
+            a.angular_threshold = self.sleep.1;
+            a.time_until_sleep = self.sleep.2;
+        }
+        self.body = Some(body);
+        let reach = discs
+            .iter()
+            .map(|&(x, y, r)| (x * x + y * y).sqrt() + r)
+            .fold(0.0f64, f64::max);
+        let m = CORRIDOR_MARGIN * self.scale;
         let (xlo, xhi) = (pose.0 - reach - m, pose.0 + reach + m);
         let surface = lowest_surface(deposit, xlo, xhi);
-        let ylo = surface - (CORRIDOR_DEPTH * scale + 2.0 * reach);
-        w.grow(deposit, Corridor { xlo, xhi, ylo });
-        w
+        let ylo = surface - (CORRIDOR_DEPTH * self.scale + 2.0 * reach);
+        // The corridor of this fragment, modelled whole: discs modelled for earlier
+        // fragments stay (outside it they are never met before it grows to them).
+        self.corridor = Corridor {
+            xlo: f64::INFINITY,
+            xhi: f64::NEG_INFINITY,
+            ylo: f64::INFINITY,
+        };
+        self.grow(deposit, Corridor { xlo, xhi, ylo });
+    }
+
+    /// The fragment's body (between [`Self::begin`] and the next).
+    pub fn body(&self) -> &RigidBody {
+        &self.physics.bodies[self.body.expect("a fragment is in the world")]
+    }
+
+    /// The fragment's body, mutable.
+    pub fn body_mut(&mut self) -> &mut RigidBody {
+        &mut self.physics.bodies[self.body.expect("a fragment is in the world")]
     }
 
     /// Model every deposited disc (and periodic image) inside `to` not modelled yet.
@@ -147,11 +204,12 @@ impl World {
             |j, xj, d| {
                 let image = ((xj - d.x) / w).round() as i64;
                 if self.included.insert((j, image)) {
-                    new.push((xj, d.y, d.r));
+                    new.push((j, xj, d.x, d.y, d.r));
                 }
             },
         );
-        for (x, y, r) in new {
+        for (j, x, x0, y, r) in new {
+            self.seen.push((j, x0, y, r));
             self.physics.insert_collider(
                 ColliderBuilder::ball(r)
                     .translation(Vector::new(x, y))

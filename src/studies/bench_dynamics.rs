@@ -1,0 +1,410 @@
+//! `crumble bench dynamics`: where the rigid-body dynamics' time goes, before and after the
+//! changes of issue 16, on the same fragments in one process, and how often its rests are
+//! static equilibria at their own friction.
+//!
+//! **Per fragment.** A kinematic run of the shipped dynamics scene's system
+//! (`scenes/dynamics_small.ron`: 1,200 discs, width 60, mesh 10, seed 1) is taken to
+//! generation `warm`; the fragments of the next generation are released from the run's own
+//! poses onto the same (kinematic) deposit, grown fragment by fragment, and settled by
+//! `Kinematic` and by each dynamics setting in turn, at μ = 0.5 and μ = 0: the dynamics as
+//! it was before issue 16 (stepped free fall, a world built per fragment, no equilibrium
+//! gate, the old sleep time), then each change added on its own, then the default. For each
+//! setting: the cost per fragment and its ratio to the kinematic rule's on the same
+//! fragments (robust to the machine's load, unlike the wall times), the steps split into
+//! free fall / contact motion / the sleep tail, the wall time split into world
+//! construction, rapier's steps, corridor growth and the equilibrium gate, and the final
+//! pose against the old dynamics' (and, as the noise of that comparison, the old dynamics
+//! at half its time step against itself).
+//!
+//! **Equilibria.** Whole runs of the shipped dynamics scene by the default `Dynamics`
+//! (μ = 0.5 and μ = 0, several seeds): every settled fragment's rest is checked by the
+//! predicate the method gates its freezing with (non-negative least squares,
+//! `settle::balance`) and by the brute force over contact-force vertices that shares no code
+//! with it (`checks::vertex_balance`), both at the run's own friction.
+
+use std::fmt::Write;
+
+/// The report (Markdown, with the stamp).
+pub fn bench(quick: bool) -> String {
+    let stamp = crate::io::output::Stamp::start();
+    #[cfg(feature = "dynamics")]
+    let body = imp::run(quick);
+    #[cfg(not(feature = "dynamics"))]
+    let body = {
+        let _ = quick;
+        "crumble bench dynamics needs `--features dynamics`\n".to_string()
+    };
+    let mut md = String::new();
+    let _ = write!(md, "{body}");
+    stamp.stamp(&md)
+}
+
+#[cfg(feature = "dynamics")]
+mod imp {
+    use crate::core::rng::Rng;
+    use crate::io::output::Progress;
+    use crate::offlattice::checks::vertex_balance;
+    use crate::offlattice::cycles::Simulation;
+    use crate::offlattice::model::deposit::Deposit;
+    use crate::offlattice::model::fragments;
+    use crate::offlattice::settle::balance::{
+        equilibrium_tol_for, in_equilibrium, supports_from_contacts,
+    };
+    use crate::offlattice::settle::dynamics::Dynamics;
+    use crate::offlattice::settle::kinematic::Settler;
+    use crate::offlattice::settle::{
+        centre_of_mass, find_contacts_tol, Fragment, Release, Rest, SettlingMethod,
+    };
+    use crate::scene::{DynamicsParams, OffLatticeScene, Scene, Settling};
+    use std::fmt::Write;
+    use std::time::Instant;
+
+    /// The dynamics defaults before issue 16 (sleep after 0.5 s below the thresholds).
+    pub const BEFORE: DynamicsParams = crate::studies::speed_accuracy::STRICT_SLEEP;
+
+    /// Fragments within this distance (radii) of the old dynamics' pose "agree" (the
+    /// speed–accuracy chart's `agree`, `compare::MOVED_TOL`).
+    const AGREE: f64 = crate::studies::compare::MOVED_TOL;
+
+    struct Setting {
+        name: String,
+        params: DynamicsParams,
+        ballistic: bool,
+        reuse: bool,
+        gate: bool,
+        rapier_sleep: bool,
+    }
+
+    #[derive(Default, Clone)]
+    struct Tally {
+        secs: f64,
+        n: u64,
+        steps: u64,
+        fall: u64,
+        tail: u64,
+        creep: u64,
+        build: f64,
+        step: f64,
+        grow: f64,
+        gate: f64,
+        finish: f64,
+        built: u64,
+        wakeups: u64,
+        step_cap: u64,
+        violations: u64,
+        /// Rests failing the gate's predicate / the vertex check at their own friction.
+        fail_nnls: u64,
+        fail_vertex: u64,
+        /// |COM − COM of the old dynamics| per fragment.
+        dist: Vec<f64>,
+        /// |COM − COM of the reference| per fragment.
+        dist_ref: Vec<f64>,
+    }
+
+    fn scene(discs: usize, generations: u32, seed: u64, settling: &str) -> OffLatticeScene {
+        let ron = format!(
+            "OffLattice(discs: {discs}, width: 60.0, mesh: 10.0, generations: {generations}, seed: {seed}, settling: {settling})"
+        );
+        match Scene::from_ron(&ron) {
+            Ok(Scene::OffLattice(s)) => s,
+            other => panic!("built-in scene: {other:?}"),
+        }
+    }
+
+    fn settings(mu: f64) -> Vec<Setting> {
+        let before = DynamicsParams {
+            friction: mu,
+            ..BEFORE
+        };
+        let dflt = DynamicsParams {
+            friction: mu,
+            ..DynamicsParams::DEFAULT
+        };
+        let s = |name: &str, params: &DynamicsParams, b, r, g| Setting {
+            name: format!("μ={mu} {name}"),
+            params: params.clone(),
+            ballistic: b,
+            reuse: r,
+            gate: g,
+            rapier_sleep: false,
+        };
+        let old = |name: &str, params: &DynamicsParams, b, r, g| Setting {
+            rapier_sleep: true,
+            ..s(name, params, b, r, g)
+        };
+        let cand = |dt: f64, sleep: f64, thr: f64, it: u32| DynamicsParams {
+            dt,
+            time_until_sleep: sleep,
+            sleep_linear: BEFORE.sleep_linear * thr,
+            sleep_angular: BEFORE.sleep_angular * thr,
+            solver_iterations: it,
+            ..before.clone()
+        };
+        let half = DynamicsParams {
+            dt: before.dt / 2.0,
+            ..before.clone()
+        };
+        vec![
+            old("before (stepped fall, world per fragment, rapier's sleep, no gate)", &before, false, false, false),
+            old("before at dt/2 (noise of the comparison)", &half, false, false, false),
+            old("+ ballistic start", &before, true, false, false),
+            old("+ ballistic start + world reuse", &before, true, true, false),
+            old("+ world reuse only", &before, false, true, false),
+            old("+ ballistic + reuse + gate (rapier's sleep, woken from rest)", &before, true, true, true),
+            s("+ ballistic + reuse + gate, own sleep countdown (velocity kept)", &before, true, true, true),
+            s("default (all, and the default sleep: 0.1 s below ×10 the thresholds)", &dflt, true, true, true),
+            s("candidate: sleep 0.1 s", &cand(1.0 / 120.0, 0.1, 1.0, 4), true, true, true),
+            s("candidate: sleep 0.1 s, thresholds ×4", &cand(1.0 / 120.0, 0.1, 4.0, 4), true, true, true),
+            s("candidate: dt 1/60, sleep 0.1 s, thresholds ×4", &cand(1.0 / 60.0, 0.1, 4.0, 4), true, true, true),
+            s("candidate: dt 1/60, sleep 0.1 s, thresholds ×10", &cand(1.0 / 60.0, 0.1, 10.0, 4), true, true, true),
+            s("candidate: dt 1/60, sleep 0.1 s, thresholds ×10, 2 iterations", &cand(1.0 / 60.0, 0.1, 10.0, 2), true, true, true),
+            s("candidate: dt 1/60, sleep 0.1 s, thresholds ×10, 1 iteration", &cand(1.0 / 60.0, 0.1, 10.0, 1), true, true, true),
+            s("candidate: dt 1/30, sleep 0.1 s, thresholds ×10, 2 iterations", &cand(1.0 / 30.0, 0.1, 10.0, 2), true, true, true),
+            // Last of each friction: the finest reference (speed–accuracy chart's).
+            s("reference (dt 1/480, 8 iterations)", &DynamicsParams { friction: mu, ..crate::studies::speed_accuracy::REFERENCE }, true, true, true),
+        ]
+    }
+
+    /// Gate predicate and vertex check of the rest whose discs are `world` on `deposit`
+    /// (the fragment not in it) at friction `mu`: (fails NNLS, fails vertex).
+    fn judge(world: &[(f64, f64, f64)], deposit: &Deposit, mu: f64, tol: f64) -> (bool, bool) {
+        let mut contacts = Vec::new();
+        find_contacts_tol(world, deposit, tol, &mut contacts);
+        let sup = supports_from_contacts(world, &contacts);
+        let res_tol = equilibrium_tol_for(tol);
+        let nnls = in_equilibrium(centre_of_mass(world), &sup, mu, res_tol);
+        let vertex = vertex_balance::balanced(
+            world,
+            deposit.discs(),
+            deposit.width(),
+            tol,
+            mu,
+            res_tol,
+        );
+        (!nnls, !vertex)
+    }
+
+    pub fn run(quick: bool) -> String {
+        let one = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .expect("thread pool");
+        one.install(|| run_one(quick))
+    }
+
+    fn run_one(quick: bool) -> String {
+        let (discs, warm, gens, seeds): (usize, u32, u32, Vec<u64>) = if quick {
+            (400, 2, 2, vec![1])
+        } else {
+            (1200, 5, 10, vec![1, 2, 3])
+        };
+        let t_all = Instant::now();
+        let base = scene(discs, warm + 1, 1, "Kinematic");
+        let mut progress = Progress::new("dynamics bench", 0, "discs", true);
+        let (mut sim, _) = Simulation::new(&base, &mut progress).expect("scene runs");
+        for g in 1..=warm {
+            sim.generation(g);
+        }
+        let cut = fragments::cut(&sim.deposit, base.mesh, sim.bond_gap);
+        let g = warm + 1;
+        let mut kin = Settler::new(base.max_pivot_steps);
+        let mut kin_tally = Tally::default();
+        let mut all: Vec<(Setting, Dynamics, Tally)> = [0.5, 0.0]
+            .into_iter()
+            .flat_map(settings)
+            .map(|s| {
+                let mut d = Dynamics::new(s.params.clone());
+                d.ballistic = s.ballistic;
+                d.reuse = s.reuse;
+                d.equilibrium_gate = s.gate;
+                d.rapier_sleep = s.rapier_sleep;
+                (s, d, Tally::default())
+            })
+            .collect();
+        let mut rng = Rng::new(base.seed, g as u64);
+        let mut dep = Deposit::with_capacity(base.width, sim.rmax, sim.deposit.len());
+        let nfrag = cut.fragments.len();
+        for (k, discs) in cut.fragments.iter().enumerate() {
+            let frag = Fragment::from_world(discs.iter().copied());
+            let angle = rng.uniform() * std::f64::consts::TAU;
+            let x = rng.uniform() * base.width;
+            let rel = Release { x, angle };
+            let t0 = cpu_now();
+            kin.settle(&frag, rel, &dep);
+            kin_tally.secs += cpu_now() - t0;
+            kin_tally.n += 1;
+            let mut before: [(f64, f64); 2] = [(0.0, 0.0); 2];
+            let mut poses = Vec::with_capacity(all.len());
+            for (i, (s, d, t)) in all.iter_mut().enumerate() {
+                let t0 = cpu_now();
+                let out = d.settle(&frag, rel, &dep);
+                t.secs += cpu_now() - t0;
+                t.n += 1;
+                t.steps += out.steps.sim_steps as u64;
+                let l = &d.last;
+                t.fall += l.fall_steps as u64;
+                t.tail += l.tail_steps as u64;
+                t.creep += l.creep_steps as u64;
+                t.build += l.build_secs;
+                t.step += l.step_secs;
+                t.grow += l.grow_secs;
+                t.gate += l.gate_secs;
+                t.finish += l.finish_secs;
+                t.built += l.built as u64;
+                t.wakeups += l.wakeups as u64;
+                t.step_cap += (out.rest == Rest::StepCap) as u64;
+                t.violations += out.steps.violations as u64;
+                let (a, b) = judge(d.world(), &dep, s.params.friction, s.params.contact_tol);
+                t.fail_nnls += a as u64;
+                t.fail_vertex += b as u64;
+                let per_mu = i / (all_len_per_mu());
+                if i % all_len_per_mu() == 0 {
+                    before[per_mu] = (out.pose.x, out.pose.y);
+                }
+                let (bx, by) = before[per_mu];
+                t.dist
+                    .push(((out.pose.x - bx).powi(2) + (out.pose.y - by).powi(2)).sqrt());
+                poses.push((out.pose.x, out.pose.y));
+            }
+            let per = all_len_per_mu();
+            for (i, (_, _, t)) in all.iter_mut().enumerate() {
+                let (rx, ry) = poses[(i / per) * per + per - 1];
+                let (x, y) = poses[i];
+                t.dist_ref.push(((x - rx).powi(2) + (y - ry).powi(2)).sqrt());
+            }
+            for &(x, y, r) in kin.world() {
+                dep.insert(x, y, r);
+            }
+            if k % 50 == 0 {
+                eprintln!("bench dynamics: fragment {k} of {nfrag}");
+            }
+        }
+        let kin_us = kin_tally.secs / kin_tally.n as f64 * 1e6;
+        let mut md = String::new();
+        let _ = write!(
+            md,
+            "# Rigid-body dynamics: where the time goes, before and after issue 16\n\n\
+Written by `crumble bench dynamics{}` (src/studies/bench_dynamics.rs) in {{SECONDS}} s. One thread, release build.\n\n\
+## Per fragment, same fragments, one process\n\n\
+Fragments: the {nfrag} fragments of generation {g} of a kinematic run ({discs} discs, width 60, mesh 10, seed 1: the system of `scenes/dynamics_small.ron`), each released from the run's own pose onto the same kinematic deposit (grown fragment by fragment) and settled by `Kinematic` and by every setting below, in turn. \
+**ratio** = mean cost per fragment / the kinematic rule's on the same fragments in this process ({kin_us:.1} µs per fragment here): the figure that the machine's load cancels out of. Costs are the settling thread's CPU time (CLOCK_THREAD_CPUTIME_ID: the time it waited for a core on the loaded machine is not counted; caches shared with other jobs still are); the shares of the phases are of the method's wall time inside the call. \
+`before` is the dynamics as it was before issue 16: free fall stepped from the release (1 radius above the deposit's top), a rapier world built per fragment, frozen as soon as rapier puts it to sleep, sleep after {} s below the thresholds. \
+Steps: **fall** = steps before the first contact changes the velocity (free fall), **tail** = the last stretch of steps below the sleep thresholds before the body is frozen (the sleep countdown), **contact** = the rest (bouncing, rolling, sliding). \
+Time shares of the dynamics' own wall time: **world** = building (or checking and reusing) the world and putting the body in, **steps** = rapier's steps, **grow** = corridor growth, **gate** = equilibrium checks of sleeping bodies, the remainder (final contacts, violations, the method's bookkeeping) not shown. \
+**agree** = fraction of fragments whose final COM is within {AGREE} radii of `before`'s (per μ); mean d = mean distance from it (radii). `before at dt/2` against `before` is the noise of this comparison: two equally valid integrations of the same motion, whose chaotic rolling parts in some fragments. \
+**not eq. (NNLS / vertex)**: rests that are not static equilibria at their own friction by the gate's predicate (`settle::balance`, NNLS) and by the independent brute force over contact-force vertices (`checks::vertex_balance`), contacts within `contact_tol`.\n\n",
+            if quick { " --quick" } else { "" },
+            BEFORE.time_until_sleep
+        );
+        md.push_str("| setting | µs per fragment | ratio | steps | fall | contact | of which creep | tail | world | steps | grow | gate | worlds built | wakeups | step cap | violations | agree | mean d | mean d ref | p90 d ref | not eq. NNLS | not eq. vertex |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+        for (s, _, t) in &all {
+            let n = t.n as f64;
+            let own = t.secs.max(1e-12);
+            let us = t.secs / n * 1e6;
+            let agree = t.dist.iter().filter(|&&d| d <= AGREE).count() as f64 / n;
+            let mean_d = t.dist.iter().sum::<f64>() / n;
+            let mean_r = t.dist_ref.iter().sum::<f64>() / n;
+            let mut sorted = t.dist_ref.clone();
+            sorted.sort_by(f64::total_cmp);
+            let p90_r = crate::studies::compare::quantile(&sorted, 0.9);
+            let _ = writeln!(
+                md,
+                "| {} | {us:.0} | {:.1} | {:.0} | {:.0} | {:.0} | {:.0} | {:.0} | {:.0} % | {:.0} % | {:.1} % | {:.1} % | {} | {} | {} | {} | {agree:.2} | {mean_d:.3} | {mean_r:.3} | {p90_r:.3} | {} | {} |",
+                s.name,
+                us / kin_us,
+                t.steps as f64 / n,
+                t.fall as f64 / n,
+                (t.steps - t.fall - t.tail) as f64 / n,
+                t.creep as f64 / n,
+                t.tail as f64 / n,
+                100.0 * t.build / own,
+                100.0 * t.step / own,
+                100.0 * t.grow / own,
+                100.0 * t.gate / own,
+                t.built,
+                t.wakeups,
+                t.step_cap,
+                t.violations,
+                t.fail_nnls,
+                t.fail_vertex,
+            );
+        }
+        let _ = writeln!(md, "\nThe default's settings: `{:?}`; before: `{:?}` (friction per row).\n", DynamicsParams::DEFAULT, BEFORE);
+
+        // Whole runs.
+        let _ = write!(
+            md,
+            "## Rests of whole dynamics runs: static equilibria at their own friction\n\n\
+Runs of the shipped dynamics scene's system ({discs} discs, width 60, mesh 10, {gens} generations, seeds {seeds:?}) by the default `Dynamics` at μ = 0.5 and μ = 0, generation 0 (single discs) included. Every fragment's rest, at the moment it is frozen, against the deposit it settled on: checked by the gate's own predicate (NNLS; circular for the gated method, shown for completeness) and by the independent vertex brute force, both at the run's friction with contacts within `contact_tol`. Wakeups: times a body fell asleep out of equilibrium and was woken (the `wakeups` column of generations.csv).\n\n\
+| μ | fragments | wakeups | step cap | violations | not eq. NNLS | not eq. vertex | equilibria (vertex) | seconds per run |\n|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n"
+        );
+        for mu in [0.5, 0.0] {
+            let (mut n, mut wake, mut cap, mut viol, mut f_nnls, mut f_vertex) =
+                (0u64, 0u64, 0u64, 0u64, 0u64, 0u64);
+            let mut secs = 0.0;
+            for &seed in &seeds {
+                let sc = scene(
+                    discs,
+                    gens,
+                    seed,
+                    &format!("Dynamics(friction: {mu:?})"),
+                );
+                let tol = match &sc.settling {
+                    Settling::Dynamics(p) => p.contact_tol,
+                    _ => unreachable!(),
+                };
+                let t0 = Instant::now();
+                let mut progress = Progress::new("dynamics run", 0, "discs", true);
+                let (mut sim, s0) = Simulation::new(&sc, &mut progress).expect("scene runs");
+                wake += s0.rests.wakeups;
+                cap += s0.rests.step_cap;
+                viol += s0.rests.violations;
+                // Generation 0's rests: the deposit's discs one by one, each against those
+                // before it (every one settled alone, in order).
+                let d0 = &sim.deposit;
+                let mut prefix = Deposit::with_capacity(sc.width, sim.rmax, d0.len());
+                for disc in d0.discs() {
+                    let w = [(disc.x, disc.y, disc.r)];
+                    let (a, b) = judge(&w, &prefix, mu, tol);
+                    n += 1;
+                    f_nnls += a as u64;
+                    f_vertex += b as u64;
+                    prefix.insert(disc.x, disc.y, disc.r);
+                }
+                for g in 1..=gens {
+                    let (st, _) = sim.generation_observed(g, &mut |s| {
+                        let before = s.deposit.len() - s.fragment.len();
+                        let mut prior =
+                            Deposit::with_capacity(s.deposit.width(), s.deposit.rmax(), before);
+                        for d in &s.deposit.discs()[..before] {
+                            prior.insert(d.x, d.y, d.r);
+                        }
+                        let (a, b) = judge(s.world, &prior, mu, tol);
+                        n += 1;
+                        f_nnls += a as u64;
+                        f_vertex += b as u64;
+                    });
+                    wake += st.rests.wakeups;
+                    cap += st.rests.step_cap;
+                    viol += st.rests.violations;
+                }
+                secs += t0.elapsed().as_secs_f64();
+                eprintln!("bench dynamics: run μ = {mu} seed {seed} done");
+            }
+            let _ = writeln!(
+                md,
+                "| {mu} | {n} | {wake} | {cap} | {viol} | {f_nnls} | {f_vertex} | {:.4} | {:.1} |",
+                1.0 - f_vertex as f64 / n as f64,
+                secs / seeds.len() as f64
+            );
+        }
+        md.replace("{SECONDS}", &format!("{:.0}", t_all.elapsed().as_secs_f64()))
+    }
+
+    use crate::io::output::thread_cpu_seconds as cpu_now;
+
+    /// Settings per friction (the first of each is `before`).
+    fn all_len_per_mu() -> usize {
+        settings(0.5).len()
+    }
+}
