@@ -148,17 +148,16 @@ impl DynamicsParams {
         friction: 0.5,
         restitution: 0.0,
         ccd: true,
-        // Sleep (issue 16): 0.1 s below 0.5 radii/s and 5 rad/s, ten times rapier's order
-        // of thresholds (0.05, 0.5, 0.5 s before). A body is frozen only if it is then also
-        // in static equilibrium at its friction (the equilibrium gate of the dynamics
-        // method), so the looser sleep ends the slow creep of bodies already in a rest
-        // pose without freezing one that is not. Chosen from `crumble bench dynamics` and
-        // the speed–accuracy chart (results/dynamics_bench.md, results/speed_accuracy.md):
-        // the cheapest setting tried whose pose error against the finest reference stays
-        // within that reference's noise; dt = 1/60 and 1/30 are cheaper but their errors
-        // are outside it.
-        sleep_linear: 0.5,
-        sleep_angular: 5.0,
+        // Sleep (issue 16): 0.1 s below 0.05 radii/s and 0.5 rad/s (0.5 s before). A body
+        // is frozen only if it is then also in static equilibrium at its friction (the
+        // equilibrium gate of the dynamics method). Chosen from the speed–accuracy chart
+        // (results/speed_accuracy.md, rows `sleep`): its pose errors are those of the 0.5 s
+        // sleep; ten times looser thresholds are cheaper, above all frictionless, but
+        // freeze bodies up to the gate's tolerance (0.02 radii) from the bottom of a
+        // pocket and raise the frictionless pose error; dt = 1/60 and 1/30 are cheaper still
+        // and have twice to three times the reference's error.
+        sleep_linear: 0.05,
+        sleep_angular: 0.5,
         time_until_sleep: 0.1,
         max_steps: 20_000,
         contact_tol: 0.02,

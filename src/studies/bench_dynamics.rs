@@ -152,7 +152,7 @@ mod imp {
             old("+ world reuse only", &before, false, true, false),
             old("+ ballistic + reuse + gate (rapier's sleep, woken from rest)", &before, true, true, true),
             s("+ ballistic + reuse + gate, own sleep countdown (velocity kept)", &before, true, true, true),
-            s("default (all, and the default sleep: 0.1 s below ×10 the thresholds)", &dflt, true, true, true),
+            s("default (all, and the default sleep: 0.1 s)", &dflt, true, true, true),
             s("candidate: sleep 0.1 s", &cand(1.0 / 120.0, 0.1, 1.0, 4), true, true, true),
             s("candidate: sleep 0.1 s, thresholds ×4", &cand(1.0 / 120.0, 0.1, 4.0, 4), true, true, true),
             s("candidate: dt 1/60, sleep 0.1 s, thresholds ×4", &cand(1.0 / 60.0, 0.1, 4.0, 4), true, true, true),

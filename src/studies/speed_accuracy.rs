@@ -497,7 +497,7 @@ The PNG is drawn with the same labels as the SVG (text by plotters' ab_glyph wit
         };
         let _ = writeln!(
             md,
-            "**Cost ratio dynamics (μ = {mu}, the default: dt = {:.4} s, {} iterations, sleep after {} s below {} radii/s and {} rad/s, equilibrium gate) / kinematic: {:.0}** ({:.1} µs against {:.1} µs per fragment, CPU time of the settling thread). Its pose error against the reference: mean {:.3}, median {:.3}, p90 {:.3}, agree {:.2}; the noise of the reference (the reference's own setting at twice its step, `Reference dt=1/240`): mean {:.3}, median {:.3}, p90 {:.3}, agree {:.2}.\n",
+            "**Cost ratio dynamics (μ = {mu}, the default: dt = {:.4} s, {} iterations, sleep after {} s below {} radii/s and {} rad/s, ballistic start, equilibrium gate) / kinematic: {:.0}** ({:.1} µs against {:.1} µs per fragment, CPU time of the settling thread). Its pose error against the reference: mean {:.3}, median {:.3}, p90 {:.3}, agree {:.2}; the noise of the reference (the reference's own setting at twice its step, `Reference dt=1/240`): mean {:.3}, median {:.3}, p90 {:.3}, agree {:.2}.\n",
             DynamicsParams::DEFAULT.dt,
             DynamicsParams::DEFAULT.solver_iterations,
             DynamicsParams::DEFAULT.time_until_sleep,

@@ -27,19 +27,24 @@ fn a_disc_on_the_floor_is_balanced_and_one_in_the_air_is_not() {
 }
 
 #[test]
-fn a_disc_tilted_on_a_disc_is_held_by_friction_only_inside_the_cone() {
+fn a_disc_tilted_on_a_disc_is_not_held_even_with_friction() {
     // A unit disc on a unit disc, the line of centres θ from the vertical. Frictionless the
-    // normal force n can only cancel the weight's component along n: residual sin θ.
-    // With friction μ it is balanced when tan θ ≤ μ.
+    // normal force n can only cancel the weight's component along n: residual sin θ. A
+    // friction force at the contact would have a torque about the disc's centre (its COM)
+    // that nothing balances: on one contact the force must pass through the centre, along
+    // n, so friction does not hold it either (a disc cannot rest off the top of a disc).
     let dep = discs(&[(10.0, 1.0, 1.0)]);
     for deg in [1.3f64, 10.0, 30.0] {
         let t = deg.to_radians();
         let w = [(10.0 + 2.0 * t.sin(), 1.0 + 2.0 * t.cos(), 1.0)];
         let r0 = min_residual(&edge_wrenches(&w, &dep, 20.0, 1e-9, 0.0));
         assert!((r0 - t.sin()).abs() < 1e-9, "{deg}°: residual {r0} against sin θ {}", t.sin());
-        let held = balanced(&w, &dep, 20.0, 1e-9, 0.5, 1e-9);
-        assert_eq!(held, t.tan() <= 0.5, "{deg}° at μ = 0.5");
+        for mu in [0.5, 5.0] {
+            assert!(!balanced(&w, &dep, 20.0, 1e-9, mu, 1e-6), "{deg}° at μ = {mu}");
+        }
     }
+    // Straight on top it is (unstably) balanced.
+    assert!(balanced(&[(10.0, 3.0, 1.0)], &dep, 20.0, 1e-9, 0.0, 1e-12));
 }
 
 #[test]

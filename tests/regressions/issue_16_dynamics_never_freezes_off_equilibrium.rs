@@ -45,7 +45,13 @@ fn dimer() -> Fragment {
 fn a_tilted_upright_dimer_is_not_frozen_standing() {
     let dep = Deposit::new(40.0, 1.0);
     let tilt = 3f64.to_radians();
-    let p = DynamicsParams::DEFAULT;
+    // Sleep thresholds loose enough (ten times the default) that the slowly tipping dimer
+    // is slow for the whole countdown right after it lands: the case the gate is for.
+    let p = DynamicsParams {
+        sleep_linear: 0.5,
+        sleep_angular: 5.0,
+        ..DynamicsParams::DEFAULT
+    };
     let mut m = Dynamics::new(p.clone());
     let out = m.settle(&dimer(), Release { x: 20.0, angle: tilt }, &dep);
     let ys: Vec<f64> = m.world().iter().map(|d| d.1).collect();

@@ -21,6 +21,17 @@ use crumble::offlattice::settle::dynamics::Dynamics;
 use crumble::offlattice::settle::{Fragment, Release, SettlingMethod};
 use crumble::scene::DynamicsParams;
 
+/// The sleep of rapier's order (the defaults before issue 16): these drops are about
+/// tunnelling, and a body must not count as asleep while it still falls.
+fn strict_sleep() -> DynamicsParams {
+    DynamicsParams {
+        sleep_linear: 0.05,
+        sleep_angular: 0.5,
+        time_until_sleep: 0.5,
+        ..DynamicsParams::DEFAULT
+    }
+}
+
 fn column() -> Deposit {
     let mut dep = Deposit::new(40.0, 1.0);
     for k in 0..3 {
@@ -36,7 +47,7 @@ fn release_drop(dt: f64, ccd: bool) -> (f64, bool) {
         dt,
         ccd,
         max_steps: 2000,
-        ..DynamicsParams::DEFAULT
+        ..strict_sleep()
     };
     let tol = p.contact_tol;
     let mut m = Dynamics::new(p);
@@ -65,7 +76,7 @@ fn high_drop(height: f64, dt: f64, ccd: bool) -> (f64, bool) {
     let p = DynamicsParams {
         dt,
         ccd,
-        ..DynamicsParams::DEFAULT
+        ..strict_sleep()
     };
     let mut w = World::new(&dep, &p, 1.0);
     w.begin(&[(0.0, 0.0, 1.0)], (20.0, height, 0.0), 0.0, true, &dep);
