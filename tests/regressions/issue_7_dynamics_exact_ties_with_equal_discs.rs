@@ -5,7 +5,8 @@
 //!
 //! Limit it guards: every outcome is overlap-free beyond the method's contact tolerance,
 //! no disc is below the floor, and each run's `violations` stay 0; the pocket rest is the
-//! closed form y = r (1 + √3) to within the resting penetration.
+//! closed form y = r (1 + √3) to within the resting penetration, and x the pocket's
+//! middle to [`POCKET_X_TOL`].
 //!
 //! What broke first: with rapier's default contact stiffness (60 Hz against fixed bodies)
 //! a monodisperse packing at μ = 0.5 had a disc wedged by friction 0.024 radii deep into
@@ -13,6 +14,11 @@
 //! (the default) brings the largest overlap to ~2e-3.
 
 use crate::common;
+
+/// How far from the pocket's middle the disc may rest. 1e-6 until issue 16; the default
+/// sleep is now 0.1 s (0.5 s before), and the frictionless disc, still centring, is frozen
+/// 3e-6 off the middle (measured): the shorter sleep's price in precision, stated here.
+const POCKET_X_TOL: f64 = 1e-5;
 
 use crumble::offlattice::model::deposit::Deposit;
 use crumble::offlattice::settle::count_violations;
@@ -48,7 +54,7 @@ fn disc_in_a_symmetric_pocket_rests_at_the_closed_form() {
         );
         assert_eq!(out.rest, Rest::Stable);
         let (x, y, _) = m.world()[0];
-        assert!((x - 20.0).abs() < 1e-6, "mu {mu}: x {x}");
+        assert!((x - 20.0).abs() < POCKET_X_TOL, "mu {mu}: x {x}");
         assert!((y - (1.0 + 3f64.sqrt())).abs() < 1e-3, "mu {mu}: y {y}");
         assert_eq!(m.contacts().len(), 2);
         assert!(!(count_violations(m.world(), &dep, tol) > 0));
