@@ -299,7 +299,9 @@ Time shares of the dynamics' own wall time: **world** = building (or checking an
         md.push_str("| setting | µs per fragment | ratio | steps | fall | contact | of which creep | tail | world | steps | grow | gate | worlds built | wakeups | step cap | violations | agree | mean d | mean d ref | p90 d ref | not eq. NNLS | not eq. vertex |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
         for (s, _, t) in &all {
             let n = t.n as f64;
-            let own = t.secs.max(1e-12);
+            // Shares of the method's wall time inside its calls (the phases are timed in
+            // wall time; dividing by the CPU-time cost would exceed 100 % under load).
+            let own = (t.build + t.step + t.grow + t.gate + t.finish).max(1e-12);
             let us = t.secs / n * 1e6;
             let agree = t.dist.iter().filter(|&&d| d <= AGREE).count() as f64 / n;
             let mean_d = t.dist.iter().sum::<f64>() / n;
