@@ -23,6 +23,7 @@ mod offlattice_pivot_sweep_brute_force;
 mod offlattice_stability;
 mod offlattice_violations_are_counted;
 mod reproduce_fits;
+mod reproduce_relaxation_times;
 mod rule_variants_equilibrium;
 mod rule_variants_rolling;
 mod structure_fractals;

@@ -311,3 +311,223 @@ pub fn local_slopes(counts: &[(f64, f64)]) -> Vec<(f64, f64)> {
         })
         .collect()
 }
+
+// ---------------------------------------------------------------------------------------
+// Relaxation times that do not rest on one exponential fitted from the first generation
+// (issue 18): the integrated relaxation time, the time to come within a fixed fraction of
+// the asymptote, and the slow time of a two-exponential fit.
+
+/// Integrated relaxation time of a series x_0, x_1, … (x_0 the first generation of the
+/// approach) towards `x_inf`: Σ_{k ≥ 0} (x_∞ − x_k)/(x_∞ − x_0) − 1/2.
+///
+/// For a pure exponential x_k = x_∞ − A q^k, q = exp(−1/n0), over an infinite run, the sum
+/// is 1/(1 − q) and the estimator is ½ coth(1/(2 n0)) = n0 + 1/(12 n0) + O(n0^−3): n0 to
+/// within 1/(12 n0) (the −1/2 is the trapezoid correction of the sum against the integral
+/// ∫ e^(−k/n0) dk = n0). For a sum of exponentials it is their amplitude-weighted mean
+/// time, Σ A_i n_i / Σ A_i (each n_i as above), so a slow tail of small amplitude counts
+/// in proportion to its area. Sign-free: an approach from above or below gives the same.
+/// With x_∞ the mean of the steady window, the window's terms sum to zero, so the sum in
+/// effect runs over the transient. NaN when x_∞ − x_0 is 0 or not finite.
+pub fn integrated_time(x: &[f64], x_inf: f64) -> f64 {
+    let Some(&x0) = x.first() else {
+        return f64::NAN;
+    };
+    let d0 = x_inf - x0;
+    if !(d0.is_finite() && d0 != 0.0) {
+        return f64::NAN;
+    }
+    x.iter()
+        .filter(|v| v.is_finite())
+        .map(|v| (x_inf - v) / d0)
+        .sum::<f64>()
+        - 0.5
+}
+
+/// The fraction of the initial distance to the asymptote within which a series counts as
+/// relaxed in [`time_to_fraction`]: 10 %. For one exponential this is n0 ln 10 = 2.30 n0
+/// generations, long enough to pass the fast drop of a two-time approach when the slow
+/// part carries more than 10 % of the amplitude (the lattice's ν_n), and large enough
+/// against the generation-to-generation noise of the quick profile's h_n and ν_n (a few
+/// per cent of the initial distance) that noise rarely crosses it early.
+pub const RELAXED_FRACTION: f64 = 0.1;
+
+/// ln(1 / [`RELAXED_FRACTION`]): [`time_to_fraction`] divided by this is n0 for a single
+/// exponential.
+pub fn relaxed_fraction_log() -> f64 {
+    (1.0 / RELAXED_FRACTION).ln()
+}
+
+/// The first k (generations after x_0) at which |x_∞ − x_k| ≤ `frac` |x_∞ − x_0|, linearly
+/// interpolated between the generation before and the one at the crossing (so a pure
+/// exponential gives n0 ln(1/frac) to second order in the step, not rounded up to an
+/// integer). NaN when the series never comes that close or x_∞ − x_0 is 0.
+pub fn time_to_fraction(x: &[f64], x_inf: f64, frac: f64) -> f64 {
+    let Some(&x0) = x.first() else {
+        return f64::NAN;
+    };
+    let d0 = (x_inf - x0).abs();
+    if !(d0.is_finite() && d0 > 0.0) {
+        return f64::NAN;
+    }
+    let r: Vec<f64> = x.iter().map(|v| (x_inf - v).abs() / d0).collect();
+    for k in 1..r.len() {
+        if r[k] <= frac {
+            let (a, b) = (r[k - 1], r[k]);
+            // Interpolate in log r where both are positive (exact for an exponential).
+            let t = if a > 0.0 && b > 0.0 && a > b {
+                (a.ln() - frac.ln()) / (a.ln() - b.ln())
+            } else if a > b {
+                (a - frac) / (a - b)
+            } else {
+                1.0
+            };
+            return (k - 1) as f64 + t.clamp(0.0, 1.0);
+        }
+    }
+    f64::NAN
+}
+
+/// x_n = x_∞ − a_fast exp(−n/n_fast) − a_slow exp(−n/n_slow), n_fast < n_slow.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TwoExponentials {
+    pub x_inf: f64,
+    pub a_fast: f64,
+    pub n_fast: f64,
+    pub a_slow: f64,
+    pub n_slow: f64,
+    pub rss: f64,
+}
+
+/// Least squares of (x_∞, a1, a2) at fixed times (t1, t2): 3 × 3 normal equations solved
+/// by Cramer's rule. None when they are singular.
+fn two_exp_at(n: &[f64], x: &[f64], t1: f64, t2: f64) -> Option<TwoExponentials> {
+    let b: Vec<[f64; 3]> = n
+        .iter()
+        .map(|&k| [1.0, -(-k / t1).exp(), -(-k / t2).exp()])
+        .collect();
+    let mut m = [[0.0; 3]; 3];
+    let mut v = [0.0; 3];
+    for (row, &y) in b.iter().zip(x) {
+        for i in 0..3 {
+            v[i] += row[i] * y;
+            for j in 0..3 {
+                m[i][j] += row[i] * row[j];
+            }
+        }
+    }
+    let det = |m: &[[f64; 3]; 3]| {
+        m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
+            - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+            + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
+    };
+    let d = det(&m);
+    let scale: f64 = m.iter().flatten().map(|a| a.abs()).fold(0.0, f64::max);
+    // Singular to working precision: the two bases (or a basis and the constant) coincide.
+    if !(d.abs() > 1e-12 * scale.powi(3)) {
+        return None;
+    }
+    let mut p = [0.0; 3];
+    for (c, pc) in p.iter_mut().enumerate() {
+        let mut mc = m;
+        for r in 0..3 {
+            mc[r][c] = v[r];
+        }
+        *pc = det(&mc) / d;
+    }
+    let rss = b
+        .iter()
+        .zip(x)
+        .map(|(row, y)| {
+            let r = y - (p[0] + p[1] * row[1] + p[2] * row[2]);
+            r * r
+        })
+        .sum();
+    Some(TwoExponentials {
+        x_inf: p[0],
+        a_fast: p[1],
+        n_fast: t1,
+        a_slow: p[2],
+        n_slow: t2,
+        rss,
+    })
+}
+
+/// The slow time must be at least this many times the fast one: two times closer than a
+/// factor 2 are one exponential to the noise of a run, and the fit would trade amplitude
+/// between them freely.
+pub const TWO_EXP_MIN_RATIO: f64 = 2.0;
+
+/// Least-squares fit of two exponentials: (log n_fast, log n_slow) on a grid over
+/// [N0_MIN, N0_MAX_SPAN · span] with n_slow ≥ [`TWO_EXP_MIN_RATIO`] n_fast, refined by
+/// alternating golden-section searches; the amplitudes and x_∞ linear at each pair. None
+/// with fewer than six points.
+pub fn two_exponentials(n: &[f64], x: &[f64]) -> Option<TwoExponentials> {
+    if n.len() < 6 || n.len() != x.len() {
+        return None;
+    }
+    let span = n.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let (lo, hi) = (N0_MIN.ln(), (N0_MAX_SPAN * span.max(1.0)).ln());
+    let gap = TWO_EXP_MIN_RATIO.ln();
+    const GRID: usize = 48;
+    let step = (hi - lo) / GRID as f64;
+    let fit = |u: f64, w: f64| -> Option<TwoExponentials> {
+        if w < u + gap {
+            return None;
+        }
+        two_exp_at(n, x, u.exp(), w.exp())
+    };
+    let mut best: Option<(f64, f64, TwoExponentials)> = None;
+    for i in 0..=GRID {
+        for j in 0..=GRID {
+            let (u, w) = (lo + step * i as f64, lo + step * j as f64);
+            if let Some(r) = fit(u, w) {
+                if best.as_ref().is_none_or(|b| r.rss < b.2.rss) {
+                    best = Some((u, w, r));
+                }
+            }
+        }
+    }
+    let (mut u, mut w, mut r) = best?;
+    let g = (5f64.sqrt() - 1.0) / 2.0;
+    // Coordinate descent: golden section in one log time, then the other, shrinking.
+    let mut width = step;
+    for _ in 0..8 {
+        for axis in 0..2 {
+            let c0 = if axis == 0 { u } else { w };
+            let (mut a, mut b) = (c0 - width, c0 + width);
+            if axis == 0 {
+                b = b.min(w - gap);
+            } else {
+                a = a.max(u + gap);
+            }
+            if b <= a {
+                continue;
+            }
+            let eval = |c: f64| if axis == 0 { fit(c, w) } else { fit(u, c) };
+            for _ in 0..40 {
+                let c = b - g * (b - a);
+                let d = a + g * (b - a);
+                let rc = eval(c).map_or(f64::INFINITY, |f| f.rss);
+                let rd = eval(d).map_or(f64::INFINITY, |f| f.rss);
+                if rc < rd {
+                    b = d;
+                } else {
+                    a = c;
+                }
+            }
+            let c = 0.5 * (a + b);
+            if let Some(f) = eval(c) {
+                if f.rss < r.rss {
+                    r = f;
+                    if axis == 0 {
+                        u = c;
+                    } else {
+                        w = c;
+                    }
+                }
+            }
+        }
+        width *= 0.5;
+    }
+    Some(r)
+}

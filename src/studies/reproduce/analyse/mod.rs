@@ -44,6 +44,7 @@ mod figures;
 mod lattice;
 mod offlattice;
 mod relax;
+mod systematics;
 mod report;
 mod runs;
 mod table;

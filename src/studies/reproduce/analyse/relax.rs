@@ -1,6 +1,7 @@
 //! The relaxation fit of a run's time series and its steady-state window.
 
 use super::runs::Run;
+use super::systematics::{Choices, Steady};
 use crate::studies::reproduce::fit;
 use std::collections::BTreeMap;
 
@@ -13,6 +14,33 @@ pub struct Relaxed {
     /// First generation of the steady state.
     pub steady_start: usize,
     pub relaxation_times: f64,
+    /// The steady-state mean, the asymptote of the model-free estimators below.
+    pub x_steady: f64,
+    /// Integrated relaxation time Σ (x_∞ − x_n)/(x_∞ − x_s) − ½ over n ≥ n_s, x_∞ the
+    /// steady mean ([`fit::integrated_time`]); NaN where not resolved.
+    pub n_int: f64,
+    /// Generations after n_s to come within [`fit::RELAXED_FRACTION`] of x_∞, divided by
+    /// ln(1/f) (n0 for one exponential: [`fit::time_to_fraction`]); NaN where not resolved.
+    pub n_frac: f64,
+    /// Two-exponential fit from n_s ([`fit::two_exponentials`]).
+    pub two: Option<fit::TwoExponentials>,
+    /// Its slow time; NaN where not resolved (outside [N0_RESOLVED_MIN, G], or an
+    /// amplitude share below [`SLOW_SHARE_MIN`]).
+    pub n_slow: f64,
+}
+
+/// Smallest share |a_slow| / (|a_fast| + |a_slow|) of the amplitude for which the slow time
+/// of a two-exponential fit counts as measured: below it the slow term is a correction
+/// fitted to the noise of the steady state.
+pub const SLOW_SHARE_MIN: f64 = 0.02;
+
+/// A relaxation time between [`N0_RESOLVED_MIN`] and the run's `g` generations, else NaN.
+fn resolved(t: f64, g: usize) -> f64 {
+    if t >= N0_RESOLVED_MIN && t <= g as f64 {
+        t
+    } else {
+        f64::NAN
+    }
 }
 
 /// Shortest relaxation time that a run sampled once per generation resolves: at
@@ -24,6 +52,11 @@ pub const N0_RESOLVED_MIN: f64 = 0.5;
 /// An n0 below [`N0_RESOLVED_MIN`] or above the run's length is reported as NaN (the
 /// asymptote is kept).
 pub fn relax(values: &[f64]) -> Relaxed {
+    relax_with(values, &Choices::NOMINAL)
+}
+
+/// [`relax`] under the analysis choices `c` (start of the fit, start of the steady state).
+pub fn relax_with(values: &[f64], c: &Choices) -> Relaxed {
     let g = values.len().saturating_sub(1);
     let half = g / 2 + 1;
     // Start of the fit: the generation of 1..=G/4 farthest from the second-half mean. For a
@@ -40,6 +73,7 @@ pub fn relax(values: &[f64]) -> Relaxed {
                 .then(b.cmp(&a))
         })
         .unwrap_or(1);
+    let fit_start = (fit_start + c.fit_start_shift).min(g.max(1));
     let n: Vec<f64> = (fit_start..=g).map(|k| (k - fit_start) as f64).collect();
     let fit = fit::relaxation(&n, &values[fit_start.min(values.len())..]).map(|mut f| {
         if !(f.n0 >= N0_RESOLVED_MIN && f.n0 <= g as f64) {
@@ -49,15 +83,42 @@ pub fn relax(values: &[f64]) -> Relaxed {
     });
     // The later of fit start + 3 n0 and the run's midpoint: a single exponential can miss a
     // slow tail, which the second half leaves out.
-    let start = match fit {
-        Some(f) if f.n0.is_finite() => (fit_start + (3.0 * f.n0).ceil() as usize).max(half),
+    let floor = match c.steady {
+        Steady::LastThird => 2 * g / 3 + 1,
         _ => half,
     };
+    let start = match fit {
+        Some(f) if f.n0.is_finite() && c.steady != Steady::SecondHalf => {
+            (fit_start + (3.0 * f.n0).ceil() as usize).max(floor)
+        }
+        _ => floor,
+    };
+    let steady_start = start.min(g.max(1));
+    let approach = &values[fit_start.min(values.len())..];
+    let x_steady = steady_mean(values, steady_start);
+    let two = fit::two_exponentials(&n, approach);
+    let n_slow = two.map_or(f64::NAN, |t| {
+        let share = t.a_slow.abs() / (t.a_fast.abs() + t.a_slow.abs());
+        if share >= SLOW_SHARE_MIN {
+            resolved(t.n_slow, g)
+        } else {
+            f64::NAN
+        }
+    });
     Relaxed {
         fit_start,
-        steady_start: start.min(g.max(1)),
+        steady_start,
         relaxation_times: fit.map_or(f64::NAN, |f| g as f64 / f.n0),
         fit,
+        x_steady,
+        n_int: resolved(fit::integrated_time(approach, x_steady), g),
+        n_frac: resolved(
+            fit::time_to_fraction(approach, x_steady, fit::RELAXED_FRACTION)
+                / fit::relaxed_fraction_log(),
+            g,
+        ),
+        two,
+        n_slow,
     }
 }
 

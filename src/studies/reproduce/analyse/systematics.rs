@@ -1,0 +1,130 @@
+//! The analysis choices and the systematic uncertainty they carry (issue 18): the
+//! analysis is run once with the nominal [`Choices`] and once per variant of each
+//! [`SOURCES`] entry (one choice changed at a time); a quantity's systematic uncertainty
+//! from one source is the half-range of its values over that source's variants and the
+//! nominal, the sources are added in quadrature, and the σ that compares crumble with the
+//! paper is √(stat² + sys²).
+
+/// Where the steady state of a run starts.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Steady {
+    /// max(n_s + 3 n0, G/2 + 1): three relaxation times, and the second half.
+    Nominal,
+    /// G/2 + 1, whatever the fit says.
+    SecondHalf,
+    /// max(n_s + 3 n0, 2G/3 + 1): the last third.
+    LastThird,
+}
+
+/// The chunk mass m_c of a mass distribution.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ChunkEstimator {
+    /// The maximum of m^τ f(m), refined by a parabola through the highest bin and its two
+    /// neighbours (log–log).
+    Parabola3,
+    /// The centre of the highest bin, unrefined.
+    HighestBin,
+    /// A least-squares parabola through the highest bin and two neighbours on each side.
+    Parabola5,
+}
+
+/// Every choice of the analysis that the paper leaves open.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Choices {
+    /// Generations added to the start n_s of the relaxation fit (0: n_s itself).
+    pub fit_start_shift: usize,
+    pub steady: Steady,
+    /// Bins per factor 2 of f(m).
+    pub bins_per_octave: f64,
+    /// Dust range of τ: m_lo ≤ m ≤ (M/N_p) / `dust_hi_div`; m_c is searched above
+    /// (M/N_p) / `dust_hi_div` too.
+    pub dust_lo: f64,
+    pub dust_hi_div: f64,
+    pub chunk: ChunkEstimator,
+}
+
+impl Choices {
+    pub const NOMINAL: Choices = Choices {
+        fit_start_shift: 0,
+        steady: Steady::Nominal,
+        bins_per_octave: 4.0,
+        dust_lo: 1.0,
+        dust_hi_div: 10.0,
+        chunk: ChunkEstimator::Parabola3,
+    };
+}
+
+/// A variant of the analysis: the nominal choices with one changed, or the nominal
+/// choices on the runs of fewer meshes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Variant {
+    pub source: &'static str,
+    pub label: &'static str,
+    pub choices: Choices,
+    /// Leave out the smallest (−1) or the largest (+1) mesh; 0: every mesh.
+    pub drop_mesh: i8,
+}
+
+const N: Choices = Choices::NOMINAL;
+
+/// The sources of systematic uncertainty and their variants (the nominal analysis is the
+/// third member of every source).
+pub const SOURCES: &[Variant] = &[
+    Variant { source: "fit range in l", label: "without the smallest mesh", choices: N, drop_mesh: -1 },
+    Variant { source: "fit range in l", label: "without the largest mesh", choices: N, drop_mesh: 1 },
+    Variant { source: "steady-state start", label: "second half", choices: Choices { steady: Steady::SecondHalf, ..N }, drop_mesh: 0 },
+    Variant { source: "steady-state start", label: "last third", choices: Choices { steady: Steady::LastThird, ..N }, drop_mesh: 0 },
+    Variant { source: "relaxation-fit start", label: "n_s + 1", choices: Choices { fit_start_shift: 1, ..N }, drop_mesh: 0 },
+    Variant { source: "relaxation-fit start", label: "n_s + 2", choices: Choices { fit_start_shift: 2, ..N }, drop_mesh: 0 },
+    Variant { source: "binning of f(m)", label: "2 bins per factor 2", choices: Choices { bins_per_octave: 2.0, ..N }, drop_mesh: 0 },
+    Variant { source: "binning of f(m)", label: "8 bins per factor 2", choices: Choices { bins_per_octave: 8.0, ..N }, drop_mesh: 0 },
+    Variant { source: "dust range of τ", label: "m ≤ (M/N_p)/5", choices: Choices { dust_hi_div: 5.0, ..N }, drop_mesh: 0 },
+    Variant { source: "dust range of τ", label: "m ≤ (M/N_p)/20", choices: Choices { dust_hi_div: 20.0, ..N }, drop_mesh: 0 },
+    Variant { source: "dust range of τ", label: "m ≥ 2", choices: Choices { dust_lo: 2.0, ..N }, drop_mesh: 0 },
+    Variant { source: "m_c estimator", label: "highest bin", choices: Choices { chunk: ChunkEstimator::HighestBin, ..N }, drop_mesh: 0 },
+    Variant { source: "m_c estimator", label: "5-point parabola", choices: Choices { chunk: ChunkEstimator::Parabola5, ..N }, drop_mesh: 0 },
+];
+
+/// The systematic uncertainty of one quantity.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Systematic {
+    /// √(Σ half-range²) over the sources.
+    pub total: f64,
+    /// (source, half-range), every source that moved the quantity, largest first.
+    pub sources: Vec<(String, f64)>,
+}
+
+/// The systematic uncertainty of a quantity of nominal value `nominal` from its values
+/// under the variants, `(source, value)`: per source the half-range of the nominal and that
+/// source's finite values, the total their quadrature sum. A variant that gives no value
+/// (NaN: e.g. too few meshes left) counts as not moving it.
+pub fn systematic(nominal: f64, variants: &[(&str, f64)]) -> Systematic {
+    let mut by: Vec<(String, f64, f64)> = Vec::new();
+    for &(s, v) in variants {
+        if !v.is_finite() || !nominal.is_finite() {
+            continue;
+        }
+        match by.iter_mut().find(|b| b.0 == s) {
+            Some(b) => {
+                b.1 = b.1.min(v);
+                b.2 = b.2.max(v);
+            }
+            None => by.push((s.to_string(), v.min(nominal), v.max(nominal))),
+        }
+    }
+    let mut sources: Vec<(String, f64)> = by
+        .into_iter()
+        .map(|(s, lo, hi)| (s, 0.5 * (hi - lo)))
+        .filter(|s| s.1 > 0.0)
+        .collect();
+    sources.sort_by(|a, b| b.1.total_cmp(&a.1));
+    Systematic {
+        total: sources.iter().map(|s| s.1 * s.1).sum::<f64>().sqrt(),
+        sources,
+    }
+}
+
+/// √(stat² + sys²); a NaN statistical error (one seed) stays NaN.
+pub fn combined(stat: f64, sys: f64) -> f64 {
+    (stat * stat + sys * sys).sqrt()
+}
