@@ -211,13 +211,18 @@ pub const BINS_PER_OCTAVE: f64 = 4.0;
 /// Log-bin a histogram (mass, count). Bin k holds the integer masses m with
 /// floor(BINS_PER_OCTAVE · log2 m) = k; empty bins are left out.
 pub fn log_binned(hist: &[(u64, u64)]) -> MassDistribution {
+    log_binned_with(hist, BINS_PER_OCTAVE)
+}
+
+/// [`log_binned`] with `bins_per_octave` bins per factor 2.
+pub fn log_binned_with(hist: &[(u64, u64)], bins_per_octave: f64) -> MassDistribution {
     let total: u64 = hist.iter().map(|h| h.1).sum();
     let mut bins: std::collections::BTreeMap<i64, u64> = Default::default();
     for &(m, c) in hist {
         if m == 0 || c == 0 {
             continue;
         }
-        let k = ((m as f64).log2() * BINS_PER_OCTAVE + 1e-9).floor() as i64;
+        let k = ((m as f64).log2() * bins_per_octave + 1e-9).floor() as i64;
         *bins.entry(k).or_default() += c;
     }
     let mut out = MassDistribution {
@@ -227,10 +232,10 @@ pub fn log_binned(hist: &[(u64, u64)]) -> MassDistribution {
     };
     for (k, c) in bins {
         // Integer masses in [2^(k/B), 2^((k+1)/B)).
-        let lo = (2f64.powf(k as f64 / BINS_PER_OCTAVE) - 1e-9)
+        let lo = (2f64.powf(k as f64 / bins_per_octave) - 1e-9)
             .ceil()
             .max(1.0);
-        let hi = (2f64.powf((k + 1) as f64 / BINS_PER_OCTAVE) - 1e-9).ceil() - 1.0;
+        let hi = (2f64.powf((k + 1) as f64 / bins_per_octave) - 1e-9).ceil() - 1.0;
         let width = (hi - lo + 1.0).max(1.0);
         out.m.push((lo * hi.max(lo)).sqrt());
         out.f.push(c as f64 / width / total as f64);
@@ -258,6 +263,23 @@ pub fn dust_tau(d: &MassDistribution, m_lo: f64, m_hi: f64) -> f64 {
 /// refined by a parabola through the highest bin and its neighbours in (log m, log m^τ f).
 /// NaN when the maximum is at the first or last bin searched (no interior maximum).
 pub fn chunk_mass(d: &MassDistribution, tau: f64, m_min: f64) -> f64 {
+    chunk_mass_with(d, tau, m_min, ChunkEstimator::Parabola3)
+}
+
+/// How the maximum of m^τ f(m) is located.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ChunkEstimator {
+    /// A parabola through the highest bin and its two neighbours (log–log).
+    Parabola3,
+    /// The centre of the highest bin, unrefined.
+    HighestBin,
+    /// A least-squares parabola through the highest bin and up to two neighbours on each
+    /// side (log–log).
+    Parabola5,
+}
+
+/// [`chunk_mass`] with the peak located by `how`.
+pub fn chunk_mass_with(d: &MassDistribution, tau: f64, m_min: f64, how: ChunkEstimator) -> f64 {
     let pts: Vec<(f64, f64)> =
         d.m.iter()
             .zip(&d.f)
@@ -273,6 +295,34 @@ pub fn chunk_mass(d: &MassDistribution, tau: f64, m_min: f64) -> f64 {
     if i == 0 || i + 1 == pts.len() {
         return f64::NAN;
     }
+    match how {
+        ChunkEstimator::HighestBin => return pts[i].0.exp(),
+        ChunkEstimator::Parabola5 => {
+            let w = &pts[i.saturating_sub(2)..(i + 3).min(pts.len())];
+            // Least-squares y = c0 + c1 u + c2 u², u = x − x_i, by the 3 × 3 normal equations.
+            let mut m = [[0.0f64; 3]; 3];
+            let mut v = [0.0f64; 3];
+            for &(x, y) in w {
+                let u = x - pts[i].0;
+                let b = [1.0, u, u * u];
+                for r in 0..3 {
+                    v[r] += b[r] * y;
+                    for c in 0..3 {
+                        m[r][c] += b[r] * b[c];
+                    }
+                }
+            }
+            let c = solve3(m, v);
+            return match c {
+                Some([_, c1, c2]) if c2 < 0.0 => {
+                    let (lo, hi) = (w[0].0, w[w.len() - 1].0);
+                    (pts[i].0 - c1 / (2.0 * c2)).clamp(lo, hi).exp()
+                }
+                _ => pts[i].0.exp(),
+            };
+        }
+        ChunkEstimator::Parabola3 => {}
+    }
     let ((x0, y0), (x1, y1), (x2, y2)) = (pts[i - 1], pts[i], pts[i + 1]);
     // Vertex of the parabola through the three points.
     let d01 = (y1 - y0) / (x1 - x0);
@@ -285,6 +335,30 @@ pub fn chunk_mass(d: &MassDistribution, tau: f64, m_min: f64) -> f64 {
         x1
     };
     xv.exp()
+}
+
+/// The solution of the 3 × 3 system m p = v by Cramer's rule; None when m is singular to
+/// working precision.
+fn solve3(m: [[f64; 3]; 3], v: [f64; 3]) -> Option<[f64; 3]> {
+    let det = |m: &[[f64; 3]; 3]| {
+        m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
+            - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+            + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
+    };
+    let d = det(&m);
+    let scale: f64 = m.iter().flatten().map(|a| a.abs()).fold(0.0, f64::max);
+    if !(d.abs() > 1e-12 * scale.powi(3)) {
+        return None;
+    }
+    let mut p = [0.0; 3];
+    for (c, pc) in p.iter_mut().enumerate() {
+        let mut mc = m;
+        for r in 0..3 {
+            mc[r][c] = v[r];
+        }
+        *pc = det(&mc) / d;
+    }
+    Some(p)
 }
 
 /// Box-counting dimension: minus the least-squares slope of log N(ε) against log ε over
@@ -415,25 +489,7 @@ fn two_exp_at(n: &[f64], x: &[f64], t1: f64, t2: f64) -> Option<TwoExponentials>
             }
         }
     }
-    let det = |m: &[[f64; 3]; 3]| {
-        m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
-            - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
-            + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
-    };
-    let d = det(&m);
-    let scale: f64 = m.iter().flatten().map(|a| a.abs()).fold(0.0, f64::max);
-    // Singular to working precision: the two bases (or a basis and the constant) coincide.
-    if !(d.abs() > 1e-12 * scale.powi(3)) {
-        return None;
-    }
-    let mut p = [0.0; 3];
-    for (c, pc) in p.iter_mut().enumerate() {
-        let mut mc = m;
-        for r in 0..3 {
-            mc[r][c] = v[r];
-        }
-        *pc = det(&mc) / d;
-    }
+    let p = solve3(m, v)?;
     let rss = b
         .iter()
         .zip(x)

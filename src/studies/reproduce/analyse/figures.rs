@@ -153,26 +153,78 @@ pub(super) fn exponent_panel(
     )
 }
 
-/// The relaxation time n0 over the meshes against the paper's z = 1 (`z`, `z_pref`: the
-/// fitted exponent and prefactor).
+/// The relaxation times of every estimator of [`super::table::Z_ESTIMATORS`] over the
+/// meshes (mean ± se over seeds), each with its fitted power law, against the paper's
+/// z = 1 (`zs`: the z quantities and prefactors in that order).
 pub(super) fn relaxation_time_panel(
     t: &Table,
     title: &str,
     x_label: &str,
-    z: &Quantity,
-    z_pref: Estimate,
+    zs: &[(Quantity, Estimate)],
 ) -> Panel {
-    exponent_panel(
-        t,
-        "n0",
-        [title, x_label, "n0 (generations)"],
-        "crumble",
-        fit_line(
-            format!("fit z = {:.2} ± {:.2}", z.value.value, z.value.se),
-            z,
-            z_pref,
-            t,
-        ),
-        ("paper: z = 1 (slope only)", 1.0),
+    let mut series = Vec::new();
+    let mut all = Vec::new();
+    for ((col, _, _), (q, pref)) in super::table::Z_ESTIMATORS.iter().zip(zs) {
+        let (p, e) = points(t, col);
+        all.extend(p.iter().copied());
+        let name = match *col {
+            "n_int" => "integrated",
+            "n_frac" => "to 10 %, / ln 10",
+            "n_slow" => "two-exp. slow",
+            _ => "one exp.",
+        };
+        series.push(Series::points(
+            format!("{name}: z = {:.2} ± {:.2}", q.value.value, q.sigma()),
+            p,
+            e,
+        ));
+        let mut f = fit_line(String::new(), q, *pref, t);
+        f.legend = false;
+        series.push(f);
+    }
+    series.push(paper_slope("paper: z = 1 (slope only)", &all, 1.0, t));
+    log_log(title, x_label, "n0 (generations)", series)
+}
+
+/// |x_∞ − x_n| against n − n_s on a logarithmic axis, mean over the seeds of each mesh
+/// (x_∞ the steady mean of each run): a single exponential is a straight line, and a fast
+/// drop followed by a slow tail shows as two slopes. Points at or below zero (the steady
+/// state's noise around x_∞) are left out, which the log axis could not show.
+pub(super) fn deviation_plot(
+    stem: &Path,
+    runs: &[Run],
+    t: &Table,
+    column: &str,
+    title: &str,
+    y_label: &str,
+    steady_key: &str,
+) -> Result<(), String> {
+    let mut series = Vec::new();
+    for &l in &t.meshes {
+        let rs: Vec<&Run> = runs.iter().filter(|r| r.mesh == l).collect();
+        let g = rs.iter().map(|r| r.columns[column].len()).min().unwrap_or(0);
+        let mut p = Vec::new();
+        for k in 1..g {
+            let v: Vec<f64> = rs
+                .iter()
+                .map(|r| (t.get(l, r.seed, steady_key) - r.columns[column][k]).abs())
+                .collect();
+            let m = v.iter().sum::<f64>() / v.len() as f64;
+            if m > 0.0 && m.is_finite() {
+                p.push((k as f64, m));
+            }
+        }
+        series.push(Series::line(format!("l = {}", n(l)), p));
+    }
+    plots::figure(
+        stem,
+        &[Panel {
+            title: title.into(),
+            x_label: "generation n".into(),
+            y_label: y_label.into(),
+            log_x: false,
+            log_y: true,
+            series,
+        }],
     )
 }

@@ -2,9 +2,11 @@
 //! and its relaxation time n0, and the box-counting dimension below the mesh size.
 
 use super::figures::{
-    exponent_panel, fit_line, log_log, output_dirs, relaxation_plot, relaxation_time_panel,
+    deviation_plot, exponent_panel, fit_line, log_log, output_dirs, relaxation_plot,
+    relaxation_time_panel,
 };
-use super::relax::{relax, steady_mean};
+use super::relax::{relax_with, steady_mean};
+use super::systematics::Choices;
 use super::runs::Run;
 use super::table::{csv_write, n, ModelAnalysis, Table};
 use crate::studies::reproduce::fit;
@@ -13,9 +15,14 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 /// The columns of `tables/lattice_runs.csv` and of each run in analysis.json.
-const RUN_KEYS: [&str; 10] = [
+const RUN_KEYS: [&str; 15] = [
     "generations",
     "n0",
+    "n_int",
+    "n_frac",
+    "n_slow",
+    "n_fast",
+    "slow_share",
     "relaxation_times",
     "fit_start",
     "steady_start",
@@ -30,16 +37,22 @@ const MESH: &str = "mesh size l (lattice constants)";
 
 /// The lattice analysis; writes its tables and plots under `out`.
 pub fn lattice(runs: &[Run], out: &Path) -> Result<ModelAnalysis, String> {
+    lattice_with(runs, Some(out), &Choices::NOMINAL)
+}
+
+/// The lattice analysis under the choices `c`; its tables and plots under `out` if given.
+pub fn lattice_with(runs: &[Run], out: Option<&Path>, c: &Choices) -> Result<ModelAnalysis, String> {
     let mut t = Table::new(runs);
     let lmax = t.largest_mesh();
     let mut bc_rows = Vec::new();
     for r in runs {
         let col = |c: &str| r.columns.get(c).cloned().unwrap_or_default();
         let nu = col("density_bulk");
-        let rel = relax(&nu);
+        let rel = relax_with(&nu, c);
         let mut m = BTreeMap::new();
         m.insert("nu_inf", rel.fit.map_or(f64::NAN, |f| f.h_inf));
         m.insert("n0", rel.fit.map_or(f64::NAN, |f| f.n0));
+        super::relax::insert_times(&mut m, &rel);
         m.insert("relaxation_times", rel.relaxation_times);
         m.insert("steady_start", rel.steady_start as f64);
         m.insert("fit_start", rel.fit_start as f64);
@@ -85,13 +98,9 @@ pub fn lattice(runs: &[Run], out: &Path) -> Result<ModelAnalysis, String> {
         format!("l = {}, 2 ≤ ε ≤ l/2 = {}", n(lmax), n(lmax / 2.0)),
         |l2| format!("l = {}, 2 ≤ ε ≤ {}", n(l2), n(l2 / 2.0)),
     );
-    let (z, z_pref) = t.exponent(
-        "z",
-        "n0 ∝ l^z from the relaxation of ν",
-        "n0",
-        (1.0, 0.0, "z = 1"),
-    );
+    let zs = super::table::z_quantities(&t);
 
+    if let Some(out) = out {
     let (tables, plots_dir) = output_dirs(out)?;
     t.write_runs(&tables.join("lattice_runs.csv"), runs, &RUN_KEYS)?;
     csv_write(
@@ -187,8 +196,7 @@ pub fn lattice(runs: &[Run], out: &Path) -> Result<ModelAnalysis, String> {
             &t,
             "Lattice: relaxation time of ν",
             MESH,
-            &z,
-            z_pref,
+            &zs,
         )],
     )?;
     relaxation_plot(
@@ -200,6 +208,18 @@ pub fn lattice(runs: &[Run], out: &Path) -> Result<ModelAnalysis, String> {
         "ν_n",
         "nu_inf",
     )?;
+    deviation_plot(
+        &plots_dir.join("lattice_density_deviation"),
+        runs,
+        &t,
+        "density_bulk",
+        "Lattice: |ν_n − ν_∞|, mean over seeds (ν_∞ the steady mean)",
+        "|ν_n − ν_∞|",
+        "nu",
+    )?;
+    }
     let system = t.system(runs, "particles");
-    Ok(t.finish("lattice", vec![nu_e, bc, z], system, &RUN_KEYS))
+    let mut q = vec![nu_e, bc];
+    q.extend(zs.into_iter().map(|z| z.0));
+    Ok(t.finish("lattice", q, system, &RUN_KEYS))
 }

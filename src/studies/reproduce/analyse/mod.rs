@@ -134,11 +134,16 @@ pub fn analyse_into_partial(
         ));
     }
     let mut models = Vec::new();
+    // The nominal analysis (tables, plots), then its variants for the systematic spread.
     if !off_runs.is_empty() {
-        models.push(offlattice(&off_runs, out)?);
+        let mut m = offlattice(&off_runs, out)?;
+        systematics::apply(&mut m, &off_runs, |r, c| offlattice::offlattice_with(r, None, c))?;
+        models.push(m);
     }
     if !lat_runs.is_empty() {
-        models.push(lattice(&lat_runs, out)?);
+        let mut m = lattice(&lat_runs, out)?;
+        systematics::apply(&mut m, &lat_runs, |r, c| lattice::lattice_with(r, None, c))?;
+        models.push(m);
     }
     // What made the runs, if `crumble reproduce` did.
     let mut prov = prov.clone();

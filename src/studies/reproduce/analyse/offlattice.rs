@@ -4,10 +4,11 @@
 //! bulk solid fraction.
 
 use super::figures::{
-    anchored, exponent_panel, fit_line, log_log, output_dirs, points, relaxation_plot,
-    relaxation_time_panel,
+    anchored, deviation_plot, exponent_panel, fit_line, log_log, output_dirs, points,
+    relaxation_plot, relaxation_time_panel,
 };
-use super::relax::{relax, steady_histogram, steady_mean, steady_share, sum_from};
+use super::relax::{relax_with, steady_histogram, steady_mean, steady_share, sum_from};
+use super::systematics::Choices;
 use super::runs::Run;
 use super::table::{csv_write, key, mesh_range, n, upper, ModelAnalysis, Quantity, Table};
 use crate::studies::reproduce::fit::{self, Estimate};
@@ -16,9 +17,14 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 /// The columns of `tables/offlattice_runs.csv` and of each run in analysis.json.
-const RUN_KEYS: [&str; 25] = [
+const RUN_KEYS: [&str; 30] = [
     "generations",
     "n0",
+    "n_int",
+    "n_frac",
+    "n_slow",
+    "n_fast",
+    "slow_share",
     "relaxation_times",
     "fit_start",
     "steady_start",
@@ -56,14 +62,24 @@ fn ratio(a: &[f64], b: &[f64]) -> Vec<f64> {
 
 /// The off-lattice analysis; writes its tables and plots under `out`.
 pub fn offlattice(runs: &[Run], out: &Path) -> Result<ModelAnalysis, String> {
+    offlattice_with(runs, Some(out), &Choices::NOMINAL)
+}
+
+/// The off-lattice analysis under the choices `c`; its tables and plots under `out` if
+/// given (a variant of the systematic spread writes none).
+pub fn offlattice_with(
+    runs: &[Run],
+    out: Option<&Path>,
+    c: &Choices,
+) -> Result<ModelAnalysis, String> {
     let mut t = Table::new(runs);
     let mut dists: BTreeMap<(u64, u64), fit::MassDistribution> = BTreeMap::new();
     let mut relax_rows = Vec::new();
     for r in runs {
         let col = |c: &str| r.columns.get(c).cloned().unwrap_or_default();
         let h = col("height_mean_surface");
-        let rel = relax(&h);
-        let rel2 = relax(&col("height_2com"));
+        let rel = relax_with(&h, c);
+        let rel2 = relax_with(&col("height_2com"), c);
         let st = rel.steady_start;
         let discs = col("discs");
         let portions = col("portions");
@@ -72,6 +88,7 @@ pub fn offlattice(runs: &[Run], out: &Path) -> Result<ModelAnalysis, String> {
         let f = rel.fit;
         m.insert("h_inf", f.map_or(f64::NAN, |f| f.h_inf));
         m.insert("n0", f.map_or(f64::NAN, |f| f.n0));
+        super::relax::insert_times(&mut m, &rel);
         m.insert("h_inf_2com", rel2.fit.map_or(f64::NAN, |f| f.h_inf));
         m.insert("n0_2com", rel2.fit.map_or(f64::NAN, |f| f.n0));
         m.insert("relaxation_times", rel.relaxation_times);
@@ -116,8 +133,8 @@ pub fn offlattice(runs: &[Run], out: &Path) -> Result<ModelAnalysis, String> {
             "seconds_per_disc_generation",
             sum_from(&col("seconds"), 1) / sum_from(&discs, 1),
         );
-        let d = fit::log_binned(&steady_histogram(r, st));
-        m.insert("tau", fit::dust_tau(&d, 1.0, pm / 10.0));
+        let d = fit::log_binned_with(&steady_histogram(r, st), c.bins_per_octave);
+        m.insert("tau", fit::dust_tau(&d, c.dust_lo, pm / c.dust_hi_div));
         dists.insert(key(r.mesh, r.seed), d);
         t.insert(r, m);
         for (g, v) in h.iter().enumerate() {
@@ -150,7 +167,9 @@ pub fn offlattice(runs: &[Run], out: &Path) -> Result<ModelAnalysis, String> {
             let pm = t.get(l, s, "portion_mass");
             let mc = dists
                 .get(&key(l, s))
-                .map_or(f64::NAN, |d| fit::chunk_mass(d, tau_of(s), pm / 10.0));
+                .map_or(f64::NAN, |d| {
+                    fit::chunk_mass_with(d, tau_of(s), pm / c.dust_hi_div, c.chunk)
+                });
             t.set(l, s, "m_c", mc);
         }
     }
@@ -167,7 +186,7 @@ pub fn offlattice(runs: &[Run], out: &Path) -> Result<ModelAnalysis, String> {
         "h_inf_2com",
         (0.327, 0.03, "as α"),
     );
-    let (z, z_pref) = t.exponent("z", "n0 ∝ l^z (Fig. 2 inset)", "n0", (1.0, 0.0, "z = 1"));
+    let zs = super::table::z_quantities(&t);
     let alpha_seeds: Vec<f64> = t
         .per_seed("h_inf")
         .iter()
@@ -262,6 +281,7 @@ pub fn offlattice(runs: &[Run], out: &Path) -> Result<ModelAnalysis, String> {
         (-0.33, 0.03, "implied: d_f − 2 with d_f = 1.67 ± 0.03"),
     );
 
+    if let Some(out) = out {
     let (tables, plots_dir) = output_dirs(out)?;
     t.write_runs(&tables.join("offlattice_runs.csv"), runs, &RUN_KEYS)?;
     csv_write(
@@ -292,7 +312,7 @@ pub fn offlattice(runs: &[Run], out: &Path) -> Result<ModelAnalysis, String> {
                 ),
                 ("paper: α = 0.327 (slope only)", 0.327),
             ),
-            relaxation_time_panel(&t, "Fig. 2 inset: relaxation time", MESH, &z, z_pref),
+            relaxation_time_panel(&t, "Fig. 2 inset: relaxation time", MESH, &zs),
         ],
     )?;
     let (pp, pe) = points(&t, "portion_mass");
@@ -442,9 +462,19 @@ pub fn offlattice(runs: &[Run], out: &Path) -> Result<ModelAnalysis, String> {
         "h_n (mean radii)",
         "h_inf",
     )?;
-    let quantities = vec![
-        alpha, alpha2, z, d_f, pme, fme, fpp, tau, mce, mc_pref, scaling_q, sfe,
-    ];
+    deviation_plot(
+        &plots_dir.join("height_deviation"),
+        runs,
+        &t,
+        "height_mean_surface",
+        "Off-lattice: h_∞ − h_n, mean over seeds (h_∞ the steady mean)",
+        "h_∞ − h_n (mean radii)",
+        "h_steady",
+    )?;
+    }
+    let mut quantities = vec![alpha, alpha2];
+    quantities.extend(zs.into_iter().map(|q| q.0));
+    quantities.extend([d_f, pme, fme, fpp, tau, mce, mc_pref, scaling_q, sfe]);
     let system = t.system(runs, "discs");
     Ok(t.finish("offlattice", quantities, system, &RUN_KEYS))
 }

@@ -24,8 +24,8 @@ pub struct Relaxed {
     pub n_frac: f64,
     /// Two-exponential fit from n_s ([`fit::two_exponentials`]).
     pub two: Option<fit::TwoExponentials>,
-    /// Its slow time; NaN where not resolved (outside [N0_RESOLVED_MIN, G], or an
-    /// amplitude share below [`SLOW_SHARE_MIN`]).
+    /// Its slow time; NaN where not resolved (outside [N0_RESOLVED_MIN, G], an amplitude
+    /// share below [`SLOW_SHARE_MIN`], or at the bound n_slow = 2 n_fast).
     pub n_slow: f64,
 }
 
@@ -33,6 +33,11 @@ pub struct Relaxed {
 /// of a two-exponential fit counts as measured: below it the slow term is a correction
 /// fitted to the noise of the steady state.
 pub const SLOW_SHARE_MIN: f64 = 0.02;
+
+/// A slow time within this factor of [`fit::TWO_EXP_MIN_RATIO`] times the fast one is at
+/// the bound of the search (the golden section stops within 1e-6 of it; 1 % leaves room
+/// for a bound reached from a coarser step): the data show one time, not two.
+const SLOW_AT_BOUND: f64 = 1.01;
 
 /// A relaxation time between [`N0_RESOLVED_MIN`] and the run's `g` generations, else NaN.
 fn resolved(t: f64, g: usize) -> f64 {
@@ -99,7 +104,9 @@ pub fn relax_with(values: &[f64], c: &Choices) -> Relaxed {
     let two = fit::two_exponentials(&n, approach);
     let n_slow = two.map_or(f64::NAN, |t| {
         let share = t.a_slow.abs() / (t.a_fast.abs() + t.a_slow.abs());
-        if share >= SLOW_SHARE_MIN {
+        // At the bound n_slow = TWO_EXP_MIN_RATIO n_fast the fit found no second time.
+        let pinned = t.n_slow <= SLOW_AT_BOUND * fit::TWO_EXP_MIN_RATIO * t.n_fast;
+        if share >= SLOW_SHARE_MIN && !pinned {
             resolved(t.n_slow, g)
         } else {
             f64::NAN
@@ -120,6 +127,21 @@ pub fn relax_with(values: &[f64], c: &Choices) -> Relaxed {
         two,
         n_slow,
     }
+}
+
+/// The relaxation times of `rel` into a run's row: `n_int`, `n_frac`, `n_slow`, and the
+/// two-exponential fit's fast time and slow amplitude share (`n_fast`, `slow_share`).
+pub(super) fn insert_times(m: &mut BTreeMap<&'static str, f64>, rel: &Relaxed) {
+    m.insert("n_int", rel.n_int);
+    m.insert("n_frac", rel.n_frac);
+    m.insert("n_slow", rel.n_slow);
+    m.insert("n_fast", rel.two.map_or(f64::NAN, |t| t.n_fast));
+    m.insert(
+        "slow_share",
+        rel.two.map_or(f64::NAN, |t| {
+            t.a_slow.abs() / (t.a_fast.abs() + t.a_slow.abs())
+        }),
+    );
 }
 
 pub(super) fn steady_mean(v: &[f64], start: usize) -> f64 {

@@ -23,13 +23,61 @@ fn fmt_est(v: f64, se: f64) -> String {
     }
 }
 
+/// A difference from the paper larger than this many combined σ is called significant
+/// (two-sided 95 % for a Gaussian σ; with 3 seeds the stat part is itself uncertain).
+const SIGNIFICANT: f64 = 2.0;
+
+/// A σ above this share of the paper's value: the comparison is not a test (with the
+/// paper's z = 1, σ > 0.2 admits both z = 0.6 and z = 1.4 at 2 σ).
+const UNMEASURED: f64 = 0.2;
+
+/// `v` with as many decimals as [`fmt_est`] gives an uncertainty `se`.
+fn fmt_num(v: f64, se: f64) -> String {
+    if !v.is_finite() {
+        return "n/a".into();
+    }
+    let digits = if se.is_finite() && se > 0.0 {
+        ((-se.log10()).floor() as i32 + 1).clamp(0, 6) as usize
+    } else {
+        3
+    };
+    format!("{v:.digits$}")
+}
+
 pub(super) const DEFINITIONS: &str = "\
-- **Uncertainties**: every quantity is estimated once per seed (an independent run of the \
+- **Uncertainties**: stat: every quantity is estimated once per seed (an independent run of the \
 whole mesh series) and quoted as the mean over seeds ± its standard error s/√S. For Gaussian \
 per-seed estimates this covers the truth with probability 1/√3 = 58 % for S = 3 seeds, 64 % \
 for 6 (Student's t with S − 1 degrees of freedom inside ±1); `tests/oracles/reproduce_fits.rs` \
-checks that rate on synthetic data. The difference column is (crumble − paper) / \
-√(se² + se_paper²), se_paper = 0 where the paper gives no uncertainty.
+checks that rate on synthetic data. sys: the analysis is repeated with one choice changed at \
+a time (the variants below); per source, the half-range (max − min)/2 of the values of its \
+variants and the nominal; the sources (independent choices) added in quadrature. The \
+half-range, not the standard deviation of the variants: with two or three variants per \
+source a standard deviation is itself a guess, and the half-range is the smallest ± that \
+covers every defensible choice (for a value spread uniformly between the variants it is \
+√3 standard deviations, so it errs on the wide side). σ = √(stat² + sys²). The difference \
+column is (crumble − paper) / √(σ² + σ_paper²), σ_paper = 0 where the paper gives none; \
+`tests/oracles/reproduce_systematics.rs` checks the spread on synthetic data with a known \
+answer.
+- **Sources of sys** (variants; the nominal choice in brackets): fit range in l [every \
+mesh]: without the smallest mesh, without the largest (for a value at the largest mesh: \
+the second-largest); steady-state start [max(n_s + 3 n0, G/2 + 1)]: G/2 + 1, \
+max(n_s + 3 n0, 2G/3 + 1); relaxation-fit start [n_s]: n_s + 1, n_s + 2; binning of f(m) \
+[4 bins per factor 2]: 2, 8; dust range of τ [1 ≤ m ≤ (M/N_p)/10, m_c searched above \
+(M/N_p)/10]: upper end (M/N_p)/5, (M/N_p)/20, lower end m ≥ 2; m_c estimator [parabola \
+through the highest bin of m^τ f and its neighbours]: the highest bin unrefined, a \
+least-squares parabola through five bins; z estimator (z quantities but `z_exp`): the \
+spread of `z`, `z_fraction`, `z_two_exp_slow`.
+- **Relaxation times** (each fitted as n0 ∝ l^z, the paper's z = 1): `z`: the integrated \
+relaxation time Σ_{n ≥ n_s} (x_∞ − x_n)/(x_∞ − x_{n_s}) − ½, x_∞ the steady mean (n0 for \
+one exponential to 1/(12 n0); the amplitude-weighted mean time of several); `z_fraction`: \
+the generations after n_s to come within 10 % of x_∞ − x_{n_s} (log-interpolated), / ln 10 \
+(n0 for one exponential; 10 %: above the quick profile's noise, a few per cent of the \
+initial distance); `z_two_exp_slow`: the slow time of x_n = x_∞ − a₁ e^(−n/n₁) − \
+a₂ e^(−n/n₂), n₂ ≥ 2 n₁, not resolved where its share of the amplitude is below 2 % or it \
+sits at n₂ = 2 n₁ (one time only); `z_exp`: the single exponential below (the estimator \
+before issue 18; it catches the lattice's fast drop, so it is not in the z-estimator \
+spread). Each not resolved below 0.5 or above G generations.
 - **Exponents**: a least-squares power law (log–log) per seed over every mesh of the sweep.
 - **Height h_n** (off-lattice): `height_mean_surface` (mean over columns one radius wide \
 of the highest disc point), the filling height that sets the number of portions of the \
@@ -98,8 +146,13 @@ of the machine that ran them: they are not benchmarks.\n",
     let cpu: f64 = off_runs.iter().chain(lat_runs).map(|r| r.seconds).sum();
     writeln!(md, "Sum of the runs' own wall times: {cpu:.0} s.\n").unwrap();
     writeln!(md, "## Results\n").unwrap();
-    writeln!(md, "| model | quantity | key | paper | crumble | (crumble − paper)/σ | fit range | crumble, other range (check) | system | command |").unwrap();
-    writeln!(md, "|---|---|---|---|---|---|---|---|---|---|").unwrap();
+    writeln!(md, "σ = √(stat² + sys²): stat is the standard error over seeds, sys the spread over the analysis choices (half-range per source, sources in quadrature; see Definitions). A difference from the paper is **significant** when |crumble − paper| > {SIGNIFICANT} √(σ² + σ_paper²).\n").unwrap();
+    for m in models {
+        writeln!(md, "- {}: {}", m.model, m.system).unwrap();
+    }
+    writeln!(md).unwrap();
+    writeln!(md, "| model | quantity | key | paper | crumble ± stat | ± sys (largest sources) | σ | (crumble − paper)/σ | significant | stat only: (crumble − paper)/stat | fit range | crumble, other range (check) |").unwrap();
+    writeln!(md, "|---|---|---|---|---|---|---|---|---|---|---|---|").unwrap();
     for m in models {
         for q in &m.quantities {
             let paper = if q.paper_se > 0.0 {
@@ -111,24 +164,44 @@ of the machine that ran them: they are not benchmarks.\n",
             let alt = q.alt.as_ref().map_or("–".to_string(), |(e, r)| {
                 format!("{} ({r})", fmt_est(e.value, e.se))
             });
+            let sources = q
+                .sys
+                .sources
+                .iter()
+                .take(2)
+                .map(|(s, v)| format!("{s} {}", fmt_num(*v, q.sigma())))
+                .collect::<Vec<_>>()
+                .join("; ");
+            let f = |x: f64| {
+                if x.is_finite() {
+                    format!("{x:+.1}")
+                } else {
+                    "n/a".into()
+                }
+            };
             writeln!(
                 md,
-                "| {} | {} | `{}` | {} ({}) | {} | {} | {} | {} | {} | `{}` |",
+                "| {} | {} | `{}` | {} ({}) | {} | {} ({}) | {} | {} | {} | {} | {} | {} |",
                 m.model,
                 q.what,
                 q.key,
                 paper,
                 q.paper_note,
                 fmt_est(q.value.value, q.value.se),
-                if sig.is_finite() {
-                    format!("{sig:+.1}")
+                fmt_num(q.sys.total, q.sigma()),
+                if sources.is_empty() { "none moved it".into() } else { sources },
+                fmt_num(q.sigma(), q.sigma()),
+                f(sig),
+                if !sig.is_finite() {
+                    "n/a"
+                } else if sig.abs() > SIGNIFICANT {
+                    "**yes**"
                 } else {
-                    "n/a".into()
+                    "no"
                 },
+                f(q.sigmas_stat()),
                 q.fit_range,
                 alt,
-                m.system,
-                prov.command
             )
             .unwrap();
         }
@@ -182,6 +255,10 @@ of the machine that ran them: they are not benchmarks.\n",
             "height_relaxation",
             "h_n against n for every mesh, off-lattice",
         ),
+        (
+            "height_deviation",
+            "h_∞ − h_n against n on a log axis, off-lattice",
+        ),
         ("fig3_fragment_mass", "Fig. 3: M/N_f(l), and M/N_p(l)"),
         ("fig4_mass_distribution", "Fig. 4: f(m, l) and its collapse"),
         ("fig5_chunk_mass", "Fig. 5: m_c(l)"),
@@ -195,6 +272,10 @@ of the machine that ran them: they are not benchmarks.\n",
             "Fig. 8: box counting and local slopes, lattice",
         ),
         ("lattice_relaxation_time", "n0(l), lattice"),
+        (
+            "lattice_density_deviation",
+            "|ν_n − ν_∞| against n on a log axis, lattice",
+        ),
         (
             "lattice_density_relaxation",
             "ν_n against n for every mesh, lattice",
@@ -211,18 +292,21 @@ of the machine that ran them: they are not benchmarks.\n",
         writeln!(md, "### {what}\n\n![{what}]({link}plots/{stem}.png)\n\n(`{link}plots/{stem}.svg`, `{link}plots/{stem}.csv`)\n").unwrap();
     }
     writeln!(md, "## Where crumble and the paper differ\n").unwrap();
+    writeln!(md, "Counting the method (σ = √(stat² + sys²)), these differ by more than {SIGNIFICANT} σ:\n").unwrap();
     let mut any = false;
     for m in models {
         for q in &m.quantities {
             let s = q.sigmas();
-            if s.is_finite() && s.abs() > 2.0 {
+            if s.is_finite() && s.abs() > SIGNIFICANT {
                 any = true;
                 writeln!(
                     md,
-                    "- {} `{}`: crumble {} against the paper's {} ({:+.1} σ).",
+                    "- {} `{}`: crumble {} ± {} (stat) ± {} (sys) against the paper's {} ({:+.1} σ).",
                     m.model,
                     q.key,
-                    fmt_est(q.value.value, q.value.se),
+                    fmt_num(q.value.value, q.sigma()),
+                    fmt_num(q.value.se, q.sigma()),
+                    fmt_num(q.sys.total, q.sigma()),
                     q.paper,
                     s
                 )
@@ -234,11 +318,53 @@ of the machine that ran them: they are not benchmarks.\n",
         }
     }
     if !any {
-        writeln!(
-            md,
-            "No quantity differs by more than 2 combined standard errors."
-        )
-        .unwrap();
+        writeln!(md, "none.").unwrap();
+    }
+    writeln!(md, "\nWithin {SIGNIFICANT} σ only because σ exceeds {:.0} % of the paper's value: not measured at this size (the choices of the analysis move it more than the test could resolve), neither reproduced nor refuted:\n", 100.0 * UNMEASURED).unwrap();
+    let mut any = false;
+    for m in models {
+        for q in &m.quantities {
+            let s = q.sigmas();
+            if s.is_finite() && s.abs() <= SIGNIFICANT && q.sigma() > UNMEASURED * q.paper.abs() {
+                any = true;
+                writeln!(
+                    md,
+                    "- {} `{}`: {} ± {} (σ; largest source: {}).",
+                    m.model,
+                    q.key,
+                    fmt_num(q.value.value, q.sigma()),
+                    fmt_num(q.sigma(), q.sigma()),
+                    q.sys.sources.first().map_or("–".to_string(), |(n, v)| format!("{n}, ± {}", fmt_num(*v, q.sigma())))
+                )
+                .unwrap();
+            }
+        }
+    }
+    if !any {
+        writeln!(md, "none.").unwrap();
+    }
+    writeln!(md, "\nSignificant on the statistical error alone, but within {SIGNIFICANT} σ once the method is counted (the analysis choices, not the physics, decide them at this size):\n").unwrap();
+    let mut any = false;
+    for m in models {
+        for q in &m.quantities {
+            let (s, s0) = (q.sigmas(), q.sigmas_stat());
+            if s.is_finite() && s.abs() <= SIGNIFICANT && s0.abs() > SIGNIFICANT {
+                any = true;
+                writeln!(
+                    md,
+                    "- {} `{}`: {:+.1} stat-only σ, {:+.1} σ; largest source: {}.",
+                    m.model,
+                    q.key,
+                    s0,
+                    s,
+                    q.sys.sources.first().map_or("–".to_string(), |(n, v)| format!("{n} (± {})", fmt_num(*v, q.sigma())))
+                )
+                .unwrap();
+            }
+        }
+    }
+    if !any {
+        writeln!(md, "none.").unwrap();
     }
     writeln!(
         md,
@@ -250,11 +376,9 @@ the paper's 10^6-disc / 2^26-site systems do not; (2) the settling rule's open d
 fragments left in place: README, \"The settling rule\"), which change how loose the packing \
 gets; (3) the fit ranges and the definitions above (τ's dust range, m_c as the maximum of \
 m^τ f, box counting up to l/2), which the paper does not state; (4) few seeds: with 3 seeds \
-the ± is itself uncertain by about 50 %, and a 2–3 σ difference is not rare; (5) the ± is \
-statistical only (the spread over seeds): where the \"other range\" column moves a value by \
-more than its ±, the choice of range (corrections to scaling at small l, finite width at \
-large l) dominates, and a difference of many σ from the paper may be within that systematic \
-spread."
+the stat ± is itself uncertain by about 50 %, and a 2–3 σ difference is not rare; (5) the \
+method: the sys column is the spread over the choices listed in Definitions only; a choice \
+not varied (e.g. another form than a power law, the paper's own estimators) is not in it."
     )
     .unwrap();
     md

@@ -16,17 +16,7 @@ pub enum Steady {
     LastThird,
 }
 
-/// The chunk mass m_c of a mass distribution.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum ChunkEstimator {
-    /// The maximum of m^τ f(m), refined by a parabola through the highest bin and its two
-    /// neighbours (log–log).
-    Parabola3,
-    /// The centre of the highest bin, unrefined.
-    HighestBin,
-    /// A least-squares parabola through the highest bin and two neighbours on each side.
-    Parabola5,
-}
+pub use crate::studies::reproduce::fit::ChunkEstimator;
 
 /// Every choice of the analysis that the paper leaves open.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -127,4 +117,56 @@ pub fn systematic(nominal: f64, variants: &[(&str, f64)]) -> Systematic {
 /// √(stat² + sys²); a NaN statistical error (one seed) stays NaN.
 pub fn combined(stat: f64, sys: f64) -> f64 {
     (stat * stat + sys * sys).sqrt()
+}
+
+/// Run `analyse` (one model's analysis under given choices, writing nothing) for every
+/// variant of [`SOURCES`] and set the systematic uncertainty of each quantity of
+/// `nominal`; the z quantities get the "z estimator" source too (the spread of the first
+/// [`Z_ESTIMATOR_SPREAD`](super::table::Z_ESTIMATOR_SPREAD) estimators' nominal values).
+/// The model's JSON is rewritten with them.
+pub(super) fn apply(
+    nominal: &mut super::table::ModelAnalysis,
+    runs: &[super::runs::Run],
+    analyse: impl Fn(&[super::runs::Run], &Choices) -> Result<super::table::ModelAnalysis, String>,
+) -> Result<(), String> {
+    use super::table::{Z_ESTIMATORS, Z_ESTIMATOR_SPREAD};
+    let meshes = &nominal.meshes;
+    let mut values: Vec<(&'static str, std::collections::BTreeMap<&'static str, f64>)> = vec![];
+    for v in SOURCES {
+        let kept: Vec<super::runs::Run> = runs
+            .iter()
+            .filter(|r| match v.drop_mesh {
+                -1 => r.mesh != meshes[0],
+                1 => r.mesh != *meshes.last().unwrap(),
+                _ => true,
+            })
+            .cloned()
+            .collect();
+        // Fewer than three meshes left: an exponent over them is not a check of the range.
+        if v.drop_mesh != 0 && meshes.len() < 4 {
+            continue;
+        }
+        let a = analyse(&kept, &v.choices)?;
+        values.push((
+            v.source,
+            a.quantities.iter().map(|q| (q.key, q.value.value)).collect(),
+        ));
+    }
+    let z_values: Vec<f64> = Z_ESTIMATORS[..Z_ESTIMATOR_SPREAD]
+        .iter()
+        .filter_map(|(_, k, _)| nominal.quantities.iter().find(|q| q.key == *k))
+        .map(|q| q.value.value)
+        .collect();
+    for q in &mut nominal.quantities {
+        let mut vs: Vec<(&str, f64)> = values
+            .iter()
+            .map(|(s, m)| (*s, m.get(q.key).copied().unwrap_or(f64::NAN)))
+            .collect();
+        if Z_ESTIMATORS[..Z_ESTIMATOR_SPREAD].iter().any(|z| z.1 == q.key) {
+            vs.extend(z_values.iter().map(|&z| ("z estimator", z)));
+        }
+        q.sys = systematic(q.value.value, &vs);
+        nominal.json["quantities"][q.key] = q.json();
+    }
+    Ok(())
 }

@@ -3,6 +3,7 @@
 //! meshes per seed, a value at the largest mesh), its CSV tables and its JSON.
 
 use super::runs::Run;
+use super::systematics::Systematic;
 use crate::studies::reproduce::fit::{self, Estimate};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -23,6 +24,9 @@ pub struct Quantity {
     /// the second-largest mesh for τ and the box-counting dimension): a check of how much
     /// the choice of range moves it, beyond the statistical ±.
     pub alt: Option<(Estimate, String)>,
+    /// The spread over the analysis choices ([`super::systematics`]); zero until the
+    /// variants are run.
+    pub sys: Systematic,
 }
 
 /// The paper's value of a quantity: (value, uncertainty or 0, where it comes from).
@@ -46,16 +50,29 @@ impl Quantity {
             paper_note: paper.2,
             fit_range,
             alt,
+            sys: Systematic::default(),
         }
     }
 
-    /// (crumble − paper) / √(se² + paper_se²).
+    /// crumble's σ: √(stat² + sys²).
+    pub fn sigma(&self) -> f64 {
+        super::systematics::combined(self.value.se, self.sys.total)
+    }
+
+    /// (crumble − paper) / √(stat² + sys² + paper_se²).
     pub fn sigmas(&self) -> f64 {
+        let s = (self.sigma().powi(2) + self.paper_se.powi(2)).sqrt();
+        (self.value.value - self.paper) / s
+    }
+
+    /// (crumble − paper) / √(stat² + paper_se²): the difference counting the statistical
+    /// error alone, as the report quoted before issue 18.
+    pub fn sigmas_stat(&self) -> f64 {
         let s = (self.value.se.powi(2) + self.paper_se.powi(2)).sqrt();
         (self.value.value - self.paper) / s
     }
 
-    fn json(&self) -> serde_json::Value {
+    pub(super) fn json(&self) -> serde_json::Value {
         serde_json::json!({
             "value": finite(self.value.value),
             "se": finite(self.value.se),
@@ -63,7 +80,11 @@ impl Quantity {
             "paper": self.paper,
             "paper_se": self.paper_se,
             "paper_note": self.paper_note,
+            "sys": finite(self.sys.total),
+            "sys_sources": self.sys.sources.iter().map(|(s, v)| serde_json::json!({"source": s, "half_range": finite(*v)})).collect::<Vec<_>>(),
+            "sigma": finite(self.sigma()),
             "difference_in_sigmas": finite(self.sigmas()),
+            "difference_in_stat_sigmas": finite(self.sigmas_stat()),
             "fit_range": self.fit_range,
             "what": self.what,
             "other_range": self.alt.as_ref().map(|(e, r)| serde_json::json!({
@@ -158,6 +179,29 @@ pub(super) fn exponent_quantity(
         Quantity::new(key, what, e, paper, mesh_range(meshes), alt),
         p,
     )
+}
+
+/// The relaxation-time estimators, each fitted as n ∝ l^z: (run column, quantity key,
+/// what). `z`, the first, is the integrated relaxation time; the single exponential from
+/// n_s (`z_exp`, the estimator before issue 18) is last and is not one of the estimators
+/// whose spread is the "z estimator" systematic (it catches the fast drop of a two-time
+/// approach, the lattice's ν_n, and not the slow tail).
+pub(super) const Z_ESTIMATORS: [(&str, &str, &str); 4] = [
+    ("n_int", "z", "n0 ∝ l^z, n0 the integrated relaxation time"),
+    ("n_frac", "z_fraction", "n0 ∝ l^z, n0 the time to within 10 % / ln 10"),
+    ("n_slow", "z_two_exp_slow", "n0 ∝ l^z, n0 the slow time of two exponentials"),
+    ("n0", "z_exp", "n0 ∝ l^z, n0 of one exponential from n_s"),
+];
+
+/// How many of [`Z_ESTIMATORS`], from the first, make the "z estimator" systematic.
+pub(super) const Z_ESTIMATOR_SPREAD: usize = 3;
+
+/// The exponent z of each of [`Z_ESTIMATORS`] (paper: 1), with its prefactor.
+pub(super) fn z_quantities(t: &Table) -> Vec<(Quantity, Estimate)> {
+    Z_ESTIMATORS
+        .iter()
+        .map(|&(col, key, what)| t.exponent(key, what, col, (1.0, 0.0, "z = 1")))
+        .collect()
 }
 
 pub(super) fn csv_write(path: &Path, header: &str, rows: &[String]) -> Result<(), String> {
