@@ -24,6 +24,7 @@ mod offlattice_stability;
 mod offlattice_violations_are_counted;
 mod reproduce_fits;
 mod reproduce_relaxation_times;
+mod reproduce_systematics;
 mod rule_variants_equilibrium;
 mod rule_variants_rolling;
 mod structure_fractals;

@@ -53,6 +53,7 @@ pub use figures::anchored;
 pub use lattice::lattice;
 pub use offlattice::offlattice;
 pub use relax::{relax, Relaxed, N0_RESOLVED_MIN};
+pub use systematics::{systematic, Choices, Systematic, Variant, SOURCES};
 pub use runs::{read_model, read_run, read_sweep_model, Run, SweepRuns};
 pub use table::{ModelAnalysis, Quantity};
 
