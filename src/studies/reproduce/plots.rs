@@ -3,6 +3,7 @@
 //! the PNGs is drawn with DejaVu Sans compiled into the binary (src/io/plot.rs, assets/DejaVuSans.ttf; Bitstream
 //! Vera licence), so no system font library is needed.
 
+use plotters::coord::combinators::BindKeyPoints;
 use plotters::coord::ranged1d::{Ranged, ValueFormatter};
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
@@ -19,6 +20,8 @@ pub struct Series {
     pub dashed: bool,
     /// Show in the legend (the CSV always names the series).
     pub legend: bool,
+    /// Drawn in the colour of the series before it (a fit beside its points).
+    pub same_colour: bool,
 }
 
 impl Series {
@@ -30,6 +33,7 @@ impl Series {
             line: false,
             dashed: false,
             legend: true,
+            same_colour: false,
         }
     }
     pub fn line(label: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
@@ -40,6 +44,7 @@ impl Series {
             line: true,
             dashed: false,
             legend: true,
+            same_colour: false,
         }
     }
     /// The paper's line, drawn dashed in black.
@@ -51,6 +56,7 @@ impl Series {
             line: true,
             dashed: true,
             legend: true,
+            same_colour: false,
         }
     }
 }
@@ -65,7 +71,8 @@ pub struct Panel {
     pub series: Vec<Series>,
 }
 
-/// Points of a power law c·x^e at n points log-spaced over [x0, x1].
+/// Points of a power law c·x^e at 41 points log-spaced over [x0, x1] (the CSV's samples;
+/// the plot draws the segment between the ends, [`drawn_points`]).
 pub fn power_line(c: f64, e: f64, x0: f64, x1: f64) -> Vec<(f64, f64)> {
     (0..=40)
         .map(|i| {
@@ -126,8 +133,127 @@ fn range(panel: &Panel, axis_x: bool, log: bool) -> (f64, f64) {
     }
 }
 
+/// Tick values of a logarithmic axis over [lo, hi], all round: 1, 2 and 5 × 10^k; only
+/// 10^k where those are more than [`MAX_TICKS`]; 1 … 9 × 10^k where they are fewer than
+/// three (an axis spanning less than a factor 2.5).
+pub fn log_ticks(lo: f64, hi: f64) -> Vec<f64> {
+    if !(lo > 0.0 && hi > lo && lo.is_finite() && hi.is_finite()) {
+        return vec![];
+    }
+    let pick = |mantissas: &[f64]| -> Vec<f64> {
+        let mut v = Vec::new();
+        let (k0, k1) = (lo.log10().floor() as i32 - 1, hi.log10().ceil() as i32 + 1);
+        for k in k0..=k1 {
+            for &m in mantissas {
+                // Round to the decimal so that e.g. 0.3 is 0.3, not 0.30000000000000004.
+                let t: f64 = format!("{m}e{k}").parse().unwrap();
+                if t >= lo * (1.0 - 1e-12) && t <= hi * (1.0 + 1e-12) {
+                    v.push(t);
+                }
+            }
+        }
+        v
+    };
+    let v = pick(&[1.0, 2.0, 5.0]);
+    if v.len() > MAX_TICKS {
+        return pick(&[1.0]);
+    }
+    if v.len() < 3 {
+        return pick(&[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0]);
+    }
+    v
+}
+
+/// Most labelled ticks on a log axis before only the powers of ten are kept.
+const MAX_TICKS: usize = 10;
+
+/// How far from a straight line in log–log (relative to the span of log y) the points of
+/// a series may lie and still be drawn as one segment: 1e-9, far below a pixel (a panel
+/// is 480 pixels high) and above the rounding of c · x^e.
+pub const COLLINEAR_TOL: f64 = 1e-9;
+
+/// Whether `pts` lie on one straight line in the axes' coordinates (log where `log_x`,
+/// `log_y`) to [`COLLINEAR_TOL`]: a power law on log–log axes, a line on linear ones.
+pub fn collinear(pts: &[(f64, f64)], log_x: bool, log_y: bool) -> bool {
+    let t = |v: f64, log: bool| if log { v.ln() } else { v };
+    let q: Vec<(f64, f64)> = pts.iter().map(|p| (t(p.0, log_x), t(p.1, log_y))).collect();
+    if q.len() < 3 || q.iter().any(|p| !p.0.is_finite() || !p.1.is_finite()) {
+        return false;
+    }
+    let (a, b) = (q[0], q[q.len() - 1]);
+    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+    let norm = (dx * dx + dy * dy).sqrt();
+    if norm == 0.0 {
+        return false;
+    }
+    q.iter()
+        .all(|p| ((p.0 - a.0) * dy - (p.1 - a.1) * dx).abs() / norm <= COLLINEAR_TOL * norm.max(1.0))
+}
+
+/// The points a line series is drawn through: its two ends where it is straight in the
+/// axes' coordinates (a power law on log–log axes is then one segment, with no rounding
+/// of intermediate points to pixels), else every point.
+pub fn drawn_points(pts: &[(f64, f64)], log_x: bool, log_y: bool) -> Vec<(f64, f64)> {
+    if collinear(pts, log_x, log_y) {
+        vec![pts[0], pts[pts.len() - 1]]
+    } else {
+        pts.to_vec()
+    }
+}
+
+/// The corner of a panel with the fewest points within [`LEGEND_BOX`] of it (axes'
+/// coordinates scaled to [0, 1]), for the legend; ties: upper left, upper right, lower
+/// left, lower right.
+fn legend_corner(p: &Panel, x: (f64, f64), y: (f64, f64)) -> SeriesLabelPosition {
+    let scale = |v: f64, r: (f64, f64), log: bool| {
+        if log {
+            (v.ln() - r.0.ln()) / (r.1.ln() - r.0.ln())
+        } else {
+            (v - r.0) / (r.1 - r.0)
+        }
+    };
+    let pts: Vec<(f64, f64)> = p
+        .series
+        .iter()
+        .flat_map(|s| {
+            // Lines count by their samples, drawn densely enough to see where they run.
+            let mut v = s.points.clone();
+            if s.line && v.len() == 2 {
+                v = (0..=20)
+                    .map(|i| {
+                        let t = i as f64 / 20.0;
+                        (v[0].0 + t * (v[1].0 - v[0].0), v[0].1 + t * (v[1].1 - v[0].1))
+                    })
+                    .collect();
+            }
+            v
+        })
+        .filter(|q| q.0.is_finite() && q.1.is_finite())
+        .map(|q| (scale(q.0, x, p.log_x), scale(q.1, y, p.log_y)))
+        .collect();
+    let corners = [
+        (SeriesLabelPosition::UpperLeft, 0.0, 1.0),
+        (SeriesLabelPosition::UpperRight, 1.0, 1.0),
+        (SeriesLabelPosition::LowerLeft, 0.0, 0.0),
+        (SeriesLabelPosition::LowerRight, 1.0, 0.0),
+    ];
+    let count = |cx: f64, cy: f64| {
+        pts.iter()
+            .filter(|q| (q.0 - cx).abs() < LEGEND_BOX.0 && (q.1 - cy).abs() < LEGEND_BOX.1)
+            .count()
+    };
+    corners
+        .into_iter()
+        .min_by_key(|c| count(c.1, c.2))
+        .map(|c| c.0)
+        .unwrap()
+}
+
+/// The share of a panel's width and height that a legend takes from a corner.
+const LEGEND_BOX: (f64, f64) = (0.5, 0.4);
+
 /// A tick label: at most 6 significant digits, trailing zeros dropped, exponent form
-/// outside [0.01, 10^5).
+/// outside [0.001, 10^5).
 pub fn tick(v: f64) -> String {
     fn trim(m: &str) -> &str {
         if m.contains('.') {
@@ -140,7 +266,7 @@ pub fn tick(v: f64) -> String {
         return format!("{v}");
     }
     let a = v.abs();
-    if (0.01..1e5).contains(&a) {
+    if (1e-3..1e5).contains(&a) {
         let digits = (5 - a.log10().floor() as i32).clamp(0, 8) as usize;
         trim(&format!("{v:.digits$}")).to_string()
     } else {
@@ -155,6 +281,7 @@ fn draw_panel<DB, X, Y>(
     p: &Panel,
     x: X,
     y: Y,
+    legend: SeriesLabelPosition,
 ) -> Result<(), String>
 where
     DB: DrawingBackend,
@@ -184,6 +311,8 @@ where
     for s in &p.series {
         let colour = if s.dashed {
             BLACK
+        } else if s.same_colour && k > 0 {
+            COLOURS[(k - 1) % COLOURS.len()]
         } else {
             let c = COLOURS[k % COLOURS.len()];
             k += 1;
@@ -199,6 +328,7 @@ where
             continue;
         }
         if s.line {
+            let pts = drawn_points(&pts, p.log_x, p.log_y);
             let style = colour.stroke_width(2);
             if s.dashed {
                 let a = chart
@@ -209,11 +339,13 @@ where
                         .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
                 }
             } else {
-                chart
+                let a = chart
                     .draw_series(LineSeries::new(pts, style))
-                    .map_err(e)?
-                    .label(&s.label)
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
+                    .map_err(e)?;
+                if s.legend {
+                    a.label(&s.label)
+                        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
+                }
             }
         } else {
             let bars: Vec<(f64, f64, f64)> = s
@@ -225,19 +357,19 @@ where
                 .collect();
             chart
                 .draw_series(bars.iter().map(|&(a, b, err)| {
-                    ErrorBar::new_vertical(a, b - err, b, b + err, colour.stroke_width(1), 6)
+                    ErrorBar::new_vertical(a, b - err, b, b + err, colour.stroke_width(2), 8)
                 }))
                 .map_err(e)?;
             chart
-                .draw_series(pts.iter().map(|&q| Circle::new(q, 4, colour.filled())))
+                .draw_series(pts.iter().map(|&q| Circle::new(q, 3, colour.stroke_width(2))))
                 .map_err(e)?
                 .label(&s.label)
-                .legend(move |(x, y)| Circle::new((x + 10, y), 4, colour.filled()));
+                .legend(move |(x, y)| Circle::new((x + 10, y), 3, colour.stroke_width(2)));
         }
     }
     chart
         .configure_series_labels()
-        .position(SeriesLabelPosition::UpperLeft)
+        .position(legend)
         .label_font(("sans-serif", 12))
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
@@ -256,16 +388,17 @@ fn draw_all<DB: DrawingBackend>(
         let (x0, x1) = range(p, true, p.log_x);
         let (y0, y1) = range(p, false, p.log_y);
         let lin = |a: f64, b: f64| -> RangedCoordf64 { (a..b).into() };
-        // Powers of 2 as labels on axes spanning less than two decades, of 10 otherwise.
-        let log = |a: f64, b: f64| -> LogCoord<f64> {
-            let base = if b / a < 100.0 { 2.0 } else { 10.0 };
-            (a..b).log_scale().base(base).into()
+        // Ticks at round values (log_ticks), labelled as such.
+        let log = |a: f64, b: f64| {
+            let c: LogCoord<f64> = (a..b).log_scale().into();
+            c.with_key_points(log_ticks(a, b))
         };
+        let legend = legend_corner(p, (x0, x1), (y0, y1));
         match (p.log_x, p.log_y) {
-            (true, true) => draw_panel(area, p, log(x0, x1), log(y0, y1))?,
-            (true, false) => draw_panel(area, p, log(x0, x1), lin(y0, y1))?,
-            (false, true) => draw_panel(area, p, lin(x0, x1), log(y0, y1))?,
-            (false, false) => draw_panel(area, p, lin(x0, x1), lin(y0, y1))?,
+            (true, true) => draw_panel(area, p, log(x0, x1), log(y0, y1), legend)?,
+            (true, false) => draw_panel(area, p, log(x0, x1), lin(y0, y1), legend)?,
+            (false, true) => draw_panel(area, p, lin(x0, x1), log(y0, y1), legend)?,
+            (false, false) => draw_panel(area, p, lin(x0, x1), lin(y0, y1), legend)?,
         }
     }
     root.present().map_err(|e| e.to_string())

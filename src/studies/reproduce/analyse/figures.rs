@@ -180,6 +180,7 @@ pub(super) fn relaxation_time_panel(
         ));
         let mut f = fit_line(String::new(), q, *pref, t);
         f.legend = false;
+        f.same_colour = true;
         series.push(f);
     }
     series.push(paper_slope("paper: z = 1 (slope only)", &all, 1.0, t));
