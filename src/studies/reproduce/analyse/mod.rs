@@ -33,9 +33,15 @@
 //! - **Exponents**: one least-squares power law per seed over every mesh of the sweep, then
 //!   the mean ± standard error over the seeds ([`fit`](super::fit)).
 //!
+//! - **Systematic uncertainty**: the analysis rerun under each variant of
+//!   [`systematics::SOURCES`] (one choice at a time), per source the half-range of the
+//!   values, the sources in quadrature; σ = √(stat² + sys²) (issue 18).
+//! - **Relaxation times**: the integrated time, the time to within 10 %, the slow time of
+//!   two exponentials, and the single exponential, each fitted as n0 ∝ l^z.
+//!
 //! # Files
 //! [`runs`] reads the run directories back; [`relax`] fits the relaxation and picks the
-//! steady state; [`table`] holds what both models share (the per-run table, the
+//! steady state; [`systematics`] holds the analysis choices and their spread; [`table`] holds what both models share (the per-run table, the
 //! exponent-over-seeds quantities, the CSV tables and the JSON) and [`figures`] the shared
 //! plot pieces; [`offlattice`] and [`lattice`] are each model's physics (observables, fits,
 //! the paper's values); [`report`] writes REPORT.md.
