@@ -169,7 +169,7 @@ of the machine that ran them: they are not benchmarks.\n",
                 .sources
                 .iter()
                 .take(2)
-                .map(|(s, v)| format!("{s} {}", fmt_num(*v, q.sigma())))
+                .map(|(s, v)| format!("{s} {}", fmt_num(*v, q.value.se)))
                 .collect::<Vec<_>>()
                 .join("; ");
             let f = |x: f64| {
@@ -188,9 +188,9 @@ of the machine that ran them: they are not benchmarks.\n",
                 paper,
                 q.paper_note,
                 fmt_est(q.value.value, q.value.se),
-                fmt_num(q.sys.total, q.sigma()),
+                fmt_num(q.sys.total, q.value.se),
                 if sources.is_empty() { "none moved it".into() } else { sources },
-                fmt_num(q.sigma(), q.sigma()),
+                fmt_num(q.sigma(), q.value.se),
                 f(sig),
                 if !sig.is_finite() {
                     "n/a"
@@ -304,9 +304,9 @@ of the machine that ran them: they are not benchmarks.\n",
                     "- {} `{}`: crumble {} ± {} (stat) ± {} (sys) against the paper's {} ({:+.1} σ).",
                     m.model,
                     q.key,
-                    fmt_num(q.value.value, q.sigma()),
-                    fmt_num(q.value.se, q.sigma()),
-                    fmt_num(q.sys.total, q.sigma()),
+                    fmt_num(q.value.value, q.value.se),
+                    fmt_num(q.value.se, q.value.se),
+                    fmt_num(q.sys.total, q.value.se),
                     q.paper,
                     s
                 )
@@ -333,7 +333,7 @@ of the machine that ran them: they are not benchmarks.\n",
                     m.model,
                     q.key,
                     fmt_num(q.value.value, q.sigma()),
-                    fmt_num(q.sigma(), q.sigma()),
+                    fmt_num(q.sigma(), q.value.se),
                     q.sys.sources.first().map_or("–".to_string(), |(n, v)| format!("{n}, ± {}", fmt_num(*v, q.sigma())))
                 )
                 .unwrap();
@@ -343,12 +343,13 @@ of the machine that ran them: they are not benchmarks.\n",
     if !any {
         writeln!(md, "none.").unwrap();
     }
-    writeln!(md, "\nSignificant on the statistical error alone, but within {SIGNIFICANT} σ once the method is counted (the analysis choices, not the physics, decide them at this size):\n").unwrap();
+    writeln!(md, "\nSignificant on the statistical error alone, but within {SIGNIFICANT} σ once the method is counted, with σ small enough to be a test (these agree with the paper; the analysis choices, not the seeds, set their uncertainty):\n").unwrap();
     let mut any = false;
     for m in models {
         for q in &m.quantities {
             let (s, s0) = (q.sigmas(), q.sigmas_stat());
-            if s.is_finite() && s.abs() <= SIGNIFICANT && s0.abs() > SIGNIFICANT {
+            let unmeasured = q.sigma() > UNMEASURED * q.paper.abs();
+            if s.is_finite() && s.abs() <= SIGNIFICANT && s0.abs() > SIGNIFICANT && !unmeasured {
                 any = true;
                 writeln!(
                     md,
