@@ -174,7 +174,7 @@ pub(super) fn relaxation_time_panel(
             _ => "one exp.",
         };
         series.push(Series::points(
-            format!("{name}: z = {:.2} ± {:.2}", q.value.value, q.sigma()),
+            format!("{name}: z = {:.2} ± {:.2} (stat)", q.value.value, q.value.se),
             p,
             e,
         ));
