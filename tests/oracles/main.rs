@@ -24,6 +24,8 @@ mod offlattice_stability;
 mod offlattice_violations_are_counted;
 mod offlattice_vertex_balance;
 mod reproduce_fits;
+mod reproduce_relaxation_times;
+mod reproduce_systematics;
 mod rule_variants_equilibrium;
 mod rule_variants_rolling;
 mod structure_fractals;

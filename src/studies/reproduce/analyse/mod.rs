@@ -33,9 +33,15 @@
 //! - **Exponents**: one least-squares power law per seed over every mesh of the sweep, then
 //!   the mean ± standard error over the seeds ([`fit`](super::fit)).
 //!
+//! - **Systematic uncertainty**: the analysis rerun under each variant of
+//!   [`systematics::SOURCES`] (one choice at a time), per source the half-range of the
+//!   values, the sources in quadrature; σ = √(stat² + sys²) (issue 18).
+//! - **Relaxation times**: the integrated time, the time to within 10 %, the slow time of
+//!   two exponentials, and the single exponential, each fitted as n0 ∝ l^z.
+//!
 //! # Files
 //! [`runs`] reads the run directories back; [`relax`] fits the relaxation and picks the
-//! steady state; [`table`] holds what both models share (the per-run table, the
+//! steady state; [`systematics`] holds the analysis choices and their spread; [`table`] holds what both models share (the per-run table, the
 //! exponent-over-seeds quantities, the CSV tables and the JSON) and [`figures`] the shared
 //! plot pieces; [`offlattice`] and [`lattice`] are each model's physics (observables, fits,
 //! the paper's values); [`report`] writes REPORT.md.
@@ -44,6 +50,7 @@ mod figures;
 mod lattice;
 mod offlattice;
 mod relax;
+mod systematics;
 mod report;
 mod runs;
 mod table;
@@ -52,6 +59,7 @@ pub use figures::anchored;
 pub use lattice::lattice;
 pub use offlattice::offlattice;
 pub use relax::{relax, Relaxed, N0_RESOLVED_MIN};
+pub use systematics::{systematic, Choices, Systematic, Variant, SOURCES};
 pub use runs::{read_model, read_run, read_sweep_model, Run, SweepRuns};
 pub use table::{ModelAnalysis, Quantity};
 
@@ -133,11 +141,16 @@ pub fn analyse_into_partial(
         ));
     }
     let mut models = Vec::new();
+    // The nominal analysis (tables, plots), then its variants for the systematic spread.
     if !off_runs.is_empty() {
-        models.push(offlattice(&off_runs, out)?);
+        let mut m = offlattice(&off_runs, out)?;
+        systematics::apply(&mut m, &off_runs, |r, c| offlattice::offlattice_with(r, None, c))?;
+        models.push(m);
     }
     if !lat_runs.is_empty() {
-        models.push(lattice(&lat_runs, out)?);
+        let mut m = lattice(&lat_runs, out)?;
+        systematics::apply(&mut m, &lat_runs, |r, c| lattice::lattice_with(r, None, c))?;
+        models.push(m);
     }
     // What made the runs, if `crumble reproduce` did.
     let mut prov = prov.clone();
