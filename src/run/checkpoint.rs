@@ -737,24 +737,17 @@ pub fn remove(dir: &Path) -> std::io::Result<()> {
 
 /// Remove crumble's temporary files left in `dir` by a killed run.
 pub fn remove_temporaries(dir: &Path) -> std::io::Result<()> {
-    let entries = match std::fs::read_dir(dir) {
-        Ok(e) => e,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
-        Err(e) => return Err(with_path(dir, e)),
-    };
-    for e in entries.flatten() {
-        if is_tmp_name(&e.file_name().to_string_lossy()) {
-            let p = e.path();
-            std::fs::remove_file(&p).map_err(|e| with_path(&p, e))?;
-        }
-    }
-    Ok(())
+    remove_temporaries_in(dir, false)
 }
 
 /// [`remove_temporaries`] in a directory that other processes may be writing into at the
 /// same time (the shards of a sweep in `MODEL/`): a temporary file gone before its removal
 /// (renamed in place or removed by another) is no error.
 pub fn remove_temporaries_left(dir: &Path) -> std::io::Result<()> {
+    remove_temporaries_in(dir, true)
+}
+
+fn remove_temporaries_in(dir: &Path, gone_is_fine: bool) -> std::io::Result<()> {
     let entries = match std::fs::read_dir(dir) {
         Ok(e) => e,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
@@ -764,10 +757,8 @@ pub fn remove_temporaries_left(dir: &Path) -> std::io::Result<()> {
         if is_tmp_name(&e.file_name().to_string_lossy()) {
             let p = e.path();
             match std::fs::remove_file(&p) {
-                Err(err) if err.kind() != std::io::ErrorKind::NotFound => {
-                    return Err(with_path(&p, err))
-                }
-                _ => {}
+                Err(err) if gone_is_fine && err.kind() == std::io::ErrorKind::NotFound => {}
+                r => r.map_err(|e| with_path(&p, e))?,
             }
         }
     }
