@@ -51,7 +51,9 @@ pub fn install() -> std::io::Result<()> {
 /// Stop as if `signal` had come: every run loop of this process finishes its generation,
 /// checkpoints and returns [`Interrupted`]. For a host that owns the signal itself.
 pub fn request(signal: i32) {
-    flags().signal.store(signal.max(0) as usize, Ordering::SeqCst);
+    flags()
+        .signal
+        .store(signal.max(0) as usize, Ordering::SeqCst);
 }
 
 /// Forget a stop that has been handled, so that the next run in this process goes on

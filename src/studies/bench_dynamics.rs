@@ -145,23 +145,110 @@ mod imp {
             ..before.clone()
         };
         vec![
-            old("before (stepped fall, world per fragment, rapier's sleep, no gate)", &before, false, false, false),
-            old("before at dt/2 (noise of the comparison)", &half, false, false, false),
+            old(
+                "before (stepped fall, world per fragment, rapier's sleep, no gate)",
+                &before,
+                false,
+                false,
+                false,
+            ),
+            old(
+                "before at dt/2 (noise of the comparison)",
+                &half,
+                false,
+                false,
+                false,
+            ),
             old("+ ballistic start", &before, true, false, false),
-            old("+ ballistic start + world reuse", &before, true, true, false),
+            old(
+                "+ ballistic start + world reuse",
+                &before,
+                true,
+                true,
+                false,
+            ),
             old("+ world reuse only", &before, false, true, false),
-            old("+ ballistic + reuse + gate (rapier's sleep, woken from rest)", &before, true, true, true),
-            s("+ ballistic + reuse + gate, own sleep countdown (velocity kept)", &before, true, true, true),
-            s("default (all, and the default sleep: 0.1 s)", &dflt, true, true, true),
-            s("candidate: sleep 0.1 s", &cand(1.0 / 120.0, 0.1, 1.0, 4), true, true, true),
-            s("candidate: sleep 0.1 s, thresholds ×4", &cand(1.0 / 120.0, 0.1, 4.0, 4), true, true, true),
-            s("candidate: dt 1/60, sleep 0.1 s, thresholds ×4", &cand(1.0 / 60.0, 0.1, 4.0, 4), true, true, true),
-            s("candidate: dt 1/60, sleep 0.1 s, thresholds ×10", &cand(1.0 / 60.0, 0.1, 10.0, 4), true, true, true),
-            s("candidate: dt 1/60, sleep 0.1 s, thresholds ×10, 2 iterations", &cand(1.0 / 60.0, 0.1, 10.0, 2), true, true, true),
-            s("candidate: dt 1/60, sleep 0.1 s, thresholds ×10, 1 iteration", &cand(1.0 / 60.0, 0.1, 10.0, 1), true, true, true),
-            s("candidate: dt 1/30, sleep 0.1 s, thresholds ×10, 2 iterations", &cand(1.0 / 30.0, 0.1, 10.0, 2), true, true, true),
+            old(
+                "+ ballistic + reuse + gate (rapier's sleep, woken from rest)",
+                &before,
+                true,
+                true,
+                true,
+            ),
+            s(
+                "+ ballistic + reuse + gate, own sleep countdown (velocity kept)",
+                &before,
+                true,
+                true,
+                true,
+            ),
+            s(
+                "default (all, and the default sleep: 0.1 s)",
+                &dflt,
+                true,
+                true,
+                true,
+            ),
+            s(
+                "candidate: sleep 0.1 s",
+                &cand(1.0 / 120.0, 0.1, 1.0, 4),
+                true,
+                true,
+                true,
+            ),
+            s(
+                "candidate: sleep 0.1 s, thresholds ×4",
+                &cand(1.0 / 120.0, 0.1, 4.0, 4),
+                true,
+                true,
+                true,
+            ),
+            s(
+                "candidate: dt 1/60, sleep 0.1 s, thresholds ×4",
+                &cand(1.0 / 60.0, 0.1, 4.0, 4),
+                true,
+                true,
+                true,
+            ),
+            s(
+                "candidate: dt 1/60, sleep 0.1 s, thresholds ×10",
+                &cand(1.0 / 60.0, 0.1, 10.0, 4),
+                true,
+                true,
+                true,
+            ),
+            s(
+                "candidate: dt 1/60, sleep 0.1 s, thresholds ×10, 2 iterations",
+                &cand(1.0 / 60.0, 0.1, 10.0, 2),
+                true,
+                true,
+                true,
+            ),
+            s(
+                "candidate: dt 1/60, sleep 0.1 s, thresholds ×10, 1 iteration",
+                &cand(1.0 / 60.0, 0.1, 10.0, 1),
+                true,
+                true,
+                true,
+            ),
+            s(
+                "candidate: dt 1/30, sleep 0.1 s, thresholds ×10, 2 iterations",
+                &cand(1.0 / 30.0, 0.1, 10.0, 2),
+                true,
+                true,
+                true,
+            ),
             // Last of each friction: the finest reference (speed–accuracy chart's).
-            s("reference (dt 1/480, 8 iterations)", &DynamicsParams { friction: mu, ..crate::studies::speed_accuracy::REFERENCE }, true, true, true),
+            s(
+                "reference (dt 1/480, 8 iterations)",
+                &DynamicsParams {
+                    friction: mu,
+                    ..crate::studies::speed_accuracy::REFERENCE
+                },
+                true,
+                true,
+                true,
+            ),
         ]
     }
 
@@ -173,14 +260,8 @@ mod imp {
         let sup = supports_from_contacts(world, &contacts);
         let res_tol = equilibrium_tol_for(tol);
         let nnls = in_equilibrium(centre_of_mass(world), &sup, mu, res_tol);
-        let vertex = vertex_balance::balanced(
-            world,
-            deposit.discs(),
-            deposit.width(),
-            tol,
-            mu,
-            res_tol,
-        );
+        let vertex =
+            vertex_balance::balanced(world, deposit.discs(), deposit.width(), tol, mu, res_tol);
         (!nnls, !vertex)
     }
 
@@ -270,7 +351,8 @@ mod imp {
             for (i, (_, _, t)) in all.iter_mut().enumerate() {
                 let (rx, ry) = poses[(i / per) * per + per - 1];
                 let (x, y) = poses[i];
-                t.dist_ref.push(((x - rx).powi(2) + (y - ry).powi(2)).sqrt());
+                t.dist_ref
+                    .push(((x - rx).powi(2) + (y - ry).powi(2)).sqrt());
             }
             for &(x, y, r) in kin.world() {
                 dep.insert(x, y, r);
@@ -331,7 +413,12 @@ Time shares of the dynamics' own wall time: **world** = building (or checking an
                 t.fail_vertex,
             );
         }
-        let _ = writeln!(md, "\nThe default's settings: `{:?}`; before: `{:?}` (friction per row).\n", DynamicsParams::DEFAULT, BEFORE);
+        let _ = writeln!(
+            md,
+            "\nThe default's settings: `{:?}`; before: `{:?}` (friction per row).\n",
+            DynamicsParams::DEFAULT,
+            BEFORE
+        );
 
         // Whole runs.
         let _ = write!(
@@ -345,12 +432,7 @@ Runs of the shipped dynamics scene's system ({discs} discs, width 60, mesh 10, {
                 (0u64, 0u64, 0u64, 0u64, 0u64, 0u64);
             let mut secs = 0.0;
             for &seed in &seeds {
-                let sc = scene(
-                    discs,
-                    gens,
-                    seed,
-                    &format!("Dynamics(friction: {mu:?})"),
-                );
+                let sc = scene(discs, gens, seed, &format!("Dynamics(friction: {mu:?})"));
                 let tol = match &sc.settling {
                     Settling::Dynamics(p) => p.contact_tol,
                     _ => unreachable!(),
@@ -400,7 +482,10 @@ Runs of the shipped dynamics scene's system ({discs} discs, width 60, mesh 10, {
                 secs / seeds.len() as f64
             );
         }
-        md.replace("{SECONDS}", &format!("{:.0}", t_all.elapsed().as_secs_f64()))
+        md.replace(
+            "{SECONDS}",
+            &format!("{:.0}", t_all.elapsed().as_secs_f64()),
+        )
     }
 
     use crate::io::output::thread_cpu_seconds as cpu_now;

@@ -127,12 +127,30 @@ pub fn settings() -> Vec<Setting> {
         // at rest), the candidates for the default (issue 16).
         for (label, dt, sleep, thr, it) in [
             ("1/120 sleep 0.1 s", 1.0 / 120.0, 0.1, 1.0, 4),
-            ("1/120 sleep 0.1 s thresholds x10", 1.0 / 120.0, 0.1, 10.0, 4),
+            (
+                "1/120 sleep 0.1 s thresholds x10",
+                1.0 / 120.0,
+                0.1,
+                10.0,
+                4,
+            ),
             ("1/60 sleep 0.1 s", 1.0 / 60.0, 0.1, 1.0, 4),
             ("1/60 sleep 0.1 s thresholds x4", 1.0 / 60.0, 0.1, 4.0, 4),
             ("1/60 sleep 0.1 s thresholds x10", 1.0 / 60.0, 0.1, 10.0, 4),
-            ("1/60 sleep 0.1 s thresholds x10 iterations=2", 1.0 / 60.0, 0.1, 10.0, 2),
-            ("1/30 sleep 0.1 s thresholds x10 iterations=2", 1.0 / 30.0, 0.1, 10.0, 2),
+            (
+                "1/60 sleep 0.1 s thresholds x10 iterations=2",
+                1.0 / 60.0,
+                0.1,
+                10.0,
+                2,
+            ),
+            (
+                "1/30 sleep 0.1 s thresholds x10 iterations=2",
+                1.0 / 30.0,
+                0.1,
+                10.0,
+                2,
+            ),
         ] {
             v.push(dynamics(
                 &format!("Dynamics mu={mu} dt={label}"),

@@ -38,9 +38,16 @@ fn a_disc_tilted_on_a_disc_is_not_held_even_with_friction() {
         let t = deg.to_radians();
         let w = [(10.0 + 2.0 * t.sin(), 1.0 + 2.0 * t.cos(), 1.0)];
         let r0 = min_residual(&edge_wrenches(&w, &dep, 20.0, 1e-9, 0.0));
-        assert!((r0 - t.sin()).abs() < 1e-9, "{deg}°: residual {r0} against sin θ {}", t.sin());
+        assert!(
+            (r0 - t.sin()).abs() < 1e-9,
+            "{deg}°: residual {r0} against sin θ {}",
+            t.sin()
+        );
         for mu in [0.5, 5.0] {
-            assert!(!balanced(&w, &dep, 20.0, 1e-9, mu, 1e-6), "{deg}° at μ = {mu}");
+            assert!(
+                !balanced(&w, &dep, 20.0, 1e-9, mu, 1e-6),
+                "{deg}° at μ = {mu}"
+            );
         }
     }
     // Straight on top it is (unstably) balanced.
@@ -55,7 +62,10 @@ fn an_upright_dimer_on_one_floor_contact_is_not_balanced_a_lying_one_is() {
     // torque of the weight about the contact cannot be balanced by a force through it.
     let standing = [(0.0, 1.0, 1.0), (2.0 * t.sin(), 1.0 + 2.0 * t.cos(), 1.0)];
     for mu in [0.0, 0.5, 5.0] {
-        assert!(!balanced(&standing, &none, 20.0, 1e-9, mu, 1e-3), "μ = {mu}");
+        assert!(
+            !balanced(&standing, &none, 20.0, 1e-9, mu, 1e-3),
+            "μ = {mu}"
+        );
     }
     let lying = [(0.0, 1.0, 1.0), (2.0, 1.0, 1.0)];
     assert!(balanced(&lying, &none, 20.0, 1e-9, 0.0, 1e-12));
@@ -67,7 +77,14 @@ fn the_periodic_image_of_a_support_counts() {
     // at 1.4, width 40.
     let dep = discs(&[(39.6, 1.0, 1.0), (1.4, 1.0, 1.0)]);
     let h = (4.0f64 - 0.9 * 0.9).sqrt();
-    assert!(balanced(&[(0.5, 1.0 + h, 1.0)], &dep, 40.0, 1e-9, 0.0, 1e-9));
+    assert!(balanced(
+        &[(0.5, 1.0 + h, 1.0)],
+        &dep,
+        40.0,
+        1e-9,
+        0.0,
+        1e-9
+    ));
 }
 
 #[test]
@@ -89,13 +106,23 @@ fn the_vertex_brute_force_and_nnls_give_the_same_residual_on_random_rests() {
         let cy = 2.0 + 3.0 * rng.uniform();
         let n = 1 + (rng.uniform() * 3.0) as usize;
         let world: Vec<(f64, f64, f64)> = (0..n)
-            .map(|k| (cx + 1.7 * k as f64 * rng.uniform(), cy + 0.5 * rng.uniform(), 0.9 + 0.2 * rng.uniform()))
+            .map(|k| {
+                (
+                    cx + 1.7 * k as f64 * rng.uniform(),
+                    cy + 0.5 * rng.uniform(),
+                    0.9 + 0.2 * rng.uniform(),
+                )
+            })
             .collect();
         let tol = 0.6;
         for mu in [0.0, 0.5] {
             let mut contacts = Vec::new();
             find_contacts_tol(&world, &dep, tol, &mut contacts);
-            let nnls = balance_residual(centre_of_mass(&world), &supports_from_contacts(&world, &contacts), mu);
+            let nnls = balance_residual(
+                centre_of_mass(&world),
+                &supports_from_contacts(&world, &contacts),
+                mu,
+            );
             let brute = min_residual(&edge_wrenches(&world, dep.discs(), width, tol, mu));
             assert!(
                 (nnls - brute).abs() < 1e-7,

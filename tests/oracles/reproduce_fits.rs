@@ -208,7 +208,11 @@ use crumble::studies::reproduce::plots;
 
 #[test]
 fn a_fitted_power_law_is_sampled_collinear_in_log_log_and_drawn_as_one_segment() {
-    for (c, e, x0, x1) in [(0.304, 1.695, 5.0, 80.0), (3.1, -0.387, 16.0, 256.0), (1.0, 1.0, 0.01, 1e4)] {
+    for (c, e, x0, x1) in [
+        (0.304, 1.695, 5.0, 80.0),
+        (3.1, -0.387, 16.0, 256.0),
+        (1.0, 1.0, 0.01, 1e4),
+    ] {
         let pts = plots::power_line(c, e, x0, x1);
         let (a, b) = (pts[0], pts[pts.len() - 1]);
         let slope = (b.1.ln() - a.1.ln()) / (b.0.ln() - a.0.ln());
@@ -237,7 +241,15 @@ fn round_value(v: f64) -> bool {
 #[test]
 fn log_axis_ticks_are_round_and_labelled_as_such() {
     // Among them the ranges of issue 18's figures, whose ticks fell on 614.4 and 1228.8.
-    for (lo, hi) in [(4.3, 93.0), (480.0, 1720.0), (0.45, 13.0), (3e-4, 0.4), (1.0, 1e6), (600.0, 1300.0), (0.092, 0.215)] {
+    for (lo, hi) in [
+        (4.3, 93.0),
+        (480.0, 1720.0),
+        (0.45, 13.0),
+        (3e-4, 0.4),
+        (1.0, 1e6),
+        (600.0, 1300.0),
+        (0.092, 0.215),
+    ] {
         let t = plots::log_ticks(lo, hi);
         assert!(t.len() >= 2, "{lo}..{hi}: {t:?}");
         for &v in &t {
@@ -245,7 +257,10 @@ fn log_axis_ticks_are_round_and_labelled_as_such() {
             let label = plots::tick(v);
             // The label reads back as the value, with at most one significant digit.
             assert_eq!(label.parse::<f64>().unwrap(), v, "{label}");
-            let digits = label.chars().filter(|c| c.is_ascii_digit() && *c != '0').count();
+            let digits = label
+                .chars()
+                .filter(|c| c.is_ascii_digit() && *c != '0')
+                .count();
             assert!(digits <= 2, "{label}"); // one digit, plus one in an exponent
         }
     }
@@ -255,7 +270,13 @@ fn log_axis_ticks_are_round_and_labelled_as_such() {
 fn the_emitted_svg_labels_log_axes_with_round_values_only() {
     let dir = tempfile::tempdir().unwrap();
     let stem = dir.path().join("p");
-    let pts = vec![(5.0, 540.0), (10.0, 690.0), (20.0, 890.0), (40.0, 1130.0), (80.0, 1480.0)];
+    let pts = vec![
+        (5.0, 540.0),
+        (10.0, 690.0),
+        (20.0, 890.0),
+        (40.0, 1130.0),
+        (80.0, 1480.0),
+    ];
     plots::figure(
         &stem,
         &[plots::Panel {
@@ -275,7 +296,13 @@ fn the_emitted_svg_labels_log_axes_with_round_values_only() {
     // Every text element that is a number is a round value.
     let mut numbers = 0;
     for chunk in svg.split("<text").skip(1) {
-        let body = chunk.split('>').nth(1).unwrap_or("").split('<').next().unwrap_or("");
+        let body = chunk
+            .split('>')
+            .nth(1)
+            .unwrap_or("")
+            .split('<')
+            .next()
+            .unwrap_or("");
         if let Ok(v) = body.trim().parse::<f64>() {
             numbers += 1;
             assert!(round_value(v), "tick label {body}");
@@ -286,7 +313,13 @@ fn the_emitted_svg_labels_log_axes_with_round_values_only() {
     let polylines: Vec<&str> = svg.split("<polyline").skip(1).collect();
     assert!(
         polylines.iter().any(|p| {
-            let pts = p.split("points=\"").nth(1).unwrap_or("").split('"').next().unwrap_or("");
+            let pts = p
+                .split("points=\"")
+                .nth(1)
+                .unwrap_or("")
+                .split('"')
+                .next()
+                .unwrap_or("");
             pts.split_whitespace().count() == 2
         }),
         "no two-point polyline for the power law"

@@ -17,7 +17,13 @@ fn int_closed(n0: f64) -> f64 {
 
 fn series(g: usize, x_inf: f64, parts: &[(f64, f64)]) -> Vec<f64> {
     (0..=g)
-        .map(|k| x_inf - parts.iter().map(|(a, t)| a * (-(k as f64) / t).exp()).sum::<f64>())
+        .map(|k| {
+            x_inf
+                - parts
+                    .iter()
+                    .map(|(a, t)| a * (-(k as f64) / t).exp())
+                    .sum::<f64>()
+        })
         .collect()
 }
 
@@ -28,7 +34,11 @@ fn integrated_time_of_one_exponential_is_half_coth() {
         let g = (30.0 * n0).ceil() as usize;
         let x = series(g, 5.0, &[(2.0, n0)]);
         let t = fit::integrated_time(&x, 5.0);
-        assert!((t - int_closed(n0)).abs() < 1e-9, "n0 {n0}: {t} against {}", int_closed(n0));
+        assert!(
+            (t - int_closed(n0)).abs() < 1e-9,
+            "n0 {n0}: {t} against {}",
+            int_closed(n0)
+        );
         // And n0 itself to within 1/(12 n0) + O(n0^−3).
         assert!((t - n0).abs() < 1.0 / (12.0 * n0) + 0.01, "n0 {n0}: {t}");
         // An approach from above gives the same.
@@ -94,7 +104,10 @@ fn two_exponential_fit_recovers_both_times_of_noise_free_data() {
     let f = fit::two_exponentials(&n, &x).expect("fit");
     assert!((f.n_fast - t1).abs() < 1e-3 * t1, "{f:?}");
     assert!((f.n_slow - t2).abs() < 1e-3 * t2, "{f:?}");
-    assert!((f.a_slow - a2).abs() < 1e-3 * a2 && (f.x_inf - x_inf).abs() < 1e-6, "{f:?}");
+    assert!(
+        (f.a_slow - a2).abs() < 1e-3 * a2 && (f.x_inf - x_inf).abs() < 1e-6,
+        "{f:?}"
+    );
 }
 
 #[test]

@@ -20,7 +20,10 @@ fn fit_range_spread_of_a_drifting_exponent_is_b_ln2_and_sources_add_in_quadratur
     let slope = |m: &[f64], y: &[f64]| fit::power_law(m, y).unwrap().exponent;
     let nominal = slope(&meshes, &y);
     let (x1, x5) = (meshes[0].ln(), meshes[4].ln());
-    assert!((nominal - (a + b * (x1 + x5))).abs() < 1e-12, "closed form of the slope");
+    assert!(
+        (nominal - (a + b * (x1 + x5))).abs() < 1e-12,
+        "closed form of the slope"
+    );
     let small = slope(&meshes[1..], &y[1..]);
     let large = slope(&meshes[..4], &y[..4]);
     // A second source with a known spread: one variant 0.01 above the nominal, one 0.03
@@ -51,7 +54,10 @@ fn a_pure_power_law_has_no_fit_range_spread() {
     let e = |m: &[f64], y: &[f64]| fit::power_law(m, y).unwrap().exponent;
     let s = systematic(
         e(&meshes, &y),
-        &[("fit range in l", e(&meshes[1..], &y[1..])), ("fit range in l", e(&meshes[..3], &y[..3]))],
+        &[
+            ("fit range in l", e(&meshes[1..], &y[1..])),
+            ("fit range in l", e(&meshes[..3], &y[..3])),
+        ],
     );
     assert!(s.total < 1e-12, "{s:?}");
 }
@@ -61,7 +67,10 @@ fn the_nominal_value_is_inside_every_sources_range_and_nan_variants_do_not_count
     // Both variants above the nominal: the range runs from the nominal to the highest.
     let s = systematic(1.0, &[("a", 1.2), ("a", 1.1), ("b", f64::NAN), ("b", 1.0)]);
     assert_eq!(s.sources.len(), 1);
-    assert!(s.sources[0].0 == "a" && (s.sources[0].1 - 0.1).abs() < 1e-15, "{s:?}");
+    assert!(
+        s.sources[0].0 == "a" && (s.sources[0].1 - 0.1).abs() < 1e-15,
+        "{s:?}"
+    );
     assert!((s.total - 0.1).abs() < 1e-15);
     // No finite nominal: no spread can be given.
     assert_eq!(systematic(f64::NAN, &[("a", 1.0)]).total, 0.0);

@@ -46,9 +46,15 @@ fn a_disc_dropped_on_the_floor_rests_at_its_radius_by_both_starts() {
         let mut m = method(&DynamicsParams::DEFAULT, ballistic);
         let out = m.settle(&frag, Release { x: 7.0, angle: 0.3 }, &dep);
         let (x, y, r) = m.world()[0];
-        eprintln!("ballistic {ballistic}: ({x}, {y}), drop skipped {:.3}, fall steps {}, steps {}", m.last.ballistic_drop, m.last.fall_steps, out.steps.sim_steps);
+        eprintln!(
+            "ballistic {ballistic}: ({x}, {y}), drop skipped {:.3}, fall steps {}, steps {}",
+            m.last.ballistic_drop, m.last.fall_steps, out.steps.sim_steps
+        );
         assert!((x - 7.0).abs() < 1e-9, "no horizontal force: x unchanged");
-        assert!((y - r).abs() < REST_TOL, "rests on the floor at height r: {y}");
+        assert!(
+            (y - r).abs() < REST_TOL,
+            "rests on the floor at height r: {y}"
+        );
         if ballistic {
             // The last 0.1 radii (BALLISTIC_GAP) are stepped: a few steps at the landing speed.
             assert!(m.last.ballistic_drop > 0.0 && m.last.fall_steps <= 5);
@@ -64,7 +70,10 @@ fn rest_poses_of_a_generation_match_the_stepped_fall_within_its_own_noise() {
     let sim = common::simulation(&scene);
     let cut = fragments::cut(&sim.deposit, scene.mesh, sim.bond_gap);
     let p = DynamicsParams::DEFAULT;
-    let half = DynamicsParams { dt: p.dt / 2.0, ..p.clone() };
+    let half = DynamicsParams {
+        dt: p.dt / 2.0,
+        ..p.clone()
+    };
     let mut stepped = method(&p, false);
     let mut stepped_half = method(&half, false);
     let mut ballistic = method(&p, true);
@@ -81,7 +90,8 @@ fn rest_poses_of_a_generation_match_the_stepped_fall_within_its_own_noise() {
         let b = ballistic.settle(&frag, rel, &dep);
         skipped += ballistic.last.ballistic_drop;
         let c = stepped_half.settle(&frag, rel, &dep);
-        let d = |u: &crumble::offlattice::settle::Outcome, v: &crumble::offlattice::settle::Outcome| {
+        let d = |u: &crumble::offlattice::settle::Outcome,
+                 v: &crumble::offlattice::settle::Outcome| {
             ((u.pose.x - v.pose.x).powi(2) + (u.pose.y - v.pose.y).powi(2)).sqrt()
         };
         same_ballistic += (d(&a, &b) <= AGREE) as u32;
@@ -91,7 +101,10 @@ fn rest_poses_of_a_generation_match_the_stepped_fall_within_its_own_noise() {
             dep.insert(x, y, r);
         }
     }
-    let (fb, fh) = (same_ballistic as f64 / n as f64, same_half as f64 / n as f64);
+    let (fb, fh) = (
+        same_ballistic as f64 / n as f64,
+        same_half as f64 / n as f64,
+    );
     let se = (fh * (1.0 - fh) / n as f64).sqrt();
     eprintln!(
         "{n} fragments: ballistic start within {AGREE} of the stepped fall {fb:.3}; stepped at dt/2 within {AGREE} of it {fh:.3} (3 SE = {:.3}); mean fall skipped {:.2} radii",
@@ -100,5 +113,8 @@ fn rest_poses_of_a_generation_match_the_stepped_fall_within_its_own_noise() {
     );
     assert!(n >= 40, "enough fragments ({n})");
     assert!(skipped / n as f64 > 1.0, "the start skips a real fall");
-    assert!(fb >= fh - 3.0 * se, "ballistic {fb:.3} against the noise {fh:.3} ± {se:.3}");
+    assert!(
+        fb >= fh - 3.0 * se,
+        "ballistic {fb:.3} against the noise {fh:.3} ± {se:.3}"
+    );
 }

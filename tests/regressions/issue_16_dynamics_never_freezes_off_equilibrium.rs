@@ -53,7 +53,14 @@ fn a_tilted_upright_dimer_is_not_frozen_standing() {
         ..DynamicsParams::DEFAULT
     };
     let mut m = Dynamics::new(p.clone());
-    let out = m.settle(&dimer(), Release { x: 20.0, angle: tilt }, &dep);
+    let out = m.settle(
+        &dimer(),
+        Release {
+            x: 20.0,
+            angle: tilt,
+        },
+        &dep,
+    );
     let ys: Vec<f64> = m.world().iter().map(|d| d.1).collect();
     eprintln!(
         "gated: rest {:?}, disc heights {ys:?}, wakeups {}, steps {}",
@@ -61,18 +68,48 @@ fn a_tilted_upright_dimer_is_not_frozen_standing() {
     );
     assert_eq!(out.rest, Rest::Stable);
     for y in &ys {
-        assert!((y - 1.0).abs() < REST_TOL, "lying flat: both discs at height r, got {ys:?}");
+        assert!(
+            (y - 1.0).abs() < REST_TOL,
+            "lying flat: both discs at height r, got {ys:?}"
+        );
     }
-    assert!(m.last.wakeups >= 1, "it was slow while standing: the gate must have woken it");
-    assert!(vertex_balance::balanced(m.world(), dep.discs(), dep.width(), p.contact_tol, p.friction, p.contact_tol));
+    assert!(
+        m.last.wakeups >= 1,
+        "it was slow while standing: the gate must have woken it"
+    );
+    assert!(vertex_balance::balanced(
+        m.world(),
+        dep.discs(),
+        dep.width(),
+        p.contact_tol,
+        p.friction,
+        p.contact_tol
+    ));
 
     // The same setting without the gate freezes it standing: what the gate prevents.
     let mut off = Dynamics::new(p.clone());
     off.equilibrium_gate = false;
-    off.settle(&dimer(), Release { x: 20.0, angle: tilt }, &dep);
+    off.settle(
+        &dimer(),
+        Release {
+            x: 20.0,
+            angle: tilt,
+        },
+        &dep,
+    );
     let top = off.world().iter().map(|d| d.1).fold(0.0f64, f64::max);
-    assert!(top > 2.5, "without the gate the dimer is frozen upright (top disc at {top})");
-    assert!(!vertex_balance::balanced(off.world(), dep.discs(), dep.width(), p.contact_tol, p.friction, p.contact_tol));
+    assert!(
+        top > 2.5,
+        "without the gate the dimer is frozen upright (top disc at {top})"
+    );
+    assert!(!vertex_balance::balanced(
+        off.world(),
+        dep.discs(),
+        dep.width(),
+        p.contact_tol,
+        p.friction,
+        p.contact_tol
+    ));
 }
 
 #[test]
@@ -85,11 +122,21 @@ fn a_disc_in_a_v_pocket_is_frozen_at_its_bottom() {
     };
     let mut m = Dynamics::new(p.clone());
     let frag = Fragment::from_world([(0.0, 0.0, 1.0)]);
-    let out = m.settle(&frag, Release { x: 20.1, angle: 0.0 }, &dep);
+    let out = m.settle(
+        &frag,
+        Release {
+            x: 20.1,
+            angle: 0.0,
+        },
+        &dep,
+    );
     // Closed form: centre above the pocket's middle, at distance 2 from both centres.
     let (x, y) = (20.1, 1.0 + (4.0f64 - 1.1 * 1.1).sqrt());
     let (fx, fy, _) = m.world()[0];
-    eprintln!("pocket: at ({fx}, {fy}), closed form ({x}, {y}); wakeups {}", m.last.wakeups);
+    eprintln!(
+        "pocket: at ({fx}, {fy}), closed form ({x}, {y}); wakeups {}",
+        m.last.wakeups
+    );
     assert_eq!(out.rest, Rest::Stable);
     assert!((fx - x).abs() < REST_TOL && (fy - y).abs() < REST_TOL);
     assert_eq!(m.last.wakeups, 0, "at rest in the pocket: never woken");
@@ -108,9 +155,22 @@ fn a_disc_near_the_top_of_another_slides_off_when_frictionless() {
     let mut m = Dynamics::new(p.clone());
     m.settle(&frag, Release { x, angle: 0.0 }, &dep);
     let (fx, fy, _) = m.world()[0];
-    eprintln!("off the top: ends at ({fx}, {fy}), wakeups {}", m.last.wakeups);
-    assert!(fy < 1.5, "not frozen on top: it slides off onto the floor (ends at y {fy})");
-    assert!(vertex_balance::balanced(m.world(), dep.discs(), dep.width(), p.contact_tol, 0.0, p.contact_tol));
+    eprintln!(
+        "off the top: ends at ({fx}, {fy}), wakeups {}",
+        m.last.wakeups
+    );
+    assert!(
+        fy < 1.5,
+        "not frozen on top: it slides off onto the floor (ends at y {fy})"
+    );
+    assert!(vertex_balance::balanced(
+        m.world(),
+        dep.discs(),
+        dep.width(),
+        p.contact_tol,
+        0.0,
+        p.contact_tol
+    ));
 }
 
 #[test]
@@ -151,7 +211,10 @@ fn every_rest_of_a_frictionless_run_passes_the_vertex_check() {
     crumble::run::run(&Scene::OffLattice(scene), &[], &out, true).expect("run");
     let csv = std::fs::read_to_string(out.join("generations.csv")).unwrap();
     let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
-    let col = header.iter().position(|h| *h == "wakeups").expect("wakeups column");
+    let col = header
+        .iter()
+        .position(|h| *h == "wakeups")
+        .expect("wakeups column");
     let total: u64 = csv
         .lines()
         .skip(1)

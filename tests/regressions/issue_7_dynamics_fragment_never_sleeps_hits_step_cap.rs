@@ -61,7 +61,10 @@ fn a_run_counts_every_capped_fragment_in_generations_csv() {
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
     let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
     // The dynamics columns are appended at the end (wakeups since issue 16).
-    assert_eq!(&header[header.len() - 3..], &["step_cap", "violations", "wakeups"]);
+    assert_eq!(
+        &header[header.len() - 3..],
+        &["step_cap", "violations", "wakeups"]
+    );
     for line in lines {
         let cells: Vec<&str> = line.split(',').collect();
         let fragments: u64 = cells[col("fragments")].parse().unwrap();

@@ -9,6 +9,10 @@ mod common;
 mod issue_8_support;
 
 mod issue_10_soft_packing_run_creates_no_overlaps;
+#[cfg(feature = "dynamics")]
+mod issue_16_dynamics_ballistic_start_lands_as_the_stepped_fall;
+#[cfg(feature = "dynamics")]
+mod issue_16_dynamics_never_freezes_off_equilibrium;
 mod issue_17_analyse_a_file_says_file_exists;
 mod issue_17_analyse_folds_a_foreign_run_into_the_fits;
 mod issue_17_analyse_of_a_killed_sweep_reports_na_without_a_word;
@@ -49,10 +53,6 @@ mod issue_7_dynamics_scene_needs_the_feature;
 mod issue_7_dynamics_stale_contacts_after_sleep;
 #[cfg(feature = "dynamics")]
 mod issue_7_dynamics_tunnels_without_ccd_at_large_step;
-#[cfg(feature = "dynamics")]
-mod issue_16_dynamics_ballistic_start_lands_as_the_stepped_fall;
-#[cfg(feature = "dynamics")]
-mod issue_16_dynamics_never_freezes_off_equilibrium;
 mod issue_7_exact_ties_with_equal_discs;
 mod issue_7_parry_nonlinear_cast_misses_grazing_contacts;
 mod issue_8_broken_pipe_kills_the_run;

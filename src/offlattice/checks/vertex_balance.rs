@@ -70,7 +70,10 @@ pub fn edge_wrenches(
         let dirs: Vec<(f64, f64)> = if mu == 0.0 {
             vec![n]
         } else {
-            vec![(n.0 + mu * t.0, n.1 + mu * t.1), (n.0 - mu * t.0, n.1 - mu * t.1)]
+            vec![
+                (n.0 + mu * t.0, n.1 + mu * t.1),
+                (n.0 - mu * t.0, n.1 - mu * t.1),
+            ]
         };
         for f in dirs {
             out.push([f.0, f.1, (p.0 - cx) * f.1 - (p.1 - cy) * f.0]);

@@ -23,8 +23,8 @@
 //! force over every subset of at most three columns (Carathéodory: a point of a cone in
 //! R³ is a non-negative combination of at most three of its generators).
 
-use crate::core::nnls::nnls;
 use super::Contact;
+use crate::core::nnls::nnls;
 
 /// Largest residual of the force and torque balance (in units of the weight and of weight
 /// × mean radius) that still counts as balanced. The kinematic rule's geometry is exact to

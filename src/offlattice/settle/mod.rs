@@ -5,12 +5,12 @@
 //! closed-form fall, counting violations). The methods, one file or folder each, and the
 //! registry that picks one for a scene are beside this file; nothing here imports them.
 
+pub mod balance;
 #[cfg(feature = "dynamics")]
 pub mod dynamics;
 pub mod kinematic;
 pub mod kinematic_parry;
 pub mod quasi_static;
-pub mod balance;
 pub mod registry;
 pub mod rolling;
 

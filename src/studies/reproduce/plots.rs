@@ -186,8 +186,9 @@ pub fn collinear(pts: &[(f64, f64)], log_x: bool, log_y: bool) -> bool {
     if norm == 0.0 {
         return false;
     }
-    q.iter()
-        .all(|p| ((p.0 - a.0) * dy - (p.1 - a.1) * dx).abs() / norm <= COLLINEAR_TOL * norm.max(1.0))
+    q.iter().all(|p| {
+        ((p.0 - a.0) * dy - (p.1 - a.1) * dx).abs() / norm <= COLLINEAR_TOL * norm.max(1.0)
+    })
 }
 
 /// The points a line series is drawn through: its two ends where it is straight in the
@@ -222,7 +223,10 @@ fn legend_corner(p: &Panel, x: (f64, f64), y: (f64, f64)) -> SeriesLabelPosition
                 v = (0..=20)
                     .map(|i| {
                         let t = i as f64 / 20.0;
-                        (v[0].0 + t * (v[1].0 - v[0].0), v[0].1 + t * (v[1].1 - v[0].1))
+                        (
+                            v[0].0 + t * (v[1].0 - v[0].0),
+                            v[0].1 + t * (v[1].1 - v[0].1),
+                        )
                     })
                     .collect();
             }
@@ -339,9 +343,7 @@ where
                         .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
                 }
             } else {
-                let a = chart
-                    .draw_series(LineSeries::new(pts, style))
-                    .map_err(e)?;
+                let a = chart.draw_series(LineSeries::new(pts, style)).map_err(e)?;
                 if s.legend {
                     a.label(&s.label)
                         .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
@@ -361,7 +363,10 @@ where
                 }))
                 .map_err(e)?;
             chart
-                .draw_series(pts.iter().map(|&q| Circle::new(q, 3, colour.stroke_width(2))))
+                .draw_series(
+                    pts.iter()
+                        .map(|&q| Circle::new(q, 3, colour.stroke_width(2))),
+                )
                 .map_err(e)?
                 .label(&s.label)
                 .legend(move |(x, y)| Circle::new((x + 10, y), 3, colour.stroke_width(2)));

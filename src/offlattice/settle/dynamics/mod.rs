@@ -28,7 +28,9 @@
 pub mod world;
 
 use crate::offlattice::model::deposit::Deposit;
-use crate::offlattice::settle::balance::{equilibrium_tol_for, in_equilibrium, supports_from_contacts};
+use crate::offlattice::settle::balance::{
+    equilibrium_tol_for, in_equilibrium, supports_from_contacts,
+};
 use crate::offlattice::settle::{
     centre_of_mass, fall_distance, find_contacts_tol, place, release_pose, Contact, Fragment,
     Outcome, Pose, Release, Rest, SettlingMethod, Steps,
@@ -228,7 +230,8 @@ impl SettlingMethod for Dynamics {
                 tail += 1;
             } else {
                 tail = 0;
-                if !in_fall && speed < CREEP * p.sleep_linear && om.abs() < CREEP * p.sleep_angular {
+                if !in_fall && speed < CREEP * p.sleep_linear && om.abs() < CREEP * p.sleep_angular
+                {
                     creep += 1;
                 }
             }

@@ -174,7 +174,10 @@ pub(super) fn relaxation_time_panel(
             _ => "one exp.",
         };
         series.push(Series::points(
-            format!("{name}: z = {:.2} ± {:.2} (stat)", q.value.value, q.value.se),
+            format!(
+                "{name}: z = {:.2} ± {:.2} (stat)",
+                q.value.value, q.value.se
+            ),
             p,
             e,
         ));
@@ -203,7 +206,11 @@ pub(super) fn deviation_plot(
     let mut series = Vec::new();
     for &l in &t.meshes {
         let rs: Vec<&Run> = runs.iter().filter(|r| r.mesh == l).collect();
-        let g = rs.iter().map(|r| r.columns[column].len()).min().unwrap_or(0);
+        let g = rs
+            .iter()
+            .map(|r| r.columns[column].len())
+            .min()
+            .unwrap_or(0);
         let mut p = Vec::new();
         for k in 1..g {
             let v: Vec<f64> = rs

@@ -6,8 +6,8 @@ use super::figures::{
     relaxation_time_panel,
 };
 use super::relax::{relax_with, steady_mean};
-use super::systematics::Choices;
 use super::runs::Run;
+use super::systematics::Choices;
 use super::table::{csv_write, n, ModelAnalysis, Table};
 use crate::studies::reproduce::fit;
 use crate::studies::reproduce::plots::{self, power_line, Panel, Series};
@@ -41,7 +41,11 @@ pub fn lattice(runs: &[Run], out: &Path) -> Result<ModelAnalysis, String> {
 }
 
 /// The lattice analysis under the choices `c`; its tables and plots under `out` if given.
-pub fn lattice_with(runs: &[Run], out: Option<&Path>, c: &Choices) -> Result<ModelAnalysis, String> {
+pub fn lattice_with(
+    runs: &[Run],
+    out: Option<&Path>,
+    c: &Choices,
+) -> Result<ModelAnalysis, String> {
     let mut t = Table::new(runs);
     let lmax = t.largest_mesh();
     let mut bc_rows = Vec::new();
@@ -101,122 +105,122 @@ pub fn lattice_with(runs: &[Run], out: Option<&Path>, c: &Choices) -> Result<Mod
     let zs = super::table::z_quantities(&t);
 
     if let Some(out) = out {
-    let (tables, plots_dir) = output_dirs(out)?;
-    t.write_runs(&tables.join("lattice_runs.csv"), runs, &RUN_KEYS)?;
-    csv_write(
-        &tables.join("lattice_boxcount.csv"),
-        "mesh,seed,epsilon,boxes,local_slope_to_2epsilon",
-        &bc_rows,
-    )?;
-    plots::figure(
-        &plots_dir.join("fig7_density"),
-        &[exponent_panel(
-            &t,
-            "nu",
-            ["Fig. 7: steady-state bulk density, lattice", MESH, "ν"],
-            "crumble, mean ± se over seeds",
-            fit_line(
-                format!("fit slope {:.3} ± {:.3}", nu_e.value.value, nu_e.value.se),
-                &nu_e,
-                nu_p,
+        let (tables, plots_dir) = output_dirs(out)?;
+        t.write_runs(&tables.join("lattice_runs.csv"), runs, &RUN_KEYS)?;
+        csv_write(
+            &tables.join("lattice_boxcount.csv"),
+            "mesh,seed,epsilon,boxes,local_slope_to_2epsilon",
+            &bc_rows,
+        )?;
+        plots::figure(
+            &plots_dir.join("fig7_density"),
+            &[exponent_panel(
                 &t,
-            ),
-            ("paper: slope −0.387 (slope only)", -0.387),
-        )],
-    )?;
-    // Fig. 8: box counts (mean over seeds) and local slopes, per mesh.
-    let mut counts_series = Vec::new();
-    let mut slope_series = Vec::new();
-    for &l in &t.meshes {
-        let rs: Vec<&Run> = runs
-            .iter()
-            .filter(|r| r.mesh == l && r.boxcount.is_some())
-            .collect();
-        if rs.is_empty() {
-            continue;
+                "nu",
+                ["Fig. 7: steady-state bulk density, lattice", MESH, "ν"],
+                "crumble, mean ± se over seeds",
+                fit_line(
+                    format!("fit slope {:.3} ± {:.3}", nu_e.value.value, nu_e.value.se),
+                    &nu_e,
+                    nu_p,
+                    &t,
+                ),
+                ("paper: slope −0.387 (slope only)", -0.387),
+            )],
+        )?;
+        // Fig. 8: box counts (mean over seeds) and local slopes, per mesh.
+        let mut counts_series = Vec::new();
+        let mut slope_series = Vec::new();
+        for &l in &t.meshes {
+            let rs: Vec<&Run> = runs
+                .iter()
+                .filter(|r| r.mesh == l && r.boxcount.is_some())
+                .collect();
+            if rs.is_empty() {
+                continue;
+            }
+            let k = rs
+                .iter()
+                .map(|r| r.boxcount.as_ref().unwrap().len())
+                .min()
+                .unwrap();
+            let mean: Vec<(f64, f64)> = (0..k)
+                .map(|i| {
+                    let e = rs[0].boxcount.as_ref().unwrap()[i].0;
+                    let b = rs
+                        .iter()
+                        .map(|r| r.boxcount.as_ref().unwrap()[i].1)
+                        .sum::<f64>()
+                        / rs.len() as f64;
+                    (e, b)
+                })
+                .collect();
+            slope_series.push(Series::line(
+                format!("l = {}", n(l)),
+                fit::local_slopes(&mean)
+                    .into_iter()
+                    .map(|(e, s)| (e / l, s))
+                    .collect(),
+            ));
+            counts_series.push(Series::line(format!("l = {}", n(l)), mean));
         }
-        let k = rs
-            .iter()
-            .map(|r| r.boxcount.as_ref().unwrap().len())
-            .min()
-            .unwrap();
-        let mean: Vec<(f64, f64)> = (0..k)
-            .map(|i| {
-                let e = rs[0].boxcount.as_ref().unwrap()[i].0;
-                let b = rs
-                    .iter()
-                    .map(|r| r.boxcount.as_ref().unwrap()[i].1)
-                    .sum::<f64>()
-                    / rs.len() as f64;
-                (e, b)
-            })
-            .collect();
-        slope_series.push(Series::line(
-            format!("l = {}", n(l)),
-            fit::local_slopes(&mean)
-                .into_iter()
-                .map(|(e, s)| (e / l, s))
-                .collect(),
+        if let Some((e1, b1)) = counts_series.last().and_then(|s| s.points.get(1).copied()) {
+            counts_series.push(Series::paper(
+                "paper: d_f = 1.5 below l (slope only)",
+                power_line(b1 * e1.powf(1.5), -1.5, 1.0, lmax),
+            ));
+        }
+        slope_series.push(Series::paper(
+            "paper: 1.5 below l",
+            vec![(1.0 / lmax, 1.5), (1.0, 1.5)],
         ));
-        counts_series.push(Series::line(format!("l = {}", n(l)), mean));
-    }
-    if let Some((e1, b1)) = counts_series.last().and_then(|s| s.points.get(1).copied()) {
-        counts_series.push(Series::paper(
-            "paper: d_f = 1.5 below l (slope only)",
-            power_line(b1 * e1.powf(1.5), -1.5, 1.0, lmax),
-        ));
-    }
-    slope_series.push(Series::paper(
-        "paper: 1.5 below l",
-        vec![(1.0 / lmax, 1.5), (1.0, 1.5)],
-    ));
-    let slopes = Panel {
-        title: "local slopes log2 N(ε)/N(2ε)".into(),
-        x_label: "√(ε·2ε) / l".into(),
-        y_label: "local dimension".into(),
-        log_x: true,
-        log_y: false,
-        series: slope_series,
-    };
-    plots::figure(
-        &plots_dir.join("fig8_boxcount"),
-        &[
-            log_log(
-                "Fig. 8: box counting, bulk slab, last generation",
-                "box size ε (lattice constants)",
-                "boxes N(ε)",
-                counts_series,
-            ),
-            slopes,
-        ],
-    )?;
-    plots::figure(
-        &plots_dir.join("lattice_relaxation_time"),
-        &[relaxation_time_panel(
+        let slopes = Panel {
+            title: "local slopes log2 N(ε)/N(2ε)".into(),
+            x_label: "√(ε·2ε) / l".into(),
+            y_label: "local dimension".into(),
+            log_x: true,
+            log_y: false,
+            series: slope_series,
+        };
+        plots::figure(
+            &plots_dir.join("fig8_boxcount"),
+            &[
+                log_log(
+                    "Fig. 8: box counting, bulk slab, last generation",
+                    "box size ε (lattice constants)",
+                    "boxes N(ε)",
+                    counts_series,
+                ),
+                slopes,
+            ],
+        )?;
+        plots::figure(
+            &plots_dir.join("lattice_relaxation_time"),
+            &[relaxation_time_panel(
+                &t,
+                "Lattice: relaxation time of ν",
+                MESH,
+                &zs,
+            )],
+        )?;
+        relaxation_plot(
+            &plots_dir.join("lattice_density_relaxation"),
+            runs,
             &t,
-            "Lattice: relaxation time of ν",
-            MESH,
-            &zs,
-        )],
-    )?;
-    relaxation_plot(
-        &plots_dir.join("lattice_density_relaxation"),
-        runs,
-        &t,
-        "density_bulk",
-        "Lattice: bulk density ν_n, mean over seeds",
-        "ν_n",
-        "nu_inf",
-    )?;
-    deviation_plot(
-        &plots_dir.join("lattice_density_deviation"),
-        runs,
-        &t,
-        "density_bulk",
-        "Lattice: |ν_n − ν_∞|, mean over seeds (ν_∞ the steady mean)",
-        "|ν_n − ν_∞|",
-        "nu",
-    )?;
+            "density_bulk",
+            "Lattice: bulk density ν_n, mean over seeds",
+            "ν_n",
+            "nu_inf",
+        )?;
+        deviation_plot(
+            &plots_dir.join("lattice_density_deviation"),
+            runs,
+            &t,
+            "density_bulk",
+            "Lattice: |ν_n − ν_∞|, mean over seeds (ν_∞ the steady mean)",
+            "|ν_n − ν_∞|",
+            "nu",
+        )?;
     }
     let system = t.system(runs, "particles");
     let mut q = vec![nu_e, bc];

@@ -50,17 +50,17 @@ mod figures;
 mod lattice;
 mod offlattice;
 mod relax;
-mod systematics;
 mod report;
 mod runs;
+mod systematics;
 mod table;
 
 pub use figures::anchored;
 pub use lattice::lattice;
 pub use offlattice::offlattice;
 pub use relax::{relax, Relaxed, N0_RESOLVED_MIN};
-pub use systematics::{systematic, Choices, Systematic, Variant, SOURCES};
 pub use runs::{read_model, read_run, read_sweep_model, Run, SweepRuns};
+pub use systematics::{systematic, Choices, Systematic, Variant, SOURCES};
 pub use table::{ModelAnalysis, Quantity};
 
 use report::{report_md, DEFINITIONS};
@@ -144,7 +144,9 @@ pub fn analyse_into_partial(
     // The nominal analysis (tables, plots), then its variants for the systematic spread.
     if !off_runs.is_empty() {
         let mut m = offlattice(&off_runs, out)?;
-        systematics::apply(&mut m, &off_runs, |r, c| offlattice::offlattice_with(r, None, c))?;
+        systematics::apply(&mut m, &off_runs, |r, c| {
+            offlattice::offlattice_with(r, None, c)
+        })?;
         models.push(m);
     }
     if !lat_runs.is_empty() {

@@ -8,8 +8,8 @@ use super::figures::{
     relaxation_plot, relaxation_time_panel,
 };
 use super::relax::{relax_with, steady_histogram, steady_mean, steady_share, sum_from};
-use super::systematics::Choices;
 use super::runs::Run;
+use super::systematics::Choices;
 use super::table::{csv_write, key, mesh_range, n, upper, ModelAnalysis, Quantity, Table};
 use crate::studies::reproduce::fit::{self, Estimate};
 use crate::studies::reproduce::plots::{self, power_line, Series};
@@ -165,11 +165,9 @@ pub fn offlattice_with(
     for l in t.meshes.clone() {
         for s in t.seeds.clone() {
             let pm = t.get(l, s, "portion_mass");
-            let mc = dists
-                .get(&key(l, s))
-                .map_or(f64::NAN, |d| {
-                    fit::chunk_mass_with(d, tau_of(s), pm / c.dust_hi_div, c.chunk)
-                });
+            let mc = dists.get(&key(l, s)).map_or(f64::NAN, |d| {
+                fit::chunk_mass_with(d, tau_of(s), pm / c.dust_hi_div, c.chunk)
+            });
             t.set(l, s, "m_c", mc);
         }
     }
@@ -282,195 +280,195 @@ pub fn offlattice_with(
     );
 
     if let Some(out) = out {
-    let (tables, plots_dir) = output_dirs(out)?;
-    t.write_runs(&tables.join("offlattice_runs.csv"), runs, &RUN_KEYS)?;
-    csv_write(
-        &tables.join("offlattice_relaxation.csv"),
-        "mesh,seed,generation,height_mean_surface,fit",
-        &relax_rows,
-    )?;
-    t.write_per_mesh(&tables.join("offlattice_per_mesh.csv"), &RUN_KEYS)?;
+        let (tables, plots_dir) = output_dirs(out)?;
+        t.write_runs(&tables.join("offlattice_runs.csv"), runs, &RUN_KEYS)?;
+        csv_write(
+            &tables.join("offlattice_relaxation.csv"),
+            "mesh,seed,generation,height_mean_surface,fit",
+            &relax_rows,
+        )?;
+        t.write_per_mesh(&tables.join("offlattice_per_mesh.csv"), &RUN_KEYS)?;
 
-    let (l0, l1) = (meshes[0], lmax);
-    plots::figure(
-        &plots_dir.join("fig2_height"),
-        &[
-            exponent_panel(
-                &t,
-                "h_inf",
-                [
-                    "Fig. 2: asymptotic filling height",
-                    MESH,
-                    "h_∞ (mean radii)",
-                ],
-                "crumble, mean ± se over seeds",
-                fit_line(
-                    format!("fit α = {:.3} ± {:.3}", alpha.value.value, alpha.value.se),
-                    &alpha,
-                    alpha_pref,
+        let (l0, l1) = (meshes[0], lmax);
+        plots::figure(
+            &plots_dir.join("fig2_height"),
+            &[
+                exponent_panel(
                     &t,
+                    "h_inf",
+                    [
+                        "Fig. 2: asymptotic filling height",
+                        MESH,
+                        "h_∞ (mean radii)",
+                    ],
+                    "crumble, mean ± se over seeds",
+                    fit_line(
+                        format!("fit α = {:.3} ± {:.3}", alpha.value.value, alpha.value.se),
+                        &alpha,
+                        alpha_pref,
+                        &t,
+                    ),
+                    ("paper: α = 0.327 (slope only)", 0.327),
                 ),
-                ("paper: α = 0.327 (slope only)", 0.327),
-            ),
-            relaxation_time_panel(&t, "Fig. 2 inset: relaxation time", MESH, &zs),
-        ],
-    )?;
-    let (pp, pe) = points(&t, "portion_mass");
-    plots::figure(
-        &plots_dir.join("fig3_fragment_mass"),
-        &[
-            exponent_panel(
-                &t,
-                "fragment_mass",
-                [
-                    "Fig. 3: mean fragment mass, steady state",
-                    MESH,
-                    "M/N_f (discs)",
-                ],
-                "crumble",
-                fit_line(
-                    format!("fit slope {:.3} ± {:.3}", fme.value.value, fme.value.se),
-                    &fme,
-                    fme_pref,
+                relaxation_time_panel(&t, "Fig. 2 inset: relaxation time", MESH, &zs),
+            ],
+        )?;
+        let (pp, pe) = points(&t, "portion_mass");
+        plots::figure(
+            &plots_dir.join("fig3_fragment_mass"),
+            &[
+                exponent_panel(
                     &t,
+                    "fragment_mass",
+                    [
+                        "Fig. 3: mean fragment mass, steady state",
+                        MESH,
+                        "M/N_f (discs)",
+                    ],
+                    "crumble",
+                    fit_line(
+                        format!("fit slope {:.3} ± {:.3}", fme.value.value, fme.value.se),
+                        &fme,
+                        fme_pref,
+                        &t,
+                    ),
+                    ("paper: M/N_f ∝ l (slope only)", 1.0),
                 ),
-                ("paper: M/N_f ∝ l (slope only)", 1.0),
-            ),
-            log_log(
-                "Eq. (3): mass per portion",
+                log_log(
+                    "Eq. (3): mass per portion",
+                    MESH,
+                    "M/N_p (discs)",
+                    vec![
+                        Series::points(
+                            format!(
+                                "crumble, slope {:.3} ± {:.3}",
+                                pme.value.value, pme.value.se
+                            ),
+                            pp.clone(),
+                            pe,
+                        ),
+                        Series::paper(
+                            "paper: d_f = 1.67 (slope only)",
+                            anchored(&pp, 1.67, l0, l1),
+                        ),
+                    ],
+                ),
+            ],
+        )?;
+        // Fig. 4: f(m) pooled over seeds per mesh, and the collapse.
+        let mut f_series = Vec::new();
+        let mut c_series = Vec::new();
+        let tau_v = tau.value.value;
+        let mcs = t.per_mesh("m_c");
+        for (i, &l) in meshes.iter().enumerate() {
+            let mut h: BTreeMap<u64, u64> = BTreeMap::new();
+            for r in runs.iter().filter(|r| r.mesh == l) {
+                let st = t.get(l, r.seed, "steady_start") as usize;
+                for (m, c) in steady_histogram(r, st) {
+                    *h.entry(m).or_default() += c;
+                }
+            }
+            let d = fit::log_binned(&h.into_iter().collect::<Vec<_>>());
+            let p: Vec<(f64, f64)> = d.m.iter().copied().zip(d.f.iter().copied()).collect();
+            f_series.push(Series::line(format!("l = {}", n(l)), p.clone()));
+            let mc = mcs[i].value;
+            if mc.is_finite() && tau_v.is_finite() {
+                c_series.push(Series::line(
+                    format!("l = {}", n(l)),
+                    p.iter()
+                        .map(|&(m, f)| (m / mc, m.powf(tau_v) * f))
+                        .collect(),
+                ));
+            }
+        }
+        let anchor_f = f_series.last().and_then(|s| s.points.first().copied());
+        let mmax = f_series
+            .iter()
+            .flat_map(|s| s.points.iter().map(|p| p.0))
+            .fold(1.0, f64::max);
+        if let Some((m1, f1)) = anchor_f {
+            f_series.push(Series::paper(
+                "paper: m^−1.41 dust (slope only)",
+                power_line(f1 * m1.powf(1.41), -1.41, 1.0, mmax),
+            ));
+        }
+        plots::figure(
+            &plots_dir.join("fig4_mass_distribution"),
+            &[
+                log_log(
+                    "Fig. 4: fragment mass distribution, steady state",
+                    "fragment mass m (discs)",
+                    "f(m)",
+                    f_series,
+                ),
+                log_log(
+                    &format!("Fig. 4 inset: collapse, τ = {tau_v:.3}, measured m_c"),
+                    "m / m_c",
+                    "m^τ f(m)",
+                    c_series,
+                ),
+            ],
+        )?;
+        let (cp, ce) = points(&t, "m_c");
+        plots::figure(
+            &plots_dir.join("fig5_chunk_mass"),
+            &[log_log(
+                "Fig. 5: chunk mass",
                 MESH,
-                "M/N_p (discs)",
+                "m_c (discs)",
+                vec![
+                    Series::points("crumble", cp, ce),
+                    fit_line(
+                        format!("fit {:.3} l^{:.3}", mcp.value, mce.value.value),
+                        &mce,
+                        mcp,
+                        &t,
+                    ),
+                    Series::paper("paper: 0.304 l^1.695", power_line(0.304, 1.695, l0, l1)),
+                ],
+            )],
+        )?;
+        let (sp, se) = points(&t, "solid_fraction");
+        plots::figure(
+            &plots_dir.join("solid_fraction"),
+            &[log_log(
+                "Steady-state bulk solid fraction",
+                MESH,
+                "solid fraction",
                 vec![
                     Series::points(
                         format!(
                             "crumble, slope {:.3} ± {:.3}",
-                            pme.value.value, pme.value.se
+                            sfe.value.value, sfe.value.se
                         ),
-                        pp.clone(),
-                        pe,
+                        sp.clone(),
+                        se,
                     ),
                     Series::paper(
-                        "paper: d_f = 1.67 (slope only)",
-                        anchored(&pp, 1.67, l0, l1),
+                        "paper (implied): slope d_f − 2 = −0.33",
+                        anchored(&sp, -0.33, l0, l1),
                     ),
                 ],
-            ),
-        ],
-    )?;
-    // Fig. 4: f(m) pooled over seeds per mesh, and the collapse.
-    let mut f_series = Vec::new();
-    let mut c_series = Vec::new();
-    let tau_v = tau.value.value;
-    let mcs = t.per_mesh("m_c");
-    for (i, &l) in meshes.iter().enumerate() {
-        let mut h: BTreeMap<u64, u64> = BTreeMap::new();
-        for r in runs.iter().filter(|r| r.mesh == l) {
-            let st = t.get(l, r.seed, "steady_start") as usize;
-            for (m, c) in steady_histogram(r, st) {
-                *h.entry(m).or_default() += c;
-            }
-        }
-        let d = fit::log_binned(&h.into_iter().collect::<Vec<_>>());
-        let p: Vec<(f64, f64)> = d.m.iter().copied().zip(d.f.iter().copied()).collect();
-        f_series.push(Series::line(format!("l = {}", n(l)), p.clone()));
-        let mc = mcs[i].value;
-        if mc.is_finite() && tau_v.is_finite() {
-            c_series.push(Series::line(
-                format!("l = {}", n(l)),
-                p.iter()
-                    .map(|&(m, f)| (m / mc, m.powf(tau_v) * f))
-                    .collect(),
-            ));
-        }
-    }
-    let anchor_f = f_series.last().and_then(|s| s.points.first().copied());
-    let mmax = f_series
-        .iter()
-        .flat_map(|s| s.points.iter().map(|p| p.0))
-        .fold(1.0, f64::max);
-    if let Some((m1, f1)) = anchor_f {
-        f_series.push(Series::paper(
-            "paper: m^−1.41 dust (slope only)",
-            power_line(f1 * m1.powf(1.41), -1.41, 1.0, mmax),
-        ));
-    }
-    plots::figure(
-        &plots_dir.join("fig4_mass_distribution"),
-        &[
-            log_log(
-                "Fig. 4: fragment mass distribution, steady state",
-                "fragment mass m (discs)",
-                "f(m)",
-                f_series,
-            ),
-            log_log(
-                &format!("Fig. 4 inset: collapse, τ = {tau_v:.3}, measured m_c"),
-                "m / m_c",
-                "m^τ f(m)",
-                c_series,
-            ),
-        ],
-    )?;
-    let (cp, ce) = points(&t, "m_c");
-    plots::figure(
-        &plots_dir.join("fig5_chunk_mass"),
-        &[log_log(
-            "Fig. 5: chunk mass",
-            MESH,
-            "m_c (discs)",
-            vec![
-                Series::points("crumble", cp, ce),
-                fit_line(
-                    format!("fit {:.3} l^{:.3}", mcp.value, mce.value.value),
-                    &mce,
-                    mcp,
-                    &t,
-                ),
-                Series::paper("paper: 0.304 l^1.695", power_line(0.304, 1.695, l0, l1)),
-            ],
-        )],
-    )?;
-    let (sp, se) = points(&t, "solid_fraction");
-    plots::figure(
-        &plots_dir.join("solid_fraction"),
-        &[log_log(
-            "Steady-state bulk solid fraction",
-            MESH,
-            "solid fraction",
-            vec![
-                Series::points(
-                    format!(
-                        "crumble, slope {:.3} ± {:.3}",
-                        sfe.value.value, sfe.value.se
-                    ),
-                    sp.clone(),
-                    se,
-                ),
-                Series::paper(
-                    "paper (implied): slope d_f − 2 = −0.33",
-                    anchored(&sp, -0.33, l0, l1),
-                ),
-            ],
-        )],
-    )?;
-    relaxation_plot(
-        &plots_dir.join("height_relaxation"),
-        runs,
-        &t,
-        "height_mean_surface",
-        "Off-lattice: filling height h_n, mean over seeds",
-        "h_n (mean radii)",
-        "h_inf",
-    )?;
-    deviation_plot(
-        &plots_dir.join("height_deviation"),
-        runs,
-        &t,
-        "height_mean_surface",
-        "Off-lattice: h_∞ − h_n, mean over seeds (h_∞ the steady mean)",
-        "h_∞ − h_n (mean radii)",
-        "h_steady",
-    )?;
+            )],
+        )?;
+        relaxation_plot(
+            &plots_dir.join("height_relaxation"),
+            runs,
+            &t,
+            "height_mean_surface",
+            "Off-lattice: filling height h_n, mean over seeds",
+            "h_n (mean radii)",
+            "h_inf",
+        )?;
+        deviation_plot(
+            &plots_dir.join("height_deviation"),
+            runs,
+            &t,
+            "height_mean_surface",
+            "Off-lattice: h_∞ − h_n, mean over seeds (h_∞ the steady mean)",
+            "h_∞ − h_n (mean radii)",
+            "h_steady",
+        )?;
     }
     let mut quantities = vec![alpha, alpha2];
     quantities.extend(zs.into_iter().map(|q| q.0));

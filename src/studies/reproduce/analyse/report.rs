@@ -189,7 +189,11 @@ of the machine that ran them: they are not benchmarks.\n",
                 q.paper_note,
                 fmt_est(q.value.value, q.value.se),
                 fmt_num(q.sys.total, q.value.se),
-                if sources.is_empty() { "none moved it".into() } else { sources },
+                if sources.is_empty() {
+                    "none moved it".into()
+                } else {
+                    sources
+                },
                 fmt_num(q.sigma(), q.value.se),
                 f(sig),
                 if !sig.is_finite() {
@@ -292,7 +296,11 @@ of the machine that ran them: they are not benchmarks.\n",
         writeln!(md, "### {what}\n\n![{what}]({link}plots/{stem}.png)\n\n(`{link}plots/{stem}.svg`, `{link}plots/{stem}.csv`)\n").unwrap();
     }
     writeln!(md, "## Where crumble and the paper differ\n").unwrap();
-    writeln!(md, "Counting the method (σ = √(stat² + sys²)), these differ by more than {SIGNIFICANT} σ:\n").unwrap();
+    writeln!(
+        md,
+        "Counting the method (σ = √(stat² + sys²)), these differ by more than {SIGNIFICANT} σ:\n"
+    )
+    .unwrap();
     let mut any = false;
     for m in models {
         for q in &m.quantities {
@@ -334,7 +342,13 @@ of the machine that ran them: they are not benchmarks.\n",
                     q.key,
                     fmt_num(q.value.value, q.sigma()),
                     fmt_num(q.sigma(), q.value.se),
-                    q.sys.sources.first().map_or("–".to_string(), |(n, v)| format!("{n}, ± {}", fmt_num(*v, q.sigma())))
+                    q.sys
+                        .sources
+                        .first()
+                        .map_or("–".to_string(), |(n, v)| format!(
+                            "{n}, ± {}",
+                            fmt_num(*v, q.sigma())
+                        ))
                 )
                 .unwrap();
             }
@@ -358,7 +372,13 @@ of the machine that ran them: they are not benchmarks.\n",
                     q.key,
                     s0,
                     s,
-                    q.sys.sources.first().map_or("–".to_string(), |(n, v)| format!("{n} (± {})", fmt_num(*v, q.sigma())))
+                    q.sys
+                        .sources
+                        .first()
+                        .map_or("–".to_string(), |(n, v)| format!(
+                            "{n} (± {})",
+                            fmt_num(*v, q.sigma())
+                        ))
                 )
                 .unwrap();
             }

@@ -60,19 +60,114 @@ const N: Choices = Choices::NOMINAL;
 /// The sources of systematic uncertainty and their variants (the nominal analysis is the
 /// third member of every source).
 pub const SOURCES: &[Variant] = &[
-    Variant { source: "fit range in l", label: "without the smallest mesh", choices: N, drop_mesh: -1 },
-    Variant { source: "fit range in l", label: "without the largest mesh", choices: N, drop_mesh: 1 },
-    Variant { source: "steady-state start", label: "second half", choices: Choices { steady: Steady::SecondHalf, ..N }, drop_mesh: 0 },
-    Variant { source: "steady-state start", label: "last third", choices: Choices { steady: Steady::LastThird, ..N }, drop_mesh: 0 },
-    Variant { source: "relaxation-fit start", label: "n_s + 1", choices: Choices { fit_start_shift: 1, ..N }, drop_mesh: 0 },
-    Variant { source: "relaxation-fit start", label: "n_s + 2", choices: Choices { fit_start_shift: 2, ..N }, drop_mesh: 0 },
-    Variant { source: "binning of f(m)", label: "2 bins per factor 2", choices: Choices { bins_per_octave: 2.0, ..N }, drop_mesh: 0 },
-    Variant { source: "binning of f(m)", label: "8 bins per factor 2", choices: Choices { bins_per_octave: 8.0, ..N }, drop_mesh: 0 },
-    Variant { source: "dust range of τ", label: "m ≤ (M/N_p)/5", choices: Choices { dust_hi_div: 5.0, ..N }, drop_mesh: 0 },
-    Variant { source: "dust range of τ", label: "m ≤ (M/N_p)/20", choices: Choices { dust_hi_div: 20.0, ..N }, drop_mesh: 0 },
-    Variant { source: "dust range of τ", label: "m ≥ 2", choices: Choices { dust_lo: 2.0, ..N }, drop_mesh: 0 },
-    Variant { source: "m_c estimator", label: "highest bin", choices: Choices { chunk: ChunkEstimator::HighestBin, ..N }, drop_mesh: 0 },
-    Variant { source: "m_c estimator", label: "5-point parabola", choices: Choices { chunk: ChunkEstimator::Parabola5, ..N }, drop_mesh: 0 },
+    Variant {
+        source: "fit range in l",
+        label: "without the smallest mesh",
+        choices: N,
+        drop_mesh: -1,
+    },
+    Variant {
+        source: "fit range in l",
+        label: "without the largest mesh",
+        choices: N,
+        drop_mesh: 1,
+    },
+    Variant {
+        source: "steady-state start",
+        label: "second half",
+        choices: Choices {
+            steady: Steady::SecondHalf,
+            ..N
+        },
+        drop_mesh: 0,
+    },
+    Variant {
+        source: "steady-state start",
+        label: "last third",
+        choices: Choices {
+            steady: Steady::LastThird,
+            ..N
+        },
+        drop_mesh: 0,
+    },
+    Variant {
+        source: "relaxation-fit start",
+        label: "n_s + 1",
+        choices: Choices {
+            fit_start_shift: 1,
+            ..N
+        },
+        drop_mesh: 0,
+    },
+    Variant {
+        source: "relaxation-fit start",
+        label: "n_s + 2",
+        choices: Choices {
+            fit_start_shift: 2,
+            ..N
+        },
+        drop_mesh: 0,
+    },
+    Variant {
+        source: "binning of f(m)",
+        label: "2 bins per factor 2",
+        choices: Choices {
+            bins_per_octave: 2.0,
+            ..N
+        },
+        drop_mesh: 0,
+    },
+    Variant {
+        source: "binning of f(m)",
+        label: "8 bins per factor 2",
+        choices: Choices {
+            bins_per_octave: 8.0,
+            ..N
+        },
+        drop_mesh: 0,
+    },
+    Variant {
+        source: "dust range of τ",
+        label: "m ≤ (M/N_p)/5",
+        choices: Choices {
+            dust_hi_div: 5.0,
+            ..N
+        },
+        drop_mesh: 0,
+    },
+    Variant {
+        source: "dust range of τ",
+        label: "m ≤ (M/N_p)/20",
+        choices: Choices {
+            dust_hi_div: 20.0,
+            ..N
+        },
+        drop_mesh: 0,
+    },
+    Variant {
+        source: "dust range of τ",
+        label: "m ≥ 2",
+        choices: Choices { dust_lo: 2.0, ..N },
+        drop_mesh: 0,
+    },
+    Variant {
+        source: "m_c estimator",
+        label: "highest bin",
+        choices: Choices {
+            chunk: ChunkEstimator::HighestBin,
+            ..N
+        },
+        drop_mesh: 0,
+    },
+    Variant {
+        source: "m_c estimator",
+        label: "5-point parabola",
+        choices: Choices {
+            chunk: ChunkEstimator::Parabola5,
+            ..N
+        },
+        drop_mesh: 0,
+    },
 ];
 
 /// The systematic uncertainty of one quantity.
@@ -149,7 +244,10 @@ pub(super) fn apply(
         let a = analyse(&kept, &v.choices)?;
         values.push((
             v.source,
-            a.quantities.iter().map(|q| (q.key, q.value.value)).collect(),
+            a.quantities
+                .iter()
+                .map(|q| (q.key, q.value.value))
+                .collect(),
         ));
     }
     let z_values: Vec<f64> = Z_ESTIMATORS[..Z_ESTIMATOR_SPREAD]
@@ -162,7 +260,10 @@ pub(super) fn apply(
             .iter()
             .map(|(s, m)| (*s, m.get(q.key).copied().unwrap_or(f64::NAN)))
             .collect();
-        if Z_ESTIMATORS[..Z_ESTIMATOR_SPREAD].iter().any(|z| z.1 == q.key) {
+        if Z_ESTIMATORS[..Z_ESTIMATOR_SPREAD]
+            .iter()
+            .any(|z| z.1 == q.key)
+        {
             vs.extend(z_values.iter().map(|&z| ("z estimator", z)));
         }
         q.sys = systematic(q.value.value, &vs);

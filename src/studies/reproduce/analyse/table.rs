@@ -188,8 +188,16 @@ pub(super) fn exponent_quantity(
 /// approach, the lattice's ν_n, and not the slow tail).
 pub(super) const Z_ESTIMATORS: [(&str, &str, &str); 4] = [
     ("n_int", "z", "n0 ∝ l^z, n0 the integrated relaxation time"),
-    ("n_frac", "z_fraction", "n0 ∝ l^z, n0 the time to within 10 % / ln 10"),
-    ("n_slow", "z_two_exp_slow", "n0 ∝ l^z, n0 the slow time of two exponentials"),
+    (
+        "n_frac",
+        "z_fraction",
+        "n0 ∝ l^z, n0 the time to within 10 % / ln 10",
+    ),
+    (
+        "n_slow",
+        "z_two_exp_slow",
+        "n0 ∝ l^z, n0 the slow time of two exponentials",
+    ),
     ("n0", "z_exp", "n0 ∝ l^z, n0 of one exponential from n_s"),
 ];
 
