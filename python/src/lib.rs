@@ -263,22 +263,8 @@ fn default_scene() -> PyScene {
 fn scene_from_json(py: Python<'_>, text: &str) -> PyResult<PyScene> {
     let mut scene: RScene = serde_json::from_str(text)
         .map_err(|e| scene_err(py, &RSceneError::Parse(e.to_string())))?;
-    if let RScene::OffLattice(s) = &mut scene {
-        let p = match &mut s.initial {
-            InitialPacking::File(p) => Some(p),
-            InitialPacking::Import(i) => Some(&mut i.path),
-            _ => None,
-        };
-        if let Some(p) = p {
-            if p.is_relative() {
-                if let Ok(d) = std::env::current_dir() {
-                    *p = d.join(&*p);
-                }
-            }
-            if let Ok(abs) = std::fs::canonicalize(&*p) {
-                *p = abs;
-            }
-        }
+    if let Ok(cwd) = std::env::current_dir() {
+        scene.absolute_packing_path(&cwd);
     }
     scene.validate().map_err(|e| scene_err(py, &e))?;
     if let RScene::OffLattice(s) = &mut scene {

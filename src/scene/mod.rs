@@ -481,28 +481,36 @@ impl Scene {
             SceneError::Parse(m) => SceneError::Parse(format!("{}:{m}", path.display())),
             other => other,
         })?;
-        if let Scene::OffLattice(s) = &mut scene {
-            let p = match &mut s.initial {
-                InitialPacking::File(p) => Some(p),
-                InitialPacking::Import(i) => Some(&mut i.path),
-                _ => None,
-            };
-            if let Some(p) = p {
-                if p.is_relative() {
-                    let base = path.parent().unwrap_or(Path::new("."));
-                    *p = base.join(&*p);
-                }
-                // Absolute, so that the resolved scene written to a run directory loads
-                // from anywhere.
-                if let Ok(abs) = std::fs::canonicalize(&*p) {
-                    *p = abs;
-                }
+        if scene.absolute_packing_path(path.parent().unwrap_or(Path::new("."))) {
+            if let Scene::OffLattice(s) = &mut scene {
                 // Read and check the packing now, so that `crumble check` reports its
                 // errors (and a width taken from the file's box is filled in).
                 s.resolve_packing()?;
             }
         }
         Ok(scene)
+    }
+
+    /// Make the packing file path of an off-lattice scene (`initial: File` or `Import`)
+    /// absolute: a relative one is taken from `base`, then canonicalised where it exists,
+    /// so that the resolved scene written to a run directory loads from anywhere. Returns
+    /// whether the scene names a packing file.
+    pub fn absolute_packing_path(&mut self, base: &Path) -> bool {
+        let Scene::OffLattice(s) = self else {
+            return false;
+        };
+        let p = match &mut s.initial {
+            InitialPacking::File(p) => p,
+            InitialPacking::Import(i) => &mut i.path,
+            _ => return false,
+        };
+        if p.is_relative() {
+            *p = base.join(&*p);
+        }
+        if let Ok(abs) = std::fs::canonicalize(&*p) {
+            *p = abs;
+        }
+        true
     }
 
     pub fn default_scene() -> Scene {
