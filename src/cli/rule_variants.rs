@@ -22,6 +22,11 @@ pub struct Args {
     /// The plan's tiny profile (seconds), for a test of the command.
     #[arg(long)]
     quick: bool,
+    /// Another plan file than the embedded `scenes/rule_variants.ron` (e.g.
+    /// `scenes/rule_variants_dynamics.ron`); the default RUNS is then runs/<its stem> and
+    /// the default OUT results/<its stem>.md.
+    #[arg(long)]
+    plan: Option<PathBuf>,
     /// Runs of a sweep at once (default: the number of cores).
     #[arg(long)]
     jobs: Option<usize>,
@@ -35,26 +40,46 @@ pub fn run(args: Args) -> Result<(), String> {
         runs,
         out,
         quick,
+        plan: plan_path,
         jobs,
         quiet,
     } = args;
-    let plan = rv::Plan::embedded()?;
+    let (plan, stem, plan_name) = match &plan_path {
+        None => (
+            rv::Plan::embedded()?,
+            "rule_variants".to_string(),
+            "scenes/rule_variants.ron".to_string(),
+        ),
+        Some(p) => {
+            let text = std::fs::read_to_string(p).map_err(|e| format!("{}: {e}", p.display()))?;
+            let plan = rv::Plan::from_ron(&text).map_err(|e| format!("{}: {e}", p.display()))?;
+            let stem = p
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_else(|| "rule_variants".into());
+            (plan, stem, p.display().to_string())
+        }
+    };
     let runs = runs.unwrap_or_else(|| {
         PathBuf::from(if quick {
-            "runs/rule_variants_quick"
+            format!("runs/{stem}_quick")
         } else {
-            "runs/rule_variants"
+            format!("runs/{stem}")
         })
     });
     let out = out.unwrap_or_else(|| {
         if quick {
-            runs.join("rule_variants.md")
+            runs.join(format!("{stem}.md"))
         } else {
-            PathBuf::from("results/rule_variants.md")
+            PathBuf::from(format!("results/{stem}.md"))
         }
     });
     let command = format!(
-        "crumble rule-variants --runs {} --out {}{}",
+        "crumble rule-variants{} --runs {} --out {}{}",
+        plan_path
+            .as_ref()
+            .map(|p| format!(" --plan {}", p.display()))
+            .unwrap_or_default(),
         runs.display(),
         out.display(),
         if quick { " --quick" } else { "" }
@@ -66,6 +91,7 @@ pub fn run(args: Args) -> Result<(), String> {
         jobs: default_jobs(jobs)?,
         quiet,
         command,
+        plan_name,
     };
     rv::run(&plan, &opts).map(|_| ())
 }

@@ -276,6 +276,8 @@ pub struct Options {
     pub quiet: bool,
     /// The command line, for the report.
     pub command: String,
+    /// The plan's file, for the report (`scenes/rule_variants.ron` for the embedded one).
+    pub plan_name: String,
 }
 
 /// What one variant gave.
@@ -313,9 +315,9 @@ pub fn run(plan: &Plan, opts: &Options) -> Result<Vec<VariantResult>, String> {
             v.label,
             opts.command,
             if profile.sweep.is_none() {
-                "embedded quick off-lattice (scenes/reproduce_offlattice_quick.ron)"
+                "embedded quick off-lattice (scenes/reproduce_offlattice_quick.ron)".to_string()
             } else {
-                "plan's own"
+                format!("plan's own ({})", opts.plan_name)
             },
             v.set.join(", "),
             sw.to_ron()
@@ -510,10 +512,11 @@ fn figure(stem: &Path, results: &[VariantResult]) -> Result<(), String> {
 }
 
 /// The analysis quantities of the main table: (key, header, decimals).
-pub const COLUMNS: [(&str, &str, usize); 9] = [
+pub const COLUMNS: [(&str, &str, usize); 10] = [
     ("alpha", "α", 3),
     ("d_f", "d_f = 2 − α", 3),
-    ("z", "z (n0 ∝ l^z)", 2),
+    ("z", "z (n0 ∝ l^z, integrated time)", 2),
+    ("z_fraction", "z (time to within 10 %)", 2),
     ("fragment_mass_exponent", "M/N_f exponent", 3),
     ("tau", "τ", 3),
     ("m_c_exponent", "m_c exponent", 3),
@@ -540,11 +543,19 @@ fn report(
     let a0 = &results[0].analysis;
     let lref = reference_mesh(a0);
     let ln = crate::io::output::num(lref);
-    writeln!(md, "# Rule variants: the quick off-lattice reproduction of each, side by side with the paper\n").unwrap();
-    writeln!(md, "Written by `{}` (`src/studies/reproduce/rule_variants.rs`, plan `scenes/rule_variants.ron`); every number below is read from the `analysis.json` that `crumble analyse` wrote for each variant's sweep, or from the variant's `equilibrium.json`. Runs: `{}/<slug>/` (each with its own `REPORT.md`, tables and plots). Figure: `{}` (`{}`, `{}`).\n",
-        opts.command, opts.runs.display(), file("png"), file("svg"), file("csv")).unwrap();
+    if profile.sweep.is_none() {
+        writeln!(md, "# Rule variants: the quick off-lattice reproduction of each, side by side with the paper\n").unwrap();
+    } else {
+        writeln!(md, "# Rule variants: the off-lattice reproduction of each at the plan's size, side by side with the paper\n").unwrap();
+    }
+    writeln!(md, "Written by `{}` (`src/studies/reproduce/rule_variants.rs`, plan `{}`); every number below is read from the `analysis.json` that `crumble analyse` wrote for each variant's sweep, or from the variant's `equilibrium.json`. Runs: `{}/<slug>/` (each with its own `REPORT.md`, tables and plots). Figure: `{}` (`{}`, `{}`).\n",
+        opts.command, opts.plan_name, opts.runs.display(), file("png"), file("svg"), file("csv")).unwrap();
     writeln!(md, "Sweep of every variant: {} (the base scene's fields: {}), each variant's fields set on it (below). Costs are relative figures, not benchmarks (the stamp above gives the load they were taken under). Wall time of this command: {wall:.0} s (runs found finished are not rerun: {}).\n",
-        if profile.sweep.is_none() { "the embedded quick off-lattice reproduction `scenes/reproduce_offlattice_quick.ron`" } else { "the plan's quick sweep" },
+        match (&profile.sweep, opts.quick) {
+            (None, _) => "the embedded quick off-lattice reproduction `scenes/reproduce_offlattice_quick.ron`".to_string(),
+            (Some(_), true) => "the plan's quick sweep".to_string(),
+            (Some(s), false) => format!("the plan's sweep (meshes {}, {} seeds)", s.meshes.iter().map(|l| crate::io::output::num(*l)).collect::<Vec<_>>().join(", "), s.runs().map(|r| r.len() / s.meshes.len().max(1)).unwrap_or(0)),
+        },
         a0["system"].as_str().unwrap_or("?"),
         results.iter().map(|r| format!("{} ran {}, found {}", r.variant.slug, r.ran, r.skipped)).collect::<Vec<_>>().join("; ")).unwrap();
 
@@ -772,6 +783,12 @@ fn report(
         }
     };
     per_mesh(&mut md, "h_inf", 1.0, 1);
+    writeln!(
+        md,
+        "\nBulk solid fraction of the steady state (`solid_fraction`), mean ± se over seeds:\n"
+    )
+    .unwrap();
+    per_mesh(&mut md, "solid_fraction", 1.0, 4);
     for (k, what) in [
         ("jammed_share", "Jammed share"),
         (
