@@ -86,12 +86,26 @@ fn shipped_scenes_load_and_their_packing_files_read() {
                 .unwrap_or_else(|e| panic!("{}: {e}", p.display()));
             continue;
         }
-        // scenes/rule_variants.ron is the plan of `crumble rule-variants` (issue 9): every
-        // variant's overrides must make a valid scene.
-        if p.file_name().is_some_and(|n| n == "rule_variants.ron") {
+        // scenes/rule_variants*.ron are plans of `crumble rule-variants` (issues 9, 16): every
+        // variant's overrides must make a valid scene; a plan with dynamics variants is
+        // refused by name by a build without the feature (and must load with it).
+        if p
+            .file_name()
+            .is_some_and(|n| n.to_string_lossy().starts_with("rule_variants"))
+        {
             let text = std::fs::read_to_string(&p).unwrap();
-            let plan = crumble::studies::reproduce::rule_variants::Plan::from_ron(&text)
-                .unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+            let plan = match crumble::studies::reproduce::rule_variants::Plan::from_ron(&text) {
+                Ok(plan) => plan,
+                Err(e)
+                    if !cfg!(feature = "dynamics")
+                        && text.contains("settling=Dynamics")
+                        && e.contains("settling")
+                        && e.contains("--features dynamics") =>
+                {
+                    continue
+                }
+                Err(e) => panic!("{}: {e}", p.display()),
+            };
             for quick in [false, true] {
                 let base = plan.profile(quick).base_sweep().unwrap();
                 for v in &plan.variants {

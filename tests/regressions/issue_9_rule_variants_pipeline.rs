@@ -32,6 +32,7 @@ fn opts(dir: &Path) -> Options {
         jobs: 2,
         quiet: true,
         command: "test".into(),
+        plan_name: "scenes/rule_variants.ron".into(),
     }
 }
 
