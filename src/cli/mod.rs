@@ -9,6 +9,7 @@ mod analyse;
 mod bench;
 mod check;
 mod compare;
+mod figure;
 mod report_run;
 mod reproduce;
 mod rule_variants;
@@ -42,6 +43,7 @@ enum Command {
     Sweep(sweep::Args),
     Analyse(analyse::Args),
     ReportRun(report_run::Args),
+    Figure(figure::Args),
     Reproduce(reproduce::Args),
 }
 
@@ -61,6 +63,7 @@ pub fn dispatch(cli: Cli) -> Result<(), String> {
         Command::Sweep(a) => sweep::run(a),
         Command::Analyse(a) => analyse::run(a),
         Command::ReportRun(a) => report_run::run(a),
+        Command::Figure(a) => figure::run(a),
         Command::Reproduce(a) => reproduce::run(a),
     }
 }

@@ -199,6 +199,52 @@ impl Picture {
         }
     }
 
+    /// The colour at (x, y from the top); None outside the picture.
+    pub fn get(&self, x: u32, y_from_top: u32) -> Option<[u8; 3]> {
+        (x < self.width && y_from_top < self.height).then(|| {
+            let i = 3 * (y_from_top as usize * self.width as usize + x as usize);
+            [self.rgb[i], self.rgb[i + 1], self.rgb[i + 2]]
+        })
+    }
+
+    /// Read a PNG back (8-bit RGB, RGBA, grey or grey-alpha; alpha is dropped, as crumble
+    /// writes none).
+    pub fn read_png(path: &Path) -> std::io::Result<Picture> {
+        let bad = |m: String| std::io::Error::new(std::io::ErrorKind::InvalidData, m);
+        let file = std::fs::File::open(path)?;
+        let mut dec = png::Decoder::new(std::io::BufReader::new(file));
+        dec.set_transformations(png::Transformations::EXPAND | png::Transformations::STRIP_16);
+        let mut reader = dec.read_info().map_err(|e| bad(e.to_string()))?;
+        let mut buf = vec![0; reader.output_buffer_size()];
+        let info = reader
+            .next_frame(&mut buf)
+            .map_err(|e| bad(e.to_string()))?;
+        let px = (info.width * info.height) as usize;
+        let chans = match info.color_type {
+            png::ColorType::Rgb => 3,
+            png::ColorType::Rgba => 4,
+            png::ColorType::Grayscale => 1,
+            png::ColorType::GrayscaleAlpha => 2,
+            c => return Err(bad(format!("PNG colour type {c:?} not read"))),
+        };
+        let line = info.line_size;
+        let mut rgb = Vec::with_capacity(px * 3);
+        for y in 0..info.height as usize {
+            let row = &buf[y * line..y * line + info.width as usize * chans];
+            for p in row.chunks_exact(chans) {
+                match chans {
+                    1 | 2 => rgb.extend_from_slice(&[p[0]; 3]),
+                    _ => rgb.extend_from_slice(&p[..3]),
+                }
+            }
+        }
+        Ok(Picture {
+            width: info.width,
+            height: info.height,
+            rgb,
+        })
+    }
+
     pub fn write_png(&self, path: &Path) -> std::io::Result<()> {
         let mut bytes = Vec::new();
         {
@@ -210,6 +256,32 @@ impl Picture {
                 .map_err(std::io::Error::other)?;
         }
         write_atomic(path, &bytes)
+    }
+}
+
+/// The grey of the mesh lines in the pictures of both models: light, yet still seen once
+/// a picture is scaled down by a few times (`crumble figure`).
+pub const MESH_GREY: [u8; 3] = [190, 190, 190];
+
+/// The colour of fragment `k` in the pictures of both models: well spread hues (golden-ratio
+/// steps), dark enough to show on white.
+pub fn fragment_colour(k: u32) -> [u8; 3] {
+    let h = (k as f64 * 0.618_033_988_749_895).fract();
+    let (r, g, b) = hsv(h, 0.65, 0.85);
+    [(r * 255.0) as u8, (g * 255.0) as u8, (b * 255.0) as u8]
+}
+
+fn hsv(h: f64, s: f64, v: f64) -> (f64, f64, f64) {
+    let i = (h * 6.0).floor();
+    let f = h * 6.0 - i;
+    let (p, q, t) = (v * (1.0 - s), v * (1.0 - f * s), v * (1.0 - (1.0 - f) * s));
+    match i as i32 % 6 {
+        0 => (v, t, p),
+        1 => (q, v, p),
+        2 => (p, v, t),
+        3 => (p, q, v),
+        4 => (t, p, v),
+        _ => (v, p, q),
     }
 }
 

@@ -16,6 +16,10 @@ pub struct Container {
     high: Vec<u32>,
     /// Sites written onto already occupied sites (0 unless the rule is broken).
     pub overlaps: u64,
+    /// Where each fragment went, in deposition order: (the container column of its
+    /// leftmost column, the row of its lowest row); kept only when asked for (the
+    /// coloured pictures, [`super::io::picture_deposited`]), `None` otherwise.
+    pub placements: Option<Vec<(u32, u32)>>,
 }
 
 const NONE: u32 = u32::MAX;
@@ -38,6 +42,7 @@ impl Container {
             low: Vec::new(),
             high: Vec::new(),
             overlaps: 0,
+            placements: None,
         }
     }
 
@@ -108,6 +113,9 @@ impl Container {
                 as u64;
         }
         self.overlaps += overlaps;
+        if let Some(p) = &mut self.placements {
+            p.push((offset, base));
+        }
         base
     }
 }
@@ -190,9 +198,32 @@ pub fn generation_batched(
     batch: u32,
     offsets: &mut (dyn FnMut(u32) -> u32 + Send),
 ) -> (Container, CutStats) {
+    generation_into(old, mesh, batch, offsets, false)
+}
+
+/// [`generation`], keeping where each fragment went ([`Container::placements`]): the
+/// same container, the same draws.
+pub fn generation_placed(
+    old: &Lattice,
+    mesh: u32,
+    offsets: &mut (dyn FnMut(u32) -> u32 + Send),
+) -> (Container, CutStats) {
+    generation_into(old, mesh, batch_rows(old.width, mesh), offsets, true)
+}
+
+fn generation_into(
+    old: &Lattice,
+    mesh: u32,
+    batch: u32,
+    offsets: &mut (dyn FnMut(u32) -> u32 + Send),
+    placed: bool,
+) -> (Container, CutStats) {
     assert!(batch >= 1);
     let rows_hint = old.rows + old.rows / 4;
     let mut container = Container::new(old.width, rows_hint);
+    if placed {
+        container.placements = Some(Vec::new());
+    }
     let mut stats = CutStats::default();
     let n = cell_rows(old, mesh);
     let b = batch;

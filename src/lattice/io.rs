@@ -13,7 +13,8 @@
 //! | 32.. | H rows from the floor up, each `words per row` u64 words; column x is bit x % 64 of word x / 64 |
 
 use super::bits::Lattice;
-use crate::io::output::{write_atomic, Picture};
+use super::fragments::{cell_rows, cell_rows_fragments, CellRowFragments};
+use crate::io::output::{fragment_colour, write_atomic, Picture, MESH_GREY};
 use std::path::Path;
 
 pub const MAGIC: &[u8; 8] = b"CRUMBLAT";
@@ -134,6 +135,130 @@ pub fn picture(l: &Lattice) -> Picture {
             let grey = 255 - ((255 * c as u64 + sites as u64 / 2) / sites as u64) as u8;
             if grey != 255 {
                 pic.put(bx as u32, ph - 1 - by, [grey; 3]);
+            }
+        }
+    }
+    pic
+}
+
+/// The mesh is drawn (light grey, on empty pixels only) when a cell is at least this many
+/// pixels wide: narrower cells would grey the whole picture of a large lattice.
+pub const MESH_MIN_PIXELS: u32 = 4;
+
+/// The lattice `new` as in the paper's Fig. 6: each fragment of the cut of `old` by
+/// `mesh` in its own colour ([`fragment_colour`] of its index in deposition order) at
+/// the place it was deposited (`placements`, [`super::deposit::Container::placements`]
+/// of the generation that built `new` from `old`), and the mesh of the next cut in light
+/// grey. A pixel of a `scale × scale` block ([`picture_scale`]) is the mean colour of its
+/// sites, an empty site counting white, so that a picture of a large lattice keeps the
+/// grey levels of its density.
+///
+/// Panics if `placements` does not hold one entry per fragment of the cut, or the
+/// fragments do not land on the sites of `new` (the placements are of another
+/// generation): both are errors of the caller, never of a scene.
+pub fn picture_deposited(
+    new: &Lattice,
+    old: &Lattice,
+    mesh: u32,
+    placements: &[(u32, u32)],
+) -> Picture {
+    let mut next = placements.iter();
+    let pic = paint(new, old, mesh, &mut |_, _, _, _| {
+        *next.next().expect("one placement per fragment of the cut")
+    });
+    assert!(
+        next.next().is_none(),
+        "one placement per fragment of the cut"
+    );
+    pic
+}
+
+/// The lattice coloured by the fragments of its own cut by `mesh`, each where it is
+/// (generation 0, the packing "cut by the mesh" of the paper's figures), mesh in light
+/// grey.
+pub fn picture_cut(l: &Lattice, mesh: u32) -> Picture {
+    paint(l, l, mesh, &mut |cr, i, xmin, ymin| {
+        (cr.cells[i] * mesh + xmin, cr.cell_row * mesh + ymin)
+    })
+}
+
+/// Paint the fragments of the cut of `source` into the picture of `target`; `place`
+/// gives fragment i of a cell row (its runs' lowest column and row relative to its cell
+/// given) the container column of its leftmost column and the row of its lowest row.
+fn paint(
+    target: &Lattice,
+    source: &Lattice,
+    mesh: u32,
+    place: &mut dyn FnMut(&CellRowFragments, usize, u32, u32) -> (u32, u32),
+) -> Picture {
+    let s = picture_scale(target);
+    let w = target.width;
+    let (pw, ph) = (w.div_ceil(s).max(1), target.rows.div_ceil(s).max(1));
+    // Per pixel: the sums of the red, green and blue of its occupied sites, and their count.
+    let mut acc = vec![[0u32; 4]; pw as usize * ph as usize];
+    let n = cell_rows(source, mesh);
+    // About 2^20 sites of cell rows at once (the deposition's batches).
+    let batch = ((1u64 << 20) / (source.width as u64 * mesh as u64)).max(2) as u32;
+    let mut k = 0u32;
+    let mut start = 0;
+    while start < n {
+        let end = (start + batch).min(n);
+        for cr in cell_rows_fragments(source, mesh, start..end) {
+            for i in 0..cr.len() {
+                let runs = cr.fragment(i);
+                let xmin = runs.iter().map(|r| r.x as u32).min().unwrap_or(0);
+                let ymin = runs.iter().map(|r| r.y as u32).min().unwrap_or(0);
+                let (offset, base) = place(&cr, i, xmin, ymin);
+                let c = fragment_colour(k);
+                for r in runs {
+                    let y = base + (r.y as u32 - ymin);
+                    assert!(y < target.rows, "fragment {k} lands above the lattice");
+                    for dx in 0..r.len as u32 {
+                        let x = (offset + (r.x as u32 - xmin) + dx) % w;
+                        let a = &mut acc[((ph - 1 - y / s) * pw + x / s) as usize];
+                        a[0] += c[0] as u32;
+                        a[1] += c[1] as u32;
+                        a[2] += c[2] as u32;
+                        a[3] += 1;
+                    }
+                }
+                k += 1;
+            }
+        }
+        start = end;
+    }
+    let mut pic = Picture::new(pw, ph, [255; 3]);
+    for py in 0..ph {
+        let by = ph - 1 - py;
+        let rows = ((by + 1) * s).min(target.rows) - by * s;
+        for px in 0..pw {
+            let a = acc[(py * pw + px) as usize];
+            if a[3] == 0 {
+                continue;
+            }
+            let sites = ((px + 1) * s).min(w) - px * s;
+            let sites = sites * rows;
+            let empty = sites.saturating_sub(a[3]) * 255;
+            let mean = |v: u32| ((v + empty + sites / 2) / sites).min(255) as u8;
+            pic.put(px, py, [mean(a[0]), mean(a[1]), mean(a[2])]);
+        }
+    }
+    if mesh / s >= MESH_MIN_PIXELS {
+        let empty = |pic: &Picture, x: u32, y: u32| pic.get(x, y) == Some([255; 3]);
+        for c in (0..w).step_by(mesh as usize) {
+            let x = c / s;
+            for y in 0..ph {
+                if empty(&pic, x, y) {
+                    pic.put(x, y, MESH_GREY);
+                }
+            }
+        }
+        for r in (0..target.rows).step_by(mesh as usize) {
+            let y = ph - 1 - r / s;
+            for x in 0..pw {
+                if empty(&pic, x, y) {
+                    pic.put(x, y, MESH_GREY);
+                }
             }
         }
     }

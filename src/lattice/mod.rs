@@ -61,7 +61,7 @@ use crate::io::output::num;
 use crate::scene::LatticeScene;
 use analysis::StateStats;
 use bits::Lattice;
-use deposit::{generation, initial, Container, CutStats};
+use deposit::{generation, generation_placed, initial, Container, CutStats};
 
 /// Columns of `generations.csv`.
 pub const COLUMNS: &[&str] = &[
@@ -106,4 +106,11 @@ pub fn initial_state(s: &LatticeScene) -> Container {
 pub fn next_generation(s: &LatticeScene, g: u32, old: &Lattice) -> (Container, CutStats) {
     let mut rng = Rng::new(s.seed, g as u64);
     generation(old, s.mesh, &mut |w| rng.below(w as u64) as u32)
+}
+
+/// [`next_generation`], keeping where each fragment went (for the coloured picture of
+/// the generation, [`io::picture_deposited`]); the same state.
+pub fn next_generation_placed(s: &LatticeScene, g: u32, old: &Lattice) -> (Container, CutStats) {
+    let mut rng = Rng::new(s.seed, g as u64);
+    generation_placed(old, s.mesh, &mut |w| rng.below(w as u64) as u32)
 }

@@ -1,7 +1,8 @@
 //! Pictures of an off-lattice packing (as Fig. 1 of the paper): discs to scale, each
-//! fragment of the last cycle in its own colour, the fragmentation mesh in light grey.
+//! fragment of the last cycle in its own colour, the fragmentation mesh in light grey
+//! ([`MESH_GREY`]).
 
-use crate::io::output::Picture;
+use crate::io::output::{fragment_colour as palette, Picture, MESH_GREY};
 use crate::offlattice::model::deposit::Disc;
 
 /// Pixels per mean radius of the pictures: at most 2000 pixels across and 4000 high,
@@ -19,18 +20,24 @@ pub fn draw_packing(discs: &[Disc], body: &[u32], width: f64, mesh: f64) -> Pict
         ((top * 1.02) * s).ceil().min(16000.0) as u32,
     );
     let mut pic = Picture::new(pw, ph, [255, 255, 255]);
+    // Mesh lines a quarter of a mean radius wide (at least a pixel), under the discs.
+    let line = ((s / 4.0).round() as u32).max(1);
     let ncells = (width / mesh).round() as u32;
     for c in 0..=ncells {
         let x = ((c as f64 * mesh) * s) as u32;
-        for y in 0..ph {
-            pic.put(x.min(pw - 1), y, [215, 215, 215]);
+        for dx in 0..line {
+            for y in 0..ph {
+                pic.put((x + dx).min(pw - 1), y, MESH_GREY);
+            }
         }
     }
     let mut yl = 0.0;
     while yl < top * 1.02 {
         let y = ph.saturating_sub(1 + (yl * s) as u32);
-        for x in 0..pw {
-            pic.put(x, y, [215, 215, 215]);
+        for dy in 0..line {
+            for x in 0..pw {
+                pic.put(x, y.saturating_sub(dy), MESH_GREY);
+            }
         }
         yl += mesh;
     }
@@ -66,25 +73,4 @@ pub fn draw_packing(discs: &[Disc], body: &[u32], width: f64, mesh: f64) -> Pict
         }
     }
     pic
-}
-
-/// A colour per fragment index: well spread hues, dark enough to show on white.
-fn palette(k: u32) -> [u8; 3] {
-    let h = (k as f64 * 0.618_033_988_749_895).fract();
-    let (r, g, b) = hsv(h, 0.65, 0.85);
-    [(r * 255.0) as u8, (g * 255.0) as u8, (b * 255.0) as u8]
-}
-
-fn hsv(h: f64, s: f64, v: f64) -> (f64, f64, f64) {
-    let i = (h * 6.0).floor();
-    let f = h * 6.0 - i;
-    let (p, q, t) = (v * (1.0 - s), v * (1.0 - f * s), v * (1.0 - (1.0 - f) * s));
-    match i as i32 % 6 {
-        0 => (v, t, p),
-        1 => (q, v, p),
-        2 => (p, v, t),
-        3 => (p, q, v),
-        4 => (t, p, v),
-        _ => (v, p, q),
-    }
 }

@@ -2,13 +2,13 @@
 //! generation's row, fragment masses and snapshots, the checkpoint state and the fields of
 //! `summary.json`.
 
-use crate::io::output::{peak_rss_bytes, Progress};
+use crate::io::output::{peak_rss_bytes, Picture, Progress};
 use crate::lattice::analysis::state_stats;
 use crate::lattice::analysis::{box_counts_pow2, StateStats};
 use crate::lattice::bits::Lattice;
 use crate::lattice::deposit::{Container, CutStats};
 use crate::lattice::io;
-use crate::lattice::{initial_state, next_generation, row, COLUMNS};
+use crate::lattice::{initial_state, next_generation, next_generation_placed, row, COLUMNS};
 use crate::run::checkpoint::ModelState;
 use crate::run::dir::RunDir;
 use crate::run::driver::Model;
@@ -29,14 +29,27 @@ pub struct LatticeRun {
 }
 
 impl LatticeRun {
-    /// Record generation `g` (built in `seconds`) in `dir`.
-    fn record(&mut self, g: u32, seconds: f64, dir: &mut RunDir) -> Result<(), Box<dyn Error>> {
+    /// Whether generation `g` writes a picture.
+    fn pictured(&self, g: u32) -> bool {
+        let o = &self.s.output;
+        o.pictures && o.is_snapshot(g, self.s.generations)
+    }
+
+    /// Record generation `g` (built in `seconds`) in `dir`, with its `picture` if it is
+    /// a snapshot with pictures.
+    fn record(
+        &mut self,
+        g: u32,
+        seconds: f64,
+        dir: &mut RunDir,
+        picture: Option<Picture>,
+    ) -> Result<(), Box<dyn Error>> {
         let (s, st, cut) = (&self.s, &self.st, &self.cut);
         self.densities.push(st.density_bulk);
         dir.generations.push(&row(g, st, cut, seconds))?;
         dir.push_masses(g, &cut.histogram())?;
         if s.output.is_snapshot(g, s.generations) {
-            snapshot(dir, g, &self.state.lattice, st, s.output.pictures)?;
+            snapshot(dir, g, &self.state.lattice, st, picture.as_ref())?;
             if s.output.vtk {
                 let bytes = crate::run::vtk::lattice_bytes(&self.state.lattice)?;
                 crate::io::output::write_atomic(&dir.file(&format!("lattice_{g:04}.vtp")), &bytes)?;
@@ -80,7 +93,10 @@ impl Model for LatticeRun {
             densities: Vec::new(),
             gen_seconds: 0.0,
         };
-        run.record(0, seconds, dir)?;
+        let picture = run
+            .pictured(0)
+            .then(|| io::picture_cut(&run.state.lattice, s.mesh));
+        run.record(0, seconds, dir, picture)?;
         Ok(run)
     }
 
@@ -130,13 +146,30 @@ impl Model for LatticeRun {
         progress: &mut Progress,
     ) -> Result<(), Box<dyn Error>> {
         let t = Instant::now();
-        let (next, c) = next_generation(&self.s, g, &self.state.lattice);
+        let pictured = self.pictured(g);
+        let (next, c) = if pictured {
+            next_generation_placed(&self.s, g, &self.state.lattice)
+        } else {
+            next_generation(&self.s, g, &self.state.lattice)
+        };
         if next.overlaps != 0 {
             return Err(format!("generation {g}: {} sites occupied twice", next.overlaps).into());
         }
+        // The generation's time is the cut and the deposition, not the output.
+        let seconds = t.elapsed().as_secs_f64();
+        // The picture before the old lattice goes: its fragments are the cut of the old.
+        let mut next = next;
+        let picture = match next.placements.take() {
+            Some(p) if pictured => Some(io::picture_deposited(
+                &next.lattice,
+                &self.state.lattice,
+                self.s.mesh,
+                &p,
+            )),
+            _ => None,
+        };
         self.state = next;
         self.cut = c;
-        let seconds = t.elapsed().as_secs_f64();
         self.gen_seconds += seconds;
         self.st = state_stats(&self.state.lattice, &self.state.heights);
         if self.st.particles != self.s.particles {
@@ -146,7 +179,7 @@ impl Model for LatticeRun {
             )
             .into());
         }
-        self.record(g, seconds, dir)?;
+        self.record(g, seconds, dir, picture)?;
         progress.inc(1);
         Ok(())
     }
@@ -211,17 +244,18 @@ impl Model for LatticeRun {
     }
 }
 
-/// Write the snapshot files of generation `g`.
+/// Write the snapshot files of generation `g` (its `picture` drawn by the caller: the
+/// fragments it colours are those of the cut that built `g`, see [`io::picture_deposited`]).
 pub fn snapshot(
     dir: &RunDir,
     g: u32,
     lattice: &Lattice,
     stats: &StateStats,
-    pictures: bool,
+    picture: Option<&Picture>,
 ) -> std::io::Result<()> {
     io::write_lattice(&dir.file(&format!("lattice_{g:04}.bin")), lattice)?;
-    if pictures {
-        io::picture(lattice).write_png(&dir.file(&format!("lattice_{g:04}.png")))?;
+    if let Some(p) = picture {
+        p.write_png(&dir.file(&format!("lattice_{g:04}.png")))?;
     }
     let mut csv = String::from("epsilon,boxes\n");
     for (e, n) in box_counts_pow2(lattice, stats.slab.0, stats.slab.1) {

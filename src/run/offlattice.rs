@@ -242,8 +242,14 @@ fn record(
     if out.is_snapshot(g, sim.scene.generations) {
         write_packing(dir, g, sim.deposit.discs(), &sim.body, &sim.rest)?;
         if out.pictures {
-            sim.picture()
-                .write_png(&dir.file(&format!("packing_{g:04}.png")))?;
+            // Generation 0 has no fragments yet: it is drawn cut by the mesh, coloured by
+            // the fragments of its first cut (the paper's Fig. 1 a)).
+            let picture = if g == 0 {
+                sim.picture_cut()
+            } else {
+                sim.picture()
+            };
+            picture.write_png(&dir.file(&format!("packing_{g:04}.png")))?;
         }
         if out.vtk {
             let bytes = crate::run::vtk::packing_bytes(sim.deposit.discs(), &sim.body)?;

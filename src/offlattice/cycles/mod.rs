@@ -242,11 +242,7 @@ impl Simulation {
         observe: &mut dyn FnMut(&Settled),
     ) -> (GenerationStats, BTreeMap<u64, u64>) {
         let t0 = Instant::now();
-        let cut = if self.bond_gap > crate::core::tolerances::CONTACT_TOL {
-            fragments::cut_with_bonds(&self.deposit, self.scene.mesh, self.bonds())
-        } else {
-            fragments::cut(&self.deposit, self.scene.mesh, self.bond_gap)
-        };
+        let cut = self.cut();
         self.imported_uncut = false;
         let masses = analysis::mass_histogram(cut.fragments.iter().map(|f| f.len() as u64));
         let mut rng = Rng::new(self.scene.seed, g as u64);
@@ -291,6 +287,15 @@ impl Simulation {
         (stats, masses)
     }
 
+    /// The cut of the packing by the mesh (the next generation's).
+    fn cut(&self) -> fragments::Cut {
+        if self.bond_gap > crate::core::tolerances::CONTACT_TOL {
+            fragments::cut_with_bonds(&self.deposit, self.scene.mesh, self.bonds())
+        } else {
+            fragments::cut(&self.deposit, self.scene.mesh, self.bond_gap)
+        }
+    }
+
     /// The bonds of the next cut when `bond_gap` exceeds `CONTACT_TOL` (an imported
     /// packing): pairs with a gap below `bond_gap`, of which, after the first cut, only
     /// those inside one body (a fragment of the last cycle) or with a gap below
@@ -318,6 +323,18 @@ impl Simulation {
         draw_packing(
             self.deposit.discs(),
             &self.body,
+            self.scene.width,
+            self.scene.mesh,
+        )
+    }
+
+    /// Picture of the packing coloured by the fragments of its next cut, where they are
+    /// before they settle (generation 0 as the paper's Fig. 1 a) draws it: the initial
+    /// packing cut by the mesh), mesh in light grey.
+    pub fn picture_cut(&self) -> Picture {
+        draw_packing(
+            self.deposit.discs(),
+            &self.cut().fragment_of,
             self.scene.width,
             self.scene.mesh,
         )

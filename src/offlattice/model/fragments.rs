@@ -21,6 +21,9 @@ pub struct Cut {
     pub portions: usize,
     /// Fragments in deposition order, discs in world coordinates (x in [0, W)).
     pub fragments: Vec<Vec<(f64, f64, f64)>>,
+    /// For each disc of the deposit (in the deposit's order), the index of its fragment
+    /// in `fragments` (for the picture of a packing coloured by its cut).
+    pub fragment_of: Vec<u32>,
 }
 
 /// Portion of a disc: its mesh cell's row and column.
@@ -124,17 +127,21 @@ pub fn cut_with_bonds(deposit: &Deposit, mesh: f64, bonds: Vec<(u32, u32)>) -> C
     // Fragments portion by portion, each in the order of its first (lowest) disc.
     let mut slot = vec![u32::MAX; discs.len()];
     let mut fragments: Vec<Vec<(f64, f64, f64)>> = Vec::new();
+    let mut fragment_of = vec![0u32; discs.len()];
     for pos in 0..order.len() {
         let root = find(&mut parent, pos as u32) as usize;
         if slot[root] == u32::MAX {
             slot[root] = fragments.len() as u32;
             fragments.push(Vec::new());
         }
-        let d = discs[order[pos] as usize];
+        let j = order[pos] as usize;
+        let d = discs[j];
         fragments[slot[root] as usize].push((d.x, d.y, d.r));
+        fragment_of[j] = slot[root];
     }
     Cut {
         portions,
         fragments,
+        fragment_of,
     }
 }
