@@ -3,6 +3,7 @@
 //! binary; each file is a module named after it.
 
 mod disk_estimate_bounds_a_run;
+mod figure_panels;
 mod import_cli;
 mod layout_dependencies_run_one_way;
 mod layout_outputs_unchanged;

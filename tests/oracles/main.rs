@@ -23,6 +23,7 @@ mod offlattice_pivot_sweep_brute_force;
 mod offlattice_stability;
 mod offlattice_vertex_balance;
 mod offlattice_violations_are_counted;
+mod pictures_colour_fragments;
 mod reproduce_fits;
 mod reproduce_relaxation_times;
 mod reproduce_systematics;
