@@ -75,6 +75,14 @@ fn cases() -> Vec<(&'static str, Vec<&'static str>)> {
             "lattice_paper_scale.ron",
             vec!["particles=65536", "width=256", "mesh=16", "generations=10"],
         ),
+        (
+            "fig1_offlattice.ron",
+            vec!["discs=1500", "width=60.0", "generations=4"],
+        ),
+        (
+            "fig6_lattice.ron",
+            vec!["particles=16384", "width=256", "generations=40"],
+        ),
     ];
     if cfg!(feature = "dynamics") {
         v.extend(dynamics_cases());
