@@ -26,7 +26,7 @@ pub fn disk_lattice(
     let lines = s.generations as f64 + 1.0;
     // lattice_NNNN.bin: the header and the rows of bits.
     let bin = 32.0 + 8.0 * words * rows;
-    // One pixel per scale × scale sites, no side above 4096 (lattice::io::picture).
+    // One pixel per scale × scale sites, no side above 4096 (lattice::io).
     let scale = (rows.max(w) / 4096.0).ceil().max(1.0);
     let png = disk::png_bytes((w / scale).ceil().max(1.0), (rows / scale).ceil().max(1.0));
     // boxcount_NNNN.csv: one line per power of 2 up to the larger side.
@@ -96,9 +96,11 @@ pub fn estimate_lattice(s: &crate::scene::LatticeScene, threads: usize) -> Estim
             (
                 "pictures",
                 if s.output.pictures {
-                    // One pixel per s x s sites, no side above 4096 (lattice::io::picture).
+                    // One pixel per s x s sites, no side above 4096 (lattice::io): the
+                    // colour sums of the coloured picture while it is painted (16 B per
+                    // pixel), the picture and its PNG (3 B each).
                     let scale = (rows.max(w) / 4096.0).ceil().max(1.0);
-                    2.0 * 3.0 * (w / scale).ceil() * (rows / scale).ceil()
+                    (16.0 + 2.0 * 3.0) * (w / scale).ceil() * (rows / scale).ceil()
                 } else {
                     0.0
                 },

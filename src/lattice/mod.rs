@@ -33,8 +33,11 @@
 //!   - `seconds`: wall time of the generation (cut and deposition, not the output).
 //! - Snapshots (generations of `output`, 0 and the last always):
 //!   - `lattice_NNNN.bin`: the lattice, format in [`io`], read back by [`io::read_lattice`];
-//!   - `lattice_NNNN.png` (if `output.pictures`): one pixel per site, or per `s × s` block
-//!     of sites in grey levels (block occupied fraction) so that no side exceeds 4096 px;
+//!   - `lattice_NNNN.png` (if `output.pictures`): each fragment of the cut that built the
+//!     generation in its own colour where it landed (generation 0: the fragments of its
+//!     first cut), the mesh in grey ([`io::picture_deposited`]); one pixel per site, or per
+//!     `s × s` block of sites (the block's mean colour, empty sites white) so that no side
+//!     exceeds 4096 px;
 //!   - `boxcount_NNNN.csv`: `epsilon,boxes` for ε = 1, 2, 4, … ≤ W, the number of ε × ε
 //!     boxes holding at least one particle over the bulk slab (same rows as
 //!     `density_bulk`), boxes aligned at (x = 0, y = floor(h/4)); boxes cut by the top

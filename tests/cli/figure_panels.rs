@@ -96,7 +96,10 @@ fn rows(md: &str) -> (Vec<Row>, (usize, usize)) {
         [v[0], v[1], v[2], v[3]]
     };
     let mut out = Vec::new();
-    for l in md.lines().filter(|l| l.starts_with("| ") && l.contains(".png`")) {
+    for l in md
+        .lines()
+        .filter(|l| l.starts_with("| ") && l.contains(".png`"))
+    {
         let c: Vec<&str> = l.split('|').map(|t| t.trim()).collect();
         out.push(Row {
             generation: c[2].parse().unwrap(),
@@ -125,7 +128,11 @@ fn check_layout(png: &Path, n: usize) -> (Rgb, Vec<Row>) {
     assert!(md.contains("Command: `crumble figure"), "{md}");
     let (rows, size) = rows(&md);
     let fig = Rgb::read(png);
-    assert_eq!((fig.w, fig.h), size, "the PNG has the size its report states");
+    assert_eq!(
+        (fig.w, fig.h),
+        size,
+        "the PNG has the size its report states"
+    );
     assert_eq!(rows.len(), n);
     let c0 = rows[0].cell;
     for (i, r) in rows.iter().enumerate() {
@@ -134,7 +141,11 @@ fn check_layout(png: &Path, n: usize) -> (Rgb, Vec<Row>) {
         let p = r.picture;
         assert_eq!(p[0], r.cell[0]);
         assert_eq!(p[2], r.cell[2], "the picture fills the cell's width");
-        assert_eq!(p[1] + p[3], r.cell[1] + r.cell[3], "the picture on the cell's bottom");
+        assert_eq!(
+            p[1] + p[3],
+            r.cell[1] + r.cell[3],
+            "the picture on the cell's bottom"
+        );
         for s in &rows[..i] {
             let (a, b) = (r.cell, s.cell);
             let apart = a[0] + a[2] <= b[0]
@@ -315,7 +326,16 @@ fn bad_input_is_a_named_error_and_writes_nothing() {
             "run directory",
         ),
         (
-            vec!["figure", r, "--generations", "0", "--out", o, "--columns", "0"],
+            vec![
+                "figure",
+                r,
+                "--generations",
+                "0",
+                "--out",
+                o,
+                "--columns",
+                "0",
+            ],
             "--columns: 0",
         ),
         (
@@ -348,7 +368,11 @@ fn bad_input_is_a_named_error_and_writes_nothing() {
         assert_eq!(code, 1, "{args:?}: {err}");
         assert!(err.contains(want), "{args:?}: {err}");
         assert!(!err.contains("panicked"), "{err}");
-        assert!(files_in(&outdir).is_empty(), "{args:?} left {:?}", files_in(&outdir));
+        assert!(
+            files_in(&outdir).is_empty(),
+            "{args:?} left {:?}",
+            files_in(&outdir)
+        );
     }
     // The missing generation's message lists the generations that have one.
     let (_, _, err) = crumble(&["figure", r, "--generations", "2", "--out", o]);

@@ -38,7 +38,12 @@ fn lattice_generation_colours_each_fragment_where_it_landed() {
     let (plain, _) = generation(&old, 4, &mut |_| 6);
     assert_eq!(placed.lattice, plain.lattice, "recording changes nothing");
     assert_eq!(plain.lattice, lattice(8, 2, &[(6, 0), (7, 0), (6, 1)]));
-    let pic = picture_deposited(&placed.lattice, &old, 4, placed.placements.as_ref().unwrap());
+    let pic = picture_deposited(
+        &placed.lattice,
+        &old,
+        4,
+        placed.placements.as_ref().unwrap(),
+    );
     assert_eq!((pic.width, pic.height), (8, 2));
     let (c0, c1) = (fragment_colour(0), fragment_colour(1));
     assert_ne!(c0, c1);

@@ -7,9 +7,10 @@ use crate::core::memory::{common_parts, Estimate, MIN_SOLID_FRACTION};
 use crate::scene::OffLatticeScene;
 
 /// Bytes per disc: two containers (the disc, 24 B, and its grid entry, 32 B, each), the
-/// fragment id (4 B), the cut's fragment lists (24 B + list headers) and its sort keys and
-/// order (8 B), the vectors' growth (up to twice their length). Measured: 274 B per disc
-/// (peak RSS of 200,000 and 20,000 discs, 3 generations, no pictures); twice that here.
+/// fragment id (4 B), the cut's fragment lists (24 B + list headers), its fragment of each
+/// disc (4 B) and its sort keys and order (8 B), the vectors' growth (up to twice their
+/// length). Measured: 274 B per disc (peak RSS of 200,000 and 20,000 discs, 3 generations,
+/// no pictures; before the cut kept each disc's fragment); twice that here.
 const BYTES_PER_DISC: f64 = 512.0;
 
 /// A lower bound on the memory of `n` discs a packing file declares (the discs alone, no
