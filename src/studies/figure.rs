@@ -367,6 +367,12 @@ pub fn figure(spec: &FigureSpec) -> Result<FigureReport, String> {
         .unwrap();
     }
     writeln!(md, "\nFigure: {width} × {height} pixels.").unwrap();
+    writeln!(
+        md,
+        "\n## The run's scene (`scene.ron`)\n\n```ron\n{}\n```",
+        text.trim_end()
+    )
+    .unwrap();
     let md = stamp.stamp(&md);
     png.write_png(&spec.out)
         .map_err(|e| format!("{}: {e}", spec.out.display()))?;
