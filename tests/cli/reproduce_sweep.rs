@@ -242,6 +242,38 @@ fn analysis_of_a_tiny_sweep_writes_the_report_tables_and_every_plot() {
     }
     let png = std::fs::read(out.join("plots/fig2_height.png")).unwrap();
     assert_eq!(&png[1..4], b"PNG");
+    // Issue 18: a fit's legend gives its statistical and its systematic error, the values
+    // analysis.json holds (a consistency check between the plot and the analysis; the
+    // spread itself is checked on synthetic data in tests/oracles/reproduce_systematics.rs).
+    for (model, key, stem, label) in [
+        ("offlattice", "alpha", "fig2_height", "fit α = "),
+        (
+            "offlattice",
+            "solid_fraction_exponent",
+            "solid_fraction",
+            "crumble, slope ",
+        ),
+        ("lattice", "nu_exponent", "fig7_density", "fit slope "),
+    ] {
+        let q = &json[model]["quantities"][key];
+        let f = |k: &str| {
+            q[k].as_f64()
+                .unwrap_or_else(|| panic!("{model} {key} {k}: {q}"))
+        };
+        let want = format!(
+            "{label}{:.3} ± {:.3} (stat) ± {:.3} (sys)",
+            f("value"),
+            f("se"),
+            f("sys")
+        );
+        // The CSV writes a label's commas as semicolons.
+        let want = want.replace(',', ";");
+        let csv = std::fs::read_to_string(out.join("plots").join(format!("{stem}.csv"))).unwrap();
+        assert!(
+            csv.lines().any(|l| l.contains(&want)),
+            "{stem}.csv has no series labelled {want:?}"
+        );
+    }
     let md = std::fs::read_to_string(&report).unwrap();
     assert!(
         md.contains("](../results/plots/fig2_height.png)"),

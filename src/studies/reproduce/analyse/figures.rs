@@ -128,6 +128,21 @@ pub(super) fn relaxation_plot(
     )
 }
 
+/// The systematic uncertainty of each quantity (by key), known once the variants of
+/// [`super::systematics`] are run; empty before (and for the variants themselves).
+pub type SysOf = std::collections::BTreeMap<&'static str, f64>;
+
+/// `value ± se (stat)` for a legend, with ` ± sys (sys)` when the quantity `key` has a
+/// systematic uncertainty in `sys` (issue 18: a legend's ± is not only the statistical one).
+pub fn pm(key: &str, value: f64, se: f64, digits: usize, sys: &SysOf) -> String {
+    match sys.get(key) {
+        Some(s) if s.is_finite() => {
+            format!("{value:.digits$} ± {se:.digits$} (stat) ± {s:.digits$} (sys)")
+        }
+        _ => format!("{value:.digits$} ± {se:.digits$} (stat)"),
+    }
+}
+
 /// A log–log panel (`labels`: title, x, y) of column `k` over the meshes: crumble's points
 /// (mean ± se over seeds, labelled `crumble`), the fitted power law `fit`, and the paper's
 /// exponent `paper.1` through the points (labelled `paper.0`).
@@ -161,6 +176,7 @@ pub(super) fn relaxation_time_panel(
     title: &str,
     x_label: &str,
     zs: &[(Quantity, Estimate)],
+    sys: &SysOf,
 ) -> Panel {
     let mut series = Vec::new();
     let mut all = Vec::new();
@@ -175,8 +191,8 @@ pub(super) fn relaxation_time_panel(
         };
         series.push(Series::points(
             format!(
-                "{name}: z = {:.2} ± {:.2} (stat)",
-                q.value.value, q.value.se
+                "{name}: z = {}",
+                pm(q.key, q.value.value, q.value.se, 2, sys)
             ),
             p,
             e,

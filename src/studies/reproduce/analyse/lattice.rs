@@ -2,8 +2,8 @@
 //! and its relaxation time n0, and the box-counting dimension below the mesh size.
 
 use super::figures::{
-    deviation_plot, exponent_panel, fit_line, log_log, output_dirs, relaxation_plot,
-    relaxation_time_panel,
+    deviation_plot, exponent_panel, fit_line, log_log, output_dirs, pm, relaxation_plot,
+    relaxation_time_panel, SysOf,
 };
 use super::relax::{relax_with, steady_mean};
 use super::runs::Run;
@@ -37,14 +37,16 @@ const MESH: &str = "mesh size l (lattice constants)";
 
 /// The lattice analysis; writes its tables and plots under `out`.
 pub fn lattice(runs: &[Run], out: &Path) -> Result<ModelAnalysis, String> {
-    lattice_with(runs, Some(out), &Choices::NOMINAL)
+    lattice_with(runs, Some(out), &Choices::NOMINAL, &SysOf::new())
 }
 
 /// The lattice analysis under the choices `c`; its tables and plots under `out` if given.
+/// The plots' legends show the systematic uncertainties `sys` beside the statistical ones.
 pub fn lattice_with(
     runs: &[Run],
     out: Option<&Path>,
     c: &Choices,
+    sys: &SysOf,
 ) -> Result<ModelAnalysis, String> {
     let mut t = Table::new(runs);
     let lmax = t.largest_mesh();
@@ -120,7 +122,10 @@ pub fn lattice_with(
                 ["Fig. 7: steady-state bulk density, lattice", MESH, "ν"],
                 "crumble, mean ± se over seeds",
                 fit_line(
-                    format!("fit slope {:.3} ± {:.3}", nu_e.value.value, nu_e.value.se),
+                    format!(
+                        "fit slope {}",
+                        pm(nu_e.key, nu_e.value.value, nu_e.value.se, 3, sys)
+                    ),
                     &nu_e,
                     nu_p,
                     &t,
@@ -201,6 +206,7 @@ pub fn lattice_with(
                 "Lattice: relaxation time of ν",
                 MESH,
                 &zs,
+                sys,
             )],
         )?;
         relaxation_plot(

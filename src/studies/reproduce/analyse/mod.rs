@@ -141,17 +141,25 @@ pub fn analyse_into_partial(
         ));
     }
     let mut models = Vec::new();
-    // The nominal analysis (tables, plots), then its variants for the systematic spread.
+    // The nominal analysis, its variants for the systematic spread, then the nominal
+    // analysis again writing its tables and plots, whose legends show the systematic
+    // uncertainties beside the statistical ones.
+    let nominal = &systematics::Choices::NOMINAL;
+    let none = figures::SysOf::new();
     if !off_runs.is_empty() {
-        let mut m = offlattice(&off_runs, out)?;
+        let mut m = offlattice::offlattice_with(&off_runs, None, nominal, &none)?;
         systematics::apply(&mut m, &off_runs, |r, c| {
-            offlattice::offlattice_with(r, None, c)
+            offlattice::offlattice_with(r, None, c, &none)
         })?;
+        offlattice::offlattice_with(&off_runs, Some(out), nominal, &m.sys_of())?;
         models.push(m);
     }
     if !lat_runs.is_empty() {
-        let mut m = lattice(&lat_runs, out)?;
-        systematics::apply(&mut m, &lat_runs, |r, c| lattice::lattice_with(r, None, c))?;
+        let mut m = lattice::lattice_with(&lat_runs, None, nominal, &none)?;
+        systematics::apply(&mut m, &lat_runs, |r, c| {
+            lattice::lattice_with(r, None, c, &none)
+        })?;
+        lattice::lattice_with(&lat_runs, Some(out), nominal, &m.sys_of())?;
         models.push(m);
     }
     // What made the runs, if `crumble reproduce` did.

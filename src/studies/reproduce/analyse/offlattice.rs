@@ -4,8 +4,8 @@
 //! bulk solid fraction.
 
 use super::figures::{
-    anchored, deviation_plot, exponent_panel, fit_line, log_log, output_dirs, points,
-    relaxation_plot, relaxation_time_panel,
+    anchored, deviation_plot, exponent_panel, fit_line, log_log, output_dirs, pm, points,
+    relaxation_plot, relaxation_time_panel, SysOf,
 };
 use super::relax::{relax_with, steady_histogram, steady_mean, steady_share, sum_from};
 use super::runs::Run;
@@ -62,15 +62,17 @@ fn ratio(a: &[f64], b: &[f64]) -> Vec<f64> {
 
 /// The off-lattice analysis; writes its tables and plots under `out`.
 pub fn offlattice(runs: &[Run], out: &Path) -> Result<ModelAnalysis, String> {
-    offlattice_with(runs, Some(out), &Choices::NOMINAL)
+    offlattice_with(runs, Some(out), &Choices::NOMINAL, &SysOf::new())
 }
 
 /// The off-lattice analysis under the choices `c`; its tables and plots under `out` if
-/// given (a variant of the systematic spread writes none).
+/// given (a variant of the systematic spread writes none); the plots' legends show the
+/// systematic uncertainties `sys` beside the statistical ones.
 pub fn offlattice_with(
     runs: &[Run],
     out: Option<&Path>,
     c: &Choices,
+    sys: &SysOf,
 ) -> Result<ModelAnalysis, String> {
     let mut t = Table::new(runs);
     let mut dists: BTreeMap<(u64, u64), fit::MassDistribution> = BTreeMap::new();
@@ -303,14 +305,17 @@ pub fn offlattice_with(
                     ],
                     "crumble, mean ± se over seeds",
                     fit_line(
-                        format!("fit α = {:.3} ± {:.3}", alpha.value.value, alpha.value.se),
+                        format!(
+                            "fit α = {}",
+                            pm("alpha", alpha.value.value, alpha.value.se, 3, sys)
+                        ),
                         &alpha,
                         alpha_pref,
                         &t,
                     ),
                     ("paper: α = 0.327 (slope only)", 0.327),
                 ),
-                relaxation_time_panel(&t, "Fig. 2 inset: relaxation time", MESH, &zs),
+                relaxation_time_panel(&t, "Fig. 2 inset: relaxation time", MESH, &zs, sys),
             ],
         )?;
         let (pp, pe) = points(&t, "portion_mass");
@@ -327,7 +332,10 @@ pub fn offlattice_with(
                     ],
                     "crumble",
                     fit_line(
-                        format!("fit slope {:.3} ± {:.3}", fme.value.value, fme.value.se),
+                        format!(
+                            "fit slope {}",
+                            pm(fme.key, fme.value.value, fme.value.se, 3, sys)
+                        ),
                         &fme,
                         fme_pref,
                         &t,
@@ -341,8 +349,8 @@ pub fn offlattice_with(
                     vec![
                         Series::points(
                             format!(
-                                "crumble, slope {:.3} ± {:.3}",
-                                pme.value.value, pme.value.se
+                                "crumble, slope {}",
+                                pm(pme.key, pme.value.value, pme.value.se, 3, sys)
                             ),
                             pp.clone(),
                             pe,
@@ -438,8 +446,8 @@ pub fn offlattice_with(
                 vec![
                     Series::points(
                         format!(
-                            "crumble, slope {:.3} ± {:.3}",
-                            sfe.value.value, sfe.value.se
+                            "crumble, slope {}",
+                            pm(sfe.key, sfe.value.value, sfe.value.se, 3, sys)
                         ),
                         sp.clone(),
                         se,

@@ -138,6 +138,16 @@ pub struct ModelAnalysis {
     pub json: serde_json::Value,
 }
 
+impl ModelAnalysis {
+    /// The systematic uncertainty of each quantity, by key (for the plots' legends).
+    pub fn sys_of(&self) -> super::figures::SysOf {
+        self.quantities
+            .iter()
+            .map(|q| (q.key, q.sys.total))
+            .collect()
+    }
+}
+
 pub(super) fn mesh_range(meshes: &[f64]) -> String {
     format!(
         "l = {}..{} ({} meshes)",
