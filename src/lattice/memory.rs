@@ -11,6 +11,16 @@ fn rows_bound(s: &crate::scene::LatticeScene) -> f64 {
     (n / (w * MIN_SOLID_FRACTION)).min(n) + 2.0 * s.mesh as f64
 }
 
+/// The largest picture of a packing at most `rows` high, in pixels (width, height): one
+/// pixel per `s × s` sites with s = ⌈max(rows, W) / 4096⌉ ([`super::io::picture_scale`]).
+/// Not the picture of `rows` itself: a shorter packing is drawn at a finer scale and can
+/// have more pixels (W = 1024, 3,800 rows: 1024 × 3800 pixels at s = 1; 20,000 rows:
+/// 205 × 4000 at s = 5), so the bound is that of s = 1 with each side capped at 4096.
+fn picture_pixels_bound(w: f64, rows: f64) -> (f64, f64) {
+    let side = super::io::MAX_PICTURE_SIDE as f64;
+    (w.min(side).max(1.0), rows.min(side).max(1.0))
+}
+
 /// The disk a run of a lattice scene writes (an upper bound, `core/disk.rs`); `columns`:
 /// the columns of its `generations.csv`, `scene_bytes`: its `scene.ron`.
 pub fn disk_lattice(
@@ -27,8 +37,8 @@ pub fn disk_lattice(
     // lattice_NNNN.bin: the header and the rows of bits.
     let bin = 32.0 + 8.0 * words * rows;
     // One pixel per scale × scale sites, no side above 4096 (lattice::io).
-    let scale = (rows.max(w) / 4096.0).ceil().max(1.0);
-    let png = disk::png_bytes((w / scale).ceil().max(1.0), (rows / scale).ceil().max(1.0));
+    let (pw, ph) = picture_pixels_bound(w, rows);
+    let png = disk::png_bytes(pw, ph);
     // boxcount_NNNN.csv: one line per power of 2 up to the larger side.
     let boxcount = 32.0 + (rows.max(w).log2().ceil() + 2.0) * 2.0 * disk::CELL_CHARS;
     let number = disk::num_chars(0.0, rows.max(n));
@@ -99,8 +109,8 @@ pub fn estimate_lattice(s: &crate::scene::LatticeScene, threads: usize) -> Estim
                     // One pixel per s x s sites, no side above 4096 (lattice::io): the
                     // colour sums of the coloured picture while it is painted (16 B per
                     // pixel), the picture and its PNG (3 B each).
-                    let scale = (rows.max(w) / 4096.0).ceil().max(1.0);
-                    (16.0 + 2.0 * 3.0) * (w / scale).ceil() * (rows / scale).ceil()
+                    let (pw, ph) = picture_pixels_bound(w, rows);
+                    (16.0 + 2.0 * 3.0) * pw * ph
                 } else {
                     0.0
                 },
