@@ -109,8 +109,10 @@ pub fn estimate_lattice(s: &crate::scene::LatticeScene, threads: usize) -> Estim
                     // One pixel per s x s sites, no side above 4096 (lattice::io): the
                     // colour sums of the coloured picture while it is painted (16 B per
                     // pixel), the picture and its PNG (3 B each).
+                    // Where each fragment of a pictured generation went (8 B each, at
+                    // most one fragment per particle, twice for the vector's growth).
                     let (pw, ph) = picture_pixels_bound(w, rows);
-                    (16.0 + 2.0 * 3.0) * pw * ph
+                    (16.0 + 2.0 * 3.0) * pw * ph + 2.0 * 8.0 * n
                 } else {
                     0.0
                 },
