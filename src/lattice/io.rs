@@ -182,15 +182,13 @@ pub fn picture_cut(l: &Lattice, mesh: u32) -> Picture {
     })
 }
 
-/// Paint the fragments of the cut of `source` into the picture of `target`; `place`
-/// gives fragment i of a cell row (its runs' lowest column and row relative to its cell
-/// given) the container column of its leftmost column and the row of its lowest row.
-fn paint(
-    target: &Lattice,
-    source: &Lattice,
-    mesh: u32,
-    place: &mut dyn FnMut(&CellRowFragments, usize, u32, u32) -> (u32, u32),
-) -> Picture {
+/// Where fragment i of a cell row goes, given its runs' lowest column and row relative to
+/// its cell: the container column of its leftmost column and the row of its lowest row.
+type Place<'a> = &'a mut dyn FnMut(&CellRowFragments, usize, u32, u32) -> (u32, u32);
+
+/// Paint the fragments of the cut of `source` into the picture of `target`, each where
+/// `place` puts it.
+fn paint(target: &Lattice, source: &Lattice, mesh: u32, place: Place) -> Picture {
     let s = picture_scale(target);
     let w = target.width;
     let (pw, ph) = (w.div_ceil(s).max(1), target.rows.div_ceil(s).max(1));
