@@ -33,8 +33,11 @@
 //!   - `seconds`: wall time of the generation (cut and deposition, not the output).
 //! - Snapshots (generations of `output`, 0 and the last always):
 //!   - `lattice_NNNN.bin`: the lattice, format in [`io`], read back by [`io::read_lattice`];
-//!   - `lattice_NNNN.png` (if `output.pictures`): one pixel per site, or per `s × s` block
-//!     of sites in grey levels (block occupied fraction) so that no side exceeds 4096 px;
+//!   - `lattice_NNNN.png` (if `output.pictures`): each fragment of the cut that built the
+//!     generation in its own colour where it landed (generation 0: the fragments of its
+//!     first cut), the mesh in grey ([`io::picture_deposited`]); one pixel per site, or per
+//!     `s × s` block of sites (the block's mean colour, empty sites white) so that no side
+//!     exceeds 4096 px;
 //!   - `boxcount_NNNN.csv`: `epsilon,boxes` for ε = 1, 2, 4, … ≤ W, the number of ε × ε
 //!     boxes holding at least one particle over the bulk slab (same rows as
 //!     `density_bulk`), boxes aligned at (x = 0, y = floor(h/4)); boxes cut by the top
@@ -61,7 +64,7 @@ use crate::io::output::num;
 use crate::scene::LatticeScene;
 use analysis::StateStats;
 use bits::Lattice;
-use deposit::{generation, initial, Container, CutStats};
+use deposit::{generation, generation_placed, initial, Container, CutStats};
 
 /// Columns of `generations.csv`.
 pub const COLUMNS: &[&str] = &[
@@ -106,4 +109,11 @@ pub fn initial_state(s: &LatticeScene) -> Container {
 pub fn next_generation(s: &LatticeScene, g: u32, old: &Lattice) -> (Container, CutStats) {
     let mut rng = Rng::new(s.seed, g as u64);
     generation(old, s.mesh, &mut |w| rng.below(w as u64) as u32)
+}
+
+/// [`next_generation`], keeping where each fragment went (for the coloured picture of
+/// the generation, [`io::picture_deposited`]); the same state.
+pub fn next_generation_placed(s: &LatticeScene, g: u32, old: &Lattice) -> (Container, CutStats) {
+    let mut rng = Rng::new(s.seed, g as u64);
+    generation_placed(old, s.mesh, &mut |w| rng.below(w as u64) as u32)
 }
