@@ -209,9 +209,26 @@ impl Model for OffLatticeRun {
                 Some(generation_seconds * 1e6 / (last.discs as f64 * s.generations as f64))
             } else { None },
         });
-        let serde_json::Value::Object(timing) = timing else {
+        let serde_json::Value::Object(mut timing) = timing else {
             unreachable!()
         };
+        // The speculative parallel settling (`Dynamics(parallel: true)` on more than one
+        // thread): its figures depend on the thread count, like the timings.
+        let sp = &self.sim.speculation;
+        if sp.batches > 0 {
+            timing.insert(
+                "speculation".into(),
+                serde_json::json!({
+                    "batches": sp.batches,
+                    "speculated": sp.speculated,
+                    "accepted": sp.accepted,
+                    "rejected_top": sp.rejected_top,
+                    "rejected_columns": sp.rejected_columns,
+                    "rejected_unknown": sp.rejected_unknown,
+                    "dropped": sp.dropped,
+                }),
+            );
+        }
         (fields, timing)
     }
 }

@@ -133,6 +133,15 @@ pub struct DynamicsParams {
     /// `tests/regressions/issue_7_dynamics_exact_ties_with_equal_discs.rs`); 240 cuts the largest
     /// penetration about tenfold.
     pub contact_frequency: f64,
+    /// Settle the fragments of a generation speculatively in parallel, on as many lanes as
+    /// the run has threads (`--threads`), each fragment in a rapier world of its own; a
+    /// fragment's speculative result is kept only if no fragment committed before it since
+    /// could have changed a single bit of it (the deposit's top unchanged, no new disc in a
+    /// column it searched), else it is settled again on the deposit as it is. The output is
+    /// byte-identical for every thread count and equal to the sequential settling with a
+    /// world per fragment; it differs in its bits from `parallel: false`, which keeps one
+    /// world between the fragments (`offlattice::cycles::settle_speculatively`).
+    pub parallel: bool,
 }
 
 /// Gravity of [`Settling::Dynamics`], radii/s².
@@ -162,6 +171,7 @@ impl DynamicsParams {
         max_steps: 20_000,
         contact_tol: 0.02,
         contact_frequency: 240.0,
+        parallel: false,
     };
 
     pub fn validate(&self) -> Result<(), SceneError> {

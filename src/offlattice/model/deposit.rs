@@ -114,7 +114,7 @@ impl Deposit {
         );
         let x = x.rem_euclid(self.width);
         let x = if x >= self.width { 0.0 } else { x };
-        let col = ((x / self.cell) as usize).min(self.ncol - 1);
+        let col = self.column_of(x);
         let idx = self.discs.len() as u32;
         let disc = Disc { x, y, r };
         let column = &mut self.columns[col];
@@ -125,6 +125,28 @@ impl Deposit {
         self.discs.push(disc);
         self.top = self.top.max(y + r);
         idx
+    }
+
+    /// The column that keeps a disc whose x, wrapped into [0, W), is `x`.
+    #[inline]
+    fn column_of(&self, x: f64) -> usize {
+        ((x / self.cell) as usize).min(self.ncol - 1)
+    }
+
+    /// Does a search of this deposit over the x range [xlo, xhi] (unwrapped: the range of
+    /// [`Self::for_each_in_box`], or `x ± (r + rmax)` of [`Self::fall_distance_within`])
+    /// visit the column that keeps disc `j`? Every search of the deposit reads whole
+    /// columns, so a disc whose column no search visited cannot have changed what those
+    /// searches returned (nor their order): the test of the speculative parallel settling
+    /// (`offlattice::cycles::settle_speculatively`).
+    /// A range that is not finite, or as wide as the container, is said to visit every
+    /// column (the safe answer: it only makes the settling resettle a fragment).
+    pub fn search_visits(&self, xlo: f64, xhi: f64, j: u32) -> bool {
+        if !(xlo.is_finite() && xhi.is_finite()) || xhi - xlo >= self.width {
+            return true;
+        }
+        let c = self.column_of(self.discs[j as usize].x);
+        self.columns(xlo, xhi).any(|(k, _)| k == c)
     }
 
     /// Columns covering [xlo, xhi] (unwrapped): (wrapped column, x shift of its images).

@@ -139,6 +139,24 @@ pub trait SettlingMethod: Send {
     fn tolerance(&self) -> f64 {
         CONTACT_TOL
     }
+    /// What the last settling read of the deposit, if the method knows it: see
+    /// [`Footprint`]. None (the default): unknown, and the fragment is never settled
+    /// speculatively.
+    fn footprint(&self) -> Option<Footprint> {
+        None
+    }
+}
+
+/// Everything a settling read of the deposit, for the speculative parallel settling
+/// (`offlattice::cycles::settle_speculatively`): its result was a function of the fragment,
+/// its release, the deposit's width, largest radius and [`Deposit::top`], and the contents
+/// of the deposit's columns that a search over the x range [`Self::xlo`, `Self::xhi`]
+/// (unwrapped) visits ([`Deposit::search_visits`]), nothing else. A method that reports one
+/// also keeps no state between fragments that its result depends on.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Footprint {
+    pub xlo: f64,
+    pub xhi: f64,
 }
 
 /// The release pose of step 1: COM at `release.x`, turned by `release.angle`, lowest point

@@ -32,8 +32,8 @@ use crate::offlattice::settle::balance::{
     equilibrium_tol_for, in_equilibrium, supports_from_contacts,
 };
 use crate::offlattice::settle::{
-    centre_of_mass, fall_distance, find_contacts_tol, place, release_pose, Contact, Fragment,
-    Outcome, Pose, Release, Rest, SettlingMethod, Steps,
+    centre_of_mass, fall_distance, find_contacts_tol, place, release_pose, Contact, Footprint,
+    Fragment, Outcome, Pose, Release, Rest, SettlingMethod, Steps,
 };
 use crate::scene::{DynamicsParams, DYNAMICS_GRAVITY};
 use std::time::Instant;
@@ -58,6 +58,13 @@ const FREE_FALL_TOL: f64 = 1e-9;
 /// phase, `LastRun::creep_steps`).
 pub const CREEP: f64 = 10.0;
 
+/// Slack (radii) added each side of a settling's [`Footprint`] beyond the searches'
+/// own bounds: it covers the rounding of the bounds the searches compute (the samples of
+/// the corridor's surface probe, the sums `x ± (r + rmax + tol)`), of order 1e-13 radii.
+/// Any positive value is exact; a larger footprint only makes the parallel settling
+/// resettle more fragments.
+pub const FOOTPRINT_SLACK: f64 = 1.0;
+
 /// The dynamics settling method, with the rapier world of the deposit it settled onto last.
 pub struct Dynamics {
     pub params: DynamicsParams,
@@ -80,6 +87,11 @@ pub struct Dynamics {
     /// method as it was before issue 16, for the measurement.
     pub rapier_sleep: bool,
     cache: Option<World>,
+    /// The x range (unwrapped) of every search of the deposit of the settling so far.
+    searched: (f64, f64),
+    /// The footprint of the last settling (None when the world was kept from the
+    /// fragment before: its result then depends on that fragment too).
+    footprint: Option<Footprint>,
     world: Vec<(f64, f64, f64)>,
     contacts: Vec<Contact>,
     /// Figures of the last settling.
@@ -123,14 +135,19 @@ pub struct LastRun {
 
 impl Dynamics {
     pub fn new(params: DynamicsParams) -> Self {
+        // A parallel settling needs each fragment's result to depend on its own reads of
+        // the deposit only: a world per fragment.
+        let parallel = params.parallel;
         Dynamics {
             params,
             corridor_scale: 1.0,
             ballistic: true,
-            reuse: true,
+            reuse: !parallel,
             equilibrium_gate: true,
             rapier_sleep: false,
             cache: None,
+            searched: (f64::INFINITY, f64::NEG_INFINITY),
+            footprint: None,
             world: Vec::new(),
             contacts: Vec::new(),
             last: LastRun::default(),
@@ -141,6 +158,7 @@ impl Dynamics {
     /// friction (the gate before freezing)?
     fn balanced(&mut self, deposit: &Deposit) -> bool {
         let tol = self.params.contact_tol;
+        self.searched_around(deposit.rmax() + tol.max(0.0));
         find_contacts_tol(&self.world, deposit, tol, &mut self.contacts);
         let sup = supports_from_contacts(&self.world, &self.contacts);
         in_equilibrium(
@@ -149,6 +167,15 @@ impl Dynamics {
             self.params.friction,
             equilibrium_tol_for(tol),
         )
+    }
+
+    /// Widen [`Self::searched`] over the searches of the deposit around the discs of
+    /// [`Self::world`] that reach `extra` beyond each disc's radius.
+    fn searched_around(&mut self, extra: f64) {
+        for &(x, _, r) in &self.world {
+            self.searched.0 = self.searched.0.min(x - (r + extra));
+            self.searched.1 = self.searched.1.max(x + (r + extra));
+        }
     }
 }
 
@@ -165,6 +192,8 @@ impl SettlingMethod for Dynamics {
     fn settle(&mut self, frag: &Fragment, release: Release, deposit: &Deposit) -> Outcome {
         let t_build = Instant::now();
         let p = self.params.clone();
+        let rmax = deposit.rmax();
+        self.searched = (f64::INFINITY, f64::NEG_INFINITY);
         let mut start = release_pose(frag, release, deposit);
         let mut vy = 0.0;
         let mut drop = 0.0;
@@ -172,6 +201,7 @@ impl SettlingMethod for Dynamics {
             // The fall is vertical and without rotation (released at rest, gravity only):
             // its first contact is the closed-form one of the kinematic rule.
             place(frag, &start, &mut self.world);
+            self.searched_around(rmax);
             let d = fall_distance(&self.world, deposit);
             if d.is_finite() && d > BALLISTIC_GAP {
                 drop = d - BALLISTIC_GAP;
@@ -281,8 +311,19 @@ impl SettlingMethod for Dynamics {
         let t_finish = Instant::now();
         let pose = pose_of(w.body());
         place(frag, &pose, &mut self.world);
+        // The final contacts (reach r + rmax + tol) and the violations (r + rmax).
+        self.searched_around(rmax + p.contact_tol.max(0.0));
         find_contacts_tol(&self.world, deposit, p.contact_tol, &mut self.contacts);
         let tol = p.contact_tol;
+        // The corridor's searches: its growths (x ± rmax of the grown corridor) and the
+        // probe of its surface (discs of radius rmax over its first x range: ± 2 rmax).
+        let c = w.corridor;
+        self.searched.0 = self.searched.0.min(c.xlo - 2.0 * rmax);
+        self.searched.1 = self.searched.1.max(c.xhi + 2.0 * rmax);
+        self.footprint = built.then_some(Footprint {
+            xlo: self.searched.0 - FOOTPRINT_SLACK,
+            xhi: self.searched.1 + FOOTPRINT_SLACK,
+        });
         let manifold_contacts = w
             .physics
             .narrow_phase
@@ -328,5 +369,9 @@ impl SettlingMethod for Dynamics {
 
     fn tolerance(&self) -> f64 {
         self.params.contact_tol
+    }
+
+    fn footprint(&self) -> Option<Footprint> {
+        self.footprint
     }
 }
