@@ -30,6 +30,7 @@ fn dynamics_scene_loads_only_with_the_feature() {
                 max_steps: 5000,
                 contact_tol: 0.01,
                 contact_frequency: 120.0,
+                parallel: false,
             })
         );
         assert_eq!(Scene::from_ron(&s.to_ron()).unwrap(), s);

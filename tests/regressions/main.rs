@@ -13,6 +13,8 @@ mod issue_10_soft_packing_run_creates_no_overlaps;
 mod issue_16_dynamics_ballistic_start_lands_as_the_stepped_fall;
 #[cfg(feature = "dynamics")]
 mod issue_16_dynamics_never_freezes_off_equilibrium;
+#[cfg(feature = "dynamics")]
+mod issue_16_dynamics_parallel_settling_equals_the_sequential_order;
 mod issue_17_analyse_a_file_says_file_exists;
 mod issue_17_analyse_folds_a_foreign_run_into_the_fits;
 mod issue_17_analyse_of_a_killed_sweep_reports_na_without_a_word;
