@@ -10,7 +10,8 @@
 //! loop, which settles one fragment after the other with no speculation at all (the
 //! independent reference: it shares the settling method, not the speculation or its
 //! validation):
-//! - whole runs in a library and by `crumble::run::run`: with 2 threads every file of the
+//! - whole runs (the sedimentation of generation 0 and the cycles) in a library and by
+//!   `crumble::run::run`: with 2 threads every file of the
 //!   run directory equals the 1-thread run's byte for byte (timing fields aside: the
 //!   `seconds` column, the `timing` object of summary.json, where the speculation's counts
 //!   are), and every fragment's final discs and contacts equal the plain loop's; the run
@@ -54,7 +55,16 @@ struct Trace {
     fragments: Vec<Vec<[u64; 3]>>,
     contacts: Vec<Vec<(usize, Option<(u32, u64, u64)>, u64)>>,
     generations: Vec<String>,
+    /// The sedimented packing (generation 0) and the final one.
+    initial: Vec<[u64; 3]>,
     deposit: Vec<[u64; 3]>,
+}
+
+fn bits(d: &Deposit) -> Vec<[u64; 3]> {
+    d.discs()
+        .iter()
+        .map(|d| [d.x.to_bits(), d.y.to_bits(), d.r.to_bits()])
+        .collect()
 }
 
 fn trace(threads: usize, speculate: bool) -> (Trace, Speculation) {
@@ -66,6 +76,7 @@ fn trace(threads: usize, speculate: bool) -> (Trace, Speculation) {
             fragments: Vec::new(),
             contacts: Vec::new(),
             generations: Vec::new(),
+            initial: bits(&sim.deposit),
             deposit: Vec::new(),
         };
         for g in 1..=scene.generations {
@@ -92,25 +103,25 @@ fn trace(threads: usize, speculate: bool) -> (Trace, Speculation) {
             stats.seconds = 0.0;
             t.generations.push(format!("{stats:?} {masses:?}"));
         }
-        t.deposit = sim
-            .deposit
-            .discs()
-            .iter()
-            .map(|d| [d.x.to_bits(), d.y.to_bits(), d.r.to_bits()])
-            .collect();
+        t.deposit = bits(&sim.deposit);
         (t, sim.speculation)
     })
 }
 
 #[test]
 fn two_lanes_settle_every_fragment_as_the_sequential_loop() {
-    let (reference, none) = trace(2, false);
+    // One thread: the plain loops, for the sedimentation and the cycles.
+    let (reference, none) = trace(1, false);
     assert_eq!(
         none,
         Speculation::default(),
         "the plain loop speculates nothing"
     );
     let (parallel, spec) = trace(2, true);
+    assert_eq!(
+        parallel.initial, reference.initial,
+        "the sedimentation differs"
+    );
     assert_eq!(parallel.fragments.len(), reference.fragments.len());
     for (k, (a, b)) in parallel
         .fragments
@@ -260,12 +271,6 @@ fn pair(xa: f64, xb: f64) -> Speculation {
         &mut parallel,
         |_, _, _, _| {},
     );
-    let bits = |d: &Deposit| -> Vec<[u64; 3]> {
-        d.discs()
-            .iter()
-            .map(|d| [d.x.to_bits(), d.y.to_bits(), d.r.to_bits()])
-            .collect()
-    };
     assert_eq!(
         bits(&parallel),
         bits(&sequential),

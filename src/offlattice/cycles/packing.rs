@@ -159,13 +159,14 @@ impl RestKind {
 }
 
 /// Build the initial packing into an empty container; returns it with the rest counts of
-/// the sedimentation (all zero for given discs) and the rest of each disc.
+/// the sedimentation (all zero for given discs), the rest of each disc, and what the
+/// speculative parallel settling did (nothing unless the scene asks for it).
 pub fn initial_packing(
     scene: &OffLatticeScene,
     given: Option<&[(f64, f64, f64)]>,
     rmax: f64,
     progress: &mut Progress,
-) -> Result<(Deposit, RestCounts, Vec<RestKind>), SceneError> {
+) -> Result<(Deposit, RestCounts, Vec<RestKind>, super::Speculation), SceneError> {
     let mut counts = RestCounts::default();
     match given {
         Some(discs) => {
@@ -174,7 +175,12 @@ pub fn initial_packing(
                 dep.insert(x, y, r);
             }
             progress.inc(discs.len() as u64);
-            Ok((dep, counts, vec![RestKind::Given; discs.len()]))
+            Ok((
+                dep,
+                counts,
+                vec![RestKind::Given; discs.len()],
+                Default::default(),
+            ))
         }
         None => {
             let n = scene
@@ -182,8 +188,36 @@ pub fn initial_packing(
                 .expect("validated: discs given for sedimentation");
             let mut rng = Rng::new(scene.seed, 0);
             let mut dep = Deposit::with_capacity(scene.width, rmax, n);
-            let mut settler = method_for(scene);
             let mut kinds = Vec::with_capacity(n);
+            if let Some(threads) = super::parallel::lanes_for(scene) {
+                // The same draws, in the same order, as the sequential loop below.
+                let (mut frags, mut releases) = (Vec::with_capacity(n), Vec::with_capacity(n));
+                for _ in 0..n {
+                    let r = scene.radius.sample(&mut rng);
+                    frags.push(Fragment {
+                        discs: vec![(0.0, 0.0, r)],
+                    });
+                    let x = rng.uniform() * scene.width;
+                    releases.push(Release { x, angle: 0.0 });
+                }
+                let mut lanes: Vec<_> = (0..threads).map(|_| method_for(scene)).collect();
+                let spec = super::parallel::settle_speculatively(
+                    &mut lanes,
+                    &frags,
+                    &releases,
+                    &mut dep,
+                    |k, out, _, _| {
+                        counts.add(out.rest, out.steps);
+                        kinds.push(RestKind::of(out.rest, out.steps));
+                        if k % 4096 == 4095 {
+                            progress.inc(4096);
+                        }
+                    },
+                );
+                progress.inc((n % 4096) as u64);
+                return Ok((dep, counts, kinds, spec));
+            }
+            let mut settler = method_for(scene);
             let mut frag = Fragment {
                 discs: vec![(0.0, 0.0, 1.0)],
             };
@@ -198,7 +232,7 @@ pub fn initial_packing(
                 }
             }
             progress.inc((n % 4096) as u64);
-            Ok((dep, counts, kinds))
+            Ok((dep, counts, kinds, Default::default()))
         }
     }
 }
