@@ -31,6 +31,10 @@ enum BenchModel {
     /// before and after issue 16, against the kinematic rule on the same fragments; and
     /// how often whole runs' rests are static equilibria.
     Dynamics,
+    /// The speculative parallel settling of `Dynamics(parallel: true)` (needs `--features
+    /// dynamics`): its wall and CPU time on one and two threads, the speculations kept and
+    /// rejected, and the packings against the one-thread run's.
+    DynamicsParallel,
 }
 
 pub fn run(args: Args) -> Result<(), String> {
@@ -43,6 +47,7 @@ pub fn run(args: Args) -> Result<(), String> {
         }
         BenchModel::RunTables => crumble::studies::bench_run_tables::bench(quick),
         BenchModel::Dynamics => crumble::studies::bench_dynamics::bench(quick),
+        BenchModel::DynamicsParallel => crumble::studies::bench_dynamics_parallel::bench(quick),
     };
     print_out(&report);
     write_out(args.out, &report)

@@ -417,6 +417,27 @@ mod tests {
     }
 }
 
+/// This process's CPU time (s), every thread's: the cost of a parallel computation without
+/// the time its threads waited for a core on a loaded machine (CLOCK_PROCESS_CPUTIME_ID;
+/// wall time since the first call where the OS has no process clock).
+pub fn process_cpu_seconds() -> f64 {
+    #[cfg(target_os = "linux")]
+    {
+        let mut t = libc::timespec {
+            tv_sec: 0,
+            tv_nsec: 0,
+        };
+        // SAFETY: clock_gettime only writes the timespec it is given.
+        if unsafe { libc::clock_gettime(libc::CLOCK_PROCESS_CPUTIME_ID, &mut t) } == 0 {
+            return t.tv_sec as f64 + t.tv_nsec as f64 * 1e-9;
+        }
+    }
+    static T0: std::sync::OnceLock<std::time::Instant> = std::sync::OnceLock::new();
+    T0.get_or_init(std::time::Instant::now)
+        .elapsed()
+        .as_secs_f64()
+}
+
 /// This thread's CPU time (s): the cost of a call without the time the thread waited for a
 /// core on a loaded machine (CLOCK_THREAD_CPUTIME_ID; wall time since the thread's first
 /// call where the OS has no thread clock). Benchmarks and the speed–accuracy chart time

@@ -5,6 +5,7 @@
 //! reproduction: sweeps, fits, figures and the rule variants ([`reproduce`]).
 
 pub mod bench_dynamics;
+pub mod bench_dynamics_parallel;
 pub mod bench_kinematic_parry;
 pub mod bench_lattice;
 pub mod bench_offlattice;
