@@ -20,6 +20,11 @@
 //! still awake after `max_steps` steps is frozen where it is and reported as
 //! [`Rest::StepCap`] (counted in generations.csv's `step_cap`), never silently kept.
 //!
+//! With `parallel: true` each fragment gets a world of its own and the method reports its
+//! [`Footprint`]: the x range of every search of the deposit it made (the corridor with its
+//! growths and surface probe, the fall, the gate's and the final contact searches), for the
+//! speculative parallel settling (`offlattice::cycles::parallel`).
+//!
 //! Resting contacts are worked out from the final pose geometrically, with the scene's
 //! `contact_tol` (rapier's contact manifolds can be stale after sleep: contact recycling
 //! keeps points up to 0.05 radii away, or an empty list;
