@@ -105,6 +105,8 @@ mod imp {
             spec.rejected_columns -= spec0.rejected_columns;
             spec.rejected_unknown -= spec0.rejected_unknown;
             spec.dropped -= spec0.dropped;
+            spec.lane_seconds -= spec0.lane_seconds;
+            spec.critical_seconds -= spec0.critical_seconds;
             Row {
                 setting,
                 threads,
@@ -206,15 +208,20 @@ mod imp {
                 );
             }
             let (d, p1, p2) = (&rows[0], &rows[1], &rows[2]);
+            // The elapsed time on two free cores: what is not settling (run serially) plus
+            // the slowest lane of each batch.
+            let free = |cpu: f64, sp: &Speculation| cpu - sp.lane_seconds + sp.critical_seconds;
             let _ = writeln!(
                 ratios,
-                "| {sys} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} |",
+                "| {sys} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} |",
                 p1.cpu0 / d.cpu0,
                 p1.cpu / d.cpu,
                 p2.wall0 / p1.wall0,
                 p2.cpu0 / p1.cpu0,
+                free(p2.cpu0, &p2.spec0) / p1.cpu0,
                 p2.wall / p1.wall,
                 p2.cpu / p1.cpu,
+                free(p2.cpu, &p2.spec) / p1.cpu,
             );
         }
         let mut md = String::new();
@@ -248,9 +255,13 @@ bit for bit.\n",
 **world per fragment / world kept**: CPU time of `parallel: true` on one thread over the default's (the price of \
 giving up the kept world, which the exactness of the speculation needs). **2 threads / 1 thread**: `parallel: true` \
 on two threads over one (wall: < 1 is a gain in elapsed time, if the machine had a core free; CPU: > 1 is the work \
-thrown away with the rejected speculations, and the threads' overhead).\n\n\
-| system | world per fragment / kept: gen. 0 CPU | cycles CPU | 2 / 1 threads: gen. 0 wall | gen. 0 CPU | cycles wall | cycles CPU |\n\
-|---|---:|---:|---:|---:|---:|---:|\n{ratios}"
+thrown away with the rejected speculations, and the threads' overhead). **2 free cores** = the elapsed time the \
+two-thread run would take with a core free for each thread, over the one-thread run's CPU time: the two-thread run's \
+CPU time less its lanes' settling CPU time (the serial rest), plus the sum over the batches of the slower lane's CPU \
+time (each lane timed on its own thread's clock). It is the figure the machine's load cancels out of, as far as the \
+threads do not slow each other down (shared caches and memory bandwidth are not counted).\n\n\
+| system | world per fragment / kept: gen. 0 CPU | cycles CPU | 2 / 1 threads: gen. 0 wall | gen. 0 CPU | gen. 0 on 2 free cores | cycles wall | cycles CPU | cycles on 2 free cores |\n\
+|---|---:|---:|---:|---:|---:|---:|---:|---:|\n{ratios}"
         );
         md
     }

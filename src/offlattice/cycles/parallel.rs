@@ -4,6 +4,7 @@
 //! committed before it could have changed a bit of it, so that the output is the
 //! sequential loop's for any number of threads.
 
+use crate::io::output::thread_cpu_seconds;
 use crate::offlattice::model::deposit::Deposit;
 use crate::offlattice::settle::{Footprint, Fragment, Outcome, Release, SettlingMethod};
 use crate::scene::{OffLatticeScene, Settling};
@@ -18,7 +19,7 @@ pub fn lanes_for(scene: &OffLatticeScene) -> Option<usize> {
 
 /// How the speculative parallel settling went ([`settle_speculatively`]): figures that
 /// depend on the number of lanes (never the output), for the tests and the benchmark.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Speculation {
     /// Batches settled at once (one per lane, the first of each exact).
     pub batches: u64,
@@ -35,6 +36,13 @@ pub struct Speculation {
     /// Speculative results after a rejected one in their batch, dropped unexamined (they
     /// are settled again in the next batch).
     pub dropped: u64,
+    /// CPU seconds of every settling of every lane (the threads' own clocks: time spent
+    /// waiting for a core on a loaded machine is not counted).
+    pub lane_seconds: f64,
+    /// Sum over the batches of the CPU seconds of the batch's slowest lane (of its first
+    /// lane when the others were cancelled): the elapsed time of the settling on a machine
+    /// with a free core per lane (a timing, like the one above, for the benchmark).
+    pub critical_seconds: f64,
 }
 
 impl Speculation {
@@ -46,6 +54,8 @@ impl Speculation {
         self.rejected_columns += o.rejected_columns;
         self.rejected_unknown += o.rejected_unknown;
         self.dropped += o.dropped;
+        self.lane_seconds += o.lane_seconds;
+        self.critical_seconds += o.critical_seconds;
     }
 }
 
@@ -105,19 +115,48 @@ pub fn settle_speculatively(
     assert!(!lanes.is_empty(), "at least one lane");
     assert_eq!(frags.len(), releases.len());
     let mut spec = Speculation::default();
+    // Set by the first lane of a batch when it raised the deposit's top: every speculation
+    // of the batch will be rejected, and is cancelled (the time it would still take is
+    // saved; its result, rejected in any case, is never looked at).
+    let cancel = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    for lane in &mut lanes[1..] {
+        lane.set_cancel(Some(cancel.clone()));
+    }
     let mut n = 0;
     while n < frags.len() {
+        cancel.store(false, std::sync::atomic::Ordering::Relaxed);
         let m = lanes.len().min(frags.len() - n);
         let (snap_len, snap_top) = (deposit.len(), deposit.top());
         let snapshot: &Deposit = deposit;
-        let outs: Vec<Outcome> = lanes[..m]
+        let outs: Vec<(Outcome, f64)> = lanes[..m]
             .par_iter_mut()
             .enumerate()
-            .map(|(i, lane)| lane.settle(&frags[n + i], releases[n + i], snapshot))
+            .map(|(i, lane)| {
+                let t = thread_cpu_seconds();
+                let out = lane.settle(&frags[n + i], releases[n + i], snapshot);
+                if i == 0 && m > 1 {
+                    // The top as `Deposit::insert` will make it.
+                    let top = lane
+                        .world()
+                        .iter()
+                        .fold(snap_top, |top, &(_, y, r)| top.max(y + r));
+                    if top != snap_top {
+                        cancel.store(true, std::sync::atomic::Ordering::Relaxed);
+                    }
+                }
+                (out, thread_cpu_seconds() - t)
+            })
             .collect();
+        spec.lane_seconds += outs.iter().map(|o| o.1).sum::<f64>();
+        // On a free core per lane a cancelled speculation stops when the first lane ends.
+        spec.critical_seconds += if cancel.load(std::sync::atomic::Ordering::Relaxed) {
+            outs[0].1
+        } else {
+            outs.iter().map(|o| o.1).fold(0.0, f64::max)
+        };
         spec.batches += 1;
         spec.speculated += (m - 1) as u64;
-        for (i, out) in outs.iter().enumerate() {
+        for (i, (out, _)) in outs.iter().enumerate() {
             if i > 0 {
                 match still_valid(lanes[i].footprint(), deposit, snap_len, snap_top) {
                     Ok(()) => spec.accepted += 1,
@@ -138,6 +177,9 @@ pub fn settle_speculatively(
             commit(n, out, &*lanes[i], deposit);
             n += 1;
         }
+    }
+    for lane in &mut lanes[1..] {
+        lane.set_cancel(None);
     }
     spec
 }

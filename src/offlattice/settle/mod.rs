@@ -145,6 +145,11 @@ pub trait SettlingMethod: Send {
     fn footprint(&self) -> Option<Footprint> {
         None
     }
+    /// A flag that, once set, asks the method to give up the settling under way as soon as
+    /// it can: its result is then thrown away, and it reports no footprint (the speculative
+    /// parallel settling cancels a speculation it already knows it will reject). None:
+    /// never. The default ignores it (the settling runs to its end, which is also correct).
+    fn set_cancel(&mut self, _flag: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>) {}
 }
 
 /// Everything a settling read of the deposit, for the speculative parallel settling

@@ -95,8 +95,11 @@ pub struct Dynamics {
     /// The x range (unwrapped) of every search of the deposit of the settling so far.
     searched: (f64, f64),
     /// The footprint of the last settling (None when the world was kept from the
-    /// fragment before: its result then depends on that fragment too).
+    /// fragment before: its result then depends on that fragment too; or when it was
+    /// cancelled).
     footprint: Option<Footprint>,
+    /// Give up the settling when this is set ([`SettlingMethod::set_cancel`]).
+    cancel: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
     world: Vec<(f64, f64, f64)>,
     contacts: Vec<Contact>,
     /// Figures of the last settling.
@@ -153,6 +156,7 @@ impl Dynamics {
             cache: None,
             searched: (f64::INFINITY, f64::NEG_INFINITY),
             footprint: None,
+            cancel: None,
             world: Vec::new(),
             contacts: Vec::new(),
             last: LastRun::default(),
@@ -245,7 +249,14 @@ impl SettlingMethod for Dynamics {
         let g_dt = DYNAMICS_GRAVITY * p.dt;
         // The sleep countdown: this many consecutive steps below both thresholds.
         let sleep_steps = ((p.time_until_sleep / p.dt).round() as u32).max(1);
+        let mut cancelled = false;
         while steps.sim_steps < p.max_steps {
+            if let Some(flag) = &self.cancel {
+                if flag.load(std::sync::atomic::Ordering::Relaxed) {
+                    cancelled = true;
+                    break;
+                }
+            }
             let t = Instant::now();
             w.physics.step();
             step_secs += t.elapsed().as_secs_f64();
@@ -325,7 +336,7 @@ impl SettlingMethod for Dynamics {
         let c = w.corridor;
         self.searched.0 = self.searched.0.min(c.xlo - 2.0 * rmax);
         self.searched.1 = self.searched.1.max(c.xhi + 2.0 * rmax);
-        self.footprint = built.then_some(Footprint {
+        self.footprint = (built && !cancelled).then_some(Footprint {
             xlo: self.searched.0 - FOOTPRINT_SLACK,
             xhi: self.searched.1 + FOOTPRINT_SLACK,
         });
@@ -378,5 +389,9 @@ impl SettlingMethod for Dynamics {
 
     fn footprint(&self) -> Option<Footprint> {
         self.footprint
+    }
+
+    fn set_cancel(&mut self, flag: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>) {
+        self.cancel = flag;
     }
 }
