@@ -6,7 +6,7 @@
 
 use crate::io::output::thread_cpu_seconds;
 use crate::offlattice::model::deposit::Deposit;
-use crate::offlattice::settle::{Footprint, Fragment, Outcome, Release, SettlingMethod};
+use crate::offlattice::settle::{Cancel, Footprint, Fragment, Outcome, Release, SettlingMethod};
 use crate::scene::{OffLatticeScene, Settling};
 
 /// The number of lanes a scene's settling runs on: the run's threads (rayon's pool), if the
@@ -39,9 +39,10 @@ pub struct Speculation {
     /// CPU seconds of every settling of every lane (the threads' own clocks: time spent
     /// waiting for a core on a loaded machine is not counted).
     pub lane_seconds: f64,
-    /// Sum over the batches of the CPU seconds of the batch's slowest lane (of its first
-    /// lane when the others were cancelled): the elapsed time of the settling on a machine
-    /// with a free core per lane (a timing, like the one above, for the benchmark).
+    /// Sum over the batches of the CPU seconds of the batch's slowest lane (a speculation
+    /// stopped under way counted until it stopped): an estimate of the elapsed
+    /// time of the settling on a machine with a free core per lane (a timing, like the one
+    /// above, for the benchmark).
     pub critical_seconds: f64,
 }
 
@@ -115,18 +116,18 @@ pub fn settle_speculatively(
     assert!(!lanes.is_empty(), "at least one lane");
     assert_eq!(frags.len(), releases.len());
     let mut spec = Speculation::default();
-    // Set by the first lane of a batch when it raised the deposit's top: every speculation
-    // of the batch will be rejected, and is cancelled (the time it would still take is
-    // saved; its result, rejected in any case, is never looked at).
-    let cancel = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
-    for lane in &mut lanes[1..] {
-        lane.set_cancel(Some(cancel.clone()));
-    }
     let mut n = 0;
     while n < frags.len() {
-        cancel.store(false, std::sync::atomic::Ordering::Relaxed);
         let m = lanes.len().min(frags.len() - n);
         let (snap_len, snap_top) = (deposit.len(), deposit.top());
+        // Set by the first lane when it is done: the batch's speculations stop as soon as
+        // they are sure to be rejected (the top rose; a search visited the column of one
+        // of its discs). The time they would still take is saved; the result of a stopped
+        // settling is rejected in any case (`Cancel`).
+        let cancel = std::sync::Arc::new(Cancel::default());
+        for lane in &mut lanes[1..m] {
+            lane.set_cancel(Some(cancel.clone()));
+        }
         let snapshot: &Deposit = deposit;
         let outs: Vec<(Outcome, f64)> = lanes[..m]
             .par_iter_mut()
@@ -136,26 +137,27 @@ pub fn settle_speculatively(
                 let out = lane.settle(&frags[n + i], releases[n + i], snapshot);
                 if i == 0 && m > 1 {
                     // The top as `Deposit::insert` will make it.
-                    let top = lane
-                        .world()
+                    let world = lane.world();
+                    let top = world
                         .iter()
                         .fold(snap_top, |top, &(_, y, r)| top.max(y + r));
+                    let _ = cancel.ahead.set(world.iter().map(|d| d.0).collect());
                     if top != snap_top {
-                        cancel.store(true, std::sync::atomic::Ordering::Relaxed);
+                        cancel.now.store(true, std::sync::atomic::Ordering::Relaxed);
                     }
                 }
                 (out, thread_cpu_seconds() - t)
             })
             .collect();
-        spec.lane_seconds += outs.iter().map(|o| o.1).sum::<f64>();
-        // On a free core per lane a cancelled speculation stops when the first lane ends.
-        spec.critical_seconds += if cancel.load(std::sync::atomic::Ordering::Relaxed) {
-            outs[0].1
-        } else {
-            outs.iter().map(|o| o.1).fold(0.0, f64::max)
-        };
+        for lane in &mut lanes[1..m] {
+            lane.set_cancel(None);
+        }
         spec.batches += 1;
         spec.speculated += (m - 1) as u64;
+        spec.lane_seconds += outs.iter().map(|o| o.1).sum::<f64>();
+        // On a free core per lane, the batch lasts as long as its slowest lane (a
+        // speculation stopped under way counted until it stopped).
+        spec.critical_seconds += outs.iter().map(|o| o.1).fold(0.0, f64::max);
         for (i, (out, _)) in outs.iter().enumerate() {
             if i > 0 {
                 match still_valid(lanes[i].footprint(), deposit, snap_len, snap_top) {
@@ -177,9 +179,6 @@ pub fn settle_speculatively(
             commit(n, out, &*lanes[i], deposit);
             n += 1;
         }
-    }
-    for lane in &mut lanes[1..] {
-        lane.set_cancel(None);
     }
     spec
 }

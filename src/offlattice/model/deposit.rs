@@ -112,8 +112,7 @@ impl Deposit {
             "radius {r} above rmax {}",
             self.rmax
         );
-        let x = x.rem_euclid(self.width);
-        let x = if x >= self.width { 0.0 } else { x };
+        let x = self.wrap(x);
         let col = self.column_of(x);
         let idx = self.discs.len() as u32;
         let disc = Disc { x, y, r };
@@ -125,6 +124,17 @@ impl Deposit {
         self.discs.push(disc);
         self.top = self.top.max(y + r);
         idx
+    }
+
+    /// `x` wrapped into [0, W), as [`Self::insert`] keeps it.
+    #[inline]
+    fn wrap(&self, x: f64) -> f64 {
+        let x = x.rem_euclid(self.width);
+        if x >= self.width {
+            0.0
+        } else {
+            x
+        }
     }
 
     /// The column that keeps a disc whose x, wrapped into [0, W), is `x`.
@@ -142,10 +152,16 @@ impl Deposit {
     /// A range that is not finite, or as wide as the container, is said to visit every
     /// column (the safe answer: it only makes the settling resettle a fragment).
     pub fn search_visits(&self, xlo: f64, xhi: f64, j: u32) -> bool {
+        self.search_visits_x(xlo, xhi, self.discs[j as usize].x)
+    }
+
+    /// [`Self::search_visits`] for the column that would keep a disc inserted at `x`
+    /// (unwrapped, as [`Self::insert`] takes it).
+    pub fn search_visits_x(&self, xlo: f64, xhi: f64, x: f64) -> bool {
         if !(xlo.is_finite() && xhi.is_finite()) || xhi - xlo >= self.width {
             return true;
         }
-        let c = self.column_of(self.discs[j as usize].x);
+        let c = self.column_of(self.wrap(x));
         self.columns(xlo, xhi).any(|(k, _)| k == c)
     }
 

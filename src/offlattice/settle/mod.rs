@@ -145,11 +145,23 @@ pub trait SettlingMethod: Send {
     fn footprint(&self) -> Option<Footprint> {
         None
     }
-    /// A flag that, once set, asks the method to give up the settling under way as soon as
-    /// it can: its result is then thrown away, and it reports no footprint (the speculative
-    /// parallel settling cancels a speculation it already knows it will reject). None:
-    /// never. The default ignores it (the settling runs to its end, which is also correct).
-    fn set_cancel(&mut self, _flag: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>) {}
+    /// What may stop the next settlings under way ([`Cancel`]; None: nothing). The default
+    /// ignores it (the settling runs to its end, which is also correct).
+    fn set_cancel(&mut self, _cancel: Option<std::sync::Arc<Cancel>>) {}
+}
+
+/// What stops a speculative settling under way whose result the speculative parallel
+/// settling already knows it will reject (`offlattice::cycles::parallel`). A method that
+/// stops for [`Self::now`] reports no footprint; one that stops for [`Self::ahead`]
+/// reports the footprint of its searches so far, which visits the column of one of those
+/// discs (so its result is rejected on the method's own footprint).
+#[derive(Debug, Default)]
+pub struct Cancel {
+    /// Stop now (the deposit's top rose: the release height moved).
+    pub now: std::sync::atomic::AtomicBool,
+    /// x (unwrapped) of discs that join the deposit before the result is judged: stop as
+    /// soon as a search of the settling visits the column of one of them.
+    pub ahead: std::sync::OnceLock<Vec<f64>>,
 }
 
 /// Everything a settling read of the deposit, for the speculative parallel settling

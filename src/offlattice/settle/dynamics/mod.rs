@@ -37,8 +37,8 @@ use crate::offlattice::settle::balance::{
     equilibrium_tol_for, in_equilibrium, supports_from_contacts,
 };
 use crate::offlattice::settle::{
-    centre_of_mass, fall_distance, find_contacts_tol, place, release_pose, Contact, Footprint,
-    Fragment, Outcome, Pose, Release, Rest, SettlingMethod, Steps,
+    centre_of_mass, fall_distance, find_contacts_tol, place, release_pose, Cancel, Contact,
+    Footprint, Fragment, Outcome, Pose, Release, Rest, SettlingMethod, Steps,
 };
 use crate::scene::{DynamicsParams, DYNAMICS_GRAVITY};
 use std::time::Instant;
@@ -98,8 +98,8 @@ pub struct Dynamics {
     /// fragment before: its result then depends on that fragment too; or when it was
     /// cancelled).
     footprint: Option<Footprint>,
-    /// Give up the settling when this is set ([`SettlingMethod::set_cancel`]).
-    cancel: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
+    /// What stops the settling under way ([`SettlingMethod::set_cancel`]).
+    cancel: Option<std::sync::Arc<Cancel>>,
     world: Vec<(f64, f64, f64)>,
     contacts: Vec<Contact>,
     /// Figures of the last settling.
@@ -188,6 +188,17 @@ impl Dynamics {
     }
 }
 
+/// The footprint of a settling whose searches of the deposit so far span `searched` and
+/// whose corridor is `corridor`: the corridor's searches are its growths (x ± rmax of the
+/// grown corridor) and the probe of its surface (discs of radius rmax over its first x
+/// range: ± 2 rmax); [`FOOTPRINT_SLACK`] more each side.
+fn footprint_of(searched: (f64, f64), corridor: world::Corridor, rmax: f64) -> Footprint {
+    Footprint {
+        xlo: searched.0.min(corridor.xlo - 2.0 * rmax) - FOOTPRINT_SLACK,
+        xhi: searched.1.max(corridor.xhi + 2.0 * rmax) + FOOTPRINT_SLACK,
+    }
+}
+
 fn pose_of(b: &rapier2d_f64::prelude::RigidBody) -> Pose {
     let t = b.translation();
     Pose {
@@ -249,12 +260,25 @@ impl SettlingMethod for Dynamics {
         let g_dt = DYNAMICS_GRAVITY * p.dt;
         // The sleep countdown: this many consecutive steps below both thresholds.
         let sleep_steps = ((p.time_until_sleep / p.dt).round() as u32).max(1);
-        let mut cancelled = false;
+        // Stopped under way: None, or Some(the footprint to report).
+        let mut cancelled: Option<Option<Footprint>> = None;
         while steps.sim_steps < p.max_steps {
-            if let Some(flag) = &self.cancel {
-                if flag.load(std::sync::atomic::Ordering::Relaxed) {
-                    cancelled = true;
+            if let Some(c) = &self.cancel {
+                if c.now.load(std::sync::atomic::Ordering::Relaxed) {
+                    cancelled = Some(None);
                     break;
+                }
+                if steps.sim_steps % CORRIDOR_CHECK_STEPS == 0 {
+                    if let Some(xs) = c.ahead.get() {
+                        let fp = footprint_of(self.searched, w.corridor, rmax);
+                        if xs
+                            .iter()
+                            .any(|&x| deposit.search_visits_x(fp.xlo, fp.xhi, x))
+                        {
+                            cancelled = Some(Some(fp));
+                            break;
+                        }
+                    }
                 }
             }
             let t = Instant::now();
@@ -331,15 +355,10 @@ impl SettlingMethod for Dynamics {
         self.searched_around(rmax + p.contact_tol.max(0.0));
         find_contacts_tol(&self.world, deposit, p.contact_tol, &mut self.contacts);
         let tol = p.contact_tol;
-        // The corridor's searches: its growths (x ± rmax of the grown corridor) and the
-        // probe of its surface (discs of radius rmax over its first x range: ± 2 rmax).
-        let c = w.corridor;
-        self.searched.0 = self.searched.0.min(c.xlo - 2.0 * rmax);
-        self.searched.1 = self.searched.1.max(c.xhi + 2.0 * rmax);
-        self.footprint = (built && !cancelled).then_some(Footprint {
-            xlo: self.searched.0 - FOOTPRINT_SLACK,
-            xhi: self.searched.1 + FOOTPRINT_SLACK,
-        });
+        self.footprint = match cancelled {
+            Some(fp) => fp,
+            None => built.then(|| footprint_of(self.searched, w.corridor, rmax)),
+        };
         let manifold_contacts = w
             .physics
             .narrow_phase
@@ -391,7 +410,7 @@ impl SettlingMethod for Dynamics {
         self.footprint
     }
 
-    fn set_cancel(&mut self, flag: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>) {
-        self.cancel = flag;
+    fn set_cancel(&mut self, cancel: Option<std::sync::Arc<Cancel>>) {
+        self.cancel = cancel;
     }
 }
