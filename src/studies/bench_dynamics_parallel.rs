@@ -236,7 +236,9 @@ Each system is run three ways at μ = 0.5, seed 1: the default `Dynamics` (one r
 `Dynamics(parallel: true)` on one thread (the plain sequential loop with a world of its own per fragment: \
 the result the parallel settling must reproduce); and `parallel: true` on two threads (batches of two fragments, \
 the second settled speculatively on the deposit without the first, kept only if the deposit's top is unchanged and \
-no disc of the first lies in a column its searches visited, else settled again in the next batch). \
+no disc of the first lies in a column its searches visited, else settled again in the next batch; it is stopped as \
+soon as the first is done if the first raised the top, or as soon as one of its searches visits a column of one of \
+the first's discs). \
 **spec.** = fragments settled speculatively; **kept**, **top**, **columns** = their shares kept, rejected because the \
 fragment before raised the deposit's top (its release height, hence its fall, moves), rejected because the fragment \
 before lies in its columns. **same** = the two-thread run's sedimented and final packings equal the one-thread run's \
@@ -258,8 +260,10 @@ on two threads over one (wall: < 1 is a gain in elapsed time, if the machine had
 thrown away with the rejected speculations, and the threads' overhead). **2 free cores** = the elapsed time the \
 two-thread run would take with a core free for each thread, over the one-thread run's CPU time: the two-thread run's \
 CPU time less its lanes' settling CPU time (the serial rest), plus the sum over the batches of the slower lane's CPU \
-time (each lane timed on its own thread's clock). It is the figure the machine's load cancels out of, as far as the \
-threads do not slow each other down (shared caches and memory bandwidth are not counted).\n\n\
+time, a speculation stopped under way counted until it stopped (each lane timed on its own thread's clock). It is \
+the figure the machine's load cancels out of, as far as the threads do not slow each other down (shared caches and \
+memory bandwidth are not counted) and the loaded machine did not stop a speculation later than two free cores would \
+have (it is stopped when the first lane ends: its CPU time until then is about the first lane's, loaded or not).\n\n\
 | system | world per fragment / kept: gen. 0 CPU | cycles CPU | 2 / 1 threads: gen. 0 wall | gen. 0 CPU | gen. 0 on 2 free cores | cycles wall | cycles CPU | cycles on 2 free cores |\n\
 |---|---:|---:|---:|---:|---:|---:|---:|---:|\n{ratios}"
         );
