@@ -10,8 +10,8 @@
 //! loop, which settles one fragment after the other with no speculation at all (the
 //! independent reference: it shares the settling method, not the speculation or its
 //! validation):
-//! - whole runs (the sedimentation of generation 0 and the cycles) in a library and by
-//!   `crumble::run::run`: with 2 threads every file of the
+//! - whole runs (the sedimentation of generation 0 and the cycles) in a library (2 and 3
+//!   lanes) and by `crumble::run::run`: with 2 threads every file of the
 //!   run directory equals the 1-thread run's byte for byte (timing fields aside: the
 //!   `seconds` column, the `timing` object of summary.json, where the speculation's counts
 //!   are), and every fragment's final discs and contacts equal the plain loop's; the run
@@ -150,6 +150,16 @@ fn two_lanes_settle_every_fragment_as_the_sequential_loop() {
         spec.accepted + spec.rejected_top + spec.rejected_columns + spec.dropped,
         "{spec:?}"
     );
+}
+
+#[test]
+fn three_lanes_settle_every_fragment_as_the_sequential_loop() {
+    // Three lanes: speculations two fragments deep, and those behind a rejected one in
+    // their batch dropped; the same result.
+    let (reference, _) = trace(1, false);
+    let (parallel, spec) = trace(3, true);
+    assert_eq!(parallel, reference, "{spec:?}");
+    assert!(spec.accepted > 0 && spec.dropped > 0, "{spec:?}");
 }
 
 /// The files of a run directory, timing fields removed: `seconds` columns of the CSV
