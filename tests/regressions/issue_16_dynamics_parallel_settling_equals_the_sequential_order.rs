@@ -21,7 +21,10 @@
 //!   geometry: far apart below the top (kept), side by side (rejected: the second's corridor
 //!   holds the first), the first landing on the highest point (rejected: the release height
 //!   of the second moves), each equal to the sequential settling bit for bit;
-//! - `Deposit::search_visits` against a brute force over the discs a search returns.
+//! - `Deposit::search_visits` against a brute force over the discs a search returns;
+//! - the footprint's claim itself: a settling repeated with discs added in columns its
+//!   footprint does not visit (the top unchanged) gives the same bits, and a disc added on
+//!   its path changes them.
 //!
 //! Limits: the exactness argument holds for a method whose result depends only on what its
 //! footprint covers (a `Dynamics` world per fragment); the counts are consistency checks of
@@ -344,4 +347,80 @@ fn search_visits_the_columns_a_search_returns() {
             );
         }
     }
+}
+
+/// The same deposit, its discs inserted in the same order (so its columns are the same).
+fn copy(d: &Deposit) -> Deposit {
+    let mut c = Deposit::new(d.width(), d.rmax());
+    for disc in d.discs() {
+        c.insert(disc.x, disc.y, disc.r);
+    }
+    c
+}
+
+/// Bits of a settling: its discs' final world positions and its rest.
+fn settled_bits(m: &mut dyn SettlingMethod, f: &Fragment, r: Release, d: &Deposit) -> String {
+    let out = m.settle(f, r, d);
+    let world: Vec<[u64; 3]> = m
+        .world()
+        .iter()
+        .map(|&(x, y, r)| [x.to_bits(), y.to_bits(), r.to_bits()])
+        .collect();
+    format!("{world:?} {:?} {:?}", out.rest, out.steps)
+}
+
+#[test]
+fn discs_outside_the_footprint_change_no_bit_of_a_settling() {
+    // The footprint's claim, directly: a settling repeated on the deposit with discs added
+    // in columns its footprint does not visit (below the top, so the top stays) gives the
+    // same bits; discs added on its path change them (so the comparison can fail).
+    let scene = offlattice("discs: 800, width: 80.0, mesh: 10.0, generations: 1, seed: 5");
+    let base = simulation(&scene).deposit;
+    let cut = crumble::offlattice::model::fragments::cut(&base, 10.0, 1e-9);
+    let mut rng = crumble::core::rng::Rng::new(11, 0);
+    let mut changed_on_path = 0;
+    let mut tried = 0;
+    for discs in cut.fragments.iter().take(12) {
+        let frag = Fragment::from_world(discs.iter().copied());
+        let release = Release {
+            x: rng.uniform() * 80.0,
+            angle: rng.uniform() * std::f64::consts::TAU,
+        };
+        let mut m = method();
+        let before = settled_bits(&mut *m, &frag, release, &base);
+        let fp = m
+            .footprint()
+            .expect("a world per fragment reports its footprint");
+        let path: Vec<(f64, f64, f64)> = m.world().to_vec();
+        // 40 discs of radius 0.5 outside the footprint's columns, below the top.
+        let mut outside = copy(&base);
+        let mut added = 0;
+        while added < 40 {
+            let x = rng.uniform() * 80.0;
+            if base.search_visits_x(fp.xlo, fp.xhi, x) {
+                continue;
+            }
+            outside.insert(x, 0.5 + rng.uniform() * (base.top() - 1.5), 0.5);
+            added += 1;
+        }
+        assert_eq!(outside.top(), base.top());
+        tried += 1;
+        assert_eq!(
+            settled_bits(&mut *method(), &frag, release, &outside),
+            before,
+            "fragment of {} discs released at {release:?}: footprint {fp:?}",
+            frag.len()
+        );
+        // One disc on its path: just above where its first disc came to rest.
+        let mut on_path = copy(&base);
+        let (x, y, r) = path[0];
+        on_path.insert(x, y + r + 0.6, 0.5);
+        if on_path.top() == base.top()
+            && settled_bits(&mut *method(), &frag, release, &on_path) != before
+        {
+            changed_on_path += 1;
+        }
+    }
+    assert_eq!(tried, 12);
+    assert!(changed_on_path > 0, "no disc on a path changed a settling");
 }
