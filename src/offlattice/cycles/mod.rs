@@ -7,6 +7,9 @@
 //! released at a random x drawn from stream g of the scene's seed.
 
 pub mod packing;
+pub mod parallel;
+
+pub use parallel::{settle_speculatively, Speculation};
 
 use crate::core::rng::Rng;
 use crate::io::output::{num, Picture, Progress};
@@ -120,6 +123,16 @@ pub struct Simulation {
     pub imported_uncut: bool,
     /// For each disc of the deposit, how its fragment came to rest (beside [`Self::body`]).
     pub rest: Vec<RestKind>,
+    /// The settling methods of the lanes of the speculative parallel settling (one per
+    /// thread of the run, built when first needed).
+    lanes: Vec<Box<dyn SettlingMethod>>,
+    /// Settle speculatively in parallel when the scene asks for it (`settling:
+    /// Dynamics(parallel: true)`) and the run has more than one thread (true; false
+    /// forces the plain sequential loop, the reference of the tests).
+    pub speculate: bool,
+    /// What the speculative settling did, summed over the generations this process ran
+    /// (it depends on the number of lanes; the output does not).
+    pub speculation: Speculation,
 }
 
 impl Simulation {
@@ -137,7 +150,7 @@ impl Simulation {
             None => scene.given_discs()?,
         };
         let rmax = scene.radius_range(given.as_deref().unwrap_or(&[])).1;
-        let (deposit, rests, kinds) =
+        let (deposit, rests, kinds, speculation) =
             packing::initial_packing(scene, given.as_deref(), rmax, progress)?;
         let n = deposit.len();
         let settled = given.is_none();
@@ -157,6 +170,9 @@ impl Simulation {
             import_notes: imported.map(|l| l.notes).unwrap_or_default(),
             imported_uncut: false,
             rest: kinds,
+            lanes: Vec::new(),
+            speculate: true,
+            speculation,
         };
         let mut sim = sim;
         sim.imported_uncut = sim.load_report.is_some();
@@ -197,7 +213,19 @@ impl Simulation {
             import_notes: Vec::new(),
             imported_uncut: false,
             rest,
+            lanes: Vec::new(),
+            speculate: true,
+            speculation: Speculation::default(),
         }
+    }
+
+    /// Does this generation settle speculatively in parallel (the scene asks for it, the
+    /// run has more than one thread, and [`Self::speculate`])?
+    fn parallel_lanes(&self) -> Option<usize> {
+        let asked =
+            matches!(&self.scene.settling, crate::scene::Settling::Dynamics(p) if p.parallel);
+        let threads = rayon::current_num_threads();
+        (asked && self.speculate && threads > 1).then_some(threads)
     }
 
     fn stats(
@@ -252,25 +280,68 @@ impl Simulation {
         let mut body = Vec::with_capacity(self.deposit.len());
         let mut kinds = Vec::with_capacity(self.deposit.len());
         let mut rests = RestCounts::default();
-        for (k, discs) in cut.fragments.iter().enumerate() {
-            let frag = Fragment::from_world(discs.iter().copied());
-            let angle = rng.uniform() * std::f64::consts::TAU;
-            let x = rng.uniform() * self.scene.width;
-            let out = settle_into(&mut *self.settler, &frag, Release { x, angle }, &mut next);
-            let rest = out.rest;
-            rests.add(rest, out.steps);
-            body.extend(std::iter::repeat_n(k as u32, frag.len()));
-            kinds.extend(std::iter::repeat_n(
-                RestKind::of(rest, out.steps),
-                frag.len(),
-            ));
-            observe(&Settled {
-                fragment: &frag,
-                world: self.settler.world(),
-                contacts: self.settler.contacts(),
-                rest,
-                deposit: &next,
-            });
+        if let Some(threads) = self.parallel_lanes() {
+            // The same draws, in the same order, as the sequential loop below.
+            let frags: Vec<Fragment> = cut
+                .fragments
+                .iter()
+                .map(|discs| Fragment::from_world(discs.iter().copied()))
+                .collect();
+            let releases: Vec<Release> = frags
+                .iter()
+                .map(|_| {
+                    let angle = rng.uniform() * std::f64::consts::TAU;
+                    let x = rng.uniform() * self.scene.width;
+                    Release { x, angle }
+                })
+                .collect();
+            while self.lanes.len() < threads {
+                self.lanes.push(method_for(&self.scene));
+            }
+            let spec = settle_speculatively(
+                &mut self.lanes[..threads],
+                &frags,
+                &releases,
+                &mut next,
+                |k, out, lane, deposit| {
+                    let frag = &frags[k];
+                    rests.add(out.rest, out.steps);
+                    body.extend(std::iter::repeat_n(k as u32, frag.len()));
+                    kinds.extend(std::iter::repeat_n(
+                        RestKind::of(out.rest, out.steps),
+                        frag.len(),
+                    ));
+                    observe(&Settled {
+                        fragment: frag,
+                        world: lane.world(),
+                        contacts: lane.contacts(),
+                        rest: out.rest,
+                        deposit,
+                    });
+                },
+            );
+            self.speculation.add(&spec);
+        } else {
+            for (k, discs) in cut.fragments.iter().enumerate() {
+                let frag = Fragment::from_world(discs.iter().copied());
+                let angle = rng.uniform() * std::f64::consts::TAU;
+                let x = rng.uniform() * self.scene.width;
+                let out = settle_into(&mut *self.settler, &frag, Release { x, angle }, &mut next);
+                let rest = out.rest;
+                rests.add(rest, out.steps);
+                body.extend(std::iter::repeat_n(k as u32, frag.len()));
+                kinds.extend(std::iter::repeat_n(
+                    RestKind::of(rest, out.steps),
+                    frag.len(),
+                ));
+                observe(&Settled {
+                    fragment: &frag,
+                    world: self.settler.world(),
+                    contacts: self.settler.contacts(),
+                    rest,
+                    deposit: &next,
+                });
+            }
         }
         let mut old = std::mem::replace(&mut self.deposit, next);
         old.clear();

@@ -139,6 +139,41 @@ pub trait SettlingMethod: Send {
     fn tolerance(&self) -> f64 {
         CONTACT_TOL
     }
+    /// What the last settling read of the deposit, if the method knows it: see
+    /// [`Footprint`]. None (the default): unknown, and the fragment is never settled
+    /// speculatively.
+    fn footprint(&self) -> Option<Footprint> {
+        None
+    }
+    /// What may stop the next settlings under way ([`Cancel`]; None: nothing). The default
+    /// ignores it (the settling runs to its end, which is also correct).
+    fn set_cancel(&mut self, _cancel: Option<std::sync::Arc<Cancel>>) {}
+}
+
+/// What stops a speculative settling under way whose result the speculative parallel
+/// settling already knows it will reject (`offlattice::cycles::parallel`). A method that
+/// stops for [`Self::now`] reports no footprint; one that stops for [`Self::ahead`]
+/// reports the footprint of its searches so far, which visits the column of one of those
+/// discs (so its result is rejected on the method's own footprint).
+#[derive(Debug, Default)]
+pub struct Cancel {
+    /// Stop now (the deposit's top rose: the release height moved).
+    pub now: std::sync::atomic::AtomicBool,
+    /// x (unwrapped) of discs that join the deposit before the result is judged: stop as
+    /// soon as a search of the settling visits the column of one of them.
+    pub ahead: std::sync::OnceLock<Vec<f64>>,
+}
+
+/// Everything a settling read of the deposit, for the speculative parallel settling
+/// (`offlattice::cycles::settle_speculatively`): its result was a function of the fragment,
+/// its release, the deposit's width, largest radius and [`Deposit::top`], and the contents
+/// of the deposit's columns that a search over the x range [`Self::xlo`, `Self::xhi`]
+/// (unwrapped) visits ([`Deposit::search_visits`]), nothing else. A method that reports one
+/// also keeps no state between fragments that its result depends on.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Footprint {
+    pub xlo: f64,
+    pub xhi: f64,
 }
 
 /// The release pose of step 1: COM at `release.x`, turned by `release.angle`, lowest point

@@ -20,6 +20,11 @@
 //! still awake after `max_steps` steps is frozen where it is and reported as
 //! [`Rest::StepCap`] (counted in generations.csv's `step_cap`), never silently kept.
 //!
+//! With `parallel: true` each fragment gets a world of its own and the method reports its
+//! [`Footprint`]: the x range of every search of the deposit it made (the corridor with its
+//! growths and surface probe, the fall, the gate's and the final contact searches), for the
+//! speculative parallel settling (`offlattice::cycles::parallel`).
+//!
 //! Resting contacts are worked out from the final pose geometrically, with the scene's
 //! `contact_tol` (rapier's contact manifolds can be stale after sleep: contact recycling
 //! keeps points up to 0.05 radii away, or an empty list;
@@ -32,8 +37,8 @@ use crate::offlattice::settle::balance::{
     equilibrium_tol_for, in_equilibrium, supports_from_contacts,
 };
 use crate::offlattice::settle::{
-    centre_of_mass, fall_distance, find_contacts_tol, place, release_pose, Contact, Fragment,
-    Outcome, Pose, Release, Rest, SettlingMethod, Steps,
+    centre_of_mass, fall_distance, find_contacts_tol, place, release_pose, Cancel, Contact,
+    Footprint, Fragment, Outcome, Pose, Release, Rest, SettlingMethod, Steps,
 };
 use crate::scene::{DynamicsParams, DYNAMICS_GRAVITY};
 use std::time::Instant;
@@ -58,6 +63,13 @@ const FREE_FALL_TOL: f64 = 1e-9;
 /// phase, `LastRun::creep_steps`).
 pub const CREEP: f64 = 10.0;
 
+/// Slack (radii) added each side of a settling's [`Footprint`] beyond the searches'
+/// own bounds: it covers the rounding of the bounds the searches compute (the samples of
+/// the corridor's surface probe, the sums `x ± (r + rmax + tol)`), of order 1e-13 radii.
+/// Any positive value is exact; a larger footprint only makes the parallel settling
+/// resettle more fragments.
+pub const FOOTPRINT_SLACK: f64 = 1.0;
+
 /// The dynamics settling method, with the rapier world of the deposit it settled onto last.
 pub struct Dynamics {
     pub params: DynamicsParams,
@@ -80,6 +92,14 @@ pub struct Dynamics {
     /// method as it was before issue 16, for the measurement.
     pub rapier_sleep: bool,
     cache: Option<World>,
+    /// The x range (unwrapped) of every search of the deposit of the settling so far.
+    searched: (f64, f64),
+    /// The footprint of the last settling (None when the world was kept from the
+    /// fragment before: its result then depends on that fragment too; or when it was
+    /// cancelled).
+    footprint: Option<Footprint>,
+    /// What stops the settling under way ([`SettlingMethod::set_cancel`]).
+    cancel: Option<std::sync::Arc<Cancel>>,
     world: Vec<(f64, f64, f64)>,
     contacts: Vec<Contact>,
     /// Figures of the last settling.
@@ -123,14 +143,20 @@ pub struct LastRun {
 
 impl Dynamics {
     pub fn new(params: DynamicsParams) -> Self {
+        // A parallel settling needs each fragment's result to depend on its own reads of
+        // the deposit only: a world per fragment.
+        let parallel = params.parallel;
         Dynamics {
             params,
             corridor_scale: 1.0,
             ballistic: true,
-            reuse: true,
+            reuse: !parallel,
             equilibrium_gate: true,
             rapier_sleep: false,
             cache: None,
+            searched: (f64::INFINITY, f64::NEG_INFINITY),
+            footprint: None,
+            cancel: None,
             world: Vec::new(),
             contacts: Vec::new(),
             last: LastRun::default(),
@@ -141,6 +167,7 @@ impl Dynamics {
     /// friction (the gate before freezing)?
     fn balanced(&mut self, deposit: &Deposit) -> bool {
         let tol = self.params.contact_tol;
+        self.searched_around(deposit.rmax() + tol.max(0.0));
         find_contacts_tol(&self.world, deposit, tol, &mut self.contacts);
         let sup = supports_from_contacts(&self.world, &self.contacts);
         in_equilibrium(
@@ -149,6 +176,26 @@ impl Dynamics {
             self.params.friction,
             equilibrium_tol_for(tol),
         )
+    }
+
+    /// Widen [`Self::searched`] over the searches of the deposit around the discs of
+    /// [`Self::world`] that reach `extra` beyond each disc's radius.
+    fn searched_around(&mut self, extra: f64) {
+        for &(x, _, r) in &self.world {
+            self.searched.0 = self.searched.0.min(x - (r + extra));
+            self.searched.1 = self.searched.1.max(x + (r + extra));
+        }
+    }
+}
+
+/// The footprint of a settling whose searches of the deposit so far span `searched` and
+/// whose corridor is `corridor`: the corridor's searches are its growths (x ± rmax of the
+/// grown corridor) and the probe of its surface (discs of radius rmax over its first x
+/// range: ± 2 rmax); [`FOOTPRINT_SLACK`] more each side.
+fn footprint_of(searched: (f64, f64), corridor: world::Corridor, rmax: f64) -> Footprint {
+    Footprint {
+        xlo: searched.0.min(corridor.xlo - 2.0 * rmax) - FOOTPRINT_SLACK,
+        xhi: searched.1.max(corridor.xhi + 2.0 * rmax) + FOOTPRINT_SLACK,
     }
 }
 
@@ -165,6 +212,8 @@ impl SettlingMethod for Dynamics {
     fn settle(&mut self, frag: &Fragment, release: Release, deposit: &Deposit) -> Outcome {
         let t_build = Instant::now();
         let p = self.params.clone();
+        let rmax = deposit.rmax();
+        self.searched = (f64::INFINITY, f64::NEG_INFINITY);
         let mut start = release_pose(frag, release, deposit);
         let mut vy = 0.0;
         let mut drop = 0.0;
@@ -172,6 +221,7 @@ impl SettlingMethod for Dynamics {
             // The fall is vertical and without rotation (released at rest, gravity only):
             // its first contact is the closed-form one of the kinematic rule.
             place(frag, &start, &mut self.world);
+            self.searched_around(rmax);
             let d = fall_distance(&self.world, deposit);
             if d.is_finite() && d > BALLISTIC_GAP {
                 drop = d - BALLISTIC_GAP;
@@ -210,7 +260,27 @@ impl SettlingMethod for Dynamics {
         let g_dt = DYNAMICS_GRAVITY * p.dt;
         // The sleep countdown: this many consecutive steps below both thresholds.
         let sleep_steps = ((p.time_until_sleep / p.dt).round() as u32).max(1);
+        // Stopped under way: None, or Some(the footprint to report).
+        let mut cancelled: Option<Option<Footprint>> = None;
         while steps.sim_steps < p.max_steps {
+            if let Some(c) = &self.cancel {
+                if c.now.load(std::sync::atomic::Ordering::Relaxed) {
+                    cancelled = Some(None);
+                    break;
+                }
+                if steps.sim_steps % CORRIDOR_CHECK_STEPS == 0 {
+                    if let Some(xs) = c.ahead.get() {
+                        let fp = footprint_of(self.searched, w.corridor, rmax);
+                        if xs
+                            .iter()
+                            .any(|&x| deposit.search_visits_x(fp.xlo, fp.xhi, x))
+                        {
+                            cancelled = Some(Some(fp));
+                            break;
+                        }
+                    }
+                }
+            }
             let t = Instant::now();
             w.physics.step();
             step_secs += t.elapsed().as_secs_f64();
@@ -281,8 +351,14 @@ impl SettlingMethod for Dynamics {
         let t_finish = Instant::now();
         let pose = pose_of(w.body());
         place(frag, &pose, &mut self.world);
+        // The final contacts (reach r + rmax + tol) and the violations (r + rmax).
+        self.searched_around(rmax + p.contact_tol.max(0.0));
         find_contacts_tol(&self.world, deposit, p.contact_tol, &mut self.contacts);
         let tol = p.contact_tol;
+        self.footprint = match cancelled {
+            Some(fp) => fp,
+            None => built.then(|| footprint_of(self.searched, w.corridor, rmax)),
+        };
         let manifold_contacts = w
             .physics
             .narrow_phase
@@ -328,5 +404,13 @@ impl SettlingMethod for Dynamics {
 
     fn tolerance(&self) -> f64 {
         self.params.contact_tol
+    }
+
+    fn footprint(&self) -> Option<Footprint> {
+        self.footprint
+    }
+
+    fn set_cancel(&mut self, cancel: Option<std::sync::Arc<Cancel>>) {
+        self.cancel = cancel;
     }
 }
