@@ -89,8 +89,7 @@ fn shipped_scenes_load_and_their_packing_files_read() {
         // scenes/rule_variants*.ron are plans of `crumble rule-variants` (issues 9, 16): every
         // variant's overrides must make a valid scene; a plan with dynamics variants is
         // refused by name by a build without the feature (and must load with it).
-        if p
-            .file_name()
+        if p.file_name()
             .is_some_and(|n| n.to_string_lossy().starts_with("rule_variants"))
         {
             let text = std::fs::read_to_string(&p).unwrap();

@@ -50,8 +50,8 @@ fn dynamics_plan_runs_every_variant_through_the_sweep_and_analysis() {
                 .map(|_| v)
         })
         .map(|v| {
-            let sw = std::fs::read_to_string(o.runs.join(&v.slug).join("offlattice/sweep.ron"))
-                .unwrap();
+            let sw =
+                std::fs::read_to_string(o.runs.join(&v.slug).join("offlattice/sweep.ron")).unwrap();
             let sw = crumble::studies::reproduce::sweep::SweepFile::from_ron(&sw).unwrap();
             let mut mu = f64::NAN;
             for r in sw.runs().unwrap() {
@@ -86,8 +86,17 @@ fn dynamics_plan_runs_every_variant_through_the_sweep_and_analysis() {
         let cells: Vec<&str> = row.trim_matches('|').split(" | ").collect();
         for (i, l) in [5.0, 10.0].iter().enumerate() {
             let (v, _) = rv::at_mesh(&r.analysis, *l, "solid_fraction");
-            let cell: f64 = cells[i + 1].split_whitespace().next().unwrap().parse().unwrap();
-            assert!((cell - v).abs() <= 0.5e-4 + 1e-12, "{} l = {l}", r.variant.slug);
+            let cell: f64 = cells[i + 1]
+                .split_whitespace()
+                .next()
+                .unwrap()
+                .parse()
+                .unwrap();
+            assert!(
+                (cell - v).abs() <= 0.5e-4 + 1e-12,
+                "{} l = {l}",
+                r.variant.slug
+            );
         }
     }
     assert!(md.contains("plan `scenes/rule_variants_dynamics.ron`"));
