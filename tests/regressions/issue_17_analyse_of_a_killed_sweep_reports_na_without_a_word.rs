@@ -57,3 +57,66 @@ fn a_sweep_with_2_of_6_runs_is_refused_naming_the_4_missing() {
         .collect();
     assert_eq!(listed, MISSING);
 }
+
+/// A seed with some of its meshes finished (seed 2 here: mesh 8 finished, mesh 16 not)
+/// entered the mean over seeds with a fit over the meshes it had, another fit range than
+/// the whole seeds' (issue 18: the paper profile's lattice sweep was analysed while its
+/// seeds were under way). Guard: `--partial` leaves such a seed out whole, names its
+/// finished runs, and gives exactly the analysis of a sweep of the whole seeds alone
+/// (the independent reference: the same runs made by a one-seed sweep, analysed in full).
+#[test]
+fn partial_analysis_leaves_out_a_seed_with_meshes_missing() {
+    let dir = tempfile::tempdir().unwrap();
+    write(dir.path(), "s.ron", SWEEP);
+    for shard in ["0/3", "1/3"] {
+        let o = run(
+            &["sweep", "s.ron", "--out", "out", "--shard", shard, "--quiet"],
+            dir.path(),
+        );
+        assert!(o.status.success(), "{}", stderr(&o));
+    }
+    // Seed 2 at mesh 16 as if it had not finished.
+    std::fs::remove_dir_all(dir.path().join("out/lattice/mesh_16/seed_2")).unwrap();
+    let o = run(&["analyse", "out", "--partial"], dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = dir.path().join("out");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("analysis.json")).unwrap()).unwrap();
+    let left: Vec<&str> = json["left_out_runs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_str().unwrap())
+        .collect();
+    assert_eq!(left, ["lattice/mesh_8/seed_2"]);
+    let head: String = std::fs::read_to_string(out.join("REPORT.md"))
+        .unwrap()
+        .lines()
+        .take(5)
+        .collect::<Vec<_>>()
+        .join("\n");
+    assert!(head.contains("lattice/mesh_8/seed_2"), "{head}");
+
+    // The reference: seed 1 alone, by a sweep of one seed, analysed whole.
+    write(
+        dir.path(),
+        "one.ron",
+        &SWEEP.replace("seeds: Count(3)", "seeds: Count(1)"),
+    );
+    let o = run(&["sweep", "one.ron", "--out", "one", "--quiet"], dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = run(&["analyse", "one"], dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let one: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.path().join("one/analysis.json")).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(json["lattice"]["seeds"], one["lattice"]["seeds"]);
+    assert_eq!(json["lattice"]["seeds"], serde_json::json!([1]));
+    let (q, q1) = (&json["lattice"]["quantities"], &one["lattice"]["quantities"]);
+    let keys: Vec<&String> = q1.as_object().unwrap().keys().collect();
+    assert!(!keys.is_empty());
+    for k in keys {
+        assert_eq!(q[k]["value"], q1[k]["value"], "{k}");
+    }
+}

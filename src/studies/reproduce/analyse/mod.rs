@@ -114,8 +114,8 @@ pub fn analyse_into_partial(
     partial: bool,
 ) -> Result<(), String> {
     // Every run must belong to its sweep (its sweep.ron), before anything is written.
-    let off = read_sweep_model(dir, "offlattice")?;
-    let lat = read_sweep_model(dir, "lattice")?;
+    let mut off = read_sweep_model(dir, "offlattice")?;
+    let mut lat = read_sweep_model(dir, "lattice")?;
     let missing: Vec<String> = off.missing.iter().chain(&lat.missing).cloned().collect();
     if !missing.is_empty() && !partial {
         return Err(format!(
@@ -133,6 +133,12 @@ pub fn analyse_into_partial(
     let staged = crate::io::lock::StagedSet::begin(out, OUTPUTS).map_err(|e| e.to_string())?;
     let final_out = out;
     let out = staged.tmp.as_path();
+    // A partial analysis uses whole seeds only (`SweepRuns::whole_seeds_only`).
+    let left_out: Vec<String> = off
+        .whole_seeds_only()
+        .into_iter()
+        .chain(lat.whole_seeds_only())
+        .collect();
     let (off_runs, lat_runs) = (off.runs, lat.runs);
     if off_runs.is_empty() && lat_runs.is_empty() {
         return Err(format!(
@@ -183,6 +189,7 @@ pub fn analyse_into_partial(
     }
     if !missing.is_empty() {
         json.insert("missing_runs".into(), serde_json::json!(missing));
+        json.insert("left_out_runs".into(), serde_json::json!(left_out));
     }
     json.insert("command".into(), serde_json::json!(prov.command));
     json.insert(
@@ -198,11 +205,19 @@ pub fn analyse_into_partial(
         .map(|m| format!("`{}`", dir.join(m).join("sweep.ron").display()))
         .collect();
     let notice = (!missing.is_empty()).then(|| {
-        format!(
+        let mut n = format!(
             "**Partial analysis** (`--partial`): {} of the sweep's runs are missing and not in any number below: {}.",
             missing.len(),
             list_runs(&missing)
-        )
+        );
+        if !left_out.is_empty() {
+            n.push_str(&format!(
+                " Left out with them, finished but of a seed with a run missing ({}): {}. A seed is one independent estimate of every quantity, a fit over its whole mesh series; a seed with meshes missing would enter the mean over seeds with a fit over fewer meshes.",
+                left_out.len(),
+                list_runs(&left_out)
+            ));
+        }
+        n
     });
     let report = |link: &str| {
         let md = report_md(&models, prov, &sweeps, link, &off_runs, &lat_runs);

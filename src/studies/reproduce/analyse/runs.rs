@@ -131,6 +131,23 @@ pub struct SweepRuns {
     pub runs: Vec<Run>,
     /// Runs of `sweep.ron` with no finished directory, as `<model>/mesh_<l>/seed_<s>`.
     pub missing: Vec<String>,
+    /// The seeds with a run in `missing`.
+    pub incomplete_seeds: std::collections::BTreeSet<u64>,
+    /// The finished runs (as `missing`) of those seeds: [`Self::whole_seeds_only`] leaves
+    /// them out of a partial analysis.
+    pub of_incomplete_seeds: Vec<String>,
+}
+
+impl SweepRuns {
+    /// Keep only the runs of seeds whose every mesh finished, and return the runs left
+    /// out. A seed is one independent estimate of every exponent, a fit over its whole
+    /// mesh series; a seed with meshes missing would enter the mean over seeds with a fit
+    /// over fewer meshes (another fit range), so a partial analysis leaves it out whole.
+    pub fn whole_seeds_only(&mut self) -> Vec<String> {
+        let incomplete = &self.incomplete_seeds;
+        self.runs.retain(|r| !incomplete.contains(&r.seed));
+        std::mem::take(&mut self.of_incomplete_seeds)
+    }
 }
 
 /// Fields where two scenes differ (dotted paths, `model` when they are not of one model).
@@ -303,5 +320,30 @@ pub fn read_sweep_model(dir: &Path, model: &str) -> Result<SweepRuns, String> {
         .filter(|(i, _)| !taken.contains(i))
         .map(|(_, s)| s.rel_dir.display().to_string())
         .collect();
-    Ok(SweepRuns { runs, missing })
+    let incomplete = incomplete_seeds(&specs, &taken);
+    let of_incomplete_seeds = specs
+        .iter()
+        .enumerate()
+        .filter(|(i, s)| taken.contains(i) && incomplete.contains(&s.seed))
+        .map(|(_, s)| s.rel_dir.display().to_string())
+        .collect();
+    Ok(SweepRuns {
+        runs,
+        missing,
+        incomplete_seeds: incomplete,
+        of_incomplete_seeds,
+    })
+}
+
+/// The seeds of `specs` with a run not in `taken` (not finished).
+fn incomplete_seeds(
+    specs: &[crate::studies::reproduce::sweep::RunSpec],
+    taken: &std::collections::BTreeSet<usize>,
+) -> std::collections::BTreeSet<u64> {
+    specs
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| !taken.contains(i))
+        .map(|(_, s)| s.seed)
+        .collect()
 }
