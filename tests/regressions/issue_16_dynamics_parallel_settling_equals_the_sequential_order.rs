@@ -24,7 +24,11 @@
 //! - `Deposit::search_visits` against a brute force over the discs a search returns;
 //! - the footprint's claim itself: a settling repeated with discs added in columns its
 //!   footprint does not visit (the top unchanged) gives the same bits, and a disc added on
-//!   its path changes them.
+//!   its path changes them;
+//! - structurally, every deposit disc a settling's rapier world models (its corridor and
+//!   every growth) lies in a column its footprint visits, releases at the periodic edges
+//!   included (a footprint without the corridor passed every other test; this one fails
+//!   then).
 //!
 //! Limits: the exactness argument holds for a method whose result depends only on what its
 //! footprint covers (a `Dynamics` world per fragment); the counts are consistency checks of
@@ -423,4 +427,61 @@ fn discs_outside_the_footprint_change_no_bit_of_a_settling() {
     }
     assert_eq!(tried, 12);
     assert!(changed_on_path > 0, "no disc on a path changed a settling");
+}
+
+#[test]
+fn every_disc_a_world_models_lies_in_a_column_its_footprint_visits() {
+    // The corridor part of the footprint, structurally (a review found that a footprint of
+    // the body's own searches only passed every other test: rapier happened to give the
+    // same bits without the corridor's far colliders, which it does not promise). Every
+    // deposit disc put in the fragment's rapier world (the corridor, all its growths)
+    // must lie in a column the footprint visits, else a disc committed there by an earlier
+    // lane could change the world and the speculation would be kept wrongly. Fragments of
+    // a real cut released across the whole width, the periodic edges included.
+    let scene = offlattice("discs: 800, width: 80.0, mesh: 10.0, generations: 1, seed: 7");
+    let base = simulation(&scene).deposit;
+    let cut = crumble::offlattice::model::fragments::cut(&base, 10.0, 1e-9);
+    let mut rng = crumble::core::rng::Rng::new(13, 0);
+    let (mut checked, mut near_edge, mut grown) = (0, 0, 0);
+    for (k, discs) in cut.fragments.iter().take(24).enumerate() {
+        let frag = Fragment::from_world(discs.iter().copied());
+        // Every fourth release within 3 radii of x = 0 or W (the corridor wraps).
+        let x = if k % 4 == 0 {
+            near_edge += 1;
+            if k % 8 == 0 {
+                rng.uniform() * 3.0
+            } else {
+                80.0 - rng.uniform() * 3.0
+            }
+        } else {
+            rng.uniform() * 80.0
+        };
+        let release = Release {
+            x,
+            angle: rng.uniform() * std::f64::consts::TAU,
+        };
+        let mut m = Dynamics::new(DynamicsParams {
+            parallel: true,
+            ..DynamicsParams::DEFAULT
+        });
+        let mut d = copy(&base);
+        settle_into(&mut m, &frag, release, &mut d);
+        let fp = m
+            .footprint()
+            .expect("a world per fragment reports its footprint");
+        assert!(!m.last.modelled_discs.is_empty(), "a world with no deposit disc");
+        for &j in &m.last.modelled_discs {
+            assert!(
+                base.search_visits(fp.xlo, fp.xhi, j),
+                "fragment {k} released at {release:?}: modelled disc {j} at x = {} outside \
+                 the footprint {fp:?}",
+                base.discs()[j as usize].x
+            );
+            checked += 1;
+        }
+        grown += (m.last.grew > 0) as u32;
+    }
+    assert!(checked > 100 && near_edge >= 6, "{checked} {near_edge}");
+    // Not every world stays at its first corridor (else the growth is not tested).
+    assert!(grown > 0, "no corridor grew");
 }

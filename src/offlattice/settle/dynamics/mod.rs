@@ -111,6 +111,9 @@ pub struct Dynamics {
 pub struct LastRun {
     /// Fixed deposit colliders modelled (after any growth).
     pub modelled: usize,
+    /// The deposit indices of the discs modelled in this settling's world (for the test
+    /// that every one lies in a column its footprint visits).
+    pub modelled_discs: Vec<u32>,
     /// Times the corridor grew.
     pub grew: u32,
     /// Contacts rapier's narrow phase reports at the end (manifold points with distance
@@ -368,6 +371,7 @@ impl SettlingMethod for Dynamics {
             .filter(|pt| pt.dist < tol)
             .count();
         let modelled = w.modelled();
+        let modelled_discs = w.modelled_discs();
         if self.reuse {
             self.cache = Some(w);
         }
@@ -377,6 +381,7 @@ impl SettlingMethod for Dynamics {
         steps.violations = crate::offlattice::settle::count_violations(&self.world, deposit, tol);
         self.last = LastRun {
             modelled,
+            modelled_discs,
             grew,
             manifold_contacts,
             built,

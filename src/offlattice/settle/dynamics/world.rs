@@ -245,6 +245,14 @@ impl World {
     pub fn modelled(&self) -> usize {
         self.included.len()
     }
+
+    /// The deposit indices of the discs modelled (each once, whatever its images).
+    pub fn modelled_discs(&self) -> Vec<u32> {
+        let mut v: Vec<u32> = self.seen.iter().map(|s| s.0).collect();
+        v.sort_unstable();
+        v.dedup();
+        v
+    }
 }
 
 /// The lowest point of the deposit's surface over [xlo, xhi]: where a probe disc of the
