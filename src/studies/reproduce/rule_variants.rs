@@ -552,9 +552,9 @@ fn report(
         opts.command, opts.plan_name, opts.runs.display(), file("png"), file("svg"), file("csv")).unwrap();
     writeln!(md, "Sweep of every variant: {} (the base scene's fields: {}), each variant's fields set on it (below). Costs are relative figures, not benchmarks (the stamp above gives the load they were taken under). Wall time of this command: {wall:.0} s (runs found finished are not rerun: {}).\n",
         match (&profile.sweep, opts.quick) {
-            (None, _) => "the embedded quick off-lattice reproduction `scenes/reproduce_offlattice_quick.ron`".to_string(),
-            (Some(_), true) => "the plan's quick sweep".to_string(),
-            (Some(s), false) => format!("the plan's sweep (meshes {}, {} seeds)", s.meshes.iter().map(|l| crate::io::output::num(*l)).collect::<Vec<_>>().join(", "), s.runs().map(|r| r.len() / s.meshes.len().max(1)).unwrap_or(0)),
+            (None, _) => "the embedded quick off-lattice reproduction `scenes/reproduce_offlattice_quick.ron`",
+            (Some(_), true) => "the plan's quick sweep",
+            (Some(_), false) => "the plan's sweep",
         },
         a0["system"].as_str().unwrap_or("?"),
         results.iter().map(|r| format!("{} ran {}, found {}", r.variant.slug, r.ran, r.skipped)).collect::<Vec<_>>().join("; ")).unwrap();
