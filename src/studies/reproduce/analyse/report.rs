@@ -389,10 +389,11 @@ of the machine that ran them: they are not benchmarks.\n",
     }
     writeln!(
         md,
-        "\nPossible reasons, as hypotheses to test rather than findings: (1) system size — the \
-quick profile's containers are a few tens of meshes wide and the largest meshes have only a \
-few portions per row, so h_∞ and the chunk statistics at large l carry finite-size effects \
-the paper's 10^6-disc / 2^26-site systems do not; (2) the settling rule's open details \
+        "\nPossible reasons, as hypotheses to test rather than findings: (1) system size — a \
+container only a few tens of the largest meshes wide, with few portions per row at the \
+largest l, lets h_∞ and the chunk statistics at large l carry finite-size effects (the \
+`system` lines above give this sweep's sizes; only sweeps at several sizes can measure \
+them); (2) the settling rule's open details \
 (crumble's pivot about the outermost supporting contact, the own-disc pivot, jammed \
 fragments left in place: README, \"The settling rule\"), which change how loose the packing \
 gets; (3) the fit ranges and the definitions above (τ's dust range, m_c as the maximum of \
