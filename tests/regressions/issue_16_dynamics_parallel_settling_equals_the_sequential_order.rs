@@ -469,7 +469,10 @@ fn every_disc_a_world_models_lies_in_a_column_its_footprint_visits() {
         let fp = m
             .footprint()
             .expect("a world per fragment reports its footprint");
-        assert!(!m.last.modelled_discs.is_empty(), "a world with no deposit disc");
+        assert!(
+            !m.last.modelled_discs.is_empty(),
+            "a world with no deposit disc"
+        );
         for &j in &m.last.modelled_discs {
             assert!(
                 base.search_visits(fp.xlo, fp.xhi, j),

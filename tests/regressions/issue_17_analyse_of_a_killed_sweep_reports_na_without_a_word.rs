@@ -70,7 +70,9 @@ fn partial_analysis_leaves_out_a_seed_with_meshes_missing() {
     write(dir.path(), "s.ron", SWEEP);
     for shard in ["0/3", "1/3"] {
         let o = run(
-            &["sweep", "s.ron", "--out", "out", "--shard", shard, "--quiet"],
+            &[
+                "sweep", "s.ron", "--out", "out", "--shard", shard, "--quiet",
+            ],
             dir.path(),
         );
         assert!(o.status.success(), "{}", stderr(&o));
@@ -113,7 +115,10 @@ fn partial_analysis_leaves_out_a_seed_with_meshes_missing() {
     .unwrap();
     assert_eq!(json["lattice"]["seeds"], one["lattice"]["seeds"]);
     assert_eq!(json["lattice"]["seeds"], serde_json::json!([1]));
-    let (q, q1) = (&json["lattice"]["quantities"], &one["lattice"]["quantities"]);
+    let (q, q1) = (
+        &json["lattice"]["quantities"],
+        &one["lattice"]["quantities"],
+    );
     let keys: Vec<&String> = q1.as_object().unwrap().keys().collect();
     assert!(!keys.is_empty());
     for k in keys {
