@@ -493,16 +493,8 @@ mod tests {
 /// the time its threads waited for a core on a loaded machine (CLOCK_PROCESS_CPUTIME_ID;
 /// wall time since the first call where the OS has no process clock).
 pub fn process_cpu_seconds() -> f64 {
-    #[cfg(target_os = "linux")]
-    {
-        let mut t = libc::timespec {
-            tv_sec: 0,
-            tv_nsec: 0,
-        };
-        // SAFETY: clock_gettime only writes the timespec it is given.
-        if unsafe { libc::clock_gettime(libc::CLOCK_PROCESS_CPUTIME_ID, &mut t) } == 0 {
-            return t.tv_sec as f64 + t.tv_nsec as f64 * 1e-9;
-        }
+    if let Some(t) = clock_seconds(ClockOf::Process) {
+        return t;
     }
     static T0: std::sync::OnceLock<std::time::Instant> = std::sync::OnceLock::new();
     T0.get_or_init(std::time::Instant::now)
@@ -510,21 +502,41 @@ pub fn process_cpu_seconds() -> f64 {
         .as_secs_f64()
 }
 
-/// This thread's CPU time (s): the cost of a call without the time the thread waited for a
-/// core on a loaded machine (CLOCK_THREAD_CPUTIME_ID; wall time since the thread's first
-/// call where the OS has no thread clock). Benchmarks and the speed–accuracy chart time
-/// settlings with it.
-pub fn thread_cpu_seconds() -> f64 {
+/// Whose CPU clock [`clock_seconds`] reads.
+enum ClockOf {
+    Process,
+    Thread,
+}
+
+/// The OS's CPU clock of this process or thread (s); None where there is none.
+fn clock_seconds(of: ClockOf) -> Option<f64> {
     #[cfg(target_os = "linux")]
     {
+        let id = match of {
+            ClockOf::Process => libc::CLOCK_PROCESS_CPUTIME_ID,
+            ClockOf::Thread => libc::CLOCK_THREAD_CPUTIME_ID,
+        };
         let mut t = libc::timespec {
             tv_sec: 0,
             tv_nsec: 0,
         };
         // SAFETY: clock_gettime only writes the timespec it is given.
-        if unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut t) } == 0 {
-            return t.tv_sec as f64 + t.tv_nsec as f64 * 1e-9;
+        if unsafe { libc::clock_gettime(id, &mut t) } == 0 {
+            return Some(t.tv_sec as f64 + t.tv_nsec as f64 * 1e-9);
         }
+    }
+    #[cfg(not(target_os = "linux"))]
+    let _ = of;
+    None
+}
+
+/// This thread's CPU time (s): the cost of a call without the time the thread waited for a
+/// core on a loaded machine (CLOCK_THREAD_CPUTIME_ID; wall time since the thread's first
+/// call where the OS has no thread clock). Benchmarks and the speed–accuracy chart time
+/// settlings with it.
+pub fn thread_cpu_seconds() -> f64 {
+    if let Some(t) = clock_seconds(ClockOf::Thread) {
+        return t;
     }
     thread_local!(static T0: std::time::Instant = std::time::Instant::now());
     T0.with(|t0| t0.elapsed().as_secs_f64())
