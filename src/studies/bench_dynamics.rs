@@ -26,16 +26,21 @@ use std::fmt::Write;
 
 /// The report (Markdown, with the stamp).
 pub fn bench(quick: bool) -> String {
-    let stamp = crate::io::output::Stamp::start();
     #[cfg(feature = "dynamics")]
-    let body = imp::run(quick);
+    return stamped(|| imp::run(quick));
     #[cfg(not(feature = "dynamics"))]
-    let body = {
+    {
         let _ = quick;
-        "crumble bench dynamics needs `--features dynamics`\n".to_string()
-    };
+        stamped(|| "crumble bench dynamics needs `--features dynamics`\n".to_string())
+    }
+}
+
+/// A dynamics benchmark's report: its body, with the stamp taken around it (shared by
+/// `bench dynamics` and `bench dynamics-parallel`).
+pub fn stamped(body: impl FnOnce() -> String) -> String {
+    let stamp = crate::io::output::Stamp::start();
     let mut md = String::new();
-    let _ = write!(md, "{body}");
+    let _ = write!(md, "{}", body());
     stamp.stamp(&md)
 }
 

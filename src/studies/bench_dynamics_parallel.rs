@@ -12,21 +12,16 @@
 //! searched), and whether the two-thread run's packings equal the one-thread run's bit for
 //! bit.
 
-use std::fmt::Write;
-
 /// The report (Markdown, with the stamp).
 pub fn bench(quick: bool) -> String {
-    let stamp = crate::io::output::Stamp::start();
+    use super::bench_dynamics::stamped;
     #[cfg(feature = "dynamics")]
-    let body = imp::run(quick);
+    return stamped(|| imp::run(quick));
     #[cfg(not(feature = "dynamics"))]
-    let body = {
+    {
         let _ = quick;
-        "crumble bench dynamics-parallel needs `--features dynamics`\n".to_string()
-    };
-    let mut md = String::new();
-    let _ = write!(md, "{body}");
-    stamp.stamp(&md)
+        stamped(|| "crumble bench dynamics-parallel needs `--features dynamics`\n".to_string())
+    }
 }
 
 #[cfg(feature = "dynamics")]
