@@ -78,6 +78,8 @@ mod imp {
         reuse: bool,
         gate: bool,
         rapier_sleep: bool,
+        /// The fragment as one compound collider (false: a ball collider per disc).
+        compound: bool,
     }
 
     #[derive(Default, Clone)]
@@ -132,9 +134,11 @@ mod imp {
             reuse: r,
             gate: g,
             rapier_sleep: false,
+            compound: true,
         };
         let old = |name: &str, params: &DynamicsParams, b, r, g| Setting {
             rapier_sleep: true,
+            compound: false,
             ..s(name, params, b, r, g)
         };
         let cand = |dt: f64, sleep: f64, thr: f64, it: u32| DynamicsParams {
@@ -180,15 +184,28 @@ mod imp {
                 true,
                 true,
             ),
+            Setting {
+                compound: false,
+                ..s(
+                    "+ ballistic + reuse + gate, own sleep countdown (velocity kept)",
+                    &before,
+                    true,
+                    true,
+                    true,
+                )
+            },
+            Setting {
+                compound: false,
+                ..s(
+                    "default but a ball collider per disc (the default up to b82ef2c)",
+                    &dflt,
+                    true,
+                    true,
+                    true,
+                )
+            },
             s(
-                "+ ballistic + reuse + gate, own sleep countdown (velocity kept)",
-                &before,
-                true,
-                true,
-                true,
-            ),
-            s(
-                "default (all, and the default sleep: 0.1 s)",
+                "default (all, the default sleep: 0.1 s, the fragment one compound collider)",
                 &dflt,
                 true,
                 true,
@@ -239,6 +256,13 @@ mod imp {
             s(
                 "candidate: dt 1/30, sleep 0.1 s, thresholds ×10, 2 iterations",
                 &cand(1.0 / 30.0, 0.1, 10.0, 2),
+                true,
+                true,
+                true,
+            ),
+            s(
+                "candidate: dt 1/30, 16 iterations (the default's substep, dt / iterations = 1/480)",
+                &cand(1.0 / 30.0, 0.1, 1.0, 16),
                 true,
                 true,
                 true,
@@ -304,6 +328,7 @@ mod imp {
                 d.reuse = s.reuse;
                 d.equilibrium_gate = s.gate;
                 d.rapier_sleep = s.rapier_sleep;
+                d.compound = s.compound;
                 (s, d, Tally::default())
             })
             .collect();
@@ -375,7 +400,7 @@ Written by `crumble bench dynamics{}` (src/studies/bench_dynamics.rs) in {{SECON
 ## Per fragment, same fragments, one process\n\n\
 Fragments: the {nfrag} fragments of generation {g} of a kinematic run ({discs} discs, width 60, mesh 10, seed 1: the system of `scenes/dynamics_small.ron`), each released from the run's own pose onto the same kinematic deposit (grown fragment by fragment) and settled by `Kinematic` and by every setting below, in turn. \
 **ratio** = mean cost per fragment / the kinematic rule's on the same fragments in this process ({kin_us:.1} µs per fragment here): the figure that the machine's load cancels out of. Costs are the settling thread's CPU time (CLOCK_THREAD_CPUTIME_ID: the time it waited for a core on the loaded machine is not counted; caches shared with other jobs still are); the shares of the phases are of the method's wall time inside the call. \
-`before` is the dynamics as it was before issue 16: free fall stepped from the release (1 radius above the deposit's top), a rapier world built per fragment, frozen as soon as rapier puts it to sleep, sleep after {} s below the thresholds. \
+`before` is the dynamics as it was before issue 16: free fall stepped from the release (1 radius above the deposit's top), a rapier world built per fragment, frozen as soon as rapier puts it to sleep, sleep after {} s below the thresholds, a ball collider per disc of the fragment; the rows after `before` add one change each, and from `default` on the fragment is one compound collider of balls (one broad-phase leaf; same shape, mass and inertia). \
 Steps: **fall** = steps before the first contact changes the velocity (free fall), **tail** = the last stretch of steps below the sleep thresholds before the body is frozen (the sleep countdown), **contact** = the rest (bouncing, rolling, sliding). \
 Time shares of the dynamics' own wall time: **world** = building (or checking and reusing) the world and putting the body in, **steps** = rapier's steps, **grow** = corridor growth, **gate** = equilibrium checks of sleeping bodies, the remainder (final contacts, violations, the method's bookkeeping) not shown. \
 **agree** = fraction of fragments whose final COM is within {AGREE} radii of `before`'s (per μ); mean d = mean distance from it (radii). `before at dt/2` against `before` is the noise of this comparison: two equally valid integrations of the same motion, whose chaotic rolling parts in some fragments. \
@@ -424,6 +449,39 @@ Time shares of the dynamics' own wall time: **world** = building (or checking an
             DynamicsParams::DEFAULT,
             BEFORE
         );
+
+        // The floor of one rapier step, and what it leaves of the 30× target.
+        let floor_steps = if quick { 2_000 } else { 20_000 };
+        let floor = step_floor(floor_steps);
+        let budget = 30.0 * kin_us;
+        let _ = write!(
+            md,
+            "## The floor of a rapier step\n\n\
+CPU time per rapier step (`PhysicsPipeline::step`) of the smallest world a settling has: the floor slab and one disc resting on it, awake, at the default parameters, {floor_steps} steps after 100 to settle the contact: **{floor:.2} µs per step**. \
+A mean cost of 30× the kinematic rule ({budget:.0} µs per fragment here) therefore allows at most **{:.0} steps per fragment** even if nothing but that floor were in the world. \
+Below, the default's own figures on the fragments above (µs per step: the world of a real settling, with the deposit's discs and several contacts).\n\n\
+| default | µs per step | steps per fragment | of which after the first contact | simulated seconds after the first contact | steps the 30× target allows at the floor | at the default's µs per step |\n|---|---:|---:|---:|---:|---:|---:|\n",
+            budget / floor
+        );
+        for (s, _, t) in all
+            .iter()
+            .filter(|(s, _, _)| s.name.contains("default (all"))
+        {
+            let n = t.n as f64;
+            let us = t.secs / n * 1e6;
+            let per_step = us / (t.steps as f64 / n);
+            let contact = (t.steps - t.fall) as f64 / n;
+            let _ = writeln!(
+                md,
+                "| {} | {per_step:.2} | {:.0} | {contact:.0} | {:.2} | {:.0} | {:.0} |",
+                s.name,
+                t.steps as f64 / n,
+                contact * s.params.dt,
+                budget / floor,
+                budget / per_step,
+            );
+        }
+        md.push('\n');
 
         // Whole runs.
         let _ = write!(
@@ -494,6 +552,30 @@ Runs of the shipped dynamics scene's system ({discs} discs, width 60, mesh 10, {
     }
 
     use crate::io::output::thread_cpu_seconds as cpu_now;
+
+    /// CPU µs per rapier step of the smallest world of a settling: the floor and one disc
+    /// of radius 1 resting on it (never put to sleep), at the default parameters.
+    fn step_floor(n: u32) -> f64 {
+        use crate::offlattice::settle::dynamics::world::World;
+        let dep = Deposit::with_capacity(60.0, 1.0, 0);
+        let mut w = World::new(&dep, &DynamicsParams::DEFAULT, 1.0);
+        w.begin(&[(0.0, 0.0, 1.0)], (30.0, 1.0, 0.0), 0.0, false, true, &dep);
+        for _ in 0..100 {
+            w.physics.step();
+        }
+        let t0 = cpu_now();
+        for _ in 0..n {
+            w.physics.step();
+        }
+        let us = (cpu_now() - t0) / n as f64 * 1e6;
+        // The disc rests on the floor: the world stepped was the intended one.
+        let y = w.body().translation().y;
+        assert!(
+            (y - 1.0).abs() < 0.01,
+            "the floor disc rests at y = 1, not {y}"
+        );
+        us
+    }
 
     /// Settings per friction (the first of each is `before`).
     fn all_len_per_mu() -> usize {

@@ -28,7 +28,9 @@
 //! - structurally, every deposit disc a settling's rapier world models (its corridor and
 //!   every growth) lies in a column its footprint visits, releases at the periodic edges
 //!   included (a footprint without the corridor passed every other test; this one fails
-//!   then).
+//!   then);
+//! - a lane gets a world per fragment even if its `reuse` field is set (a public field; a
+//!   kept world would carry the fragment before into the next one's bits).
 //!
 //! Limits: the exactness argument holds for a method whose result depends only on what its
 //! footprint covers (a `Dynamics` world per fragment); the counts are consistency checks of
@@ -487,4 +489,43 @@ fn every_disc_a_world_models_lies_in_a_column_its_footprint_visits() {
     assert!(checked > 100 && near_edge >= 6, "{checked} {near_edge}");
     // Not every world stays at its first corridor (else the growth is not tested).
     assert!(grown > 0, "no corridor grew");
+}
+
+/// The exactness argument needs a world per fragment; `Dynamics.reuse` is a public field,
+/// and a lane with it set would carry the world (and its contact order) of the fragment
+/// before into the next one. With `parallel: true` it is ignored: the second of two
+/// settlings on one lane builds its own world, reports a footprint, and gives the bits of
+/// a fresh method.
+#[test]
+fn a_parallel_lane_builds_a_world_per_fragment_even_with_reuse_set() {
+    let disc = Fragment::from_world([(0.0, 0.0, 1.0)]);
+    let params = DynamicsParams {
+        parallel: true,
+        ..DynamicsParams::DEFAULT
+    };
+    let mut lane = Dynamics::new(params.clone());
+    lane.reuse = true;
+    let mut dep = towered_bed();
+    settle_into(
+        &mut lane,
+        &disc,
+        Release {
+            x: 30.0,
+            angle: 0.3,
+        },
+        &mut dep,
+    );
+    let second = Release {
+        x: 31.0,
+        angle: 0.3,
+    };
+    let mut fresh = Dynamics::new(params);
+    let expected = settled_bits(&mut fresh, &disc, second, &dep);
+    let got = settled_bits(&mut lane, &disc, second, &dep);
+    assert!(
+        lane.last.built,
+        "the second settling built a world of its own"
+    );
+    assert!(lane.footprint().is_some(), "and reports its footprint");
+    assert_eq!(got, expected, "bit for bit a fresh method's");
 }

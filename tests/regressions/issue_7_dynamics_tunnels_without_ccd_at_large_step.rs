@@ -79,7 +79,14 @@ fn high_drop(height: f64, dt: f64, ccd: bool) -> (f64, bool) {
         ..strict_sleep()
     };
     let mut w = World::new(&dep, &p, 1.0);
-    w.begin(&[(0.0, 0.0, 1.0)], (20.0, height, 0.0), 0.0, true, &dep);
+    w.begin(
+        &[(0.0, 0.0, 1.0)],
+        (20.0, height, 0.0),
+        0.0,
+        true,
+        true,
+        &dep,
+    );
     let mut y = height;
     for _ in 0..3000 {
         w.physics.step();

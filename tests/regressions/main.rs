@@ -12,6 +12,8 @@ mod issue_10_soft_packing_run_creates_no_overlaps;
 #[cfg(feature = "dynamics")]
 mod issue_16_dynamics_ballistic_start_lands_as_the_stepped_fall;
 #[cfg(feature = "dynamics")]
+mod issue_16_dynamics_compound_fragment_has_the_discs_mass_and_inertia;
+#[cfg(feature = "dynamics")]
 mod issue_16_dynamics_never_freezes_off_equilibrium;
 #[cfg(feature = "dynamics")]
 mod issue_16_dynamics_parallel_settling_equals_the_sequential_order;

@@ -1,8 +1,8 @@
 //! Settling by rigid-body dynamics (feature `dynamics`, rapier2d-f64): the cross-check of
 //! the kinematic rule.
 //!
-//! The fragment is one dynamic rigid body with a ball collider per disc, all of density 1
-//! (mass ∝ r², the kinematic rule's COM), released from the kinematic rule's release pose
+//! The fragment is one dynamic rigid body whose collider is a compound of a ball per disc,
+//! all of density 1 (mass ∝ r², the kinematic rule's COM), released from the kinematic rule's release pose
 //! ([`release_pose`]: the same random numbers give the same start), with zero velocity,
 //! under gravity [`crate::scene::DYNAMICS_GRAVITY`]. The deposit's discs near its path are fixed
 //! colliders ([`world`]: a corridor around the fall column, grown when the body nears its
@@ -80,7 +80,9 @@ pub struct Dynamics {
     /// measurement and the test that both land alike).
     pub ballistic: bool,
     /// Keep the rapier world between fragments settled onto one growing deposit (true in
-    /// runs; false builds one per fragment, as before issue 16).
+    /// runs; false builds one per fragment, as before issue 16). Ignored with `parallel:
+    /// true`: a speculative settling's result must depend on its own reads of the deposit
+    /// only, so it always gets a world of its own.
     pub reuse: bool,
     /// Before freezing a sleeping body, check its static equilibrium at the scene's
     /// friction and wake it if it fails (true in runs; false freezes whatever sleeps).
@@ -91,6 +93,10 @@ pub struct Dynamics {
     /// `sleep_angular`, the body never put to sleep by rapier). false in runs; true is the
     /// method as it was before issue 16, for the measurement.
     pub rapier_sleep: bool,
+    /// The fragment is one compound collider of balls (true in runs: about a fifth cheaper
+    /// per step, `crumble bench dynamics`); false gives it a ball collider per disc, as
+    /// before issue 16, for the measurement.
+    pub compound: bool,
     cache: Option<World>,
     /// The x range (unwrapped) of every search of the deposit of the settling so far.
     searched: (f64, f64),
@@ -156,6 +162,7 @@ impl Dynamics {
             reuse: !parallel,
             equilibrium_gate: true,
             rapier_sleep: false,
+            compound: true,
             cache: None,
             searched: (f64::INFINITY, f64::NEG_INFINITY),
             footprint: None,
@@ -232,7 +239,8 @@ impl SettlingMethod for Dynamics {
                 vy = -(2.0 * DYNAMICS_GRAVITY * drop).sqrt();
             }
         }
-        let reuse = self.reuse && self.cache.as_ref().is_some_and(|w| w.fits(deposit));
+        let keep = self.reuse && !p.parallel;
+        let reuse = keep && self.cache.as_ref().is_some_and(|w| w.fits(deposit));
         let built = !reuse;
         if !reuse {
             self.cache = Some(World::new(deposit, &p, self.corridor_scale));
@@ -243,6 +251,7 @@ impl SettlingMethod for Dynamics {
             (start.x, start.y, start.angle),
             vy,
             self.rapier_sleep,
+            self.compound,
             deposit,
         );
         let reach = frag
@@ -372,7 +381,7 @@ impl SettlingMethod for Dynamics {
             .count();
         let modelled = w.modelled();
         let modelled_discs = w.modelled_discs();
-        if self.reuse {
+        if keep {
             self.cache = Some(w);
         }
         steps.wakeups = wakeups;

@@ -121,13 +121,19 @@ impl World {
     /// Put the fragment (body-frame discs `discs`) in the world at `pose` (COM x, y,
     /// angle) moving down at `vy` (≤ 0), and model the corridor of its fall. With
     /// `rapier_sleep` rapier may put the body to sleep at the scene's thresholds; else it
-    /// never sleeps (the method counts down itself).
+    /// never sleeps (the method counts down itself). With `compound` the body's discs are
+    /// one collider, a compound of balls (one broad-phase leaf and one contact pair per
+    /// deposited disc it nears, instead of one per disc of the fragment); else one ball
+    /// collider per disc, as before issue 16. Both give the body the same shape, mass, COM
+    /// and moment of inertia (density 1 on every disc; the discs of a fragment do not
+    /// overlap, so a compound's sum of the balls' mass properties is exact).
     pub fn begin(
         &mut self,
         discs: &[(f64, f64, f64)],
         pose: (f64, f64, f64),
         vy: f64,
         rapier_sleep: bool,
+        compound: bool,
         deposit: &Deposit,
     ) {
         if let Some(b) = self.body.take() {
@@ -141,15 +147,34 @@ impl World {
                 .can_sleep(rapier_sleep)
                 .ccd_enabled(self.ccd),
         );
-        for &(x, y, r) in discs {
+        if compound {
+            let balls: Vec<(Pose, SharedShape)> = discs
+                .iter()
+                .map(|&(x, y, r)| {
+                    (
+                        Pose::from_translation(Vector::new(x, y)),
+                        SharedShape::ball(r),
+                    )
+                })
+                .collect();
             self.physics.insert_collider(
-                ColliderBuilder::ball(r)
-                    .translation(Vector::new(x, y))
+                ColliderBuilder::new(SharedShape::compound(balls))
                     .density(1.0) // mass ∝ area ∝ r²: equal density
                     .friction(self.friction)
                     .restitution(self.restitution),
                 Some(body),
             );
+        } else {
+            for &(x, y, r) in discs {
+                self.physics.insert_collider(
+                    ColliderBuilder::ball(r)
+                        .translation(Vector::new(x, y))
+                        .density(1.0) // mass ∝ area ∝ r²: equal density
+                        .friction(self.friction)
+                        .restitution(self.restitution),
+                    Some(body),
+                );
+            }
         }
         if rapier_sleep {
             let a = self.physics.bodies[body].activation_mut();
