@@ -57,6 +57,10 @@ pub fn run_model<M: Model>(
 ) -> Result<(), Box<dyn Error>> {
     let quiet = opts.quiet;
     let t_run = Instant::now();
+    // The CPU clocks at the start: the run's CPU time is what they advance by (this
+    // process's part of it, like the wall time, when the run was resumed).
+    let cpu_process0 = crate::io::output::process_cpu_seconds();
+    let cpu_thread0 = crate::io::output::thread_cpu_seconds();
     // Whatever the caller checked: nothing is allocated or written for a scene that
     // does not fit the memory (issue 8) or whose output does not fit the disk (issue 17).
     crate::run::prepare::check_runnable_into(scene, rayon::current_num_threads(), out)?;
@@ -98,6 +102,19 @@ pub fn run_model<M: Model>(
     }
     let mut timing = serde_json::Map::new();
     timing.insert("wall_seconds".into(), t_run.elapsed().as_secs_f64().into());
+    // CPU time: every thread of the process (a `crumble run`'s own cost; in a sweep its
+    // runs share the process, and this counts the others running at the same time), and
+    // the thread that drove the run (its own cost without its parallel parts, which run on
+    // rayon's worker threads: the cut into fragments, the lattice's searches, the
+    // speculative settling's lanes).
+    timing.insert(
+        "cpu_seconds_process".into(),
+        (crate::io::output::process_cpu_seconds() - cpu_process0).into(),
+    );
+    timing.insert(
+        "cpu_seconds_thread".into(),
+        (crate::io::output::thread_cpu_seconds() - cpu_thread0).into(),
+    );
     timing.insert("threads".into(), rayon::current_num_threads().into());
     timing.insert(
         "peak_rss_bytes".into(),

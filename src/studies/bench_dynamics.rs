@@ -460,7 +460,8 @@ Time shares of the dynamics' own wall time: **world** = building (or checking an
 CPU time per rapier step (`PhysicsPipeline::step`) of the smallest world a settling has: the floor slab and one disc resting on it, awake, at the default parameters, {floor_steps} steps after 100 to settle the contact: **{floor:.2} µs per step**. \
 A mean cost of 30× the kinematic rule ({budget:.0} µs per fragment here) therefore allows at most **{:.0} steps per fragment** even if nothing but that floor were in the world. \
 Below, the default's own figures on the fragments above (µs per step: the world of a real settling, with the deposit's discs and several contacts).\n\n\
-| default | µs per step | steps per fragment | of which after the first contact | simulated seconds after the first contact | steps the 30× target allows at the floor | at the default's µs per step |\n|---|---:|---:|---:|---:|---:|---:|\n",
+The last column is the ratio to the kinematic rule that the default's steps would cost if a rapier step cost only its part above the floor (the contacts and the body: the floor subtracted from the default's µs per step), that is, if rapier's fixed cost per step were zero.\n\n\
+| default | µs per step | steps per fragment | of which after the first contact | simulated seconds after the first contact | steps the 30× target allows at the floor | at the default's µs per step | ratio with the floor subtracted |\n|---|---:|---:|---:|---:|---:|---:|---:|\n",
             budget / floor
         );
         for (s, _, t) in all
@@ -473,12 +474,13 @@ Below, the default's own figures on the fragments above (µs per step: the world
             let contact = (t.steps - t.fall) as f64 / n;
             let _ = writeln!(
                 md,
-                "| {} | {per_step:.2} | {:.0} | {contact:.0} | {:.2} | {:.0} | {:.0} |",
+                "| {} | {per_step:.2} | {:.0} | {contact:.0} | {:.2} | {:.0} | {:.0} | {:.0} |",
                 s.name,
                 t.steps as f64 / n,
                 contact * s.params.dt,
                 budget / floor,
                 budget / per_step,
+                (per_step - floor).max(0.0) * (t.steps as f64 / n) / kin_us,
             );
         }
         md.push('\n');

@@ -11,3 +11,4 @@ mod offlattice_scenes;
 mod reproduce_sweep;
 mod reproduce_sweep_files;
 mod structure_report;
+mod summary_records_the_runs_cpu_time;
