@@ -301,22 +301,25 @@ def _scene_of(scene_or_path: Union[Scene, PathLike]) -> Scene:
 
 
 def run(scene_or_path: Union[Scene, PathLike, Mapping[str, Any]], out: PathLike, *,
-        progress: bool = True, force: bool = False) -> RunDir:
+        progress: bool = True, force: bool = False, threads: Optional[int] = None) -> RunDir:
     """``crumble run``: run a scene (a :class:`Scene`, a RON file's path or a dict) into
     the run directory ``out``; returns it as a :class:`RunDir`. ``progress`` shows the
     command line's progress bar on stderr; ``force`` replaces a different run found in
-    ``out``. The same run found finished there is returned as it is.
+    ``out``; ``threads`` is ``--threads`` (worker threads, >= 1; default all cores; the
+    results do not depend on it). The same run found finished there is returned as it is.
 
     Ctrl-C (KeyboardInterrupt) stops the run at the end of the generation it is in, with
     a checkpoint, as SIGINT does to ``crumble run``; :func:`resume` continues it."""
     scene = _scene_of(scene_or_path)
-    _crumble.run(scene._inner, os.fspath(out), quiet=not progress, force=force)
+    _crumble.run(scene._inner, os.fspath(out), quiet=not progress, force=force,
+                 threads=threads)
     return RunDir(out)
 
 
-def resume(path: PathLike, *, progress: bool = True) -> RunDir:
-    """``crumble run --resume DIR``: continue an interrupted run from its checkpoint."""
-    _crumble.resume(os.fspath(path), quiet=not progress)
+def resume(path: PathLike, *, progress: bool = True, threads: Optional[int] = None) -> RunDir:
+    """``crumble run --resume DIR``: continue an interrupted run from its checkpoint
+    (``threads`` as in :func:`run`)."""
+    _crumble.resume(os.fspath(path), quiet=not progress, threads=threads)
     return RunDir(path)
 
 

@@ -79,7 +79,12 @@ fn scene_err(py: Python<'_>, e: &RSceneError) -> PyErr {
 /// `x`", RON's "field named `x`", or the scene's "field `x` (allowed …)" of an integer out
 /// of bounds.
 fn field_of_parse(m: &str) -> Option<String> {
-    for key in ["unknown field `", "missing field `", "field named `", "field `"] {
+    for key in [
+        "unknown field `",
+        "missing field `",
+        "field named `",
+        "field `",
+    ] {
         if let Some(i) = m.find(key) {
             return backticked(&m[i + key.len() - 1..]);
         }
@@ -278,10 +283,42 @@ fn scene_from_json(py: Python<'_>, text: &str) -> PyResult<PyScene> {
     })
 }
 
-/// `crumble run SCENE --out OUT [--set …] [--force] [--quiet]`.
+/// The worker threads of a run (`--threads N`): a pool of its own for this call (the
+/// global one can be set only once per process), or rayon's global pool (every core).
+fn pool(threads: Option<usize>) -> PyResult<Option<rayon::ThreadPool>> {
+    match threads {
+        None => Ok(None),
+        Some(0) => Err(PyValueError::new_err(
+            "threads: 0 worker threads; allowed >= 1 (default: all cores). Results do not depend on it",
+        )),
+        Some(n) => rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .map(Some)
+            .map_err(|e| RunError::new_err(format!("threads: {e}"))),
+    }
+}
+
+/// Run `work` in `pool` (or where it is, without one).
+fn in_pool<T: Send>(pool: &Option<rayon::ThreadPool>, work: impl FnOnce() -> T + Send) -> T {
+    match pool {
+        Some(p) => p.install(work),
+        None => work(),
+    }
+}
+
+/// `crumble run SCENE --out OUT [--set …] [--force] [--quiet] [--threads N]`.
 #[pyfunction]
-#[pyo3(signature = (scene, out, quiet=false, force=false))]
-fn run(py: Python<'_>, scene: &PyScene, out: PathBuf, quiet: bool, force: bool) -> PyResult<()> {
+#[pyo3(signature = (scene, out, quiet=false, force=false, threads=None))]
+fn run(
+    py: Python<'_>,
+    scene: &PyScene,
+    out: PathBuf,
+    quiet: bool,
+    force: bool,
+    threads: Option<usize>,
+) -> PyResult<()> {
+    let pool = pool(threads)?;
     let opts = RunOptions {
         quiet,
         force,
@@ -289,14 +326,17 @@ fn run(py: Python<'_>, scene: &PyScene, out: PathBuf, quiet: bool, force: bool) 
     };
     let (s, o) = (&scene.scene, &scene.overrides);
     interruptible(py, || {
-        crumble::run::run_with(s, o, &out, opts).map_err(Failure::of)
+        in_pool(&pool, || {
+            crumble::run::run_with(s, o, &out, opts).map_err(Failure::of)
+        })
     })
 }
 
-/// `crumble run --resume DIR`: the scene its `scene.ron` records.
+/// `crumble run --resume DIR [--threads N]`: the scene its `scene.ron` records.
 #[pyfunction]
-#[pyo3(signature = (dir, quiet=false))]
-fn resume(py: Python<'_>, dir: PathBuf, quiet: bool) -> PyResult<()> {
+#[pyo3(signature = (dir, quiet=false, threads=None))]
+fn resume(py: Python<'_>, dir: PathBuf, quiet: bool, threads: Option<usize>) -> PyResult<()> {
+    let pool = pool(threads)?;
     let recorded = dir.join("scene.ron");
     if !recorded.exists() {
         return Err(RunError::new_err(format!(
@@ -304,19 +344,18 @@ fn resume(py: Python<'_>, dir: PathBuf, quiet: bool) -> PyResult<()> {
             recorded.display()
         )));
     }
-    let (scene, _) = crumble::run::prepare::prepare(
-        Some(&recorded),
-        &[],
-        rayon::current_num_threads(),
-    )
-    .map_err(|e| scene_err(py, &e))?;
+    let (scene, _) =
+        crumble::run::prepare::prepare(Some(&recorded), &[], rayon::current_num_threads())
+            .map_err(|e| scene_err(py, &e))?;
     let opts = RunOptions {
         quiet,
         force: false,
         resume: true,
     };
     interruptible(py, || {
-        crumble::run::run_with(&scene, &[], &dir, opts).map_err(Failure::of)
+        in_pool(&pool, || {
+            crumble::run::run_with(&scene, &[], &dir, opts).map_err(Failure::of)
+        })
     })
 }
 
@@ -340,7 +379,9 @@ fn sweep(
     }
     let jobs = jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     let shard: Shard = match shard {
-        Some(s) => s.parse().map_err(|e| PyValueError::new_err(format!("shard: {e}")))?,
+        Some(s) => s
+            .parse()
+            .map_err(|e| PyValueError::new_err(format!("shard: {e}")))?,
         None => Shard::ALL,
     };
     let text = std::fs::read_to_string(&sweep)
@@ -358,7 +399,11 @@ fn sweep(
             }
         })
     })?;
-    let rel = |v: &[PathBuf]| v.iter().map(|p| p.display().to_string()).collect::<Vec<_>>();
+    let rel = |v: &[PathBuf]| {
+        v.iter()
+            .map(|p| p.display().to_string())
+            .collect::<Vec<_>>()
+    };
     Ok(serde_json::json!({
         "out": out.display().to_string(),
         "ran": rel(&r.ran),

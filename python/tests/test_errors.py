@@ -77,3 +77,10 @@ def test_bad_scene_file_names_the_file(tmp_path):
     with pytest.raises(crumble.SceneError) as e:
         crumble.Scene.from_file(p)
     assert e.value.field == "sead" and str(p) in str(e.value)
+
+
+def test_zero_threads_is_refused_naming_the_argument(tmp_path):
+    scene = crumble.Scene(discs=100, width=20.0, mesh=5.0, generations=1)
+    with pytest.raises(ValueError, match="threads.*allowed >= 1"):
+        crumble.run(scene, out=tmp_path / "r", progress=False, threads=0)
+    assert not (tmp_path / "r").exists(), "nothing written"

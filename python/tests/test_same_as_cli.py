@@ -97,3 +97,18 @@ def test_structure_from_python_writes_the_cli_files(tmp_path, crumble_bin):
     # The scene snapshots generations 0 and 4 only: 2..4 selects the last.
     assert r["generations"] == [4]
     assert_same_tree(tmp_path / "cli" / "structure", tmp_path / "py" / "structure")
+
+
+def test_threads_change_no_file_and_are_recorded(tmp_path, crumble_bin):
+    """``threads`` is ``--threads``: Python's runs on 1 and 2 worker threads write the
+    files of the command line's 1-thread run (timing fields aside), and each
+    summary.json's ``timing.threads`` is the count asked for."""
+    sets = ["discs=2500", "width=60.0", "generations=4"]
+    args = [x for s in sets for x in ("--set", s)]
+    cli(crumble_bin, "run", SCENES / "default.ron", "--out", tmp_path / "cli", "--quiet",
+        "--threads", "1", *args)
+    scene = crumble.Scene.from_file(SCENES / "default.ron").with_overrides(*sets)
+    for n in (1, 2):
+        rd = crumble.run(scene, out=tmp_path / f"py{n}", progress=False, threads=n)
+        assert rd.summary["timing"]["threads"] == n
+        assert_same_tree(tmp_path / "cli", tmp_path / f"py{n}")
