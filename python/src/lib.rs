@@ -344,9 +344,12 @@ fn resume(py: Python<'_>, dir: PathBuf, quiet: bool, threads: Option<usize>) -> 
             recorded.display()
         )));
     }
-    let (scene, _) =
-        crumble::run::prepare::prepare(Some(&recorded), &[], rayon::current_num_threads())
-            .map_err(|e| scene_err(py, &e))?;
+    let (scene, _) = crumble::run::prepare::prepare(
+        Some(&recorded),
+        &[],
+        threads.unwrap_or_else(rayon::current_num_threads),
+    )
+    .map_err(|e| scene_err(py, &e))?;
     let opts = RunOptions {
         quiet,
         force: false,

@@ -75,8 +75,11 @@ def test_sigint_checkpoints_and_resume_finishes_identically(tmp_path):
     assert (out / "checkpoint.bin").exists()
     assert f"after generation {g}" in stderr
 
-    rd = crumble.resume(out, progress=False)
+    # Resumed on one worker thread (the interrupted run had all cores): the files do not
+    # depend on it, and the resumed run's summary records the count asked for.
+    rd = crumble.resume(out, progress=False, threads=1)
     assert rd.summary["status"] == "finished"
+    assert rd.summary["timing"]["threads"] == 1
     assert not (out / "checkpoint.bin").exists()
     assert len(rd.generations) == 151
 

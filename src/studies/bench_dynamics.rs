@@ -460,8 +460,8 @@ Time shares of the dynamics' own wall time: **world** = building (or checking an
 CPU time per rapier step (`PhysicsPipeline::step`) of the smallest world a settling has: the floor slab and one disc resting on it, awake, at the default parameters, {floor_steps} steps after 100 to settle the contact: **{floor:.2} µs per step**. \
 A mean cost of 30× the kinematic rule ({budget:.0} µs per fragment here) therefore allows at most **{:.0} steps per fragment** even if nothing but that floor were in the world. \
 Below, the default's own figures on the fragments above (µs per step: the world of a real settling, with the deposit's discs and several contacts).\n\n\
-The last column is the ratio to the kinematic rule that the default's steps would cost if a rapier step cost only its part above the floor (the contacts and the body: the floor subtracted from the default's µs per step), that is, if rapier's fixed cost per step were zero.\n\n\
-| default | µs per step | steps per fragment | of which after the first contact | simulated seconds after the first contact | steps the 30× target allows at the floor | at the default's µs per step | ratio with the floor subtracted |\n|---|---:|---:|---:|---:|---:|---:|---:|\n",
+The last column is the ratio to the kinematic rule of the default's rapier steps alone (their share of its time, column `steps` above) if each step cost only its part above the one-disc world's step: an estimate of what the settling's own contacts and body cost, not a bound (the one-disc world's step also solves one contact).\n\n\
+| default | µs per step | steps per fragment | of which after the first contact | simulated seconds after the first contact | steps the 30× target allows at the floor | at the default's µs per step | ratio of its steps above the one-disc step |\n|---|---:|---:|---:|---:|---:|---:|---:|\n",
             budget / floor
         );
         for (s, _, t) in all
@@ -472,6 +472,11 @@ The last column is the ratio to the kinematic rule that the default's steps woul
             let us = t.secs / n * 1e6;
             let per_step = us / (t.steps as f64 / n);
             let contact = (t.steps - t.fall) as f64 / n;
+            // The rapier steps' own CPU per step (their share of the method's time).
+            let own = (t.build + t.step + t.grow + t.gate + t.finish).max(1e-12);
+            let steps_per = t.steps as f64 / n;
+            let rapier_per_step = us * (t.step / own) / steps_per;
+            let above_floor = (rapier_per_step - floor).max(0.0) * steps_per / kin_us;
             let _ = writeln!(
                 md,
                 "| {} | {per_step:.2} | {:.0} | {contact:.0} | {:.2} | {:.0} | {:.0} | {:.0} |",
@@ -480,7 +485,7 @@ The last column is the ratio to the kinematic rule that the default's steps woul
                 contact * s.params.dt,
                 budget / floor,
                 budget / per_step,
-                (per_step - floor).max(0.0) * (t.steps as f64 / n) / kin_us,
+                above_floor,
             );
         }
         md.push('\n');

@@ -14,6 +14,8 @@ mod issue_16_dynamics_ballistic_start_lands_as_the_stepped_fall;
 #[cfg(feature = "dynamics")]
 mod issue_16_dynamics_compound_fragment_has_the_discs_mass_and_inertia;
 #[cfg(feature = "dynamics")]
+mod issue_16_dynamics_compound_sees_a_second_contact_on_a_touched_disc;
+#[cfg(feature = "dynamics")]
 mod issue_16_dynamics_never_freezes_off_equilibrium;
 #[cfg(feature = "dynamics")]
 mod issue_16_dynamics_parallel_settling_equals_the_sequential_order;

@@ -52,7 +52,7 @@ const BELOW_FLOOR: f64 = -10.0;
 /// rapier steps the rest of the fall: the impact itself (contact detection, CCD, the
 /// solver's first contact impulse) is then rapier's as in a stepped fall. 0.1 radii is one
 /// or two steps of the landing speed at the default dt, and far above rapier's contact
-/// prediction distance (0.002 radii at length_unit 1).
+/// prediction distance (0.02 radii at length_unit 1).
 pub const BALLISTIC_GAP: f64 = 0.1;
 
 /// A velocity change below this (radii/s) from one step to the next, beyond gravity's

@@ -125,8 +125,10 @@ impl World {
     /// one collider, a compound of balls (one broad-phase leaf and one contact pair per
     /// deposited disc it nears, instead of one per disc of the fragment); else one ball
     /// collider per disc, as before issue 16. Both give the body the same shape, mass, COM
-    /// and moment of inertia (density 1 on every disc; the discs of a fragment do not
-    /// overlap, so a compound's sum of the balls' mass properties is exact).
+    /// and moment of inertia: density 1 on every disc, the body's mass properties the sum of
+    /// the balls' either way (parry's compound sums its parts as rapier sums a body's
+    /// colliders; overlaps, up to rapier's resting penetrations in a dynamics packing, are
+    /// counted twice by both).
     pub fn begin(
         &mut self,
         discs: &[(f64, f64, f64)],
@@ -147,6 +149,19 @@ impl World {
                 .can_sleep(rapier_sleep)
                 .ccd_enabled(self.ccd),
         );
+        // Contact recycling: rapier reuses a pair's contacts while its relative pose drifts
+        // less than the recycle distance (0.05 radii by default), and caps that window at
+        // the prediction distance (0.02) only for a pair without contacts. A compound is
+        // one pair per deposited disc it nears: while one of its balls touches the disc,
+        // another ball could approach that disc unseen over the whole window and sink into
+        // it. Capped at the prediction distance, the compound's pairs are as safe as
+        // separate balls' (`issue_16_dynamics_compound_sees_a_second_contact_on_a_touched_disc.rs`).
+        let ip = &mut self.physics.integration_parameters;
+        ip.normalized_contact_recycle_distance = if compound {
+            ip.normalized_prediction_distance
+        } else {
+            IntegrationParameters::default().normalized_contact_recycle_distance
+        };
         if compound {
             let balls: Vec<(Pose, SharedShape)> = discs
                 .iter()
