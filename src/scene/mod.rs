@@ -142,6 +142,14 @@ pub struct DynamicsParams {
     /// world per fragment; it differs in its bits from `parallel: false`, which keeps one
     /// world between the fragments (`offlattice::cycles::settle_speculatively`).
     pub parallel: bool,
+    /// rapier's contact recycling: a contact pair whose relative pose drifted less than
+    /// 0.05 radii since its last full update keeps its old contact points instead of being
+    /// recomputed (rapier's default, for speed in quasi-static scenes). Off by default: on,
+    /// it changes the emergent packing (denser, smaller fragments, by many standard errors
+    /// over seeds) and makes it depend on whether the fragment is one collider or one per
+    /// disc; off, the two agree (`crumble bench dynamics`, section "Contact recycling",
+    /// results/dynamics_bench.md).
+    pub contact_recycling: bool,
 }
 
 /// Gravity of [`Settling::Dynamics`], radii/s².
@@ -172,6 +180,7 @@ impl DynamicsParams {
         contact_tol: 0.02,
         contact_frequency: 240.0,
         parallel: false,
+        contact_recycling: false,
     };
 
     pub fn validate(&self) -> Result<(), SceneError> {

@@ -65,7 +65,10 @@ mod imp {
     use std::time::Instant;
 
     /// The dynamics defaults before issue 16 (sleep after 0.5 s below the thresholds).
-    pub const BEFORE: DynamicsParams = crate::studies::speed_accuracy::STRICT_SLEEP;
+    pub const BEFORE: DynamicsParams = DynamicsParams {
+        contact_recycling: true,
+        ..crate::studies::speed_accuracy::STRICT_SLEEP
+    };
 
     /// Fragments within this distance (radii) of the old dynamics' pose "agree" (the
     /// speed–accuracy chart's `agree`, `compare::MOVED_TOL`).
@@ -147,7 +150,7 @@ mod imp {
             sleep_linear: BEFORE.sleep_linear * thr,
             sleep_angular: BEFORE.sleep_angular * thr,
             solver_iterations: it,
-            ..before.clone()
+            ..dflt.clone()
         };
         let half = DynamicsParams {
             dt: before.dt / 2.0,
@@ -197,15 +200,28 @@ mod imp {
             Setting {
                 compound: false,
                 ..s(
-                    "default but a ball collider per disc (the default up to b82ef2c)",
-                    &dflt,
+                    "default but a ball collider per disc and contact recycling on (the default up to b82ef2c)",
+                    &DynamicsParams {
+                        contact_recycling: true,
+                        ..dflt.clone()
+                    },
                     true,
                     true,
                     true,
                 )
             },
             s(
-                "default (all, the default sleep: 0.1 s, the fragment one compound collider)",
+                "default but contact recycling on (the default up to 3922492)",
+                &DynamicsParams {
+                    contact_recycling: true,
+                    ..dflt.clone()
+                },
+                true,
+                true,
+                true,
+            ),
+            s(
+                "default (all: the default sleep 0.1 s, one compound collider, no contact recycling)",
                 &dflt,
                 true,
                 true,

@@ -175,7 +175,7 @@ fn a_disc_near_the_top_of_another_slides_off_when_frictionless() {
 
 #[test]
 fn every_rest_of_a_frictionless_run_passes_the_vertex_check() {
-    let text = "OffLattice(discs: 300, width: 30.0, mesh: 10.0, generations: 2, seed: 4, \
+    let text = "OffLattice(discs: 300, width: 30.0, mesh: 10.0, generations: 3, seed: 4, \
                 settling: Dynamics(friction: 0.0), output: (pictures: false))";
     let scene = match Scene::from_ron(text).expect("scene") {
         Scene::OffLattice(s) => s,

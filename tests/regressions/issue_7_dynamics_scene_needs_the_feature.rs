@@ -31,6 +31,7 @@ fn dynamics_scene_loads_only_with_the_feature() {
                 contact_tol: 0.01,
                 contact_frequency: 120.0,
                 parallel: false,
+                contact_recycling: false,
             })
         );
         assert_eq!(Scene::from_ron(&s.to_ron()).unwrap(), s);

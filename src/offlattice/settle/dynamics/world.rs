@@ -78,6 +78,7 @@ impl World {
             ip.max_ccd_substeps = 0;
         }
         ip.static_contact_softness.natural_frequency = p.contact_frequency;
+        ip.contact_recycling = p.contact_recycling;
         // The floor: a fixed slab below y = 0, far wider than any corridor (every release
         // x lies in [0, width], and a fragment never travels further than a few widths).
         let half = deposit.width() * 4.0 + 1e3;
@@ -149,7 +150,7 @@ impl World {
                 .can_sleep(rapier_sleep)
                 .ccd_enabled(self.ccd),
         );
-        // Contact recycling: rapier reuses a pair's contacts while its relative pose drifts
+        // Contact recycling (`contact_recycling: true`; off by default): rapier reuses a pair's contacts while its relative pose drifts
         // less than the recycle distance (0.05 radii by default), and caps that window at
         // the prediction distance (0.02) only for a pair without contacts. A compound is
         // one pair per deposited disc it nears: while one of its balls touches the disc,
