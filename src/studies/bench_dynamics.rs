@@ -568,10 +568,92 @@ Runs of the shipped dynamics scene's system ({discs} discs, width 60, mesh 10, {
                 secs / seeds.len() as f64
             );
         }
+        recycling_runs(&mut md, discs, gens, quick);
         md.replace(
             "{SECONDS}",
             &format!("{:.0}", t_all.elapsed().as_secs_f64()),
         )
+    }
+
+    /// Mean and standard error of the mean.
+    fn mean_se(v: &[f64]) -> (f64, f64) {
+        let n = v.len() as f64;
+        let m = v.iter().sum::<f64>() / n;
+        let var = v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1.0).max(1.0);
+        (m, (var / n).sqrt())
+    }
+
+    /// Whole runs with rapier's contact recycling off (the default) and on: the emergent
+    /// packing's solid fraction and fragment mass, over seeds.
+    fn recycling_runs(md: &mut String, discs: usize, gens: u32, quick: bool) {
+        let seeds: Vec<u64> = if quick { vec![1, 2] } else { (1..=8).collect() };
+        let first = gens / 2 + 1;
+        let _ = write!(
+            md,
+            "\n## Contact recycling: whole runs\n\n\
+rapier recycles a contact pair's points while the pair's relative pose has drifted less than 0.05 radii since its last full update (its default, for speed in quasi-static scenes); `contact_recycling: false` (crumble's default since it was measured here) recomputes every pair every step. Runs of the shipped dynamics scene's system ({discs} discs, width 60, mesh 10, {gens} generations, seeds {}–{}) by the default `Dynamics` and by the default with `contact_recycling: true` (crumble's default up to 3922492), at μ = 0.5 and 0. Per run: the bulk solid fraction and the mean fragment mass averaged over generations {first}–{gens}; mean ± standard error over the seeds. Δ = (on − off) / the combined standard error.\n\n\
+| μ | contact recycling | runs | bulk solid fraction | Δ | mean fragment mass | Δ | seconds per run |\n|---:|---|---:|---:|---:|---:|---:|---:|\n",
+            seeds[0],
+            seeds[seeds.len() - 1]
+        );
+        for mu in [0.5, 0.0] {
+            let mut rows = Vec::new();
+            for recycling in [false, true] {
+                let (mut phi, mut mass, mut secs) = (Vec::new(), Vec::new(), 0.0);
+                for &seed in &seeds {
+                    let sc = scene(
+                        discs,
+                        gens,
+                        seed,
+                        &format!("Dynamics(friction: {mu:?}, contact_recycling: {recycling})"),
+                    );
+                    let t0 = Instant::now();
+                    let mut progress = Progress::new("dynamics run", 0, "discs", true);
+                    let (mut sim, _) = Simulation::new(&sc, &mut progress).expect("scene runs");
+                    let (mut p, mut m) = (0.0, 0.0);
+                    for g in 1..=gens {
+                        let (st, _) = sim.generation(g);
+                        if g >= first {
+                            p += st.solid_fraction_bulk;
+                            m += st.mean_fragment_mass;
+                        }
+                    }
+                    let k = (gens - first + 1) as f64;
+                    phi.push(p / k);
+                    mass.push(m / k);
+                    secs += t0.elapsed().as_secs_f64();
+                    eprintln!("bench dynamics: recycling {recycling}, μ = {mu} seed {seed} done");
+                }
+                rows.push((
+                    recycling,
+                    mean_se(&phi),
+                    mean_se(&mass),
+                    secs / seeds.len() as f64,
+                ));
+            }
+            let (off_p, off_m) = (rows[0].1, rows[0].2);
+            for (recycling, p, m, secs) in &rows {
+                let d = |a: (f64, f64), b: (f64, f64)| {
+                    if *recycling {
+                        format!("{:+.1}", (a.0 - b.0) / (a.1 * a.1 + b.1 * b.1).sqrt())
+                    } else {
+                        "–".into()
+                    }
+                };
+                let _ = writeln!(
+                    md,
+                    "| {mu} | {} | {} | {:.4} ± {:.4} | {} | {:.2} ± {:.2} | {} | {secs:.1} |",
+                    if *recycling { "on" } else { "off (default)" },
+                    seeds.len(),
+                    p.0,
+                    p.1,
+                    d(*p, off_p),
+                    m.0,
+                    m.1,
+                    d(*m, off_m),
+                );
+            }
+        }
     }
 
     use crate::io::output::thread_cpu_seconds as cpu_now;
