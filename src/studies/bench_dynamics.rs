@@ -152,6 +152,16 @@ mod imp {
             solver_iterations: it,
             ..dflt.clone()
         };
+        // Every issue-16 change, a ball collider per disc (as up to b82ef2c).
+        let balls = |name: &str, params: &DynamicsParams| Setting {
+            compound: false,
+            ..s(name, params, true, true, true)
+        };
+        // The default with rapier's contact recycling on (as up to 3922492).
+        let recycling = DynamicsParams {
+            contact_recycling: true,
+            ..dflt.clone()
+        };
         let half = DynamicsParams {
             dt: before.dt / 2.0,
             ..before.clone()
@@ -187,35 +197,17 @@ mod imp {
                 true,
                 true,
             ),
-            Setting {
-                compound: false,
-                ..s(
-                    "+ ballistic + reuse + gate, own sleep countdown (velocity kept)",
-                    &before,
-                    true,
-                    true,
-                    true,
-                )
-            },
-            Setting {
-                compound: false,
-                ..s(
-                    "default but a ball collider per disc and contact recycling on (the default up to b82ef2c)",
-                    &DynamicsParams {
-                        contact_recycling: true,
-                        ..dflt.clone()
-                    },
-                    true,
-                    true,
-                    true,
-                )
-            },
+            balls(
+                "+ ballistic + reuse + gate, own sleep countdown (velocity kept)",
+                &before,
+            ),
+            balls(
+                "default but a ball collider per disc and contact recycling on (the default up to b82ef2c)",
+                &recycling,
+            ),
             s(
                 "default but contact recycling on (the default up to 3922492)",
-                &DynamicsParams {
-                    contact_recycling: true,
-                    ..dflt.clone()
-                },
+                &recycling,
                 true,
                 true,
                 true,
