@@ -92,7 +92,7 @@ pub enum Settling {
     /// equilibrium) (`src/offlattice/settle/quasi_static.rs`; the README, "Rule variants").
     QuasiStatic,
     /// Rigid-body dynamics (rapier2d-f64; crumble built with `--features dynamics`): the
-    /// fragment a dynamic body of one ball per disc, released from the same pose as the
+    /// fragment a dynamic body (one compound collider of its balls), released from the same pose as the
     /// kinematic rule, falls under gravity onto the deposit's discs near its path (fixed)
     /// until it sleeps (`src/offlattice/settle/dynamics/`).
     Dynamics(DynamicsParams),

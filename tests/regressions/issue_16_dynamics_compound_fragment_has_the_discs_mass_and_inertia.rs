@@ -1,6 +1,6 @@
 //! Issue 16, item 1 — the dynamics' fragment is one rapier collider, a compound of its
-//! balls, instead of one ball collider per disc (a fifth cheaper per step: one broad-phase
-//! leaf and one contact pair per deposited disc it nears; `crumble bench dynamics`). What
+//! balls, instead of one ball collider per disc (cheaper per step: one broad-phase leaf
+//! and one contact pair per deposited disc it nears; `crumble bench dynamics`). What
 //! could break: the body's mass, centre of mass or moment of inertia (parry sums a
 //! compound's parts; a mistake in the parts' poses or density moves the COM or changes the
 //! inertia, and with them every rolling motion), or its contacts (a compound's contact

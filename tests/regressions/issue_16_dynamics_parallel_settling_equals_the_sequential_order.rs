@@ -375,19 +375,33 @@ fn settled_bits(m: &mut dyn SettlingMethod, f: &Fragment, r: Release, d: &Deposi
     format!("{world:?} {:?} {:?}", out.rest, out.steps)
 }
 
+/// A packing of 800 discs (width 80, scene seed `seed`) and the first `n` fragments of its
+/// cut by a mesh of 10: the real fragments the footprint tests settle onto it.
+fn real_fragments(seed: u64, n: usize) -> (Deposit, Vec<Fragment>) {
+    let scene = offlattice(&format!(
+        "discs: 800, width: 80.0, mesh: 10.0, generations: 1, seed: {seed}"
+    ));
+    let base = simulation(&scene).deposit;
+    let cut = crumble::offlattice::model::fragments::cut(&base, 10.0, 1e-9);
+    let frags = cut
+        .fragments
+        .iter()
+        .take(n)
+        .map(|d| Fragment::from_world(d.iter().copied()))
+        .collect();
+    (base, frags)
+}
+
 #[test]
 fn discs_outside_the_footprint_change_no_bit_of_a_settling() {
     // The footprint's claim, directly: a settling repeated on the deposit with discs added
     // in columns its footprint does not visit (below the top, so the top stays) gives the
     // same bits; discs added on its path change them (so the comparison can fail).
-    let scene = offlattice("discs: 800, width: 80.0, mesh: 10.0, generations: 1, seed: 5");
-    let base = simulation(&scene).deposit;
-    let cut = crumble::offlattice::model::fragments::cut(&base, 10.0, 1e-9);
+    let (base, frags) = real_fragments(5, 12);
     let mut rng = crumble::core::rng::Rng::new(11, 0);
     let mut changed_on_path = 0;
     let mut tried = 0;
-    for discs in cut.fragments.iter().take(12) {
-        let frag = Fragment::from_world(discs.iter().copied());
+    for frag in &frags {
         let release = Release {
             x: rng.uniform() * 80.0,
             angle: rng.uniform() * std::f64::consts::TAU,
@@ -440,13 +454,10 @@ fn every_disc_a_world_models_lies_in_a_column_its_footprint_visits() {
     // must lie in a column the footprint visits, else a disc committed there by an earlier
     // lane could change the world and the speculation would be kept wrongly. Fragments of
     // a real cut released across the whole width, the periodic edges included.
-    let scene = offlattice("discs: 800, width: 80.0, mesh: 10.0, generations: 1, seed: 7");
-    let base = simulation(&scene).deposit;
-    let cut = crumble::offlattice::model::fragments::cut(&base, 10.0, 1e-9);
+    let (base, frags) = real_fragments(7, 24);
     let mut rng = crumble::core::rng::Rng::new(13, 0);
     let (mut checked, mut near_edge, mut grown) = (0, 0, 0);
-    for (k, discs) in cut.fragments.iter().take(24).enumerate() {
-        let frag = Fragment::from_world(discs.iter().copied());
+    for (k, frag) in frags.iter().enumerate() {
         // Every fourth release within 3 radii of x = 0 or W (the corridor wraps).
         let x = if k % 4 == 0 {
             near_edge += 1;

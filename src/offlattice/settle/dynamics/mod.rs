@@ -2,8 +2,9 @@
 //! the kinematic rule.
 //!
 //! The fragment is one dynamic rigid body whose collider is a compound of a ball per disc,
-//! all of density 1 (mass ∝ r², the kinematic rule's COM), released from the kinematic rule's release pose
-//! ([`release_pose`]: the same random numbers give the same start), with zero velocity,
+//! all of density 1 (mass ∝ r², the kinematic rule's COM), released from the kinematic
+//! rule's release pose ([`release_pose`]: the same random numbers give the same start),
+//! with zero velocity,
 //! under gravity [`crate::scene::DYNAMICS_GRAVITY`]. The deposit's discs near its path are fixed
 //! colliders ([`world`]: a corridor around the fall column, grown when the body nears its
 //! edges; the world is kept between the fragments of one growing deposit). The vertical
@@ -93,7 +94,7 @@ pub struct Dynamics {
     /// `sleep_angular`, the body never put to sleep by rapier). false in runs; true is the
     /// method as it was before issue 16, for the measurement.
     pub rapier_sleep: bool,
-    /// The fragment is one compound collider of balls (true in runs: about a fifth cheaper
+    /// The fragment is one compound collider of balls (true in runs: cheaper
     /// per step, `crumble bench dynamics`); false gives it a ball collider per disc, as
     /// before issue 16, for the measurement.
     pub compound: bool,

@@ -150,9 +150,11 @@ impl World {
                 .can_sleep(rapier_sleep)
                 .ccd_enabled(self.ccd),
         );
-        // Contact recycling (`contact_recycling: true`; off by default): rapier reuses a pair's contacts while its relative pose drifts
-        // less than the recycle distance (0.05 radii by default), and caps that window at
-        // the prediction distance (0.02) only for a pair without contacts. A compound is
+        // With `contact_recycling: true` (off by default) rapier reuses a pair's contacts
+        // while its relative pose drifts less than the recycle distance (0.05 radii by
+        // default), and caps that window at the prediction distance (0.02) only for a pair
+        // without contacts. The window is a world parameter, set here for the kind of body
+        // put in (a world holds one fragment at a time). A compound is
         // one pair per deposited disc it nears: while one of its balls touches the disc,
         // another ball could approach that disc unseen over the whole window and sink into
         // it. Capped at the prediction distance, the compound's pairs are as safe as
