@@ -13,7 +13,9 @@
 //! - a build without the feature refuses the plan before running anything, naming the
 //!   field and the feature, and leaves no runs folder.
 
-use crumble::studies::reproduce::rule_variants::{self as rv, Options, Plan};
+#[cfg(feature = "dynamics")]
+use crumble::studies::reproduce::rule_variants as rv;
+use crumble::studies::reproduce::rule_variants::{Options, Plan};
 use std::path::Path;
 
 const PLAN: &str = include_str!("../../scenes/rule_variants_dynamics.ron");
