@@ -8,6 +8,7 @@ mod common;
 #[path = "../issue_8_support/mod.rs"]
 mod issue_8_support;
 
+mod dynamics_cut_bonds_every_pair_closer_than_contact_tol;
 mod issue_10_soft_packing_run_creates_no_overlaps;
 #[cfg(feature = "dynamics")]
 mod issue_16_dynamics_ballistic_start_lands_as_the_stepped_fall;

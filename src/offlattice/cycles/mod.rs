@@ -118,8 +118,8 @@ pub struct Simulation {
     pub import_notes: Vec<String>,
     /// The packing is an imported one not cut yet: the next cut bonds every pair with a
     /// gap below `bond_gap`. Later cuts bond pairs of one body (fragment of the last
-    /// cycle) with a gap below `bond_gap`, and other pairs below `CONTACT_TOL` only
-    /// (see [`Simulation::bonds`]).
+    /// cycle) with a gap below `bond_gap`, and other pairs below the settling method's
+    /// contact tolerance only (see [`Simulation::bonds`]).
     pub imported_uncut: bool,
     /// For each disc of the deposit, how its fragment came to rest (beside [`Self::body`]).
     pub rest: Vec<RestKind>,
@@ -358,31 +358,39 @@ impl Simulation {
         (stats, masses)
     }
 
-    /// The cut of the packing by the mesh (the next generation's).
-    fn cut(&self) -> fragments::Cut {
-        if self.bond_gap > crate::core::tolerances::CONTACT_TOL {
-            fragments::cut_with_bonds(&self.deposit, self.scene.mesh, self.bonds())
-        } else {
+    /// The cut of the packing by the mesh (the next generation's): every pair closer than
+    /// the bond gap of its kind of packing is bonded ([`Self::bonds`]).
+    pub fn cut(&self) -> fragments::Cut {
+        if self.imported_uncut || self.bond_gap <= self.settler.tolerance() {
             fragments::cut(&self.deposit, self.scene.mesh, self.bond_gap)
+        } else {
+            fragments::cut_with_bonds(&self.deposit, self.scene.mesh, self.bonds())
         }
     }
 
-    /// The bonds of the next cut when `bond_gap` exceeds `CONTACT_TOL` (an imported
-    /// packing): pairs with a gap below `bond_gap`, of which, after the first cut, only
-    /// those inside one body (a fragment of the last cycle) or with a gap below
-    /// `CONTACT_TOL`. A fragment is carried rigidly, so the gaps inside it are those the
-    /// file gave: the imported contacts stay bonded while the mesh leaves them in one
-    /// portion (overlapping pairs too: their gap is negative), and the settling, whose
-    /// contacts are exact to `CONTACT_TOL`, gets no bonds from pairs it merely left close.
+    /// The bonds of the next cut (the rule of each kind of packing, `docs/settling-rule.md`
+    /// "Which pairs the cut bonds"): pairs with a gap below `bond_gap`; once an imported
+    /// packing was cut, of those only pairs inside one body (a fragment of the last cycle)
+    /// or with a gap below the settling method's own contact tolerance
+    /// ([`SettlingMethod::tolerance`]). A fragment is carried rigidly, so the gaps inside
+    /// it are those the file gave: the imported contacts stay bonded while the mesh leaves
+    /// them in one portion (overlapping pairs too: their gap is negative). Between bodies,
+    /// every contact is one the settling made, and a pair is in contact exactly when the
+    /// method says so: to `CONTACT_TOL` for the kinematic methods, to `contact_tol` for the
+    /// dynamics, whose resting gaps are rapier's (of order 1e-9 to 1e-3 radii).
     pub fn bonds(&self) -> Vec<(u32, u32)> {
         let mut pairs = self.deposit.touching_pairs(self.bond_gap);
         if !self.imported_uncut {
+            let settled = self.settler.tolerance();
+            let w = self.scene.width;
             let discs = self.deposit.discs();
             pairs.retain(|&(j, k)| {
                 let (a, b) = (discs[j as usize], discs[k as usize]);
+                // The nearest periodic image: `touching_pairs` pairs discs across the side.
+                let dx = a.x - b.x;
+                let dx = dx - w * (dx / w).round();
                 self.body[j as usize] == self.body[k as usize]
-                    || (a.x - b.x).hypot(a.y - b.y) - (a.r + b.r)
-                        < crate::core::tolerances::CONTACT_TOL
+                    || dx.hypot(a.y - b.y) - (a.r + b.r) < settled
             });
         }
         pairs
