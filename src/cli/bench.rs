@@ -35,6 +35,10 @@ enum BenchModel {
     /// dynamics`): its wall and CPU time on one and two threads, the speculations kept and
     /// rejected, and the packings against the one-thread run's.
     DynamicsParallel,
+    /// Whole-run statistics of the dynamics (solid fraction, fragment mass, height, capped
+    /// and overlapping shares, over seeds) against each of its numerical settings (needs
+    /// `--features dynamics`).
+    DynamicsConvergence,
 }
 
 pub fn run(args: Args) -> Result<(), String> {
@@ -48,6 +52,7 @@ pub fn run(args: Args) -> Result<(), String> {
         BenchModel::RunTables => crumble::studies::bench_run_tables::bench(quick),
         BenchModel::Dynamics => crumble::studies::bench_dynamics::bench(quick),
         BenchModel::DynamicsParallel => crumble::studies::bench_dynamics_parallel::bench(quick),
+        BenchModel::DynamicsConvergence => crumble::studies::dynamics_convergence::bench(quick),
     };
     print_out(&report);
     write_out(args.out, &report)

@@ -150,6 +150,40 @@ pub struct DynamicsParams {
     /// disc; off, the two agree (`crumble bench dynamics`, section "Contact recycling",
     /// results/dynamics_bench.md).
     pub contact_recycling: bool,
+    /// rapier's projected Gauss–Seidel iterations per substep
+    /// (`num_internal_pgs_iterations`; rapier's default 1). Left out of a written scene at
+    /// its default, as are the three fields below.
+    #[serde(skip_serializing_if = "DynamicsParams::pgs_is_default")]
+    pub pgs_iterations: u32,
+    /// Damping ratio of rapier's soft contacts with the fixed deposit and floor
+    /// (`static_contact_softness.damping_ratio`; rapier's default 10).
+    #[serde(skip_serializing_if = "DynamicsParams::damping_is_default")]
+    pub contact_damping: f64,
+    /// rapier's contact prediction distance (radii; `normalized_prediction_distance` at
+    /// length_unit 1, rapier's default 0.02): contacts closer than this enter the solver.
+    #[serde(skip_serializing_if = "DynamicsParams::prediction_is_default")]
+    pub prediction_distance: f64,
+    /// Where the sleep test judges the body's speed against `sleep_linear`.
+    #[serde(skip_serializing_if = "SleepSpeed::is_default")]
+    pub sleep_speed: SleepSpeed,
+}
+
+/// Where [`DynamicsParams`]' sleep test judges the speed of the body.
+#[derive(Clone, Copy, Debug, Default, Serialize, Deserialize, PartialEq, Eq)]
+pub enum SleepSpeed {
+    /// The speed of the centre of mass, |v| (and |ω| against `sleep_angular`).
+    #[default]
+    CentreOfMass,
+    /// An upper bound of the speed of the body's farthest point, |v| + |ω| r_max, with
+    /// r_max the largest distance of a disc's edge from the COM (and |ω| against
+    /// `sleep_angular`): a long fragment turning slowly about its COM is not slow.
+    FarthestPoint,
+}
+
+impl SleepSpeed {
+    fn is_default(&self) -> bool {
+        *self == SleepSpeed::default()
+    }
 }
 
 /// Gravity of [`Settling::Dynamics`], radii/s².
@@ -181,7 +215,23 @@ impl DynamicsParams {
         contact_frequency: 240.0,
         parallel: false,
         contact_recycling: false,
+        pgs_iterations: 1,
+        contact_damping: 10.0,
+        prediction_distance: 0.02,
+        sleep_speed: SleepSpeed::CentreOfMass,
     };
+
+    fn pgs_is_default(v: &u32) -> bool {
+        *v == Self::DEFAULT.pgs_iterations
+    }
+
+    fn damping_is_default(v: &f64) -> bool {
+        *v == Self::DEFAULT.contact_damping
+    }
+
+    fn prediction_is_default(v: &f64) -> bool {
+        *v == Self::DEFAULT.prediction_distance
+    }
 
     pub fn validate(&self) -> Result<(), SceneError> {
         let f = |name: &str| format!("settling.Dynamics.{name}");
@@ -230,6 +280,30 @@ impl DynamicsParams {
                 &f("contact_frequency"),
                 self.contact_frequency,
                 "a finite frequency > 0 (Hz)",
+            ));
+        }
+        if !(1..=100).contains(&self.pgs_iterations) {
+            return Err(SceneError::field(
+                &f("pgs_iterations"),
+                self.pgs_iterations,
+                "1 ..= 100",
+            ));
+        }
+        if !(self.contact_damping.is_finite() && self.contact_damping > 0.0) {
+            return Err(SceneError::field(
+                &f("contact_damping"),
+                self.contact_damping,
+                "a finite damping ratio > 0",
+            ));
+        }
+        if !(self.prediction_distance.is_finite()
+            && self.prediction_distance > 0.0
+            && self.prediction_distance < 0.5)
+        {
+            return Err(SceneError::field(
+                &f("prediction_distance"),
+                self.prediction_distance,
+                "0 < prediction_distance < 0.5 (radii)",
             ));
         }
         if !(self.contact_tol.is_finite() && self.contact_tol > 0.0 && self.contact_tol < 0.5) {

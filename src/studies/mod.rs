@@ -12,6 +12,7 @@ pub mod bench_lattice;
 pub mod bench_offlattice;
 pub mod bench_run_tables;
 pub mod compare;
+pub mod dynamics_convergence;
 pub mod figure;
 pub mod reproduce;
 pub mod speed_accuracy;

@@ -41,7 +41,7 @@ use crate::offlattice::settle::{
     centre_of_mass, fall_distance, find_contacts_tol, place, release_pose, Cancel, Contact,
     Footprint, Fragment, Outcome, Pose, Release, Rest, SettlingMethod, Steps,
 };
-use crate::scene::{DynamicsParams, DYNAMICS_GRAVITY};
+use crate::scene::{DynamicsParams, SleepSpeed, DYNAMICS_GRAVITY};
 use std::time::Instant;
 use world::{World, CORRIDOR_CHECK_STEPS};
 
@@ -308,7 +308,10 @@ impl SettlingMethod for Dynamics {
                     in_fall = false;
                 }
             }
-            let speed = v.length();
+            let speed = match p.sleep_speed {
+                SleepSpeed::CentreOfMass => v.length(),
+                SleepSpeed::FarthestPoint => v.length() + om.abs() * reach,
+            };
             if speed < p.sleep_linear && om.abs() < p.sleep_angular {
                 tail += 1;
             } else {

@@ -78,6 +78,9 @@ impl World {
             ip.max_ccd_substeps = 0;
         }
         ip.static_contact_softness.natural_frequency = p.contact_frequency;
+        ip.static_contact_softness.damping_ratio = p.contact_damping;
+        ip.num_internal_pgs_iterations = p.pgs_iterations as usize;
+        ip.normalized_prediction_distance = p.prediction_distance;
         ip.contact_recycling = p.contact_recycling;
         // The floor: a fixed slab below y = 0, far wider than any corridor (every release
         // x lies in [0, width], and a fragment never travels further than a few widths).
