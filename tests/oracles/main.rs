@@ -5,6 +5,8 @@
 #[path = "../common/mod.rs"]
 mod common;
 
+#[cfg(feature = "dynamics")]
+mod dynamics_closed_forms;
 mod fuzz_scenes;
 mod import_formats;
 mod import_tolerances;
