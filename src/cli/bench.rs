@@ -39,6 +39,10 @@ enum BenchModel {
     /// and overlapping shares, over seeds) against each of its numerical settings (needs
     /// `--features dynamics`).
     DynamicsConvergence,
+    /// Rigid-body dynamics in batches (`Dynamics(batch: K)`, needs `--features dynamics`):
+    /// cost per body-step against bodies per world, and whole runs of a wide system
+    /// against the kinematic rule.
+    DynamicsBatch,
 }
 
 pub fn run(args: Args) -> Result<(), String> {
@@ -53,6 +57,7 @@ pub fn run(args: Args) -> Result<(), String> {
         BenchModel::Dynamics => crumble::studies::bench_dynamics::bench(quick),
         BenchModel::DynamicsParallel => crumble::studies::bench_dynamics_parallel::bench(quick),
         BenchModel::DynamicsConvergence => crumble::studies::dynamics_convergence::bench(quick),
+        BenchModel::DynamicsBatch => crumble::studies::bench_dynamics_batch::bench(quick),
     };
     print_out(&report);
     write_out(args.out, &report)

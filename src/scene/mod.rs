@@ -166,6 +166,14 @@ pub struct DynamicsParams {
     /// Where the sleep test judges the body's speed against `sleep_linear`.
     #[serde(skip_serializing_if = "SleepSpeed::is_default")]
     pub sleep_speed: SleepSpeed,
+    /// Settle up to this many fragments at once in one rapier world, each meeting only the
+    /// deposit, each kept only if nothing committed before it in its batch lies where its
+    /// settling read the deposit (else settled again in the next batch); the fixed cost of
+    /// a rapier step is then paid once per batch. 0 (the default): one fragment per world.
+    /// The output depends on the batch size (which fragments share a world), never on the
+    /// threads (`offlattice::cycles::parallel::settle_batched`).
+    #[serde(skip_serializing_if = "DynamicsParams::batch_is_default")]
+    pub batch: u32,
 }
 
 /// Where [`DynamicsParams`]' sleep test judges the speed of the body.
@@ -185,6 +193,10 @@ impl SleepSpeed {
         *self == SleepSpeed::default()
     }
 }
+
+/// The largest `batch` of [`DynamicsParams`]: a batch's bodies and corridors are held at
+/// once, and past a few thousand fragments nothing more is gained per step.
+pub const MAX_BATCH: u32 = 4096;
 
 /// Gravity of [`Settling::Dynamics`], radii/s².
 pub const DYNAMICS_GRAVITY: f64 = 9.81;
@@ -219,7 +231,12 @@ impl DynamicsParams {
         contact_damping: 10.0,
         prediction_distance: 0.02,
         sleep_speed: SleepSpeed::CentreOfMass,
+        batch: 0,
     };
+
+    fn batch_is_default(v: &u32) -> bool {
+        *v == Self::DEFAULT.batch
+    }
 
     fn pgs_is_default(v: &u32) -> bool {
         *v == Self::DEFAULT.pgs_iterations
@@ -280,6 +297,20 @@ impl DynamicsParams {
                 &f("contact_frequency"),
                 self.contact_frequency,
                 "a finite frequency > 0 (Hz)",
+            ));
+        }
+        if self.batch > MAX_BATCH {
+            return Err(SceneError::field(
+                &f("batch"),
+                self.batch,
+                &format!("0 ..= {MAX_BATCH} (fragments at once; 0: one at a time)"),
+            ));
+        }
+        if self.batch > 0 && self.parallel {
+            return Err(SceneError::field(
+                &f("batch"),
+                self.batch,
+                "0 with `parallel: true` (batches and parallel lanes are two ways of settling in order: choose one)",
             ));
         }
         if !(1..=100).contains(&self.pgs_iterations) {

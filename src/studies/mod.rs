@@ -6,6 +6,7 @@
 //! paper's Fig. 1 and Fig. 6 assembled from a run's pictures ([`figure`]).
 
 pub mod bench_dynamics;
+pub mod bench_dynamics_batch;
 pub mod bench_dynamics_parallel;
 pub mod bench_kinematic_parry;
 pub mod bench_lattice;

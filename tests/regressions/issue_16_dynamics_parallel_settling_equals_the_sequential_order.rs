@@ -288,7 +288,7 @@ fn pair(xa: f64, xb: f64) -> Speculation {
         &frags,
         &releases,
         &mut parallel,
-        |_, _, _, _| {},
+        &mut |_, _, _, _, _| {},
     );
     assert_eq!(
         bits(&parallel),

@@ -32,6 +32,12 @@ fn dynamics_scene_loads_only_with_the_feature() {
                 contact_frequency: 120.0,
                 parallel: false,
                 contact_recycling: false,
+                // Left out of the text: rapier's defaults.
+                pgs_iterations: 1,
+                contact_damping: 10.0,
+                prediction_distance: 0.02,
+                sleep_speed: crumble::scene::SleepSpeed::CentreOfMass,
+                batch: 0,
             })
         );
         assert_eq!(Scene::from_ron(&s.to_ron()).unwrap(), s);

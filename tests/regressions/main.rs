@@ -8,6 +8,8 @@ mod common;
 #[path = "../issue_8_support/mod.rs"]
 mod issue_8_support;
 
+#[cfg(feature = "dynamics")]
+mod dynamics_batches_settle_each_fragment_as_alone;
 mod dynamics_cut_bonds_every_pair_closer_than_contact_tol;
 mod issue_10_soft_packing_run_creates_no_overlaps;
 #[cfg(feature = "dynamics")]

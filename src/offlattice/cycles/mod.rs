@@ -9,7 +9,7 @@
 pub mod packing;
 pub mod parallel;
 
-pub use parallel::{settle_speculatively, Speculation};
+pub use parallel::{settle_speculatively, InOrder, Speculation};
 
 use crate::core::rng::Rng;
 use crate::io::output::{num, Picture, Progress};
@@ -219,13 +219,10 @@ impl Simulation {
         }
     }
 
-    /// Does this generation settle speculatively in parallel (the scene asks for it, the
-    /// run has more than one thread, and [`Self::speculate`])?
-    fn parallel_lanes(&self) -> Option<usize> {
-        let asked =
-            matches!(&self.scene.settling, crate::scene::Settling::Dynamics(p) if p.parallel);
-        let threads = rayon::current_num_threads();
-        (asked && self.speculate && threads > 1).then_some(threads)
+    /// Does this generation settle in batches or speculatively in parallel (the scene asks
+    /// for it, and [`Self::speculate`])?
+    fn in_order(&self) -> Option<InOrder> {
+        parallel::in_order_for(&self.scene).filter(|_| self.speculate)
     }
 
     fn stats(
@@ -280,7 +277,7 @@ impl Simulation {
         let mut body = Vec::with_capacity(self.deposit.len());
         let mut kinds = Vec::with_capacity(self.deposit.len());
         let mut rests = RestCounts::default();
-        if let Some(threads) = self.parallel_lanes() {
+        if let Some(order) = self.in_order() {
             // The same draws, in the same order, as the sequential loop below.
             let frags: Vec<Fragment> = cut
                 .fragments
@@ -295,31 +292,48 @@ impl Simulation {
                     Release { x, angle }
                 })
                 .collect();
-            while self.lanes.len() < threads {
-                self.lanes.push(method_for(&self.scene));
-            }
-            let spec = settle_speculatively(
-                &mut self.lanes[..threads],
-                &frags,
-                &releases,
-                &mut next,
-                |k, out, lane, deposit| {
-                    let frag = &frags[k];
-                    rests.add(out.rest, out.steps);
-                    body.extend(std::iter::repeat_n(k as u32, frag.len()));
-                    kinds.extend(std::iter::repeat_n(
-                        RestKind::of(out.rest, out.steps),
-                        frag.len(),
-                    ));
-                    observe(&Settled {
-                        fragment: frag,
-                        world: lane.world(),
-                        contacts: lane.contacts(),
-                        rest: out.rest,
-                        deposit,
-                    });
-                },
-            );
+            let mut commit = |k: usize,
+                              out: &crate::offlattice::settle::Outcome,
+                              world: &[(f64, f64, f64)],
+                              contacts: &[Contact],
+                              deposit: &Deposit| {
+                let frag = &frags[k];
+                rests.add(out.rest, out.steps);
+                body.extend(std::iter::repeat_n(k as u32, frag.len()));
+                kinds.extend(std::iter::repeat_n(
+                    RestKind::of(out.rest, out.steps),
+                    frag.len(),
+                ));
+                observe(&Settled {
+                    fragment: frag,
+                    world,
+                    contacts,
+                    rest: out.rest,
+                    deposit,
+                });
+            };
+            let spec = match order {
+                InOrder::Lanes(threads) => {
+                    while self.lanes.len() < threads {
+                        self.lanes.push(method_for(&self.scene));
+                    }
+                    settle_speculatively(
+                        &mut self.lanes[..threads],
+                        &frags,
+                        &releases,
+                        &mut next,
+                        &mut commit,
+                    )
+                }
+                InOrder::Batches(size) => parallel::settle_batched(
+                    &mut *self.settler,
+                    size,
+                    &frags,
+                    &releases,
+                    &mut next,
+                    &mut commit,
+                ),
+            };
             self.speculation.add(&spec);
         } else {
             for (k, discs) in cut.fragments.iter().enumerate() {

@@ -2,11 +2,12 @@
 //! discs by the settling rule (Visscher & Bolsterli 1972), or discs given by the user (a
 //! file of `x,y,r` rows, or a list in the scene), checked for overlaps.
 
+use super::parallel::InOrder;
 use crate::core::rng::Rng;
 use crate::io::output::Progress;
 use crate::offlattice::model::deposit::Deposit;
 use crate::offlattice::settle::registry::method_for;
-use crate::offlattice::settle::{settle_into, Fragment, Release, Rest};
+use crate::offlattice::settle::{settle_into, Fragment, Outcome, Release, Rest};
 use crate::scene::{OffLatticeScene, SceneError};
 
 /// How the settlings of a phase ended.
@@ -189,7 +190,7 @@ pub fn initial_packing(
             let mut rng = Rng::new(scene.seed, 0);
             let mut dep = Deposit::with_capacity(scene.width, rmax, n);
             let mut kinds = Vec::with_capacity(n);
-            if let Some(threads) = super::parallel::lanes_for(scene) {
+            if let Some(order) = super::parallel::in_order_for(scene) {
                 // The same draws, in the same order, as the sequential loop below.
                 let (mut frags, mut releases) = (Vec::with_capacity(n), Vec::with_capacity(n));
                 for _ in 0..n {
@@ -200,20 +201,33 @@ pub fn initial_packing(
                     let x = rng.uniform() * scene.width;
                     releases.push(Release { x, angle: 0.0 });
                 }
-                let mut lanes: Vec<_> = (0..threads).map(|_| method_for(scene)).collect();
-                let spec = super::parallel::settle_speculatively(
-                    &mut lanes,
-                    &frags,
-                    &releases,
-                    &mut dep,
-                    |k, out, _, _| {
-                        counts.add(out.rest, out.steps);
-                        kinds.push(RestKind::of(out.rest, out.steps));
-                        if k % 4096 == 4095 {
-                            progress.inc(4096);
-                        }
-                    },
-                );
+                let mut commit = |k: usize, out: &Outcome, _: &[_], _: &[_], _: &Deposit| {
+                    counts.add(out.rest, out.steps);
+                    kinds.push(RestKind::of(out.rest, out.steps));
+                    if k % 4096 == 4095 {
+                        progress.inc(4096);
+                    }
+                };
+                let spec = match order {
+                    InOrder::Lanes(threads) => {
+                        let mut lanes: Vec<_> = (0..threads).map(|_| method_for(scene)).collect();
+                        super::parallel::settle_speculatively(
+                            &mut lanes,
+                            &frags,
+                            &releases,
+                            &mut dep,
+                            &mut commit,
+                        )
+                    }
+                    InOrder::Batches(size) => super::parallel::settle_batched(
+                        &mut *method_for(scene),
+                        size,
+                        &frags,
+                        &releases,
+                        &mut dep,
+                        &mut commit,
+                    ),
+                };
                 progress.inc((n % 4096) as u64);
                 return Ok((dep, counts, kinds, spec));
             }

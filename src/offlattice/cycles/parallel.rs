@@ -6,7 +6,9 @@
 
 use crate::io::output::thread_cpu_seconds;
 use crate::offlattice::model::deposit::Deposit;
-use crate::offlattice::settle::{Cancel, Footprint, Fragment, Outcome, Release, SettlingMethod};
+use crate::offlattice::settle::{
+    settle_into, Cancel, Contact, Footprint, Fragment, Outcome, Release, SettlingMethod,
+};
 use crate::scene::{OffLatticeScene, Settling};
 
 /// The number of lanes a scene's settling runs on: the run's threads (rayon's pool), if the
@@ -15,6 +17,92 @@ pub fn lanes_for(scene: &OffLatticeScene) -> Option<usize> {
     let asked = matches!(&scene.settling, Settling::Dynamics(p) if p.parallel);
     let threads = rayon::current_num_threads();
     (asked && threads > 1).then_some(threads)
+}
+
+/// How the fragments of a generation (or the discs of the sedimentation) are settled,
+/// when not simply one after the other.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum InOrder {
+    /// Speculatively on this many lanes ([`settle_speculatively`]).
+    Lanes(usize),
+    /// In batches of at most this many fragments at once ([`settle_batched`]).
+    Batches(usize),
+}
+
+/// The scene's way of settling in order: its batches (whatever the threads: the batch's
+/// composition is part of the result), else its lanes; None: one after the other.
+pub fn in_order_for(scene: &OffLatticeScene) -> Option<InOrder> {
+    match &scene.settling {
+        Settling::Dynamics(p) if p.batch > 0 => Some(InOrder::Batches(p.batch as usize)),
+        _ => lanes_for(scene).map(InOrder::Lanes),
+    }
+}
+
+/// What is committed of a fragment settled in order: its index, outcome, world positions
+/// and contacts, and the deposit it has just joined.
+pub type Commit<'a> = dyn FnMut(usize, &Outcome, &[(f64, f64, f64)], &[Contact], &Deposit) + 'a;
+
+/// Settle `frags` (released at `releases`) in order into `deposit` in batches of at most
+/// `size` by `method` ([`SettlingMethod::settle_batch`]): each batch settles the next
+/// fragments at once on the deposit as it is, none meeting another; then they are
+/// committed in order, each kept only if nothing committed before it since the batch
+/// began could have changed what its settling read ([`still_valid`]: the deposit's top is
+/// the same and no new disc lies in a column its searches visited), so that the deposit
+/// it settled on was, inside its footprint, the one the one-by-one order gives it. The
+/// first that is not ends the batch; the next batch starts with it. Which fragments share
+/// a batch depends on the order and `size` only, so the output is the same on any number
+/// of threads. A method that cannot batch settles one at a time (`settle_into`).
+pub fn settle_batched(
+    method: &mut dyn SettlingMethod,
+    size: usize,
+    frags: &[Fragment],
+    releases: &[Release],
+    deposit: &mut Deposit,
+    commit: &mut Commit,
+) -> Speculation {
+    assert!(size > 0, "a batch holds at least one fragment");
+    assert_eq!(frags.len(), releases.len());
+    let mut spec = Speculation::default();
+    let mut n = 0;
+    while n < frags.len() {
+        let m = size.min(frags.len() - n);
+        let (snap_len, snap_top) = (deposit.len(), deposit.top());
+        let t = thread_cpu_seconds();
+        let Some(outs) = method.settle_batch(&frags[n..n + m], &releases[n..n + m], deposit) else {
+            for k in n..frags.len() {
+                let out = settle_into(method, &frags[k], releases[k], deposit);
+                commit(k, &out, method.world(), method.contacts(), deposit);
+            }
+            return spec;
+        };
+        let secs = thread_cpu_seconds() - t;
+        spec.batches += 1;
+        spec.speculated += (m - 1) as u64;
+        spec.lane_seconds += secs;
+        spec.critical_seconds += secs;
+        for (i, b) in outs.iter().enumerate() {
+            if i > 0 {
+                match still_valid(b.footprint, deposit, snap_len, snap_top) {
+                    Ok(()) => spec.accepted += 1,
+                    Err(why) => {
+                        match why {
+                            Stale::Top => spec.rejected_top += 1,
+                            Stale::Columns => spec.rejected_columns += 1,
+                            Stale::Unknown => spec.rejected_unknown += 1,
+                        }
+                        spec.dropped += (m - i - 1) as u64;
+                        break;
+                    }
+                }
+            }
+            for &(x, y, r) in &b.world {
+                deposit.insert(x, y, r);
+            }
+            commit(n, &b.outcome, &b.world, &b.contacts, deposit);
+            n += 1;
+        }
+    }
+    spec
 }
 
 /// How the speculative parallel settling went ([`settle_speculatively`]): figures that
@@ -104,13 +192,13 @@ fn still_valid(
 /// number of lanes, provided the method reports a footprint only for a settling that
 /// depends on nothing else (a Dynamics world per fragment). `commit` is called for each
 /// fragment in order, after its discs joined the deposit, with its index, its outcome and
-/// the lane that settled it (its world positions and contacts).
+/// the world positions and contacts of the lane that settled it.
 pub fn settle_speculatively(
     lanes: &mut [Box<dyn SettlingMethod>],
     frags: &[Fragment],
     releases: &[Release],
     deposit: &mut Deposit,
-    mut commit: impl FnMut(usize, &Outcome, &dyn SettlingMethod, &Deposit),
+    commit: &mut Commit,
 ) -> Speculation {
     use rayon::prelude::*;
     assert!(!lanes.is_empty(), "at least one lane");
@@ -176,7 +264,7 @@ pub fn settle_speculatively(
             for &(x, y, r) in lanes[i].world() {
                 deposit.insert(x, y, r);
             }
-            commit(n, out, &*lanes[i], deposit);
+            commit(n, out, lanes[i].world(), lanes[i].contacts(), deposit);
             n += 1;
         }
     }

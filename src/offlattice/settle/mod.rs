@@ -148,6 +148,30 @@ pub trait SettlingMethod: Send {
     /// What may stop the next settlings under way ([`Cancel`]; None: nothing). The default
     /// ignores it (the settling runs to its end, which is also correct).
     fn set_cancel(&mut self, _cancel: Option<std::sync::Arc<Cancel>>) {}
+    /// Settle `frags` (released at `releases`) all at once, each on `deposit` as it is and
+    /// none meeting another, if the method can ([`Batched`]); None (the default): it
+    /// settles one fragment at a time.
+    fn settle_batch(
+        &mut self,
+        _frags: &[Fragment],
+        _releases: &[Release],
+        _deposit: &Deposit,
+    ) -> Option<Vec<Batched>> {
+        None
+    }
+}
+
+/// One fragment of a batch settled at once ([`SettlingMethod::settle_batch`]): what
+/// [`SettlingMethod::settle`] returns and reports for a fragment settled alone.
+#[derive(Clone, Debug)]
+pub struct Batched {
+    pub outcome: Outcome,
+    /// World positions (x unwrapped) of its discs.
+    pub world: Vec<(f64, f64, f64)>,
+    /// Its contacts at its final pose.
+    pub contacts: Vec<Contact>,
+    /// What its settling read of the deposit (None: unknown).
+    pub footprint: Option<Footprint>,
 }
 
 /// What stops a speculative settling under way whose result the speculative parallel

@@ -38,8 +38,8 @@ use crate::offlattice::settle::balance::{
     equilibrium_tol_for, in_equilibrium, supports_from_contacts,
 };
 use crate::offlattice::settle::{
-    centre_of_mass, fall_distance, find_contacts_tol, place, release_pose, Cancel, Contact,
-    Footprint, Fragment, Outcome, Pose, Release, Rest, SettlingMethod, Steps,
+    centre_of_mass, fall_distance, find_contacts_tol, place, release_pose, Batched, Cancel,
+    Contact, Footprint, Fragment, Outcome, Pose, Release, Rest, SettlingMethod, Steps,
 };
 use crate::scene::{DynamicsParams, SleepSpeed, DYNAMICS_GRAVITY};
 use std::time::Instant;
@@ -99,16 +99,14 @@ pub struct Dynamics {
     /// before issue 16, for the measurement.
     pub compound: bool,
     cache: Option<World>,
-    /// The x range (unwrapped) of every search of the deposit of the settling so far.
-    searched: (f64, f64),
+    /// The fragment's discs, contacts and searches of the settling under way (or last).
+    probe: Probe,
     /// The footprint of the last settling (None when the world was kept from the
     /// fragment before: its result then depends on that fragment too; or when it was
     /// cancelled).
     footprint: Option<Footprint>,
     /// What stops the settling under way ([`SettlingMethod::set_cancel`]).
     cancel: Option<std::sync::Arc<Cancel>>,
-    world: Vec<(f64, f64, f64)>,
-    contacts: Vec<Contact>,
     /// Figures of the last settling.
     pub last: LastRun,
 }
@@ -165,26 +163,46 @@ impl Dynamics {
             rapier_sleep: false,
             compound: true,
             cache: None,
-            searched: (f64::INFINITY, f64::NEG_INFINITY),
+            probe: Probe::default(),
             footprint: None,
             cancel: None,
-            world: Vec::new(),
-            contacts: Vec::new(),
             last: LastRun::default(),
         }
     }
+}
 
+/// What one settling reads and reports beside its world: the fragment's discs at the pose
+/// last placed, their contacts with the deposit, and the x range (unwrapped) of every
+/// search of the deposit so far (its [`Footprint`]).
+#[derive(Debug)]
+struct Probe {
+    world: Vec<(f64, f64, f64)>,
+    contacts: Vec<Contact>,
+    searched: (f64, f64),
+}
+
+impl Default for Probe {
+    fn default() -> Self {
+        Probe {
+            world: Vec::new(),
+            contacts: Vec::new(),
+            searched: (f64::INFINITY, f64::NEG_INFINITY),
+        }
+    }
+}
+
+impl Probe {
     /// Is the fragment (discs `world`) in static equilibrium on `deposit` at the scene's
     /// friction (the gate before freezing)?
-    fn balanced(&mut self, deposit: &Deposit) -> bool {
-        let tol = self.params.contact_tol;
+    fn balanced(&mut self, deposit: &Deposit, p: &DynamicsParams) -> bool {
+        let tol = p.contact_tol;
         self.searched_around(deposit.rmax() + tol.max(0.0));
         find_contacts_tol(&self.world, deposit, tol, &mut self.contacts);
         let sup = supports_from_contacts(&self.world, &self.contacts);
         in_equilibrium(
             centre_of_mass(&self.world),
             &sup,
-            self.params.friction,
+            p.friction,
             equilibrium_tol_for(tol),
         )
     }
@@ -196,6 +214,113 @@ impl Dynamics {
             self.searched.0 = self.searched.0.min(x - (r + extra));
             self.searched.1 = self.searched.1.max(x + (r + extra));
         }
+    }
+
+    /// The start of a settling: the release pose and, with the ballistic start, moved
+    /// down the closed-form vertical fall to [`BALLISTIC_GAP`] above its first contact
+    /// (the fall is vertical and without rotation: released at rest, gravity only).
+    /// Returns the pose, the vertical velocity and the distance skipped.
+    fn start(
+        &mut self,
+        frag: &Fragment,
+        release: Release,
+        deposit: &Deposit,
+        ballistic: bool,
+    ) -> (Pose, f64, f64) {
+        self.searched = (f64::INFINITY, f64::NEG_INFINITY);
+        let mut start = release_pose(frag, release, deposit);
+        let (mut vy, mut drop) = (0.0, 0.0);
+        if ballistic {
+            place(frag, &start, &mut self.world);
+            self.searched_around(deposit.rmax());
+            let d = fall_distance(&self.world, deposit);
+            if d.is_finite() && d > BALLISTIC_GAP {
+                drop = d - BALLISTIC_GAP;
+                start.y -= drop;
+                vy = -(2.0 * DYNAMICS_GRAVITY * drop).sqrt();
+            }
+        }
+        (start, vy, drop)
+    }
+
+    /// The fragment frozen at `pose`: its discs, its contacts (reach r + rmax + tol) and
+    /// the violations of the outcome check (r + rmax): a disc below the floor, an overlap
+    /// with the deposit beyond the tolerance, counted, never hidden.
+    fn finish(&mut self, frag: &Fragment, pose: &Pose, deposit: &Deposit, tol: f64) -> u32 {
+        place(frag, pose, &mut self.world);
+        self.searched_around(deposit.rmax() + tol.max(0.0));
+        find_contacts_tol(&self.world, deposit, tol, &mut self.contacts);
+        crate::offlattice::settle::count_violations(&self.world, deposit, tol)
+    }
+}
+
+/// One body's countdown to rest, step by step: the sleep test and the measured phases.
+struct Countdown {
+    /// The sleep countdown: this many consecutive steps below both thresholds.
+    sleep_steps: u32,
+    g_dt: f64,
+    /// Largest distance of a disc's edge from the COM.
+    reach: f64,
+    fall_steps: u32,
+    in_fall: bool,
+    prev_vy: f64,
+    tail: u32,
+    creep: u32,
+    wakeups: u32,
+}
+
+impl Countdown {
+    fn new(p: &DynamicsParams, vy: f64, frag: &Fragment) -> Countdown {
+        Countdown {
+            sleep_steps: ((p.time_until_sleep / p.dt).round() as u32).max(1),
+            g_dt: DYNAMICS_GRAVITY * p.dt,
+            reach: frag
+                .discs
+                .iter()
+                .map(|&(x, y, r)| (x * x + y * y).sqrt() + r)
+                .fold(0.0f64, f64::max),
+            fall_steps: 0,
+            in_fall: true,
+            prev_vy: vy,
+            tail: 0,
+            creep: 0,
+            wakeups: 0,
+        }
+    }
+
+    /// After a step that left the body with velocity `v` and angular velocity `om`: has it
+    /// been slow for `time_until_sleep`?
+    fn slow_for_long(&mut self, p: &DynamicsParams, v: (f64, f64), om: f64) -> bool {
+        if self.in_fall {
+            if (v.1 - (self.prev_vy - self.g_dt)).abs() < FREE_FALL_TOL && v.0 == 0.0 && om == 0.0 {
+                self.fall_steps += 1;
+                self.prev_vy = v.1;
+            } else {
+                self.in_fall = false;
+            }
+        }
+        // As glam's `length` (the same bits as the speed rapier's velocity reports).
+        let linear = (v.0 * v.0 + v.1 * v.1).sqrt();
+        let speed = match p.sleep_speed {
+            SleepSpeed::CentreOfMass => linear,
+            SleepSpeed::FarthestPoint => linear + om.abs() * self.reach,
+        };
+        if speed < p.sleep_linear && om.abs() < p.sleep_angular {
+            self.tail += 1;
+        } else {
+            self.tail = 0;
+            if !self.in_fall && speed < CREEP * p.sleep_linear && om.abs() < CREEP * p.sleep_angular
+            {
+                self.creep += 1;
+            }
+        }
+        self.tail >= self.sleep_steps
+    }
+
+    /// Slow for long enough but not in equilibrium: stepped on, counted.
+    fn woken(&mut self) {
+        self.wakeups += 1;
+        self.tail = 0;
     }
 }
 
@@ -224,22 +349,7 @@ impl SettlingMethod for Dynamics {
         let t_build = Instant::now();
         let p = self.params.clone();
         let rmax = deposit.rmax();
-        self.searched = (f64::INFINITY, f64::NEG_INFINITY);
-        let mut start = release_pose(frag, release, deposit);
-        let mut vy = 0.0;
-        let mut drop = 0.0;
-        if self.ballistic {
-            // The fall is vertical and without rotation (released at rest, gravity only):
-            // its first contact is the closed-form one of the kinematic rule.
-            place(frag, &start, &mut self.world);
-            self.searched_around(rmax);
-            let d = fall_distance(&self.world, deposit);
-            if d.is_finite() && d > BALLISTIC_GAP {
-                drop = d - BALLISTIC_GAP;
-                start.y -= drop;
-                vy = -(2.0 * DYNAMICS_GRAVITY * drop).sqrt();
-            }
-        }
+        let (start, vy, drop) = self.probe.start(frag, release, deposit, self.ballistic);
         let keep = self.reuse && !p.parallel;
         let reuse = keep && self.cache.as_ref().is_some_and(|w| w.fits(deposit));
         let built = !reuse;
@@ -255,24 +365,12 @@ impl SettlingMethod for Dynamics {
             self.compound,
             deposit,
         );
-        let reach = frag
-            .discs
-            .iter()
-            .map(|&(x, y, r)| (x * x + y * y).sqrt() + r)
-            .fold(0.0f64, f64::max);
+        let mut count = Countdown::new(&p, vy, frag);
         let build_secs = t_build.elapsed().as_secs_f64();
         let (mut step_secs, mut grow_secs, mut gate_secs) = (0.0, 0.0, 0.0);
         let mut steps = Steps::default();
         let mut rest = Rest::StepCap;
         let mut grew = 0;
-        let (mut fall_steps, mut in_fall) = (0u32, true);
-        let mut tail = 0u32;
-        let mut wakeups = 0u32;
-        let mut creep = 0u32;
-        let mut prev_vy = vy;
-        let g_dt = DYNAMICS_GRAVITY * p.dt;
-        // The sleep countdown: this many consecutive steps below both thresholds.
-        let sleep_steps = ((p.time_until_sleep / p.dt).round() as u32).max(1);
         // Stopped under way: None, or Some(the footprint to report).
         let mut cancelled: Option<Option<Footprint>> = None;
         while steps.sim_steps < p.max_steps {
@@ -283,7 +381,7 @@ impl SettlingMethod for Dynamics {
                 }
                 if steps.sim_steps % CORRIDOR_CHECK_STEPS == 0 {
                     if let Some(xs) = c.ahead.get() {
-                        let fp = footprint_of(self.searched, w.corridor, rmax);
+                        let fp = footprint_of(self.probe.searched, w.corridor, rmax);
                         if xs
                             .iter()
                             .any(|&x| deposit.search_visits_x(fp.xlo, fp.xhi, x))
@@ -300,31 +398,11 @@ impl SettlingMethod for Dynamics {
             steps.sim_steps += 1;
             let b = w.body();
             let (v, om) = (b.linvel(), b.angvel());
-            if in_fall {
-                if (v.y - (prev_vy - g_dt)).abs() < FREE_FALL_TOL && v.x == 0.0 && om == 0.0 {
-                    fall_steps += 1;
-                    prev_vy = v.y;
-                } else {
-                    in_fall = false;
-                }
-            }
-            let speed = match p.sleep_speed {
-                SleepSpeed::CentreOfMass => v.length(),
-                SleepSpeed::FarthestPoint => v.length() + om.abs() * reach,
-            };
-            if speed < p.sleep_linear && om.abs() < p.sleep_angular {
-                tail += 1;
-            } else {
-                tail = 0;
-                if !in_fall && speed < CREEP * p.sleep_linear && om.abs() < CREEP * p.sleep_angular
-                {
-                    creep += 1;
-                }
-            }
+            let slow = count.slow_for_long(&p, (v.x, v.y), om);
             let asleep = if self.rapier_sleep {
                 b.is_sleeping()
             } else {
-                tail >= sleep_steps
+                slow
             };
             if asleep {
                 if !self.equilibrium_gate {
@@ -333,8 +411,8 @@ impl SettlingMethod for Dynamics {
                 }
                 let t = Instant::now();
                 let pose = pose_of(b);
-                place(frag, &pose, &mut self.world);
-                let ok = self.balanced(deposit);
+                place(frag, &pose, &mut self.probe.world);
+                let ok = self.probe.balanced(deposit, &p);
                 gate_secs += t.elapsed().as_secs_f64();
                 if ok {
                     rest = Rest::Stable;
@@ -345,8 +423,7 @@ impl SettlingMethod for Dynamics {
                 // its velocity as it is (no nudge: its unbalanced weight or torque moves it
                 // on by itself). Under rapier's own sleep (`rapier_sleep`) sleep has zeroed
                 // the velocity; it is woken from rest.
-                wakeups += 1;
-                tail = 0;
+                count.woken();
                 if self.rapier_sleep {
                     w.body_mut().wake_up(true);
                 }
@@ -360,20 +437,16 @@ impl SettlingMethod for Dynamics {
             if steps.sim_steps % CORRIDOR_CHECK_STEPS == 0 {
                 let com = (t.x, t.y);
                 let t = Instant::now();
-                grew += w.keep_inside(deposit, com, reach) as u32;
+                grew += w.keep_inside(deposit, com, count.reach) as u32;
                 grow_secs += t.elapsed().as_secs_f64();
             }
         }
         let t_finish = Instant::now();
         let pose = pose_of(w.body());
-        place(frag, &pose, &mut self.world);
-        // The final contacts (reach r + rmax + tol) and the violations (r + rmax).
-        self.searched_around(rmax + p.contact_tol.max(0.0));
-        find_contacts_tol(&self.world, deposit, p.contact_tol, &mut self.contacts);
-        let tol = p.contact_tol;
+        steps.violations = self.probe.finish(frag, &pose, deposit, p.contact_tol);
         self.footprint = match cancelled {
             Some(fp) => fp,
-            None => built.then(|| footprint_of(self.searched, w.corridor, rmax)),
+            None => built.then(|| footprint_of(self.probe.searched, w.corridor, rmax)),
         };
         let manifold_contacts = w
             .physics
@@ -381,17 +454,14 @@ impl SettlingMethod for Dynamics {
             .contact_pairs()
             .flat_map(|pair| pair.manifolds().iter())
             .flat_map(|m| m.points.iter())
-            .filter(|pt| pt.dist < tol)
+            .filter(|pt| pt.dist < p.contact_tol)
             .count();
         let modelled = w.modelled();
         let modelled_discs = w.modelled_discs();
         if keep {
             self.cache = Some(w);
         }
-        steps.wakeups = wakeups;
-        // The outcome check (a disc below the floor, an overlap with the deposit, beyond
-        // this method's tolerance): counted, never hidden.
-        steps.violations = crate::offlattice::settle::count_violations(&self.world, deposit, tol);
+        steps.wakeups = count.wakeups;
         self.last = LastRun {
             modelled,
             modelled_discs,
@@ -399,10 +469,10 @@ impl SettlingMethod for Dynamics {
             manifold_contacts,
             built,
             ballistic_drop: drop,
-            fall_steps,
-            tail_steps: tail,
-            creep_steps: creep,
-            wakeups,
+            fall_steps: count.fall_steps,
+            tail_steps: count.tail,
+            creep_steps: count.creep,
+            wakeups: count.wakeups,
             build_secs,
             step_secs,
             grow_secs,
@@ -413,11 +483,11 @@ impl SettlingMethod for Dynamics {
     }
 
     fn world(&self) -> &[(f64, f64, f64)] {
-        &self.world
+        &self.probe.world
     }
 
     fn contacts(&self) -> &[Contact] {
-        &self.contacts
+        &self.probe.contacts
     }
 
     fn tolerance(&self) -> f64 {
@@ -430,5 +500,132 @@ impl SettlingMethod for Dynamics {
 
     fn set_cancel(&mut self, cancel: Option<std::sync::Arc<Cancel>>) {
         self.cancel = cancel;
+    }
+
+    fn settle_batch(
+        &mut self,
+        frags: &[Fragment],
+        releases: &[Release],
+        deposit: &Deposit,
+    ) -> Option<Vec<Batched>> {
+        Some(self.batch(frags, releases, deposit))
+    }
+}
+
+/// One body of a batch ([`Dynamics::batch`]).
+struct Slot {
+    body: rapier2d_f64::prelude::RigidBodyHandle,
+    corridor: world::Corridor,
+    probe: Probe,
+    count: Countdown,
+    steps: Steps,
+    /// Its rest and final pose, once settled.
+    done: Option<(Rest, Pose)>,
+}
+
+impl Dynamics {
+    /// Settle `frags` at once in one rapier world of `deposit`: each fragment a body of
+    /// its own, started as [`SettlingMethod::settle`] starts it, meeting only the deposit
+    /// and the floor (never another body of the batch), with its own corridor, sleep
+    /// countdown, equilibrium gate and step cap; a settled body leaves the world. The
+    /// world's fixed cost per step is paid once for the whole batch. A body's motion is
+    /// that of the fragment alone on the deposit; its bits may depend on the other bodies
+    /// of the batch (rapier solves every awake body's contacts together), so the batch's
+    /// composition is part of the result: it is a function of the fragments' order and
+    /// the batch size only, never of the threads.
+    pub fn batch(
+        &mut self,
+        frags: &[Fragment],
+        releases: &[Release],
+        deposit: &Deposit,
+    ) -> Vec<Batched> {
+        let p = self.params.clone();
+        let rmax = deposit.rmax();
+        let mut w = World::new(deposit, &p, self.corridor_scale);
+        let mut slots: Vec<Slot> = frags
+            .iter()
+            .zip(releases)
+            .map(|(frag, &release)| {
+                let mut probe = Probe::default();
+                let (start, vy, _) = probe.start(frag, release, deposit, self.ballistic);
+                let (body, corridor) = w.add_body(
+                    &frag.discs,
+                    (start.x, start.y, start.angle),
+                    vy,
+                    false,
+                    self.compound,
+                    true,
+                    deposit,
+                );
+                Slot {
+                    body,
+                    corridor,
+                    probe,
+                    count: Countdown::new(&p, vy, frag),
+                    steps: Steps::default(),
+                    done: None,
+                }
+            })
+            .collect();
+        let mut awake = slots.len();
+        let mut step = 0;
+        while awake > 0 && step < p.max_steps {
+            w.physics.step();
+            step += 1;
+            for (slot, frag) in slots.iter_mut().zip(frags) {
+                if slot.done.is_some() {
+                    continue;
+                }
+                slot.steps.sim_steps += 1;
+                let b = &w.physics.bodies[slot.body];
+                let (v, om) = (b.linvel(), b.angvel());
+                let pose = pose_of(b);
+                let mut rest = None;
+                if slot.count.slow_for_long(&p, (v.x, v.y), om) {
+                    if !self.equilibrium_gate {
+                        rest = Some(Rest::Stable);
+                    } else {
+                        place(frag, &pose, &mut slot.probe.world);
+                        if slot.probe.balanced(deposit, &p) {
+                            rest = Some(Rest::Stable);
+                        } else {
+                            slot.count.woken();
+                            continue;
+                        }
+                    }
+                } else if pose.y < BELOW_FLOOR {
+                    rest = Some(Rest::Stable); // tunnelled: the outcome check counts it
+                } else if slot.steps.sim_steps % CORRIDOR_CHECK_STEPS == 0 {
+                    let reach = slot.count.reach;
+                    w.keep_inside_of(deposit, &mut slot.corridor, (pose.x, pose.y), reach);
+                }
+                if let Some(rest) = rest {
+                    slot.done = Some((rest, pose));
+                    w.physics.remove_body(slot.body);
+                    awake -= 1;
+                }
+            }
+        }
+        slots
+            .into_iter()
+            .zip(frags)
+            .map(|(mut slot, frag)| {
+                let (rest, pose) = slot
+                    .done
+                    .unwrap_or_else(|| (Rest::StepCap, pose_of(&w.physics.bodies[slot.body])));
+                slot.steps.violations = slot.probe.finish(frag, &pose, deposit, p.contact_tol);
+                slot.steps.wakeups = slot.count.wakeups;
+                Batched {
+                    outcome: Outcome {
+                        pose,
+                        rest,
+                        steps: slot.steps,
+                    },
+                    footprint: Some(footprint_of(slot.probe.searched, slot.corridor, rmax)),
+                    world: slot.probe.world,
+                    contacts: slot.probe.contacts,
+                }
+            })
+            .collect()
     }
 }

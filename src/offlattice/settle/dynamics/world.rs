@@ -39,6 +39,24 @@ pub struct Corridor {
     pub ylo: f64,
 }
 
+impl Corridor {
+    /// Nothing modelled yet.
+    pub const EMPTY: Corridor = Corridor {
+        xlo: f64::INFINITY,
+        xhi: f64::NEG_INFINITY,
+        ylo: f64::INFINITY,
+    };
+}
+
+/// `b` as it is, or (`alone`) meeting fixed colliders only.
+fn with_types(b: ColliderBuilder, alone: bool) -> ColliderBuilder {
+    if alone {
+        b.active_collision_types(ActiveCollisionTypes::DYNAMIC_FIXED)
+    } else {
+        b
+    }
+}
+
 /// The rapier world of a deposit: its floor, the deposited discs modelled so far (fixed
 /// colliders), and the fragment being settled (one dynamic body). It is kept between the
 /// fragments settled onto one growing deposit (issue 16: the world, broad phase and narrow
@@ -95,11 +113,7 @@ impl World {
         World {
             physics,
             body: None,
-            corridor: Corridor {
-                xlo: f64::INFINITY,
-                xhi: f64::NEG_INFINITY,
-                ylo: f64::INFINITY,
-            },
+            corridor: Corridor::EMPTY,
             included: HashSet::new(),
             seen: Vec::new(),
             scale,
@@ -145,6 +159,28 @@ impl World {
         if let Some(b) = self.body.take() {
             self.physics.remove_body(b);
         }
+        let (body, corridor) =
+            self.add_body(discs, pose, vy, rapier_sleep, compound, false, deposit);
+        self.body = Some(body);
+        self.corridor = corridor;
+    }
+
+    /// Put a fragment's body in the world as [`Self::begin`] does, beside any others, and
+    /// model its corridor; returns the body and its corridor. With `alone` the body's
+    /// colliders meet fixed colliders only (the deposit and the floor), never another
+    /// fragment's body: the fragments of a batch settle on one deposit at once, each as it
+    /// would settle there by itself.
+    #[allow(clippy::too_many_arguments)]
+    pub fn add_body(
+        &mut self,
+        discs: &[(f64, f64, f64)],
+        pose: (f64, f64, f64),
+        vy: f64,
+        rapier_sleep: bool,
+        compound: bool,
+        alone: bool,
+        deposit: &Deposit,
+    ) -> (RigidBodyHandle, Corridor) {
         let body = self.physics.insert_body(
             RigidBodyBuilder::dynamic()
                 .translation(Vector::new(pose.0, pose.1))
@@ -179,20 +215,26 @@ impl World {
                 })
                 .collect();
             self.physics.insert_collider(
-                ColliderBuilder::new(SharedShape::compound(balls))
-                    .density(1.0) // mass ∝ area ∝ r²: equal density
-                    .friction(self.friction)
-                    .restitution(self.restitution),
+                with_types(
+                    ColliderBuilder::new(SharedShape::compound(balls))
+                        .density(1.0) // mass ∝ area ∝ r²: equal density
+                        .friction(self.friction)
+                        .restitution(self.restitution),
+                    alone,
+                ),
                 Some(body),
             );
         } else {
             for &(x, y, r) in discs {
                 self.physics.insert_collider(
-                    ColliderBuilder::ball(r)
-                        .translation(Vector::new(x, y))
-                        .density(1.0) // mass ∝ area ∝ r²: equal density
-                        .friction(self.friction)
-                        .restitution(self.restitution),
+                    with_types(
+                        ColliderBuilder::ball(r)
+                            .translation(Vector::new(x, y))
+                            .density(1.0) // mass ∝ area ∝ r²: equal density
+                            .friction(self.friction)
+                            .restitution(self.restitution),
+                        alone,
+                    ),
                     Some(body),
                 );
             }
@@ -203,7 +245,6 @@ impl World {
             a.angular_threshold = self.sleep.1;
             a.time_until_sleep = self.sleep.2;
         }
-        self.body = Some(body);
         let reach = discs
             .iter()
             .map(|&(x, y, r)| (x * x + y * y).sqrt() + r)
@@ -214,12 +255,8 @@ impl World {
         let ylo = surface - (CORRIDOR_DEPTH * self.scale + 2.0 * reach);
         // The corridor of this fragment, modelled whole: discs modelled for earlier
         // fragments stay (outside it they are never met before it grows to them).
-        self.corridor = Corridor {
-            xlo: f64::INFINITY,
-            xhi: f64::NEG_INFINITY,
-            ylo: f64::INFINITY,
-        };
-        self.grow(deposit, Corridor { xlo, xhi, ylo });
+        let corridor = self.grow(deposit, Corridor::EMPTY, Corridor { xlo, xhi, ylo });
+        (body, corridor)
     }
 
     /// The fragment's body (between [`Self::begin`] and the next).
@@ -232,13 +269,14 @@ impl World {
         &mut self.physics.bodies[self.body.expect("a fragment is in the world")]
     }
 
-    /// Model every deposited disc (and periodic image) inside `to` not modelled yet.
-    fn grow(&mut self, deposit: &Deposit, to: Corridor) {
+    /// Model every deposited disc (and periodic image) inside `to` not modelled yet;
+    /// returns the corridor `from` grown to `to`.
+    fn grow(&mut self, deposit: &Deposit, from: Corridor, to: Corridor) -> Corridor {
         let rmax = deposit.rmax();
         let c = Corridor {
-            xlo: to.xlo.min(self.corridor.xlo),
-            xhi: to.xhi.max(self.corridor.xhi),
-            ylo: to.ylo.min(self.corridor.ylo),
+            xlo: to.xlo.min(from.xlo),
+            xhi: to.xhi.max(from.xhi),
+            ylo: to.ylo.min(from.ylo),
         };
         let w = deposit.width();
         let mut new = Vec::new();
@@ -263,18 +301,33 @@ impl World {
                 None,
             );
         }
-        self.corridor = c;
+        c
     }
 
     /// Grow the corridor if the body's bounding box (COM `com`, bounding radius `reach`)
     /// comes within half a margin of its edges. Returns whether it grew.
     pub fn keep_inside(&mut self, deposit: &Deposit, com: (f64, f64), reach: f64) -> bool {
+        let mut c = self.corridor;
+        let grew = self.keep_inside_of(deposit, &mut c, com, reach);
+        self.corridor = c;
+        grew
+    }
+
+    /// [`Self::keep_inside`] for the body whose corridor is `corridor`.
+    pub fn keep_inside_of(
+        &mut self,
+        deposit: &Deposit,
+        corridor: &mut Corridor,
+        com: (f64, f64),
+        reach: f64,
+    ) -> bool {
         let m = CORRIDOR_MARGIN * self.scale;
-        let c = self.corridor;
+        let c = *corridor;
         let (xlo, xhi, ylo) = (com.0 - reach, com.0 + reach, com.1 - reach);
         if xlo < c.xlo + m / 2.0 || xhi > c.xhi - m / 2.0 || ylo < c.ylo + m / 2.0 {
-            self.grow(
+            *corridor = self.grow(
                 deposit,
+                c,
                 Corridor {
                     xlo: xlo - m,
                     xhi: xhi + m,
