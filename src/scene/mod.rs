@@ -207,7 +207,11 @@ impl DynamicsParams {
         // rapier's default is 1/60; at 1/60 about 1 % of fragments end with a penetration
         // deeper than contact_tol (results/speed_accuracy.md), at 1/120 none measured.
         dt: 1.0 / 120.0,
-        solver_iterations: 4,
+        // Substeps: the cheapest count whose whole-run statistics (solid fraction,
+        // fragment mass, height, capped and overlapping shares, 10 seeds) are within one
+        // combined standard error of 8 substeps at μ = 0.5 and μ = 0
+        // (results/dynamics_convergence.md); rapier's default is 4.
+        solver_iterations: 2,
         friction: 0.5,
         restitution: 0.0,
         ccd: true,

@@ -167,7 +167,7 @@ mod imp {
             p
         };
         family(
-            "dt, 4 substeps",
+            "dt, the default's substeps",
             3,
             [60.0, 120.0, 240.0, 480.0]
                 .iter()
@@ -305,9 +305,17 @@ mod imp {
         rows
     }
 
-    /// The rows run at μ = 0 too: the switches the packing was found to depend on.
+    /// The rows run at μ = 0 too: the switches the packing was found to depend on, and the
+    /// time step and substeps the default is chosen on.
     fn frictionless(row: &Row) -> bool {
-        row.family.starts_with("contact recycling") || row.family.starts_with("bond tolerance")
+        [
+            "contact recycling",
+            "bond tolerance",
+            "substeps",
+            "dt, the default's",
+        ]
+        .iter()
+        .any(|f| row.family.starts_with(f))
     }
 
     pub fn run(quick: bool) -> String {
