@@ -14,6 +14,7 @@ mod report_run;
 mod reproduce;
 mod rule_variants;
 mod run;
+mod side_by_side;
 mod speed_accuracy;
 mod structure;
 mod sweep;
@@ -42,6 +43,7 @@ enum Command {
     SpeedAccuracy(speed_accuracy::Args),
     Sweep(sweep::Args),
     Analyse(analyse::Args),
+    SideBySide(side_by_side::Args),
     ReportRun(report_run::Args),
     Figure(figure::Args),
     Reproduce(reproduce::Args),
@@ -62,6 +64,7 @@ pub fn dispatch(cli: Cli) -> Result<(), String> {
         Command::SpeedAccuracy(a) => speed_accuracy::run(a),
         Command::Sweep(a) => sweep::run(a),
         Command::Analyse(a) => analyse::run(a),
+        Command::SideBySide(a) => side_by_side::run(a),
         Command::ReportRun(a) => report_run::run(a),
         Command::Figure(a) => figure::run(a),
         Command::Reproduce(a) => reproduce::run(a),

@@ -5,11 +5,16 @@
 //! numbers a seed produces do not depend on the sampling algorithms of a `rand` release.
 //! Each phase of a run (the initial packing, generation g) draws from its own ChaCha stream
 //! of the same seed, so a phase's numbers do not depend on how many the previous one used.
+//! The mesh offset of generation g ([`Rng::mesh_offset`]) has a stream of its own, above
+//! every stream a phase can use, so that drawing it shifts no other draw.
 
 use rand_chacha::ChaCha8Rng;
 use rand_core::{RngCore, SeedableRng};
 
 pub struct Rng(ChaCha8Rng);
+
+/// First stream of the mesh offsets (2^63): far above the streams of the phases.
+pub const MESH_OFFSET_STREAMS: u64 = 1 << 63;
 
 impl Rng {
     /// The stream `stream` of `seed`: stream 0 is the initial packing, stream g generation g.
@@ -17,6 +22,12 @@ impl Rng {
         let mut r = ChaCha8Rng::seed_from_u64(seed);
         r.set_stream(stream);
         Rng(r)
+    }
+
+    /// The stream of the mesh offset of generation `g`: stream [`MESH_OFFSET_STREAMS`] + g,
+    /// which no phase uses (phases use streams 0 ..= 2^32 − 1, generations being `u32`).
+    pub fn mesh_offset(seed: u64, g: u32) -> Self {
+        Rng::new(seed, MESH_OFFSET_STREAMS + g as u64)
     }
 
     pub fn next_u64(&mut self) -> u64 {

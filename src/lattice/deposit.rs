@@ -4,7 +4,7 @@
 //! for each column it spans, its lowest site there against the container's column height.
 
 use super::bits::Lattice;
-use super::fragments::{cell_rows, cell_rows_fragments, CellRowFragments, Run};
+use super::fragments::{cell_rows, cell_rows_fragments, CellMesh, CellRowFragments, Run};
 
 /// The container being filled: the lattice and the height of each column (top occupied
 /// row + 1, 0 when empty).
@@ -177,24 +177,26 @@ fn batch_rows(width: u32, mesh: u32) -> u32 {
     ((1u64 << 20) / (width as u64 * mesh as u64)).max(2) as u32
 }
 
-/// One generation: cut `old` by the mesh, deposit every fragment in order into an empty
+/// One generation: cut `old` by the mesh (a size, for the mesh at the origin, or a
+/// [`CellMesh`]), deposit every fragment in order into an empty
 /// container, each at the offset `offsets(width)` returns (called once per fragment, in
 /// deposition order). Fragment finding of the next batch of cell rows runs in parallel
 /// (rayon) with the sequential deposition of the current one; the result does not depend
 /// on the number of threads.
 pub fn generation(
     old: &Lattice,
-    mesh: u32,
+    mesh: impl Into<CellMesh>,
     offsets: &mut (dyn FnMut(u32) -> u32 + Send),
 ) -> (Container, CutStats) {
-    generation_batched(old, mesh, batch_rows(old.width, mesh), offsets)
+    let mesh: CellMesh = mesh.into();
+    generation_batched(old, mesh, batch_rows(old.width, mesh.size), offsets)
 }
 
 /// [`generation`] with fragments found `batch` cell rows at a time (any `batch >= 1`
 /// gives the same result; exposed for the tests).
 pub fn generation_batched(
     old: &Lattice,
-    mesh: u32,
+    mesh: impl Into<CellMesh>,
     batch: u32,
     offsets: &mut (dyn FnMut(u32) -> u32 + Send),
 ) -> (Container, CutStats) {
@@ -205,20 +207,22 @@ pub fn generation_batched(
 /// same container, the same draws.
 pub fn generation_placed(
     old: &Lattice,
-    mesh: u32,
+    mesh: impl Into<CellMesh>,
     offsets: &mut (dyn FnMut(u32) -> u32 + Send),
 ) -> (Container, CutStats) {
-    generation_into(old, mesh, batch_rows(old.width, mesh), offsets, true)
+    let mesh: CellMesh = mesh.into();
+    generation_into(old, mesh, batch_rows(old.width, mesh.size), offsets, true)
 }
 
 fn generation_into(
     old: &Lattice,
-    mesh: u32,
+    mesh: impl Into<CellMesh>,
     batch: u32,
     offsets: &mut (dyn FnMut(u32) -> u32 + Send),
     placed: bool,
 ) -> (Container, CutStats) {
     assert!(batch >= 1);
+    let mesh: CellMesh = mesh.into();
     let rows_hint = old.rows + old.rows / 4;
     let mut container = Container::new(old.width, rows_hint);
     if placed {

@@ -2,9 +2,48 @@
 //! fragments, by runs: each row of a cell is split into maximal horizontal runs of
 //! occupied sites, and runs of consecutive rows that share a column are joined by
 //! union–find. Work is proportional to the number of runs, not sites.
+//!
+//! The mesh may be offset ([`CellMesh`]): cell columns then start at `x0 + c·l` and the
+//! last one wraps round the periodic side (its runs are joined across it); cell rows
+//! start at `y0 + (r − 1)·l`, the bottom one partial. Cells are still taken from the
+//! bottom row up, each row left to right from the cell starting at `x0`.
 
 use super::bits::{next_one, next_zero, Lattice};
 use rayon::prelude::*;
+
+/// The mesh of a cut: cells of `size × size` sites, cell column c starting at column
+/// `(x0 + c·size) mod W`, cell row r at row `y0 + (r − 1)·size` when `y0 > 0`, at
+/// `r·size` when `y0 = 0` (the bottom row of cells is then whole). `x0, y0 < size`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct CellMesh {
+    pub size: u32,
+    pub x0: u32,
+    pub y0: u32,
+}
+
+impl From<u32> for CellMesh {
+    /// The mesh anchored at the origin.
+    fn from(size: u32) -> CellMesh {
+        CellMesh { size, x0: 0, y0: 0 }
+    }
+}
+
+impl CellMesh {
+    /// Rows the cells are shifted up by: cell row r starts at `r·size − shift`.
+    fn shift(&self) -> u32 {
+        (self.size - self.y0) % self.size
+    }
+
+    /// First lattice row of cell row `r` (negative for a partial bottom row).
+    pub fn row_start(&self, r: u32) -> i64 {
+        r as i64 * self.size as i64 - self.shift() as i64
+    }
+
+    /// First column of cell column `c` in a lattice of width `width`.
+    pub fn col_start(&self, c: u32, width: u32) -> u32 {
+        ((self.x0 as u64 + c as u64 * self.size as u64) % width as u64) as u32
+    }
+}
 
 /// A horizontal run of occupied sites of a fragment: row `y` and columns `x .. x + len`,
 /// relative to the bottom-left site of the fragment's cell.
@@ -19,13 +58,13 @@ pub struct Run {
 /// each cell by the fragment's lowest, then leftmost site.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct CellRowFragments {
-    /// Index of the cell row (its bottom lattice row is `cell_row * mesh`).
+    /// Index of the cell row (its bottom lattice row is [`CellMesh::row_start`]).
     pub cell_row: u32,
     /// Runs of all fragments; fragment `i` is `runs[starts[i] .. starts[i + 1]]`, its runs
     /// in scan order (row by row from the bottom, each row left to right).
     pub runs: Vec<Run>,
     pub starts: Vec<u32>,
-    /// Cell column of each fragment (its cell's left column is `cell * mesh`).
+    /// Cell column of each fragment (its cell's left column is [`CellMesh::col_start`]).
     pub cells: Vec<u32>,
     /// Number of non-empty cells in this row.
     pub portions: u32,
@@ -44,13 +83,21 @@ impl CellRowFragments {
         &self.runs[self.starts[i] as usize..self.starts[i + 1] as usize]
     }
 
-    /// Sites of fragment `i` in lattice coordinates, in scan order.
+    /// Sites of fragment `i` in lattice coordinates, in scan order (mesh at the origin).
     pub fn sites(&self, i: usize, mesh: u32) -> Vec<(u32, u32)> {
-        let (x0, y0) = (self.cells[i] * mesh, self.cell_row * mesh);
+        self.sites_in(i, mesh.into(), u32::MAX)
+    }
+
+    /// Sites of fragment `i` of a cut by `mesh` of a lattice of width `width`, in
+    /// lattice coordinates (columns wrapped into `[0, width)`), in scan order.
+    pub fn sites_in(&self, i: usize, mesh: CellMesh, width: u32) -> Vec<(u32, u32)> {
+        let x0 = mesh.col_start(self.cells[i], width) as u64;
+        let y0 = mesh.row_start(self.cell_row);
         let mut v = Vec::new();
         for r in self.fragment(i) {
-            for dx in 0..r.len as u32 {
-                v.push((x0 + r.x as u32 + dx, y0 + r.y as u32));
+            for dx in 0..r.len as u64 {
+                let x = (x0 + r.x as u64 + dx) % width as u64;
+                v.push((x as u32, (y0 + r.y as i64) as u32));
             }
         }
         v
@@ -85,14 +132,59 @@ fn union(parent: &mut [u32], a: u32, b: u32) {
     }
 }
 
-/// The fragments of cell row `cell_row` of `lattice`, cut by a `mesh × mesh` mesh
-/// anchored at (0, 0). `lattice.width` must be a multiple of `mesh`.
-pub fn cell_row_fragments(lattice: &Lattice, mesh: u32, cell_row: u32) -> CellRowFragments {
+/// Append the maximal runs of occupied sites of `row` in columns `[a0, b0)` to `scan`,
+/// as columns of the cell counted from `local` at `a0`; a run that begins where the last
+/// run of this cell row (those from `start` on) ends is joined to it (the two halves of
+/// a run cut by the periodic side).
+#[allow(clippy::too_many_arguments)]
+#[inline]
+fn scan_segment(
+    row: &[u64],
+    a0: usize,
+    b0: usize,
+    local: u32,
+    y: u16,
+    start: usize,
+    scan: &mut Vec<ScanRun>,
+    parent: &mut Vec<u32>,
+) {
+    let mut p = a0;
+    loop {
+        let a = next_one(row, p, b0);
+        if a >= b0 {
+            break;
+        }
+        let b = next_zero(row, a, b0);
+        let (x0, x1) = ((a - a0) as u32 + local, (b - a0) as u32 + local);
+        let n = scan.len();
+        if n > start && scan[n - 1].x1 == x0 {
+            scan[n - 1].x1 = x1;
+        } else {
+            scan.push(ScanRun { x0, x1, y });
+            parent.push(parent.len() as u32);
+        }
+        p = b;
+    }
+}
+
+/// The fragments of cell row `cell_row` of `lattice`, cut by `mesh` (a size, for the
+/// mesh anchored at the origin, or a [`CellMesh`]). `lattice.width` must be a multiple
+/// of the mesh size.
+pub fn cell_row_fragments(
+    lattice: &Lattice,
+    mesh: impl Into<CellMesh>,
+    cell_row: u32,
+) -> CellRowFragments {
+    let cm: CellMesh = mesh.into();
+    let mesh = cm.size;
     assert!(mesh > 0 && lattice.width.is_multiple_of(mesh) && mesh <= u16::MAX as u32);
+    assert!(cm.x0 < mesh && cm.y0 < mesh);
     let m = mesh as usize;
+    let width = lattice.width as usize;
     let ncells = lattice.width / mesh;
-    let y0 = cell_row * mesh;
-    let y1 = (y0 + mesh).min(lattice.rows);
+    let start_row = cm.row_start(cell_row);
+    let y0 = start_row.max(0) as u32;
+    let y1 = (start_row + mesh as i64).clamp(0, lattice.rows as i64) as u32;
     let mut out = CellRowFragments {
         cell_row,
         starts: vec![0],
@@ -104,27 +196,30 @@ pub fn cell_row_fragments(lattice: &Lattice, mesh: u32, cell_row: u32) -> CellRo
     let mut frag_of: Vec<u32> = Vec::new();
     let mut fill: Vec<u32> = Vec::new();
     for cx in 0..ncells {
-        let (xa, xb) = (cx as usize * m, (cx as usize + 1) * m);
+        let xa = cm.x0 as usize + cx as usize * m;
         scan.clear();
         parent.clear();
         let mut prev = 0..0;
         for y in y0..y1 {
             let row = lattice.row(y);
             let start = scan.len();
-            let mut p = xa;
-            loop {
-                let a = next_one(row, p, xb);
-                if a >= xb {
-                    break;
-                }
-                let b = next_zero(row, a, xb);
-                scan.push(ScanRun {
-                    x0: (a - xa) as u32,
-                    x1: (b - xa) as u32,
-                    y: (y - y0) as u16,
-                });
-                parent.push(parent.len() as u32);
-                p = b;
+            let ly = (y as i64 - start_row) as u16;
+            if xa + m <= width {
+                scan_segment(row, xa, xa + m, 0, ly, start, &mut scan, &mut parent);
+            } else {
+                // The cell wraps round the periodic side: its columns [xa, W), then [0, ..).
+                let first = (width - xa) as u32;
+                scan_segment(row, xa, width, 0, ly, start, &mut scan, &mut parent);
+                scan_segment(
+                    row,
+                    0,
+                    xa + m - width,
+                    first,
+                    ly,
+                    start,
+                    &mut scan,
+                    &mut parent,
+                );
             }
             let cur = start..scan.len();
             // Join runs of this row with the runs of the previous row they share a
@@ -187,17 +282,20 @@ pub fn cell_row_fragments(lattice: &Lattice, mesh: u32, cell_row: u32) -> CellRo
     out
 }
 
-/// Number of cell rows of a lattice: `ceil(rows / mesh)`.
-pub fn cell_rows(lattice: &Lattice, mesh: u32) -> u32 {
-    lattice.rows.div_ceil(mesh)
+/// Number of cell rows of a lattice: `ceil(rows / mesh)` for the mesh at the origin, one
+/// more when the bottom row of cells is partial and the top one reaches past the lattice.
+pub fn cell_rows(lattice: &Lattice, mesh: impl Into<CellMesh>) -> u32 {
+    let cm: CellMesh = mesh.into();
+    (lattice.rows + cm.shift()).div_ceil(cm.size)
 }
 
 /// The fragments of cell rows `range`, found in parallel (rayon), returned in order.
 pub fn cell_rows_fragments(
     lattice: &Lattice,
-    mesh: u32,
+    mesh: impl Into<CellMesh>,
     range: std::ops::Range<u32>,
 ) -> Vec<CellRowFragments> {
+    let mesh: CellMesh = mesh.into();
     range
         .into_par_iter()
         .with_max_len(1)

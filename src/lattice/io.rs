@@ -13,7 +13,7 @@
 //! | 32.. | H rows from the floor up, each `words per row` u64 words; column x is bit x % 64 of word x / 64 |
 
 use super::bits::Lattice;
-use super::fragments::{cell_rows, cell_rows_fragments, CellRowFragments};
+use super::fragments::{cell_rows, cell_rows_fragments, CellMesh, CellRowFragments};
 use crate::io::output::{fragment_colour, write_atomic, Picture, MESH_GREY};
 use std::path::Path;
 
@@ -148,8 +148,8 @@ pub const MESH_MIN_PIXELS: u32 = 4;
 /// The lattice `new` as in the paper's Fig. 6: each fragment of the cut of `old` by
 /// `mesh` in its own colour ([`fragment_colour`] of its index in deposition order) at
 /// the place it was deposited (`placements`, [`super::deposit::Container::placements`]
-/// of the generation that built `new` from `old`), and the mesh of the next cut in light
-/// grey. A pixel of a `scale × scale` block ([`picture_scale`]) is the mean colour of its
+/// of the generation that built `new` from `old`), and `next`, the mesh of the next cut,
+/// in light grey. A pixel of a `scale × scale` block ([`picture_scale`]) is the mean colour of its
 /// sites, an empty site counting white, so that a picture of a large lattice keeps the
 /// grey levels of its density.
 ///
@@ -159,15 +159,16 @@ pub const MESH_MIN_PIXELS: u32 = 4;
 pub fn picture_deposited(
     new: &Lattice,
     old: &Lattice,
-    mesh: u32,
+    mesh: impl Into<CellMesh>,
+    next: impl Into<CellMesh>,
     placements: &[(u32, u32)],
 ) -> Picture {
-    let mut next = placements.iter();
-    let pic = paint(new, old, mesh, &mut |_, _, _, _| {
-        *next.next().expect("one placement per fragment of the cut")
+    let mut place = placements.iter();
+    let pic = paint(new, old, mesh.into(), next.into(), &mut |_, _, _, _| {
+        *place.next().expect("one placement per fragment of the cut")
     });
     assert!(
-        next.next().is_none(),
+        place.next().is_none(),
         "one placement per fragment of the cut"
     );
     pic
@@ -176,9 +177,13 @@ pub fn picture_deposited(
 /// The lattice coloured by the fragments of its own cut by `mesh`, each where it is
 /// (generation 0, the packing "cut by the mesh" of the paper's figures), mesh in light
 /// grey.
-pub fn picture_cut(l: &Lattice, mesh: u32) -> Picture {
-    paint(l, l, mesh, &mut |cr, i, xmin, ymin| {
-        (cr.cells[i] * mesh + xmin, cr.cell_row * mesh + ymin)
+pub fn picture_cut(l: &Lattice, mesh: impl Into<CellMesh>) -> Picture {
+    let mesh: CellMesh = mesh.into();
+    paint(l, l, mesh, mesh, &mut |cr, i, xmin, ymin| {
+        (
+            (mesh.col_start(cr.cells[i], l.width) + xmin) % l.width,
+            (mesh.row_start(cr.cell_row) + ymin as i64) as u32,
+        )
     })
 }
 
@@ -186,22 +191,29 @@ pub fn picture_cut(l: &Lattice, mesh: u32) -> Picture {
 /// its cell: the container column of its leftmost column and the row of its lowest row.
 type Place<'a> = &'a mut dyn FnMut(&CellRowFragments, usize, u32, u32) -> (u32, u32);
 
-/// Paint the fragments of the cut of `source` into the picture of `target`, each where
-/// `place` puts it.
-fn paint(target: &Lattice, source: &Lattice, mesh: u32, place: Place) -> Picture {
+/// Paint the fragments of the cut of `source` by `cut` into the picture of `target`, each
+/// where `place` puts it, and the lines of the mesh `lines`.
+fn paint(
+    target: &Lattice,
+    source: &Lattice,
+    cut: CellMesh,
+    lines: CellMesh,
+    place: Place,
+) -> Picture {
+    let mesh = cut.size;
     let s = picture_scale(target);
     let w = target.width;
     let (pw, ph) = (w.div_ceil(s).max(1), target.rows.div_ceil(s).max(1));
     // Per pixel: the sums of the red, green and blue of its occupied sites, and their count.
     let mut acc = vec![[0u32; 4]; pw as usize * ph as usize];
-    let n = cell_rows(source, mesh);
+    let n = cell_rows(source, cut);
     // About 2^20 sites of cell rows at once (the deposition's batches).
     let batch = ((1u64 << 20) / (source.width as u64 * mesh as u64)).max(2) as u32;
     let mut k = 0u32;
     let mut start = 0;
     while start < n {
         let end = (start + batch).min(n);
-        for cr in cell_rows_fragments(source, mesh, start..end) {
+        for cr in cell_rows_fragments(source, cut, start..end) {
             for i in 0..cr.len() {
                 let runs = cr.fragment(i);
                 let xmin = runs.iter().map(|r| r.x as u32).min().unwrap_or(0);
@@ -241,9 +253,9 @@ fn paint(target: &Lattice, source: &Lattice, mesh: u32, place: Place) -> Picture
             pic.put(px, py, [mean(a[0]), mean(a[1]), mean(a[2])]);
         }
     }
-    if mesh / s >= MESH_MIN_PIXELS {
+    if lines.size / s >= MESH_MIN_PIXELS {
         let empty = |pic: &Picture, x: u32, y: u32| pic.get(x, y) == Some([255; 3]);
-        for c in (0..w).step_by(mesh as usize) {
+        for c in (lines.x0..w).step_by(lines.size as usize) {
             let x = c / s;
             for y in 0..ph {
                 if empty(&pic, x, y) {
@@ -251,7 +263,9 @@ fn paint(target: &Lattice, source: &Lattice, mesh: u32, place: Place) -> Picture
                 }
             }
         }
-        for r in (0..target.rows).step_by(mesh as usize) {
+        for r in (lines.row_start(1).rem_euclid(lines.size as i64) as u32..target.rows)
+            .step_by(lines.size as usize)
+        {
             let y = ph - 1 - r / s;
             for x in 0..pw {
                 if empty(&pic, x, y) {

@@ -4,7 +4,9 @@
 //! 4-connected adjacencies. The initial state is `particles` single particles, each
 //! dropped into a uniformly random column and stopping on top of it ([`deposit::initial`],
 //! stream 0 of the seed). Each generation g (stream g) cuts the lattice into
-//! `mesh × mesh` cells anchored at (x = 0, y = 0), traverses the cells from the bottom
+//! `mesh × mesh` cells anchored at the scene's `mesh_offset` (by default (x = 0, y = 0);
+//! `Random`: drawn for each generation from a stream of its own,
+//! [`crate::core::rng::Rng::mesh_offset`]; [`fragments::CellMesh`]), traverses the cells from the bottom
 //! row up, each row left to right, finds each cell's 4-connected fragments (connectivity
 //! inside the cell only; [`fragments`]) in the order of their lowest, then leftmost site,
 //! and deposits each, unrotated, into an empty container of width `W`: its leftmost column
@@ -65,6 +67,7 @@ use crate::scene::LatticeScene;
 use analysis::StateStats;
 use bits::Lattice;
 use deposit::{generation, generation_placed, initial, Container, CutStats};
+use fragments::CellMesh;
 
 /// Columns of `generations.csv`.
 pub const COLUMNS: &[&str] = &[
@@ -105,15 +108,25 @@ pub fn initial_state(s: &LatticeScene) -> Container {
     initial(s.particles, s.width, &mut |w| rng.below(w as u64) as u32)
 }
 
+/// The mesh of the cut that builds generation `g` (>= 1).
+pub fn cut_mesh(s: &LatticeScene, g: u32) -> CellMesh {
+    let (x0, y0) = s.mesh_offset.at(s.seed, g, s.mesh);
+    CellMesh {
+        size: s.mesh,
+        x0,
+        y0,
+    }
+}
+
 /// Generation `g` (>= 1) built from `old` (stream g of the seed).
 pub fn next_generation(s: &LatticeScene, g: u32, old: &Lattice) -> (Container, CutStats) {
     let mut rng = Rng::new(s.seed, g as u64);
-    generation(old, s.mesh, &mut |w| rng.below(w as u64) as u32)
+    generation(old, cut_mesh(s, g), &mut |w| rng.below(w as u64) as u32)
 }
 
 /// [`next_generation`], keeping where each fragment went (for the coloured picture of
 /// the generation, [`io::picture_deposited`]); the same state.
 pub fn next_generation_placed(s: &LatticeScene, g: u32, old: &Lattice) -> (Container, CutStats) {
     let mut rng = Rng::new(s.seed, g as u64);
-    generation_placed(old, s.mesh, &mut |w| rng.below(w as u64) as u32)
+    generation_placed(old, cut_mesh(s, g), &mut |w| rng.below(w as u64) as u32)
 }

@@ -4,6 +4,7 @@
 
 use crate::io::output::{fragment_colour as palette, Picture, MESH_GREY};
 use crate::offlattice::model::deposit::Disc;
+use crate::offlattice::model::fragments::Mesh;
 
 /// Pixels per mean radius of the pictures: at most 2000 pixels across and 4000 high,
 /// at most 8 (a disc 16 pixels wide), at least 0.25.
@@ -11,8 +12,13 @@ fn pixels_per_unit(width: f64, height: f64) -> f64 {
     (2000.0 / width).min(4000.0 / height).clamp(0.25, 8.0)
 }
 
-/// Picture of discs (x, y, r) coloured by `body`.
-pub fn draw_packing(discs: &[Disc], body: &[u32], width: f64, mesh: f64) -> Picture {
+/// Picture of discs (x, y, r) coloured by `body`, the lines of `mesh` under them.
+pub fn draw_packing(discs: &[Disc], body: &[u32], width: f64, mesh: Mesh) -> Picture {
+    let Mesh {
+        l: mesh,
+        x0: ox,
+        y0: oy,
+    } = mesh;
     let top = discs.iter().map(|d| d.y + d.r).fold(mesh, f64::max);
     let s = pixels_per_unit(width, top * 1.02);
     let (pw, ph) = (
@@ -23,15 +29,17 @@ pub fn draw_packing(discs: &[Disc], body: &[u32], width: f64, mesh: f64) -> Pict
     // Mesh lines a quarter of a mean radius wide (at least a pixel), under the discs.
     let line = ((s / 4.0).round() as u32).max(1);
     let ncells = (width / mesh).round() as u32;
-    for c in 0..=ncells {
-        let x = ((c as f64 * mesh) * s) as u32;
+    // With an x offset the line at x0 + W is the one at x0.
+    let last = if ox > 0.0 { ncells - 1 } else { ncells };
+    for c in 0..=last {
+        let x = ((c as f64 * mesh + ox) * s) as u32;
         for dx in 0..line {
             for y in 0..ph {
                 pic.put((x + dx).min(pw - 1), y, MESH_GREY);
             }
         }
     }
-    let mut yl = 0.0;
+    let mut yl = oy;
     while yl < top * 1.02 {
         let y = ph.saturating_sub(1 + (yl * s) as u32);
         for dy in 0..line {

@@ -95,7 +95,7 @@ impl Model for LatticeRun {
         };
         let picture = run
             .pictured(0)
-            .then(|| io::picture_cut(&run.state.lattice, s.mesh));
+            .then(|| io::picture_cut(&run.state.lattice, crate::lattice::cut_mesh(s, 1)));
         run.record(0, seconds, dir, picture)?;
         Ok(run)
     }
@@ -163,7 +163,8 @@ impl Model for LatticeRun {
             Some(p) if pictured => Some(io::picture_deposited(
                 &next.lattice,
                 &self.state.lattice,
-                self.s.mesh,
+                crate::lattice::cut_mesh(&self.s, g),
+                crate::lattice::cut_mesh(&self.s, g.saturating_add(1)),
                 &p,
             )),
             _ => None,

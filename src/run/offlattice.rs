@@ -108,6 +108,7 @@ impl Model for OffLatticeRun {
             return Err("the checkpoint is of a lattice run".into());
         };
         let mut sim = Simulation::from_state(s, &discs, body, rest, rmax, bond_gap);
+        sim.generation = generation;
         // An imported packing's report (for summary.json), read again from its file;
         // its first cut is still to come only when the checkpoint is of generation 0.
         if let Some(l) = s.imported_packing()? {

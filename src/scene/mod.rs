@@ -47,6 +47,9 @@ pub struct OffLatticeScene {
     pub initial: InitialPacking,
     /// Mesh size l of the fragmentation, in mean radii.
     pub mesh: f64,
+    /// Where the mesh is anchored in each cycle (default: at the origin, every cycle).
+    #[serde(default, skip_serializing_if = "MeshOffset::is_origin")]
+    pub mesh_offset: MeshOffset<f64>,
     /// Fragmentation–reagglomeration cycles; 0 runs the initial packing only.
     pub generations: u32,
     #[serde(default)]
@@ -263,11 +266,116 @@ pub struct LatticeScene {
     pub width: u32,
     /// Cell size l of the fragmentation, in sites.
     pub mesh: u32,
+    /// Where the cells are anchored in each cycle (default: at the origin, every cycle).
+    #[serde(default, skip_serializing_if = "MeshOffset::is_origin")]
+    pub mesh_offset: MeshOffset<u32>,
     pub generations: u32,
     #[serde(default)]
     pub seed: u64,
     #[serde(default)]
     pub output: OutputOptions,
+}
+
+/// Where the fragmentation mesh is anchored: the cells of a cycle are
+/// `[x + i·l, x + (i + 1)·l) × [y + (j − 1)·l, y + j·l)`, x wrapping round the periodic
+/// side and the bottom row of cells starting at `y − l` (partial when y > 0, since
+/// nothing lies below the floor). `T` is `f64` for the off-lattice model (mean radii),
+/// `u32` for the lattice (sites).
+#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq)]
+pub enum MeshOffset<T> {
+    /// The same offset `(x, y)` in every cycle, each in `[0, l)`.
+    Fixed(T, T),
+    /// A new offset in each cycle, x and y independent and uniform in `[0, l)`, drawn from
+    /// a stream of the seed of its own ([`crate::core::rng::Rng::mesh_offset`]), so that
+    /// the release positions and angles are those of a run without it.
+    Random,
+}
+
+impl Default for MeshOffset<f64> {
+    fn default() -> Self {
+        MeshOffset::Fixed(0.0, 0.0)
+    }
+}
+
+impl Default for MeshOffset<u32> {
+    fn default() -> Self {
+        MeshOffset::Fixed(0, 0)
+    }
+}
+
+impl<T: Default + PartialEq> MeshOffset<T> {
+    /// The mesh anchored at the origin in every cycle (the reading before the field
+    /// existed; left out of a written scene, so that its text and hash are unchanged).
+    pub fn is_origin(&self) -> bool {
+        matches!(self, MeshOffset::Fixed(x, y) if *x == T::default() && *y == T::default())
+    }
+}
+
+impl MeshOffset<f64> {
+    /// The offset of the cut that builds generation `g` of a run of `seed`, mesh `l`.
+    pub fn at(&self, seed: u64, g: u32, l: f64) -> (f64, f64) {
+        match *self {
+            MeshOffset::Fixed(x, y) => (x, y),
+            MeshOffset::Random => {
+                let mut rng = crate::core::rng::Rng::mesh_offset(seed, g);
+                // u < 1, but u * l may round up to l: that is the offset 0 of the next cell.
+                let mut draw = || {
+                    let v = rng.uniform() * l;
+                    if v < l {
+                        v
+                    } else {
+                        0.0
+                    }
+                };
+                let x = draw();
+                (x, draw())
+            }
+        }
+    }
+
+    fn validate(&self, l: f64) -> Result<(), SceneError> {
+        if let MeshOffset::Fixed(x, y) = *self {
+            for (name, v) in [("mesh_offset.x", x), ("mesh_offset.y", y)] {
+                if !(v.is_finite() && v >= 0.0 && v < l) {
+                    return Err(SceneError::field(
+                        name,
+                        v,
+                        format!("0 <= offset < mesh ({l}), or mesh_offset: Random"),
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+impl MeshOffset<u32> {
+    /// The offset of the cut that builds generation `g` of a run of `seed`, mesh `l`.
+    pub fn at(&self, seed: u64, g: u32, l: u32) -> (u32, u32) {
+        match *self {
+            MeshOffset::Fixed(x, y) => (x, y),
+            MeshOffset::Random => {
+                let mut rng = crate::core::rng::Rng::mesh_offset(seed, g);
+                let x = rng.below(l as u64) as u32;
+                (x, rng.below(l as u64) as u32)
+            }
+        }
+    }
+
+    fn validate(&self, l: u32) -> Result<(), SceneError> {
+        if let MeshOffset::Fixed(x, y) = *self {
+            for (name, v) in [("mesh_offset.x", x), ("mesh_offset.y", y)] {
+                if v >= l {
+                    return Err(SceneError::field(
+                        name,
+                        v,
+                        format!("0 ..= mesh - 1 ({}), or mesh_offset: Random", l - 1),
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
@@ -632,22 +740,24 @@ impl Scene {
                 "radius" => s.radius = parse(key, value)?,
                 // Integers are accepted for the lengths, as written on a command line.
                 "width" => s.width = parse_f64(key, value)?,
-                "mesh" => s.mesh = parse_f64(key, value)?,
+"mesh" => s.mesh = parse_f64(key, value)?,
+                "mesh_offset" => s.mesh_offset = parse(key, value)?,
                 "initial" => s.initial = resolve_from_cwd(parse(key, value)?),
                 "generations" => s.generations = parse(key, value)?,
                 "seed" => s.seed = parse(key, value)?,
                 "max_pivot_steps" => s.max_pivot_steps = parse(key, value)?,
                 "own_disc_pivot" => s.own_disc_pivot = parse(key, value)?,
                 "settling" => s.settling = parse(key, value)?,
-                _ => return Err(unknown(&format!("discs, radius, width, mesh, initial, generations, seed, max_pivot_steps, own_disc_pivot, settling, {OUTPUT_FIELDS}"))),
+                _ => return Err(unknown(&format!("discs, radius, width, mesh, mesh_offset, initial, generations, seed, max_pivot_steps, own_disc_pivot, settling, {OUTPUT_FIELDS}"))),
             },
             Scene::Lattice(s) => match key {
                 "particles" => s.particles = parse(key, value)?,
                 "width" => s.width = parse(key, value)?,
                 "mesh" => s.mesh = parse(key, value)?,
+                "mesh_offset" => s.mesh_offset = parse(key, value)?,
                 "generations" => s.generations = parse(key, value)?,
                 "seed" => s.seed = parse(key, value)?,
-                _ => return Err(unknown(&format!("particles, width, mesh, generations, seed, {OUTPUT_FIELDS}"))),
+                _ => return Err(unknown(&format!("particles, width, mesh, mesh_offset, generations, seed, {OUTPUT_FIELDS}"))),
             },
         }
         Ok(())
@@ -845,6 +955,7 @@ impl OffLatticeScene {
             InitialPacking::File(_) => {}
             InitialPacking::Import(i) => i.validate()?,
         }
+        self.mesh_offset.validate(self.mesh)?;
         if self.max_pivot_steps == 0 {
             return Err(SceneError::field("max_pivot_steps", 0, ">= 1"));
         }
@@ -994,6 +1105,7 @@ impl LatticeScene {
                 format!("a whole multiple of mesh ({}), >= mesh", self.mesh),
             ));
         }
+        self.mesh_offset.validate(self.mesh)?;
         self.output.validate(self.generations)
     }
 }

@@ -22,6 +22,7 @@ fn bench_size(particles: u64, width: u32, mesh: u32, warmup: u32, measured: u32)
         particles,
         width,
         mesh,
+        mesh_offset: Default::default(),
         generations: warmup + measured,
         seed: 1,
         output: Default::default(),

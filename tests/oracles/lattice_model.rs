@@ -220,6 +220,7 @@ fn scene(particles: u64, width: u32, mesh: u32, generations: u32, seed: u64) -> 
         particles,
         width,
         mesh,
+        mesh_offset: Default::default(),
         generations,
         seed,
         output: Default::default(),

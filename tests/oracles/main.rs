@@ -11,6 +11,7 @@ mod import_tolerances;
 mod lattice_boxcount;
 mod lattice_model;
 mod lattice_output;
+mod mesh_offset;
 mod offlattice_conservation;
 mod offlattice_contact_closed_forms;
 mod offlattice_determinism;

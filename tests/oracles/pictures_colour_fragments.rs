@@ -42,6 +42,7 @@ fn lattice_generation_colours_each_fragment_where_it_landed() {
         &placed.lattice,
         &old,
         4,
+        4,
         placed.placements.as_ref().unwrap(),
     );
     assert_eq!((pic.width, pic.height), (8, 2));

@@ -4,7 +4,8 @@
 //! Generation 0 is the initial packing. Generation g ≥ 1 cuts the packing of generation
 //! g − 1 into fragments ([`crate::offlattice::model::fragments`]) and settles them one by one, in order, into
 //! an initially empty container ([`crate::offlattice::settle`]), each turned by a random angle and
-//! released at a random x drawn from stream g of the scene's seed.
+//! released at a random x drawn from stream g of the scene's seed. The mesh of the cut is
+//! anchored at the scene's `mesh_offset` for generation g ([`Simulation::mesh`]).
 
 pub mod packing;
 pub mod parallel;
@@ -133,6 +134,8 @@ pub struct Simulation {
     /// What the speculative settling did, summed over the generations this process ran
     /// (it depends on the number of lanes; the output does not).
     pub speculation: Speculation,
+    /// The generation the deposit holds (the next cut is that of generation + 1).
+    pub generation: u32,
 }
 
 impl Simulation {
@@ -173,6 +176,7 @@ impl Simulation {
             lanes: Vec::new(),
             speculate: true,
             speculation,
+            generation: 0,
         };
         let mut sim = sim;
         sim.imported_uncut = sim.load_report.is_some();
@@ -216,6 +220,7 @@ impl Simulation {
             lanes: Vec::new(),
             speculate: true,
             speculation: Speculation::default(),
+            generation: 0,
         }
     }
 
@@ -270,7 +275,7 @@ impl Simulation {
         observe: &mut dyn FnMut(&Settled),
     ) -> (GenerationStats, BTreeMap<u64, u64>) {
         let t0 = Instant::now();
-        let cut = self.cut();
+        let cut = self.cut(g);
         self.imported_uncut = false;
         let masses = analysis::mass_histogram(cut.fragments.iter().map(|f| f.len() as u64));
         let mut rng = Rng::new(self.scene.seed, g as u64);
@@ -348,6 +353,7 @@ impl Simulation {
         self.spare = Some(old);
         self.body = body;
         self.rest = kinds;
+        self.generation = g;
         let stats = self.stats(
             g,
             cut.portions,
@@ -358,12 +364,20 @@ impl Simulation {
         (stats, masses)
     }
 
-    /// The cut of the packing by the mesh (the next generation's).
-    fn cut(&self) -> fragments::Cut {
+    /// The mesh of the cut that builds generation `g` (>= 1).
+    pub fn mesh(&self, g: u32) -> fragments::Mesh {
+        let l = self.scene.mesh;
+        let (x0, y0) = self.scene.mesh_offset.at(self.scene.seed, g, l);
+        fragments::Mesh { l, x0, y0 }
+    }
+
+    /// The cut of the packing by the mesh of generation `g`.
+    fn cut(&self, g: u32) -> fragments::Cut {
+        let mesh = self.mesh(g);
         if self.bond_gap > crate::core::tolerances::CONTACT_TOL {
-            fragments::cut_with_bonds(&self.deposit, self.scene.mesh, self.bonds())
+            fragments::cut_with_bonds_by(&self.deposit, mesh, self.bonds(mesh.wraps()))
         } else {
-            fragments::cut(&self.deposit, self.scene.mesh, self.bond_gap)
+            fragments::cut_by(&self.deposit, mesh, self.bond_gap)
         }
     }
 
@@ -374,15 +388,26 @@ impl Simulation {
     /// file gave: the imported contacts stay bonded while the mesh leaves them in one
     /// portion (overlapping pairs too: their gap is negative), and the settling, whose
     /// contacts are exact to `CONTACT_TOL`, gets no bonds from pairs it merely left close.
-    pub fn bonds(&self) -> Vec<(u32, u32)> {
-        let mut pairs = self.deposit.touching_pairs(self.bond_gap);
+    /// `periodic`: also the pairs touching through the periodic boundary (for a mesh
+    /// whose portion straddles it).
+    pub fn bonds(&self, periodic: bool) -> Vec<(u32, u32)> {
+        let mut pairs = if periodic {
+            self.deposit.touching_pairs_periodic(self.bond_gap)
+        } else {
+            self.deposit.touching_pairs(self.bond_gap)
+        };
         if !self.imported_uncut {
             let discs = self.deposit.discs();
+            let w = self.scene.width;
             pairs.retain(|&(j, k)| {
                 let (a, b) = (discs[j as usize], discs[k as usize]);
+                // The nearest image: a pair through the periodic boundary is W apart in x.
+                let mut dx = a.x - b.x;
+                if dx.abs() > 0.5 * w {
+                    dx -= w.copysign(dx);
+                }
                 self.body[j as usize] == self.body[k as usize]
-                    || (a.x - b.x).hypot(a.y - b.y) - (a.r + b.r)
-                        < crate::core::tolerances::CONTACT_TOL
+                    || dx.hypot(a.y - b.y) - (a.r + b.r) < crate::core::tolerances::CONTACT_TOL
             });
         }
         pairs
@@ -395,7 +420,7 @@ impl Simulation {
             self.deposit.discs(),
             &self.body,
             self.scene.width,
-            self.scene.mesh,
+            self.mesh(self.generation.saturating_add(1)),
         )
     }
 
@@ -403,11 +428,12 @@ impl Simulation {
     /// before they settle (generation 0 as the paper's Fig. 1 a) draws it: the initial
     /// packing cut by the mesh), mesh in light grey.
     pub fn picture_cut(&self) -> Picture {
+        let g = self.generation.saturating_add(1);
         draw_packing(
             self.deposit.discs(),
-            &self.cut().fragment_of,
+            &self.cut(g).fragment_of,
             self.scene.width,
-            self.scene.mesh,
+            self.mesh(g),
         )
     }
 }

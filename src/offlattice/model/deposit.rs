@@ -311,6 +311,40 @@ impl Deposit {
     }
 }
 
+impl Deposit {
+    /// [`Self::touching_pairs`], and after them the pairs that touch through the periodic
+    /// boundary (a disc of the last column of the grid and one of the first, x shifted by
+    /// W), each once.
+    pub fn touching_pairs_periodic(&self, tol: f64) -> Vec<(u32, u32)> {
+        let mut out = self.touching_pairs(tol);
+        if self.ncol < 2 {
+            // One grid column as wide as the container: W >= 2 rmax + 2 tol, so no disc
+            // touches another's periodic image closer than its own (the scene's width
+            // check keeps W far larger).
+            return out;
+        }
+        let reach = 2.0 * self.rmax + tol;
+        let (a, b) = (&self.columns[self.ncol - 1], &self.columns[0]);
+        let mut lo = 0;
+        for (d, j) in a {
+            while lo < b.len() && b[lo].0.y < d.y - reach {
+                lo += 1;
+            }
+            for (e, k) in &b[lo..] {
+                if e.y - d.y > reach {
+                    break;
+                }
+                let (dx, dy) = (e.x + self.width - d.x, e.y - d.y);
+                let rr = d.r + e.r + tol;
+                if dx * dx + dy * dy < rr * rr && (dx * dx + dy * dy).sqrt() - (d.r + e.r) < tol {
+                    out.push((*j, *k));
+                }
+            }
+        }
+        out
+    }
+}
+
 /// Index of the first disc of a column (sorted by centre height) above height `y`:
 /// galloping back from the top, where the searches of the settling rule happen, then a
 /// binary search.

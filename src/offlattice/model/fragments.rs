@@ -1,9 +1,11 @@
 //! Fragmentation: the packing cut by a square mesh of size l into portions, and each
 //! portion into its connected fragments.
 //!
-//! - Portion of a disc: the mesh cell (column ⌊x / l⌋, row ⌊y / l⌋) that holds its centre;
-//!   the mesh is anchored at x = 0 on the floor. W is a multiple of l, so no portion
-//!   straddles the periodic boundary.
+//! - Portion of a disc: the mesh cell that holds its centre. The mesh is anchored at the
+//!   offset (x₀, y₀) ∈ [0, l)² ([`Mesh`]; (0, 0) by default): column ⌊(x − x₀) / l⌋, the
+//!   discs left of x₀ in the last column (the portion straddling the periodic side, whose
+//!   discs are handed back unwrapped, x in [W, W + x₀)), row ⌊(y − y₀) / l⌋ + 1 when y₀ > 0
+//!   (the bottom row [y₀ − l, y₀) partial), ⌊y / l⌋ when y₀ = 0. W is a multiple of l.
 //! - Fragments: connected components of the contact graph inside a portion; two discs are
 //!   in contact when their gap is below the bond gap, by default [`CONTACT_TOL`](crate::core::tolerances::CONTACT_TOL) (the
 //!   tolerance the settling rule uses to make contacts, so every contact it made is a bond
@@ -19,40 +21,110 @@ use rayon::prelude::*;
 pub struct Cut {
     /// Non-empty portions.
     pub portions: usize,
-    /// Fragments in deposition order, discs in world coordinates (x in [0, W)).
+    /// Fragments in deposition order, discs in world coordinates (x in [0, W), or up to
+    /// W + x₀ in the portion straddling the periodic side, so that each is contiguous).
     pub fragments: Vec<Vec<(f64, f64, f64)>>,
     /// For each disc of the deposit (in the deposit's order), the index of its fragment
     /// in `fragments` (for the picture of a packing coloured by its cut).
     pub fragment_of: Vec<u32>,
 }
 
-/// Portion of a disc: its mesh cell's row and column.
+/// The mesh of a cut: cells of size `l`, anchored at (`x0`, `y0`), each in [0, l).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Mesh {
+    pub l: f64,
+    pub x0: f64,
+    pub y0: f64,
+}
+
+impl Mesh {
+    /// The mesh anchored at the origin.
+    pub fn aligned(l: f64) -> Mesh {
+        Mesh {
+            l,
+            x0: 0.0,
+            y0: 0.0,
+        }
+    }
+
+    /// Does a portion straddle the periodic side (the x offset is not 0)?
+    pub fn wraps(&self) -> bool {
+        self.x0 > 0.0
+    }
+
+    /// What the cell rows are shifted up by: row r is [r·l − shift, (r + 1)·l − shift).
+    fn shift(&self) -> f64 {
+        if self.y0 > 0.0 {
+            self.l - self.y0
+        } else {
+            0.0
+        }
+    }
+}
+
+/// Portion of a disc: its mesh cell's row and column. With the mesh at the origin the
+/// arithmetic is that of ⌊x / l⌋, ⌊y / l⌋ exactly (x − 0 and y + 0 are x and y).
 #[inline]
-fn portion_of(d: &Disc, mesh: f64, ncol: usize) -> (usize, usize) {
-    let col = ((d.x / mesh).floor().max(0.0) as usize).min(ncol - 1);
-    let row = (d.y / mesh).floor().max(0.0) as usize;
+fn portion_of(d: &Disc, mesh: &Mesh, shift: f64, ncol: usize) -> (usize, usize) {
+    let c = ((d.x - mesh.x0) / mesh.l).floor();
+    let col = if c < 0.0 && mesh.wraps() {
+        ncol - 1
+    } else {
+        (c.max(0.0) as usize).min(ncol - 1)
+    };
+    let row = ((d.y + shift) / mesh.l).floor().max(0.0) as usize;
     (row, col)
 }
 
-/// Cut the packing held by `deposit` with a mesh of size `mesh`; two discs are bonded when
-/// their gap is below `bond_gap` (overlaps included): [`CONTACT_TOL`](crate::core::tolerances::CONTACT_TOL) for packings the
-/// kinematic rule built, a method's or an imported packing's own tolerance otherwise.
+/// Cut the packing held by `deposit` with a mesh of size `mesh` anchored at the origin;
+/// two discs are bonded when their gap is below `bond_gap` (overlaps included):
+/// [`CONTACT_TOL`](crate::core::tolerances::CONTACT_TOL) for packings the kinematic rule
+/// built, a method's or an imported packing's own tolerance otherwise.
 pub fn cut(deposit: &Deposit, mesh: f64, bond_gap: f64) -> Cut {
-    cut_with_bonds(deposit, mesh, deposit.touching_pairs(bond_gap))
+    cut_by(deposit, Mesh::aligned(mesh), bond_gap)
+}
+
+/// [`cut`] by a mesh at any offset; pairs touching across the periodic side are bonded
+/// when a portion straddles it.
+pub fn cut_by(deposit: &Deposit, mesh: Mesh, bond_gap: f64) -> Cut {
+    let bonds = if mesh.wraps() {
+        deposit.touching_pairs_periodic(bond_gap)
+    } else {
+        deposit.touching_pairs(bond_gap)
+    };
+    cut_with_bonds_by(deposit, mesh, bonds)
 }
 
 /// [`cut`] with the bonded pairs given (disc indices of the deposit, pairs across the
 /// periodic boundary left out): for an imported packing, whose bonds depend on more than
 /// the gap (see `Simulation::bonds` in `cycles.rs`).
 pub fn cut_with_bonds(deposit: &Deposit, mesh: f64, bonds: Vec<(u32, u32)>) -> Cut {
+    cut_with_bonds_by(deposit, Mesh::aligned(mesh), bonds)
+}
+
+/// [`cut_with_bonds`] by a mesh at any offset (the pairs across the periodic side among
+/// `bonds` when it [`Mesh::wraps`]).
+pub fn cut_with_bonds_by(deposit: &Deposit, mesh: Mesh, bonds: Vec<(u32, u32)>) -> Cut {
     let discs = deposit.discs();
-    let ncol = (deposit.width() / mesh).round() as usize;
+    let ncol = (deposit.width() / mesh.l).round() as usize;
+    let shift = mesh.shift();
+    let width = deposit.width();
+    // x as the fragments hand it back: the part of the straddling portion right of the
+    // periodic side after W, so that "leftmost" and each fragment's shape are those of the
+    // portion as one piece.
+    let unwrapped = |d: &Disc| {
+        if mesh.wraps() && d.x < mesh.x0 {
+            d.x + width
+        } else {
+            d.x
+        }
+    };
     // Discs ordered by portion (bottom row first, left to right: a counting sort on the
     // portion index row * ncol + col), then inside each portion by (y, x).
     let key: Vec<u32> = discs
         .iter()
         .map(|d| {
-            let (row, col) = portion_of(d, mesh, ncol);
+            let (row, col) = portion_of(d, &mesh, shift, ncol);
             (row * ncol + col) as u32
         })
         .collect();
@@ -90,7 +162,7 @@ pub fn cut_with_bonds(deposit: &Deposit, mesh: f64, bonds: Vec<(u32, u32)>) -> C
             piece.sort_unstable_by(|&a, &b| {
                 let (da, db) = (&discs[a as usize], &discs[b as usize]);
                 da.y.total_cmp(&db.y)
-                    .then(da.x.total_cmp(&db.x))
+                    .then(unwrapped(da).total_cmp(&unwrapped(db)))
                     .then(a.cmp(&b))
             })
         });
@@ -102,7 +174,7 @@ pub fn cut_with_bonds(deposit: &Deposit, mesh: f64, bonds: Vec<(u32, u32)>) -> C
     }
     // Union–find over positions: each component's root is its earliest member, its disc
     // lowest in (y, x) order. Only pairs inside one portion are joined (pairs across the
-    // periodic boundary never are: no portion straddles it).
+    // periodic boundary only in the portion straddling it).
     let mut parent: Vec<u32> = (0..discs.len() as u32).collect();
     fn find(parent: &mut [u32], mut a: u32) -> u32 {
         while parent[a as usize] != a {
@@ -136,7 +208,7 @@ pub fn cut_with_bonds(deposit: &Deposit, mesh: f64, bonds: Vec<(u32, u32)>) -> C
         }
         let j = order[pos] as usize;
         let d = discs[j];
-        fragments[slot[root] as usize].push((d.x, d.y, d.r));
+        fragments[slot[root] as usize].push((unwrapped(&d), d.y, d.r));
         fragment_of[j] = slot[root];
     }
     Cut {

@@ -10,6 +10,7 @@ pub mod fit;
 pub mod plots;
 pub mod report_run;
 pub mod rule_variants;
+pub mod side_by_side;
 pub mod sweep;
 
 use std::path::Path;
