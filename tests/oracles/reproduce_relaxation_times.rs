@@ -161,3 +161,77 @@ fn noisy_series_give_the_known_times_on_average() {
     // whose slope there is 0.1/25 per generation: a bias of up to ~3 generations (7 %).
     check("fraction time", &frac, lo, 0.1);
 }
+
+/// The first k at which the series has covered `share` of its initial distance to x_∞,
+/// by scanning the closed form of the parts (independent of the estimator's search).
+fn crossing(parts: &[(f64, f64)], share: f64) -> usize {
+    let total: f64 = parts.iter().map(|p| p.0).sum();
+    (0..)
+        .find(|&k| {
+            parts
+                .iter()
+                .map(|(a, t)| a * (-(k as f64) / t).exp())
+                .sum::<f64>()
+                <= (1.0 - share) * total
+        })
+        .unwrap()
+}
+
+#[test]
+fn late_exponential_of_one_exponential_is_n0_from_every_share() {
+    for n0 in [1.5f64, 6.0, 25.0] {
+        let g = (30.0 * n0).ceil() as usize;
+        let x = series(g, 5.0, &[(2.0, n0)]);
+        for share in fit::LATE_SHARES {
+            let (r, ks) = fit::late_exponential(&x, 5.0, share).expect("fits");
+            // Closed form of the crossing: the first k with exp(−k/n0) ≤ 1 − share.
+            assert_eq!(ks, (n0 * (1.0 / (1.0 - share)).ln()).ceil() as usize);
+            // The fit of an exact exponential is exact, up to the golden-section
+            // tolerance in log n0 (1e-6 leaves room for it).
+            assert!(
+                (r.n0 / n0 - 1.0).abs() < 1e-6,
+                "n0 {n0}, share {share}: {}",
+                r.n0
+            );
+            assert!((r.h_inf - 5.0).abs() < 1e-6);
+        }
+    }
+}
+
+/// Two exponentials of equal amplitude, times 1 and 30: a fast front and a slow approach.
+/// From three quarters covered the fast term has decayed to exp(−k_s (1 − 1/30)) of the
+/// slow one (k_s ≈ 21: 1e-9), so the late fit is the slow time 30 in closed form; from
+/// half covered (k_s = 3) the fast term is still 5 % of the slow one, a loose bound on the
+/// relative bias of the fit; one exponential from generation 0 is not the slow time.
+#[test]
+fn late_exponential_of_two_exponentials_finds_the_slow_time() {
+    let parts = [(1.0, 1.0), (1.0, 30.0)];
+    let x = series(400, 5.0, &parts);
+    let (late75, ks75) = fit::late_exponential(&x, 5.0, 0.75).unwrap();
+    assert_eq!(ks75, crossing(&parts, 0.75));
+    let eps75 = (-(ks75 as f64) * (1.0 - 1.0 / 30.0)).exp();
+    assert!(eps75 < 1e-8, "fast share at k_s: {eps75}");
+    assert!((late75.n0 / 30.0 - 1.0).abs() < 1e-6, "75 %: {}", late75.n0);
+    let (late50, ks50) = fit::late_exponential(&x, 5.0, 0.5).unwrap();
+    assert_eq!(ks50, crossing(&parts, 0.5));
+    assert_eq!(ks50, 3);
+    // Loose bound: the fast term's share of the distance left at k_s (it weighs only the
+    // first few points of the tail, so its pull on n0 is far smaller).
+    let eps50 = (-(ks50 as f64)).exp() / (-(ks50 as f64) / 30.0).exp();
+    assert!(
+        (late50.n0 / 30.0 - 1.0).abs() <= eps50,
+        "50 %: {} (fast share {eps50})",
+        late50.n0
+    );
+    let n: Vec<f64> = (0..x.len()).map(|k| k as f64).collect();
+    let whole = fit::relaxation(&n, &x).unwrap();
+    assert!(
+        (whole.n0 / 30.0 - 1.0).abs() > 1e-3,
+        "one exponential from 0: {}",
+        whole.n0
+    );
+    // No crossing, no fit: a series that never covers the share.
+    let flat = vec![1.0; 50];
+    assert!(fit::late_exponential(&flat, 2.0, 0.5).is_none());
+    assert!(fit::late_exponential(&x, 5.0, 1.0).is_none());
+}

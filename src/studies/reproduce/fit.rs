@@ -461,6 +461,32 @@ pub fn time_to_fraction(x: &[f64], x_inf: f64, frac: f64) -> f64 {
     f64::NAN
 }
 
+/// The shares of the distance to the steady state after which [`late_exponential`] fits
+/// the approach: from half and from three quarters of it covered, so that a fast front
+/// (the first cuts of the dense packing) is left out and the late approach is fitted.
+pub const LATE_SHARES: [f64; 2] = [0.5, 0.75];
+
+/// One exponential fitted to the late approach of `x` (x_0 the first generation of the
+/// approach) towards `x_inf`: from the first generation k_s at which the share `covered`
+/// of the initial distance is covered, |x_∞ − x_k| ≤ (1 − covered) |x_∞ − x_0|, the points
+/// k ≥ k_s are fitted by [`relaxation`] as a function of k − k_s (its own asymptote, so a
+/// steady mean slightly off does not bend the fit). For one exponential this is n0 for
+/// every share; for a sum of exponentials, the slow time once the faster terms have
+/// decayed by k_s. Returns the fit and k_s; None when the series never covers that share,
+/// x_∞ − x_0 is 0, or fewer than four points are left.
+pub fn late_exponential(x: &[f64], x_inf: f64, covered: f64) -> Option<(Relaxation, usize)> {
+    let &x0 = x.first()?;
+    let d0 = (x_inf - x0).abs();
+    if !(d0.is_finite() && d0 > 0.0 && covered > 0.0 && covered < 1.0) {
+        return None;
+    }
+    let left = 1.0 - covered;
+    let ks = x.iter().position(|v| (x_inf - v).abs() <= left * d0)?;
+    let tail = &x[ks..];
+    let n: Vec<f64> = (0..tail.len()).map(|k| k as f64).collect();
+    relaxation(&n, tail).map(|r| (r, ks))
+}
+
 /// x_n = x_∞ − a_fast exp(−n/n_fast) − a_slow exp(−n/n_slow), n_fast < n_slow.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TwoExponentials {
