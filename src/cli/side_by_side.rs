@@ -10,31 +10,33 @@ use std::path::PathBuf;
 pub struct Args {
     a: PathBuf,
     b: PathBuf,
-    /// Names of the two analyses in the table, as `A,B`.
-    #[arg(long, default_value = "a,b")]
-    names: String,
+    /// Name of the first analysis in the table.
+    #[arg(long, default_value = "a")]
+    name_a: String,
+    /// Name of the second analysis in the table.
+    #[arg(long, default_value = "b")]
+    name_b: String,
     /// Also write the table to this file (atomically).
     #[arg(long)]
     out: Option<PathBuf>,
 }
 
 pub fn run(args: Args) -> Result<(), String> {
-    let Args { a, b, names, out } = args;
-    let Some((na, nb)) = names.split_once(',') else {
-        return Err(format!("--names {names:?}: give two names, as A,B"));
-    };
+    let Args {
+        a,
+        b,
+        name_a,
+        name_b,
+        out,
+    } = args;
     let mut cmd = format!(
-        "crumble side-by-side {} {} --names {names:?}",
+        "crumble side-by-side {} {} --name-a {name_a:?} --name-b {name_b:?}",
         a.display(),
         b.display()
     );
     push_flag(&mut cmd, "--out", out.as_deref());
-    let md = crumble::studies::reproduce::side_by_side::side_by_side(
-        &a,
-        &b,
-        (na.trim(), nb.trim()),
-        &cmd,
-    )?;
+    let md =
+        crumble::studies::reproduce::side_by_side::side_by_side(&a, &b, (&name_a, &name_b), &cmd)?;
     write_out(out, &md)?;
     crumble::io::output::print_out(&md);
     Ok(())

@@ -1,8 +1,13 @@
 //! `crumble side-by-side`: two analyses of the same profile (e.g. two readings of the
 //! model, such as the mesh offset fixed and random) in one table: every quantity of
 //! both `analysis.json` files, each with its stat and sys, and their difference in units
-//! of the combined standard errors; then the relaxation times per mesh.
+//! of the combined standard errors; then the relaxation times per mesh; and, where the
+//! folders hold the sweeps' runs, the relaxation exponent z of h_n, of the bulk density and
+//! of the number of fragments by every estimator, the late-approach fits
+//! ([`fit::late_exponential`]) among them.
 
+use crate::studies::reproduce::analyse::{read_sweep_model, relax, N0_RESOLVED_MIN};
+use crate::studies::reproduce::fit;
 use serde_json::Value;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -37,6 +42,15 @@ fn round_sig(v: f64, sig: i32) -> String {
     }
     let digits = (sig - 1 - v.abs().log10().floor() as i32).clamp(0, 10) as usize;
     format!("{v:.digits$}")
+}
+
+/// The mesh of a per-mesh row of analysis.json (a number, or an estimate's `value`).
+fn mesh_of(row: &Value) -> f64 {
+    match row.get("mesh") {
+        Some(Value::Number(n)) => n.as_f64().unwrap_or(f64::NAN),
+        Some(m) => num(m, "value"),
+        None => f64::NAN,
+    }
 }
 
 fn num(v: &Value, key: &str) -> f64 {
@@ -144,7 +158,7 @@ pub fn side_by_side(
         // time to within 10 % (÷ ln 10), the two-exponential slow time.
         let _ = writeln!(
             md,
-            "\nRelaxation times per mesh (generations; mean over seeds ± stat): `n0` one exponential, `n_int` integrated, `n_frac` time to within 10 % / ln 10, `n_slow` slow time of two exponentials.\n"
+            "\nRelaxation times per mesh of the column the analysis fits (off-lattice h_n, lattice ν_n; generations; mean over seeds ± stat): `n0` one exponential, `n_int` integrated, `n_frac` time to within 10 % / ln 10, `n_slow` slow time of two exponentials.\n"
         );
         let _ = writeln!(
             md,
@@ -155,17 +169,8 @@ pub fn side_by_side(
         let pb = mb.get("per_mesh").and_then(Value::as_array);
         if let (Some(pa), Some(pb)) = (pa, pb) {
             for x in pa {
-                let l = x
-                    .get("mesh")
-                    .and_then(|m| m.get("value"))
-                    .and_then(Value::as_f64)
-                    .unwrap_or(f64::NAN);
-                let y = pb.iter().find(|y| {
-                    y.get("mesh")
-                        .and_then(|m| m.get("value"))
-                        .and_then(Value::as_f64)
-                        == Some(l)
-                });
+                let l = mesh_of(x);
+                let y = pb.iter().find(|y| mesh_of(y) == l);
                 let cell = |v: Option<&Value>, k: &str| {
                     v.and_then(|v| v.get(k))
                         .map(|q| pm(num(q, "value"), num(q, "se")))
@@ -179,6 +184,7 @@ pub fn side_by_side(
             }
         }
         md.push('\n');
+        late_section(&mut md, model, (a, b), names)?;
     }
     if !any {
         return Err(format!(
@@ -188,4 +194,138 @@ pub fn side_by_side(
         ));
     }
     Ok(stamp.stamp(&md))
+}
+
+/// The columns whose approach to the steady state the relaxation section fits: the filling
+/// height, the bulk density, the number of fragments per cut.
+fn relaxing_columns(model: &str) -> [&'static str; 3] {
+    match model {
+        "lattice" => ["height_mean_surface", "density_bulk", "fragments"],
+        _ => ["height_mean_surface", "solid_fraction_bulk", "fragments"],
+    }
+}
+
+/// The relaxation-time estimators of the section, in its order.
+const ESTIMATORS: [&str; 5] = [
+    "one exponential from n_s",
+    "integrated time",
+    "two exponentials, slow time",
+    "one exponential from 50 % covered",
+    "one exponential from 75 % covered",
+];
+
+/// n0 of each estimator for one run's column (NaN where not resolved): the fit start n_s
+/// and the steady mean x_∞ as the analysis chooses them ([`relax`]).
+fn times(values: &[f64]) -> [f64; 5] {
+    let g = values.len().saturating_sub(1);
+    let rel = relax(values);
+    let approach = &values[rel.fit_start.min(values.len())..];
+    let resolved = |t: f64| {
+        if t >= N0_RESOLVED_MIN && t <= g as f64 {
+            t
+        } else {
+            f64::NAN
+        }
+    };
+    let late = |share: f64| {
+        fit::late_exponential(approach, rel.x_steady, share)
+            .map_or(f64::NAN, |(r, _)| resolved(r.n0))
+    };
+    [
+        rel.fit.map_or(f64::NAN, |f| f.n0),
+        rel.n_int,
+        rel.n_slow,
+        late(fit::LATE_SHARES[0]),
+        late(fit::LATE_SHARES[1]),
+    ]
+}
+
+/// Per column and estimator: n0 per mesh (mean ± se over seeds) and z (the mean over seeds
+/// of each seed's power-law exponent of n0 against l, ± se).
+type Times = Vec<(String, Vec<(f64, fit::Estimate)>, fit::Estimate)>;
+
+fn sweep_times(dir: &Path, model: &str) -> Result<Option<Times>, String> {
+    let runs = read_sweep_model(dir, model)?.runs;
+    if runs.is_empty() {
+        return Ok(None);
+    }
+    let mut meshes: Vec<f64> = runs.iter().map(|r| r.mesh).collect();
+    meshes.sort_by(f64::total_cmp);
+    meshes.dedup();
+    let mut seeds: Vec<u64> = runs.iter().map(|r| r.seed).collect();
+    seeds.sort_unstable();
+    seeds.dedup();
+    let mut out = Vec::new();
+    for col in relaxing_columns(model) {
+        // t[e][s][i]: estimator e, seed s, mesh i.
+        let mut t = vec![vec![vec![f64::NAN; meshes.len()]; seeds.len()]; ESTIMATORS.len()];
+        for r in &runs {
+            let Some(v) = r.columns.get(col) else {
+                continue;
+            };
+            let i = meshes.iter().position(|&l| l == r.mesh).unwrap_or(0);
+            let s = seeds.iter().position(|&s| s == r.seed).unwrap_or(0);
+            for (e, n0) in times(v).into_iter().enumerate() {
+                t[e][s][i] = n0;
+            }
+        }
+        for (e, name) in ESTIMATORS.iter().enumerate() {
+            let per_mesh = (0..meshes.len())
+                .map(|i| {
+                    let v: Vec<f64> = t[e].iter().map(|seed| seed[i]).collect();
+                    (meshes[i], fit::mean_se(&v))
+                })
+                .collect();
+            let (z, _) = fit::power_law_over_seeds(&meshes, &t[e]);
+            out.push((format!("{col}: {name}"), per_mesh, z));
+        }
+    }
+    Ok(Some(out))
+}
+
+/// The relaxation section of one model, when both folders hold its runs.
+fn late_section(
+    md: &mut String,
+    model: &str,
+    dirs: (&Path, &Path),
+    names: (&str, &str),
+) -> Result<(), String> {
+    let (Some(ta), Some(tb)) = (sweep_times(dirs.0, model)?, sweep_times(dirs.1, model)?) else {
+        return Ok(());
+    };
+    let (na, nb) = names;
+    let _ = writeln!(
+        md,
+        "Relaxation exponent z (n0 ∝ l^z; per seed a power law over the meshes, then mean ± stat over seeds) of each column by each estimator, from the runs. n_s and the steady mean x_∞ are the analysis's (`relax`); \"from 50 % / 75 % covered\": one exponential fitted from the first generation at which that share of the distance |x_∞ − x_(n_s)| is covered (`fit::late_exponential`), so that the fast front of the first cuts is left out. A seed with n0 not resolved at a mesh (NaN) is fitted over its other meshes.\n"
+    );
+    let _ = writeln!(
+        md,
+        "| column: estimator | z {na} | z {nb} | Δ/stat | n0 per mesh, {na} | n0 per mesh, {nb} |"
+    );
+    let _ = writeln!(md, "|---|---|---|---|---|---|");
+    for ((name, pa, za), (_, pb, zb)) in ta.iter().zip(&tb) {
+        let d = zb.value - za.value;
+        let stat = (za.se * za.se + zb.se * zb.se).sqrt();
+        let ratio = if stat > 0.0 && d.is_finite() {
+            format!("{:+.1}", d / stat)
+        } else {
+            "n/a".into()
+        };
+        let list = |p: &Vec<(f64, fit::Estimate)>| {
+            p.iter()
+                .map(|(l, e)| format!("{l}: {}", pm(e.value, e.se)))
+                .collect::<Vec<_>>()
+                .join("; ")
+        };
+        let _ = writeln!(
+            md,
+            "| {name} | {} | {} | {ratio} | {} | {} |",
+            pm(za.value, za.se),
+            pm(zb.value, zb.se),
+            list(pa),
+            list(pb)
+        );
+    }
+    md.push('\n');
+    Ok(())
 }
