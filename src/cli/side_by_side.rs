@@ -19,6 +19,9 @@ pub struct Args {
     /// Also write the table to this file (atomically).
     #[arg(long)]
     out: Option<PathBuf>,
+    /// A paragraph printed under the title (e.g. the commands that made the runs).
+    #[arg(long)]
+    note: Option<String>,
 }
 
 pub fn run(args: Args) -> Result<(), String> {
@@ -28,6 +31,7 @@ pub fn run(args: Args) -> Result<(), String> {
         name_a,
         name_b,
         out,
+        note,
     } = args;
     let mut cmd = format!(
         "crumble side-by-side {} {} --name-a {name_a:?} --name-b {name_b:?}",
@@ -35,8 +39,16 @@ pub fn run(args: Args) -> Result<(), String> {
         b.display()
     );
     push_flag(&mut cmd, "--out", out.as_deref());
-    let md =
-        crumble::studies::reproduce::side_by_side::side_by_side(&a, &b, (&name_a, &name_b), &cmd)?;
+    if let Some(n) = &note {
+        cmd.push_str(&format!(" --note {n:?}"));
+    }
+    let md = crumble::studies::reproduce::side_by_side::side_by_side(
+        &a,
+        &b,
+        (&name_a, &name_b),
+        &cmd,
+        note.as_deref(),
+    )?;
     write_out(out, &md)?;
     crumble::io::output::print_out(&md);
     Ok(())

@@ -58,12 +58,14 @@ fn num(v: &Value, key: &str) -> f64 {
 }
 
 /// The side-by-side report of analyses `a` and `b` (folders `crumble analyse` wrote, or
-/// their `analysis.json`), named `names`; `command` is the command line that asked for it.
+/// their `analysis.json`), named `names`; `command` is the command line that asked for it,
+/// `note` a paragraph put under the title.
 pub fn side_by_side(
     a: &Path,
     b: &Path,
     names: (&str, &str),
     command: &str,
+    note: Option<&str>,
 ) -> Result<String, String> {
     let stamp = crate::io::output::Stamp::start();
     let (ja, jb) = (read_analysis(a)?, read_analysis(b)?);
@@ -76,6 +78,9 @@ pub fn side_by_side(
         a.display(),
         b.display()
     );
+    if let Some(n) = note {
+        let _ = writeln!(md, "{n}\n");
+    }
     for (n, j) in [(na, &ja), (nb, &jb)] {
         if let Some(c) = j.get("command").and_then(Value::as_str) {
             let _ = writeln!(md, "- {n}: made by `{c}`");
