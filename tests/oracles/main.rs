@@ -30,6 +30,7 @@ mod reproduce_relaxation_times;
 mod reproduce_systematics;
 mod rule_variants_equilibrium;
 mod rule_variants_rolling;
+mod side_by_side_differences;
 mod structure_fractals;
 mod structure_pair_coordination;
 mod structure_porosity;
