@@ -624,3 +624,60 @@ fn bad_mesh_offsets_are_refused_naming_the_field_and_the_range() {
         .to_string();
     assert!(e.contains("mesh_offset.x"), "{e}");
 }
+
+/// Drawing the offset shifts no other draw: a packing of isolated particles is cut into
+/// the same single-particle fragments wherever the mesh lies, only in another order, and
+/// identical single particles land where the release draws put them whatever the order.
+/// So the generation after it is the same for every offset reading if, and only if, the
+/// release draws are those of the fixed mesh.
+#[test]
+fn the_offset_draw_leaves_the_release_draws_unchanged() {
+    // Lattice: sites (2i, 2j), no two 4-adjacent.
+    let sites: Vec<(u32, u32)> = (0..10)
+        .flat_map(|j| (0..32).map(move |i| (2 * i, 2 * j)))
+        .collect();
+    let old = Lattice::from_sites(64, &sites);
+    let scene = |offset: &str| {
+        match Scene::from_ron(&format!(
+        "Lattice(particles: {}, width: 64, mesh: 8, mesh_offset: {offset}, generations: 3, seed: 4)",
+        sites.len()
+    ))
+    .unwrap()
+    {
+        Scene::Lattice(s) => s,
+        _ => unreachable!(),
+    }
+    };
+    for g in 1..=3 {
+        let (fixed, _) = crumble::lattice::next_generation(&scene("Fixed(0, 0)"), g, &old);
+        for other in ["Random", "Fixed(3, 5)"] {
+            let (c, stats) = crumble::lattice::next_generation(&scene(other), g, &old);
+            assert_eq!(stats.fragments, sites.len() as u64);
+            assert_eq!(c.lattice, fixed.lattice, "{other}, generation {g}");
+        }
+    }
+    // Off-lattice: 24 unit discs on the floor, 3 apart (gaps of 1: no bonds), each its own
+    // fragment; a single disc's release angle does not move it.
+    let discs: String = (0..24)
+        .map(|i| format!("({}.5, 1.0, 1.0)", 3 * i))
+        .collect::<Vec<_>>()
+        .join(", ");
+    let run = |offset: &str| {
+        let s = match Scene::from_ron(&format!(
+            "OffLattice(width: 72.0, mesh: 12.0, mesh_offset: {offset}, radius: Fixed(1.0), initial: Discs([{discs}]), generations: 1, seed: 9)"
+        ))
+        .unwrap()
+        {
+            Scene::OffLattice(s) => s,
+            _ => unreachable!(),
+        };
+        let mut progress = crumble::io::output::Progress::new("test", 0, "discs", true);
+        let (mut sim, _) = crumble::offlattice::cycles::Simulation::new(&s, &mut progress).unwrap();
+        let (stats, _) = sim.generation(1);
+        assert_eq!(stats.fragments, 24, "{offset}");
+        sim.deposit.discs().to_vec()
+    };
+    let fixed = run("Fixed(0.0, 0.0)");
+    assert_eq!(run("Random"), fixed);
+    assert_eq!(run("Fixed(5.5, 3.0)"), fixed);
+}
