@@ -304,8 +304,9 @@ impl Default for MeshOffset<u32> {
 }
 
 impl<T: Default + PartialEq> MeshOffset<T> {
-    /// The mesh anchored at the origin in every cycle (the reading before the field
-    /// existed; left out of a written scene, so that its text and hash are unchanged).
+    /// The mesh anchored at the origin in every cycle, the default: left out of a written
+    /// scene, so that a scene without the field and one with it have the same text and
+    /// checkpoint hash.
     pub fn is_origin(&self) -> bool {
         matches!(self, MeshOffset::Fixed(x, y) if *x == T::default() && *y == T::default())
     }
@@ -740,7 +741,7 @@ impl Scene {
                 "radius" => s.radius = parse(key, value)?,
                 // Integers are accepted for the lengths, as written on a command line.
                 "width" => s.width = parse_f64(key, value)?,
-"mesh" => s.mesh = parse_f64(key, value)?,
+                "mesh" => s.mesh = parse_f64(key, value)?,
                 "mesh_offset" => s.mesh_offset = parse(key, value)?,
                 "initial" => s.initial = resolve_from_cwd(parse(key, value)?),
                 "generations" => s.generations = parse(key, value)?,
