@@ -133,7 +133,8 @@ pub fn settle_generation(
     for g in 1..generation {
         sim.generation(g);
     }
-    let cut = fragments::cut(&sim.deposit, base.mesh, sim.bond_gap);
+    // The scene's mesh of this generation (its offset, if it has one).
+    let cut = fragments::cut_by(&sim.deposit, sim.mesh(generation), sim.bond_gap);
     let mut ms: Vec<(String, Box<dyn SettlingMethod>)> = methods
         .iter()
         .map(|(name, s)| {
