@@ -39,8 +39,10 @@ pub fn run(args: Args) -> Result<(), String> {
         b.display()
     );
     push_flag(&mut cmd, "--out", out.as_deref());
-    if let Some(n) = &note {
-        cmd.push_str(&format!(" --note {n:?}"));
+    if note.is_some() {
+        // The note is printed whole under the command; quoted here it could break the
+        // Markdown code span that holds the command.
+        cmd.push_str(" --note '<the paragraph below>'");
     }
     let md = crumble::studies::reproduce::side_by_side::side_by_side(
         &a,
