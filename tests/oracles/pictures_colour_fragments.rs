@@ -97,3 +97,33 @@ fn offlattice_cut_names_each_discs_fragment() {
         assert!(c.fragments[f as usize].contains(&(disc.x, disc.y, disc.r)));
     }
 }
+
+#[test]
+fn lattice_picture_of_an_offset_mesh_colours_its_cut_and_draws_its_lines() {
+    // W = 8, mesh 4 offset by (2, 1): cell columns [2, 6) and [6, 8) ∪ [0, 2) (wrapping),
+    // cell rows [−3, 1) and [1, 5). Bottom row of cells: (3, 0) alone in the first cell
+    // (fragment 0), (7, 0) and (0, 0) joined across the periodic side in the second
+    // (fragment 1); next row: (4, 1) (fragment 2). Lines: columns 2 and 6, row 1.
+    let l = lattice(8, 2, &[(7, 0), (0, 0), (3, 0), (4, 1)]);
+    let mesh = crumble::lattice::fragments::CellMesh {
+        size: 4,
+        x0: 2,
+        y0: 1,
+    };
+    let pic = picture_cut(&l, mesh);
+    let (c0, c1, c2, g) = (
+        fragment_colour(0),
+        fragment_colour(1),
+        fragment_colour(2),
+        MESH_GREY,
+    );
+    let want = [
+        [g, g, g, g, c2, g, g, g],
+        [c1, WHITE, g, c0, WHITE, WHITE, g, c1],
+    ];
+    for (y, row) in want.iter().enumerate() {
+        for (x, &c) in row.iter().enumerate() {
+            assert_eq!(pic.get(x as u32, y as u32), Some(c), "pixel ({x}, {y})");
+        }
+    }
+}
