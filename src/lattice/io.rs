@@ -149,9 +149,9 @@ pub const MESH_MIN_PIXELS: u32 = 4;
 /// `mesh` in its own colour ([`fragment_colour`] of its index in deposition order) at
 /// the place it was deposited (`placements`, [`super::deposit::Container::placements`]
 /// of the generation that built `new` from `old`), and `next`, the mesh of the next cut,
-/// in light grey. A pixel of a `scale × scale` block ([`picture_scale`]) is the mean colour of its
-/// sites, an empty site counting white, so that a picture of a large lattice keeps the
-/// grey levels of its density.
+/// in light grey. A pixel of a `scale × scale` block ([`picture_scale`]) is the mean
+/// colour of its sites, an empty site counting white, so that a picture of a large
+/// lattice keeps the grey levels of its density.
 ///
 /// Panics if `placements` does not hold one entry per fragment of the cut, or the
 /// fragments do not land on the sites of `new` (the placements are of another

@@ -6,8 +6,9 @@
 //! stream 0 of the seed). Each generation g (stream g) cuts the lattice into
 //! `mesh × mesh` cells anchored at the scene's `mesh_offset` (by default (x = 0, y = 0);
 //! `Random`: drawn for each generation from a stream of its own,
-//! [`crate::core::rng::Rng::mesh_offset`]; [`fragments::CellMesh`]), traverses the cells from the bottom
-//! row up, each row left to right, finds each cell's 4-connected fragments (connectivity
+//! [`crate::core::rng::Rng::mesh_offset`]; [`fragments::CellMesh`]), traverses the cells
+//! from the bottom row up, each row left to right (from the cell at the x offset; the
+//! last one straddles the periodic side), finds each cell's 4-connected fragments (connectivity
 //! inside the cell only; [`fragments`]) in the order of their lowest, then leftmost site,
 //! and deposits each, unrotated, into an empty container of width `W`: its leftmost column
 //! goes to a uniformly random column `below(W)` (columns to its right wrap around), and it
