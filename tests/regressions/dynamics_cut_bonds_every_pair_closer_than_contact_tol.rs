@@ -41,7 +41,7 @@ fn fragment_sizes(
     ));
     let rest = vec![RestKind::Stable; discs.len()];
     let sim = Simulation::from_state(&scene, discs, body, rest, 1.0, bond_gap);
-    sim.cut().fragments.iter().map(|f| f.len()).collect()
+    sim.cut(1).fragments.iter().map(|f| f.len()).collect()
 }
 
 #[cfg(feature = "dynamics")]
