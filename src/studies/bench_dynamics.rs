@@ -35,6 +35,12 @@ pub fn bench(quick: bool) -> String {
     }
 }
 
+/// The report of a dynamics benchmark in a build without the feature.
+#[cfg(not(feature = "dynamics"))]
+pub fn needs_dynamics(name: &str, _quick: bool) -> String {
+    stamped(|| format!("crumble bench {name} needs `--features dynamics`\n"))
+}
+
 /// A dynamics benchmark's report: its body, with the stamp taken around it (shared by
 /// `bench dynamics` and `bench dynamics-parallel`).
 pub fn stamped(body: impl FnOnce() -> String) -> String {

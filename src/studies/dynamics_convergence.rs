@@ -17,12 +17,7 @@ pub fn bench(quick: bool) -> String {
     #[cfg(feature = "dynamics")]
     return crate::studies::bench_dynamics::stamped(|| imp::run(quick));
     #[cfg(not(feature = "dynamics"))]
-    {
-        let _ = quick;
-        crate::studies::bench_dynamics::stamped(|| {
-            "crumble bench dynamics-convergence needs `--features dynamics`\n".to_string()
-        })
-    }
+    crate::studies::bench_dynamics::needs_dynamics("dynamics-convergence", quick)
 }
 
 /// Mean and standard error of the mean (0 for a single value).

@@ -81,19 +81,8 @@ pub fn settle_batched(
         spec.lane_seconds += secs;
         spec.critical_seconds += secs;
         for (i, b) in outs.iter().enumerate() {
-            if i > 0 {
-                match still_valid(b.footprint, deposit, snap_len, snap_top) {
-                    Ok(()) => spec.accepted += 1,
-                    Err(why) => {
-                        match why {
-                            Stale::Top => spec.rejected_top += 1,
-                            Stale::Columns => spec.rejected_columns += 1,
-                            Stale::Unknown => spec.rejected_unknown += 1,
-                        }
-                        spec.dropped += (m - i - 1) as u64;
-                        break;
-                    }
-                }
+            if i > 0 && !spec.keeps(b.footprint, deposit, snap_len, snap_top, m - i - 1) {
+                break;
             }
             for &(x, y, r) in &b.world {
                 deposit.insert(x, y, r);
@@ -135,6 +124,35 @@ pub struct Speculation {
 }
 
 impl Speculation {
+    /// Is a speculative result with `footprint`, settled on the deposit when it held
+    /// `snap_len` discs under the top `snap_top`, still valid ([`still_valid`])? Counted
+    /// as kept, or as rejected for its reason with the `behind` results after it in its
+    /// batch dropped.
+    fn keeps(
+        &mut self,
+        footprint: Option<Footprint>,
+        deposit: &Deposit,
+        snap_len: usize,
+        snap_top: f64,
+        behind: usize,
+    ) -> bool {
+        match still_valid(footprint, deposit, snap_len, snap_top) {
+            Ok(()) => {
+                self.accepted += 1;
+                true
+            }
+            Err(why) => {
+                match why {
+                    Stale::Top => self.rejected_top += 1,
+                    Stale::Columns => self.rejected_columns += 1,
+                    Stale::Unknown => self.rejected_unknown += 1,
+                }
+                self.dropped += behind as u64;
+                false
+            }
+        }
+    }
+
     pub fn add(&mut self, o: &Speculation) {
         self.batches += o.batches;
         self.speculated += o.speculated;
@@ -247,19 +265,8 @@ pub fn settle_speculatively(
         // speculation stopped under way counted until it stopped).
         spec.critical_seconds += outs.iter().map(|o| o.1).fold(0.0, f64::max);
         for (i, (out, _)) in outs.iter().enumerate() {
-            if i > 0 {
-                match still_valid(lanes[i].footprint(), deposit, snap_len, snap_top) {
-                    Ok(()) => spec.accepted += 1,
-                    Err(why) => {
-                        match why {
-                            Stale::Top => spec.rejected_top += 1,
-                            Stale::Columns => spec.rejected_columns += 1,
-                            Stale::Unknown => spec.rejected_unknown += 1,
-                        }
-                        spec.dropped += (m - i - 1) as u64;
-                        break;
-                    }
-                }
+            if i > 0 && !spec.keeps(lanes[i].footprint(), deposit, snap_len, snap_top, m - i - 1) {
+                break;
             }
             for &(x, y, r) in lanes[i].world() {
                 deposit.insert(x, y, r);
