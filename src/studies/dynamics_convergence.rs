@@ -43,6 +43,105 @@ pub fn delta(a: (f64, f64), b: (f64, f64)) -> f64 {
     }
 }
 
+/// P(χ² ≥ x) for `k` degrees of freedom: the regularized upper incomplete gamma function
+/// Q(k/2, x/2), by its series below a + 1 and its continued fraction above (Numerical
+/// Recipes' `gammq`), to about 1e-12.
+pub fn chi2_sf(x: f64, k: usize) -> f64 {
+    if k == 0 {
+        return 1.0;
+    }
+    let a = k as f64 / 2.0;
+    let x = x / 2.0;
+    if x <= 0.0 {
+        return 1.0;
+    }
+    let front = (-x + a * x.ln() - ln_gamma(a)).exp();
+    if x < a + 1.0 {
+        let (mut term, mut sum, mut n) = (1.0 / a, 1.0 / a, a);
+        while term.abs() > sum.abs() * 1e-15 {
+            n += 1.0;
+            term *= x / n;
+            sum += term;
+        }
+        1.0 - sum * front
+    } else {
+        // Lentz's method for the continued fraction of Q.
+        let tiny = 1e-300;
+        let mut b = x + 1.0 - a;
+        let mut c = 1.0 / tiny;
+        let mut d = 1.0 / b;
+        let mut h = d;
+        for i in 1..1000 {
+            let an = -(i as f64) * (i as f64 - a);
+            b += 2.0;
+            d = an * d + b;
+            if d.abs() < tiny {
+                d = tiny;
+            }
+            c = b + an / c;
+            if c.abs() < tiny {
+                c = tiny;
+            }
+            d = 1.0 / d;
+            let del = d * c;
+            h *= del;
+            if (del - 1.0).abs() < 1e-15 {
+                break;
+            }
+        }
+        front * h
+    }
+}
+
+/// ln Γ(a) for a > 0 (Lanczos, g = 7, 9 terms: relative error below 1e-14).
+fn ln_gamma(a: f64) -> f64 {
+    const G: [f64; 9] = [
+        0.999_999_999_999_809_9,
+        676.520_368_121_885_1,
+        -1_259.139_216_722_402_8,
+        771.323_428_777_653_1,
+        -176.615_029_162_140_6,
+        12.507_343_278_686_905,
+        -0.138_571_095_265_720_12,
+        9.984_369_578_019_572e-6,
+        1.505_632_735_149_311_6e-7,
+    ];
+    if a < 0.5 {
+        // Reflection: Γ(a) Γ(1 − a) = π / sin(πa).
+        return (std::f64::consts::PI / (std::f64::consts::PI * a).sin()).ln() - ln_gamma(1.0 - a);
+    }
+    let a = a - 1.0;
+    let mut sum = G[0];
+    for (i, g) in G.iter().enumerate().skip(1) {
+        sum += g / (a + i as f64);
+    }
+    let t = a + 7.5;
+    0.5 * (2.0 * std::f64::consts::PI).ln() + (a + 0.5) * t.ln() - t + sum.ln()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::chi2_sf;
+
+    #[test]
+    fn chi2_survival_matches_its_closed_forms_for_even_degrees() {
+        for x in [0.1, 1.0, 2.5, 7.0, 20.0, 60.0] {
+            let two = (-x / 2.0f64).exp();
+            let four = two * (1.0 + x / 2.0);
+            let six = two * (1.0 + x / 2.0 + x * x / 8.0);
+            for (k, exact) in [(2, two), (4, four), (6, six)] {
+                let got = chi2_sf(x, k);
+                assert!(
+                    (got - exact).abs() <= 1e-12 * exact.max(1e-300) + 1e-15,
+                    "k = {k}, x = {x}: {got} against {exact}"
+                );
+            }
+        }
+        // k = 1 at the 5 % point of the normal: P(|Z| ≥ 1.959964) = 0.05.
+        assert!((chi2_sf(1.959_963_984_540_054f64.powi(2), 1) - 0.05).abs() < 1e-9);
+    }
+}
+
 #[cfg(feature = "dynamics")]
 mod imp {
     use super::{delta, mean_se};
@@ -322,7 +421,7 @@ mod imp {
             md,
             "# Whole-run statistics of the dynamics against its numerical settings\n\n\
 Written by `crumble bench dynamics-convergence{}` (src/studies/dynamics_convergence.rs) in {{SECONDS}} s, release build, runs spread over the machine's cores (each run on one thread).\n\n\
-System: {discs} discs, width 60, mesh 10, {gens} generations (the shipped `scenes/dynamics_small.ron`), whole runs (generation 0 sedimented by the same dynamics), seeds {}–{}. Each row changes one setting of the default `Dynamics` alone (rows of another `dt` scale `max_steps` to cap the same simulated time, {:.0} s). Per run: the bulk solid fraction, the mean fragment mass and the mean surface height averaged over generations {}–{gens}, and the shares of the fragments of generations 1–{gens} frozen by the step cap and overlapping the deposit beyond `contact_tol`; mean ± standard error over the seeds. Δ = (row − reference) / combined standard error, the reference (**ref**) being the finest value of the family's setting, or the default (*) where the setting has no finer end. ✓: every |Δ| ≤ 1. Cost: mean CPU seconds of a run's thread.\n\n",
+System: {discs} discs, width 60, mesh 10, {gens} generations (the shipped `scenes/dynamics_small.ron`), whole runs (generation 0 sedimented by the same dynamics), seeds {}–{}. Each row changes one setting of the default `Dynamics` alone (rows of another `dt` scale `max_steps` to cap the same simulated time, {:.0} s). Per run: the bulk solid fraction, the mean fragment mass and the mean surface height averaged over generations {}–{gens}, and the shares of the fragments of generations 1–{gens} frozen by the step cap and overlapping the deposit beyond `contact_tol`; mean ± standard error over the seeds. Δ = (row − reference) / combined standard error, the reference (**ref**) being the finest value of the family's setting, or the default (*) where the setting has no finer end. ✓: every |Δ| ≤ 1 (the criterion of the default's choice; with five statistics and no real change it holds only about 0.68⁵ ≈ 15 % of the time, so a missing ✓ alone is no evidence of a change). p (χ²): the probability of a χ² = Σ Δ² at least as large over the statistics that vary, were the row's setting no different from the reference's (the rows' seeds are independent runs); ≈: p ≥ 0.05, consistent with no change at the 5 % level. Cost: mean CPU seconds of a run's thread.\n\n",
             if quick { " --quick" } else { "" },
             seeds[0],
             seeds[seeds.len() - 1],
@@ -362,7 +461,7 @@ System: {discs} discs, width 60, mesh 10, {gens} generations (the shipped `scene
             };
             let _ = write!(
                 md,
-                "## μ = {mu}\n\n| family | setting | {} | cost (s) | |\n|---|---|{}---:|---|\n",
+                "## μ = {mu}\n\n| family | setting | {} | cost (s) | p (χ²) | |\n|---|---|{}---:|---:|---|\n",
                 NAMES
                     .iter()
                     .map(|n| format!("{n} | Δ"))
@@ -385,6 +484,14 @@ System: {discs} discs, width 60, mesh 10, {gens} generations (the shipped `scene
                     let cost = per_row[j].iter().map(|r| r.cpu).sum::<f64>() / seeds.len() as f64;
                     let ds: Vec<f64> = (0..5).map(|k| delta(s[k], ref_stats[k])).collect();
                     let within = ds.iter().all(|d| d.abs() <= 1.0 || d.is_nan());
+                    // χ² over the statistics that vary (a share that is 0 ± 0 in both rows
+                    // says nothing).
+                    let varying: Vec<f64> = (0..5)
+                        .filter(|&k| s[k].1 > 0.0 || ref_stats[k].1 > 0.0)
+                        .map(|k| ds[k])
+                        .collect();
+                    let chi2: f64 = varying.iter().map(|d| d * d).sum();
+                    let p_value = super::chi2_sf(chi2, varying.len());
                     let cells: Vec<String> = (0..5)
                         .map(|k| {
                             let prec = [4, 2, 2, 4, 4][k];
@@ -396,15 +503,26 @@ System: {discs} discs, width 60, mesh 10, {gens} generations (the shipped `scene
                             format!("{:.prec$} ± {:.prec$} | {d}", s[k].0, s[k].1)
                         })
                         .collect();
+                    let (p_cell, flags) = if j == reference {
+                        ("–".to_string(), String::new())
+                    } else {
+                        (
+                            format!("{p_value:.2}"),
+                            format!(
+                                "{}{}",
+                                if within { "✓" } else { "" },
+                                if p_value >= 0.05 { " ≈" } else { "" }
+                            ),
+                        )
+                    };
                     let _ = writeln!(
                         md,
-                        "| {} | {}{}{} | {} | {cost:.2} | {} |",
+                        "| {} | {}{}{} | {} | {cost:.2} | {p_cell} | {flags} |",
                         if j == i { fam } else { "" },
                         rows[j].label,
                         if rows[j].default { " *" } else { "" },
                         if j == reference { " **ref**" } else { "" },
                         cells.join(" | "),
-                        if j != reference && within { "✓" } else { "" },
                     );
                 }
                 i = end;
