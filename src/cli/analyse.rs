@@ -20,6 +20,11 @@ pub struct Args {
     /// missing runs are an error listing them.
     #[arg(long)]
     partial: bool,
+    /// Write into an output directory that holds files crumble did not write: they are
+    /// kept, never replaced or removed (crumble replaces and removes only what its
+    /// manifest lists).
+    #[arg(long)]
+    force: bool,
 }
 
 pub fn run(args: Args) -> Result<(), String> {
@@ -28,7 +33,10 @@ pub fn run(args: Args) -> Result<(), String> {
         out,
         report,
         partial,
+        force,
     } = args;
+    crumble::io::ownership::set_force(force);
+
     if !dir.is_dir() {
         return Err(format!(
             "{}: not a sweep directory ({}); give the directory `crumble sweep --out` wrote",

@@ -17,6 +17,10 @@ pub struct Args {
     /// Also write the report to this file (atomically).
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Replace an --out file that crumble did not write (never a file of an output
+    /// directory such as a run directory's).
+    #[arg(long)]
+    force: bool,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -39,6 +43,7 @@ enum BenchModel {
 
 pub fn run(args: Args) -> Result<(), String> {
     let quick = args.quick;
+    crumble::io::ownership::set_force(args.force);
     let report = match args.model {
         BenchModel::OffLattice => crumble::studies::bench_offlattice::offlattice(quick),
         BenchModel::Lattice => crumble::studies::bench_lattice::bench(quick),

@@ -24,6 +24,9 @@ pub struct Args {
     overrides: Vec<String>,
     #[arg(long)]
     quiet: bool,
+    /// Replace files in OUT (or the --equilibrium-out file) that crumble did not write.
+    #[arg(long)]
+    force: bool,
 }
 
 pub fn run(args: Args) -> Result<(), String> {
@@ -34,7 +37,10 @@ pub fn run(args: Args) -> Result<(), String> {
         equilibrium_out,
         overrides,
         quiet,
+        force,
     } = args;
+    crumble::io::ownership::set_force(force);
+
     let s = load(Some(&scene), &overrides)?;
     let Scene::OffLattice(o) = &s else {
         return Err("compare takes an off-lattice scene".to_string());

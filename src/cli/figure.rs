@@ -28,9 +28,14 @@ pub struct Args {
     /// The line above the panels (default: model, mesh, width, size and seed of the run).
     #[arg(long)]
     title: Option<String>,
+    /// Replace an --out file that crumble did not write (never a file of an output
+    /// directory such as a run directory's).
+    #[arg(long)]
+    force: bool,
 }
 
 pub fn run(args: Args) -> Result<(), String> {
+    crumble::io::ownership::set_force(args.force);
     let gens = args
         .generations
         .iter()

@@ -49,10 +49,25 @@ enum Command {
 
 /// Run the command named on the command line (`crumble run` with its defaults when none is).
 pub fn dispatch(cli: Cli) -> Result<(), String> {
-    match cli
+    let command = cli
         .command
-        .unwrap_or_else(|| Command::Run(run::Args::default()))
-    {
+        .unwrap_or_else(|| Command::Run(run::Args::default()));
+    // The name the manifests record as the writer of each output.
+    crumble::io::ownership::set_command(match &command {
+        Command::Run(_) => "run",
+        Command::Check(_) => "check",
+        Command::Bench(_) => "bench",
+        Command::RuleVariants(_) => "rule-variants",
+        Command::Structure(_) => "structure",
+        Command::Compare(_) => "compare",
+        Command::SpeedAccuracy(_) => "speed-accuracy",
+        Command::Sweep(_) => "sweep",
+        Command::Analyse(_) => "analyse",
+        Command::ReportRun(_) => "report-run",
+        Command::Figure(_) => "figure",
+        Command::Reproduce(_) => "reproduce",
+    });
+    match command {
         Command::Run(a) => run::run(a),
         Command::Check(a) => check::run(a),
         Command::Bench(a) => bench::run(a),
@@ -117,8 +132,9 @@ fn install_signals() -> Result<(), String> {
 /// Write a command's report to its `--out` file, if it has one (atomically).
 fn write_out(out: Option<PathBuf>, text: &str) -> Result<(), String> {
     match out {
-        Some(p) => crumble::io::output::write_atomic(&p, text.as_bytes())
-            .map_err(|e| format!("{}: {e}", p.display())),
+        Some(p) => {
+            crumble::io::output::write_file_out(&p, text.as_bytes()).map_err(|e| e.to_string())
+        }
         None => Ok(()),
     }
 }

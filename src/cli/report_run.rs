@@ -14,10 +14,21 @@ pub struct Args {
     /// A line printed under the title (e.g. the machine's load during the run).
     #[arg(long)]
     note: Option<String>,
+    /// Replace an --out file that crumble did not write (never a file of an output
+    /// directory such as a run directory's).
+    #[arg(long)]
+    force: bool,
 }
 
 pub fn run(args: Args) -> Result<(), String> {
-    let Args { run, out, note } = args;
+    let Args {
+        run,
+        out,
+        note,
+        force,
+    } = args;
+    crumble::io::ownership::set_force(force);
+
     let mut cmd = format!("crumble report-run {}", run.display());
     push_flag(&mut cmd, "--out", out.as_deref());
     if let Some(n) = &note {

@@ -27,6 +27,11 @@ pub struct Args {
     /// No progress on stderr (errors are still reported).
     #[arg(long)]
     quiet: bool,
+    /// Write into an output directory that holds files crumble did not write: they are
+    /// kept, never replaced or removed (crumble replaces and removes only what its
+    /// manifest lists).
+    #[arg(long)]
+    force: bool,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -39,6 +44,7 @@ enum Profile {
 
 pub fn run(args: Args) -> Result<(), String> {
     install_signals()?;
+    crumble::io::ownership::set_force(args.force);
     crumble::studies::reproduce::reproduce(
         match args.profile {
             Profile::Quick => "quick",

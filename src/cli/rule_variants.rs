@@ -33,6 +33,10 @@ pub struct Args {
     /// No progress on stderr (errors are still reported).
     #[arg(long)]
     quiet: bool,
+    /// Write into RUNS, or OUT's folder, holding files crumble did not write (they are
+    /// kept), and replace an OUT crumble did not write.
+    #[arg(long)]
+    force: bool,
 }
 
 pub fn run(args: Args) -> Result<(), String> {
@@ -43,7 +47,10 @@ pub fn run(args: Args) -> Result<(), String> {
         plan: plan_path,
         jobs,
         quiet,
+        force,
     } = args;
+    crumble::io::ownership::set_force(force);
+
     let (plan, stem, plan_name) = match &plan_path {
         None => (
             rv::Plan::embedded()?,
@@ -51,6 +58,7 @@ pub fn run(args: Args) -> Result<(), String> {
             "scenes/rule_variants.ron".to_string(),
         ),
         Some(p) => {
+            crumble::io::ownership::register_input(p);
             let text = std::fs::read_to_string(p).map_err(|e| format!("{}: {e}", p.display()))?;
             let plan = rv::Plan::from_ron(&text).map_err(|e| format!("{}: {e}", p.display()))?;
             let stem = p

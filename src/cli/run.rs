@@ -42,6 +42,8 @@ pub fn run(args: Args) -> Result<(), String> {
         force,
         resume,
     } = args;
+    crumble::io::ownership::set_force(force);
+
     if let Some(n) = threads {
         rayon::ThreadPoolBuilder::new()
             .num_threads(n as usize)

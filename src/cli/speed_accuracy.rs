@@ -15,8 +15,12 @@ pub struct Args {
     quick: bool,
     #[arg(long)]
     quiet: bool,
+    /// Replace files in OUT that crumble did not write.
+    #[arg(long)]
+    force: bool,
 }
 
 pub fn run(args: Args) -> Result<(), String> {
+    crumble::io::ownership::set_force(args.force);
     crumble::studies::speed_accuracy::run(&args.out, args.quick, args.quiet)
 }

@@ -39,9 +39,15 @@ pub struct Args {
     /// structure/ into this directory, one folder per run directory.
     #[arg(long)]
     plots: Option<PathBuf>,
+    /// Write into a `structure/` (or a --plots folder) holding files crumble did not
+    /// write: they are kept, never replaced or removed; with --table, also replace an
+    /// --out file crumble did not write.
+    #[arg(long)]
+    force: bool,
 }
 
 pub fn run(args: Args) -> Result<(), String> {
+    crumble::io::ownership::set_force(args.force);
     let tol = args
         .contact_tol
         .unwrap_or(crumble::core::tolerances::CONTACT_TOL);

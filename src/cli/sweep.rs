@@ -20,6 +20,11 @@ pub struct Args {
     shard: Option<Shard>,
     #[arg(long)]
     quiet: bool,
+    /// Write into an output directory that holds files crumble did not write: they are
+    /// kept, never replaced or removed (crumble replaces and removes only what its
+    /// manifest lists).
+    #[arg(long)]
+    force: bool,
 }
 
 pub fn run(args: Args) -> Result<(), String> {
@@ -29,7 +34,11 @@ pub fn run(args: Args) -> Result<(), String> {
         jobs,
         shard,
         quiet,
+        force,
     } = args;
+    crumble::io::ownership::set_force(force);
+    // The sweep file is an input: never among what the sweep overwrites.
+    crumble::io::ownership::register_input(&sweep);
     // Runs of a sweep stop at a generation's end on SIGINT/SIGTERM, leaving a
     // checkpoint that the next sweep continues from.
     install_signals()?;

@@ -25,6 +25,9 @@ use std::path::{Path, PathBuf};
 /// run directory's own files leave it out).
 pub const LOCK_FILE: &str = ".crumble.lock";
 
+/// The temporary folder of a [`StagedSet`] inside its output directory.
+pub const STAGED_SET_DIR: &str = ".crumble-outputs.new";
+
 /// An exclusive lock on a directory, held until dropped (or the process ends).
 #[derive(Debug)]
 pub struct DirLock {
@@ -96,16 +99,20 @@ pub fn lock_dir_shared(dir: &Path) -> Result<DirLock, LockError> {
 /// Lock the file `name` (its name ends `.lock`) in `dir`, alone or shared.
 pub fn lock_file(dir: &Path, name: &str, shared: bool) -> Result<DirLock, LockError> {
     let io = |p: &Path, e: std::io::Error| LockError::Io(crate::io::output::with_path(p, e));
-    std::fs::create_dir_all(dir).map_err(|e| io(dir, e))?;
+    crate::io::ownership::create_dir_all(dir).map_err(LockError::Io)?;
     let path = dir.join(name);
-    // No truncation: a refused process must not erase the holder's record.
-    let mut file = OpenOptions::new()
-        .read(true)
-        .write(true)
-        .create(true)
-        .truncate(false)
-        .open(&path)
-        .map_err(|e| io(&path, e))?;
+    // No truncation: a refused process must not erase the holder's record. Not through a
+    // symbolic link: the record would be written into whatever file it points to.
+    let mut o = OpenOptions::new();
+    o.read(true).write(true).create(true).truncate(false);
+    crate::io::ownership::nofollow(&mut o);
+    let mut file = crate::io::ownership::open_checked(&o, &path).map_err(LockError::Io)?;
+    if !file.metadata().map_err(|e| io(&path, e))?.is_file() {
+        return Err(LockError::Io(std::io::Error::other(format!(
+            "{} is not a regular file; crumble does not use it as its lock",
+            path.display()
+        ))));
+    }
     let got = if shared {
         file.try_lock_shared()
     } else {
@@ -207,11 +214,19 @@ pub fn recover(dest: &Path) -> std::io::Result<()> {
 }
 
 /// Replace the folder `dest` by the folder `new` (atomically where the system can: one
-/// exchange of the two names), then remove the old one.
+/// exchange of the two names), then remove the old one. `dest` must be crumble's (listed in
+/// its parent's manifest, [`crate::io::ownership`]); when it holds entries crumble did not
+/// write (kept under `--force`) or an input of this process, it is not replaced whole:
+/// `new`'s entries are moved into it one by one, crumble's files it holds that `new` has
+/// not are removed, and the others stay.
 pub fn replace_dir(new: &Path, dest: &Path) -> std::io::Result<()> {
     let w = |p: &Path, e: std::io::Error| crate::io::output::with_path(p, e);
-    if !dest.exists() {
+    crate::io::ownership::before_folder(dest)?;
+    if std::fs::symlink_metadata(dest).is_err() {
         return std::fs::rename(new, dest).map_err(|e| w(dest, e));
+    }
+    if crate::io::ownership::holds_what_is_not_crumbles(dest)? {
+        return merge_dir(new, dest);
     }
     let (_, old) = siblings(dest);
     remove_dir_if_any(&old)?;
@@ -223,6 +238,35 @@ pub fn replace_dir(new: &Path, dest: &Path) -> std::io::Result<()> {
         std::fs::rename(new, dest).map_err(|e| w(dest, e))?;
     }
     remove_dir_if_any(&old)
+}
+
+/// Move the entries of `new` into `dest` one by one (each file by one rename, each folder
+/// by [`replace_dir`]), remove crumble's files of `dest` that `new` has not, then `new`:
+/// what `dest` holds that crumble did not write stays as it is.
+fn merge_dir(new: &Path, dest: &Path) -> std::io::Result<()> {
+    let w = |p: &Path, e: std::io::Error| crate::io::output::with_path(p, e);
+    let mut names = Vec::new();
+    for e in std::fs::read_dir(new).map_err(|e| w(new, e))? {
+        let e = e.map_err(|e| w(new, e))?;
+        let name = e.file_name().to_string_lossy().into_owned();
+        if name == crate::io::ownership::MANIFEST {
+            continue;
+        }
+        let (src, to) = (e.path(), dest.join(&name));
+        if e.file_type().map_err(|er| w(&src, er))?.is_dir() {
+            replace_dir(&src, &to)?;
+        } else {
+            crate::io::ownership::before_write(&to, crate::io::ownership::Kind::Output)?;
+            std::fs::rename(&src, &to).map_err(|e| w(&to, e))?;
+        }
+        names.push(name);
+    }
+    for f in crate::io::ownership::own_files(dest)? {
+        if !names.contains(&f) && !crate::io::ownership::is_own_name(&f) {
+            crate::io::ownership::remove_own_file(&dest.join(&f))?;
+        }
+    }
+    remove_dir_if_any(new)
 }
 
 impl Staged {
@@ -275,7 +319,7 @@ impl StagedSet {
         for n in names {
             recover(&out.join(n))?;
         }
-        let tmp = out.join(".crumble-outputs.new");
+        let tmp = out.join(STAGED_SET_DIR);
         remove_dir_if_any(&tmp)?;
         std::fs::create_dir_all(&tmp).map_err(|e| crate::io::output::with_path(&tmp, e))?;
         Ok(StagedSet {
@@ -289,10 +333,7 @@ impl StagedSet {
     pub fn commit(mut self) -> std::io::Result<()> {
         self.committed = true;
         if let Some(marker) = self.names.last() {
-            let m = self.out.join(marker);
-            if m.is_file() {
-                std::fs::remove_file(&m).map_err(|e| crate::io::output::with_path(&m, e))?;
-            }
+            crate::io::ownership::remove_own_file(&self.out.join(marker))?;
         }
         for n in &self.names {
             let src = self.tmp.join(n);
@@ -300,6 +341,7 @@ impl StagedSet {
             if src.is_dir() {
                 replace_dir(&src, &dest)?;
             } else if src.exists() {
+                crate::io::ownership::before_write(&dest, crate::io::ownership::Kind::Output)?;
                 std::fs::rename(&src, &dest).map_err(|e| crate::io::output::with_path(&dest, e))?;
             }
         }
@@ -368,8 +410,9 @@ mod tests {
     fn staged_folder_replaces_the_old_whole() {
         let d = tempfile::tempdir().unwrap();
         let dest = d.path().join("out");
+        crate::io::ownership::claim(d.path(), &["out/".into()], None).unwrap();
         std::fs::create_dir(&dest).unwrap();
-        std::fs::write(dest.join("old.txt"), "old").unwrap();
+        crate::io::output::write_atomic(&dest.join("old.txt"), b"old").unwrap();
         let s = Staged::begin(&dest).unwrap();
         std::fs::write(s.tmp.join("new.txt"), "new").unwrap();
         drop(s); // not committed: the old folder stays
@@ -378,7 +421,10 @@ mod tests {
         std::fs::write(s.tmp.join("new.txt"), "new").unwrap();
         s.commit().unwrap();
         assert!(dest.join("new.txt").exists() && !dest.join("old.txt").exists());
-        let names: Vec<_> = std::fs::read_dir(d.path()).unwrap().collect();
+        let names: Vec<_> = std::fs::read_dir(d.path())
+            .unwrap()
+            .filter(|e| e.as_ref().unwrap().file_name() != crate::io::ownership::MANIFEST)
+            .collect();
         assert_eq!(names.len(), 1);
     }
 }

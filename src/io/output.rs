@@ -11,8 +11,48 @@ use std::time::Instant;
 /// renamed over `path`. Readers see the old file or the new one, never a part. The file
 /// gets the permissions of the umask (as `File::create` gives them), and an error names
 /// the path.
+///
+/// Only a file crumble may replace is replaced, and its name is recorded in its folder's
+/// manifest first ([`crate::io::ownership::before_write`]): this writes a file of an output
+/// folder; a single file the user named is [`write_file_out`].
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    write_atomic_as(path, bytes, crate::io::ownership::Kind::Output)
+}
+
+/// [`write_atomic`] of a single file named by `--out` (a report, a figure): it never
+/// replaces a file of an output folder, nor one crumble did not write without `--force`.
+pub fn write_file_out(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    write_atomic_as(path, bytes, crate::io::ownership::Kind::FileOut)
+}
+
+/// [`write_atomic`] of a file of the given kind.
+pub fn write_atomic_as(
+    path: &Path,
+    bytes: &[u8],
+    kind: crate::io::ownership::Kind,
+) -> std::io::Result<()> {
+    crate::io::ownership::before_write(path, kind)?;
     write_atomic_inner(path, bytes).map_err(|e| with_path(path, e))
+}
+
+/// [`write_atomic`] without the ownership rules: for crumble's own bookkeeping (the
+/// manifest itself).
+pub(crate) fn write_atomic_unchecked(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    write_atomic_inner(path, bytes).map_err(|e| with_path(path, e))
+}
+
+/// Is `name` one of crumble's temporary files, `.crumble-<pid>-<n>.tmp` (digits only, so
+/// that no other name is taken for one)?
+pub fn is_tmp_name(name: &str) -> bool {
+    name.strip_prefix(TMP_PREFIX)
+        .and_then(|r| r.strip_suffix(TMP_SUFFIX))
+        .and_then(|r| r.split_once('-'))
+        .is_some_and(|(pid, n)| {
+            !pid.is_empty()
+                && !n.is_empty()
+                && pid.bytes().all(|b| b.is_ascii_digit())
+                && n.bytes().all(|b| b.is_ascii_digit())
+        })
 }
 
 /// Temporary files of this process get distinct names: `.crumble-<pid>-<n>.tmp`.
@@ -117,12 +157,11 @@ impl CsvTable {
         match &mut self.file {
             None => {
                 write_atomic(&self.path, self.text.as_bytes())?;
-                self.file = Some(
-                    std::fs::OpenOptions::new()
-                        .append(true)
-                        .open(&self.path)
-                        .map_err(|e| with_path(&self.path, e))?,
-                );
+                // Not through a link put in place of the file just written.
+                let mut o = std::fs::OpenOptions::new();
+                o.append(true);
+                crate::io::ownership::nofollow(&mut o);
+                self.file = Some(crate::io::ownership::open_checked(&o, &self.path)?);
                 self.bytes_written += self.text.len() as u64;
             }
             Some(f) => {
@@ -246,6 +285,11 @@ impl Picture {
     }
 
     pub fn write_png(&self, path: &Path) -> std::io::Result<()> {
+        write_atomic(path, &self.png_bytes()?)
+    }
+
+    /// The picture encoded as PNG.
+    pub fn png_bytes(&self) -> std::io::Result<Vec<u8>> {
         let mut bytes = Vec::new();
         {
             let mut enc = png::Encoder::new(&mut bytes, self.width, self.height);
@@ -255,7 +299,7 @@ impl Picture {
             w.write_image_data(&self.rgb)
                 .map_err(std::io::Error::other)?;
         }
-        write_atomic(path, &bytes)
+        Ok(bytes)
     }
 }
 
@@ -465,6 +509,7 @@ mod tests {
         let names: Vec<_> = std::fs::read_dir(dir.path())
             .unwrap()
             .map(|e| e.unwrap().file_name())
+            .filter(|n| n != crate::io::ownership::MANIFEST)
             .collect();
         assert_eq!(names, vec![std::ffi::OsString::from("a.csv")]);
     }

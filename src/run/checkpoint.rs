@@ -27,13 +27,16 @@
 //! timing values of `summary.json`).
 //!
 //! # The run directory
-//! A directory holding another run (a `scene.ron` written by crumble for a different
-//! scene, or crumble's result files without it) is refused unless `--force`, which
-//! removes that run's files (the fixed names, and the snapshots its recorded scene
-//! writes) and nothing else, or `--resume`. A `scene.ron` that crumble did not write is
-//! never overwritten.
+//! The run directory is crumble's by its manifest ([`crate::io::ownership`]): a run takes it
+//! with the names it will write ([`run_writes`]), so that a directory holding a file
+//! crumble did not write is refused unless `--force` (the file is then kept, and a file
+//! in the way of one the run writes, such as a `scene.ron` crumble did not write, is
+//! refused even so), and an input of the run (its packing file) is never among what it
+//! overwrites. A directory holding another run (a `scene.ron` written by crumble for a
+//! different scene, or crumble's result files without it) is refused unless `--force`,
+//! which removes the files the manifest lists and nothing else, or `--resume`.
 
-use crate::io::output::{say, with_path, write_atomic, TMP_PREFIX, TMP_SUFFIX};
+use crate::io::output::{say, with_path, write_atomic};
 use crate::run::dir::RunDir;
 use crate::run::signals;
 use crate::scene::Scene;
@@ -696,43 +699,45 @@ pub fn verify_finished(dir: &Path, scene: &crate::scene::Scene) -> Result<(), St
     }
 }
 
-/// The snapshot files a run of `scene` writes.
+/// The snapshot files a run of `scene` writes (pictures and ParaView files only when the
+/// scene asks for them: a name listed is taken for crumble's).
 fn snapshot_files(scene: &Scene) -> Vec<String> {
     let out = scene.output();
     let last = scene.generations();
+    let (stem, data) = match scene {
+        Scene::OffLattice(_) => ("packing", "csv"),
+        Scene::Lattice(_) => ("lattice", "bin"),
+    };
     let mut v = Vec::new();
     for g in 0..=last {
         if !out.is_snapshot(g, last) {
             continue;
         }
-        match scene {
-            Scene::OffLattice(_) => {
-                v.push(format!("packing_{g:04}.csv"));
-                v.push(format!("packing_{g:04}.png"));
-                v.push(format!("packing_{g:04}.vtp"));
-            }
-            Scene::Lattice(_) => {
-                v.push(format!("lattice_{g:04}.bin"));
-                v.push(format!("lattice_{g:04}.png"));
-                v.push(format!("lattice_{g:04}.vtp"));
-                v.push(format!("boxcount_{g:04}.csv"));
-            }
+        v.push(format!("{stem}_{g:04}.{data}"));
+        if matches!(scene, Scene::Lattice(_)) {
+            v.push(format!("boxcount_{g:04}.csv"));
+        }
+        if out.pictures {
+            v.push(format!("{stem}_{g:04}.png"));
+        }
+        if out.vtk {
+            v.push(format!("{stem}_{g:04}.vtp"));
         }
     }
     v
 }
 
-fn is_tmp_name(name: &str) -> bool {
-    name.starts_with(TMP_PREFIX) && name.ends_with(TMP_SUFFIX)
+/// Every file a run of `scene` may write in its run directory: what it takes the
+/// directory with ([`crate::io::ownership::claim`]).
+pub fn run_writes(scene: &Scene) -> Vec<String> {
+    let mut v: Vec<String> = RUN_FILES.iter().map(|s| s.to_string()).collect();
+    v.extend(snapshot_files(scene));
+    v
 }
 
 /// Remove the checkpoint of a finished run.
 pub fn remove(dir: &Path) -> std::io::Result<()> {
-    let p = dir.join(FILE);
-    match std::fs::remove_file(&p) {
-        Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(with_path(&p, e)),
-        _ => Ok(()),
-    }
+    crate::io::ownership::remove_own_file(&dir.join(FILE)).map(|_| ())
 }
 
 /// Remove crumble's temporary files left in `dir` by a killed run.
@@ -754,7 +759,8 @@ fn remove_temporaries_in(dir: &Path, gone_is_fine: bool) -> std::io::Result<()> 
         Err(e) => return Err(with_path(dir, e)),
     };
     for e in entries.flatten() {
-        if is_tmp_name(&e.file_name().to_string_lossy()) {
+        let file = e.file_type().is_ok_and(|t| t.is_file());
+        if file && crate::io::output::is_tmp_name(&e.file_name().to_string_lossy()) {
             let p = e.path();
             match std::fs::remove_file(&p) {
                 Err(err) if gone_is_fine && err.kind() == std::io::ErrorKind::NotFound => {}
@@ -852,20 +858,18 @@ pub fn prepare_fresh(dir: &Path, scene: &Scene, force: bool) -> Result<(), RunDi
     }
     remove_temporaries(dir).map_err(io)?;
     let scene_file = dir.join("scene.ron");
-    let recorded_text = std::fs::read_to_string(&scene_file).ok();
-    if let Some(t) = &recorded_text {
-        if !t.starts_with(SCENE_HEADER) {
-            return Err(RunDirError::OtherRun(format!(
-                "{} was not written by crumble; crumble does not overwrite it: choose another --out",
-                scene_file.display()
-            )));
-        }
+    let own = crate::io::ownership::own_files(dir).map_err(io)?;
+    if scene_file.exists() && !own.iter().any(|n| n == "scene.ron") {
+        return Err(RunDirError::OtherRun(format!(
+            "{} was not written by crumble; crumble does not overwrite it: choose another --out",
+            scene_file.display()
+        )));
     }
     let recorded = recorded_scene(dir);
     let found: Vec<&str> = RUN_FILES
         .iter()
         .copied()
-        .filter(|f| dir.join(f).exists())
+        .filter(|f| own.iter().any(|n| n == f))
         .collect();
     if found.is_empty() {
         return Ok(());
@@ -874,7 +878,7 @@ pub fn prepare_fresh(dir: &Path, scene: &Scene, force: bool) -> Result<(), RunDi
         return Ok(());
     }
     if !force {
-        let what = if recorded_text.is_some() {
+        let what = if scene_file.exists() {
             "a run of another scene (its scene.ron differs)".to_string()
         } else {
             format!("files of an earlier run ({})", found.join(", "))
@@ -884,11 +888,8 @@ pub fn prepare_fresh(dir: &Path, scene: &Scene, force: bool) -> Result<(), RunDi
             dir.display()
         )));
     }
-    // --force: the fixed names, and the snapshots the recorded scene writes.
-    let mut remove: Vec<String> = RUN_FILES.iter().map(|s| s.to_string()).collect();
-    if let Some(old) = &recorded {
-        remove.extend(snapshot_files(old));
-    }
+    // --force: the files crumble wrote here (its manifest), nothing else; none of them if
+    // one is the packing this run reads.
     let reads = match scene {
         Scene::OffLattice(s) => match &s.initial {
             crate::scene::InitialPacking::File(p) => std::fs::canonicalize(p).ok(),
@@ -896,11 +897,8 @@ pub fn prepare_fresh(dir: &Path, scene: &Scene, force: bool) -> Result<(), RunDi
         },
         Scene::Lattice(_) => None,
     };
-    for name in &remove {
+    for name in &own {
         let p = dir.join(name);
-        if !p.exists() {
-            continue;
-        }
         if reads.is_some() && std::fs::canonicalize(&p).ok() == reads {
             return Err(RunDirError::OtherRun(format!(
                 "--force would remove {}, the packing this run reads; copy it elsewhere first",
@@ -908,13 +906,8 @@ pub fn prepare_fresh(dir: &Path, scene: &Scene, force: bool) -> Result<(), RunDi
             )));
         }
     }
-    for name in &remove {
-        let p = dir.join(name);
-        match std::fs::remove_file(&p) {
-            Ok(()) => {}
-            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
-            Err(e) => return Err(io(with_path(&p, e))),
-        }
+    for name in &own {
+        crate::io::ownership::remove_own_file(&dir.join(name)).map_err(io)?;
     }
     Ok(())
 }

@@ -1,6 +1,7 @@
 //! The run directory of `crumble run`, shared by both models.
 
 use crate::io::output::{is_snapshot_name, say, with_path, write_atomic, CsvTable};
+
 use std::path::{Path, PathBuf};
 
 /// The run directory of `crumble run`, shared by both models: `scene.ron`,
@@ -22,7 +23,7 @@ impl RunDir {
         generation_columns: &[&str],
         quiet: bool,
     ) -> std::io::Result<RunDir> {
-        std::fs::create_dir_all(path).map_err(|e| with_path(path, e))?;
+        crate::io::ownership::create_dir_all(path)?;
         // Nothing is ever deleted here (the folder may hold the user's files, or the very
         // packing this run reads). Snapshots of an earlier run that this run will not
         // overwrite are pointed out instead.

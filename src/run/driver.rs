@@ -72,6 +72,12 @@ pub fn run_model<M: Model>(
     } else {
         None
     };
+    // Then it is taken with every name the run writes: refused when it holds files crumble
+    // did not write (unless --force, which keeps them), or when one of those names is
+    // taken by such a file or by an input of the run.
+    if _owner.is_some() {
+        crate::io::ownership::claim(out, &checkpoint::run_writes(scene), None)?;
+    }
     let Some(begin) = checkpoint::start(out, scene, opts)? else {
         return Ok(());
     };

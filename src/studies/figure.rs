@@ -16,7 +16,7 @@
 //! Bad input (no run directory, a generation without a picture, too many generations)
 //! is an error naming it, and nothing is written.
 
-use crate::io::output::{write_atomic, Picture, Stamp};
+use crate::io::output::{write_file_out, Picture, Stamp};
 use crate::scene::Scene;
 use plotters::element::BitMapElement;
 use plotters::prelude::*;
@@ -374,9 +374,18 @@ pub fn figure(spec: &FigureSpec) -> Result<FigureReport, String> {
     )
     .unwrap();
     let md = stamp.stamp(&md);
-    png.write_png(&spec.out)
+    // Both are single files the user named (the .md by the PNG's name): never a file of an
+    // output folder, nor one crumble did not write without --force; checked before either
+    // is written.
+    for p in [&spec.out, &md_path] {
+        crate::io::ownership::before_write(p, crate::io::ownership::Kind::FileOut)
+            .map_err(|e| e.to_string())?;
+    }
+    let bytes = png
+        .png_bytes()
         .map_err(|e| format!("{}: {e}", spec.out.display()))?;
-    write_atomic(&md_path, md.as_bytes()).map_err(|e| format!("{}: {e}", md_path.display()))?;
+    write_file_out(&spec.out, &bytes).map_err(|e| e.to_string())?;
+    write_file_out(&md_path, md.as_bytes()).map_err(|e| e.to_string())?;
     Ok(FigureReport {
         size: (width, height),
         panels,

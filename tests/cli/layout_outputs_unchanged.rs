@@ -238,9 +238,12 @@ fn markdown_without_timings(text: &str) -> String {
 }
 
 /// Files whose bytes depend on the clock by design (the structure of the file is checked
-/// by other tests): the lock and the pictures of timings.
+/// by other tests): the lock and the pictures of timings; and crumble's manifest of what
+/// it wrote in each folder (bookkeeping, not an output: `src/io/ownership.rs`).
 fn skipped(rel: &str) -> bool {
-    rel.ends_with(".lock") || rel.contains("timing")
+    rel.ends_with(".lock")
+        || rel.contains("timing")
+        || rel.ends_with(crumble::io::ownership::MANIFEST)
 }
 
 fn hash_tree(root: &Path, tmp: &Path, label: &str, out: &mut BTreeMap<String, String>) {

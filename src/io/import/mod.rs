@@ -303,6 +303,8 @@ impl Import {
         admit: &dyn Fn(usize) -> Result<(), SceneError>,
     ) -> Result<Raw, SceneError> {
         let format = self.format()?;
+        // An input of the run: never among what it overwrites or removes.
+        crate::io::ownership::register_input(&self.path);
         let text = std::fs::read_to_string(&self.path).map_err(|e| {
             SceneError::File(format!(
                 "cannot read packing file {}: {e}",

@@ -313,6 +313,13 @@ pub fn measure(
         return analyse(dir, sel, contact_tol);
     }
     let _owner = crate::io::lock::lock_dir(dir)?;
+    // Only `structure/` of the run directory is this command's: refused when it holds
+    // files crumble did not write (unless --force, which keeps them).
+    crate::io::ownership::claim(
+        dir,
+        &["structure/".to_string()],
+        Some(&["structure".to_string()]),
+    )?;
     let r = analyse(dir, sel, contact_tol)?;
     stopped()?;
     let staged =

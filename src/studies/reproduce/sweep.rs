@@ -452,38 +452,35 @@ pub struct SweepReport {
     pub skipped: Vec<PathBuf>,
 }
 
-/// Is `name` a file that a crumble run writes in its run directory?
-fn is_run_file(name: &str) -> bool {
-    crate::run::checkpoint::RUN_FILES.contains(&name)
-        || crate::io::output::is_snapshot_name(name)
-        || name == crate::io::lock::LOCK_FILE
-        || (name.starts_with(".crumble-") && name.ends_with(".tmp"))
-}
-
-/// Remove the files a run writes from `dir`, then `dir` itself. Any other file is left
-/// and reported as an error.
+/// Remove the files crumble wrote in `dir` (its manifest's, and its own lock and
+/// temporary files), then `dir` itself. Anything else is left and reported as an error.
 fn clear_run_dir(dir: &Path) -> Result<(), String> {
-    if !dir.exists() {
+    let s = |e: std::io::Error| e.to_string();
+    if std::fs::symlink_metadata(dir).is_err() {
         return Ok(());
     }
-    let mut foreign = Vec::new();
-    for e in std::fs::read_dir(dir).map_err(|e| format!("{}: {e}", dir.display()))? {
-        let e = e.map_err(|e| format!("{}: {e}", dir.display()))?;
-        let name = e.file_name().to_string_lossy().into_owned();
-        if is_run_file(&name) && e.file_type().is_ok_and(|t| t.is_file()) {
-            std::fs::remove_file(e.path())
-                .map_err(|err| format!("{}: {err}", e.path().display()))?;
-        } else {
-            foreign.push(name);
-        }
-    }
+    let foreign = crate::io::ownership::foreign_entries(dir, None).map_err(s)?;
     if !foreign.is_empty() {
-        foreign.sort();
+        let names: Vec<String> = foreign
+            .iter()
+            .map(|p| p.strip_prefix(dir).unwrap_or(p).display().to_string())
+            .collect();
         return Err(format!(
             "{} is an unfinished run holding files crumble did not write ({}); move them away and rerun",
             dir.display(),
-            foreign.join(", ")
+            names.join(", ")
         ));
+    }
+    for f in crate::io::ownership::own_files(dir).map_err(s)? {
+        crate::io::ownership::remove_own_file(&dir.join(f)).map_err(s)?;
+    }
+    for e in std::fs::read_dir(dir).map_err(|e| format!("{}: {e}", dir.display()))? {
+        let e = e.map_err(|e| format!("{}: {e}", dir.display()))?;
+        let name = e.file_name().to_string_lossy().into_owned();
+        if crate::io::ownership::is_own_name(&name) && e.file_type().is_ok_and(|t| t.is_file()) {
+            std::fs::remove_file(e.path())
+                .map_err(|err| format!("{}: {err}", e.path().display()))?;
+        }
     }
     std::fs::remove_dir(dir).map_err(|e| format!("{}: {e}", dir.display()))
 }
@@ -502,7 +499,7 @@ enum Began {
 fn run_one(spec: &RunSpec, out: &Path) -> Result<Began, String> {
     let final_dir = out.join(&spec.rel_dir);
     let parent = final_dir.parent().expect("run dir has a parent");
-    std::fs::create_dir_all(parent).map_err(|e| format!("{}: {e}", parent.display()))?;
+    crate::io::ownership::create_dir_all(parent).map_err(|e| e.to_string())?;
     let partial = parent.join(format!(
         ".{}.partial",
         final_dir.file_name().unwrap().to_string_lossy()
@@ -511,6 +508,7 @@ fn run_one(spec: &RunSpec, out: &Path) -> Result<Began, String> {
     // (every file there, checked) is put in place as it is.
     clear_run_dir(&final_dir)?;
     if crate::run::checkpoint::verify_finished(&partial, &spec.scene).is_ok() {
+        crate::io::ownership::before_folder(&final_dir).map_err(|e| e.to_string())?;
         std::fs::rename(&partial, &final_dir)
             .map_err(|e| format!("{}: {e}", final_dir.display()))?;
         return Ok(Began::Renamed);
@@ -536,6 +534,7 @@ fn run_one(spec: &RunSpec, out: &Path) -> Result<Began, String> {
     drop(checkpoint);
     crate::run::run_with(&spec.scene, &[], &partial, opts)
         .map_err(|e| format!("{}: {e}", spec.rel_dir.display()))?;
+    crate::io::ownership::before_folder(&final_dir).map_err(|e| e.to_string())?;
     std::fs::rename(&partial, &final_dir).map_err(|e| format!("{}: {e}", final_dir.display()))?;
     Ok(began)
 }
@@ -610,7 +609,12 @@ pub fn run_sweep(
         vec![crate::io::lock::lock_dir(out)?]
     };
     let model_dir = out.join(model_name(&sweep.base));
-    std::fs::create_dir_all(&model_dir).map_err(|e| format!("{}: {e}", model_dir.display()))?;
+    // What the sweep writes, `MODEL/`, is crumble's by its manifests: refused when it holds
+    // files crumble did not write (unless --force, which keeps them). The rest of the
+    // directory (the analysis, the user's notes) is not the sweep's to look at.
+    let model = model_name(&sweep.base).to_string();
+    crate::io::ownership::claim(out, &[format!("{model}/")], Some(&[model]))?;
+    crate::io::ownership::create_dir_all(&model_dir).map_err(|e| e.to_string())?;
     write_sweep_ron(&model_dir, text)?;
     let mine: Vec<&RunSpec> = runs
         .iter()

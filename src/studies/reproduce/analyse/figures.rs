@@ -12,7 +12,7 @@ pub(super) fn output_dirs(out: &Path) -> Result<(PathBuf, PathBuf), String> {
     let tables = out.join("tables");
     let plots_dir = out.join("plots");
     for d in [&tables, &plots_dir] {
-        std::fs::create_dir_all(d).map_err(|e| format!("{}: {e}", d.display()))?;
+        crate::io::ownership::create_dir_all(d).map_err(|e| e.to_string())?;
     }
     Ok((tables, plots_dir))
 }

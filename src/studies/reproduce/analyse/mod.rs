@@ -130,6 +130,18 @@ pub fn analyse_into_partial(
     // aside and moved into place only at the end (issue 17): a killed analysis leaves the
     // old outputs, or the new ones.
     let _owner = crate::io::lock::lock_dir(out)?;
+    // Refused when what the analysis writes in `out` holds files crumble did not write
+    // (unless --force, which keeps them), or when one of the outputs' names is taken by
+    // one. The runs beside them are the analysis' inputs, checked by it.
+    let writes: Vec<String> = OUTPUTS
+        .iter()
+        .map(|n| match n.contains('.') {
+            true => n.to_string(),
+            false => format!("{n}/"),
+        })
+        .collect();
+    let names: Vec<String> = OUTPUTS.iter().map(|n| n.to_string()).collect();
+    crate::io::ownership::claim(out, &writes, Some(&names))?;
     let staged = crate::io::lock::StagedSet::begin(out, OUTPUTS).map_err(|e| e.to_string())?;
     let final_out = out;
     let out = staged.tmp.as_path();
@@ -240,7 +252,8 @@ pub fn analyse_into_partial(
             .filter(|b| !b.as_os_str().is_empty())
             .unwrap_or(Path::new("."));
         let link = relative(base, out);
-        crate::io::output::write_atomic(p, report(&link).as_bytes()).map_err(|e| e.to_string())?;
+        crate::io::output::write_file_out(p, report(&link).as_bytes())
+            .map_err(|e| e.to_string())?;
     }
     Ok(())
 }
