@@ -410,7 +410,7 @@ mod tests {
     fn staged_folder_replaces_the_old_whole() {
         let d = tempfile::tempdir().unwrap();
         let dest = d.path().join("out");
-        crate::io::ownership::claim(d.path(), &["out/".into()], None).unwrap();
+        crate::io::ownership::claim(d.path(), &["out/".into()], None, false).unwrap();
         std::fs::create_dir(&dest).unwrap();
         crate::io::output::write_atomic(&dest.join("old.txt"), b"old").unwrap();
         let s = Staged::begin(&dest).unwrap();

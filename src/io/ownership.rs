@@ -109,7 +109,8 @@ fn command() -> String {
         .unwrap_or_else(|| "crumble".to_string())
 }
 
-fn force() -> bool {
+/// Was `--force` given ([`set_force`])?
+pub fn force() -> bool {
     state().force
 }
 
@@ -566,14 +567,19 @@ fn walk(dir: &Path, only: Option<&[String]>, out: &mut Vec<PathBuf>) -> std::io:
 
 /// Take the folder `dir` as this command's output: refused (exit 1, naming the first
 /// entry crumble did not write and how to go on) when it holds an entry its manifest does
-/// not list, unless `--force` (the foreign entries are then kept, and said); refused in any
+/// not list, unless `force` (the foreign entries are then kept, and said); refused in any
 /// case when one of `writes` (the names the command will write; folders ending in `/`)
 /// is taken by a foreign entry or an input of this process. With `scope` given, only
 /// those names of `dir` are looked at (a command writing one folder of a directory it
 /// does not own, as `structure` writes `RUNDIR/structure/`). `writes` are recorded in the
 /// manifest before anything is written, and every later write into `dir` is held to the
 /// rules of a folder crumble owns.
-pub fn claim(dir: &Path, writes: &[String], scope: Option<&[String]>) -> Result<(), String> {
+pub fn claim(
+    dir: &Path,
+    writes: &[String],
+    scope: Option<&[String]>,
+    force: bool,
+) -> Result<(), String> {
     let s = |e: std::io::Error| e.to_string();
     if std::fs::symlink_metadata(dir).is_err() {
         create_dir_all(dir).map_err(s)?;
@@ -610,7 +616,7 @@ pub fn claim(dir: &Path, writes: &[String], scope: Option<&[String]>) -> Result<
         }
     }
     if let Some(first) = foreign.first() {
-        if !force() {
+        if !force {
             let more = match foreign.len() {
                 1 => String::new(),
                 n => format!(" (and {} more)", n - 1),

@@ -76,7 +76,8 @@ pub fn run_model<M: Model>(
     // did not write (unless --force, which keeps them), or when one of those names is
     // taken by such a file or by an input of the run.
     if _owner.is_some() {
-        crate::io::ownership::claim(out, &checkpoint::run_writes(scene), None)?;
+        let force = opts.force || crate::io::ownership::force();
+        crate::io::ownership::claim(out, &checkpoint::run_writes(scene), None, force)?;
     }
     let Some(begin) = checkpoint::start(out, scene, opts)? else {
         return Ok(());

@@ -319,6 +319,7 @@ pub fn measure(
         dir,
         &["structure/".to_string()],
         Some(&["structure".to_string()]),
+        crate::io::ownership::force(),
     )?;
     let r = analyse(dir, sel, contact_tol)?;
     stopped()?;

@@ -613,7 +613,8 @@ pub fn run_sweep(
     // files crumble did not write (unless --force, which keeps them). The rest of the
     // directory (the analysis, the user's notes) is not the sweep's to look at.
     let model = model_name(&sweep.base).to_string();
-    crate::io::ownership::claim(out, &[format!("{model}/")], Some(&[model]))?;
+    let force = crate::io::ownership::force();
+    crate::io::ownership::claim(out, &[format!("{model}/")], Some(&[model]), force)?;
     crate::io::ownership::create_dir_all(&model_dir).map_err(|e| e.to_string())?;
     write_sweep_ron(&model_dir, text)?;
     let mine: Vec<&RunSpec> = runs

@@ -141,7 +141,8 @@ pub fn analyse_into_partial(
         })
         .collect();
     let names: Vec<String> = OUTPUTS.iter().map(|n| n.to_string()).collect();
-    crate::io::ownership::claim(out, &writes, Some(&names))?;
+    let force = crate::io::ownership::force();
+    crate::io::ownership::claim(out, &writes, Some(&names), force)?;
     let staged = crate::io::lock::StagedSet::begin(out, OUTPUTS).map_err(|e| e.to_string())?;
     let final_out = out;
     let out = staged.tmp.as_path();
