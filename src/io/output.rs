@@ -35,10 +35,10 @@ pub fn write_atomic_as(
     write_atomic_inner(path, bytes).map_err(|e| with_path(path, e))
 }
 
-/// [`write_atomic`] without the ownership rules: for crumble's own bookkeeping (the
-/// manifest itself).
-pub(crate) fn write_atomic_unchecked(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
-    write_atomic_inner(path, bytes).map_err(|e| with_path(path, e))
+/// [`write_atomic`] without the ownership rules, through the temporary file `tmp`: for
+/// crumble's own bookkeeping (the manifest itself).
+pub(crate) fn write_atomic_via(path: &Path, bytes: &[u8], tmp: &Path) -> std::io::Result<()> {
+    write_via(path, bytes, tmp).map_err(|e| with_path(path, e))
 }
 
 /// Is `name` one of crumble's temporary files, `.crumble-<pid>-<n>.tmp` (digits only, so
@@ -72,6 +72,12 @@ fn write_atomic_inner(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
         "{TMP_PREFIX}{}-{n}{TMP_SUFFIX}",
         std::process::id()
     ));
+    write_via(path, bytes, &tmp)
+}
+
+/// Write `bytes` to `tmp` (a new file), then rename it over `path`.
+fn write_via(path: &Path, bytes: &[u8], tmp: &Path) -> std::io::Result<()> {
+    let tmp = tmp.to_path_buf();
     // create_new: 0666 minus the umask, as any file the user creates (tempfile's 0600
     // made results unreadable to the user's group, issue 8).
     let result = (|| {

@@ -72,6 +72,28 @@ struct Entry {
 
 type Entries = BTreeMap<String, Entry>;
 
+/// What identifies one version of a manifest file: device, inode, length, modification
+/// time (a manifest is replaced by a rename, never changed in place); None: no file.
+type FileId = Option<(u64, u64, u64, i128)>;
+
+fn file_id(m: &std::fs::Metadata) -> FileId {
+    let (d, i) = dev_ino(m);
+    let t = m
+        .modified()
+        .ok()
+        .and_then(|t| t.duration_since(std::time::UNIX_EPOCH).ok())
+        .map_or(0, |d| d.as_nanos() as i128);
+    Some((d, i, m.len(), t))
+}
+
+/// The identity of `dir`'s manifest as it is now.
+fn manifest_id(dir: &Path) -> FileId {
+    std::fs::symlink_metadata(dir.join(MANIFEST))
+        .ok()
+        .filter(|m| m.is_file())
+        .and_then(|m| file_id(&m))
+}
+
 #[derive(Default)]
 struct State {
     command: Option<String>,
@@ -80,8 +102,10 @@ struct State {
     claimed: Vec<PathBuf>,
     /// (device, inode, path) of the files this process read as inputs.
     inputs: Vec<(u64, u64, PathBuf)>,
-    /// The manifests read or written so far, by canonical folder.
-    known: std::collections::HashMap<PathBuf, Entries>,
+    /// The manifests read or written so far, by canonical folder, with the identity of the
+    /// file they were read from: a cached manifest is used only while that file is the one
+    /// there (a folder removed and made again, as a staging folder is, has a new one).
+    known: std::collections::HashMap<PathBuf, (FileId, Entries)>,
 }
 
 fn state() -> std::sync::MutexGuard<'static, State> {
@@ -168,6 +192,7 @@ fn input_of(m: &std::fs::Metadata) -> Option<PathBuf> {
 /// `.NAME.crumble-new`, `.NAME.crumble-old`?
 pub fn is_own_name(name: &str) -> bool {
     name == MANIFEST
+        || is_manifest_tmp(name)
         || name == crate::io::lock::LOCK_FILE
         || (name.starts_with(".crumble-") && name.ends_with(".lock"))
         || crate::io::output::is_tmp_name(name)
@@ -245,13 +270,20 @@ fn name_of(path: &Path) -> std::io::Result<String> {
 
 /// The manifest of `dir` as on disk (empty when there is none).
 fn read_manifest(dir: &Path) -> std::io::Result<Entries> {
+    read_manifest_id(dir).map(|(_, e)| e)
+}
+
+/// [`read_manifest`], with the identity of the file read.
+fn read_manifest_id(dir: &Path) -> std::io::Result<(FileId, Entries)> {
     let path = dir.join(MANIFEST);
     let mut f = match open_nofollow(&path) {
         Ok(f) => f,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Entries::new()),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok((None, Entries::new())),
         Err(e) => return Err(e),
     };
-    if !f.metadata()?.is_file() {
+    let meta = f.metadata()?;
+    let id = file_id(&meta);
+    if !meta.is_file() {
         return Err(refused(format!(
             "{} is not a regular file; crumble does not read it",
             path.display()
@@ -284,7 +316,7 @@ fn read_manifest(dir: &Path) -> std::io::Result<Entries> {
         let by = e["by"].as_str().unwrap_or("crumble").to_string();
         out.insert(name.clone(), Entry { by, kind });
     }
-    Ok(out)
+    Ok((id, out))
 }
 
 fn manifest_text(entries: &Entries) -> String {
@@ -316,26 +348,31 @@ fn lock_folder(dir: &Path) -> FolderLock {
     FolderLock(f)
 }
 
-/// The entries of `dir`'s manifest (cached; read from disk when `fresh`).
-fn entries(dir: &Path, fresh: bool) -> std::io::Result<Entries> {
-    let key = canonical_dir(dir);
-    if !fresh {
-        if let Some(e) = state().known.get(&key) {
-            return Ok(e.clone());
-        }
-    }
-    let e = read_manifest(dir)?;
-    state().known.insert(key, e.clone());
+/// The entries of `dir`'s manifest, read from disk (and cached).
+fn entries_fresh(dir: &Path) -> std::io::Result<Entries> {
+    let (id, e) = read_manifest_id(dir)?;
+    state().known.insert(canonical_dir(dir), (id, e.clone()));
     Ok(e)
+}
+
+/// `f` of `dir`'s cached manifest, if the cache holds the manifest that is there now.
+fn with_cached<T>(dir: &Path, f: impl FnOnce(&Entries) -> T) -> Option<T> {
+    let key = canonical_dir(dir);
+    let id = manifest_id(dir);
+    let s = state();
+    match s.known.get(&key) {
+        Some((cid, e)) if *cid == id && id.is_some() => Some(f(e)),
+        _ => None,
+    }
 }
 
 /// The entry `name` of `dir`'s manifest, read from disk when the cache does not list it
 /// (another process may have added it).
 fn entry(dir: &Path, name: &str) -> std::io::Result<Option<Entry>> {
-    if let Some(e) = entries(dir, false)?.get(name) {
-        return Ok(Some(e.clone()));
+    if let Some(Some(e)) = with_cached(dir, |k| k.get(name).cloned()) {
+        return Ok(Some(e));
     }
-    Ok(entries(dir, true)?.get(name).cloned())
+    Ok(entries_fresh(dir)?.get(name).cloned())
 }
 
 /// Change `dir`'s manifest by `edit` (read from disk under the folder's lock, so that
@@ -346,28 +383,58 @@ fn update(dir: &Path, edit: impl FnOnce(&mut Entries)) -> std::io::Result<()> {
     let before = e.clone();
     edit(&mut e);
     if e != before {
-        crate::io::output::write_atomic_unchecked(
-            &dir.join(MANIFEST),
-            manifest_text(&e).as_bytes(),
-        )?;
+        write_manifest(dir, &manifest_text(&e))?;
     }
-    state().known.insert(canonical_dir(dir), e);
+    let id = manifest_id(dir);
+    state().known.insert(canonical_dir(dir), (id, e));
     Ok(())
+}
+
+/// How a manifest's temporary file starts: not a name [`crate::io::output::is_tmp_name`]
+/// takes, so that another process clearing a folder's temporary files (the shards of a
+/// sweep sharing `MODEL/`) never takes it while it is written.
+const MANIFEST_TMP_PREFIX: &str = ".crumble-manifest-";
+
+/// Is `name` a manifest's temporary file (`.crumble-manifest-<pid>.tmp`)?
+fn is_manifest_tmp(name: &str) -> bool {
+    name.strip_prefix(MANIFEST_TMP_PREFIX)
+        .and_then(|r| r.strip_suffix(crate::io::output::TMP_SUFFIX))
+        .is_some_and(|pid| !pid.is_empty() && pid.bytes().all(|b| b.is_ascii_digit()))
+}
+
+/// Write `dir`'s manifest (the caller holds the folder's lock, so that no other process
+/// writes one there meanwhile: a temporary file of a manifest found then was left by a
+/// killed process, and goes).
+fn write_manifest(dir: &Path, text: &str) -> std::io::Result<()> {
+    if let Ok(rd) = std::fs::read_dir(dir) {
+        for e in rd.flatten() {
+            if is_manifest_tmp(&e.file_name().to_string_lossy())
+                && e.file_type().is_ok_and(|t| t.is_file())
+            {
+                let _ = std::fs::remove_file(e.path());
+            }
+        }
+    }
+    let tmp = dir.join(format!(
+        "{MANIFEST_TMP_PREFIX}{}{}",
+        std::process::id(),
+        crate::io::output::TMP_SUFFIX
+    ));
+    crate::io::output::write_atomic_via(&dir.join(MANIFEST), text.as_bytes(), &tmp)
 }
 
 /// Record `names` (folders ending in `/`) in `dir`'s manifest as written by this command.
 pub fn record(dir: &Path, names: &[String], kind: Kind) -> std::io::Result<()> {
-    let known = entries(dir, false)?;
-    let by = command();
     let new = |k: &Entries| {
         names.iter().any(|n| {
             k.get(n)
                 .is_none_or(|e| e.kind != kind && kind == Kind::Output)
         })
     };
-    if !new(&known) {
+    if with_cached(dir, |k| !new(k)) == Some(true) {
         return Ok(());
     }
+    let by = command();
     update(dir, |e| {
         for n in names {
             match e.get_mut(n) {
@@ -501,7 +568,7 @@ pub fn remove_own_file(path: &Path) -> std::io::Result<bool> {
 /// The regular files `dir`'s manifest lists that are there (sorted): what `--force`
 /// may remove.
 pub fn own_files(dir: &Path) -> std::io::Result<Vec<String>> {
-    let e = entries(dir, true)?;
+    let e = entries_fresh(dir)?;
     Ok(e.keys()
         .filter(|n| !n.ends_with('/'))
         .filter(|n| {
@@ -522,19 +589,19 @@ pub fn foreign_entries(dir: &Path, only: Option<&[String]>) -> std::io::Result<V
 }
 
 fn walk(dir: &Path, only: Option<&[String]>, out: &mut Vec<PathBuf>) -> std::io::Result<()> {
-    let listed = match read_manifest(dir) {
-        Ok(e) => e,
-        // An unreadable manifest (a link, not crumble's): nothing in the folder is known.
-        Err(e) if e.kind() != std::io::ErrorKind::NotFound => Entries::new(),
-        Err(e) => return Err(e),
-    };
     let rd = match std::fs::read_dir(dir) {
         Ok(r) => r,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
         Err(e) => return Err(crate::io::output::with_path(dir, e)),
     };
-    for e in rd {
-        let e = e.map_err(|e| crate::io::output::with_path(dir, e))?;
+    let found = rd
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| crate::io::output::with_path(dir, e))?;
+    // Read after the listing: a name is recorded before its entry is made, so every entry
+    // listed above that crumble made (another process, live) is in the manifest by now.
+    // An unreadable manifest (a link, not crumble's): nothing in the folder is known.
+    let listed = read_manifest(dir).unwrap_or_default();
+    for e in found {
         let name = e.file_name().to_string_lossy().into_owned();
         if let Some(only) = only {
             if !only.iter().any(|n| n.trim_end_matches('/') == name) {

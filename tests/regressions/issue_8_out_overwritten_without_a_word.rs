@@ -3,7 +3,8 @@
 //! the path (`File exists (os error 17)`, `Not a directory`); output files were created
 //! mode 0600 whatever the umask. Guards: a directory holding a different run is refused
 //! unless `--force` (which removes that run's files and nothing else) or `--resume`; a
-//! rerun of the same scene is allowed; a `scene.ron` crumble did not write is never
+//! rerun of the same scene is allowed (with `--force` when the user's files are there,
+//! issue 28); a `scene.ron` crumble did not write is never
 //! touched; errors name the path; files get the umask's permissions.
 
 use crate::issue_8_support;
@@ -45,12 +46,18 @@ fn a_different_run_is_refused_and_force_removes_only_its_files() {
     );
     assert_named_error(&o, "--force");
     assert_eq!(names(&dir.path().join("out")), before);
-    // The same scene again: allowed.
-    assert!(
-        run(&["run", "a.ron", "--out", "out", "--quiet"], dir.path())
-            .status
-            .success()
+    // The same scene again: refused while the directory holds files crumble did not
+    // write (issue 28), allowed with --force, which keeps them.
+    assert_named_error(
+        &run(&["run", "a.ron", "--out", "out", "--quiet"], dir.path()),
+        "notes.txt",
     );
+    assert!(run(
+        &["run", "a.ron", "--out", "out", "--quiet", "--force"],
+        dir.path()
+    )
+    .status
+    .success());
     // --force: the old run's files go (its snapshot of generation 2 included), the
     // user's stay, even one named like a snapshot the old run did not write.
     let o = run(
