@@ -21,12 +21,7 @@ use std::fs::{File, OpenOptions};
 use std::io::{Read, Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
 
-/// The lock file of a directory (its name ends `.lock`: the golden-output check and the
-/// run directory's own files leave it out).
-pub const LOCK_FILE: &str = ".crumble.lock";
-
-/// The temporary folder of a [`StagedSet`] inside its output directory.
-pub const STAGED_SET_DIR: &str = ".crumble-outputs.new";
+pub use crate::io::ownership::{LOCK_FILE, STAGED_SET_DIR};
 
 /// An exclusive lock on a directory, held until dropped (or the process ends).
 #[derive(Debug)]

@@ -7,6 +7,8 @@ use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+pub use crate::io::ownership::{is_tmp_name, with_path, TMP_PREFIX, TMP_SUFFIX};
+
 /// Write `bytes` to `path` atomically: a temporary file in the same folder, flushed, then
 /// renamed over `path`. Readers see the old file or the new one, never a part. The file
 /// gets the permissions of the umask (as `File::create` gives them), and an error names
@@ -35,32 +37,8 @@ pub fn write_atomic_as(
     write_atomic_inner(path, bytes).map_err(|e| with_path(path, e))
 }
 
-/// [`write_atomic`] without the ownership rules, through the temporary file `tmp`: for
-/// crumble's own bookkeeping (the manifest itself).
-pub(crate) fn write_atomic_via(path: &Path, bytes: &[u8], tmp: &Path) -> std::io::Result<()> {
-    write_via(path, bytes, tmp).map_err(|e| with_path(path, e))
-}
-
-/// Is `name` one of crumble's temporary files, `.crumble-<pid>-<n>.tmp` (digits only, so
-/// that no other name is taken for one)?
-pub fn is_tmp_name(name: &str) -> bool {
-    name.strip_prefix(TMP_PREFIX)
-        .and_then(|r| r.strip_suffix(TMP_SUFFIX))
-        .and_then(|r| r.split_once('-'))
-        .is_some_and(|(pid, n)| {
-            !pid.is_empty()
-                && !n.is_empty()
-                && pid.bytes().all(|b| b.is_ascii_digit())
-                && n.bytes().all(|b| b.is_ascii_digit())
-        })
-}
-
 /// Temporary files of this process get distinct names: `.crumble-<pid>-<n>.tmp`.
 static TMP_COUNTER: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
-
-/// Prefix and suffix of crumble's temporary files (removed by a run that finds them).
-pub const TMP_PREFIX: &str = ".crumble-";
-pub const TMP_SUFFIX: &str = ".tmp";
 
 fn write_atomic_inner(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     let dir = path
@@ -72,12 +50,6 @@ fn write_atomic_inner(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
         "{TMP_PREFIX}{}-{n}{TMP_SUFFIX}",
         std::process::id()
     ));
-    write_via(path, bytes, &tmp)
-}
-
-/// Write `bytes` to `tmp` (a new file), then rename it over `path`.
-fn write_via(path: &Path, bytes: &[u8], tmp: &Path) -> std::io::Result<()> {
-    let tmp = tmp.to_path_buf();
     // create_new: 0666 minus the umask, as any file the user creates (tempfile's 0600
     // made results unreadable to the user's group, issue 8).
     let result = (|| {
@@ -94,12 +66,6 @@ fn write_via(path: &Path, bytes: &[u8], tmp: &Path) -> std::io::Result<()> {
         let _ = std::fs::remove_file(&tmp);
     }
     result
-}
-
-/// An I/O error that names its path (the OS's message alone, "File exists (os error 17)",
-/// does not say which file).
-pub fn with_path(path: &Path, e: std::io::Error) -> std::io::Error {
-    std::io::Error::new(e.kind(), format!("{}: {e}", path.display()))
 }
 
 /// Write a line to stderr; a closed stderr (EPIPE: `crumble run 2>&1 | head -1`) or any

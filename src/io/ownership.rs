@@ -29,12 +29,51 @@
 //!   their reserved names.
 
 use std::collections::BTreeMap;
-use std::io::Read;
+use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
 use std::sync::{Mutex, OnceLock};
 
 /// The manifest of a folder crumble wrote into.
 pub const MANIFEST: &str = ".crumble-manifest.json";
+
+/// The lock file of a directory ([`crate::io::lock`]; its name ends `.lock`: the
+/// golden-output check and the run directory's own files leave it out).
+pub const LOCK_FILE: &str = ".crumble.lock";
+
+/// The temporary folder of a [`crate::io::lock::StagedSet`] inside its output directory.
+pub const STAGED_SET_DIR: &str = ".crumble-outputs.new";
+
+/// Prefix and suffix of crumble's temporary files (removed by a run that finds them).
+pub const TMP_PREFIX: &str = ".crumble-";
+pub const TMP_SUFFIX: &str = ".tmp";
+
+/// Is `name` one of crumble's temporary files, `.crumble-<pid>-<n>.tmp` (digits only, so
+/// that no other name is taken for one)?
+pub fn is_tmp_name(name: &str) -> bool {
+    name.strip_prefix(TMP_PREFIX)
+        .and_then(|r| r.strip_suffix(TMP_SUFFIX))
+        .and_then(|r| r.split_once('-'))
+        .is_some_and(|(pid, n)| {
+            !pid.is_empty()
+                && !n.is_empty()
+                && pid.bytes().all(|b| b.is_ascii_digit())
+                && n.bytes().all(|b| b.is_ascii_digit())
+        })
+}
+
+/// An I/O error that names its path (the OS's message alone, "File exists (os error 17)",
+/// does not say which file).
+pub fn with_path(path: &Path, e: std::io::Error) -> std::io::Error {
+    std::io::Error::new(e.kind(), format!("{}: {e}", path.display()))
+}
+
+/// A line on stderr; a closed stderr is no error (as `crate::io::output::say`).
+fn say(line: &str) {
+    let mut e = std::io::stderr().lock();
+    let _ = e
+        .write_all(line.as_bytes())
+        .and_then(|_| e.write_all(b"\n"));
+}
 
 /// The format number written in every manifest.
 const MANIFEST_FORMAT: u64 = 1;
@@ -193,10 +232,10 @@ fn input_of(m: &std::fs::Metadata) -> Option<PathBuf> {
 pub fn is_own_name(name: &str) -> bool {
     name == MANIFEST
         || is_manifest_tmp(name)
-        || name == crate::io::lock::LOCK_FILE
+        || name == LOCK_FILE
         || (name.starts_with(".crumble-") && name.ends_with(".lock"))
-        || crate::io::output::is_tmp_name(name)
-        || name == crate::io::lock::STAGED_SET_DIR
+        || is_tmp_name(name)
+        || name == STAGED_SET_DIR
         || (name.starts_with('.')
             && (name.ends_with(".crumble-new") || name.ends_with(".crumble-old")))
 }
@@ -238,7 +277,7 @@ pub fn open_checked(o: &std::fs::OpenOptions, path: &Path) -> std::io::Result<st
     match o.open(path) {
         #[cfg(target_os = "linux")]
         Err(e) if e.raw_os_error() == Some(libc::ELOOP) => Err(link()),
-        r => r.map_err(|e| crate::io::output::with_path(path, e)),
+        r => r.map_err(|e| with_path(path, e)),
     }
 }
 
@@ -291,7 +330,7 @@ fn read_manifest_id(dir: &Path) -> std::io::Result<(FileId, Entries)> {
     }
     let mut text = String::new();
     f.read_to_string(&mut text)
-        .map_err(|e| crate::io::output::with_path(&path, e))?;
+        .map_err(|e| with_path(&path, e))?;
     let bad = |why: &str| {
         err(
             std::io::ErrorKind::InvalidData,
@@ -398,7 +437,7 @@ const MANIFEST_TMP_PREFIX: &str = ".crumble-manifest-";
 /// Is `name` a manifest's temporary file (`.crumble-manifest-<pid>.tmp`)?
 fn is_manifest_tmp(name: &str) -> bool {
     name.strip_prefix(MANIFEST_TMP_PREFIX)
-        .and_then(|r| r.strip_suffix(crate::io::output::TMP_SUFFIX))
+        .and_then(|r| r.strip_suffix(TMP_SUFFIX))
         .is_some_and(|pid| !pid.is_empty() && pid.bytes().all(|b| b.is_ascii_digit()))
 }
 
@@ -418,9 +457,23 @@ fn write_manifest(dir: &Path, text: &str) -> std::io::Result<()> {
     let tmp = dir.join(format!(
         "{MANIFEST_TMP_PREFIX}{}{}",
         std::process::id(),
-        crate::io::output::TMP_SUFFIX
+        TMP_SUFFIX
     ));
-    crate::io::output::write_atomic_via(&dir.join(MANIFEST), text.as_bytes(), &tmp)
+    let path = dir.join(MANIFEST);
+    let result = (|| {
+        let mut f = std::fs::OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(&tmp)?;
+        f.write_all(text.as_bytes())?;
+        f.sync_data()?;
+        drop(f);
+        std::fs::rename(&tmp, &path)
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result.map_err(|e| with_path(&path, e))
 }
 
 /// Record `names` (folders ending in `/`) in `dir`'s manifest as written by this command.
@@ -539,7 +592,7 @@ pub fn remove_own_file(path: &Path) -> std::io::Result<bool> {
     let m = match std::fs::symlink_metadata(path) {
         Ok(m) => m,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(false),
-        Err(e) => return Err(crate::io::output::with_path(path, e)),
+        Err(e) => return Err(with_path(path, e)),
     };
     if let Some(input) = input_of(&m) {
         return Err(refused(format!(
@@ -559,9 +612,7 @@ pub fn remove_own_file(path: &Path) -> std::io::Result<bool> {
     }
     match std::fs::remove_file(path) {
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(false),
-        r => r
-            .map(|()| true)
-            .map_err(|e| crate::io::output::with_path(path, e)),
+        r => r.map(|()| true).map_err(|e| with_path(path, e)),
     }
 }
 
@@ -592,11 +643,11 @@ fn walk(dir: &Path, only: Option<&[String]>, out: &mut Vec<PathBuf>) -> std::io:
     let rd = match std::fs::read_dir(dir) {
         Ok(r) => r,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
-        Err(e) => return Err(crate::io::output::with_path(dir, e)),
+        Err(e) => return Err(with_path(dir, e)),
     };
     let found = rd
         .collect::<Result<Vec<_>, _>>()
-        .map_err(|e| crate::io::output::with_path(dir, e))?;
+        .map_err(|e| with_path(dir, e))?;
     // Read after the listing: a name is recorded before its entry is made, so every entry
     // listed above that crumble made (another process, live) is in the manifest by now.
     // An unreadable manifest (a link, not crumble's): nothing in the folder is known.
@@ -608,9 +659,7 @@ fn walk(dir: &Path, only: Option<&[String]>, out: &mut Vec<PathBuf>) -> std::io:
                 continue;
             }
         }
-        let t = e
-            .file_type()
-            .map_err(|er| crate::io::output::with_path(&e.path(), er))?;
+        let t = e.file_type().map_err(|er| with_path(&e.path(), er))?;
         if t.is_symlink() {
             // crumble creates no links: a link is never its own, whatever its name.
             out.push(e.path());
@@ -695,7 +744,7 @@ pub fn claim(
                 parent_of(first).join(MANIFEST).display()
             ));
         }
-        crate::io::output::say(&format!(
+        say(&format!(
             "note: {} holds {} entr{} crumble did not write ({} ...); --force: they are kept, untouched",
             dir.display(),
             foreign.len(),
@@ -738,7 +787,7 @@ pub fn create_dir_all(path: &Path) -> std::io::Result<()> {
                     _ => break,
                 }
             }
-            Err(e) => return Err(crate::io::output::with_path(p, e)),
+            Err(e) => return Err(with_path(p, e)),
         }
     }
     for m in missing.iter().rev() {
@@ -747,14 +796,12 @@ pub fn create_dir_all(path: &Path) -> std::io::Result<()> {
             record(parent, &[format!("{}/", name_of(m)?)], Kind::Output)?;
         }
         match std::fs::create_dir(m) {
-            Err(e) if e.kind() != std::io::ErrorKind::AlreadyExists => {
-                return Err(crate::io::output::with_path(m, e))
-            }
+            Err(e) if e.kind() != std::io::ErrorKind::AlreadyExists => return Err(with_path(m, e)),
             _ => {}
         }
     }
     if !path.is_dir() {
-        return Err(crate::io::output::with_path(
+        return Err(with_path(
             path,
             err(std::io::ErrorKind::NotADirectory, "not a directory".into()),
         ));

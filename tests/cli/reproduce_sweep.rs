@@ -121,7 +121,8 @@ fn finished_runs_are_skipped_and_an_interrupted_sweep_restarted_gives_the_same_f
     let gens = partial.join("generations.csv");
     let t = std::fs::read_to_string(&gens).unwrap();
     std::fs::write(&gens, &t[..t.len() / 2]).unwrap();
-    std::fs::write(partial.join(".crumble-abc.tmp"), "half").unwrap();
+    // A temporary file of a killed crumble (pid 4242): crumble's by its exact pattern.
+    std::fs::write(partial.join(".crumble-4242-0.tmp"), "half").unwrap();
     std::fs::remove_dir_all(b.path().join("lattice/mesh_32/seed_3")).unwrap();
     let r = sweep(OFF, b.path(), 2, Shard::ALL);
     assert_eq!(r.ran.len(), 2);
@@ -133,12 +134,25 @@ fn finished_runs_are_skipped_and_an_interrupted_sweep_restarted_gives_the_same_f
 
 #[test]
 fn an_unfinished_run_holding_a_foreign_file_is_not_deleted() {
+    let s = SweepFile::from_ron(LAT).unwrap();
+    // Folders made by hand where the sweep writes (no manifest: not crumble's).
     let a = tempfile::tempdir().unwrap();
     let d = a.path().join("lattice/mesh_8/seed_1");
     std::fs::create_dir_all(&d).unwrap();
     std::fs::write(d.join("notes.txt"), "mine").unwrap();
-    let s = SweepFile::from_ron(LAT).unwrap();
     let e = run_sweep(&s, LAT, a.path(), 1, Shard::ALL, true).unwrap_err();
+    assert!(e.contains("was not written by crumble"), "{e}");
+    assert_eq!(
+        std::fs::read_to_string(d.join("notes.txt")).unwrap(),
+        "mine"
+    );
+    // A run of the sweep's own, unfinished, holding the user's file.
+    let b = tempfile::tempdir().unwrap();
+    run_sweep(&s, LAT, b.path(), 1, Shard::ALL, true).unwrap();
+    let d = b.path().join("lattice/mesh_8/seed_1");
+    std::fs::remove_file(d.join("summary.json")).unwrap();
+    std::fs::write(d.join("notes.txt"), "mine").unwrap();
+    let e = run_sweep(&s, LAT, b.path(), 1, Shard::ALL, true).unwrap_err();
     assert!(e.contains("notes.txt"), "{e}");
     assert_eq!(
         std::fs::read_to_string(d.join("notes.txt")).unwrap(),

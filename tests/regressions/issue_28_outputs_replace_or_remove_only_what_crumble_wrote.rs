@@ -225,6 +225,26 @@ fn reruns_into_crumbles_own_outputs_still_work() {
         "{}",
         stderr(&o)
     );
+    // The sweep's own copy of its sweep file as the sweep file: an input, left as it is.
+    let copy = read(&d.join("sw/lattice/sweep.ron"));
+    let o = run(
+        &[
+            "sweep",
+            "sw/lattice/sweep.ron",
+            "--out",
+            "sw",
+            "--jobs",
+            "1",
+        ],
+        d,
+    );
+    ok(&o);
+    assert!(
+        stderr(&o).contains("0 runs done, 2 skipped"),
+        "{}",
+        stderr(&o)
+    );
+    assert_eq!(read(&d.join("sw/lattice/sweep.ron")), copy);
     ok(&run(&["analyse", "sw"], d));
     let report = read(&d.join("sw/REPORT.md"));
     ok(&run(&["analyse", "sw"], d));

@@ -568,6 +568,13 @@ const SWEEP_RON_ATTEMPTS: usize = 1000;
 fn write_sweep_ron(model_dir: &Path, text: &str) -> Result<(), String> {
     crate::run::checkpoint::remove_temporaries_left(model_dir).map_err(|e| e.to_string())?;
     let path = model_dir.join("sweep.ron");
+    // Already there as it would be written (a rerun, or the sweep file given is this very
+    // copy, an input never replaced): left as it is.
+    if std::fs::symlink_metadata(&path).is_ok_and(|m| m.is_file())
+        && std::fs::read(&path).is_ok_and(|b| b == text.as_bytes())
+    {
+        return Ok(());
+    }
     let mut attempt = 0;
     loop {
         attempt += 1;
