@@ -159,6 +159,19 @@ fn a_symlink_planted_in_an_output_directory_is_never_followed() {
             .file_type()
             .is_symlink());
     }
+    // The manifest itself replaced by a link to the user's file.
+    std::fs::remove_file(d.join("run/generations.csv")).unwrap();
+    std::fs::remove_file(d.join("run/.crumble-manifest.json")).unwrap();
+    symlink(d.join("victim.txt"), d.join("run/.crumble-manifest.json")).unwrap();
+    for force in [false, true] {
+        let mut args = vec!["run", "a.ron", "--out", "run", "--quiet"];
+        if force {
+            args.push("--force");
+        }
+        let o = run(&args, d);
+        assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+        assert_eq!(read(&d.join("victim.txt")), b"precious\n");
+    }
     // An analysis' folder replaced by a link to the user's folder.
     sweep_into(d, "sw");
     ok(&run(&["analyse", "sw"], d));
