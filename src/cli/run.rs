@@ -23,7 +23,9 @@ pub struct Args {
     /// No progress output.
     #[arg(long)]
     quiet: bool,
-    /// Replace a different run found in --out (removes that run's files, nothing else).
+    /// Replace a different run found in --out (removes the files crumble wrote there, as its
+    /// manifest lists them, nothing else), and write into an --out holding files crumble
+    /// did not write (they are kept, never replaced or removed).
     #[arg(long, conflicts_with = "resume")]
     force: bool,
     /// Continue the interrupted run in DIR from its checkpoint (its scene.ron, unless

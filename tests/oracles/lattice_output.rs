@@ -131,7 +131,9 @@ fn same_scene_and_seed_give_identical_files_with_1_and_2_threads() {
             assert!(a.contains_key(&n), "{n} missing; files {names:?}");
         }
     }
-    assert_eq!(a.len(), 4 + 5 * 3, "files {names:?}");
+    // scene.ron, the two tables, summary.json, crumble's manifest of what it wrote
+    // (.crumble-manifest.json), and three files per snapshot.
+    assert_eq!(a.len(), 5 + 5 * 3, "files {names:?}");
     assert_eq!(a.keys().collect::<Vec<_>>(), b.keys().collect::<Vec<_>>());
     for (name, bytes) in a {
         assert!(bytes == &b[name], "{name} differs between 1 and 2 threads");
