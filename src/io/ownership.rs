@@ -209,6 +209,11 @@ pub fn register_input(path: &Path) {
     }
 }
 
+/// Is `path` (not followed) an input of this process?
+pub fn is_input(path: &Path) -> bool {
+    std::fs::symlink_metadata(path).is_ok_and(|m| input_of(&m).is_some())
+}
+
 /// The input of this process that `m` (a file's metadata, not followed) is, if any.
 fn input_of(m: &std::fs::Metadata) -> Option<PathBuf> {
     if m.file_type().is_symlink() {
@@ -374,17 +379,39 @@ fn manifest_text(entries: &Entries) -> String {
     serde_json::to_string_pretty(&v).expect("json") + "\n"
 }
 
+/// How long a process waits for another's lock on a folder whose manifest it changes,
+/// before it goes on without it (s): a holder frozen by SIGSTOP or `scontrol suspend`
+/// must not hold the others.
+const FOLDER_LOCK_WAIT_S: f64 = 2.0;
+
+/// The pause between two tries of a folder's lock (ms).
+const FOLDER_LOCK_POLL_MS: u64 = 5;
+
 /// An advisory lock on the folder itself, held while its manifest is read and rewritten.
+/// It only orders the processes sharing a folder; the names they write there are
+/// recorded in batches that every one of them writes whole ([`claim`] of a sweep's
+/// folders), so that a rewrite from a stale reading (a holder that did not wait, or one
+/// thawed after the wait) loses no name.
 struct FolderLock(#[allow(dead_code)] Option<std::fs::File>);
 
 fn lock_folder(dir: &Path) -> FolderLock {
     // A folder that cannot be opened or locked (no flock on the file system) is written
-    // without it: the lock only orders processes sharing a folder.
-    let f = std::fs::File::open(dir).ok();
-    if let Some(f) = &f {
-        let _ = f.lock();
+    // without it.
+    let Ok(f) = std::fs::File::open(dir) else {
+        return FolderLock(None);
+    };
+    let start = std::time::Instant::now();
+    loop {
+        match f.try_lock() {
+            Ok(()) => return FolderLock(Some(f)),
+            Err(std::fs::TryLockError::WouldBlock)
+                if start.elapsed().as_secs_f64() < FOLDER_LOCK_WAIT_S =>
+            {
+                std::thread::sleep(std::time::Duration::from_millis(FOLDER_LOCK_POLL_MS));
+            }
+            Err(_) => return FolderLock(None),
+        }
     }
-    FolderLock(f)
 }
 
 /// The entries of `dir`'s manifest, read from disk (and cached).
@@ -416,48 +443,93 @@ fn entry(dir: &Path, name: &str) -> std::io::Result<Option<Entry>> {
 
 /// Change `dir`'s manifest by `edit` (read from disk under the folder's lock, so that
 /// names other processes added stay), and write it if it changed.
-fn update(dir: &Path, edit: impl FnOnce(&mut Entries)) -> std::io::Result<()> {
-    let _lock = lock_folder(dir);
-    let mut e = read_manifest(dir)?;
-    let before = e.clone();
-    edit(&mut e);
-    if e != before {
-        write_manifest(dir, &manifest_text(&e))?;
+fn update(dir: &Path, edit: impl Fn(&mut Entries)) -> std::io::Result<()> {
+    let lock = lock_folder(dir);
+    let mut attempt = 0;
+    loop {
+        attempt += 1;
+        let mut e = read_manifest(dir)?;
+        let before = e.clone();
+        edit(&mut e);
+        if e != before {
+            match write_manifest(dir, &manifest_text(&e), lock.0.is_some()) {
+                // Its temporary file taken by a process that had waited for the lock in
+                // vain (this one was frozen holding it): read and write again.
+                Err(err)
+                    if err.kind() == std::io::ErrorKind::NotFound
+                        && attempt < MANIFEST_WRITE_ATTEMPTS =>
+                {
+                    continue
+                }
+                r => r?,
+            }
+        }
+        let id = manifest_id(dir);
+        state().known.insert(canonical_dir(dir), (id, e));
+        return Ok(());
     }
-    let id = manifest_id(dir);
-    state().known.insert(canonical_dir(dir), (id, e));
-    Ok(())
 }
+
+/// How many times a manifest is read and written again when its temporary file was taken
+/// before the rename.
+const MANIFEST_WRITE_ATTEMPTS: usize = 100;
 
 /// How a manifest's temporary file starts: not a name [`crate::io::output::is_tmp_name`]
 /// takes, so that another process clearing a folder's temporary files (the shards of a
 /// sweep sharing `MODEL/`) never takes it while it is written.
 const MANIFEST_TMP_PREFIX: &str = ".crumble-manifest-";
 
-/// Is `name` a manifest's temporary file (`.crumble-manifest-<pid>.tmp`)?
+/// Is `name` a manifest's temporary file (`.crumble-manifest-<pid>-<n>.tmp`)?
 fn is_manifest_tmp(name: &str) -> bool {
-    name.strip_prefix(MANIFEST_TMP_PREFIX)
-        .and_then(|r| r.strip_suffix(TMP_SUFFIX))
-        .is_some_and(|pid| !pid.is_empty() && pid.bytes().all(|b| b.is_ascii_digit()))
+    manifest_tmp_pid(name).is_some()
 }
 
-/// Write `dir`'s manifest (the caller holds the folder's lock, so that no other process
-/// writes one there meanwhile: a temporary file of a manifest found then was left by a
-/// killed process, and goes).
-fn write_manifest(dir: &Path, text: &str) -> std::io::Result<()> {
-    if let Ok(rd) = std::fs::read_dir(dir) {
-        for e in rd.flatten() {
-            if is_manifest_tmp(&e.file_name().to_string_lossy())
-                && e.file_type().is_ok_and(|t| t.is_file())
-            {
-                let _ = std::fs::remove_file(e.path());
+/// The pid in the name of a manifest's temporary file.
+fn manifest_tmp_pid(name: &str) -> Option<u32> {
+    name.strip_prefix(MANIFEST_TMP_PREFIX)
+        .and_then(|r| r.strip_suffix(TMP_SUFFIX))
+        .and_then(|r| r.split_once('-'))
+        .filter(|(pid, n)| {
+            !pid.is_empty()
+                && !n.is_empty()
+                && pid.bytes().all(|b| b.is_ascii_digit())
+                && n.bytes().all(|b| b.is_ascii_digit())
+        })
+        .and_then(|(pid, _)| pid.parse().ok())
+}
+
+/// Is process `pid` running (Linux: `/proc/PID` exists; elsewhere assumed, so that nothing
+/// is removed)?
+fn process_alive(pid: u32) -> bool {
+    if pid == std::process::id() {
+        return true;
+    }
+    if cfg!(target_os = "linux") {
+        Path::new(&format!("/proc/{pid}")).exists()
+    } else {
+        true
+    }
+}
+
+/// Write `dir`'s manifest. Holding the folder's lock (`locked`), it first removes the
+/// temporary files of manifests that processes no longer running left.
+fn write_manifest(dir: &Path, text: &str, locked: bool) -> std::io::Result<()> {
+    if locked {
+        if let Ok(rd) = std::fs::read_dir(dir) {
+            for e in rd.flatten() {
+                let name = e.file_name().to_string_lossy().into_owned();
+                let dead = manifest_tmp_pid(&name).is_some_and(|pid| !process_alive(pid));
+                if dead && e.file_type().is_ok_and(|t| t.is_file()) {
+                    let _ = std::fs::remove_file(e.path());
+                }
             }
         }
     }
+    static COUNTER: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+    let n = COUNTER.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
     let tmp = dir.join(format!(
-        "{MANIFEST_TMP_PREFIX}{}{}",
-        std::process::id(),
-        TMP_SUFFIX
+        "{MANIFEST_TMP_PREFIX}{}-{n}{TMP_SUFFIX}",
+        std::process::id()
     ));
     let path = dir.join(MANIFEST);
     let result = (|| {

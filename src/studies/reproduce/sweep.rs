@@ -622,7 +622,39 @@ pub fn run_sweep(
     let model = model_name(&sweep.base).to_string();
     let force = crate::io::ownership::force();
     crate::io::ownership::claim(out, &[format!("{model}/")], Some(&[model]), force)?;
-    crate::io::ownership::create_dir_all(&model_dir).map_err(|e| e.to_string())?;
+    // Every name the sweep makes in the folders its shards share (`MODEL/`, each
+    // `mesh_<l>/`) is recorded at once, the whole sweep's, by every shard: a manifest one
+    // shard rewrites from a stale reading still holds the others' names.
+    let mut shared: std::collections::BTreeMap<PathBuf, Vec<String>> = Default::default();
+    // (Its `sweep.ron` given as the sweep file is an input: left as it is, not claimed.)
+    let ron = (!crate::io::ownership::is_input(&model_dir.join("sweep.ron")))
+        .then(|| "sweep.ron".to_string());
+    shared.insert(model_dir.clone(), ron.into_iter().collect());
+    for r in &runs {
+        let run_dir = out.join(&r.rel_dir);
+        let (Some(parent), Some(name)) = (run_dir.parent(), run_dir.file_name()) else {
+            continue;
+        };
+        let name = name.to_string_lossy();
+        let names = shared.entry(parent.to_path_buf()).or_default();
+        names.push(format!("{name}/"));
+        names.push(format!(".{name}.partial/"));
+        if let (Some(grand), Some(mesh)) = (parent.parent(), parent.file_name()) {
+            shared
+                .entry(grand.to_path_buf())
+                .or_default()
+                .push(format!("{}/", mesh.to_string_lossy()));
+        }
+    }
+    for (dir, mut names) in shared {
+        names.sort();
+        names.dedup();
+        let scope: Vec<String> = names
+            .iter()
+            .map(|n| n.trim_end_matches('/').to_string())
+            .collect();
+        crate::io::ownership::claim(&dir, &names, Some(&scope), force)?;
+    }
     write_sweep_ron(&model_dir, text)?;
     let mine: Vec<&RunSpec> = runs
         .iter()
