@@ -922,6 +922,7 @@ mod tests {
             ".crumble.lock",
             ".crumble-sweep-OffLattice-shard-0-of-2.lock",
             ".crumble-12-3.tmp",
+            ".crumble-manifest-12-3.tmp",
             ".crumble-outputs.new",
             ".tables.crumble-new",
         ] {
@@ -935,6 +936,8 @@ mod tests {
         ] {
             assert!(!is_own_name(n), "{n}");
         }
+        // A manifest's temporary file is not one that a clearing of temporaries takes.
+        assert!(!is_tmp_name(".crumble-manifest-12-3.tmp"));
     }
 
     #[test]
