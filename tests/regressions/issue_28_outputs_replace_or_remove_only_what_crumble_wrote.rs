@@ -289,6 +289,26 @@ fn a_single_file_out_never_replaces_a_file_of_a_run_directory() {
         assert_named_error(&o, "out/summary.json");
         assert_eq!(read(&d.join("out/summary.json")), summary);
     }
+    // A figure's --out named as a picture of the run (its .md beside it would be new).
+    write(d, "b.ron", B);
+    ok(&run(&["run", "b.ron", "--out", "pics", "--quiet"], d));
+    let picture = read(&d.join("pics/packing_0001.png"));
+    for force in [false, true] {
+        let mut args = vec![
+            "figure",
+            "pics",
+            "--generations",
+            "1",
+            "--out",
+            "pics/packing_0001.png",
+        ];
+        if force {
+            args.push("--force");
+        }
+        let o = run(&args, d);
+        assert_named_error(&o, "pics/packing_0001.png");
+        assert_eq!(read(&d.join("pics/packing_0001.png")), picture);
+    }
     // A file crumble did not write: replaced only with --force.
     write(d, "mine.md", "my notes\n");
     let o = run(&["report-run", "out", "--out", "mine.md"], d);
