@@ -22,6 +22,10 @@ pub struct Args {
     /// A paragraph printed under the title (e.g. the commands that made the runs).
     #[arg(long)]
     note: Option<String>,
+    /// Replace an --out file that crumble did not write (never a file of an output
+    /// directory such as a run directory's).
+    #[arg(long)]
+    force: bool,
 }
 
 pub fn run(args: Args) -> Result<(), String> {
@@ -32,7 +36,9 @@ pub fn run(args: Args) -> Result<(), String> {
         name_b,
         out,
         note,
+        force,
     } = args;
+    crumble::io::ownership::set_force(force);
     let mut cmd = format!(
         "crumble side-by-side {} {} --name-a {name_a:?} --name-b {name_b:?}",
         a.display(),

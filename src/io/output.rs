@@ -7,20 +7,38 @@ use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+pub use crate::io::ownership::{is_tmp_name, with_path, TMP_PREFIX, TMP_SUFFIX};
+
 /// Write `bytes` to `path` atomically: a temporary file in the same folder, flushed, then
 /// renamed over `path`. Readers see the old file or the new one, never a part. The file
 /// gets the permissions of the umask (as `File::create` gives them), and an error names
 /// the path.
+///
+/// Only a file crumble may replace is replaced, and its name is recorded in its folder's
+/// manifest first ([`crate::io::ownership::before_write`]): this writes a file of an output
+/// folder; a single file the user named is [`write_file_out`].
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    write_atomic_as(path, bytes, crate::io::ownership::Kind::Output)
+}
+
+/// [`write_atomic`] of a single file named by `--out` (a report, a figure): it never
+/// replaces a file of an output folder, nor one crumble did not write without `--force`.
+pub fn write_file_out(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    write_atomic_as(path, bytes, crate::io::ownership::Kind::FileOut)
+}
+
+/// [`write_atomic`] of a file of the given kind.
+pub fn write_atomic_as(
+    path: &Path,
+    bytes: &[u8],
+    kind: crate::io::ownership::Kind,
+) -> std::io::Result<()> {
+    crate::io::ownership::before_write(path, kind)?;
     write_atomic_inner(path, bytes).map_err(|e| with_path(path, e))
 }
 
 /// Temporary files of this process get distinct names: `.crumble-<pid>-<n>.tmp`.
 static TMP_COUNTER: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
-
-/// Prefix and suffix of crumble's temporary files (removed by a run that finds them).
-pub const TMP_PREFIX: &str = ".crumble-";
-pub const TMP_SUFFIX: &str = ".tmp";
 
 fn write_atomic_inner(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     let dir = path
@@ -48,12 +66,6 @@ fn write_atomic_inner(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
         let _ = std::fs::remove_file(&tmp);
     }
     result
-}
-
-/// An I/O error that names its path (the OS's message alone, "File exists (os error 17)",
-/// does not say which file).
-pub fn with_path(path: &Path, e: std::io::Error) -> std::io::Error {
-    std::io::Error::new(e.kind(), format!("{}: {e}", path.display()))
 }
 
 /// Write a line to stderr; a closed stderr (EPIPE: `crumble run 2>&1 | head -1`) or any
@@ -117,12 +129,11 @@ impl CsvTable {
         match &mut self.file {
             None => {
                 write_atomic(&self.path, self.text.as_bytes())?;
-                self.file = Some(
-                    std::fs::OpenOptions::new()
-                        .append(true)
-                        .open(&self.path)
-                        .map_err(|e| with_path(&self.path, e))?,
-                );
+                // Not through a link put in place of the file just written.
+                let mut o = std::fs::OpenOptions::new();
+                o.append(true);
+                crate::io::ownership::nofollow(&mut o);
+                self.file = Some(crate::io::ownership::open_checked(&o, &self.path)?);
                 self.bytes_written += self.text.len() as u64;
             }
             Some(f) => {
@@ -246,6 +257,11 @@ impl Picture {
     }
 
     pub fn write_png(&self, path: &Path) -> std::io::Result<()> {
+        write_atomic(path, &self.png_bytes()?)
+    }
+
+    /// The picture encoded as PNG.
+    pub fn png_bytes(&self) -> std::io::Result<Vec<u8>> {
         let mut bytes = Vec::new();
         {
             let mut enc = png::Encoder::new(&mut bytes, self.width, self.height);
@@ -255,7 +271,7 @@ impl Picture {
             w.write_image_data(&self.rgb)
                 .map_err(std::io::Error::other)?;
         }
-        write_atomic(path, &bytes)
+        Ok(bytes)
     }
 }
 
@@ -465,6 +481,7 @@ mod tests {
         let names: Vec<_> = std::fs::read_dir(dir.path())
             .unwrap()
             .map(|e| e.unwrap().file_name())
+            .filter(|n| n != crate::io::ownership::MANIFEST)
             .collect();
         assert_eq!(names, vec![std::ffi::OsString::from("a.csv")]);
     }
