@@ -45,7 +45,10 @@ use std::time::{Duration, Instant};
 
 pub const FILE: &str = "checkpoint.bin";
 const MAGIC: &[u8; 8] = b"CRUMBCKP";
-const FORMAT: u32 = 1;
+/// Raised whenever a checkpoint of an earlier build would resume into outputs that an
+/// uninterrupted run of this build does not give (a changed cut or default of a model):
+/// such a checkpoint is refused by name rather than resumed into a run of two rules.
+const FORMAT: u32 = 2;
 
 /// Wall time between checkpoints when the scene does not set `output.checkpoint_every`.
 pub const DEFAULT_CHECKPOINT_SECONDS: u64 = 60;

@@ -108,7 +108,7 @@ pub enum Settling {
 pub struct DynamicsParams {
     /// Time step (s).
     pub dt: f64,
-    /// rapier's solver iterations per step.
+    /// rapier's solver substeps per step (`num_solver_iterations`: each a step of dt/n).
     pub solver_iterations: u32,
     /// Coulomb friction coefficient of every contact (fragment and deposit alike).
     pub friction: f64,
@@ -155,7 +155,7 @@ pub struct DynamicsParams {
     pub contact_recycling: bool,
     /// rapier's projected Gauss–Seidel iterations per substep
     /// (`num_internal_pgs_iterations`; rapier's default 1). Left out of a written scene at
-    /// its default, as are the three fields below.
+    /// its default, as are the fields below.
     #[serde(skip_serializing_if = "DynamicsParams::pgs_is_default")]
     pub pgs_iterations: u32,
     /// Damping ratio of rapier's soft contacts with the fixed deposit and floor
@@ -200,6 +200,13 @@ impl SleepSpeed {
 /// The largest `batch` of [`DynamicsParams`]: a batch's bodies and corridors are held at
 /// once, and past a few thousand fragments nothing more is gained per step.
 pub const MAX_BATCH: u32 = 4096;
+
+/// The ballistic start stops this far (radii) above the closed-form first contact, and
+/// rapier steps the rest of the fall: the impact itself (contact detection, CCD, the
+/// solver's first contact impulse) is then rapier's as in a stepped fall. 0.1 radii is one
+/// or two steps of the landing speed at the default dt, and far above rapier's contact
+/// prediction distance (0.02 radii at length_unit 1 by default; `prediction_distance` is kept below this gap).
+pub const BALLISTIC_GAP: f64 = 0.1;
 
 /// Gravity of [`Settling::Dynamics`], radii/s².
 pub const DYNAMICS_GRAVITY: f64 = 9.81;
@@ -334,14 +341,17 @@ impl DynamicsParams {
                 "a finite damping ratio > 0",
             ));
         }
+        // Below the ballistic start's gap, so that the body starts outside the band where
+        // rapier already makes speculative contacts.
+        let most = BALLISTIC_GAP;
         if !(self.prediction_distance.is_finite()
             && self.prediction_distance > 0.0
-            && self.prediction_distance < 0.5)
+            && self.prediction_distance < most)
         {
             return Err(SceneError::field(
                 &f("prediction_distance"),
                 self.prediction_distance,
-                "0 < prediction_distance < 0.5 (radii)",
+                format!("0 < prediction_distance < {most} (radii: the ballistic start's gap)"),
             ));
         }
         if !(self.contact_tol.is_finite() && self.contact_tol > 0.0 && self.contact_tol < 0.5) {

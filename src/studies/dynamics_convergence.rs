@@ -10,7 +10,8 @@
 //! statistics are averaged over the generations of the second half, then mean ± standard
 //! error over the seeds. Each family of rows is compared with its reference (the finest
 //! value of the setting, or the default where the setting has no finer end): Δ = (row −
-//! reference) / the combined standard error. The cost is the CPU time of the run's thread.
+//! reference) / its standard error, the difference taken seed by seed (the rows share their
+//! seeds). The cost is the CPU time of the run's thread.
 
 /// The report (Markdown, with the stamp).
 pub fn bench(quick: bool) -> String {
@@ -31,66 +32,94 @@ pub fn mean_se(v: &[f64]) -> (f64, f64) {
     (m, (var / n).sqrt())
 }
 
-/// (a − b) in combined standard errors; 0 where both are exact and equal.
-pub fn delta(a: (f64, f64), b: (f64, f64)) -> f64 {
-    let se = (a.1 * a.1 + b.1 * b.1).sqrt();
-    if se > 0.0 {
-        (a.0 - b.0) / se
-    } else if a.0 == b.0 {
+/// The paired comparison of one statistic of a row with its reference over the same
+/// seeds: the mean difference, its standard error, Δ = mean / se (a t statistic with
+/// n − 1 degrees of freedom) and its two-sided p-value. The rows share their seeds (the
+/// same release draws of every generation), so the runs of a row and of its reference are
+/// paired: the per-seed difference carries whatever they share, which a combined standard
+/// error of two independent means would not.
+pub fn paired(row: &[f64], reference: &[f64]) -> (f64, f64, f64, f64) {
+    let d: Vec<f64> = row.iter().zip(reference).map(|(a, b)| a - b).collect();
+    let (m, se) = mean_se(&d);
+    let t = if se > 0.0 {
+        m / se
+    } else if m == 0.0 {
         0.0
     } else {
-        f64::INFINITY.copysign(a.0 - b.0)
+        f64::INFINITY.copysign(m)
+    };
+    let p = if t.is_finite() {
+        t_two_sided(t, d.len().saturating_sub(1).max(1) as f64)
+    } else {
+        0.0
+    };
+    (m, se, t, p)
+}
+
+/// P(|T| ≥ |t|) for Student's t with `dof` degrees of freedom: I_{dof/(dof+t²)}(dof/2, 1/2).
+pub fn t_two_sided(t: f64, dof: f64) -> f64 {
+    inc_beta(dof / (dof + t * t), dof / 2.0, 0.5)
+}
+
+/// The regularized incomplete beta function I_x(a, b), by its continued fraction
+/// (Numerical Recipes' `betai`/`betacf`, Lentz's method), to about 1e-12.
+pub fn inc_beta(x: f64, a: f64, b: f64) -> f64 {
+    if x <= 0.0 {
+        return 0.0;
+    }
+    if x >= 1.0 {
+        return 1.0;
+    }
+    let front =
+        (ln_gamma(a + b) - ln_gamma(a) - ln_gamma(b) + a * x.ln() + b * (1.0 - x).ln()).exp();
+    // The fraction converges fast for x < (a + 1) / (a + b + 2); use the symmetry above.
+    if x < (a + 1.0) / (a + b + 2.0) {
+        front * beta_fraction(x, a, b) / a
+    } else {
+        1.0 - front * beta_fraction(1.0 - x, b, a) / b
     }
 }
 
-/// P(χ² ≥ x) for `k` degrees of freedom: the regularized upper incomplete gamma function
-/// Q(k/2, x/2), by its series below a + 1 and its continued fraction above (Numerical
-/// Recipes' `gammq`), to about 1e-12.
-pub fn chi2_sf(x: f64, k: usize) -> f64 {
-    if k == 0 {
-        return 1.0;
+fn beta_fraction(x: f64, a: f64, b: f64) -> f64 {
+    let tiny = 1e-300;
+    let (qab, qap, qam) = (a + b, a + 1.0, a - 1.0);
+    let mut c = 1.0;
+    let mut d = 1.0 - qab * x / qap;
+    if d.abs() < tiny {
+        d = tiny;
     }
-    let a = k as f64 / 2.0;
-    let x = x / 2.0;
-    if x <= 0.0 {
-        return 1.0;
-    }
-    let front = (-x + a * x.ln() - ln_gamma(a)).exp();
-    if x < a + 1.0 {
-        let (mut term, mut sum, mut n) = (1.0 / a, 1.0 / a, a);
-        while term.abs() > sum.abs() * 1e-15 {
-            n += 1.0;
-            term *= x / n;
-            sum += term;
-        }
-        1.0 - sum * front
-    } else {
-        // Lentz's method for the continued fraction of Q.
-        let tiny = 1e-300;
-        let mut b = x + 1.0 - a;
-        let mut c = 1.0 / tiny;
-        let mut d = 1.0 / b;
-        let mut h = d;
-        for i in 1..1000 {
-            let an = -(i as f64) * (i as f64 - a);
-            b += 2.0;
-            d = an * d + b;
+    d = 1.0 / d;
+    let mut h = d;
+    for m in 1..1000 {
+        let m = m as f64;
+        let m2 = 2.0 * m;
+        for aa in [
+            m * (b - m) * x / ((qam + m2) * (a + m2)),
+            -(a + m) * (qab + m) * x / ((a + m2) * (qap + m2)),
+        ] {
+            d = 1.0 + aa * d;
             if d.abs() < tiny {
                 d = tiny;
             }
-            c = b + an / c;
+            c = 1.0 + aa / c;
             if c.abs() < tiny {
                 c = tiny;
             }
             d = 1.0 / d;
-            let del = d * c;
-            h *= del;
-            if (del - 1.0).abs() < 1e-15 {
-                break;
-            }
+            h *= d * c;
         }
-        front * h
+        if (d * c - 1.0).abs() < 1e-15 {
+            break;
+        }
     }
+    h
+}
+
+/// Holm's adjusted p-value of the smallest of `ps`: the probability bound, were no
+/// statistic different, that any of them shows a difference this large.
+pub fn holm_min(ps: &[f64]) -> f64 {
+    let m = ps.len() as f64;
+    ps.iter().fold(1.0f64, |acc, &p| acc.min(p * m)).min(1.0)
 }
 
 /// ln Γ(a) for a > 0 (Lanczos, g = 7, 9 terms: relative error below 1e-14).
@@ -121,30 +150,45 @@ fn ln_gamma(a: f64) -> f64 {
 
 #[cfg(test)]
 mod tests {
-    use super::chi2_sf;
+    use super::{holm_min, paired, t_two_sided};
 
     #[test]
-    fn chi2_survival_matches_its_closed_forms_for_even_degrees() {
-        for x in [0.1, 1.0, 2.5, 7.0, 20.0, 60.0] {
-            let two = (-x / 2.0f64).exp();
-            let four = two * (1.0 + x / 2.0);
-            let six = two * (1.0 + x / 2.0 + x * x / 8.0);
-            for (k, exact) in [(2, two), (4, four), (6, six)] {
-                let got = chi2_sf(x, k);
+    fn t_test_p_values_match_their_closed_forms() {
+        for t in [0.0, 0.3, 1.0, 2.0, 4.5, 12.7, 60.0] {
+            // One degree of freedom (Cauchy): 1 − (2/π) atan|t|.
+            let one = 1.0 - 2.0 / std::f64::consts::PI * f64::atan(t);
+            // Two: 1 − |t| / √(2 + t²).
+            let two = 1.0 - t / (2.0 + t * t).sqrt();
+            for (dof, exact) in [(1.0, one), (2.0, two)] {
+                let got = t_two_sided(t, dof);
                 assert!(
-                    (got - exact).abs() <= 1e-12 * exact.max(1e-300) + 1e-15,
-                    "k = {k}, x = {x}: {got} against {exact}"
+                    (got - exact).abs() < 1e-10,
+                    "dof {dof}, t {t}: {got} against {exact}"
                 );
             }
         }
-        // k = 1 at the 5 % point of the normal: P(|Z| ≥ 1.959964) = 0.05.
-        assert!((chi2_sf(1.959_963_984_540_054f64.powi(2), 1) - 0.05).abs() < 1e-9);
+        // Tables: the two-sided 5 % point of t with 9 degrees of freedom is 2.262157.
+        assert!((t_two_sided(2.262_157_162_8, 9.0) - 0.05).abs() < 1e-8);
+    }
+
+    #[test]
+    fn a_paired_difference_sees_through_what_two_runs_share() {
+        // Two rows sharing a large seed-to-seed spread, one shifted by 0.1 throughout: the
+        // pairs show the shift at once, a combined standard error would hide it.
+        let a = [1.0, 5.0, 9.0, 3.0, 7.0];
+        let b: Vec<f64> = a.iter().map(|x| x + 0.1 + 0.001 * x).collect();
+        let (m, _, t, p) = paired(&b, &a);
+        assert!(
+            (m - 0.105).abs() < 1e-12 && t > 10.0 && p < 1e-3,
+            "{m} {t} {p}"
+        );
+        assert_eq!(holm_min(&[0.02, 0.5, 0.9]), 0.06);
     }
 }
 
 #[cfg(feature = "dynamics")]
 mod imp {
-    use super::{delta, mean_se};
+    use super::{holm_min, mean_se, paired};
     use crate::io::output::{thread_cpu_seconds, Progress};
     use crate::offlattice::cycles::Simulation;
     use crate::scene::{DynamicsParams, OffLatticeScene, Settling, SleepSpeed};
@@ -421,7 +465,7 @@ mod imp {
             md,
             "# Whole-run statistics of the dynamics against its numerical settings\n\n\
 Written by `crumble bench dynamics-convergence{}` (src/studies/dynamics_convergence.rs) in {{SECONDS}} s, release build, runs spread over the machine's cores (each run on one thread).\n\n\
-System: {discs} discs, width 60, mesh 10, {gens} generations (the shipped `scenes/dynamics_small.ron`), whole runs (generation 0 sedimented by the same dynamics), seeds {}–{}. Each row changes one setting of the default `Dynamics` alone (rows of another `dt` scale `max_steps` to cap the same simulated time, {:.0} s). Per run: the bulk solid fraction, the mean fragment mass and the mean surface height averaged over generations {}–{gens}, and the shares of the fragments of generations 1–{gens} frozen by the step cap and overlapping the deposit beyond `contact_tol`; mean ± standard error over the seeds. Δ = (row − reference) / combined standard error, the reference (**ref**) being the finest value of the family's setting, or the default (*) where the setting has no finer end. ✓: every |Δ| ≤ 1 (the criterion of the default's choice; with five statistics and no real change it holds only about 0.68⁵ ≈ 15 % of the time, so a missing ✓ alone is no evidence of a change). p (χ²): the probability of a χ² = Σ Δ² at least as large over the statistics that vary, were the row's setting no different from the reference's (the rows' seeds are independent runs); ≈: p ≥ 0.05, consistent with no change at the 5 % level. Cost: mean CPU seconds of a run's thread.\n\n",
+System: {discs} discs, width 60, mesh 10, {gens} generations (the shipped `scenes/dynamics_small.ron`), whole runs (generation 0 sedimented by the same dynamics), seeds {}–{}. Each row changes one setting of the default `Dynamics` alone (rows of another `dt` scale `max_steps` to cap the same simulated time, {:.0} s). Per run: the bulk solid fraction, the mean fragment mass and the mean surface height averaged over generations {}–{gens}, and the shares of the fragments of generations 1–{gens} frozen by the step cap and overlapping the deposit beyond `contact_tol`; mean ± standard error over the seeds. Δ: the mean over seeds of the per-seed difference row − reference, over its standard error (a paired t statistic, 9 degrees of freedom with 10 seeds: the rows share their seeds, so their runs share the release draws of every generation), the reference (**ref**) being the finest value of the family's setting, or the default (*) where the setting has no finer end. ✓: every |Δ| ≤ 1 (the criterion of the default's choice; it is a noisy one: with no real change each |Δ| exceeds 1 about a third of the time, and the statistics are correlated). p (Holm): the smallest two-sided p-value of the paired t-tests of the statistics that vary, times their number (Holm's bound that any of them differs this much by chance); ≈: p ≥ 0.05, no difference at the 5 % level. The shares are rare counts (0.0001 is one fragment in the ten runs): their tests are rough. Cost: mean CPU seconds of a run's thread.\n\n",
             if quick { " --quick" } else { "" },
             seeds[0],
             seeds[seeds.len() - 1],
@@ -444,7 +488,13 @@ System: {discs} discs, width 60, mesh 10, {gens} generations (the shipped `scene
                         friction: mu,
                         ..rows[i].params.clone()
                     };
-                    let s = one_run(discs, gens, seed, &p);
+                    // A pool of one thread: a run's own parallel loops must not pick up
+                    // another run, whose time its thread's clock would then count.
+                    let s = rayon::ThreadPoolBuilder::new()
+                        .num_threads(1)
+                        .build()
+                        .expect("a one-thread pool")
+                        .install(|| one_run(discs, gens, seed, &p));
                     eprintln!(
                         "dynamics-convergence: μ = {mu} {} seed {seed} done ({:.1} s)",
                         rows[i].label, s.cpu
@@ -461,7 +511,7 @@ System: {discs} discs, width 60, mesh 10, {gens} generations (the shipped `scene
             };
             let _ = write!(
                 md,
-                "## μ = {mu}\n\n| family | setting | {} | cost (s) | p (χ²) | |\n|---|---|{}---:|---:|---|\n",
+                "## μ = {mu}\n\n| family | setting | {} | cost (s) | p (Holm) | |\n|---|---|{}---:|---:|---|\n",
                 NAMES
                     .iter()
                     .map(|n| format!("{n} | Δ"))
@@ -479,19 +529,26 @@ System: {discs} discs, width 60, mesh 10, {gens} generations (the shipped `scene
                     .find(|&j| rows[j].reference)
                     .expect("every family has a reference");
                 let ref_stats = summary(&per_row[reference]);
+                let column = |runs: &[RunStats], k: usize| -> Vec<f64> {
+                    runs.iter().map(|r| r.values()[k]).collect()
+                };
                 for j in i..end {
                     let s = summary(&per_row[j]);
                     let cost = per_row[j].iter().map(|r| r.cpu).sum::<f64>() / seeds.len() as f64;
-                    let ds: Vec<f64> = (0..5).map(|k| delta(s[k], ref_stats[k])).collect();
-                    let within = ds.iter().all(|d| d.abs() <= 1.0 || d.is_nan());
-                    // χ² over the statistics that vary (a share that is 0 ± 0 in both rows
-                    // says nothing).
-                    let varying: Vec<f64> = (0..5)
-                        .filter(|&k| s[k].1 > 0.0 || ref_stats[k].1 > 0.0)
-                        .map(|k| ds[k])
+                    let tests: Vec<(f64, f64, f64, f64)> = (0..5)
+                        .map(|k| paired(&column(&per_row[j], k), &column(&per_row[reference], k)))
                         .collect();
-                    let chi2: f64 = varying.iter().map(|d| d * d).sum();
-                    let p_value = super::chi2_sf(chi2, varying.len());
+                    let ds: Vec<f64> = tests.iter().map(|t| t.2).collect();
+                    let within = ds.iter().all(|d| d.abs() <= 1.0);
+                    // Over the statistics that vary (a share that is 0 in every run of both
+                    // rows says nothing).
+                    let ps: Vec<f64> = (0..5)
+                        .filter(|&k| {
+                            s[k].1 > 0.0 || ref_stats[k].1 > 0.0 || s[k].0 != ref_stats[k].0
+                        })
+                        .map(|k| tests[k].3)
+                        .collect();
+                    let p_value = holm_min(&ps);
                     let cells: Vec<String> = (0..5)
                         .map(|k| {
                             let prec = [4, 2, 2, 4, 4][k];

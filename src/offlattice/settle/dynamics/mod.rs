@@ -49,12 +49,7 @@ use world::{World, CORRIDOR_CHECK_STEPS};
 /// outcome check counts the violation.
 const BELOW_FLOOR: f64 = -10.0;
 
-/// The ballistic start stops this far (radii) above the closed-form first contact, and
-/// rapier steps the rest of the fall: the impact itself (contact detection, CCD, the
-/// solver's first contact impulse) is then rapier's as in a stepped fall. 0.1 radii is one
-/// or two steps of the landing speed at the default dt, and far above rapier's contact
-/// prediction distance (0.02 radii at length_unit 1).
-pub const BALLISTIC_GAP: f64 = 0.1;
+pub use crate::scene::BALLISTIC_GAP;
 
 /// A velocity change below this (radii/s) from one step to the next, beyond gravity's
 /// g·dt, is no contact: the body is still in free fall (a measured phase, `LastRun`).

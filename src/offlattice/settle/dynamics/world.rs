@@ -193,16 +193,17 @@ impl World {
         // while its relative pose drifts less than the recycle distance (0.05 radii by
         // default), and caps that window at the prediction distance (0.02) only for a pair
         // without contacts. The window is a world parameter, set here for the kind of body
-        // put in (a world holds one fragment at a time). A compound is
+        // put in (the bodies of a batch are all compounds or all balls). A compound is
         // one pair per deposited disc it nears: while one of its balls touches the disc,
         // another ball could approach that disc unseen over the whole window and sink into
         // it. Capped at the prediction distance, the compound's pairs are as safe as
         // separate balls' (`issue_16_dynamics_compound_sees_a_second_contact_on_a_touched_disc.rs`).
         let ip = &mut self.physics.integration_parameters;
+        let window = IntegrationParameters::default().normalized_contact_recycle_distance;
         ip.normalized_contact_recycle_distance = if compound {
-            ip.normalized_prediction_distance
+            window.min(ip.normalized_prediction_distance)
         } else {
-            IntegrationParameters::default().normalized_contact_recycle_distance
+            window
         };
         if compound {
             let balls: Vec<(Pose, SharedShape)> = discs
