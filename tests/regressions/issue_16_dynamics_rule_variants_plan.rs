@@ -134,6 +134,6 @@ fn the_wide_dynamics_plan_loads_with_every_variant_at_its_size() {
     let plan = Plan::from_ron(include_str!("../../scenes/rule_variants_dynamics_1e5.ron")).unwrap();
     assert_eq!(plan.variants.len(), 4);
     let text = include_str!("../../scenes/rule_variants_dynamics_1e5.ron");
-    assert!(text.contains("discs: 100000, width: 1000.0"));
+    assert!(text.contains("discs: 100000, width: 960.0"));
     assert!(text.contains("meshes: [5.0, 10.0, 20.0, 40.0, 80.0]"));
 }
