@@ -127,9 +127,11 @@ pub struct Simulation {
     /// The settling methods of the lanes of the speculative parallel settling (one per
     /// thread of the run, built when first needed).
     lanes: Vec<Box<dyn SettlingMethod>>,
-    /// Settle speculatively in parallel when the scene asks for it (`settling:
-    /// Dynamics(parallel: true)`) and the run has more than one thread (true; false
-    /// forces the plain sequential loop, the reference of the tests).
+    /// Settle the cycles in batches or speculatively in parallel when the scene asks for
+    /// it (`Dynamics(batch: K)`, or `Dynamics(parallel: true)` on more than one thread):
+    /// true; false forces the plain sequential loop, the reference of the tests. With
+    /// lanes that gives the same output; with batches it does not (a batch's bits depend
+    /// on which fragments share its world). Generation 0 follows the scene alone.
     pub speculate: bool,
     /// What the speculative settling did, summed over the generations this process ran
     /// (it depends on the number of lanes; the output does not).

@@ -21,7 +21,9 @@
 //! still awake after `max_steps` steps is frozen where it is and reported as
 //! [`Rest::StepCap`] (counted in generations.csv's `step_cap`), never silently kept.
 //!
-//! With `parallel: true` each fragment gets a world of its own and the method reports its
+//! With `batch: K` up to K fragments share one world at once, each meeting only the deposit
+//! ([`Dynamics::batch`]). With `parallel: true` each fragment gets a world of its own and
+//! the method reports its
 //! [`Footprint`]: the x range of every search of the deposit it made (the corridor with its
 //! growths and surface probe, the fall, the gate's and the final contact searches), for the
 //! speculative parallel settling (`offlattice::cycles::parallel`).
@@ -527,7 +529,9 @@ impl Dynamics {
     /// that of the fragment alone on the deposit; its bits may depend on the other bodies
     /// of the batch (rapier solves every awake body's contacts together), so the batch's
     /// composition is part of the result: it is a function of the fragments' order and
-    /// the batch size only, never of the threads.
+    /// the batch size only, never of the threads. rapier's own sleep (`rapier_sleep`) and
+    /// a [`Cancel`] do not apply to a batch (its bodies always count down themselves and
+    /// run to their rest), and [`Self::last`] is left as the last single settling set it.
     pub fn batch(
         &mut self,
         frags: &[Fragment],
