@@ -219,9 +219,10 @@ impl DynamicsParams {
         dt: 1.0 / 120.0,
         // Substeps: the cheapest count whose whole-run statistics (solid fraction,
         // fragment mass, height, capped and overlapping shares, 10 seeds) are within one
-        // combined standard error of 8 substeps at μ = 0.5 and μ = 0
-        // (results/dynamics_convergence.md); rapier's default is 4.
-        solver_iterations: 2,
+        // standard error of the finest measured at μ = 0.5 and μ = 0
+        // (results/dynamics_convergence.md): frictionless, fewer substeps leave two to
+        // five times as many fragments moving at the step cap. rapier's default is 4.
+        solver_iterations: 8,
         friction: 0.5,
         restitution: 0.0,
         ccd: true,

@@ -321,9 +321,9 @@ mod imp {
                 .collect(),
         );
         family(
-            "dt, substep 1/480 s",
+            "dt, substep 1/960 s",
             3,
-            [(60.0, 8), (120.0, 4), (240.0, 2), (480.0, 1)]
+            [(60.0, 16), (120.0, 8), (240.0, 4), (480.0, 2)]
                 .iter()
                 .map(|&(h, n)| {
                     (
@@ -339,8 +339,8 @@ mod imp {
         );
         family(
             "substeps at dt = 1/120",
-            3,
-            [1u32, 2, 4, 8]
+            4,
+            [1u32, 2, 4, 8, 16]
                 .iter()
                 .map(|&n| (format!("{n} substeps"), with(&|p| p.solver_iterations = n)))
                 .collect(),

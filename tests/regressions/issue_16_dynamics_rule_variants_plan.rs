@@ -129,6 +129,7 @@ fn dynamics_plan_is_refused_by_a_build_without_the_feature() {
 
 /// The 10^5-disc plan of the decisive sweep loads and holds the four variants at the quick
 /// reproduction's size, meshes 5 … 80.
+#[cfg(feature = "dynamics")]
 #[test]
 fn the_wide_dynamics_plan_loads_with_every_variant_at_its_size() {
     let plan = Plan::from_ron(include_str!("../../scenes/rule_variants_dynamics_1e5.ron")).unwrap();
