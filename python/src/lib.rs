@@ -242,6 +242,14 @@ fn apply_overrides(s: &mut RScene, overrides: &[String]) -> Result<(), RSceneErr
 }
 
 /// `Scene.from_file`: a RON scene file, read as `crumble run FILE` reads it.
+/// The writer the manifests of this call's outputs record, and its `--force`: the same as
+/// the command line's for the same command, so a folder written from Python is the CLI's
+/// to the byte and either may continue it.
+fn writer(command: &str, force: bool) {
+    crumble::io::ownership::set_command(command);
+    crumble::io::ownership::set_force(force);
+}
+
 #[pyfunction]
 fn scene_from_file(py: Python<'_>, path: PathBuf) -> PyResult<PyScene> {
     let scene = RScene::load(&path).map_err(|e| scene_err(py, &e))?;
@@ -318,6 +326,7 @@ fn run(
     force: bool,
     threads: Option<usize>,
 ) -> PyResult<()> {
+    writer("run", force);
     let pool = pool(threads)?;
     let opts = RunOptions {
         quiet,
@@ -336,6 +345,7 @@ fn run(
 #[pyfunction]
 #[pyo3(signature = (dir, quiet=false, threads=None))]
 fn resume(py: Python<'_>, dir: PathBuf, quiet: bool, threads: Option<usize>) -> PyResult<()> {
+    writer("run", false);
     let pool = pool(threads)?;
     let recorded = dir.join("scene.ron");
     if !recorded.exists() {
@@ -374,6 +384,7 @@ fn sweep(
     shard: Option<String>,
     quiet: bool,
 ) -> PyResult<String> {
+    writer("sweep", false);
     use crumble::studies::reproduce::sweep::{run_sweep, Shard, SweepFile};
     if jobs == Some(0) {
         return Err(PyValueError::new_err(
@@ -419,6 +430,7 @@ fn sweep(
 #[pyfunction]
 #[pyo3(signature = (dir, out=None, partial=false))]
 fn analyse(py: Python<'_>, dir: PathBuf, out: Option<PathBuf>, partial: bool) -> PyResult<String> {
+    writer("analyse", false);
     use crumble::studies::reproduce::analyse::{analyse_into_partial, Provenance};
     if !dir.is_dir() {
         return Err(RunError::new_err(format!(
@@ -455,6 +467,7 @@ fn structure(
     generations: Option<String>,
     contact_tol: Option<f64>,
 ) -> PyResult<String> {
+    writer("structure", false);
     use crumble::offlattice::structure::report;
     let tol = contact_tol.unwrap_or(crumble::core::tolerances::CONTACT_TOL);
     let max = crumble::io::import::MAX_BOND_GAP;
