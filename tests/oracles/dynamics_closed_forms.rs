@@ -6,10 +6,8 @@
 //!   v² = 2gR(cos θ₀ − cos θ); radial balance: g cos θ = v²/R), then flies on a parabola.
 //!   The angle at which its gap first exceeds a threshold is compared with that of the
 //!   closed-form motion (the slide, then the parabola, solved by bisection), at several dt:
-//!   rapier's disc leaves early, by about 1° at dt = 1/120 and by an order of magnitude
-//!   less at dt = 1/960, the error not falling monotonically in between (the soft contact's
-//!   spring and the time step interact); the order of convergence is therefore not a clean
-//!   power of dt (about dt^1.3 from the two ends);
+//!   rapier's disc (one substep per step) leaves early, by about 0.4° at dt = 1/120, and
+//!   the error falls by a factor 4 to 7 per halving of dt (second order or better);
 //! - a rigid dimer leaning from the floor against a fixed disc (a ladder on two friction
 //!   contacts) holds at a friction coefficient 0.02 above the least one for which static
 //!   equilibrium exists, and slides 0.02 below it. The threshold is found by brute force
@@ -75,8 +73,11 @@ fn deposit_of(discs: &[(f64, f64, f64)]) -> Deposit {
 /// rapier's angle at which the gap first exceeds `GONE_GAP`, released at `theta0`.
 fn simulated_gone_angle(theta0: f64, dt: f64) -> f64 {
     let dep = deposit_of(&[(C.0, C.1, 1.0)]);
+    // One substep per step, so that dt is the integrator's step itself (rapier's substeps
+    // are steps of dt/n: at the default's 8, dt = 1/120 is already a step of 1/960).
     let p = DynamicsParams {
         dt,
+        solver_iterations: 1,
         friction: 0.0,
         ..DynamicsParams::DEFAULT
     };
@@ -119,22 +120,21 @@ fn a_frictionless_disc_leaves_a_fixed_disc_where_its_normal_force_vanishes() {
             );
             errors.push(err);
         }
-        // Measured (θ₀ = 5°, 20°): 0.31°, 1.13° at dt = 1/120; 0.02°, 0.07° at 1/960; in
-        // between not monotone (0.58°, 0.05° at 1/240). Bounds with room for that spread.
+        // Measured (θ₀ = 5°, 20°, one substep): 0.37°, 0.38° at dt = 1/120 falling to
+        // 0.0024°, 0.0032° at 1/960, by a factor 4 to 7 per halving: second order or
+        // better. Asserted: within 0.5° at 1/120, and at least a factor 3 per halving
+        // (order ≥ 1.6).
         assert!(
-            errors[0] < 2f64.to_radians(),
+            errors[0] < 0.5f64.to_radians(),
             "error at dt = 1/120: {:.3}°",
             errors[0].to_degrees()
         );
-        assert!(
-            errors[3] < 0.25f64.to_radians(),
-            "error at dt = 1/960: {:.3}°",
-            errors[3].to_degrees()
-        );
-        assert!(
-            errors[3] < errors[0] / 3.0,
-            "the error falls as dt shrinks: {errors:?}"
-        );
+        for w in errors.windows(2) {
+            assert!(
+                w[1] < w[0] / 3.0,
+                "the error falls at least threefold per halving of dt: {errors:?}"
+            );
+        }
     }
 }
 
