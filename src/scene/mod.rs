@@ -147,11 +147,10 @@ pub struct DynamicsParams {
     pub parallel: bool,
     /// rapier's contact recycling: a contact pair whose relative pose drifted less than
     /// 0.05 radii since its last full update keeps its old contact points instead of being
-    /// recomputed (rapier's default, for speed in quasi-static scenes). Off by default: on,
-    /// it changes the emergent packing (denser, smaller fragments, by many standard errors
-    /// over seeds) and makes it depend on whether the fragment is one collider or one per
-    /// disc; off, the two agree (`crumble bench dynamics`, section "Contact recycling",
-    /// results/dynamics_bench.md).
+    /// recomputed (rapier's default, for speed in quasi-static scenes). Off by default:
+    /// every pair recomputed every step is the unapproximated collision detection; whole
+    /// runs with it on agree with it off within their seed errors
+    /// (results/dynamics_convergence.md, rows "contact recycling").
     pub contact_recycling: bool,
     /// rapier's projected Gauss–Seidel iterations per substep
     /// (`num_internal_pgs_iterations`; rapier's default 1). Left out of a written scene at
