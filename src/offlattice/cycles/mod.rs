@@ -461,8 +461,8 @@ impl Simulation {
 
 /// The bond gap of the cut of a packing settled by the scene's method: the kinematic
 /// rule's [`CONTACT_TOL`](crate::core::tolerances::CONTACT_TOL), or the dynamics' contact
-/// tolerance (its resting gaps and penetrations are of order 1e-4 to 1e-2 radii, see
-/// `results/speed_accuracy.md`).
+/// tolerance (rapier's resting gaps run from 1e-9 to about 1e-3 radii, its resting
+/// penetrations to a few 1e-3: the "Resting gaps" histogram of `results/speed_accuracy.md`).
 pub fn bond_gap_for(scene: &OffLatticeScene) -> f64 {
     match &scene.settling {
         crate::scene::Settling::Dynamics(p) => p.contact_tol,
