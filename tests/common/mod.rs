@@ -130,13 +130,8 @@ pub fn radii_multiset(discs: &[Disc]) -> Vec<u64> {
 /// the number of threads.
 pub fn run_with_threads(scene_ron: &str, threads: usize, snapshot: &str) -> (Vec<String>, String) {
     let scene = Scene::from_ron(scene_ron).expect("test scene loads");
-    let dir = tempfile::tempdir().unwrap();
+    let dir = run_in_pool(&scene, threads);
     let out = dir.path().join("run");
-    rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .unwrap()
-        .install(|| crumble::run::run(&scene, &[], &out, true).unwrap());
     let text = std::fs::read_to_string(out.join("generations.csv")).unwrap();
     let packing = std::fs::read_to_string(out.join(snapshot)).expect("snapshot");
     let col = text
@@ -155,4 +150,18 @@ pub fn run_with_threads(scene_ron: &str, threads: usize, snapshot: &str) -> (Vec
         })
         .collect();
     (strip, packing)
+}
+
+/// `crumble::run::run` of `scene` on a pool of `threads` threads, quiet, into the folder
+/// `run/` of a fresh temporary folder (returned: it is removed when dropped).
+pub fn run_in_pool(scene: &Scene, threads: usize) -> tempfile::TempDir {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap()
+        .install(|| crumble::run::run(scene, &[], &out, true).map_err(|e| e.to_string()))
+        .expect("run succeeds");
+    dir
 }

@@ -454,15 +454,11 @@ fn normalised_files(dir: &Path) -> BTreeMap<String, Vec<u8>> {
 }
 
 fn run_with_threads(scene: &Scene, threads: usize) -> BTreeMap<String, Vec<u8>> {
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("run");
-    rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .unwrap()
-        .install(|| crumble::run::run(scene, &[], &out, true).map_err(|e| e.to_string()))
-        .expect("run succeeds");
-    normalised_files(&out)
+    normalised_files(
+        &crate::common::run_in_pool(scene, threads)
+            .path()
+            .join("run"),
+    )
 }
 
 #[test]

@@ -15,15 +15,7 @@ const SCENE: &str = "OffLattice(discs: 3000, width: 60.0, mesh: 10.0, generation
                      output: (snapshot_every: 2))";
 
 fn run_with_threads(scene: &Scene, threads: usize) -> tempfile::TempDir {
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("run");
-    rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .unwrap()
-        .install(|| crumble::run::run(scene, &[], &out, true).map_err(|e| e.to_string()))
-        .expect("run succeeds");
-    dir
+    crate::common::run_in_pool(scene, threads)
 }
 
 fn strip_generations_seconds(text: &str) -> String {
