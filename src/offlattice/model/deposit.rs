@@ -267,11 +267,6 @@ impl Deposit {
     pub fn touching_pairs(&self, tol: f64) -> Vec<(u32, u32)> {
         use rayon::prelude::*;
         let reach = 2.0 * self.rmax + tol;
-        let touch = |a: &Disc, b: &Disc| {
-            let (dx, dy) = (b.x - a.x, b.y - a.y);
-            let rr = a.r + b.r + tol;
-            dx * dx + dy * dy < rr * rr && (dx * dx + dy * dy).sqrt() - (a.r + b.r) < tol
-        };
         let per_column: Vec<Vec<(u32, u32)>> = (0..self.ncol)
             .into_par_iter()
             .map(|c| {
@@ -282,32 +277,52 @@ impl Deposit {
                         if e.y - d.y > reach {
                             break;
                         }
-                        if touch(d, e) {
+                        if touches(d, e, 0.0, tol) {
                             out.push((*j, *k));
                         }
                     }
                 }
                 if c + 1 < self.ncol {
-                    let b = &self.columns[c + 1];
-                    let mut lo = 0;
-                    for (d, j) in a {
-                        while lo < b.len() && b[lo].0.y < d.y - reach {
-                            lo += 1;
-                        }
-                        for (e, k) in &b[lo..] {
-                            if e.y - d.y > reach {
-                                break;
-                            }
-                            if touch(d, e) {
-                                out.push((*j, *k));
-                            }
-                        }
-                    }
+                    pairs_between(a, &self.columns[c + 1], 0.0, reach, tol, &mut out);
                 }
                 out
             })
             .collect();
         per_column.concat()
+    }
+}
+
+/// Do `a` and `b` (its x shifted by `shift`) have a gap below `tol`?
+#[inline]
+fn touches(a: &Disc, b: &Disc, shift: f64, tol: f64) -> bool {
+    let (dx, dy) = (b.x + shift - a.x, b.y - a.y);
+    let rr = a.r + b.r + tol;
+    dx * dx + dy * dy < rr * rr && (dx * dx + dy * dy).sqrt() - (a.r + b.r) < tol
+}
+
+/// Every pair of a disc of column `a` and one of column `b` (x shifted by `shift`), both
+/// sorted by height, with a gap below `tol`: a sweep in height, within `reach` of each other.
+fn pairs_between(
+    a: &[(Disc, u32)],
+    b: &[(Disc, u32)],
+    shift: f64,
+    reach: f64,
+    tol: f64,
+    out: &mut Vec<(u32, u32)>,
+) {
+    let mut lo = 0;
+    for (d, j) in a {
+        while lo < b.len() && b[lo].0.y < d.y - reach {
+            lo += 1;
+        }
+        for (e, k) in &b[lo..] {
+            if e.y - d.y > reach {
+                break;
+            }
+            if touches(d, e, shift, tol) {
+                out.push((*j, *k));
+            }
+        }
     }
 }
 
@@ -325,22 +340,7 @@ impl Deposit {
         }
         let reach = 2.0 * self.rmax + tol;
         let (a, b) = (&self.columns[self.ncol - 1], &self.columns[0]);
-        let mut lo = 0;
-        for (d, j) in a {
-            while lo < b.len() && b[lo].0.y < d.y - reach {
-                lo += 1;
-            }
-            for (e, k) in &b[lo..] {
-                if e.y - d.y > reach {
-                    break;
-                }
-                let (dx, dy) = (e.x + self.width - d.x, e.y - d.y);
-                let rr = d.r + e.r + tol;
-                if dx * dx + dy * dy < rr * rr && (dx * dx + dy * dy).sqrt() - (d.r + e.r) < tol {
-                    out.push((*j, *k));
-                }
-            }
-        }
+        pairs_between(a, b, self.width, reach, tol, &mut out);
         out
     }
 }
