@@ -223,11 +223,21 @@ fn input_of(m: &std::fs::Metadata) -> Option<PathBuf> {
     if cfg!(not(unix)) {
         return None;
     }
-    state()
+    let p = state()
         .inputs
         .iter()
         .find(|(d, i, _)| (*d, *i) == key)
-        .map(|(_, _, p)| p.clone())
+        .map(|(_, _, p)| p.clone())?;
+    // An inode number is reused once its file is deleted: the entry names the input only
+    // while the recorded path still leads to that very file (an input removed since, as a
+    // temporary folder's is, protects nothing any more, and its number may now be a
+    // folder crumble writes).
+    still_there(&p, key).then_some(p)
+}
+
+/// Does `path` (followed, as it was when registered) still lead to the file `key`?
+fn still_there(path: &Path, key: (u64, u64)) -> bool {
+    std::fs::metadata(path).is_ok_and(|m| dev_ino(&m) == key)
 }
 
 /// Is `name` one of crumble's own lock, temporary or staging entries, crumble's by its
@@ -906,9 +916,11 @@ pub fn holds_what_is_not_crumbles(dest: &Path) -> std::io::Result<bool> {
     if !foreign_entries(dest, None)?.is_empty() {
         return Ok(true);
     }
-    let inputs: Vec<PathBuf> = state().inputs.iter().map(|(_, _, p)| p.clone()).collect();
+    let inputs: Vec<(u64, u64, PathBuf)> = state().inputs.clone();
     let c = canonical_dir(dest);
-    Ok(inputs.iter().any(|p| p.starts_with(&c)))
+    Ok(inputs
+        .iter()
+        .any(|(d, i, p)| p.starts_with(&c) && still_there(p, (*d, *i))))
 }
 
 #[cfg(test)]
@@ -952,5 +964,27 @@ mod tests {
         std::fs::write(d.path().join("mine.csv"), "x").unwrap();
         let f = foreign_entries(d.path(), None).unwrap();
         assert_eq!(f, vec![d.path().join("mine.csv")]);
+    }
+
+    #[test]
+    #[cfg(unix)]
+    fn a_deleted_input_does_not_protect_the_file_that_reuses_its_inode() {
+        // Inode reuse cannot be forced, so the entry a deleted input leaves is written by
+        // hand: the identity of a live folder under the path of a file since removed.
+        let d = tempfile::tempdir().unwrap();
+        let gone = d.path().join("pairs.csv");
+        let seed = d.path().join("seed_1");
+        std::fs::create_dir(&seed).unwrap();
+        record(d.path(), &["seed_1/".into()], Kind::Output).unwrap();
+        let (dv, ino) = dev_ino(&std::fs::symlink_metadata(&seed).unwrap());
+        state().inputs.push((dv, ino, gone.clone()));
+        assert!(!is_input(&seed));
+        assert!(!holds_what_is_not_crumbles(d.path()).unwrap());
+        // While the recorded path leads to that file, it is protected.
+        let live = d.path().join("live.csv");
+        std::fs::write(&live, "x").unwrap();
+        register_input(&live);
+        assert!(is_input(&live));
+        state().inputs.retain(|(_, _, p)| p != &gone);
     }
 }
