@@ -226,7 +226,6 @@ impl Model for OffLatticeRun {
                     "rejected_top": sp.rejected_top,
                     "rejected_columns": sp.rejected_columns,
                     "rejected_unknown": sp.rejected_unknown,
-                    "dropped": sp.dropped,
                     "lane_cpu_seconds": sp.lane_seconds,
                     "critical_cpu_seconds": sp.critical_seconds,
                 }),

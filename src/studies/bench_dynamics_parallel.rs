@@ -99,7 +99,6 @@ mod imp {
             spec.rejected_top -= spec0.rejected_top;
             spec.rejected_columns -= spec0.rejected_columns;
             spec.rejected_unknown -= spec0.rejected_unknown;
-            spec.dropped -= spec0.dropped;
             spec.lane_seconds -= spec0.lane_seconds;
             spec.critical_seconds -= spec0.critical_seconds;
             Row {

@@ -156,7 +156,7 @@ fn two_lanes_settle_every_fragment_as_the_sequential_loop() {
     );
     assert_eq!(
         spec.speculated,
-        spec.accepted + spec.rejected_top + spec.rejected_columns + spec.dropped,
+        spec.accepted + spec.rejected_top + spec.rejected_columns + spec.rejected_unknown,
         "{spec:?}"
     );
 }
@@ -164,11 +164,14 @@ fn two_lanes_settle_every_fragment_as_the_sequential_loop() {
 #[test]
 fn three_lanes_settle_every_fragment_as_the_sequential_loop() {
     // Three lanes: speculations two fragments deep, and those behind a rejected one in
-    // their batch dropped; the same result.
+    // their round waiting for a later round with their own snapshot; the same result.
     let (reference, _) = trace(1, false);
     let (parallel, spec) = trace(3, true);
     assert_eq!(parallel, reference, "{spec:?}");
-    assert!(spec.accepted > 0 && spec.dropped > 0, "{spec:?}");
+    assert!(
+        spec.accepted > 0 && spec.rejected_top + spec.rejected_columns > 0,
+        "{spec:?}"
+    );
 }
 
 /// The files of a run directory, timing fields removed: `seconds` columns of the CSV

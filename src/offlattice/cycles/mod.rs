@@ -229,7 +229,7 @@ impl Simulation {
     /// Does this generation settle in batches or speculatively in parallel (the scene asks
     /// for it, and [`Self::speculate`])?
     fn in_order(&self) -> Option<InOrder> {
-        parallel::in_order_for(&self.scene).filter(|_| self.speculate)
+        parallel::in_order_for(&*self.settler).filter(|_| self.speculate)
     }
 
     fn stats(

@@ -190,7 +190,8 @@ pub fn initial_packing(
             let mut rng = Rng::new(scene.seed, 0);
             let mut dep = Deposit::with_capacity(scene.width, rmax, n);
             let mut kinds = Vec::with_capacity(n);
-            if let Some(order) = super::parallel::in_order_for(scene) {
+            let mut settler = method_for(scene);
+            if let Some(order) = super::parallel::in_order_for(&*settler) {
                 // The same draws, in the same order, as the sequential loop below.
                 let (mut frags, mut releases) = (Vec::with_capacity(n), Vec::with_capacity(n));
                 for _ in 0..n {
@@ -220,7 +221,7 @@ pub fn initial_packing(
                         )
                     }
                     InOrder::Batches(size) => super::parallel::settle_batched(
-                        &mut *method_for(scene),
+                        &mut *settler,
                         size,
                         &frags,
                         &releases,
@@ -231,7 +232,6 @@ pub fn initial_packing(
                 progress.inc((n % 4096) as u64);
                 return Ok((dep, counts, kinds, spec));
             }
-            let mut settler = method_for(scene);
             let mut frag = Fragment {
                 discs: vec![(0.0, 0.0, 1.0)],
             };

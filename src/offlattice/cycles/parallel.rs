@@ -9,14 +9,13 @@ use crate::offlattice::model::deposit::Deposit;
 use crate::offlattice::settle::{
     settle_into, Cancel, Contact, Footprint, Fragment, Outcome, Release, SettlingMethod,
 };
-use crate::scene::{OffLatticeScene, Settling};
 
-/// The number of lanes a scene's settling runs on: the run's threads (rayon's pool), if the
-/// scene asks for the parallel settling and there is more than one; None: the plain loop.
-pub fn lanes_for(scene: &OffLatticeScene) -> Option<usize> {
-    let asked = matches!(&scene.settling, Settling::Dynamics(p) if p.parallel);
+/// The number of lanes a settling method runs on: the run's threads (rayon's pool), if the
+/// method settles in lanes ([`SettlingMethod::settles_in_lanes`]) and there is more than
+/// one; None: the plain loop.
+pub fn lanes_for(method: &dyn SettlingMethod) -> Option<usize> {
     let threads = rayon::current_num_threads();
-    (asked && threads > 1).then_some(threads)
+    (method.settles_in_lanes() && threads > 1).then_some(threads)
 }
 
 /// How the fragments of a generation (or the discs of the sedimentation) are settled,
@@ -29,12 +28,12 @@ pub enum InOrder {
     Batches(usize),
 }
 
-/// The scene's way of settling in order: its batches (whatever the threads: the batch's
+/// The method's way of settling in order: its batches (whatever the threads: the batch's
 /// composition is part of the result), else its lanes; None: one after the other.
-pub fn in_order_for(scene: &OffLatticeScene) -> Option<InOrder> {
-    match &scene.settling {
-        Settling::Dynamics(p) if p.batch > 0 => Some(InOrder::Batches(p.batch as usize)),
-        _ => lanes_for(scene).map(InOrder::Lanes),
+pub fn in_order_for(method: &dyn SettlingMethod) -> Option<InOrder> {
+    match method.batch_size() {
+        Some(k) => Some(InOrder::Batches(k)),
+        None => lanes_for(method).map(InOrder::Lanes),
     }
 }
 
@@ -81,7 +80,7 @@ pub fn settle_batched(
         spec.lane_seconds += secs;
         spec.critical_seconds += secs;
         for (i, b) in outs.iter().enumerate() {
-            if i > 0 && !spec.keeps(b.footprint, deposit, snap_len, snap_top, m - i - 1) {
+            if i > 0 && !spec.keeps(b.footprint, deposit, snap_len, snap_top) {
                 break;
             }
             for &(x, y, r) in &b.world {
@@ -98,43 +97,41 @@ pub fn settle_batched(
 /// depend on the number of lanes (never the output), for the tests and the benchmark.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Speculation {
-    /// Batches settled at once (one per lane, the first of each exact).
+    /// Rounds of settling at once (each on the deposit as it was when the round began;
+    /// the first fragment of each exact).
     pub batches: u64,
-    /// Fragments settled speculatively (by a lane other than the first of a batch).
+    /// Fragments settled speculatively: every settling of a round but its first (a
+    /// fragment settled again after a rejection counts again).
     pub speculated: u64,
     /// Speculative results kept: nothing committed since their snapshot could change them.
     pub accepted: u64,
-    /// Rejected (settled again): a fragment committed before raised the deposit's top.
+    /// Rejected (settled again): a fragment committed before raised the deposit's top,
+    /// which the result depends on.
     pub rejected_top: u64,
     /// Rejected (settled again): a disc committed before lies in a column they searched.
     pub rejected_columns: u64,
     /// Rejected (settled again): the method did not report what it read.
     pub rejected_unknown: u64,
-    /// Speculative results after a rejected one in their batch, dropped unexamined (they
-    /// are settled again in the next batch).
-    pub dropped: u64,
     /// CPU seconds of every settling of every lane (the threads' own clocks: time spent
     /// waiting for a core on a loaded machine is not counted).
     pub lane_seconds: f64,
-    /// Sum over the batches of the CPU seconds of the batch's slowest lane (a speculation
-    /// stopped under way counted until it stopped): an estimate of the elapsed
-    /// time of the settling on a machine with a free core per lane (a timing, like the one
-    /// above, for the benchmark).
+    /// Sum over the rounds of the CPU seconds of the round's busiest lane (a speculation
+    /// stopped under way counted until it stopped): an estimate of the elapsed time of
+    /// the settling on a machine with a free core per lane (a timing, like the one above,
+    /// for the benchmark).
     pub critical_seconds: f64,
 }
 
 impl Speculation {
     /// Is a speculative result with `footprint`, settled on the deposit when it held
     /// `snap_len` discs under the top `snap_top`, still valid ([`still_valid`])? Counted
-    /// as kept, or as rejected for its reason with the `behind` results after it in its
-    /// batch dropped.
+    /// as kept, or as rejected for its reason.
     fn keeps(
         &mut self,
         footprint: Option<Footprint>,
         deposit: &Deposit,
         snap_len: usize,
         snap_top: f64,
-        behind: usize,
     ) -> bool {
         match still_valid(footprint, deposit, snap_len, snap_top) {
             Ok(()) => {
@@ -147,10 +144,22 @@ impl Speculation {
                     Stale::Columns => self.rejected_columns += 1,
                     Stale::Unknown => self.rejected_unknown += 1,
                 }
-                self.dropped += behind as u64;
                 false
             }
         }
+    }
+
+    /// [`Self::keeps`] for a result not yet at its turn: a rejection is counted, a result
+    /// still valid is not (it is judged again at its turn).
+    fn keeps_for_now(
+        &mut self,
+        footprint: Option<Footprint>,
+        deposit: &Deposit,
+        snap_len: usize,
+        snap_top: f64,
+    ) -> bool {
+        still_valid(footprint, deposit, snap_len, snap_top).is_ok()
+            || self.keeps(footprint, deposit, snap_len, snap_top)
     }
 
     pub fn add(&mut self, o: &Speculation) {
@@ -160,9 +169,13 @@ impl Speculation {
         self.rejected_top += o.rejected_top;
         self.rejected_columns += o.rejected_columns;
         self.rejected_unknown += o.rejected_unknown;
-        self.dropped += o.dropped;
         self.lane_seconds += o.lane_seconds;
         self.critical_seconds += o.critical_seconds;
+    }
+
+    /// The share of the speculative results kept (None: nothing speculated).
+    pub fn kept_share(&self) -> Option<f64> {
+        (self.speculated > 0).then(|| self.accepted as f64 / self.speculated as f64)
     }
 }
 
@@ -174,43 +187,92 @@ enum Stale {
 }
 
 /// Is a result computed on the deposit as it was when it held `snap_len` discs and had the
-/// top `snap_top` still the one the deposit gives now? Yes when the top is the same (the
-/// release height, and the corridor's surface probe, read it) and none of the discs added
-/// since lies in a column that a search over the result's footprint visits: every read of
-/// the settling then returns what it returned (in the same order), so the settling repeats
-/// bit for bit.
+/// top `snap_top` still the one the deposit gives now? Yes when no disc added since lies in
+/// a column that a search over the result's footprint visits ([`Deposit::changed_since`])
+/// and, if the result depends on the top, the top is the same: every read of the settling
+/// then returns what it returned (in the same order), so the settling repeats bit for bit.
 fn still_valid(
     footprint: Option<Footprint>,
     deposit: &Deposit,
     snap_len: usize,
     snap_top: f64,
 ) -> Result<(), Stale> {
-    if deposit.top() != snap_top {
+    let top_moved = deposit.top() != snap_top;
+    // A settling stopped because the top rose reports no footprint: counted for the top.
+    let Some(fp) = footprint else {
+        return Err(if top_moved {
+            Stale::Top
+        } else {
+            Stale::Unknown
+        });
+    };
+    if fp.reads_top && top_moved {
         return Err(Stale::Top);
     }
-    let Some(fp) = footprint else {
-        return Err(Stale::Unknown);
-    };
-    if (snap_len..deposit.len()).any(|j| deposit.search_visits(fp.xlo, fp.xhi, j as u32)) {
+    if deposit.changed_since(fp.xlo, fp.xhi, snap_len) {
         return Err(Stale::Columns);
     }
     Ok(())
 }
 
+/// A fragment settled in a round of [`settle_speculatively`], waiting for its turn.
+struct Pending {
+    outcome: Outcome,
+    world: Vec<(f64, f64, f64)>,
+    contacts: Vec<Contact>,
+    footprint: Option<Footprint>,
+    /// The deposit's length and top when it was settled.
+    snap_len: usize,
+    snap_top: f64,
+    /// Settled first in its round, on the deposit as it is when its turn comes: exact.
+    exact: bool,
+}
+
+/// Discs per lane and round the speculative settling aims at: enough work per lane for
+/// the round's synchronisation (a few µs) to be small beside it (about 2 µs per disc for
+/// the kinematic rule), few enough fragments per round that a fragment deep in a round is
+/// seldom overtaken by one settled before it in its columns.
+const DISCS_PER_LANE: usize = 48;
+
+/// A round that kept less than this share of the speculations it judged makes the next
+/// rounds shallower (fewer fragments per lane), one that kept more than [`KEPT_HIGH`]
+/// deeper: deep rounds pay their synchronisation over more work, shallow ones are
+/// overtaken less often. Any values give the same output.
+const KEPT_LOW: f64 = 0.7;
+const KEPT_HIGH: f64 = 0.9;
+
+/// The most fragments per lane in a round starting at fragment `n`: one for a method that reports
+/// its own footprint (a rapier world per fragment: ample work, and a fragment seldom
+/// overtaken), else about [`DISCS_PER_LANE`] discs' worth of the next fragments.
+fn per_lane(lane: &dyn SettlingMethod, frags: &[Fragment], lanes: usize) -> usize {
+    if !lane.footprint_is_its_searches() {
+        return 1;
+    }
+    let mut discs = 0;
+    let mut k: usize = 0;
+    for f in frags.iter().take(DISCS_PER_LANE * lanes) {
+        if discs >= DISCS_PER_LANE * lanes {
+            break;
+        }
+        discs += f.len();
+        k += 1;
+    }
+    k.div_ceil(lanes).max(1)
+}
+
 /// Settle `frags` (released at `releases`) in order into `deposit`, speculatively in
-/// parallel on the lanes `lanes` (one settling method each): each batch settles the next
-/// `lanes.len()` fragments at once on the deposit as it is, the first exactly, the others
-/// speculatively (on a deposit without the fragments ahead of them in the batch). Then
-/// they are committed in order: a speculative result is kept only if nothing committed
-/// since its snapshot could have changed it ([`Footprint`]: the deposit's top is the same
-/// and no new disc lies in a column its searches visited); the first that is not ends the
-/// batch, and the next batch starts with it (settled exactly, on the deposit as it is
-/// then). Every result kept is therefore bit for bit what the method gives settling the
-/// fragments one after the other in a fresh state each (`settle_into` in order), for any
-/// number of lanes, provided the method reports a footprint only for a settling that
-/// depends on nothing else (a Dynamics world per fragment). `commit` is called for each
-/// fragment in order, after its discs joined the deposit, with its index, its outcome and
-/// the world positions and contacts of the lane that settled it.
+/// parallel on the lanes `lanes` (one settling method each). Each round settles, at once
+/// on the deposit as it is, the next fragments without a result, a few per lane
+/// ([`per_lane`]), the first of them exactly; then results are committed in order. A
+/// result is kept only if nothing committed since its snapshot could have changed it
+/// ([`Footprint`]: no new disc in a column its searches visited, and the same top if it
+/// read it); the first that is not is settled again in the next round (exactly, as its
+/// first), and the results after it wait there with their own snapshots. Every result
+/// kept is therefore bit for bit what the method gives settling the fragments one after
+/// the other in a fresh state each (`settle_into` in order), for any number of lanes,
+/// provided the method reports a footprint only for a settling that depends on nothing
+/// else. `commit` is called for each fragment in order, after its discs joined the
+/// deposit, with its index, its outcome and its world positions and contacts.
 pub fn settle_speculatively(
     lanes: &mut [Box<dyn SettlingMethod>],
     frags: &[Fragment],
@@ -219,60 +281,140 @@ pub fn settle_speculatively(
     commit: &mut Commit,
 ) -> Speculation {
     use rayon::prelude::*;
+    use std::collections::VecDeque;
     assert!(!lanes.is_empty(), "at least one lane");
     assert_eq!(frags.len(), releases.len());
     let mut spec = Speculation::default();
+    // waiting[i]: the result of fragment n + i, if settled and not yet judged.
+    let mut waiting: VecDeque<Option<Pending>> = VecDeque::new();
     let mut n = 0;
+    // The depth of the rounds, as a share of the most fragments per lane: halved after a
+    // round that kept less than [`KEPT_LOW`] of its speculations, doubled after one that
+    // kept more than [`KEPT_HIGH`] (the output does not depend on it, only the time).
+    let mut depth = 1.0f64;
     while n < frags.len() {
-        let m = lanes.len().min(frags.len() - n);
+        // This round: the next fragments without a result, `per` for each lane.
+        let most = per_lane(&*lanes[0], &frags[n..], lanes.len());
+        let per = ((most as f64 * depth).ceil() as usize).clamp(1, most);
+        let judged =
+            spec.accepted + spec.rejected_top + spec.rejected_columns + spec.rejected_unknown;
+        let kept = spec.accepted;
+        let todo: Vec<usize> = (n..frags.len())
+            .filter(|&k| waiting.get(k - n).is_none_or(|p| p.is_none()))
+            .take(per * lanes.len())
+            .collect();
+        let used = todo.len().div_ceil(per);
         let (snap_len, snap_top) = (deposit.len(), deposit.top());
-        // Set by the first lane when it is done: the batch's speculations stop as soon as
-        // they are sure to be rejected (the top rose; a search visited the column of one
-        // of its discs). The time they would still take is saved; the result of a stopped
-        // settling is rejected in any case (`Cancel`).
-        let cancel = std::sync::Arc::new(Cancel::default());
-        for lane in &mut lanes[1..m] {
-            lane.set_cancel(Some(cancel.clone()));
+        // One fragment per lane: the first lane, when done, stops the round's other
+        // settlings as soon as they are sure to be rejected (the top rose; a search
+        // visited the column of one of its discs). The time they would still take is
+        // saved; the result of a stopped settling is rejected in any case (`Cancel`).
+        let cancel = (per == 1 && used > 1).then(|| std::sync::Arc::new(Cancel::default()));
+        if let Some(c) = &cancel {
+            for lane in &mut lanes[1..used] {
+                lane.set_cancel(Some(c.clone()));
+            }
         }
         let snapshot: &Deposit = deposit;
-        let outs: Vec<(Outcome, f64)> = lanes[..m]
+        let settled: Vec<(Vec<(usize, Pending)>, f64)> = lanes[..used]
             .par_iter_mut()
+            .zip(todo.par_chunks(per))
             .enumerate()
-            .map(|(i, lane)| {
+            .map(|(i, (lane, ks))| {
                 let t = thread_cpu_seconds();
-                let out = lane.settle(&frags[n + i], releases[n + i], snapshot);
-                if i == 0 && m > 1 {
-                    // The top as `Deposit::insert` will make it.
-                    let world = lane.world();
-                    let top = world
-                        .iter()
-                        .fold(snap_top, |top, &(_, y, r)| top.max(y + r));
-                    let _ = cancel.ahead.set(world.iter().map(|d| d.0).collect());
-                    if top != snap_top {
-                        cancel.now.store(true, std::sync::atomic::Ordering::Relaxed);
+                let mut out = Vec::with_capacity(ks.len());
+                for (j, &k) in ks.iter().enumerate() {
+                    let exact = i == 0 && j == 0;
+                    let (outcome, searched) =
+                        Deposit::searches_of(|| lane.settle(&frags[k], releases[k], snapshot));
+                    let footprint = if lane.footprint_is_its_searches() {
+                        Some(Footprint {
+                            xlo: searched.0,
+                            xhi: searched.1,
+                            reads_top: true,
+                        })
+                    } else {
+                        lane.footprint()
+                    };
+                    if exact {
+                        if let Some(c) = &cancel {
+                            // The top as `Deposit::insert` will make it.
+                            let world = lane.world();
+                            let top = world
+                                .iter()
+                                .fold(snap_top, |top, &(_, y, r)| top.max(y + r));
+                            let _ = c.ahead.set(world.iter().map(|d| d.0).collect());
+                            if top != snap_top {
+                                c.now.store(true, std::sync::atomic::Ordering::Relaxed);
+                            }
+                        }
                     }
+                    out.push((
+                        k,
+                        Pending {
+                            outcome,
+                            world: lane.world().to_vec(),
+                            contacts: lane.contacts().to_vec(),
+                            footprint,
+                            snap_len,
+                            snap_top,
+                            exact,
+                        },
+                    ));
                 }
                 (out, thread_cpu_seconds() - t)
             })
             .collect();
-        for lane in &mut lanes[1..m] {
-            lane.set_cancel(None);
+        if cancel.is_some() {
+            for lane in &mut lanes[1..used] {
+                lane.set_cancel(None);
+            }
         }
         spec.batches += 1;
-        spec.speculated += (m - 1) as u64;
-        spec.lane_seconds += outs.iter().map(|o| o.1).sum::<f64>();
-        // On a free core per lane, the batch lasts as long as its slowest lane (a
-        // speculation stopped under way counted until it stopped).
-        spec.critical_seconds += outs.iter().map(|o| o.1).fold(0.0, f64::max);
-        for (i, (out, _)) in outs.iter().enumerate() {
-            if i > 0 && !spec.keeps(lanes[i].footprint(), deposit, snap_len, snap_top, m - i - 1) {
+        spec.speculated += (todo.len() - 1) as u64;
+        spec.lane_seconds += settled.iter().map(|o| o.1).sum::<f64>();
+        // On a free core per lane, the round lasts as long as its busiest lane.
+        spec.critical_seconds += settled.iter().map(|o| o.1).fold(0.0, f64::max);
+        for (k, p) in settled.into_iter().flat_map(|o| o.0) {
+            let i = k - n;
+            if waiting.len() <= i {
+                waiting.resize_with(i + 1, || None);
+            }
+            waiting[i] = Some(p);
+        }
+        // Commit in order while the results hold; the first that does not is settled
+        // again, first in the next round.
+        while let Some(Some(p)) = waiting.front() {
+            if !p.exact && !spec.keeps(p.footprint, deposit, p.snap_len, p.snap_top) {
+                waiting[0] = None;
                 break;
             }
-            for &(x, y, r) in lanes[i].world() {
+            let p = waiting.pop_front().flatten().expect("judged above");
+            for &(x, y, r) in &p.world {
                 deposit.insert(x, y, r);
             }
-            commit(n, out, lanes[i].world(), lanes[i].contacts(), deposit);
+            commit(n, &p.outcome, &p.world, &p.contacts, deposit);
             n += 1;
+        }
+        // A waiting result that what is committed already invalidates can only be
+        // rejected at its turn (the deposit only grows): settled again in the next round.
+        for w in waiting.iter_mut().skip(1) {
+            if let Some(p) = w {
+                if !spec.keeps_for_now(p.footprint, deposit, p.snap_len, p.snap_top) {
+                    *w = None;
+                }
+            }
+        }
+        let judged =
+            spec.accepted + spec.rejected_top + spec.rejected_columns + spec.rejected_unknown
+                - judged;
+        if judged > 0 {
+            let share = (spec.accepted - kept) as f64 / judged as f64;
+            if share < KEPT_LOW {
+                depth = (depth * 0.5).max(1.0 / most.max(1) as f64);
+            } else if share > KEPT_HIGH {
+                depth = (depth * 2.0).min(1.0);
+            }
         }
     }
     spec

@@ -22,6 +22,26 @@ fn floor_i64(v: f64) -> i64 {
     }
 }
 
+/// No search yet: the x range of [`Deposit::searches_of`] before any search.
+const NO_SEARCH: (f64, f64) = (f64::INFINITY, f64::NEG_INFINITY);
+
+thread_local! {
+    /// The x range (unwrapped) spanned by the searches of any deposit on this thread
+    /// since the innermost [`Deposit::searches_of`] began. A thread-local rather than a
+    /// field: the speculative lanes search one shared deposit at once, each on its own
+    /// thread, and a settling runs on the thread that called it.
+    static SEARCHED: std::cell::Cell<(f64, f64)> = const { std::cell::Cell::new(NO_SEARCH) };
+}
+
+/// Widen this thread's searched range ([`Deposit::searches_of`]) over [xlo, xhi].
+#[inline]
+fn note_search(xlo: f64, xhi: f64) {
+    SEARCHED.with(|s| {
+        let (a, b) = s.get();
+        s.set((a.min(xlo), b.max(xhi)));
+    });
+}
+
 /// A settled disc.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Disc {
@@ -40,6 +60,10 @@ pub struct Deposit {
     /// Highest point (y + r) of the discs of each column (0 when empty): a lower bound on
     /// how far a disc falls before it can touch anything in the column.
     col_top: Vec<f64>,
+    /// The number of discs the deposit held just after the last insert into each column
+    /// (0: none yet): a column is unchanged since the deposit held n discs iff its stamp is
+    /// at most n ([`Self::changed_since`]).
+    col_stamp: Vec<u32>,
     discs: Vec<Disc>,
     /// Highest point of any disc (0 when empty).
     top: f64,
@@ -61,6 +85,7 @@ impl Deposit {
             cell: width / ncol as f64,
             columns: vec![Vec::new(); ncol],
             col_top: vec![0.0; ncol],
+            col_stamp: vec![0; ncol],
             discs: Vec::new(),
             top: 0.0,
         }
@@ -76,6 +101,7 @@ impl Deposit {
     pub fn clear(&mut self) {
         self.columns.iter_mut().for_each(Vec::clear);
         self.col_top.iter_mut().for_each(|t| *t = 0.0);
+        self.col_stamp.iter_mut().for_each(|t| *t = 0);
         self.discs.clear();
         self.top = 0.0;
     }
@@ -121,6 +147,7 @@ impl Deposit {
         let pos = upper_bound(column, y);
         column.insert(pos, (disc, idx));
         self.col_top[col] = self.col_top[col].max(y + r);
+        self.col_stamp[col] = idx + 1;
         self.discs.push(disc);
         self.top = self.top.max(y + r);
         idx
@@ -165,6 +192,44 @@ impl Deposit {
         self.columns(xlo, xhi).any(|(k, _)| k == c)
     }
 
+    /// Run `f` and return, beside its result, the x range (unwrapped) spanned by every
+    /// search of a deposit ([`Self::for_each_in_box`], [`Self::for_each_near`],
+    /// [`Self::fall_distance_within`]) that `f` made on this thread: what a settling that
+    /// reads the deposit only through those searches read of it, for
+    /// [`Self::search_visits`] (an empty range, +∞ to −∞, when it searched nothing).
+    /// Nested calls are fine: an enclosing call's range includes the inner one's.
+    pub fn searches_of<R>(f: impl FnOnce() -> R) -> (R, (f64, f64)) {
+        let outer = SEARCHED.with(|s| s.replace(NO_SEARCH));
+        let r = f();
+        let inner = SEARCHED.with(|s| s.get());
+        SEARCHED.with(|s| s.set((outer.0.min(inner.0), outer.1.max(inner.1))));
+        (r, inner)
+    }
+
+    /// Has a disc been inserted, since the deposit held `len` discs, into a column that a
+    /// search over [xlo, xhi] visits? The same answer as [`Self::search_visits`] over the
+    /// discs `len..`, in the number of columns the range covers rather than the number of
+    /// discs added (not finite, or as wide as the container: yes).
+    pub fn changed_since(&self, xlo: f64, xhi: f64, len: usize) -> bool {
+        if !(xlo.is_finite() && xhi.is_finite()) || xhi - xlo >= self.width {
+            return true;
+        }
+        self.columns(xlo, xhi)
+            .any(|(c, _)| self.col_stamp[c] as usize > len)
+    }
+
+    /// The highest point (y + r) of the discs in the columns covering [xlo, xhi]
+    /// (unwrapped), 0 if none: every disc a disc falling straight down within that range
+    /// can meet lies below it. A search ([`Self::searches_of`]).
+    pub fn top_over(&self, xlo: f64, xhi: f64) -> f64 {
+        note_search(xlo, xhi);
+        if !(xlo.is_finite() && xhi.is_finite()) || xhi - xlo >= self.width {
+            return self.top;
+        }
+        self.columns(xlo, xhi)
+            .fold(0.0, |t, (c, _)| t.max(self.col_top[c]))
+    }
+
     /// Columns covering [xlo, xhi] (unwrapped): (wrapped column, x shift of its images).
     #[inline]
     fn columns(&self, xlo: f64, xhi: f64) -> impl Iterator<Item = (usize, f64)> + '_ {
@@ -197,6 +262,7 @@ impl Deposit {
         yhi: f64,
         mut f: impl FnMut(u32, f64, &Disc),
     ) {
+        note_search(xlo, xhi);
         for (c, shift) in self.columns(xlo, xhi) {
             if self.col_top[c] < ylo {
                 continue; // every disc of the column is below ylo
@@ -233,6 +299,7 @@ impl Deposit {
         use crate::offlattice::contact::{fall_disc_disc, fall_disc_floor};
         let mut best = best.min(fall_disc_floor(y, r).unwrap_or(0.0));
         let reach = r + self.rmax;
+        note_search(x - reach, x + reach);
         for (c, shift) in self.columns(x - reach, x + reach) {
             // Nothing in this column is higher than col_top: the disc falls at least
             // (y - r) - col_top before it can touch any of it.
@@ -420,5 +487,76 @@ mod tests {
         // A disc at x = 0.5 is 1.0 from the image at -0.5: rests at 1 + sqrt(3).
         let t = d.fall_distance(0.5, 10.0, 1.0);
         assert!((10.0 - t - (1.0 + 3f64.sqrt())).abs() < 1e-12);
+    }
+
+    /// A deposit of random discs, and a random generator to query it with.
+    fn random_deposit(n: usize) -> (Deposit, crate::core::rng::Rng) {
+        let mut d = Deposit::new(50.0, 1.2);
+        let mut rng = crate::core::rng::Rng::new(9, 0);
+        for _ in 0..n {
+            d.insert(
+                rng.uniform() * 50.0,
+                rng.uniform() * 30.0,
+                0.5 + 0.7 * rng.uniform(),
+            );
+        }
+        (d, rng)
+    }
+
+    #[test]
+    fn changed_since_is_the_search_visits_of_the_discs_added_since() {
+        // Brute force: the discs len.. whose column a search over the range visits.
+        let (d, mut rng) = random_deposit(300);
+        for _ in 0..400 {
+            let xlo = -60.0 + 170.0 * rng.uniform();
+            let xhi = xlo + 30.0 * rng.uniform();
+            let len = (rng.uniform() * 301.0) as usize;
+            let brute = (len..d.len()).any(|j| d.search_visits(xlo, xhi, j as u32));
+            assert_eq!(
+                d.changed_since(xlo, xhi, len),
+                brute,
+                "[{xlo}, {xhi}] since {len}"
+            );
+        }
+        assert!(
+            d.changed_since(0.0, 50.0, 300),
+            "as wide as the container: yes"
+        );
+        assert!(
+            d.changed_since(f64::INFINITY, f64::NEG_INFINITY, 300),
+            "nothing searched: yes"
+        );
+    }
+
+    #[test]
+    fn top_over_is_the_highest_point_of_the_discs_its_columns_hold() {
+        // Brute force over the discs a search of the range returns (it reads whole columns).
+        let (d, mut rng) = random_deposit(200);
+        for _ in 0..300 {
+            let xlo = -60.0 + 170.0 * rng.uniform();
+            let xhi = xlo + 20.0 * rng.uniform();
+            let mut brute: f64 = 0.0;
+            d.for_each_in_box(xlo, xhi, f64::NEG_INFINITY, f64::INFINITY, |_, _, disc| {
+                brute = brute.max(disc.y + disc.r)
+            });
+            assert_eq!(d.top_over(xlo, xhi), brute, "[{xlo}, {xhi}]");
+        }
+    }
+
+    #[test]
+    fn searches_of_spans_every_search_and_nests() {
+        let (d, _) = random_deposit(50);
+        let ((_, inner), outer) = Deposit::searches_of(|| {
+            d.fall_distance(10.0, 40.0, 1.0);
+            Deposit::searches_of(|| d.for_each_near(30.0, 5.0, 2.0, |_, _, _| {}))
+        });
+        assert_eq!(inner, (28.0, 32.0));
+        assert_eq!(
+            outer,
+            (10.0 - 2.2, 32.0),
+            "the enclosing range holds the inner one"
+        );
+        let (_, none) = Deposit::searches_of(|| ());
+        assert_eq!(none, NO_SEARCH);
     }
 }

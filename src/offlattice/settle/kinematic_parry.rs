@@ -512,6 +512,13 @@ impl FromPose for KinematicParry {
     fn contacts(&self) -> &[Contact] {
         &self.settler.contacts
     }
+
+    /// parry's bounding-volume tree over the deposit is read, not the deposit's own
+    /// searches, and the tree is kept from one fragment to the next: the footprint is
+    /// not known, and the fragments settle one after the other.
+    fn searches_only(&self) -> bool {
+        false
+    }
 }
 
 #[cfg(test)]

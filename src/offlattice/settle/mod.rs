@@ -145,6 +145,28 @@ pub trait SettlingMethod: Send {
     fn footprint(&self) -> Option<Footprint> {
         None
     }
+    /// Does every read of the deposit by [`Self::settle`] go through the deposit's own
+    /// searches on the calling thread (besides its top, width and largest radius), and
+    /// does its result depend on nothing kept from an earlier fragment? Then the x range
+    /// of those searches ([`Deposit::searches_of`]) is its [`Footprint`], and it can be
+    /// settled speculatively. The methods that work from a pose say yes (the blanket impl
+    /// of [`FromPose`]), unless they index the deposit themselves.
+    fn footprint_is_its_searches(&self) -> bool {
+        false
+    }
+    /// Does the method settle the fragments of a generation on the run's threads, in
+    /// speculative lanes (`offlattice::cycles::parallel`)? By default whenever its
+    /// footprint is known ([`Self::footprint_is_its_searches`]); a method that reports its
+    /// own [`Self::footprint`] says so itself.
+    fn settles_in_lanes(&self) -> bool {
+        self.footprint_is_its_searches()
+    }
+    /// The number of fragments the method settles at once in one batch
+    /// ([`Self::settle_batch`]), if it settles in batches; None (the default): one at a
+    /// time, or in lanes. A batch's composition is part of its result.
+    fn batch_size(&self) -> Option<usize> {
+        None
+    }
     /// What may stop the next settlings under way ([`Cancel`]; None: nothing). The default
     /// ignores it (the settling runs to its end, which is also correct).
     fn set_cancel(&mut self, _cancel: Option<std::sync::Arc<Cancel>>) {}
@@ -198,11 +220,40 @@ pub struct Cancel {
 pub struct Footprint {
     pub xlo: f64,
     pub xhi: f64,
+    /// The result also depends on [`Deposit::top`] (a release height above the whole
+    /// deposit): it holds only while the top is the same.
+    pub reads_top: bool,
 }
 
-/// The release pose of step 1: COM at `release.x`, turned by `release.angle`, lowest point
-/// [`LIFT_CLEARANCE`] above the deposit's highest point.
+/// The release pose of step 1 for a method whose fall is a closed-form translation (the
+/// kinematic methods): COM at `release.x`, turned by `release.angle`, lowest point
+/// [`LIFT_CLEARANCE`] above the highest disc of the columns the fragment falls through
+/// ([`Deposit::top_over`] of its discs' x ± (r + rmax), the range of the fall's own
+/// search). Every disc the straight fall can meet lies below that, so the landing is the
+/// one from any greater height; measured over the fall's columns rather than the whole
+/// deposit, the settling depends on nothing outside its footprint (the speculative lanes
+/// keep its result unless a disc lands in those columns).
 pub fn release_pose(frag: &Fragment, release: Release, deposit: &Deposit) -> Pose {
+    let (s, c) = release.angle.sin_cos();
+    let rmax = deposit.rmax();
+    let (mut lo, mut hi, mut lowest) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY);
+    for &(x, y, r) in &frag.discs {
+        let wx = release.x + c * x - s * y;
+        lo = lo.min(wx - (r + rmax));
+        hi = hi.max(wx + (r + rmax));
+        lowest = lowest.min(s * x + c * y - r);
+    }
+    Pose {
+        x: release.x,
+        y: { let _ = (lo, hi); deposit.top() } + LIFT_CLEARANCE - lowest,
+        angle: release.angle,
+    }
+}
+
+/// The release pose of step 1 above the whole deposit: lowest point [`LIFT_CLEARANCE`]
+/// above [`Deposit::top`] (the dynamics, whose fall is stepped and whose impact speed
+/// depends on the drop height).
+pub fn release_pose_above_top(frag: &Fragment, release: Release, deposit: &Deposit) -> Pose {
     let (s, c) = release.angle.sin_cos();
     let lowest = frag
         .discs
@@ -249,6 +300,12 @@ pub trait FromPose {
     fn violation_tol(&self) -> f64 {
         CONTACT_TOL
     }
+    /// Every read of the deposit goes through its searches, and nothing but buffers is
+    /// kept between fragments ([`SettlingMethod::footprint_is_its_searches`]): true unless
+    /// the method indexes the deposit itself.
+    fn searches_only(&self) -> bool {
+        true
+    }
 }
 
 /// Every method that works from a pose is a settling method: release (step 1),
@@ -271,6 +328,10 @@ impl<T: FromPose + Send> SettlingMethod for T {
 
     fn tolerance(&self) -> f64 {
         self.violation_tol()
+    }
+
+    fn footprint_is_its_searches(&self) -> bool {
+        self.searches_only()
     }
 }
 

@@ -3,7 +3,8 @@
 //!
 //! The fragment is one dynamic rigid body whose collider is a compound of a ball per disc,
 //! all of density 1 (mass ∝ r², the kinematic rule's COM), released from the kinematic
-//! rule's release pose ([`release_pose`]: the same random numbers give the same start),
+//! rule's release height above the whole deposit ([`release_pose_above_top`]: the same
+//! random numbers give the same start),
 //! with zero velocity,
 //! under gravity [`crate::scene::DYNAMICS_GRAVITY`]. The deposit's discs near its path are fixed
 //! colliders ([`world`]: a corridor around the fall column, grown when the body nears its
@@ -40,8 +41,8 @@ use crate::offlattice::settle::balance::{
     equilibrium_tol_for, in_equilibrium, supports_from_contacts,
 };
 use crate::offlattice::settle::{
-    centre_of_mass, fall_distance, find_contacts_tol, place, release_pose, Batched, Cancel,
-    Contact, Footprint, Fragment, Outcome, Pose, Release, Rest, SettlingMethod, Steps,
+    centre_of_mass, fall_distance, find_contacts_tol, place, release_pose_above_top, Batched,
+    Cancel, Contact, Footprint, Fragment, Outcome, Pose, Release, Rest, SettlingMethod, Steps,
 };
 use crate::scene::{DynamicsParams, SleepSpeed, DYNAMICS_GRAVITY};
 use std::time::Instant;
@@ -225,7 +226,7 @@ impl Probe {
         ballistic: bool,
     ) -> (Pose, f64, f64) {
         self.searched = (f64::INFINITY, f64::NEG_INFINITY);
-        let mut start = release_pose(frag, release, deposit);
+        let mut start = release_pose_above_top(frag, release, deposit);
         let (mut vy, mut drop) = (0.0, 0.0);
         if ballistic {
             place(frag, &start, &mut self.world);
@@ -329,6 +330,7 @@ fn footprint_of(searched: (f64, f64), corridor: world::Corridor, rmax: f64) -> F
     Footprint {
         xlo: searched.0.min(corridor.xlo - 2.0 * rmax) - FOOTPRINT_SLACK,
         xhi: searched.1.max(corridor.xhi + 2.0 * rmax) + FOOTPRINT_SLACK,
+        reads_top: true,
     }
 }
 
@@ -493,6 +495,14 @@ impl SettlingMethod for Dynamics {
 
     fn footprint(&self) -> Option<Footprint> {
         self.footprint
+    }
+
+    fn settles_in_lanes(&self) -> bool {
+        self.params.parallel
+    }
+
+    fn batch_size(&self) -> Option<usize> {
+        (self.params.batch > 0).then_some(self.params.batch as usize)
     }
 
     fn set_cancel(&mut self, cancel: Option<std::sync::Arc<Cancel>>) {

@@ -1,0 +1,214 @@
+//! Settling a generation's fragments (and the discs of the sedimentation) speculatively on
+//! several lanes gives, bit for bit, what the plain sequential loop gives, for every
+//! settling method that settles in lanes and for any number of lanes.
+//!
+//! The reference is the plain loop (one thread, `speculate: false`): it shares the settling
+//! method, not the speculation or its validation. A lane's footprint is the x range of the
+//! deposit searches its settling made (`Deposit::searches_of`), so these runs also check
+//! the claim that every read of the kinematic methods goes through those searches: a read
+//! outside them would let a speculative result through that the sequential order changes.
+//! Each run must have kept speculative results and rejected some, else the validation
+//! would not be exercised.
+
+use crate::common::{offlattice, simulation};
+use crumble::offlattice::cycles::{Settled, Speculation};
+use crumble::offlattice::model::deposit::Deposit;
+use crumble::offlattice::settle::registry::method_for;
+use crumble::offlattice::settle::{settle_into, Fragment, Release, SettlingMethod};
+
+fn pool(threads: usize) -> rayon::ThreadPool {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap()
+}
+
+/// Every fragment's final world positions and contacts, each generation's figures
+/// (seconds aside) and the sedimented and final packings, bit for bit.
+#[derive(Debug, PartialEq)]
+struct Trace {
+    fragments: Vec<Vec<[u64; 3]>>,
+    contacts: Vec<Vec<(usize, Option<u32>, u64)>>,
+    generations: Vec<String>,
+    initial: Vec<[u64; 3]>,
+    deposit: Vec<[u64; 3]>,
+}
+
+fn bits(d: &Deposit) -> Vec<[u64; 3]> {
+    d.discs()
+        .iter()
+        .map(|d| [d.x.to_bits(), d.y.to_bits(), d.r.to_bits()])
+        .collect()
+}
+
+fn trace(fields: &str, threads: usize, speculate: bool) -> (Trace, Speculation) {
+    let scene = offlattice(fields);
+    pool(threads).install(|| {
+        let mut sim = simulation(&scene);
+        sim.speculate = speculate;
+        let mut t = Trace {
+            fragments: Vec::new(),
+            contacts: Vec::new(),
+            generations: Vec::new(),
+            initial: bits(&sim.deposit),
+            deposit: Vec::new(),
+        };
+        for g in 1..=scene.generations {
+            let (mut stats, masses) = sim.generation_observed(g, &mut |s: &Settled| {
+                t.fragments.push(
+                    s.world
+                        .iter()
+                        .map(|&(x, y, r)| [x.to_bits(), y.to_bits(), r.to_bits()])
+                        .collect(),
+                );
+                t.contacts.push(
+                    s.contacts
+                        .iter()
+                        .map(|c| (c.disc, c.with.map(|w| w.0), c.x.to_bits()))
+                        .collect(),
+                );
+            });
+            stats.seconds = 0.0;
+            t.generations.push(format!("{stats:?} {masses:?}"));
+        }
+        t.deposit = bits(&sim.deposit);
+        (t, sim.speculation)
+    })
+}
+
+/// The scene of `settling` with many fragments per generation: polydisperse, a mesh of a
+/// few radii, so that fragments of one batch often land side by side.
+fn scene(settling: &str, extra: &str) -> String {
+    format!(
+        "discs: 1500, width: 80.0, mesh: 5.0, generations: 3, seed: 11, settling: {settling}, \
+         output: (pictures: false){extra}"
+    )
+}
+
+fn lanes_equal_the_plain_loop(fields: &str) {
+    let (reference, none) = trace(fields, 1, false);
+    assert_eq!(
+        none,
+        Speculation::default(),
+        "the plain loop speculates nothing"
+    );
+    for lanes in [2, 3, 4] {
+        let (parallel, spec) = trace(fields, lanes, true);
+        assert_eq!(
+            parallel.initial, reference.initial,
+            "{lanes} lanes: the sedimentation differs"
+        );
+        assert_eq!(parallel.fragments.len(), reference.fragments.len());
+        for (k, (a, b)) in parallel
+            .fragments
+            .iter()
+            .zip(&reference.fragments)
+            .enumerate()
+        {
+            assert_eq!(
+                a, b,
+                "{lanes} lanes: fragment {k} settled elsewhere ({spec:?})"
+            );
+        }
+        assert_eq!(parallel, reference, "{lanes} lanes: {spec:?}");
+        assert!(spec.accepted > 0, "{lanes} lanes kept nothing: {spec:?}");
+        assert!(
+            spec.rejected_top + spec.rejected_columns > 0,
+            "{lanes} lanes rejected nothing: {spec:?}"
+        );
+        assert_eq!(spec.rejected_unknown, 0, "the footprint is known: {spec:?}");
+        assert_eq!(
+            spec.speculated,
+            spec.accepted + spec.rejected_top + spec.rejected_columns + spec.rejected_unknown,
+            "{spec:?}"
+        );
+    }
+}
+
+#[test]
+fn kinematic_lanes_settle_every_fragment_as_the_sequential_loop() {
+    lanes_equal_the_plain_loop(&scene("Kinematic", ""));
+}
+
+#[test]
+fn kinematic_lanes_without_the_own_disc_pivot_settle_as_the_sequential_loop() {
+    lanes_equal_the_plain_loop(&scene("Kinematic", ", own_disc_pivot: false"));
+}
+
+#[test]
+fn kinematic_lanes_with_a_random_mesh_offset_settle_as_the_sequential_loop() {
+    lanes_equal_the_plain_loop(&scene(
+        "Kinematic",
+        ", mesh_offset: Random, radius: Fixed(1.0)",
+    ));
+}
+
+#[test]
+fn rolling_lanes_settle_every_fragment_as_the_sequential_loop() {
+    lanes_equal_the_plain_loop(&scene("Rolling", ""));
+}
+
+#[test]
+fn quasi_static_lanes_settle_every_fragment_as_the_sequential_loop() {
+    lanes_equal_the_plain_loop(&scene("QuasiStatic", ""));
+}
+
+#[test]
+fn a_method_with_an_unknown_footprint_settles_one_fragment_after_the_other() {
+    // KinematicParry reads its own index of the deposit, which the searches do not see.
+    let fields = "discs: 300, width: 40.0, mesh: 5.0, generations: 1, seed: 2, \
+                  settling: KinematicParry, output: (pictures: false)";
+    let (reference, _) = trace(fields, 1, false);
+    let (two, spec) = trace(fields, 2, true);
+    assert_eq!(two, reference);
+    assert_eq!(spec, Speculation::default(), "nothing speculated");
+}
+
+#[test]
+fn a_kinematic_settling_depends_only_on_the_columns_its_searches_visited() {
+    // The footprint's claim, hand-made: a fragment settled on a deposit, then again with a
+    // disc added in a column its searches did not visit (below the top), gives the same
+    // bits; a disc added on its path changes them.
+    let scene = offlattice(&scene("Kinematic", ""));
+    let mut dep = Deposit::new(80.0, 1.1);
+    for i in 0..60 {
+        let x = 0.7 + 1.3 * i as f64;
+        dep.insert(x, 1.0 + 0.05 * (i % 3) as f64, 1.0);
+    }
+    dep.insert(40.0, 6.0, 1.0); // the top, far from both settlings below
+    let frag = Fragment::from_world([(0.0, 0.0, 1.0), (1.9, 0.4, 0.9), (0.8, 1.7, 1.05)]);
+    let release = Release {
+        x: 12.3,
+        angle: 0.4,
+    };
+    let mut m = method_for(&scene);
+    let (first, searched) = Deposit::searches_of(|| m.settle(&frag, release, &dep));
+    let world: Vec<_> = m.world().to_vec();
+    assert!(searched.0.is_finite() && searched.1 < 40.0, "{searched:?}");
+    let far = 60.0;
+    assert!(!dep.search_visits_x(searched.0, searched.1, far));
+    let mut more = Deposit::new(80.0, 1.1);
+    for d in dep.discs() {
+        more.insert(d.x, d.y, d.r);
+    }
+    more.insert(far, 3.0, 1.0);
+    let mut m2 = method_for(&scene);
+    let again = m2.settle(&frag, release, &more);
+    assert_eq!(again, first);
+    assert_eq!(m2.world(), &world[..]);
+    // On its path: the fragment lands on it instead.
+    let mut on_path = Deposit::new(80.0, 1.1);
+    for d in dep.discs() {
+        on_path.insert(d.x, d.y, d.r);
+    }
+    on_path.insert(12.3, 4.0, 1.0);
+    let mut m3 = method_for(&scene);
+    assert_ne!(m3.settle(&frag, release, &on_path), first);
+    // The same settling sequentially into the deposit: the bits the footprint vouches for.
+    let mut seq = Deposit::new(80.0, 1.1);
+    for d in dep.discs() {
+        seq.insert(d.x, d.y, d.r);
+    }
+    let mut m4 = method_for(&scene);
+    assert_eq!(settle_into(&mut *m4, &frag, release, &mut seq), first);
+}
