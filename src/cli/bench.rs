@@ -47,6 +47,9 @@ enum BenchModel {
     /// cost per body-step against bodies per world, and whole runs of a wide system
     /// against the kinematic rule.
     DynamicsBatch,
+    /// The speculative parallel settling of every method: one thread against two at 10^6
+    /// discs, and the kept share and the speed-up on a free core per lane for 1 … 16 lanes.
+    Parallel,
 }
 
 pub fn run(args: Args) -> Result<(), String> {
@@ -63,6 +66,7 @@ pub fn run(args: Args) -> Result<(), String> {
         BenchModel::DynamicsParallel => crumble::studies::bench_dynamics_parallel::bench(quick),
         BenchModel::DynamicsConvergence => crumble::studies::dynamics_convergence::bench(quick),
         BenchModel::DynamicsBatch => crumble::studies::bench_dynamics_batch::bench(quick),
+        BenchModel::Parallel => crumble::studies::bench_parallel::bench(quick),
     };
     print_out(&report);
     write_out(args.out, &report)

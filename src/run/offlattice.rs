@@ -213,8 +213,8 @@ impl Model for OffLatticeRun {
         let serde_json::Value::Object(mut timing) = timing else {
             unreachable!()
         };
-        // The speculative parallel settling (`Dynamics(parallel: true)` on more than one
-        // thread): its figures depend on the thread count, like the timings.
+        // The speculative parallel settling (`Dynamics(parallel: true)`, or `--lanes`, on
+        // more than one thread): its figures depend on the thread count, like the timings.
         let sp = &self.sim.speculation;
         if sp.batches > 0 {
             timing.insert(
@@ -228,6 +228,7 @@ impl Model for OffLatticeRun {
                     "rejected_unknown": sp.rejected_unknown,
                     "lane_cpu_seconds": sp.lane_seconds,
                     "critical_cpu_seconds": sp.critical_seconds,
+                    "serial_seconds": sp.serial_seconds,
                 }),
             );
         }

@@ -11,6 +11,7 @@ pub mod bench_dynamics_parallel;
 pub mod bench_kinematic_parry;
 pub mod bench_lattice;
 pub mod bench_offlattice;
+pub mod bench_parallel;
 pub mod bench_run_tables;
 pub mod compare;
 pub mod dynamics_convergence;

@@ -86,6 +86,12 @@ fn scene(settling: &str, extra: &str) -> String {
 }
 
 fn lanes_equal_the_plain_loop(fields: &str) {
+    // Every fragment through the lanes and their validation (the calling thread settles
+    // only the rejected ones), whatever the timing: the counts below then hold.
+    crumble::offlattice::cycles::LANES_TAKE_EVERY_FRAGMENT
+        .store(true, std::sync::atomic::Ordering::Relaxed);
+    crumble::offlattice::cycles::SPECULATIVE_LANES
+        .store(true, std::sync::atomic::Ordering::Relaxed);
     let (reference, none) = trace(fields, 1, false);
     assert_eq!(
         none,

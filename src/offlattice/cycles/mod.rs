@@ -10,7 +10,9 @@
 pub mod packing;
 pub mod parallel;
 
-pub use parallel::{settle_speculatively, InOrder, Speculation};
+pub use parallel::{
+    settle_speculatively, InOrder, Speculation, LANES_TAKE_EVERY_FRAGMENT, SPECULATIVE_LANES,
+};
 
 use crate::core::rng::Rng;
 use crate::io::output::{num, Picture, Progress};

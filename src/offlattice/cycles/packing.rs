@@ -159,6 +159,10 @@ impl RestKind {
     }
 }
 
+/// Discs of the sedimentation drawn and settled in parallel at a time: their fragments and
+/// releases are held only for a block (a few MB), whatever the number of discs.
+const SEDIMENT_BLOCK: usize = 1 << 16;
+
 /// Build the initial packing into an empty container; returns it with the rest counts of
 /// the sedimentation (all zero for given discs), the rest of each disc, and what the
 /// speculative parallel settling did (nothing unless the scene asks for it).
@@ -192,43 +196,57 @@ pub fn initial_packing(
             let mut kinds = Vec::with_capacity(n);
             let mut settler = method_for(scene);
             if let Some(order) = super::parallel::in_order_for(&*settler) {
-                // The same draws, in the same order, as the sequential loop below.
-                let (mut frags, mut releases) = (Vec::with_capacity(n), Vec::with_capacity(n));
-                for _ in 0..n {
-                    let r = scene.radius.sample(&mut rng);
-                    frags.push(Fragment {
-                        discs: vec![(0.0, 0.0, r)],
-                    });
-                    let x = rng.uniform() * scene.width;
-                    releases.push(Release { x, angle: 0.0 });
-                }
-                let mut commit = |k: usize, out: &Outcome, _: &[_], _: &[_], _: &Deposit| {
-                    counts.add(out.rest, out.steps);
-                    kinds.push(RestKind::of(out.rest, out.steps));
-                    if k % 4096 == 4095 {
-                        progress.inc(4096);
-                    }
+                // The same draws, in the same order, as the sequential loop below, a block
+                // at a time for the lanes (their output does not depend on where a block
+                // ends; a batch's does, so batches take the whole sedimentation at once).
+                let block = match order {
+                    InOrder::Lanes(_) => SEDIMENT_BLOCK,
+                    InOrder::Batches(_) => n.max(1),
                 };
-                let spec = match order {
-                    InOrder::Lanes(threads) => {
-                        let mut lanes: Vec<_> = (0..threads).map(|_| method_for(scene)).collect();
-                        super::parallel::settle_speculatively(
+                let mut lanes: Vec<_> = match order {
+                    InOrder::Lanes(threads) => (0..threads).map(|_| method_for(scene)).collect(),
+                    InOrder::Batches(_) => Vec::new(),
+                };
+                let mut spec = super::Speculation::default();
+                let mut done = 0;
+                while done < n {
+                    let m = block.min(n - done);
+                    let (mut frags, mut releases) = (Vec::with_capacity(m), Vec::with_capacity(m));
+                    for _ in 0..m {
+                        let r = scene.radius.sample(&mut rng);
+                        frags.push(Fragment {
+                            discs: vec![(0.0, 0.0, r)],
+                        });
+                        let x = rng.uniform() * scene.width;
+                        releases.push(Release { x, angle: 0.0 });
+                    }
+                    let mut commit = |k: usize, out: &Outcome, _: &[_], _: &[_], _: &Deposit| {
+                        counts.add(out.rest, out.steps);
+                        kinds.push(RestKind::of(out.rest, out.steps));
+                        if (done + k) % 4096 == 4095 {
+                            progress.inc(4096);
+                        }
+                    };
+                    let s = match order {
+                        InOrder::Lanes(_) => super::parallel::settle_speculatively(
                             &mut lanes,
                             &frags,
                             &releases,
                             &mut dep,
                             &mut commit,
-                        )
-                    }
-                    InOrder::Batches(size) => super::parallel::settle_batched(
-                        &mut *settler,
-                        size,
-                        &frags,
-                        &releases,
-                        &mut dep,
-                        &mut commit,
-                    ),
-                };
+                        ),
+                        InOrder::Batches(size) => super::parallel::settle_batched(
+                            &mut *settler,
+                            size,
+                            &frags,
+                            &releases,
+                            &mut dep,
+                            &mut commit,
+                        ),
+                    };
+                    spec.add(&s);
+                    done += m;
+                }
                 progress.inc((n % 4096) as u64);
                 return Ok((dep, counts, kinds, spec));
             }

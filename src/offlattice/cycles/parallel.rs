@@ -10,12 +10,24 @@ use crate::offlattice::settle::{
     settle_into, Cancel, Contact, Footprint, Fragment, Outcome, Release, SettlingMethod,
 };
 
+/// Settle the methods whose footprint is their searches (the kinematic methods) in
+/// speculative lanes when the run has more than one thread (`crumble run --lanes`). Off by
+/// default: on the 2-core machine of `results/parallel_scaling.md` the lanes did not beat
+/// one thread. The output is the same either way.
+pub static SPECULATIVE_LANES: std::sync::atomic::AtomicBool =
+    std::sync::atomic::AtomicBool::new(false);
+
 /// The number of lanes a settling method runs on: the run's threads (rayon's pool), if the
 /// method settles in lanes ([`SettlingMethod::settles_in_lanes`]) and there is more than
 /// one; None: the plain loop.
 pub fn lanes_for(method: &dyn SettlingMethod) -> Option<usize> {
     let threads = rayon::current_num_threads();
-    (method.settles_in_lanes() && threads > 1).then_some(threads)
+    let asked = if method.footprint_is_its_searches() {
+        SPECULATIVE_LANES.load(std::sync::atomic::Ordering::Relaxed)
+    } else {
+        method.settles_in_lanes()
+    };
+    (asked && threads > 1).then_some(threads)
 }
 
 /// How the fragments of a generation (or the discs of the sedimentation) are settled,
@@ -120,6 +132,10 @@ pub struct Speculation {
     /// the settling on a machine with a free core per lane (a timing, like the one above,
     /// for the benchmark).
     pub critical_seconds: f64,
+    /// Pipelined lanes: elapsed seconds the committing thread spent judging and committing
+    /// (validation, inserts, the caller's commit), none settling or waiting: the part of
+    /// the work no number of lanes takes off it.
+    pub serial_seconds: f64,
 }
 
 impl Speculation {
@@ -171,6 +187,7 @@ impl Speculation {
         self.rejected_unknown += o.rejected_unknown;
         self.lane_seconds += o.lane_seconds;
         self.critical_seconds += o.critical_seconds;
+        self.serial_seconds += o.serial_seconds;
     }
 
     /// The share of the speculative results kept (None: nothing speculated).
@@ -284,6 +301,9 @@ pub fn settle_speculatively(
     use std::collections::VecDeque;
     assert!(!lanes.is_empty(), "at least one lane");
     assert_eq!(frags.len(), releases.len());
+    if lanes.len() > 1 && lanes.iter().all(|l| l.footprint_is_its_searches()) {
+        return settle_pipelined(lanes, frags, releases, deposit, commit);
+    }
     let mut spec = Speculation::default();
     // waiting[i]: the result of fragment n + i, if settled and not yet judged.
     let mut waiting: VecDeque<Option<Pending>> = VecDeque::new();
@@ -331,7 +351,7 @@ pub fn settle_speculatively(
                         Some(Footprint {
                             xlo: searched.0,
                             xhi: searched.1,
-                            reads_top: true,
+                            reads_top: false,
                         })
                     } else {
                         lane.footprint()
@@ -417,5 +437,219 @@ pub fn settle_speculatively(
             }
         }
     }
+    spec
+}
+
+/// How far ahead of the last committed fragment a lane of [`settle_pipelined`] may settle,
+/// per lane: far enough that a lane seldom waits for the committer, near enough that few
+/// fragments land in its columns between its replica's state and its turn.
+const AHEAD_PER_LANE: usize = 64;
+
+/// Spins of a waiting thread of [`settle_pipelined`] before it yields its core (a loaded
+/// machine: the thread it waits for may need that core).
+const SPINS_BEFORE_YIELD: u32 = 256;
+
+/// When set, the calling thread of [`settle_pipelined`] settles a fragment only when a
+/// lane's result for it is rejected, never one that no lane has taken yet: every
+/// fragment then goes through the lanes and their validation, whatever the timing of the
+/// threads (for the tests of the validation; slower). Who settles a fragment never
+/// changes the output.
+pub static LANES_TAKE_EVERY_FRAGMENT: std::sync::atomic::AtomicBool =
+    std::sync::atomic::AtomicBool::new(false);
+
+/// One waiting step of [`settle_pipelined`]: spin, then yield once in a while.
+fn wait(spins: &mut u32) {
+    *spins += 1;
+    if *spins % SPINS_BEFORE_YIELD == 0 {
+        std::thread::yield_now();
+    } else {
+        std::hint::spin_loop();
+    }
+}
+
+/// `frag` settled by `method` on `deposit`, with the footprint of its searches; `exact`:
+/// the deposit is the one its turn will see.
+fn settle_on(
+    method: &mut dyn SettlingMethod,
+    frag: &Fragment,
+    release: Release,
+    deposit: &Deposit,
+    exact: bool,
+) -> Pending {
+    let (outcome, searched) = Deposit::searches_of(|| method.settle(frag, release, deposit));
+    Pending {
+        outcome,
+        world: method.world().to_vec(),
+        contacts: method.contacts().to_vec(),
+        footprint: Some(Footprint {
+            xlo: searched.0,
+            xhi: searched.1,
+            reads_top: false,
+        }),
+        snap_len: deposit.len(),
+        snap_top: deposit.top(),
+        exact,
+    }
+}
+
+/// [`settle_speculatively`] for methods whose footprint is their searches
+/// ([`SettlingMethod::footprint_is_its_searches`]: the kinematic methods, a few µs per
+/// disc), without rounds: the lanes other than the first run on threads of their own for
+/// the whole call, each with a replica of the deposit that it brings up to date with the
+/// fragments committed so far (inserted in the same order, so the replica is, bit for
+/// bit, the deposit as it was at that length) before it takes the next fragment nobody
+/// has taken, at most [`AHEAD_PER_LANE`] per lane ahead of the last committed one. The
+/// calling thread commits in order: a lane's result is kept if no disc committed since
+/// its replica's length lies in a column its searches visited, else the calling thread
+/// settles the fragment again on the deposit itself (exactly); when the next fragment to
+/// commit is one nobody has taken, it settles that one itself. The output is therefore
+/// the sequential loop's for any number of lanes and any timing of the threads; only the
+/// kept share depends on them.
+fn settle_pipelined(
+    lanes: &mut [Box<dyn SettlingMethod>],
+    frags: &[Fragment],
+    releases: &[Release],
+    deposit: &mut Deposit,
+    commit: &mut Commit,
+) -> Speculation {
+    use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+    use std::sync::Mutex;
+    let len = frags.len();
+    let (own, others) = lanes.split_first_mut().expect("at least one lane");
+    let ahead = AHEAD_PER_LANE * others.len();
+    // The next fragment nobody has taken, and the number committed.
+    let taken = AtomicUsize::new(0);
+    let committed = AtomicUsize::new(0);
+    // The discs committed during this call, in order (the replicas' source).
+    let log: Mutex<Vec<(f64, f64, f64)>> = Mutex::new(Vec::new());
+    let slots: Vec<Mutex<Option<Pending>>> = (0..len).map(|_| Mutex::new(None)).collect();
+    let ready: Vec<AtomicBool> = (0..len).map(|_| AtomicBool::new(false)).collect();
+    let lane_seconds = Mutex::new(0.0f64);
+    // A lane that panicked: the calling thread stops waiting for it and settles every
+    // fragment itself; the panic is raised again when the lanes are joined.
+    let failed = AtomicBool::new(false);
+    let lanes_take_all = LANES_TAKE_EVERY_FRAGMENT.load(Ordering::Relaxed);
+    let mut spec = Speculation::default();
+    std::thread::scope(|scope| {
+        for lane in others.iter_mut() {
+            let mut replica = deposit.clone();
+            let (taken, committed, log, slots, ready) = (&taken, &committed, &log, &slots, &ready);
+            let (lane_seconds, failed) = (&lane_seconds, &failed);
+            scope.spawn(move || {
+                struct Failed<'a>(&'a AtomicBool);
+                impl Drop for Failed<'_> {
+                    fn drop(&mut self) {
+                        if std::thread::panicking() {
+                            self.0.store(true, Ordering::Release);
+                        }
+                    }
+                }
+                let _failed = Failed(failed);
+                let t = thread_cpu_seconds();
+                let mut applied = 0;
+                loop {
+                    // Take the next fragment once it is near enough.
+                    let mut spins = 0;
+                    let k = loop {
+                        let k = taken.load(Ordering::Acquire);
+                        if k >= len {
+                            break None;
+                        }
+                        if k > committed.load(Ordering::Acquire) + ahead {
+                            wait(&mut spins);
+                            continue;
+                        }
+                        if taken
+                            .compare_exchange(k, k + 1, Ordering::AcqRel, Ordering::Acquire)
+                            .is_ok()
+                        {
+                            break Some(k);
+                        }
+                    };
+                    let Some(k) = k else { break };
+                    {
+                        let log = log.lock().unwrap_or_else(|p| p.into_inner());
+                        for &(x, y, r) in &log[applied..] {
+                            replica.insert(x, y, r);
+                        }
+                        applied = log.len();
+                    }
+                    let p = settle_on(&mut **lane, &frags[k], releases[k], &replica, false);
+                    *slots[k].lock().unwrap_or_else(|p| p.into_inner()) = Some(p);
+                    ready[k].store(true, Ordering::Release);
+                }
+                *lane_seconds.lock().unwrap_or_else(|p| p.into_inner()) += thread_cpu_seconds() - t;
+            });
+        }
+        // The calling thread: commit in order; while the next result is not ready, settle
+        // the next fragment nobody has taken, on the deposit as it is (exactly if it is
+        // the next to commit, else speculatively like a lane).
+        let mut mine: Vec<Option<Pending>> = (0..len).map(|_| None).collect();
+        let mut n = 0;
+        let mut spins = 0;
+        while n < len {
+            let lane_result = if mine[n].is_none() && ready[n].load(Ordering::Acquire) {
+                slots[n].lock().unwrap_or_else(|p| p.into_inner()).take()
+            } else {
+                None
+            };
+            let judged_at = std::time::Instant::now();
+            let found = mine[n].take().or(lane_result);
+            let p = match found {
+                Some(p) if p.exact => Some(p),
+                Some(p) => {
+                    spec.speculated += 1;
+                    spec.keeps(p.footprint, deposit, p.snap_len, p.snap_top)
+                        .then_some(p)
+                }
+                None => {
+                    let k = taken.load(Ordering::Acquire);
+                    let may = failed.load(Ordering::Acquire) || !lanes_take_all;
+                    if may
+                        && k < len
+                        && k <= n + ahead
+                        && taken
+                            .compare_exchange(k, k + 1, Ordering::AcqRel, Ordering::Acquire)
+                            .is_ok()
+                    {
+                        mine[k] = Some(settle_on(
+                            &mut **own,
+                            &frags[k],
+                            releases[k],
+                            deposit,
+                            k == n,
+                        ));
+                    } else if failed.load(Ordering::Acquire)
+                        && k > n
+                        && !ready[n].load(Ordering::Acquire)
+                    {
+                        // A lane died holding it: settle it here.
+                        mine[n] =
+                            Some(settle_on(&mut **own, &frags[n], releases[n], deposit, true));
+                    } else {
+                        wait(&mut spins);
+                    }
+                    continue;
+                }
+            };
+            let serial = judged_at.elapsed().as_secs_f64();
+            // A stale result: settled here, exactly.
+            let p =
+                p.unwrap_or_else(|| settle_on(&mut **own, &frags[n], releases[n], deposit, true));
+            let committed_at = std::time::Instant::now();
+            for &(x, y, r) in &p.world {
+                deposit.insert(x, y, r);
+            }
+            log.lock()
+                .unwrap_or_else(|p| p.into_inner())
+                .extend_from_slice(&p.world);
+            committed.store(n + 1, Ordering::Release);
+            commit(n, &p.outcome, &p.world, &p.contacts, deposit);
+            spec.serial_seconds += serial + committed_at.elapsed().as_secs_f64();
+            n += 1;
+        }
+    });
+    spec.batches = 1;
+    spec.lane_seconds = lane_seconds.into_inner().unwrap_or_else(|p| p.into_inner());
     spec
 }

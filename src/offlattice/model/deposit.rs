@@ -50,6 +50,7 @@ pub struct Disc {
     pub r: f64,
 }
 
+#[derive(Clone)]
 pub struct Deposit {
     width: f64,
     rmax: f64,

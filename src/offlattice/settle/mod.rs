@@ -245,7 +245,7 @@ pub fn release_pose(frag: &Fragment, release: Release, deposit: &Deposit) -> Pos
     }
     Pose {
         x: release.x,
-        y: { let _ = (lo, hi); deposit.top() } + LIFT_CLEARANCE - lowest,
+        y: deposit.top_over(lo, hi) + LIFT_CLEARANCE - lowest,
         angle: release.angle,
     }
 }

@@ -1,0 +1,304 @@
+//! `crumble bench parallel`: what the speculative lanes of the off-lattice settling
+//! (`offlattice::cycles::parallel`) gain, per method and per number of lanes.
+//!
+//! Three parts, each in this one process:
+//! - **Threads**: the sedimentation of 300,000 discs (W = 600) and the cycles of 10^6 discs
+//!   at l = 20 and l = 160 with the kinematic rule, on one thread (the plain loop) and on
+//!   two: wall and CPU time per disc and generation, the kept share, the peak resident
+//!   memory per disc, and whether the two-thread packings equal the one-thread ones bit
+//!   for bit.
+//! - **Lanes**: every method that settles in lanes, on 1, 2 and 4 lanes: the kept share,
+//!   the wall time against one lane, and the bound the committing thread's serial work
+//!   puts on any number of lanes.
+//! - The figures of the stamp (commit, machine, load).
+
+use crate::io::output::{peak_rss_bytes, process_cpu_seconds, Progress};
+use crate::offlattice::cycles::{Simulation, Speculation};
+use crate::offlattice::model::deposit::Deposit;
+use crate::scene::{OffLatticeScene, Scene};
+use std::fmt::Write;
+use std::time::Instant;
+
+/// The report (Markdown, with the stamp).
+pub fn bench(quick: bool) -> String {
+    super::bench_dynamics::stamped(|| run(quick))
+}
+
+struct System {
+    settling: &'static str,
+    discs: usize,
+    width: f64,
+    mesh: f64,
+    generations: u32,
+}
+
+impl System {
+    fn scene(&self) -> OffLatticeScene {
+        let ron = format!(
+            "OffLattice(discs: {}, width: {:?}, mesh: {:?}, generations: {}, seed: 1, settling: {})",
+            self.discs, self.width, self.mesh, self.generations, self.settling
+        );
+        match Scene::from_ron(&ron) {
+            Ok(Scene::OffLattice(s)) => s,
+            other => panic!("built-in scene: {other:?}"),
+        }
+    }
+
+    fn label(&self) -> String {
+        format!(
+            "{}, {} discs, W = {}, l = {}",
+            self.settling, self.discs, self.width, self.mesh
+        )
+    }
+}
+
+/// One run on `threads` lanes: its timings, speculation and final packing.
+struct Run {
+    wall0: f64,
+    cpu0: f64,
+    spec0: Speculation,
+    wall: f64,
+    cpu: f64,
+    spec: Speculation,
+    /// Peak resident memory of the run (the high-water mark reset before it), bytes.
+    peak: Option<u64>,
+    initial: Vec<[u64; 3]>,
+    last: Vec<[u64; 3]>,
+}
+
+fn bits(d: &Deposit) -> Vec<[u64; 3]> {
+    d.discs()
+        .iter()
+        .map(|d| [d.x.to_bits(), d.y.to_bits(), d.r.to_bits()])
+        .collect()
+}
+
+/// Reset the process's peak resident memory to its current value (Linux: `clear_refs` 5),
+/// so that the next reading of VmHWM is this run's own peak.
+fn reset_peak() -> bool {
+    std::fs::write("/proc/self/clear_refs", "5").is_ok()
+}
+
+fn one(s: &System, threads: usize) -> Run {
+    crate::offlattice::cycles::SPECULATIVE_LANES.store(true, std::sync::atomic::Ordering::Relaxed);
+    let scene = s.scene();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .expect("a thread pool");
+    let reset = reset_peak();
+    pool.install(|| {
+        let (w, c) = (Instant::now(), process_cpu_seconds());
+        let mut progress = Progress::new("bench", 0, "discs", true);
+        let (mut sim, _) = Simulation::new(&scene, &mut progress).expect("built-in scene");
+        let (wall0, cpu0) = (w.elapsed().as_secs_f64(), process_cpu_seconds() - c);
+        let spec0 = sim.speculation;
+        let initial = bits(&sim.deposit);
+        let (w, c) = (Instant::now(), process_cpu_seconds());
+        for g in 1..=s.generations {
+            sim.generation(g);
+        }
+        let (wall, cpu) = (w.elapsed().as_secs_f64(), process_cpu_seconds() - c);
+        let mut spec = Speculation::default();
+        // The cycles' own counts: the simulation's sum less the sedimentation's.
+        spec.add(&sim.speculation);
+        spec.batches -= spec0.batches;
+        spec.speculated -= spec0.speculated;
+        spec.accepted -= spec0.accepted;
+        spec.rejected_top -= spec0.rejected_top;
+        spec.rejected_columns -= spec0.rejected_columns;
+        spec.rejected_unknown -= spec0.rejected_unknown;
+        spec.lane_seconds -= spec0.lane_seconds;
+        spec.critical_seconds -= spec0.critical_seconds;
+        Run {
+            wall0,
+            cpu0,
+            spec0,
+            wall,
+            cpu,
+            spec,
+            peak: if reset { peak_rss_bytes() } else { None },
+            initial,
+            last: bits(&sim.deposit),
+        }
+    })
+}
+
+fn share(sp: &Speculation) -> String {
+    sp.kept_share()
+        .map_or("—".into(), |k| format!("{:.0} %", 100.0 * k))
+}
+
+fn run(quick: bool) -> String {
+    let t0 = Instant::now();
+    let scale = |n: usize| if quick { n / 20 } else { n };
+    let mut md = String::new();
+    let _ = writeln!(
+        md,
+        "# Speculative parallel settling: threads, lanes and the kept share\n\n\
+Written by `crumble bench parallel{}` (src/studies/bench_parallel.rs). Release build, one process. \
+The machine may be shared (the stamp gives its load): wall times are the least reliable figures; CPU times are the \
+process's (every thread's) or the lanes' own thread clocks, which do not count time spent waiting for a core.\n\n\
+Each round of the speculative settling settles the next fragments at once, a few per lane, on the deposit as it \
+is; a result is kept if no disc committed before it since lies in a column its searches visited (its footprint), \
+else it is settled again in a later round. The output is the plain sequential loop's for any number of lanes \
+(tested: tests/regressions/every_method_settles_in_lanes_as_the_sequential_loop.rs; the **same** column below \
+checks it again on these runs). **kept** = the share of the speculative results kept.\n",
+        if quick { " --quick" } else { "" }
+    );
+
+    // Part 1: one thread against two, the kinematic rule at the issue's sizes.
+    let _ = writeln!(
+        md,
+        "## One thread against two (Kinematic)\n\n\
+| system | phase | threads | wall s | CPU s | µs per disc (wall) | kept | wall 1 / wall 2 | peak RSS B/disc | same |\n\
+|---|---|---:|---:|---:|---:|---:|---:|---:|---|"
+    );
+    let big = [
+        System {
+            settling: "Kinematic",
+            discs: scale(300_000),
+            width: if quick { 120.0 } else { 600.0 },
+            mesh: 20.0,
+            generations: 0,
+        },
+        System {
+            settling: "Kinematic",
+            discs: scale(1_000_000),
+            width: if quick { 320.0 } else { 1280.0 },
+            mesh: 20.0,
+            generations: 2,
+        },
+        System {
+            settling: "Kinematic",
+            discs: scale(1_000_000),
+            width: if quick { 320.0 } else { 1280.0 },
+            mesh: 160.0,
+            generations: 2,
+        },
+    ];
+    for s in &big {
+        let a = one(s, 1);
+        let b = one(s, 2);
+        let same = a.initial == b.initial && a.last == b.last;
+        let per_disc = |wall: f64, gens: u32| 1e6 * wall / (s.discs as f64 * gens.max(1) as f64);
+        let rss = |r: &Run| {
+            r.peak.map_or("—".into(), |p| {
+                format!("{:.0}", p as f64 / s.discs as f64)
+            })
+        };
+        let mut phases = vec![(
+            "generation 0",
+            a.wall0,
+            a.cpu0,
+            a.spec0,
+            b.wall0,
+            b.cpu0,
+            b.spec0,
+            1,
+        )];
+        if s.generations > 0 {
+            phases.push((
+                "cycles",
+                a.wall,
+                a.cpu,
+                a.spec,
+                b.wall,
+                b.cpu,
+                b.spec,
+                s.generations,
+            ));
+        }
+        for (name, wa, ca, _, wb, cb, sb, gens) in phases {
+            let _ = writeln!(
+                md,
+                "| {} | {name} | 1 | {wa:.2} | {ca:.2} | {:.3} | — | | {} | |",
+                s.label(),
+                per_disc(wa, gens),
+                rss(&a)
+            );
+            let _ = writeln!(
+                md,
+                "| {} | {name} | 2 | {wb:.2} | {cb:.2} | {:.3} | {} | **{:.2}** | {} | {} |",
+                s.label(),
+                per_disc(wb, gens),
+                share(&sb),
+                wa / wb,
+                rss(&b),
+                if same { "yes" } else { "**NO**" }
+            );
+        }
+    }
+    let _ = writeln!(
+        md,
+        "\n**wall 1 / wall 2** > 1 is a gain in elapsed time. **peak RSS** is the process's high-water mark over the run \
+(reset before it), per disc, both phases together.\n"
+    );
+
+    // Part 2: every method on 1, 2 and 4 lanes.
+    let lanes: &[usize] = &[1, 2, 4];
+    let _ = writeln!(
+        md,
+        "## Lanes: kept share, wall time and the committing thread's bound\n\n\
+One run per method and number of lanes (seed 1), on a rayon pool of that many threads on this machine (4 lanes on \
+2 cores oversubscribe it: their wall time is not a prediction). **kept** = share of the lanes' results kept (it \
+depends on the threads' timing, never the output). **wall × 1 lane** = the one-lane wall time over this one's. \
+**bound** = the one-lane wall time over the committing thread's own serial work at 2 lanes (validation, inserts, \
+the run's bookkeeping): no number of lanes can go faster than that (an upper bound: the cut and the other work of \
+a generation outside the settling are left out).\n\n\
+| system | phase | 2 lanes: kept | 2 lanes: wall × 1 lane | 4 lanes: kept | 4 lanes: wall × 1 lane | bound |\n\
+|---|---|---:|---:|---:|---:|---:|"
+    );
+    let methods = [
+        ("Kinematic", 20.0),
+        ("Kinematic", 80.0),
+        ("Rolling", 20.0),
+        ("QuasiStatic", 20.0),
+    ];
+    for (settling, mesh) in methods {
+        let s = System {
+            settling,
+            discs: scale(if settling == "QuasiStatic" {
+                60_000
+            } else {
+                200_000
+            }),
+            width: if quick { 160.0 } else { 640.0 },
+            mesh,
+            generations: 2,
+        };
+        let runs: Vec<Run> = lanes.iter().map(|&l| one(&s, l)).collect();
+        let same = runs
+            .iter()
+            .all(|r| r.initial == runs[0].initial && r.last == runs[0].last);
+        for (phase, cycles) in [("generation 0", false), ("cycles", true)] {
+            let pick = |r: &Run| {
+                if cycles {
+                    (r.wall, r.spec)
+                } else {
+                    (r.wall0, r.spec0)
+                }
+            };
+            let (w1, _) = pick(&runs[0]);
+            let (w2, s2) = pick(&runs[1]);
+            let (w4, s4) = pick(&runs[2]);
+            let bound = if s2.serial_seconds > 0.0 {
+                format!("{:.1}", w1 / s2.serial_seconds)
+            } else {
+                "—".into()
+            };
+            let _ = writeln!(
+                md,
+                "| {}{} | {phase} | {} | {:.2} | {} | {:.2} | {bound} |",
+                s.label(),
+                if same { "" } else { " (**packings differ**)" },
+                share(&s2),
+                w1 / w2,
+                share(&s4),
+                w1 / w4,
+            );
+        }
+    }
+    let _ = writeln!(md, "\nWritten in {:.0} s.", t0.elapsed().as_secs_f64());
+    md
+}
