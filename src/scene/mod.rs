@@ -133,7 +133,7 @@ pub struct DynamicsParams {
     /// Natural frequency (Hz) of rapier's soft contacts with the fixed deposit and floor.
     /// rapier's default is 60; a fragment wedged by friction between two discs pushed
     /// almost horizontally then sinks 0.02 radii into them (a monodisperse packing,
-    /// `tests/regressions/issue_7_dynamics_exact_ties_with_equal_discs.rs`); 240 cuts the largest
+    /// `tests/regressions/dynamics_exact_ties_with_equal_discs_never_overlap.rs`); 240 cuts the largest
     /// penetration about tenfold.
     pub contact_frequency: f64,
     /// Settle the fragments of a generation speculatively in parallel, on as many lanes as

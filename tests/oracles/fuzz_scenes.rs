@@ -2,10 +2,10 @@
 //! strings and packing files fed to the loader and to the checks `crumble check` and
 //! `crumble run` make (`resources::check_runnable`): never a panic, always a scene or a
 //! named error. Random small valid scenes run a few generations without a panic, an
-//! overlap (brute force, tests/common) or a lost disc. Fixed case counts and a fixed seed
+//! overlap (brute force, tests/support) or a lost disc. Fixed case counts and a fixed seed
 //! (deterministic runner): the same cases on every run, a few seconds in all.
 
-use crate::common;
+use crate::support;
 use crumble::scene::Scene;
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
@@ -352,11 +352,11 @@ fn random_small_valid_scenes_run_without_overlap_or_lost_disc() {
                 Ok(_) => unreachable!(),
             };
             ran.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-            let mut sim = common::simulation(&scene);
+            let mut sim = support::simulation(&scene);
             for g in 1..=generations {
                 let (st, _) = sim.generation(g);
                 prop_assert_eq!(st.discs, discs, "generation {} lost discs", g);
-                let (ov, pair) = common::brute_max_overlap(sim.deposit.discs(), scene.width);
+                let (ov, pair) = support::brute_max_overlap(sim.deposit.discs(), scene.width);
                 prop_assert!(ov < 1e-9, "generation {}: overlap {} at {:?} ({})", g, ov, pair, text);
             }
             Ok(())

@@ -2,8 +2,8 @@
 //! forms, brute-force searches, parry2d-f64, hand-worked cases, force balances, synthetic
 //! data with known parameters). One test binary; each file is a module named after it.
 
-#[path = "../common/mod.rs"]
-mod common;
+#[path = "../support/mod.rs"]
+mod support;
 
 #[cfg(feature = "dynamics")]
 mod dynamics_closed_forms;

@@ -455,7 +455,7 @@ fn normalised_files(dir: &Path) -> BTreeMap<String, Vec<u8>> {
 
 fn run_with_threads(scene: &Scene, threads: usize) -> BTreeMap<String, Vec<u8>> {
     normalised_files(
-        &crate::common::run_in_pool(scene, threads)
+        &crate::support::run_in_pool(scene, threads)
             .path()
             .join("run"),
     )

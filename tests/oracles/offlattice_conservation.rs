@@ -4,7 +4,7 @@
 //! are exactly the connected components of the contact graph inside each mesh cell,
 //! checked against a brute-force O(N²) component search.
 
-use crate::common;
+use crate::support;
 
 use crumble::core::tolerances::CONTACT_TOL;
 use crumble::offlattice::model::deposit::Disc;
@@ -29,11 +29,11 @@ fn cycles_conserve_discs_radii_and_fragment_shapes() {
         "discs: 3000, width: 60.0, mesh: 10.0, generations: 5, seed: 11",
         "discs: 3000, radius: Uniform(min: 0.5, max: 1.5), width: 60.0, mesh: 20.0, generations: 4, seed: 12",
     ] {
-        let scene = common::offlattice(fields);
-        let mut sim = common::simulation(&scene);
+        let scene = support::offlattice(fields);
+        let mut sim = support::simulation(&scene);
         let n = sim.deposit.len();
         assert_eq!(n, 3000);
-        let radii = common::radii_multiset(sim.deposit.discs());
+        let radii = support::radii_multiset(sim.deposit.discs());
         for g in 1..=scene.generations {
             // The cut the generation will make (cut is deterministic): the fragments'
             // discs in the old packing, in settling order.
@@ -63,7 +63,7 @@ fn cycles_conserve_discs_radii_and_fragment_shapes() {
             assert_eq!(k, old.len());
             assert_eq!(stats.discs, n, "{fields}: generation {g} disc count");
             assert_eq!(sim.deposit.len(), n);
-            assert_eq!(common::radii_multiset(sim.deposit.discs()), radii, "{fields}: g {g} radii");
+            assert_eq!(support::radii_multiset(sim.deposit.discs()), radii, "{fields}: g {g} radii");
             // The mass histogram adds up to the discs and the fragments.
             let total: u64 = masses.iter().map(|(m, c)| m * c).sum();
             let count: u64 = masses.values().sum();
@@ -197,8 +197,8 @@ fn cut_fragments_are_the_connected_components_of_each_mesh_cell() {
         "discs: 800, width: 24.0, mesh: 6.0, generations: 2, seed: 13",
         "discs: 800, radius: Fixed(1.0), width: 24.0, mesh: 4.0, generations: 2, seed: 14",
     ] {
-        let scene = common::offlattice(fields);
-        let mut sim = common::simulation(&scene);
+        let scene = support::offlattice(fields);
+        let mut sim = support::simulation(&scene);
         check_cut(
             sim.deposit.discs(),
             scene.width,

@@ -6,7 +6,7 @@
 //! between two steps of the march) are left out of the random sets and pinned by the
 //! hand-built cases instead.
 
-use crate::common;
+use crate::support;
 
 use crumble::core::rng::Rng;
 use crumble::core::tolerances::CONTACT_TOL;
@@ -364,7 +364,7 @@ fn check_fall_distance(dep: &Deposit, rng: &mut Rng, queries: usize, rmin: f64, 
         // deposit after a roll-off), but not overlapping a deposited disc.
         let y = r + (dep.top() + 3.0 - r) * rng.uniform();
         let clear = discs.iter().all(|d| {
-            let dx = common::periodic_dx(x, d.x, w);
+            let dx = support::periodic_dx(x, d.x, w);
             (dx * dx + (y - d.y).powi(2)).sqrt() > r + d.r + 1e-6
         });
         if !clear {
@@ -400,7 +400,7 @@ fn deposit_fall_distance_is_the_minimum_over_all_discs_and_images() {
         let r = rmin + (rmax - rmin) * rng.uniform();
         let (x, y) = (rng.uniform() * w, r + 25.0 * rng.uniform());
         if placed.iter().all(|&(px, py, pr)| {
-            let dx = common::periodic_dx(x, px, w);
+            let dx = support::periodic_dx(x, px, w);
             (dx * dx + (y - py).powi(2)).sqrt() > r + pr
         }) {
             placed.push((x, y, r));

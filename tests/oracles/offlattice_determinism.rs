@@ -15,7 +15,7 @@ const SCENE: &str = "OffLattice(discs: 3000, width: 60.0, mesh: 10.0, generation
                      output: (snapshot_every: 2))";
 
 fn run_with_threads(scene: &Scene, threads: usize) -> tempfile::TempDir {
-    crate::common::run_in_pool(scene, threads)
+    crate::support::run_in_pool(scene, threads)
 }
 
 fn strip_generations_seconds(text: &str) -> String {

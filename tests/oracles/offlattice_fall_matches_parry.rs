@@ -4,7 +4,7 @@
 //! every disc and its periodic images x ± W) and the floor (a `HalfSpace`), as the issue
 //! requires of a hand-written replacement for parry's cast.
 
-use crate::common;
+use crate::support;
 
 use crumble::core::rng::Rng;
 use crumble::offlattice::model::deposit::Deposit;
@@ -71,7 +71,7 @@ fn deposit_compound(dep: &Deposit) -> Compound {
 
 /// parry's fall distance of the discs `world` (a rigid compound moving straight down).
 fn parry_fall(world: &[(f64, f64, f64)], deposit: &Compound) -> f64 {
-    let (cx, cy) = common::com(world);
+    let (cx, cy) = support::com(world);
     let frag = Compound::new(
         world
             .iter()
@@ -161,7 +161,7 @@ fn fall_from_inside_the_deposit_and_onto_the_floor_equals_parry_shape_cast() {
         let r = rmin + (rmax - rmin) * rng.uniform();
         let (x, y) = (rng.uniform() * w, r + 12.0 * rng.uniform());
         if placed.iter().all(|&(px, py, pr)| {
-            let dx = common::periodic_dx(x, px, w);
+            let dx = support::periodic_dx(x, px, w);
             (dx * dx + (y - py).powi(2)).sqrt() > r + pr
         }) {
             placed.push((x, y, r));
@@ -178,7 +178,7 @@ fn fall_from_inside_the_deposit_and_onto_the_floor_equals_parry_shape_cast() {
         let clear = world.iter().all(|&(fx, fy, fr)| {
             fy - fr > 1e-6
                 && placed.iter().all(|&(px, py, pr)| {
-                    let dx = common::periodic_dx(fx, px, w);
+                    let dx = support::periodic_dx(fx, px, w);
                     (dx * dx + (fy - py).powi(2)).sqrt() > fr + pr + 1e-6
                 })
         });

@@ -10,7 +10,7 @@
 //! - Whole runs: the sedimentation and the first cycle of the same scene by each method
 //!   give the same packing (as sets of discs), within the tolerances rounding allows.
 
-use crate::common;
+use crate::support;
 
 use crumble::core::rng::Rng;
 use crumble::core::tolerances::CONTACT_TOL;
@@ -26,7 +26,7 @@ use crumble::offlattice::settle::{Fragment, Release, SettlingMethod};
 const POSITION_TOL: f64 = 1e-9;
 
 fn scene(settling: &str, seed: u64, radius: &str) -> crumble::scene::OffLatticeScene {
-    common::offlattice(&format!(
+    support::offlattice(&format!(
         "discs: 1500, width: 60.0, mesh: 10.0, generations: 4, seed: {seed}, radius: {radius}, \
          settling: {settling}, output: (pictures: false)"
     ))
@@ -41,7 +41,7 @@ fn every_fragment_settles_alike_from_the_same_release_on_the_same_deposit() {
         (2, "Fixed(1.0)"),
     ] {
         let sc = scene("Kinematic", seed, radius);
-        let mut sim = common::simulation(&sc);
+        let mut sim = support::simulation(&sc);
         for g in 1..=3u32 {
             let cut = fragments::cut(&sim.deposit, sc.mesh, CONTACT_TOL);
             let mut rng = Rng::new(sc.seed, g as u64);
@@ -96,8 +96,8 @@ fn sedimentation_and_first_cycle_are_the_same_packing() {
         (3, "Gaussian(mean: 1.0, relative_sd: 0.1, truncate_sd: 2.0)"),
         (4, "Fixed(1.0)"),
     ] {
-        let mut a = common::simulation(&scene("Kinematic", seed, radius));
-        let mut b = common::simulation(&scene("KinematicParry", seed, radius));
+        let mut a = support::simulation(&scene("Kinematic", seed, radius));
+        let mut b = support::simulation(&scene("KinematicParry", seed, radius));
         // Discs compared as sets (each disc's nearest in the other packing): the cut
         // orders a portion's discs by (y, x), and equal discs at equal heights (the floor
         // row of a monodisperse packing) swap places on a rounding difference.
@@ -113,7 +113,7 @@ fn sedimentation_and_first_cycle_are_the_same_packing() {
                         .discs()
                         .iter()
                         .map(|q| {
-                            common::periodic_dx(p.x, q.x, w)
+                            support::periodic_dx(p.x, q.x, w)
                                 .abs()
                                 .max((p.y - q.y).abs())
                         })

@@ -4,7 +4,7 @@
 //! of cycles started from a perfect triangular crystal of equal discs (every contact a tie).
 //! Checked with `overlaps::max_overlap` and with an independent brute-force pair search.
 
-use crate::common;
+use crate::support;
 
 use crumble::core::tolerances::CONTACT_TOL;
 use crumble::offlattice::model::deposit::Disc;
@@ -24,7 +24,7 @@ fn check(discs: &[Disc], width: f64, rmax: f64, what: &str, brute: bool) {
     let ov = max_overlap(discs, width, rmax);
     assert!(ov <= CONTACT_TOL, "{what}: packing::max_overlap = {ov:e}");
     if brute {
-        let (ov, pair) = common::brute_max_overlap(discs, width);
+        let (ov, pair) = support::brute_max_overlap(discs, width);
         let pair = pair.map(|(i, j)| (discs[i], discs[j]));
         assert!(
             ov <= CONTACT_TOL,
@@ -34,8 +34,8 @@ fn check(discs: &[Disc], width: f64, rmax: f64, what: &str, brute: bool) {
 }
 
 fn run_and_check(fields: &str, what: &str) {
-    let scene = common::offlattice(fields);
-    let mut sim = common::simulation(&scene);
+    let scene = support::offlattice(fields);
+    let mut sim = support::simulation(&scene);
     let (w, rmax) = (scene.width, sim.rmax);
     let n = sim.deposit.len();
     check(
@@ -108,8 +108,8 @@ fn cycles_of_a_triangular_crystal_of_equal_discs_never_overlap() {
 /// fragment ever needs the pivot cap: the COM falls at every pivot turn, so the search
 /// cannot cycle (an earlier fallback that let the COM rise first did cycle, to the cap).
 fn long_run(fields: &str, what: &str) {
-    let scene = common::offlattice(fields);
-    let mut sim = common::simulation(&scene);
+    let scene = support::offlattice(fields);
+    let mut sim = support::simulation(&scene);
     let (w, rmax) = (scene.width, sim.rmax);
     let phi0 = crumble::offlattice::model::analysis::solid_fraction_bulk(
         sim.deposit.discs(),

@@ -17,7 +17,7 @@
 //!   the two agree within [`ANGLE_TOL`] except for grazes too shallow for the march's step
 //!   (the sweep's contact there checked by the first point); the counts are printed.
 
-use crate::common;
+use crate::support;
 
 use crumble::core::rng::Rng;
 use crumble::core::tolerances::CONTACT_TOL;
@@ -81,7 +81,7 @@ fn brute_first_contact(
             deposit
                 .iter()
                 .map(|d| Disc {
-                    x: pivot.0 + common::periodic_dx(d.x, pivot.0, width),
+                    x: pivot.0 + support::periodic_dx(d.x, pivot.0, width),
                     ..*d
                 })
                 .filter(|d| {
@@ -125,10 +125,10 @@ struct Config {
 /// Settled fragments of the first cycles of a small kinematic run, each with the deposit
 /// it settled on.
 fn configurations(radius: &str, seed: u64, keep: usize, rng: &mut Rng) -> Vec<Config> {
-    let scene = common::offlattice(&format!(
+    let scene = support::offlattice(&format!(
         "discs: 1500, width: 60.0, mesh: 10.0, generations: 2, seed: {seed}, radius: {radius}"
     ));
-    let mut sim = common::simulation(&scene);
+    let mut sim = support::simulation(&scene);
     let mut out = Vec::new();
     for g in 1..=2 {
         sim.generation_observed(g, &mut |s| {
@@ -169,7 +169,7 @@ fn windowed_pivot_sweep_equals_marched_rotation_on_real_packings() {
             let mut pivots = Vec::new();
             for &(x, y, r) in &cfg.world {
                 for d in &discs {
-                    let dx = common::periodic_dx(d.x, x, w);
+                    let dx = support::periodic_dx(d.x, x, w);
                     if ((dx * dx) + (d.y - y).powi(2)).sqrt() - r - d.r < CONTACT_TOL {
                         pivots.push((x + dx, d.y));
                     }

@@ -10,9 +10,9 @@
 //! The contacts the settler reports (`Settled::contacts`) are the brute-force ones, and the
 //! per-generation counts in `GenerationStats.rests` are what the observer saw.
 
-use crate::common;
+use crate::support;
 
-use common::BruteContact;
+use support::BruteContact;
 use crumble::core::rng::Rng;
 use crumble::core::tolerances::STABILITY_TOL;
 use crumble::offlattice::model::deposit::{Deposit, Disc};
@@ -45,7 +45,7 @@ fn check_rest(
     what: &str,
     seen: &mut Seen,
 ) {
-    let contacts = common::brute_contacts(world, before, width);
+    let contacts = support::brute_contacts(world, before, width);
     assert!(
         !contacts.is_empty(),
         "{what}: {rest:?} fragment touches nothing: {world:?}"
@@ -55,7 +55,7 @@ fn check_rest(
     a.sort();
     b.sort();
     assert_eq!(a, b, "{what}: reported contacts differ from the geometry's");
-    let (cx, cy) = common::com(world);
+    let (cx, cy) = support::com(world);
     let (xmin, xmax) = contacts
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), c| {
@@ -125,7 +125,7 @@ fn check_rest(
 fn gaps(x: f64, y: f64, r: f64, before: &[Disc], width: f64) -> Vec<f64> {
     let mut out = vec![y - r];
     for d in before {
-        let dx = common::periodic_dx(x, d.x, width);
+        let dx = support::periodic_dx(x, d.x, width);
         out.push((dx * dx + (y - d.y).powi(2)).sqrt() - r - d.r);
     }
     out
@@ -152,8 +152,8 @@ fn turn_presses_a_contact(
 }
 
 fn cycles(fields: &str, what: &str) {
-    let scene = common::offlattice(fields);
-    let mut sim = common::simulation(&scene);
+    let scene = support::offlattice(fields);
+    let mut sim = support::simulation(&scene);
     let w = scene.width;
     let mut total = Seen::default();
     for g in 1..=scene.generations {

@@ -5,7 +5,7 @@
 //! `KinematicParryNonlinearPivot`, whose rotational cast misses contacts
 //! (results/kinematic_parry.md); and it is zero for the two kinematic methods.
 
-use crate::common;
+use crate::support;
 
 use crumble::core::tolerances::CONTACT_TOL;
 use crumble::offlattice::cycles::GENERATION_COLUMNS;
@@ -19,7 +19,7 @@ fn brute_violations(
     for &(x, y, r) in world {
         n += (y - r < -CONTACT_TOL) as u64;
         for d in before {
-            let dx = common::periodic_dx(x, d.x, w);
+            let dx = support::periodic_dx(x, d.x, w);
             n += ((dx * dx + (y - d.y).powi(2)).sqrt() < r + d.r - CONTACT_TOL) as u64;
         }
     }
@@ -34,10 +34,10 @@ fn violations_column_is_the_brute_force_count() {
         ("Kinematic", false),
         ("KinematicParry", false),
     ] {
-        let scene = common::offlattice(&format!(
+        let scene = support::offlattice(&format!(
             "discs: 800, width: 40.0, mesh: 10.0, generations: 2, seed: 3, settling: {settling}"
         ));
-        let mut sim = common::simulation(&scene);
+        let mut sim = support::simulation(&scene);
         let mut total = 0;
         for g in 1..=scene.generations {
             let mut brute = 0;

@@ -16,7 +16,7 @@
 //!
 //! The default rule's rests are checked the same way and reported (its rule 3 ignores the
 //! contacts' directions as well; the numbers are printed, not asserted).
-use crate::common;
+use crate::support;
 
 use crumble::offlattice::checks::no_slip::{contact_frames, held_no_slip};
 use crumble::offlattice::settle::Rest;
@@ -48,7 +48,7 @@ fn com_over_supports(
     world: &[(f64, f64, f64)],
     contacts: &[crumble::offlattice::settle::Contact],
 ) -> bool {
-    let com = common::com(world);
+    let com = support::com(world);
     let xs: Vec<f64> = contacts
         .iter()
         .filter(|c| c.with.is_none_or(|(_, _, y)| world[c.disc].1 > y))
@@ -60,10 +60,10 @@ fn com_over_supports(
 }
 
 fn count_rest(settling: &str, rest: Rest) -> (u64, u64) {
-    let scene = common::offlattice(&format!(
+    let scene = support::offlattice(&format!(
         "discs: 4000, width: 80.0, mesh: 10.0, generations: 4, seed: 21, settling: {settling}"
     ));
-    let mut sim = common::simulation(&scene);
+    let mut sim = support::simulation(&scene);
     let (mut stable, mut held) = (0u64, 0u64);
     for g in 1..=scene.generations {
         sim.generation_observed(g, &mut |s| {
@@ -71,7 +71,7 @@ fn count_rest(settling: &str, rest: Rest) -> (u64, u64) {
                 return;
             }
             stable += 1;
-            let com = common::com(s.world);
+            let com = support::com(s.world);
             let cs = contact_frames(s.world, s.contacts);
             let ok = held_no_slip(com, &cs);
             held += ok as u64;
@@ -113,17 +113,17 @@ fn no_slip_check_agrees_with_the_nnls_balance_at_large_friction() {
     use crumble::offlattice::checks::equilibrium::{
         in_equilibrium, supports_from_contacts, EQUILIBRIUM_TOL,
     };
-    let scene = common::offlattice(
+    let scene = support::offlattice(
         "discs: 4000, width: 80.0, mesh: 10.0, generations: 4, seed: 21, settling: Rolling",
     );
-    let mut sim = common::simulation(&scene);
+    let mut sim = support::simulation(&scene);
     let (mut stable, mut stable_ok, mut checked, mut disagree) = (0u64, 0u64, 0u64, 0u64);
     for g in 1..=scene.generations {
         sim.generation_observed(g, &mut |s| {
             if s.rest != Rest::Stable && s.rest != Rest::Jammed {
                 return;
             }
-            let com = common::com(s.world);
+            let com = support::com(s.world);
             let nnls = in_equilibrium(
                 com,
                 &supports_from_contacts(s.world, s.contacts),

@@ -13,7 +13,7 @@
 //! - no overlaps and no violations in small runs (poly- and monodisperse), and the same
 //!   run directory with 1 and 2 threads.
 
-use crate::common;
+use crate::support;
 
 use crumble::core::rng::Rng;
 use crumble::core::tolerances::CONTACT_TOL;
@@ -146,10 +146,10 @@ fn roll_sweep_equals_a_brute_force_march_on_real_packings() {
         ("Gaussian(mean: 1.0, relative_sd: 0.1, truncate_sd: 2.0)", 5),
         ("Fixed(1.0)", 6),
     ] {
-        let scene = common::offlattice(&format!(
+        let scene = support::offlattice(&format!(
             "discs: 1200, width: 50.0, mesh: 10.0, generations: 2, seed: {seed}, radius: {radius}, settling: Rolling"
         ));
-        let mut sim = common::simulation(&scene);
+        let mut sim = support::simulation(&scene);
         let mut configs = Vec::new();
         for g in 1..=2 {
             sim.generation_observed(g, &mut |s| {
@@ -176,7 +176,7 @@ fn roll_sweep_equals_a_brute_force_march_on_real_packings() {
                     .discs()
                     .iter()
                     .map(|d| Disc {
-                        x: me.0 + common::periodic_dx(d.x, me.0, w),
+                        x: me.0 + support::periodic_dx(d.x, me.0, w),
                         ..*d
                     })
                     .collect();
@@ -261,8 +261,8 @@ fn roll_sweep_equals_a_brute_force_march_on_real_packings() {
 #[test]
 fn a_single_disc_rolls_to_where_the_default_rule_pivots_it() {
     // A deposit from a small default run; single discs released above it.
-    let scene = common::offlattice("discs: 2000, width: 50.0, mesh: 10.0, generations: 1, seed: 8");
-    let mut sim = common::simulation(&scene);
+    let scene = support::offlattice("discs: 2000, width: 50.0, mesh: 10.0, generations: 1, seed: 8");
+    let mut sim = support::simulation(&scene);
     sim.generation(1);
     let mut rng = Rng::new(12, 0);
     let mut roller = Roller::new(10_000);
@@ -288,12 +288,12 @@ fn a_single_disc_rolls_to_where_the_default_rule_pivots_it() {
 }
 
 fn no_overlaps(fields: &str) {
-    let scene = common::offlattice(fields);
-    let mut sim = common::simulation(&scene);
+    let scene = support::offlattice(fields);
+    let mut sim = support::simulation(&scene);
     for g in 1..=scene.generations {
         let (st, _) = sim.generation(g);
         assert_eq!(st.rests.violations, 0, "generation {g}");
-        let (ov, pair) = common::brute_max_overlap(sim.deposit.discs(), scene.width);
+        let (ov, pair) = support::brute_max_overlap(sim.deposit.discs(), scene.width);
         assert!(ov <= CONTACT_TOL, "generation {g}: overlap {ov:e} {pair:?}");
         for d in sim.deposit.discs() {
             assert!(d.y >= d.r - CONTACT_TOL && (0.0..scene.width).contains(&d.x));
@@ -313,7 +313,7 @@ fn rolling_runs_never_overlap() {
 fn rolling_run_is_the_same_with_1_and_2_threads() {
     let scene = "OffLattice(discs: 2000, width: 50.0, mesh: 10.0, generations: 3, seed: 17, settling: Rolling, output: (snapshot_every: 1))";
     assert_eq!(
-        common::run_with_threads(scene, 1, "packing_0003.csv"),
-        common::run_with_threads(scene, 2, "packing_0003.csv")
+        support::run_with_threads(scene, 1, "packing_0003.csv"),
+        support::run_with_threads(scene, 2, "packing_0003.csv")
     );
 }

@@ -10,7 +10,7 @@
 //!   `contact_tol` (brute force over all pairs, no code of the deposit's grid);
 //! - `batch` together with `parallel: true` is refused, naming the field.
 
-use crate::common::{brute_max_overlap, offlattice, simulation};
+use crate::support::{brute_max_overlap, offlattice, simulation};
 use crumble::offlattice::model::deposit::Deposit;
 use crumble::offlattice::settle::dynamics::Dynamics;
 use crumble::offlattice::settle::{Fragment, Release, SettlingMethod};

@@ -15,7 +15,7 @@ use crumble::core::tolerances::CONTACT_TOL;
 use crumble::offlattice::cycles::packing::RestKind;
 use crumble::offlattice::cycles::Simulation;
 
-use crate::common::offlattice;
+use crate::support::offlattice;
 
 /// Discs of radius 1 on the floor, left to right, with these gaps between neighbours.
 fn row(gaps: &[f64]) -> Vec<(f64, f64, f64)> {

@@ -1,83 +1,81 @@
-//! Regression tests: one module per issue_N_* file, each named after the failure it pins
-//! (the soak test lives in tests/soak/). Some drive the built `crumble` binary
-//! (tests/regressions/issue_8_support). The `issue_7_dynamics_*` modules other than
-//! `issue_7_dynamics_scene_needs_the_feature` are built only with `--features dynamics`.
+//! Regression tests: one module per file, each named after the guarantee it gives; the
+//! failure it pins is the `Pins:` line of its header (the soak tests live in tests/soak/).
+//! Some drive the built `crumble` binary (tests/support). The modules marked
+//! `#[cfg(feature = "dynamics")]` are built only with `--features dynamics`.
 
-#[path = "../common/mod.rs"]
-mod common;
-#[path = "../issue_8_support/mod.rs"]
-mod issue_8_support;
+#[path = "../support/mod.rs"]
+mod support;
 
+mod a_closed_pipe_neither_stops_a_run_nor_panics;
+mod a_collinear_touching_pair_does_not_stop_the_turn;
+mod a_column_named_twice_is_refused;
+mod a_dump_declaring_more_atoms_than_it_can_hold_is_refused;
+mod a_dump_with_non_zero_z_is_named_in_the_load_report;
+mod a_mean_radius_outside_its_range_is_refused;
+mod a_run_killed_after_its_checkpoint_resumes_to_the_uninterrupted_tables;
+mod a_run_whose_output_exceeds_the_free_disk_is_refused;
+mod a_scene_beyond_the_machines_memory_is_refused;
+mod a_second_run_into_a_running_out_is_refused;
+mod a_second_sweep_on_a_running_sweep_directory_is_refused;
+mod a_set_file_path_is_recorded_absolute_and_checked_as_run_does;
+mod a_sweep_rerun_resumes_an_unfinished_run_from_its_checkpoint;
+mod an_out_holding_another_run_is_refused_unless_forced;
+mod analyse_of_a_file_says_it_is_not_a_sweep_directory;
+mod analyse_of_an_incomplete_sweep_names_the_missing_runs;
+mod analyse_refuses_a_foreign_run_in_a_sweep;
+mod coupled_overrides_are_validated_together;
+#[cfg(feature = "dynamics")]
+mod dynamics_awake_fragment_stops_at_the_step_cap_and_is_counted;
+#[cfg(feature = "dynamics")]
+mod dynamics_ballistic_start_lands_as_the_stepped_fall;
 #[cfg(feature = "dynamics")]
 mod dynamics_batches_settle_each_fragment_as_alone;
+#[cfg(feature = "dynamics")]
+mod dynamics_compare_sees_the_kinematic_deposit;
+#[cfg(feature = "dynamics")]
+mod dynamics_compound_fragment_has_the_discs_mass_and_inertia;
+#[cfg(feature = "dynamics")]
+mod dynamics_compound_sees_a_second_contact_on_a_touched_disc;
+#[cfg(feature = "dynamics")]
+mod dynamics_corridor_is_large_enough;
 mod dynamics_cut_bonds_every_pair_closer_than_contact_tol;
-mod issue_10_soft_packing_run_creates_no_overlaps;
 #[cfg(feature = "dynamics")]
-mod issue_16_dynamics_ballistic_start_lands_as_the_stepped_fall;
+mod dynamics_exact_ties_with_equal_discs_never_overlap;
 #[cfg(feature = "dynamics")]
-mod issue_16_dynamics_compound_fragment_has_the_discs_mass_and_inertia;
+mod dynamics_never_freezes_off_equilibrium;
 #[cfg(feature = "dynamics")]
-mod issue_16_dynamics_compound_sees_a_second_contact_on_a_touched_disc;
+mod dynamics_parallel_settling_equals_the_sequential_order;
 #[cfg(feature = "dynamics")]
-mod issue_16_dynamics_never_freezes_off_equilibrium;
+mod dynamics_resting_contacts_come_from_the_final_pose;
 #[cfg(feature = "dynamics")]
-mod issue_16_dynamics_parallel_settling_equals_the_sequential_order;
-mod issue_16_dynamics_rule_variants_plan;
-mod issue_17_analyse_a_file_says_file_exists;
-mod issue_17_analyse_folds_a_foreign_run_into_the_fits;
-mod issue_17_analyse_of_a_killed_sweep_reports_na_without_a_word;
-mod issue_17_contact_tol_nan_accepted;
-mod issue_17_csv_duplicate_column_taken_silently;
-mod issue_17_dump_declaring_10e12_atoms_aborts;
-mod issue_17_dump_z_projected_without_a_word;
-mod issue_17_duplicate_atom_lines_take_quadratic_time;
-mod issue_17_jobs_0_accepted;
-mod issue_17_resume_of_edited_scene_blames_overrides_never_given;
-mod issue_17_run_sigkilled_after_its_checkpoint_keeps_later_rows;
-mod issue_17_run_tables_rewritten_whole_every_generation;
-mod issue_17_snapshot_every_5_of_10e9_generations_fills_the_disk;
-mod issue_17_structure_killed_mixes_old_and_new_files;
-mod issue_17_structure_of_interrupted_run_says_no_width;
-mod issue_17_sweep_meshes_1e_minus_10_apart_give_alpha_0;
-mod issue_17_sweep_negative_seeds_names_no_field;
-mod issue_17_sweep_skips_a_run_by_its_summary_alone;
-mod issue_17_two_runs_into_one_out_mix_their_files;
-mod issue_17_two_sweeps_on_one_directory_leave_a_run_half_written;
-mod issue_18_lattice_picture_memory_estimate_below_peak;
-mod issue_19_shards_started_together_remove_each_others_temporaries;
-mod issue_28_outputs_replace_or_remove_only_what_crumble_wrote;
-mod issue_29_random_mesh_offset_resume_is_byte_identical;
-mod issue_2_pivot_never_hangs_from_a_disc_above;
-mod issue_2_scene_load_rejects_overlapping_listed_discs;
-mod issue_2_wedged_disc_pivots_in_its_pocket;
-mod issue_7_collinear_touching_pair_creeps_to_the_cap;
+mod dynamics_resting_penetration_does_not_grow_with_height;
+mod dynamics_rule_variants_plan_runs_every_variant;
+mod dynamics_scene_needs_the_feature;
 #[cfg(feature = "dynamics")]
-mod issue_7_dynamics_compare_sees_the_kinematic_deposit;
-#[cfg(feature = "dynamics")]
-mod issue_7_dynamics_corridor_is_large_enough;
-#[cfg(feature = "dynamics")]
-mod issue_7_dynamics_exact_ties_with_equal_discs;
-#[cfg(feature = "dynamics")]
-mod issue_7_dynamics_fragment_never_sleeps_hits_step_cap;
-#[cfg(feature = "dynamics")]
-mod issue_7_dynamics_resting_penetration_grows_with_deposit_height;
-mod issue_7_dynamics_scene_needs_the_feature;
-#[cfg(feature = "dynamics")]
-mod issue_7_dynamics_stale_contacts_after_sleep;
-#[cfg(feature = "dynamics")]
-mod issue_7_dynamics_tunnels_without_ccd_at_large_step;
-mod issue_7_exact_ties_with_equal_discs;
-mod issue_7_parry_nonlinear_cast_misses_grazing_contacts;
-mod issue_8_broken_pipe_kills_the_run;
-mod issue_8_coupled_overrides_rejected_one_at_a_time;
-mod issue_8_fixed_radius_0_001_reports_height_0;
-mod issue_8_integer_out_of_bounds_names_no_field;
-mod issue_8_no_paraview_output;
-mod issue_8_out_overwritten_without_a_word;
-mod issue_8_restart_from_snapshot_restarts_generation_count;
-mod issue_8_set_file_path_resolved_and_recorded_relative;
-mod issue_8_sigint_leaves_tmp_and_no_summary;
-mod issue_8_sweep_sigint_exits_130_and_resumes;
-mod issue_8_width_1e300_panics;
-mod issue_9_quasi_static_rests_are_frictionless_equilibria;
-mod issue_9_rule_variants_pipeline;
+mod dynamics_tunnelling_without_ccd_is_flagged;
+mod exact_ties_with_equal_discs_never_overlap;
+mod jobs_0_is_refused;
+mod lattice_memory_estimate_bounds_a_run_with_pictures;
+mod out_of_bounds_integers_name_their_field;
+mod outputs_replace_or_remove_only_what_crumble_wrote;
+mod pivot_closed_form_finds_the_grazing_contacts_parrys_cast_misses;
+mod pivot_never_hangs_from_a_disc_above;
+mod quasi_static_rests_are_frictionless_equilibria;
+mod random_mesh_offset_resume_is_byte_identical;
+mod resume_from_a_checkpoint_is_byte_identical;
+mod resume_of_an_edited_scene_names_its_scene_and_checkpoint;
+mod rule_variants_runs_every_variant_through_the_pipeline;
+mod run_tables_are_appended_a_row_at_a_time;
+mod scene_load_rejects_overlapping_listed_discs;
+mod shards_started_together_all_finish_the_sweep;
+mod sigint_checkpoints_writes_the_summary_and_resumes;
+mod soft_packing_run_creates_no_overlaps;
+mod structure_contact_tol_out_of_range_is_refused;
+mod structure_killed_leaves_the_old_or_the_new_folder_whole;
+mod structure_of_an_interrupted_run_names_its_resume_command;
+mod sweep_meshes_within_1e_6_are_refused_as_repeats;
+mod sweep_out_of_range_seeds_name_their_field;
+mod sweep_sigint_exits_130_and_resumes;
+mod the_overlap_search_stops_at_the_first_pair_beyond_tolerance;
+mod vtk_snapshots_read_back_as_the_packing_files;
+mod wedged_disc_pivots_in_its_pocket;

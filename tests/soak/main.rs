@@ -1,7 +1,7 @@
 //! Soak tests: slow (tens of seconds), runs killed at random moments and resumed.
 
-#[path = "../issue_8_support/mod.rs"]
-mod issue_8_support;
+#[path = "../support/mod.rs"]
+mod support;
 
-mod issue_17_soak_sigkilled_sweeps_rerun;
-mod issue_8_soak_killed_and_resumed_runs;
+mod runs_killed_and_resumed_end_as_uninterrupted;
+mod sweeps_killed_at_seeded_moments_end_as_uninterrupted;

@@ -9,7 +9,7 @@
 //! [`CORRIDOR_MARGIN`] / 2 of an edge (rolling sideways, or sinking into a hole), so the
 //! body never meets a part of the deposit that is not modelled. The periodic sides: the
 //! deposit hands back periodic images (x unwrapped), each one a collider of its own.
-//! `tests/issue_7_dynamics_corridor_is_large_enough.rs` shows that a corridor three times
+//! `tests/dynamics_corridor_is_large_enough.rs` shows that a corridor three times
 //! as large gives the same final poses.
 
 use crate::offlattice::model::deposit::Deposit;
@@ -197,7 +197,7 @@ impl World {
         // one pair per deposited disc it nears: while one of its balls touches the disc,
         // another ball could approach that disc unseen over the whole window and sink into
         // it. Capped at the prediction distance, the compound's pairs are as safe as
-        // separate balls' (`issue_16_dynamics_compound_sees_a_second_contact_on_a_touched_disc.rs`).
+        // separate balls' (`dynamics_compound_sees_a_second_contact_on_a_touched_disc.rs`).
         let ip = &mut self.physics.integration_parameters;
         let window = IntegrationParameters::default().normalized_contact_recycle_distance;
         ip.normalized_contact_recycle_distance = if compound {
