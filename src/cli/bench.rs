@@ -31,9 +31,9 @@ enum BenchModel {
     KinematicParry,
     /// `crumble run` of a tiny scene, short and long: a generation's cost stays flat.
     RunTables,
-    /// Rigid-body dynamics (needs `--features dynamics`): where its steps and time go,
-    /// before and after issue 16, against the kinematic rule on the same fragments; and
-    /// how often whole runs' rests are static equilibria.
+    /// Rigid-body dynamics (needs `--features dynamics`): where its steps and time go, in
+    /// the plain method and with each speed-up, against the kinematic rule on the same
+    /// fragments; and how often whole runs' rests are static equilibria.
     Dynamics,
     /// The speculative parallel settling of `Dynamics(parallel: true)` (needs `--features
     /// dynamics`): its wall and CPU time on one and two threads, the speculations kept and

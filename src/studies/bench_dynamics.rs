@@ -1,20 +1,22 @@
-//! `crumble bench dynamics`: where the rigid-body dynamics' time goes, before and after the
-//! changes of issue 16, on the same fragments in one process, and how often its rests are
-//! static equilibria at their own friction.
+//! `crumble bench dynamics`: where the rigid-body dynamics' time goes, in the plain method
+//! (stepped free fall, a world per fragment, rapier's sleep) and with each of the default's
+//! speed-ups added (ballistic start, world kept, equilibrium gate, shorter sleep, compound
+//! collider), on the same fragments in one process, and how often its rests are static
+//! equilibria at their own friction.
 //!
 //! **Per fragment.** A kinematic run of the shipped dynamics scene's system
 //! (`scenes/dynamics_small.ron`: 1,200 discs, width 60, mesh 10, seed 1) is taken to
 //! generation `warm`; the fragments of the next generation are released from the run's own
 //! poses onto the same (kinematic) deposit, grown fragment by fragment, and settled by
-//! `Kinematic` and by each dynamics setting in turn, at μ = 0.5 and μ = 0: the dynamics as
-//! it was before issue 16 (stepped free fall, a world built per fragment, no equilibrium
-//! gate, the old sleep time), then each change added on its own, then the default. For each
+//! `Kinematic` and by each dynamics setting in turn, at μ = 0.5 and μ = 0: the plain dynamics
+//! (stepped free fall, a world built per fragment, no equilibrium gate, sleep after 0.5 s),
+//! then each speed-up added on its own, then the default. For each
 //! setting: the cost per fragment and its ratio to the kinematic rule's on the same
 //! fragments (robust to the machine's load, unlike the wall times), the steps split into
 //! free fall / contact motion / the sleep tail, the wall time split into world
 //! construction, rapier's steps, corridor growth and the equilibrium gate, and the final
-//! pose against the old dynamics' (and, as the noise of that comparison, the old dynamics
-//! at half its time step against itself).
+//! pose against the plain dynamics' (and, as the noise of that comparison, the plain
+//! dynamics at half its time step against itself).
 //!
 //! **Equilibria.** Whole runs of the shipped dynamics scene by the default `Dynamics`
 //! (μ = 0.5 and μ = 0, several seeds): every settled fragment's rest is checked by the
@@ -70,13 +72,14 @@ mod imp {
     use std::fmt::Write;
     use std::time::Instant;
 
-    /// The dynamics defaults before issue 16 (sleep after 0.5 s below the thresholds).
+    /// The plain dynamics, the baseline every speed-up is measured against (sleep after
+    /// 0.5 s below the thresholds, rapier's order).
     pub const BEFORE: DynamicsParams = DynamicsParams {
         contact_recycling: true,
         ..crate::studies::speed_accuracy::STRICT_SLEEP
     };
 
-    /// Fragments within this distance (radii) of the old dynamics' pose "agree" (the
+    /// Fragments within this distance (radii) of the plain dynamics' pose "agree" (the
     /// speed–accuracy chart's `agree`, `compare::MOVED_TOL`).
     const AGREE: f64 = crate::studies::compare::MOVED_TOL;
 
@@ -111,7 +114,7 @@ mod imp {
         /// Rests failing the gate's predicate / the vertex check at their own friction.
         fail_nnls: u64,
         fail_vertex: u64,
-        /// |COM − COM of the old dynamics| per fragment.
+        /// |COM − COM of the plain dynamics| per fragment.
         dist: Vec<f64>,
         /// |COM − COM of the reference| per fragment.
         dist_ref: Vec<f64>,
@@ -158,12 +161,13 @@ mod imp {
             solver_iterations: it,
             ..dflt.clone()
         };
-        // Every issue-16 change, a ball collider per disc (as up to b82ef2c).
+        // Every speed-up but the compound: a ball collider per disc, to measure the compound.
         let balls = |name: &str, params: &DynamicsParams| Setting {
             compound: false,
             ..s(name, params, true, true, true)
         };
-        // The default with rapier's contact recycling on (as up to 3922492).
+        // The default with rapier's contact recycling on, to measure what turning it off
+        // costs.
         let recycling = DynamicsParams {
             contact_recycling: true,
             ..dflt.clone()
@@ -409,12 +413,12 @@ mod imp {
         let mut md = String::new();
         let _ = write!(
             md,
-            "# Rigid-body dynamics: where the time goes, before and after issue 16\n\n\
+            "# Rigid-body dynamics: where the time goes, the plain method and its speed-ups\n\n\
 Written by `crumble bench dynamics{}` (src/studies/bench_dynamics.rs) in {{SECONDS}} s. One thread, release build.\n\n\
 ## Per fragment, same fragments, one process\n\n\
 Fragments: the {nfrag} fragments of generation {g} of a kinematic run ({discs} discs, width 60, mesh 10, seed 1: the system of `scenes/dynamics_small.ron`), each released from the run's own pose onto the same kinematic deposit (grown fragment by fragment) and settled by `Kinematic` and by every setting below, in turn. \
 **ratio** = mean cost per fragment / the kinematic rule's on the same fragments in this process ({kin_us:.1} µs per fragment here): the figure that the machine's load cancels out of. Costs are the settling thread's CPU time (CLOCK_THREAD_CPUTIME_ID: the time it waited for a core on the loaded machine is not counted; caches shared with other jobs still are); the shares of the phases are of the method's wall time inside the call. \
-`before` is the dynamics as it was before issue 16: free fall stepped from the release (1 radius above the deposit's top), a rapier world built per fragment, frozen as soon as rapier puts it to sleep, sleep after {} s below the thresholds, a ball collider per disc of the fragment; the rows after `before` add one change each, and from `default` on the fragment is one compound collider of balls (one broad-phase leaf; same shape, mass and inertia). \
+`before` is the plain dynamics: free fall stepped from the release (1 radius above the deposit's top), a rapier world built per fragment, frozen as soon as rapier puts it to sleep, sleep after {} s below the thresholds, a ball collider per disc of the fragment; the rows after `before` add one change each, and from `default` on the fragment is one compound collider of balls (one broad-phase leaf; same shape, mass and inertia). \
 Steps: **fall** = steps before the first contact changes the velocity (free fall), **tail** = the last stretch of steps below the sleep thresholds before the body is frozen (the sleep countdown), **contact** = the rest (bouncing, rolling, sliding). \
 Time shares of the dynamics' own wall time: **world** = building (or checking and reusing) the world and putting the body in, **steps** = rapier's steps, **grow** = corridor growth, **gate** = equilibrium checks of sleeping bodies, the remainder (final contacts, violations, the method's bookkeeping) not shown. \
 **agree** = fraction of fragments whose final COM is within {AGREE} radii of `before`'s (per μ); mean d = mean distance from it (radii). `before at dt/2` against `before` is the noise of this comparison: two equally valid integrations of the same motion, whose chaotic rolling parts in some fragments. \

@@ -1,5 +1,5 @@
 //! `crumble bench dynamics-parallel`: what the speculative parallel settling of
-//! `Dynamics(parallel: true)` (issue 16, `offlattice::cycles::parallel`) costs and gains.
+//! `Dynamics(parallel: true)` (`offlattice::cycles::parallel`) costs and gains.
 //!
 //! Whole runs of two systems at μ = 0.5 (the shipped dynamics scene's, and a wider one with
 //! larger fragments), each three ways in one process: the default `Dynamics` (one rapier

@@ -67,7 +67,7 @@ fn offlattice_one_thread(quick: bool) -> String {
     )
     .unwrap();
     writeln!(out, "Command: `cargo run --release -- bench off-lattice{}`. One thread (a rayon pool of 1) for everything but the last column, which times 5 more generations with 2 threads (the cut runs in parallel; the settling is sequential by nature).\n", if quick { " --quick" } else { "" }).unwrap();
-    writeln!(out, "Targets (issue 2): sedimentation >= 750,000 discs/s; cycles <= 1 µs per disc per generation; <= 300 bytes per disc; cost per disc within 1.5x between 10^5 and 10^6.\n").unwrap();
+    writeln!(out, "Targets: sedimentation >= 750,000 discs/s; cycles <= 1 µs per disc per generation; <= 300 bytes per disc; cost per disc within 1.5x between 10^5 and 10^6.\n").unwrap();
     writeln!(out, "| discs | width | mesh | sedimentation (discs/s, best of 3) | generations run | cycles (µs/disc/generation, mean of last {}) | solid fraction (last) | fragments (last) | jammed+frozen (last) | of which hooked | peak RSS (bytes/disc) | cycles, 2 threads (µs/disc/generation) |", cases[0].measured).unwrap();
     writeln!(out, "|---|---|---|---|---|---|---|---|---|---|---|---|").unwrap();
     let mut costs = Vec::new();

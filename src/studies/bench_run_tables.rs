@@ -1,5 +1,5 @@
 //! `crumble bench run-tables`: the cost of a generation of `crumble run` as the run grows
-//! long (issue 17). The tables are appended to, one generation's rows at a time, so a
+//! long. The tables are appended to, one generation's rows at a time, so a
 //! generation's cost must not grow with the generations before it: a tiny off-lattice
 //! scene (200 discs) is run for a short and a ten times longer run, and the wall time
 //! per generation outside the model's own settling and cutting (the tables, snapshots,

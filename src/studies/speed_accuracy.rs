@@ -25,15 +25,15 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 /// The reference of the per-fragment error: the finest dynamics setting, with the strict
-/// sleep of rapier's order (0.05 radii/s, 0.5 rad/s, 0.5 s: the defaults before issue 16).
+/// sleep of rapier's order (0.05 radii/s, 0.5 rad/s, 0.5 s), which freezes no body early.
 pub const REFERENCE: DynamicsParams = DynamicsParams {
     dt: 1.0 / 480.0,
     solver_iterations: 8,
     ..STRICT_SLEEP
 };
 
-/// The defaults with the strict sleep of before issue 16 (the dt, iterations, CCD and
-/// contact series are charted at it, as before).
+/// The defaults with the strict sleep (0.5 s), so that the dt, iterations, CCD and contact
+/// series measure their own error, not the shorter sleep's.
 pub const STRICT_SLEEP: DynamicsParams = DynamicsParams {
     dt: 1.0 / 120.0,
     solver_iterations: 4,
@@ -124,7 +124,7 @@ pub fn settings() -> Vec<Setting> {
             ));
         }
         // Looser sleep (the equilibrium gate keeps it from freezing a body that is not
-        // at rest), the candidates for the default (issue 16).
+        // at rest), the candidates for the default.
         for (label, dt, sleep, thr, it) in [
             ("1/120 sleep 0.1 s", 1.0 / 120.0, 0.1, 1.0, 4),
             (
@@ -488,7 +488,7 @@ pub fn run(out: &Path, quick: bool, quiet: bool) -> Result<(), String> {
     let _ = write!(
         md,
         "![speed-accuracy chart](speed_accuracy.svg)\n\n## Definitions\n\n\
-- **Per-fragment pose error** (y of the chart): the fragments of generation {generation} of a kinematic run (scene: {} discs, width {}, mesh {}, seed {}; {} fragments) are settled by every setting from the same release pose onto the same deposit (the kinematic deposit as it grows). Error = mean over fragments of |COM − COM_reference| in mean radii (median and p90 in the table: the median is 0 for most settings, as most fragments land where the reference does, so the mean, carried by the fragments that end elsewhere, is charted). The **reference** is the finest dynamics setting with the same friction: dt = 1/480 s, 8 solver iterations, CCD on, the strict sleep (0.05 radii/s, 0.5 rad/s for 0.5 s). Its **noise** is the error of the same setting at dt = 1/240 (`Reference dt=1/240`): a setting whose error is no larger is as good as the reference can tell. Rows without `sleep` in their name have the strict sleep; `thresholds xN` multiplies both sleep thresholds. Every dynamics row has the issue-16 method: ballistic start, the world kept between fragments, the equilibrium gate before freezing. The kinematic rule has no friction parameter: it is compared with both references (two points).\n\
+- **Per-fragment pose error** (y of the chart): the fragments of generation {generation} of a kinematic run (scene: {} discs, width {}, mesh {}, seed {}; {} fragments) are settled by every setting from the same release pose onto the same deposit (the kinematic deposit as it grows). Error = mean over fragments of |COM − COM_reference| in mean radii (median and p90 in the table: the median is 0 for most settings, as most fragments land where the reference does, so the mean, carried by the fragments that end elsewhere, is charted). The **reference** is the finest dynamics setting with the same friction: dt = 1/480 s, 8 solver iterations, CCD on, the strict sleep (0.05 radii/s, 0.5 rad/s for 0.5 s). Its **noise** is the error of the same setting at dt = 1/240 (`Reference dt=1/240`): a setting whose error is no larger is as good as the reference can tell. Rows without `sleep` in their name have the strict sleep; `thresholds xN` multiplies both sleep thresholds. Every dynamics row has the default method's speed-ups: ballistic start, the world kept between fragments, the equilibrium gate before freezing. The kinematic rule has no friction parameter: it is compared with both references (two points).\n\
 - **Cost** (x, log scale): mean CPU time of the settling thread per settled fragment, µs, one thread (the time the thread waited for a core on the loaded machine is not in it).\n\
 - **Emergent error**: a small scene ({} discs, width {}, mesh {}, {} generations, seed {}) run to its end by the setting (the dt series, the defaults, the sleep candidates and the references); relative difference of the final bulk solid fraction (φ) and mean surface height (h) from the reference run's. One seed: the seed-to-seed spread of the emergent comparison (`emergent_dynamics.md`) is the noise floor of this error.\n\
 - `agree`: fraction of fragments within {} radii of the reference pose.\n\n\

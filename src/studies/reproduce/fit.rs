@@ -388,8 +388,9 @@ pub fn local_slopes(counts: &[(f64, f64)]) -> Vec<(f64, f64)> {
 
 // ---------------------------------------------------------------------------------------
 // Relaxation times that do not rest on one exponential fitted from the first generation
-// (issue 18): the integrated relaxation time, the time to come within a fixed fraction of
-// the asymptote, and the slow time of a two-exponential fit.
+// (which catches a fast initial drop, not the slow tail): the integrated relaxation time,
+// the time to come within a fixed fraction of the asymptote, and the slow time of a
+// two-exponential fit.
 
 /// Integrated relaxation time of a series x_0, x_1, … (x_0 the first generation of the
 /// approach) towards `x_inf`: Σ_{k ≥ 0} (x_∞ − x_k)/(x_∞ − x_0) − 1/2.

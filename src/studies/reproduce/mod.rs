@@ -1,4 +1,4 @@
-//! Reproducing the paper (issue 6): sweeps over mesh sizes and seeds ([`sweep`]), fits
+//! Reproducing the paper: sweeps over mesh sizes and seeds ([`sweep`]), fits
 //! with uncertainties from the spread over seeds ([`fit`]), the paper's observables, the
 //! report and its tables ([`analyse`]) and one plot per figure of the paper ([`plots`]).
 //!

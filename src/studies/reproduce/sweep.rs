@@ -563,7 +563,7 @@ const SWEEP_RON_ATTEMPTS: usize = 1000;
 /// that would make one wait for another (a shard frozen by SIGSTOP or `scontrol suspend`
 /// would hold the others): one shard's removal may take another's temporary file, live, so
 /// a file already gone is no error, and a write whose temporary file was taken before its
-/// rename is made again (issue 19: most tasks of an array started at once failed with
+/// rename is made again (else the tasks of an array started at once fail with
 /// `sweep.ron: No such file or directory`).
 fn write_sweep_ron(model_dir: &Path, text: &str) -> Result<(), String> {
     crate::run::checkpoint::remove_temporaries_left(model_dir).map_err(|e| e.to_string())?;
@@ -598,7 +598,8 @@ pub fn run_sweep(
     quiet: bool,
 ) -> Result<SweepReport, String> {
     let runs = sweep.runs().map_err(|e| e.to_string())?;
-    // The sweep directory is this sweep's for its whole duration (issue 17); each run
+    // The sweep directory is this sweep's for its whole duration (two sweeps on it would
+    // clear and rename each other's run folders); each run
     // also locks its own run directory. The shards of a sweep (a job array) share it,
     // each shard locking its own slice; an unsharded sweep has it alone.
     let _owner = if shard.m > 1 {

@@ -133,7 +133,7 @@ pub(super) fn relaxation_plot(
 pub type SysOf = std::collections::BTreeMap<&'static str, f64>;
 
 /// `value ± se (stat)` for a legend, with ` ± sys (sys)` when the quantity `key` has a
-/// systematic uncertainty in `sys` (issue 18: a legend's ± is not only the statistical one).
+/// systematic uncertainty in `sys` (a legend's ± is not only the statistical one).
 pub fn pm(key: &str, value: f64, se: f64, digits: usize, sys: &SysOf) -> String {
     match sys.get(key) {
         Some(s) if s.is_finite() => {

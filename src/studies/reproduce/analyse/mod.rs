@@ -35,7 +35,7 @@
 //!
 //! - **Systematic uncertainty**: the analysis rerun under each variant of
 //!   [`systematics::SOURCES`] (one choice at a time), per source the half-range of the
-//!   values, the sources in quadrature; σ = √(stat² + sys²) (issue 18).
+//!   values, the sources in quadrature; σ = √(stat² + sys²).
 //! - **Relaxation times**: the integrated time, the time to within 10 %, the slow time of
 //!   two exponentials, and the single exponential, each fitted as n0 ∝ l^z.
 //!
@@ -105,7 +105,8 @@ fn list_runs(runs: &[String]) -> String {
 
 /// [`analyse_into`]; `partial`: analyse a sweep with runs missing (`crumble analyse
 /// --partial`), naming them in REPORT.md's first lines and in analysis.json
-/// (`missing_runs`), where without it the analysis refuses and lists them (issue 17).
+/// (`missing_runs`), where without it the analysis refuses and lists them (a report of
+/// "n/a" would not say which runs are missing).
 pub fn analyse_into_partial(
     dir: &Path,
     out: &Path,
@@ -127,7 +128,7 @@ pub fn analyse_into_partial(
     }
     let stamp = crate::io::output::Stamp::start();
     // The output directory is this command's while it runs, and its outputs are written
-    // aside and moved into place only at the end (issue 17): a killed analysis leaves the
+    // aside and moved into place only at the end: a killed analysis leaves the
     // old outputs, or the new ones.
     let _owner = crate::io::lock::lock_dir(out)?;
     // Refused when what the analysis writes in `out` holds files crumble did not write

@@ -223,11 +223,12 @@ fn finished_dirs(model_dir: &Path) -> Result<Vec<std::path::PathBuf>, String> {
 }
 
 /// Every finished run under `DIR/<model>/`, each checked against the sweep it belongs to,
-/// `DIR/<model>/sweep.ron` (issue 17): its `scene.ron` must be the scene the sweep gives
-/// its mesh and seed ([`SweepFile::runs`](crate::studies::reproduce::sweep::SweepFile::runs),
-/// the resolution `crumble sweep` runs). A run of another scene (foreign) or a second copy
-/// of a run (duplicate) is an error naming its directory and the fields that differ; the
-/// sweep's runs without a finished directory are returned as missing.
+/// `DIR/<model>/sweep.ron`, so that no foreign run is folded into the fits: its `scene.ron`
+/// must be the scene the sweep gives its mesh and seed
+/// ([`SweepFile::runs`](crate::studies::reproduce::sweep::SweepFile::runs), the resolution
+/// `crumble sweep` runs). A run of another scene (foreign) or a second copy of a run
+/// (duplicate) is an error naming its directory and the fields that differ; the sweep's
+/// runs without a finished directory are returned as missing.
 pub fn read_sweep_model(dir: &Path, model: &str) -> Result<SweepRuns, String> {
     use crate::studies::reproduce::sweep::{model_name, SweepFile};
     let model_dir = dir.join(model);

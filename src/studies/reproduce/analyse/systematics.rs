@@ -1,4 +1,4 @@
-//! The analysis choices and the systematic uncertainty they carry (issue 18): the
+//! The analysis choices and the systematic uncertainty they carry: the
 //! analysis is run once with the nominal [`Choices`] and once per variant of each
 //! [`SOURCES`] entry (one choice changed at a time); a quantity's systematic uncertainty
 //! from one source is the half-range of its values over that source's variants and the

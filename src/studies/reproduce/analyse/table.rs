@@ -66,7 +66,8 @@ impl Quantity {
     }
 
     /// (crumble − paper) / √(stat² + paper_se²): the difference counting the statistical
-    /// error alone, as the report quoted before issue 18.
+    /// error alone, beside the one with the systematic (how much of the difference the
+    /// systematic explains).
     pub fn sigmas_stat(&self) -> f64 {
         let s = (self.value.se.powi(2) + self.paper_se.powi(2)).sqrt();
         (self.value.value - self.paper) / s
@@ -193,7 +194,7 @@ pub(super) fn exponent_quantity(
 
 /// The relaxation-time estimators, each fitted as n ∝ l^z: (run column, quantity key,
 /// what). `z`, the first, is the integrated relaxation time; the single exponential from
-/// n_s (`z_exp`, the estimator before issue 18) is last and is not one of the estimators
+/// n_s (`z_exp`, kept for comparison) is last and is not one of the estimators
 /// whose spread is the "z estimator" systematic (it catches the fast drop of a two-time
 /// approach, the lattice's ν_n, and not the slow tail).
 pub(super) const Z_ESTIMATORS: [(&str, &str, &str); 4] = [
