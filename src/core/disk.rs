@@ -1,6 +1,6 @@
 //! Disk bounds: the bytes a run writes into its directory, estimated before it starts, so
-//! that a scene that would fill the disk (issue 17: `generations: 1000000000` with
-//! `snapshot_every: 5`, some 2·10^8 snapshots) is refused with the numbers by `crumble
+//! that a scene that would fill the disk (`generations: 1000000000` with
+//! `snapshot_every: 5`: some 2·10^8 snapshots) is refused with the numbers by `crumble
 //! check` as by `crumble run`, instead of filling the filesystem for days.
 //!
 //! The estimate is an upper bound of the run directory at its largest: the snapshots

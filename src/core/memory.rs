@@ -1,7 +1,7 @@
 //! Resource bounds: the memory a scene needs, estimated before anything is allocated, so
 //! that a scene too big for the machine is refused with a named error (by `crumble check`
 //! as by `crumble run`) instead of aborting on allocation or panicking on a capacity
-//! overflow (issue 8: `width: 1e300`, `width: 1e12`, `radius: Fixed(1e-300)`, a packing-file
+//! overflow (`width: 1e300`, `width: 1e12`, `radius: Fixed(1e-300)`, a packing-file
 //! disc at y = 1e11, a lattice 2^30 wide).
 //!
 //! The estimate is an upper bound of the structures that grow with the scene, each in

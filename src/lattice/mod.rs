@@ -1,4 +1,4 @@
-//! The lattice model of the paper (section "The lattice model"; issue 3).
+//! The lattice model of the paper (section "The lattice model").
 //!
 //! Particles occupy sites of a square lattice of width `W` with periodic sides; bonds are
 //! 4-connected adjacencies. The initial state is `particles` single particles, each

@@ -133,8 +133,8 @@ pub struct DynamicsParams {
     /// Natural frequency (Hz) of rapier's soft contacts with the fixed deposit and floor.
     /// rapier's default is 60; a fragment wedged by friction between two discs pushed
     /// almost horizontally then sinks 0.02 radii into them (a monodisperse packing,
-    /// `tests/regressions/dynamics_exact_ties_with_equal_discs_never_overlap.rs`); 240 cuts the largest
-    /// penetration about tenfold.
+    /// `tests/regressions/dynamics_exact_ties_with_equal_discs_never_overlap.rs`); 240 cuts
+    /// the largest penetration about tenfold.
     pub contact_frequency: f64,
     /// Settle the fragments of a generation speculatively in parallel, on as many lanes as
     /// the run has threads (`--threads`), each fragment in a rapier world of its own; a
@@ -225,7 +225,8 @@ impl DynamicsParams {
         friction: 0.5,
         restitution: 0.0,
         ccd: true,
-        // Sleep (issue 16): 0.1 s below 0.05 radii/s and 0.5 rad/s (0.5 s before). A body
+        // Sleep: 0.1 s below 0.05 radii/s and 0.5 rad/s (not the strict 0.5 s: the equilibrium
+        // gate keeps the shorter countdown from freezing a body not at rest). A body
         // is frozen only if it is then also in static equilibrium at its friction (the
         // equilibrium gate of the dynamics method). Chosen from the speed–accuracy chart
         // (results/speed_accuracy.md, rows `sleep`): its pose errors are those of the 0.5 s
@@ -680,7 +681,7 @@ fn check_positive_finite(field: &str, v: f64) -> Result<(), SceneError> {
 /// Allowed mean disc radius. Lengths are in mean radii, so the mean radius is 1 up to this
 /// factor of 2 either way; the analysis samples the surface on columns
 /// [`crate::offlattice::model::analysis::SURFACE_COLUMN_WIDTH`] = 1 wide, which discs much smaller
-/// than that slip between (a scene of radius 0.001 reported height 0, issue 8).
+/// than that slip between (a scene of radius 0.001 would report height 0).
 pub const MEAN_RADIUS_RANGE: (f64, f64) = (0.5, 2.0);
 
 pub(crate) fn check_mean_radius(field: &str, mean: f64) -> Result<(), SceneError> {

@@ -1,6 +1,6 @@
 //! Does a settled fragment pass the static-equilibrium check of its own settling model?
-//! (`crumble rule-variants`, issue 9: "every rest state passes the static-equilibrium check
-//! of its own model".)
+//! (`crumble rule-variants` requires that every rest state pass the static-equilibrium
+//! check of its own model.)
 //!
 //! The contacts are found again from the geometry, against the deposit the fragment came to
 //! rest on (the fragment's own discs, the last ones of [`Settled::deposit`], left out), with

@@ -29,9 +29,9 @@ pub fn pivot_disc_disc(u: (f64, f64), v: (f64, f64), rr: f64, sense: f64) -> Opt
     let touching = (dist - rr).abs() < CONTACT_TOL;
     if touching {
         // κ = ±1 within the tolerance: the pair touches on the line through the pivot
-        // (tests/regressions/a_collinear_touching_pair_does_not_stop_the_turn.rs). There the roots
-        // ±acos κ are ill-conditioned (κ = 1 − 1e-16 gives ±1e-8) and the sign of the
-        // cross product below is rounding, so decide from the distances instead.
+        // (tests/regressions/a_collinear_touching_pair_does_not_stop_the_turn.rs). There
+        // the roots ±acos κ are ill-conditioned (κ = 1 − 1e-16 gives ±1e-8) and the sign of
+        // the cross product below is rounding, so decide from the distances instead.
         if (d - dd).abs() > rr - CONTACT_TOL {
             // Closest approach |d − D| now: any turn separates the pair, and it never
             // comes closer than the tolerance (its next meeting is a full turn away).

@@ -111,8 +111,8 @@ pub struct OverlapSearch {
 /// width `2 rmax` around it, `2 (r + rmax)` high) holds at most as many of them as fit in
 /// it by area; a neighbourhood holding more is itself proof of an overlap beyond the limit,
 /// found on the first pair examined with the next disc. Duplicated lines stop at the
-/// second disc; before this search collected every pair (20,000 identical atoms: 2·10^8
-/// pairs, 4.7 GB) and only then looked at the worst.
+/// second disc, where collecting every pair before looking at the worst would take
+/// quadratic time and memory (20,000 identical atoms: 2·10^8 pairs, 4.7 GB).
 pub fn search_overlaps(
     discs: &[(f64, f64, f64)],
     width: f64,

@@ -1,5 +1,5 @@
 //! Static equilibrium of a fragment on its contacts: the force-balance predicate that both
-//! a settling method (Dynamics, before it freezes a sleeping body: issue 16) and the checks
+//! a settling method (Dynamics, before it freezes a sleeping body) and the checks
 //! (`crate::offlattice::checks::equilibrium`, which re-exports it) use. It sits here, at the
 //! seam's level, because a method may not import `checks/` (docs/architecture.md); the
 //! checks' independent judge of the dynamics' rests is the brute force over contact-force

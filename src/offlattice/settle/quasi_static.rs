@@ -41,7 +41,7 @@
 //!
 //! The rest states are exact frictionless equilibria whatever the path; the path itself
 //! follows the metric's descent flow to first order in [`MOVE_MAX`] (the choice of metric,
-//! drag on each mass element, is a reading: the issue asks for the "fastest" descent,
+//! drag on each mass element, is a reading: the rule asks for the "fastest" descent,
 //! which needs a norm; this is the one that makes the flow an overdamped dynamics).
 
 use crate::core::nnls::nnls;

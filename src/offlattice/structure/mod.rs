@@ -1,5 +1,5 @@
-//! The structure of an off-lattice packing measured directly on the discs of a snapshot
-//! (issue 11): the paper infers the fractal dimension d_f only from h_∞ ∝ l^α and from the
+//! The structure of an off-lattice packing measured directly on the discs of a snapshot:
+//! the paper infers the fractal dimension d_f only from h_∞ ∝ l^α and from the
 //! chunk mass m_c ∝ l^{d_f}; these estimators measure it on the packing itself.
 //!
 //! - [`boxcount`]: box counting of the bulk slab, exact disc–square intersection;
@@ -38,7 +38,7 @@ pub struct Snapshot {
     pub width: f64,
     pub discs: Vec<Disc>,
     /// Fragment index of each disc (-1: none, e.g. a given packing); empty when the file
-    /// has no `fragment` column (a file from before issue 11).
+    /// has no `fragment` column (a file of an older crumble, or not written by crumble).
     pub fragment: Vec<i64>,
     /// Rest kind of each disc; empty when the file has no `rest` column.
     pub rest: Vec<RestKind>,

@@ -296,12 +296,13 @@ fn fit_label(what: &str, f: &Option<Fit>) -> String {
     }
 }
 
-/// Write the report's CSV files, SVG plots and `structure.json` into `out`.
-/// [`analyse`] of the run directory `dir`, written to `dir/structure/` whole (issue 17):
-/// `dir` locked for the while ([`crate::io::lock`]), the files written in a temporary
-/// sibling that replaces the old `structure/` only at the end. `stopped` is asked before
-/// and after writing; its error (a signal) ends the command with the old `structure/`
-/// left as it was and no temporary folder.
+/// Write the report's CSV files, SVG plots and `structure.json` into `out`. [`analyse`] of
+/// the run directory `dir`, written to `dir/structure/` whole (a killed command leaves the
+/// old folder or the new one, never a mix): `dir` locked for the while
+/// ([`crate::io::lock`]), the files written in a temporary sibling that replaces the old
+/// `structure/` only at the end. `stopped` is asked before and after writing; its error (a
+/// signal) ends the command with the old `structure/` left as it was and no temporary
+/// folder.
 pub fn measure(
     dir: &Path,
     sel: Selection,

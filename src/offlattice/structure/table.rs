@@ -92,7 +92,7 @@ fn seconds_total(dir: &Path) -> f64 {
     std::fs::read_to_string(dir.join("summary.json"))
         .ok()
         .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
-        // `timing.wall_seconds` since issue 15; `seconds_total` in older run directories.
+        // `timing.wall_seconds`; `seconds_total` in run directories of older crumbles.
         .and_then(|v| {
             v["timing"]["wall_seconds"]
                 .as_f64()

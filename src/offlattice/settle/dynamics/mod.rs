@@ -78,9 +78,9 @@ pub struct Dynamics {
     /// measurement and the test that both land alike).
     pub ballistic: bool,
     /// Keep the rapier world between fragments settled onto one growing deposit (true in
-    /// runs; false builds one per fragment, as before issue 16). Ignored with `parallel:
-    /// true`: a speculative settling's result must depend on its own reads of the deposit
-    /// only, so it always gets a world of its own.
+    /// runs; false builds one per fragment, the baseline of the measurement). Ignored with
+    /// `parallel: true`: a speculative settling's result must depend on its own reads of
+    /// the deposit only, so it always gets a world of its own.
     pub reuse: bool,
     /// Before freezing a sleeping body, check its static equilibrium at the scene's
     /// friction and wake it if it fails (true in runs; false freezes whatever sleeps).
@@ -88,12 +88,12 @@ pub struct Dynamics {
     /// Let rapier decide when the body sleeps (its island manager; sleep zeroes the
     /// velocity) instead of crumble's own countdown (`time_until_sleep` of consecutive
     /// steps with the COM speed below `sleep_linear` and the angular speed below
-    /// `sleep_angular`, the body never put to sleep by rapier). false in runs; true is the
-    /// method as it was before issue 16, for the measurement.
+    /// `sleep_angular`, the body never put to sleep by rapier). false in runs: rapier's
+    /// sleep freezes bodies that are not at rest; true only for the measurement.
     pub rapier_sleep: bool,
     /// The fragment is one compound collider of balls (true in runs: cheaper
-    /// per step, `crumble bench dynamics`); false gives it a ball collider per disc, as
-    /// before issue 16, for the measurement.
+    /// per step, `crumble bench dynamics`); false gives it a ball collider per disc, the
+    /// baseline of the measurement.
     pub compound: bool,
     cache: Option<World>,
     /// The fragment's discs, contacts and searches of the settling under way (or last).

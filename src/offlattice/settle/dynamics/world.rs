@@ -59,9 +59,10 @@ fn with_types(b: ColliderBuilder, alone: bool) -> ColliderBuilder {
 
 /// The rapier world of a deposit: its floor, the deposited discs modelled so far (fixed
 /// colliders), and the fragment being settled (one dynamic body). It is kept between the
-/// fragments settled onto one growing deposit (issue 16: the world, broad phase and narrow
-/// phase are not rebuilt per fragment); [`World::fits`] says whether a deposit is the one
-/// it models (every modelled disc still there, unchanged), else a new one is built.
+/// fragments settled onto one growing deposit (so that the world, broad phase and narrow
+/// phase are not rebuilt per fragment: `crumble bench dynamics` measures what it saves);
+/// [`World::fits`] says whether a deposit is the one it models (every modelled disc still
+/// there, unchanged), else a new one is built.
 pub struct World {
     pub physics: PhysicsWorld,
     /// The fragment's body (None between fragments).
@@ -136,14 +137,14 @@ impl World {
         })
     }
 
-    /// Put the fragment (body-frame discs `discs`) in the world at `pose` (COM x, y,
-    /// angle) moving down at `vy` (≤ 0), and model the corridor of its fall. With
-    /// `rapier_sleep` rapier may put the body to sleep at the scene's thresholds; else it
-    /// never sleeps (the method counts down itself). With `compound` the body's discs are
-    /// one collider, a compound of balls (one broad-phase leaf and one contact pair per
-    /// deposited disc it nears, instead of one per disc of the fragment); else one ball
-    /// collider per disc, as before issue 16. Both give the body the same shape, mass, COM
-    /// and moment of inertia: density 1 on every disc, the body's mass properties the sum of
+    /// Put the fragment (body-frame discs `discs`) in the world at `pose` (COM x, y, angle)
+    /// moving down at `vy` (≤ 0), and model the corridor of its fall. With `rapier_sleep`
+    /// rapier may put the body to sleep at the scene's thresholds; else it never sleeps
+    /// (the method counts down itself). With `compound` the body's discs are one collider,
+    /// a compound of balls (one broad-phase leaf and one contact pair per deposited disc it
+    /// nears, instead of one per disc of the fragment); else one ball collider per disc
+    /// (the measurement's baseline). Both give the body the same shape, mass, COM and
+    /// moment of inertia: density 1 on every disc, the body's mass properties the sum of
     /// the balls' either way (parry's compound sums its parts as rapier sums a body's
     /// colliders; overlaps, up to rapier's resting penetrations in a dynamics packing, are
     /// counted twice by both).
