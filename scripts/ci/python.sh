@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The Python package (issue 19): installed from the repository with the README's one
+# The Python package: installed from the repository with the README's one
 # command, in a fresh venv, then its tests (python/tests), which compare its runs, sweeps
 # and analyses with the command line's and send a real SIGINT to a run.
 set -euo pipefail

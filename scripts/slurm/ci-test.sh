@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The job array of docs/cluster.md (scripts/slurm/paper-array.sbatch) under a real SLURM:
-# a single-node cluster on this machine, started and stopped by this script (issue 19).
+# a single-node cluster on this machine, started and stopped by this script, so that the
+# array is tested as it runs on a cluster (tasks started at once, one output directory).
 #
 #   scripts/slurm/ci-test.sh          # as root, on Debian 12 (run by .ci/run)
 #

@@ -88,7 +88,7 @@ pub fn dispatch(cli: Cli) -> Result<(), String> {
 }
 
 /// The number of runs at once of `--jobs` (default: the number of cores); `--jobs 0` is
-/// refused (it used to mean 1 without a word).
+/// refused (no number of runs at once is 0; taking it as 1 would hide the mistake).
 fn default_jobs(jobs: Option<usize>) -> Result<usize, String> {
     match jobs {
         Some(0) => {

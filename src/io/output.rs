@@ -51,7 +51,7 @@ fn write_atomic_inner(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
         std::process::id()
     ));
     // create_new: 0666 minus the umask, as any file the user creates (tempfile's 0600
-    // made results unreadable to the user's group, issue 8).
+    // would make results unreadable to the user's group).
     let result = (|| {
         let mut f = std::fs::OpenOptions::new()
             .write(true)
@@ -86,7 +86,7 @@ pub fn print_out(text: &str) {
 /// A table written as CSV, one row at a time: the first write creates the file whole
 /// (atomically: header and the rows so far), every later one appends only the new rows
 /// in one write and syncs them (`fdatasync`) before the run goes on, so a generation
-/// costs its own rows, not the table's length (issue 17). A run killed after a row may
+/// costs its own rows, not the table's length. A run killed after a row may
 /// leave rows beyond its checkpoint (or, killed inside the write itself, the start of
 /// one): a resume restores the file to the checkpoint's copy ([`CsvTable::resume`]).
 pub struct CsvTable {
@@ -409,7 +409,7 @@ pub fn is_snapshot_name(name: &str) -> bool {
 /// Where a results file comes from: the commit crumble was built from and the machine's
 /// load while the command ran, read at its start and its end. Every command that writes a
 /// results file prints [`Stamp::line`] under its title, so that a timing is never
-/// read without the load it was taken under (issue 15).
+/// read without the load it was taken under.
 pub struct Stamp {
     load_at_start: Option<f64>,
 }

@@ -641,7 +641,7 @@ pub fn recorded_scene(dir: &Path) -> Option<Scene> {
 /// last, `fragment_masses.csv`, `summary.json` saying `"status": "finished"`, the last
 /// generation's snapshot, and no checkpoint left (a finished run removes it). `Err` says
 /// what is missing. A sweep counts a run finished by this, never by `summary.json` alone
-/// (issue 17).
+/// (a run killed after writing it may miss rows or its last snapshot).
 pub fn verify_finished(dir: &Path, scene: &crate::scene::Scene) -> Result<(), String> {
     let file = |n: &str| dir.join(n);
     match recorded_scene(dir) {

@@ -62,9 +62,11 @@ pub fn run_model<M: Model>(
     let cpu_process0 = crate::io::output::process_cpu_seconds();
     let cpu_thread0 = crate::io::output::thread_cpu_seconds();
     // Whatever the caller checked: nothing is allocated or written for a scene that
-    // does not fit the memory (issue 8) or whose output does not fit the disk (issue 17).
+    // does not fit the memory or whose output does not fit the disk (either would abort
+    // or fill the filesystem part-way through, with files written).
     crate::run::prepare::check_runnable_into(scene, rayon::current_num_threads(), out)?;
-    // The directory is this process's until it ends (issue 17): a second run into it is
+    // The directory is this process's until it ends (two runs into one directory would mix
+    // or delete each other's files): a second run into it is
     // refused before it looks at, removes or writes anything. A path that is not a
     // directory, or a resume of nothing, is left to `start` to refuse.
     let _owner = if out.is_dir() || (!out.exists() && !opts.resume) {

@@ -43,7 +43,7 @@ fn load_with(path: Option<&Path>, overrides: &[String]) -> Result<Scene, SceneEr
 }
 
 /// [`prepare`], and the disk the run into `out` writes admitted against the free space of
-/// `out`'s filesystem (issue 17).
+/// `out`'s filesystem, so that a run that would fill the disk is refused before it starts.
 pub fn prepare_into(
     path: Option<&Path>,
     overrides: &[String],

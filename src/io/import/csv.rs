@@ -103,8 +103,8 @@ fn header(
             ),
         )
     };
-    // A column named twice (`x,y,r,r`, or `r` and `radius`) is ambiguous: the first one
-    // used to be taken without a word.
+    // A column named twice (`x,y,r,r`, or `r` and `radius`) is ambiguous: taking either
+    // one would read a quantity the file may not mean, without a word.
     let key = |f: &str| {
         let group = [&["x"][..], &["y"], &["r", "radius"], &["d", "diameter"]]
             .into_iter()
