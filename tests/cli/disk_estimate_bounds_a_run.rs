@@ -1,4 +1,4 @@
-//! The disk estimate of `crumble check` and `crumble run` (issue 17, `core/disk.rs`) is an
+//! The disk estimate of `crumble check` and `crumble run` (`core/disk.rs`) is an
 //! upper bound of what a run writes: small runs of both models, their directory's size
 //! against the estimate; without pictures (PNGs are bounded by their raw pixels) the
 //! estimate is also within 20 times the size, so that it refuses only what is too big.

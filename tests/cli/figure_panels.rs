@@ -1,5 +1,5 @@
-//! `crumble figure` end to end (issue 18, item 4: the paper's Fig. 1 and Fig. 6 as one
-//! panel each), through the binary, on tiny runs of both models.
+//! `crumble figure` end to end (the paper's Fig. 1 and Fig. 6 as one panel each), through
+//! the binary, on tiny runs of both models.
 //!
 //! Independent of the composition code:
 //! - the panel's PNG is read back with the `png` crate, and its size is checked against the

@@ -1,7 +1,7 @@
 //! `crumble check` prints the load report of an imported packing; `crumble run` writes it
 //! into `summary.json`, what the import applied as comments in `scene.ron` (which loads
 //! again to the same run), and the imported packing as generation 0. The legacy
-//! `File(..)` reads the 12-digit CSV of the kind issue 10 found rejected.
+//! `File(..)` reads a 12-digit CSV whose rounding makes touching discs overlap slightly.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;

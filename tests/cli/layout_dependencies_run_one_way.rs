@@ -1,6 +1,4 @@
-//! Issue 15: the README and the module docs claimed in three places that the dependencies
-//! ran one way while the code had three module cycles (scene ↔ import ↔ overlaps ↔
-//! resources, checkpoint ↔ cycles, settling ↔ every settling method). This reads every
+//! The dependencies run one way, as the README and the module docs say. This reads every
 //! `crate::…` path in the code of `src/` (comments left out) and checks the layers of
 //! `docs/architecture.md`: a folder imports only folders of lower layers, the two models
 //! never import each other, inside the off-lattice model the same holds for its folders,
@@ -8,6 +6,10 @@
 //! other round a circle (the module cycles of before). It also checks that
 //! `docs/architecture.md` names every folder and file of `src/`, so the page cannot fall
 //! behind the code unnoticed.
+//!
+//! Pins: the README and the module docs claimed in three places that the dependencies ran
+//! one way while the code had three module cycles (scene ↔ import ↔ overlaps ↔ resources,
+//! checkpoint ↔ cycles, settling ↔ every settling method).
 
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};

@@ -1,4 +1,4 @@
-//! Issue 15: the redesign of the layout must not change what crumble computes.
+//! A redesign of the layout does not change what crumble computes.
 //!
 //! What broke: nothing yet; this pins the outputs of the shipped scenes, as the code before
 //! the redesign (commit recorded in the golden file's first line) wrote them, so that moving

@@ -76,7 +76,7 @@ fn shipped_scenes_load_and_their_packing_files_read() {
         "{files:?}"
     );
     for p in files {
-        // scenes/reproduce_*.ron (the sweeps of `crumble reproduce`, issue 6) and
+        // scenes/reproduce_*.ron (the sweeps of `crumble reproduce`) and
         // scenes/sweep_*.ron are sweep files, not scenes.
         if p.file_name().is_some_and(|n| {
             let n = n.to_string_lossy();
@@ -86,7 +86,7 @@ fn shipped_scenes_load_and_their_packing_files_read() {
                 .unwrap_or_else(|e| panic!("{}: {e}", p.display()));
             continue;
         }
-        // scenes/rule_variants*.ron are plans of `crumble rule-variants` (issues 9, 16): every
+        // scenes/rule_variants*.ron are plans of `crumble rule-variants`: every
         // variant's overrides must make a valid scene; a plan with dynamics variants is
         // refused by name by a build without the feature (and must load with it).
         if p.file_name()

@@ -256,7 +256,7 @@ fn analysis_of_a_tiny_sweep_writes_the_report_tables_and_every_plot() {
     }
     let png = std::fs::read(out.join("plots/fig2_height.png")).unwrap();
     assert_eq!(&png[1..4], b"PNG");
-    // Issue 18: a fit's legend gives its statistical and its systematic error, the values
+    // A fit's legend gives its statistical and its systematic error, the values
     // analysis.json holds (a consistency check between the plot and the analysis; the
     // spread itself is checked on synthetic data in tests/oracles/reproduce_systematics.rs).
     for (model, key, stem, label) in [
@@ -333,7 +333,7 @@ fn report_run_summarises_a_run_directory() {
     assert!(md.contains(&format!("\n| {last} | 4096 |")));
 }
 
-/// Issue 8 with issue 6: a run of a sweep interrupted after a checkpoint continues from it
+/// A run of a sweep interrupted after a checkpoint continues from it
 /// (as `crumble run --resume`) when the sweep is restarted, and the sweep still ends with
 /// the files of one never interrupted. The checkpoint after generation 2 is built through
 /// the library with the tables of the uninterrupted run's first generations; the run's

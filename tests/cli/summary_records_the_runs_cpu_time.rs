@@ -1,5 +1,4 @@
-//! Issue 18 asked for the wall *and the CPU* time of every run of the paper profile;
-//! summary.json recorded the wall time only. Now its `timing` object also has
+//! summary.json records the wall *and the CPU* time of every run: its `timing` object has
 //! `cpu_seconds_process` (every thread of the process, from the run's start to its end) and
 //! `cpu_seconds_thread` (the thread that drove the run).
 //!

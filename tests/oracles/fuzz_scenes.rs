@@ -1,4 +1,4 @@
-//! Property-based fuzzing (proptest, issue 8): random and mutated scene texts, override
+//! Property-based fuzzing (proptest): random and mutated scene texts, override
 //! strings and packing files fed to the loader and to the checks `crumble check` and
 //! `crumble run` make (`resources::check_runnable`): never a panic, always a scene or a
 //! named error. Random small valid scenes run a few generations without a panic, an

@@ -42,7 +42,7 @@ fn strip_summary(text: &str) -> serde_json::Value {
     let mut v: serde_json::Value = serde_json::from_str(text).expect("summary.json parses");
     let o = v.as_object_mut().unwrap();
     // Every reading of the clock and the machine is in `timing` (one schema for both
-    // models since issue 15), and only there.
+    // models), and only there.
     let timing = o.remove("timing").expect("summary.json has `timing`");
     for k in [
         "wall_seconds",

@@ -1,8 +1,8 @@
 //! The fall of step 2 of the settling rule (closed form: min over the fragment's discs of
 //! `Deposit::fall_distance`) gives the same distance as parry2d-f64's linear shape cast of
 //! the fragment's `Compound` of balls against the deposit (a `Compound` of balls holding
-//! every disc and its periodic images x ± W) and the floor (a `HalfSpace`), as the issue
-//! requires of a hand-written replacement for parry's cast.
+//! every disc and its periodic images x ± W) and the floor (a `HalfSpace`): a hand-written
+//! replacement for parry's cast must agree with it.
 
 use crate::support;
 

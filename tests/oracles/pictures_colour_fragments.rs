@@ -1,4 +1,4 @@
-//! The snapshot pictures colour fragments (issue 18, item 4: the paper's Fig. 1 and Fig. 6
+//! The snapshot pictures colour fragments (as the paper's Fig. 1 and Fig. 6
 //! show the packing with its fragments coloured and the mesh drawn), against hand-worked
 //! cases:
 //! - a lattice generation of two fragments deposited at chosen columns: every pixel of the

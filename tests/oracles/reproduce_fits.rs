@@ -202,7 +202,7 @@ fn box_counting_of_random_cantor_dust_covers_its_dimension() {
     );
 }
 
-// ---- Plots (issue 18): power laws straight in log–log, ticks at round values ----------
+// ---- Plots: power laws straight in log–log, ticks at round values ----------------------
 
 use crumble::studies::reproduce::plots;
 
@@ -240,7 +240,8 @@ fn round_value(v: f64) -> bool {
 
 #[test]
 fn log_axis_ticks_are_round_and_labelled_as_such() {
-    // Among them the ranges of issue 18's figures, whose ticks fell on 614.4 and 1228.8.
+    // Among them ranges of the paper profile's figures, whose ticks must not fall on 614.4
+    // and 1228.8.
     for (lo, hi) in [
         (4.3, 93.0),
         (480.0, 1720.0),

@@ -1,5 +1,5 @@
 //! The relaxation-time estimators of `crumble analyse` that do not rest on one exponential
-//! fitted from generation 1 (issue 18): the integrated relaxation time, the time to come
+//! fitted from generation 1: the integrated relaxation time, the time to come
 //! within `RELAXED_FRACTION` of the asymptote, and the two-exponential fit's slow time.
 //! Each against synthetic series with known times: a single exponential (closed form
 //! ½ coth(1/(2 n0)) for the integrated time, n0 ln(1/f) for the fraction time), two

@@ -1,4 +1,4 @@
-//! The systematic spread of `crumble analyse` (issue 18) against synthetic data with a
+//! The systematic spread of `crumble analyse` against synthetic data with a
 //! known answer. A power law with a drifting local exponent, log y = ln c + a x + b x²
 //! (x = ln l, meshes doubling), has a least-squares slope a + b (x_first + x_last) over
 //! any run of equally spaced meshes (the design is symmetric about its mean, so

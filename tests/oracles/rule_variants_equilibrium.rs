@@ -103,7 +103,7 @@ fn rolling_rests_are_no_slip_equilibria() {
     }
 }
 
-/// The no-slip check against the Lawson–Hanson balance of `equilibrium.rs` (issue 7b) with
+/// The no-slip check against the Lawson–Hanson balance of `equilibrium.rs` with
 /// a large friction coefficient (the closed half-plane is the limit μ → ∞ of the cone):
 /// every stable rest of `Rolling` balances with μ = 1e3, and on stable and jammed
 /// fragments the two checks agree (the count of disagreements is printed and asserted

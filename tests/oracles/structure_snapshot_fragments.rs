@@ -1,4 +1,4 @@
-//! Snapshots carry the fragment each disc settled in and how it came to rest (issue 11).
+//! Snapshots carry the fragment each disc settled in and how it came to rest.
 //!
 //! Independent check: the cut of generation g − 1 is recomputed here by brute force
 //! (portions of the mesh, contacts by an O(n²) scan of each portion with the gap below

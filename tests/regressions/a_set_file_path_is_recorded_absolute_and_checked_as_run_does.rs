@@ -59,7 +59,7 @@ fn check_reads_the_packing_as_run_does_and_run_writes_nothing_for_a_bad_one() {
     );
     assert!(run(&["check", "s.ron"], dir.path()).status.success());
     // A narrower container wraps the disc at x = 35 onto x = 5 (imports wrap x into
-    // [0, W), issue 10), where it overlaps the first disc.
+    // [0, W)), where it overlaps the first disc.
     let o = run(&["check", "s.ron", "--set", "width=30"], dir.path());
     assert_named_error(&o, "initial[1]");
     let o = run(

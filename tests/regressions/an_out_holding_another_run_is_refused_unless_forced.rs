@@ -48,7 +48,7 @@ fn a_different_run_is_refused_and_force_removes_only_its_files() {
     assert_named_error(&o, "--force");
     assert_eq!(names(&dir.path().join("out")), before);
     // The same scene again: refused while the directory holds files crumble did not
-    // write (issue 28), allowed with --force, which keeps them.
+    // write, allowed with --force, which keeps them.
     assert_named_error(
         &run(&["run", "a.ron", "--out", "out", "--quiet"], dir.path()),
         "notes.txt",

@@ -61,7 +61,7 @@ fn a_sweep_with_2_of_6_runs_is_refused_naming_the_4_missing() {
 
 /// A seed with some of its meshes finished (seed 2 here: mesh 8 finished, mesh 16 not)
 /// entered the mean over seeds with a fit over the meshes it had, another fit range than
-/// the whole seeds' (issue 18: the paper profile's lattice sweep was analysed while its
+/// the whole seeds' (found when the paper profile's lattice sweep was analysed while its
 /// seeds were under way). Guard: `--partial` leaves such a seed out whole, names its
 /// finished runs, and gives exactly the analysis of a sweep of the whole seeds alone
 /// (the independent reference: the same runs made by a one-seed sweep, analysed in full).

@@ -63,7 +63,7 @@ fn a_run_counts_every_capped_fragment_in_generations_csv() {
     let mut lines = csv.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
     let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
-    // The dynamics columns are appended at the end (wakeups since issue 16).
+    // The dynamics columns are appended at the end, so the other columns keep their places.
     assert_eq!(
         &header[header.len() - 3..],
         &["step_cap", "violations", "wakeups"]

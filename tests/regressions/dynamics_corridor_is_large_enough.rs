@@ -28,8 +28,8 @@ fn a_larger_corridor_changes_nothing() {
     let mut small = Dynamics::new(p.clone());
     let mut large = Dynamics::new(p.clone());
     large.corridor_scale = 3.0;
-    // A world per fragment (issue 16 keeps it between fragments, where it holds every disc
-    // modelled for earlier ones): here only the corridor's size may differ.
+    // A world per fragment (a world kept between fragments holds every disc modelled for
+    // earlier ones): here only the corridor's size may differ.
     small.reuse = false;
     large.reuse = false;
     let mut rng = crumble::core::rng::Rng::new(6, 1);

@@ -15,8 +15,8 @@
 
 use crate::support;
 
-/// How far from the pocket's middle the disc may rest. 1e-6 until issue 16; the default
-/// sleep is now 0.1 s (0.5 s before), and the frictionless disc, still centring, is frozen
+/// How far from the pocket's middle the disc may rest. 1e-6 would hold with a 0.5 s sleep;
+/// the default sleep is 0.1 s, and the frictionless disc, still centring, is frozen
 /// 3e-6 off the middle (measured): the shorter sleep's price in precision, stated here.
 const POCKET_X_TOL: f64 = 1e-5;
 

@@ -14,7 +14,7 @@
 //!   test can fail);
 //! - a disc dropped into a V pocket of two discs on the floor, frictionless, is frozen at the
 //!   bottom of the pocket (closed form, to rapier's resting penetration) with no wake-up;
-//! - a disc landing 1.3° from the top of another disc, frictionless (the case of the issue),
+//! - a disc landing 1.3° from the top of another disc, frictionless (the case pinned),
 //!   is not frozen there: it ends in equilibrium by the brute-force vertex check
 //!   (`checks::vertex_balance`, no code shared with the gate);
 //! - every rest of a small frictionless run passes the vertex check, and the wake-ups are in

@@ -23,7 +23,7 @@ use crumble::offlattice::settle::dynamics::Dynamics;
 use crumble::offlattice::settle::{Fragment, Release, SettlingMethod};
 use crumble::scene::DynamicsParams;
 
-/// The sleep of rapier's order (the defaults before issue 16): these drops are about
+/// The sleep of rapier's order (0.5 s, stricter than the default's): these drops are about
 /// tunnelling, and a body must not count as asleep while it still falls.
 fn strict_sleep() -> DynamicsParams {
     DynamicsParams {
@@ -53,7 +53,7 @@ fn release_drop(dt: f64, ccd: bool) -> (f64, bool) {
     };
     let tol = p.contact_tol;
     let mut m = Dynamics::new(p);
-    // The release fall stepped, as the limit above describes (issue 16's ballistic start
+    // The release fall stepped, as the limit above describes (the default ballistic start
     // would skip it: it starts 0.1 radii above the contact at the same landing speed).
     m.ballistic = false;
     let frag = Fragment {

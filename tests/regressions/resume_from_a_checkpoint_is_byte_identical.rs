@@ -48,7 +48,7 @@ fn offlattice_resume_is_byte_identical() {
     );
 }
 
-/// An imported soft-contact packing (issue 10): its first cut bonds the file's contacts,
+/// An imported soft-contact packing: its first cut bonds the file's contacts,
 /// later cuts keep them inside bodies; a resumed run must do the same, and its summary
 /// must carry the same load report.
 #[test]

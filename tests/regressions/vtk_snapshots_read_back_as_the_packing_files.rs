@@ -79,7 +79,7 @@ fn offlattice_snapshots_read_back_as_the_csv_packing() {
         let discs: Vec<Vec<f64>> = csv
             .lines()
             .skip(1)
-            // x, y, r (the columns `fragment` and `rest` follow, issue 11).
+            // x, y, r (the columns `fragment` and `rest` follow).
             .map(|l| l.split(',').take(3).map(|c| c.parse().unwrap()).collect())
             .collect();
         let csv_fragment: Vec<i64> = csv
