@@ -7,7 +7,8 @@
 //!    lowest point is [`LIFT_CLEARANCE`] above the highest point of the deposit.
 //! 2. **Fall**: it translates straight down to the first contact with a deposited disc or
 //!    the floor ([`Deposit::fall_distance`], closed form per disc pair; the same answers
-//!    as parry's shape cast of the fragment's compound, see `tests/offlattice_fall_matches_parry.rs`).
+//!    as parry's shape cast of the fragment's compound, see
+//!    `tests/oracles/offlattice_fall_matches_parry.rs`).
 //! 3. **Stable** when the COM's x lies between the leftmost and rightmost contact point,
 //!    floor contacts included (within [`STABILITY_TOL`]; a COM exactly above a single
 //!    contact is stable).

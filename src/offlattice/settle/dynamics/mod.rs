@@ -31,7 +31,7 @@
 //! Resting contacts are worked out from the final pose geometrically, with the scene's
 //! `contact_tol` (rapier's contact manifolds can be stale after sleep: contact recycling
 //! keeps points up to 0.05 radii away, or an empty list;
-//! `tests/dynamics_resting_contacts_come_from_the_final_pose.rs`).
+//! `tests/regressions/dynamics_resting_contacts_come_from_the_final_pose.rs`).
 
 pub mod world;
 

@@ -9,7 +9,7 @@
 //! [`CORRIDOR_MARGIN`] / 2 of an edge (rolling sideways, or sinking into a hole), so the
 //! body never meets a part of the deposit that is not modelled. The periodic sides: the
 //! deposit hands back periodic images (x unwrapped), each one a collider of its own.
-//! `tests/dynamics_corridor_is_large_enough.rs` shows that a corridor three times
+//! `tests/regressions/dynamics_corridor_is_large_enough.rs` shows that a corridor three times
 //! as large gives the same final poses.
 
 use crate::offlattice::model::deposit::Deposit;
