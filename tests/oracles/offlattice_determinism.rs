@@ -15,7 +15,7 @@ const SCENE: &str = "OffLattice(discs: 3000, width: 60.0, mesh: 10.0, generation
                      output: (snapshot_every: 2))";
 
 fn run_with_threads(scene: &Scene, threads: usize) -> tempfile::TempDir {
-    crate::common::run_in_pool(scene, threads)
+    crate::support::run_in_pool(scene, threads)
 }
 
 fn strip_generations_seconds(text: &str) -> String {
@@ -42,7 +42,7 @@ fn strip_summary(text: &str) -> serde_json::Value {
     let mut v: serde_json::Value = serde_json::from_str(text).expect("summary.json parses");
     let o = v.as_object_mut().unwrap();
     // Every reading of the clock and the machine is in `timing` (one schema for both
-    // models since issue 15), and only there.
+    // models), and only there.
     let timing = o.remove("timing").expect("summary.json has `timing`");
     for k in [
         "wall_seconds",

@@ -10,7 +10,7 @@
 //! Each run must have kept speculative results and rejected some, else the validation
 //! would not be exercised.
 
-use crate::common::{offlattice, simulation};
+use crate::support::{offlattice, simulation};
 use crumble::offlattice::cycles::{Settled, Speculation};
 use crumble::offlattice::model::deposit::Deposit;
 use crumble::offlattice::settle::registry::method_for;

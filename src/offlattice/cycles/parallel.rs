@@ -1,8 +1,11 @@
-//! The speculative parallel settling of `settling: Dynamics(parallel: true)` (issue 16):
-//! the fragments of a generation (or the discs of the sedimentation) settled in batches,
-//! one fragment per lane (thread) at once, each speculative result kept only when nothing
-//! committed before it could have changed a bit of it, so that the output is the
-//! sequential loop's for any number of threads.
+//! The speculative parallel settling: the fragments of a generation (or the discs of the
+//! sedimentation) settled at once on several lanes (threads), each speculative result kept
+//! only when nothing committed before it could have changed a bit of it, so that the
+//! output is the sequential loop's for any number of threads. Two ways: rounds of a few
+//! fragments per lane on the deposit as it is ([`settle_speculatively`], the dynamics'
+//! `parallel: true`), and for the kinematic methods a pipeline of lanes with replicas of
+//! the deposit ([`settle_pipelined`], `crumble run --lanes`); and the dynamics' batches,
+//! several fragments in one world ([`settle_batched`]).
 
 use crate::io::output::thread_cpu_seconds;
 use crate::offlattice::model::deposit::Deposit;

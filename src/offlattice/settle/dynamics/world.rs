@@ -9,7 +9,7 @@
 //! [`CORRIDOR_MARGIN`] / 2 of an edge (rolling sideways, or sinking into a hole), so the
 //! body never meets a part of the deposit that is not modelled. The periodic sides: the
 //! deposit hands back periodic images (x unwrapped), each one a collider of its own.
-//! `tests/issue_7_dynamics_corridor_is_large_enough.rs` shows that a corridor three times
+//! `tests/regressions/dynamics_corridor_is_large_enough.rs` shows that a corridor three times
 //! as large gives the same final poses.
 
 use crate::offlattice::model::deposit::Deposit;
@@ -59,9 +59,10 @@ fn with_types(b: ColliderBuilder, alone: bool) -> ColliderBuilder {
 
 /// The rapier world of a deposit: its floor, the deposited discs modelled so far (fixed
 /// colliders), and the fragment being settled (one dynamic body). It is kept between the
-/// fragments settled onto one growing deposit (issue 16: the world, broad phase and narrow
-/// phase are not rebuilt per fragment); [`World::fits`] says whether a deposit is the one
-/// it models (every modelled disc still there, unchanged), else a new one is built.
+/// fragments settled onto one growing deposit (so that the world, broad phase and narrow
+/// phase are not rebuilt per fragment: `crumble bench dynamics` measures what it saves);
+/// [`World::fits`] says whether a deposit is the one it models (every modelled disc still
+/// there, unchanged), else a new one is built.
 pub struct World {
     pub physics: PhysicsWorld,
     /// The fragment's body (None between fragments).
@@ -136,14 +137,14 @@ impl World {
         })
     }
 
-    /// Put the fragment (body-frame discs `discs`) in the world at `pose` (COM x, y,
-    /// angle) moving down at `vy` (≤ 0), and model the corridor of its fall. With
-    /// `rapier_sleep` rapier may put the body to sleep at the scene's thresholds; else it
-    /// never sleeps (the method counts down itself). With `compound` the body's discs are
-    /// one collider, a compound of balls (one broad-phase leaf and one contact pair per
-    /// deposited disc it nears, instead of one per disc of the fragment); else one ball
-    /// collider per disc, as before issue 16. Both give the body the same shape, mass, COM
-    /// and moment of inertia: density 1 on every disc, the body's mass properties the sum of
+    /// Put the fragment (body-frame discs `discs`) in the world at `pose` (COM x, y, angle)
+    /// moving down at `vy` (≤ 0), and model the corridor of its fall. With `rapier_sleep`
+    /// rapier may put the body to sleep at the scene's thresholds; else it never sleeps
+    /// (the method counts down itself). With `compound` the body's discs are one collider,
+    /// a compound of balls (one broad-phase leaf and one contact pair per deposited disc it
+    /// nears, instead of one per disc of the fragment); else one ball collider per disc
+    /// (the measurement's baseline). Both give the body the same shape, mass, COM and
+    /// moment of inertia: density 1 on every disc, the body's mass properties the sum of
     /// the balls' either way (parry's compound sums its parts as rapier sums a body's
     /// colliders; overlaps, up to rapier's resting penetrations in a dynamics packing, are
     /// counted twice by both).
@@ -197,7 +198,7 @@ impl World {
         // one pair per deposited disc it nears: while one of its balls touches the disc,
         // another ball could approach that disc unseen over the whole window and sink into
         // it. Capped at the prediction distance, the compound's pairs are as safe as
-        // separate balls' (`issue_16_dynamics_compound_sees_a_second_contact_on_a_touched_disc.rs`).
+        // separate balls' (`dynamics_compound_sees_a_second_contact_on_a_touched_disc.rs`).
         let ip = &mut self.physics.integration_parameters;
         let window = IntegrationParameters::default().normalized_contact_recycle_distance;
         ip.normalized_contact_recycle_distance = if compound {

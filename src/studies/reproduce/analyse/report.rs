@@ -75,8 +75,8 @@ the generations after n_s to come within 10 % of x_∞ − x_{n_s} (log-interpol
 (n0 for one exponential; 10 %: above the quick profile's noise, a few per cent of the \
 initial distance); `z_two_exp_slow`: the slow time of x_n = x_∞ − a₁ e^(−n/n₁) − \
 a₂ e^(−n/n₂), n₂ ≥ 2 n₁, not resolved where its share of the amplitude is below 2 % or it \
-sits at n₂ = 2 n₁ (one time only); `z_exp`: the single exponential below (the estimator \
-before issue 18; it catches the lattice's fast drop, so it is not in the z-estimator \
+sits at n₂ = 2 n₁ (one time only); `z_exp`: the single exponential below (kept for \
+comparison; it catches the lattice's fast drop, so it is not in the z-estimator \
 spread). Each not resolved below 0.5 or above G generations.
 - **Exponents**: a least-squares power law (log–log) per seed over every mesh of the sweep.
 - **Height h_n** (off-lattice): `height_mean_surface` (mean over columns one radius wide \
