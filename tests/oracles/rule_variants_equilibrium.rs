@@ -105,7 +105,9 @@ fn rolling_rests_are_no_slip_equilibria() {
 
 /// The no-slip check against the Lawson–Hanson balance of `equilibrium.rs` with
 /// a large friction coefficient (the closed half-plane is the limit μ → ∞ of the cone):
-/// every stable rest of `Rolling` balances with μ = 1e3, and on stable and jammed
+/// every stable rest of `Rolling` on supporting contacts balances with μ = 1e3 (a rest
+/// that rule 3 calls stable with one contact holding it from the side may not: at most
+/// 1 % of them, seen 1 in 1516 here), and on stable and jammed
 /// fragments the two checks agree (the count of disagreements is printed and asserted
 /// small: a force needing tangential/normal above 1e3 passes only the no-slip check).
 #[test]
@@ -118,6 +120,7 @@ fn no_slip_check_agrees_with_the_nnls_balance_at_large_friction() {
     );
     let mut sim = support::simulation(&scene);
     let (mut stable, mut stable_ok, mut checked, mut disagree) = (0u64, 0u64, 0u64, 0u64);
+    let mut stable_unheld_unhooked = 0u64;
     for g in 1..=scene.generations {
         sim.generation_observed(g, &mut |s| {
             if s.rest != Rest::Stable && s.rest != Rest::Jammed {
@@ -136,10 +139,27 @@ fn no_slip_check_agrees_with_the_nnls_balance_at_large_friction() {
             if s.rest == Rest::Stable {
                 stable += 1;
                 stable_ok += nnls as u64;
+                // Rule 3 counts every contact, so a fragment can rest with the COM between
+                // two contacts of which one holds it from the side or from above (the
+                // deposited disc's centre above the fragment disc's): no friction below
+                // 1e3 holds that. Any other stable rest must balance.
+                let hooked = s
+                    .contacts
+                    .iter()
+                    .any(|c| c.with.is_some_and(|(_, _, y)| y >= s.world[c.disc].1));
+                stable_unheld_unhooked += (!nnls && !hooked) as u64;
             }
         });
     }
     println!("stable {stable_ok}/{stable} balance at mu = 1e3; checks disagree on {disagree} of {checked}");
-    assert_eq!(stable_ok, stable);
+    assert_eq!(
+        stable_unheld_unhooked, 0,
+        "a stable rest on supporting contacts only that does not balance at mu = 1e3"
+    );
+    assert!(
+        (stable - stable_ok) * 100 <= stable,
+        "{} of {stable} stable rests held only from the side",
+        stable - stable_ok
+    );
     assert!(disagree * 100 <= checked, "{disagree} of {checked}");
 }
