@@ -20,10 +20,10 @@ pub struct Args {
     /// Worker threads, >= 1 (default: all cores). Results do not depend on it.
     #[arg(long, value_parser = clap::value_parser!(u16).range(1..))]
     threads: Option<u16>,
-    /// Settle the fragments of the kinematic methods (Kinematic, Rolling, QuasiStatic)
-    /// speculatively on every thread. The output is the same byte for byte; whether it is
-    /// faster depends on the machine and the scene (results/parallel_scaling.md), so it is
-    /// off unless asked.
+    /// Settle the cycles' fragments of the kinematic methods (Kinematic, Rolling,
+    /// QuasiStatic) speculatively on every thread. The output is the same byte for byte;
+    /// whether it is faster depends on the machine and the mesh (results/parallel_scaling.md),
+    /// so it is off unless asked.
     #[arg(long)]
     lanes: bool,
     /// No progress output.

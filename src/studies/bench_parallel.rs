@@ -2,9 +2,9 @@
 //! (`offlattice::cycles::parallel`) gain, per method and per number of lanes.
 //!
 //! Three parts, each in this one process:
-//! - **Threads**: the sedimentation of 300,000 discs (W = 600) and the cycles of 10^6 discs
-//!   at l = 20 and l = 160 with the kinematic rule, on one thread (the plain loop) and on
-//!   two: wall and CPU time per disc and generation, the kept share, the peak resident
+//! - **Threads**: the sedimentation of 300,000 discs (W = 600; the plain loop on any
+//!   number of threads) and the cycles of 10^6 discs at l = 20 and l = 160 with the
+//!   kinematic rule, on one thread (the plain loop) and on two lanes: wall and CPU time per disc and generation, the kept share, the peak resident
 //!   memory per disc, and whether the two-thread packings equal the one-thread ones bit
 //!   for bit.
 //! - **Lanes**: every method that settles in lanes, on 1, 2 and 4 lanes: the kept share,
@@ -139,11 +139,14 @@ fn run(quick: bool) -> String {
 Written by `crumble bench parallel{}` (src/studies/bench_parallel.rs). Release build, one process. \
 The machine may be shared (the stamp gives its load): wall times are the least reliable figures; CPU times are the \
 process's (every thread's) or the lanes' own thread clocks, which do not count time spent waiting for a core.\n\n\
-Each round of the speculative settling settles the next fragments at once, a few per lane, on the deposit as it \
-is; a result is kept if no disc committed before it since lies in a column its searches visited (its footprint), \
-else it is settled again in a later round. The output is the plain sequential loop's for any number of lanes \
-(tested: tests/regressions/every_method_settles_in_lanes_as_the_sequential_loop.rs; the **same** column below \
-checks it again on these runs). **kept** = the share of the speculative results kept.\n",
+`crumble run --lanes` settles the cycles' fragments of the kinematic methods on lanes: each extra thread keeps a \
+replica of the deposit, brought up to date with the fragments committed so far, and settles the next fragment \
+nobody has taken, a few ahead of the last committed one; the calling thread commits in order, keeps a lane's \
+result if no disc committed since its replica's length lies in a column its searches visited (its footprint), \
+else settles it again itself, and settles the next untaken fragment itself while it waits. Generation 0 (single \
+discs, about 1 µs each) is settled by the plain loop on any number of threads. The output is the plain sequential \
+loop's for any number of lanes (tested: tests/regressions/every_method_settles_in_lanes_as_the_sequential_loop.rs; \
+the **same** column below checks it again on these runs). **kept** = the share of the speculative results kept.\n",
         if quick { " --quick" } else { "" }
     );
 
@@ -271,7 +274,7 @@ a generation outside the settling are left out).\n\n\
         let same = runs
             .iter()
             .all(|r| r.initial == runs[0].initial && r.last == runs[0].last);
-        for (phase, cycles) in [("generation 0", false), ("cycles", true)] {
+        for (phase, cycles) in [("cycles", true)] {
             let pick = |r: &Run| {
                 if cycles {
                     (r.wall, r.spec)

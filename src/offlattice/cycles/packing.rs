@@ -195,7 +195,13 @@ pub fn initial_packing(
             let mut dep = Deposit::with_capacity(scene.width, rmax, n);
             let mut kinds = Vec::with_capacity(n);
             let mut settler = method_for(scene);
-            if let Some(order) = super::parallel::in_order_for(&*settler) {
+            // Lanes pay for a kinematic method's fragments, not for its single discs
+            // (about 1 µs each: the committing thread's share of the work is then as
+            // large as the lanes', results/parallel_scaling.md); the dynamics' pay.
+            let order = super::parallel::in_order_for(&*settler).filter(|o| {
+                !matches!(o, InOrder::Lanes(_)) || !settler.footprint_is_its_searches()
+            });
+            if let Some(order) = order {
                 // The same draws, in the same order, as the sequential loop below, a block
                 // at a time for the lanes (their output does not depend on where a block
                 // ends; a batch's does, so batches take the whole sedimentation at once).

@@ -15,8 +15,9 @@ use crate::offlattice::settle::{
 
 /// Settle the methods whose footprint is their searches (the kinematic methods) in
 /// speculative lanes when the run has more than one thread (`crumble run --lanes`). Off by
-/// default: on the 2-core machine of `results/parallel_scaling.md` the lanes did not beat
-/// one thread. The output is the same either way.
+/// default: on the 2-core machine of `results/parallel_scaling.md` they pay at small
+/// meshes only, and a sweep already runs a run per core. The output is the same either
+/// way.
 pub static SPECULATIVE_LANES: std::sync::atomic::AtomicBool =
     std::sync::atomic::AtomicBool::new(false);
 
@@ -444,9 +445,12 @@ pub fn settle_speculatively(
 }
 
 /// How far ahead of the last committed fragment a lane of [`settle_pipelined`] may settle,
-/// per lane: far enough that a lane seldom waits for the committer, near enough that few
-/// fragments land in its columns between its replica's state and its turn.
-const AHEAD_PER_LANE: usize = 64;
+/// in discs per lane (at least one fragment, at most [`AHEAD_MAX`]): far enough that a
+/// lane seldom waits for the committer, near enough that few fragments land in its
+/// columns between its replica's state and its turn (large fragments, whose footprints
+/// are wide, are overtaken most).
+const AHEAD_DISCS_PER_LANE: usize = 256;
+const AHEAD_MAX: usize = 64;
 
 /// Spins of a waiting thread of [`settle_pipelined`] before it yields its core (a loaded
 /// machine: the thread it waits for may need that core).
@@ -501,7 +505,7 @@ fn settle_on(
 /// the whole call, each with a replica of the deposit that it brings up to date with the
 /// fragments committed so far (inserted in the same order, so the replica is, bit for
 /// bit, the deposit as it was at that length) before it takes the next fragment nobody
-/// has taken, at most [`AHEAD_PER_LANE`] per lane ahead of the last committed one. The
+/// has taken, at most [`AHEAD_DISCS_PER_LANE`] discs per lane ahead of the last committed one. The
 /// calling thread commits in order: a lane's result is kept if no disc committed since
 /// its replica's length lies in a column its searches visited, else the calling thread
 /// settles the fragment again on the deposit itself (exactly); when the next fragment to
@@ -519,7 +523,10 @@ fn settle_pipelined(
     use std::sync::Mutex;
     let len = frags.len();
     let (own, others) = lanes.split_first_mut().expect("at least one lane");
-    let ahead = AHEAD_PER_LANE * others.len();
+    let discs: usize = frags.iter().map(Fragment::len).sum();
+    let mean = discs as f64 / len.max(1) as f64;
+    let ahead =
+        others.len() * ((AHEAD_DISCS_PER_LANE as f64 / mean.max(1.0)) as usize).clamp(1, AHEAD_MAX);
     // The next fragment nobody has taken, and the number committed.
     let taken = AtomicUsize::new(0);
     let committed = AtomicUsize::new(0);
