@@ -6,5 +6,6 @@ pub mod disk;
 pub mod error;
 pub mod memory;
 pub mod nnls;
+pub mod paper;
 pub mod rng;
 pub mod tolerances;

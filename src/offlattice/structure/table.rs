@@ -26,8 +26,9 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 /// Paper: d_f = 2 − α = 1.67 ± 0.03 (α = 0.327) and m_c = 0.304 l^1.695.
-pub const PAPER_2_MINUS_ALPHA: (f64, f64) = (1.67, 0.03);
-pub const PAPER_CHUNK_EXPONENT: f64 = 1.695;
+pub const PAPER_2_MINUS_ALPHA: (f64, f64) =
+    (crate::core::paper::D_F.value, crate::core::paper::D_F.se);
+pub const PAPER_CHUNK_EXPONENT: f64 = crate::core::paper::M_C_EXPONENT.value;
 
 fn read_csv(path: &Path) -> Result<(Vec<String>, Vec<Vec<f64>>), String> {
     let text = std::fs::read_to_string(path)

@@ -9,6 +9,7 @@ use super::relax::{relax_with, steady_mean};
 use super::runs::Run;
 use super::systematics::Choices;
 use super::table::{csv_write, n, ModelAnalysis, Table};
+use crate::core::paper;
 use crate::studies::reproduce::fit;
 use crate::studies::reproduce::plots::{self, power_line, Panel, Series};
 use std::collections::BTreeMap;
@@ -94,7 +95,11 @@ pub fn lattice_with(
         "nu_exponent",
         "steady bulk density ν ∝ l^(d_f − 2) (Fig. 7)",
         "nu",
-        (-0.387, 0.005, "Fig. 7"),
+        (
+            paper::LATTICE_NU_EXPONENT.value,
+            paper::LATTICE_NU_EXPONENT.se,
+            "Fig. 7",
+        ),
     );
     let bc = t.at_largest_mesh(
         "boxcount_d_f",
@@ -130,7 +135,10 @@ pub fn lattice_with(
                     nu_p,
                     &t,
                 ),
-                ("paper: slope −0.387 (slope only)", -0.387),
+                (
+                    "paper: slope −0.387 (slope only)",
+                    paper::LATTICE_NU_EXPONENT.value,
+                ),
             )],
         )?;
         // Fig. 8: box counts (mean over seeds) and local slopes, per mesh.

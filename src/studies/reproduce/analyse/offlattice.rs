@@ -11,6 +11,7 @@ use super::relax::{relax_with, steady_histogram, steady_mean, steady_share, sum_
 use super::runs::Run;
 use super::systematics::Choices;
 use super::table::{csv_write, key, mesh_range, n, upper, ModelAnalysis, Quantity, Table};
+use crate::core::paper;
 use crate::studies::reproduce::fit::{self, Estimate};
 use crate::studies::reproduce::plots::{self, power_line, Series};
 use std::collections::BTreeMap;
@@ -178,13 +179,17 @@ pub fn offlattice_with(
         "alpha",
         "h_∞ ∝ l^α (Fig. 2)",
         "h_inf",
-        (0.327, 0.03, "best fit; ± from d_f = 1.67 ± 0.03"),
+        (
+            paper::ALPHA.value,
+            paper::ALPHA.se,
+            "best fit; ± from d_f = 1.67 ± 0.03",
+        ),
     );
     let (alpha2, _) = t.exponent(
         "alpha_2com",
         "α from height_2com (check)",
         "h_inf_2com",
-        (0.327, 0.03, "as α"),
+        (paper::ALPHA.value, paper::ALPHA.se, "as α"),
     );
     let zs = super::table::z_quantities(&t);
     let alpha_seeds: Vec<f64> = t
@@ -196,7 +201,7 @@ pub fn offlattice_with(
         "d_f",
         "d_f = 2 − α",
         fit::mean_se(&alpha_seeds),
-        (1.67, 0.03, "Eq. (3)"),
+        (paper::D_F.value, paper::D_F.se, "Eq. (3)"),
         t.mesh_range(),
         alpha.alt.as_ref().map(|(e, r)| {
             (
@@ -212,25 +217,37 @@ pub fn offlattice_with(
         "portion_mass_exponent",
         "M/N_p ∝ l^d_f, portions counted in the cut",
         "portion_mass",
-        (1.67, 0.03, "= d_f"),
+        (paper::D_F.value, paper::D_F.se, "= d_f"),
     );
     let (fme, fme_pref) = t.exponent(
         "fragment_mass_exponent",
         "M/N_f ∝ l (Fig. 3)",
         "fragment_mass",
-        (1.0, 0.0, "M/N_f ∝ l"),
+        (
+            paper::FRAGMENT_MASS_EXPONENT.value,
+            paper::FRAGMENT_MASS_EXPONENT.se,
+            "M/N_f ∝ l",
+        ),
     );
     let (fpp, _) = t.exponent(
         "fragments_per_portion_exponent",
         "N_f/N_p ∝ l^(d_f − 1), Eq. (4)",
         "fragments_per_portion",
-        (0.67, 0.03, "d_f − 1"),
+        (
+            paper::FRAGMENTS_PER_PORTION_EXPONENT.value,
+            paper::FRAGMENTS_PER_PORTION_EXPONENT.se,
+            "d_f − 1",
+        ),
     );
     let tau = t.at_largest_mesh(
         "tau",
         "dust exponent τ (Fig. 4)",
         "tau",
-        (1.41, 0.0, "from d_f (2 − τ) = 1 with d_f = 1.695"),
+        (
+            paper::TAU.value,
+            paper::TAU.se,
+            "from d_f (2 − τ) = 1 with d_f = 1.695",
+        ),
         format!("l = {}, 1 ≤ m ≤ (M/N_p)/10", n(lmax)),
         |l2| format!("l = {}", n(l2)),
     );
@@ -239,13 +256,21 @@ pub fn offlattice_with(
         "m_c_exponent",
         "m_c ∝ l^d_f (Fig. 5)",
         "m_c",
-        (1.695, 0.0, "m_c = 0.304 l^1.695"),
+        (
+            paper::M_C_EXPONENT.value,
+            paper::M_C_EXPONENT.se,
+            "m_c = 0.304 l^1.695",
+        ),
     );
     let mc_pref = Quantity::new(
         "m_c_prefactor",
         "prefactor of m_c (Fig. 5)",
         mcp,
-        (0.304, 0.0, "m_c = 0.304 l^1.695"),
+        (
+            paper::M_C_PREFACTOR.value,
+            paper::M_C_PREFACTOR.se,
+            "m_c = 0.304 l^1.695",
+        ),
         format!("{}, meshes with an interior maximum", t.mesh_range()),
         upper(meshes, &mc_seed).map(|(m, y)| (fit::power_law_over_seeds(&m, &y).1, mesh_range(&m))),
     );
@@ -278,7 +303,11 @@ pub fn offlattice_with(
         "solid_fraction_exponent",
         "bulk solid fraction ∝ l^(d_f − 2)",
         "solid_fraction",
-        (-0.33, 0.03, "implied: d_f − 2 with d_f = 1.67 ± 0.03"),
+        (
+            paper::SOLID_FRACTION_EXPONENT.value,
+            paper::SOLID_FRACTION_EXPONENT.se,
+            "implied: d_f − 2 with d_f = 1.67 ± 0.03",
+        ),
     );
 
     if let Some(out) = out {
@@ -313,7 +342,7 @@ pub fn offlattice_with(
                         alpha_pref,
                         &t,
                     ),
-                    ("paper: α = 0.327 (slope only)", 0.327),
+                    ("paper: α = 0.327 (slope only)", paper::ALPHA.value),
                 ),
                 relaxation_time_panel(&t, "Fig. 2 inset: relaxation time", MESH, &zs, sys),
             ],
@@ -357,7 +386,7 @@ pub fn offlattice_with(
                         ),
                         Series::paper(
                             "paper: d_f = 1.67 (slope only)",
-                            anchored(&pp, 1.67, l0, l1),
+                            anchored(&pp, paper::D_F.value, l0, l1),
                         ),
                     ],
                 ),
@@ -397,7 +426,7 @@ pub fn offlattice_with(
         if let Some((m1, f1)) = anchor_f {
             f_series.push(Series::paper(
                 "paper: m^−1.41 dust (slope only)",
-                power_line(f1 * m1.powf(1.41), -1.41, 1.0, mmax),
+                power_line(f1 * m1.powf(paper::TAU.value), -paper::TAU.value, 1.0, mmax),
             ));
         }
         plots::figure(
@@ -432,7 +461,15 @@ pub fn offlattice_with(
                         mcp,
                         &t,
                     ),
-                    Series::paper("paper: 0.304 l^1.695", power_line(0.304, 1.695, l0, l1)),
+                    Series::paper(
+                        "paper: 0.304 l^1.695",
+                        power_line(
+                            paper::M_C_PREFACTOR.value,
+                            paper::M_C_EXPONENT.value,
+                            l0,
+                            l1,
+                        ),
+                    ),
                 ],
             )],
         )?;

@@ -4,6 +4,7 @@
 
 use super::runs::Run;
 use super::systematics::Systematic;
+use crate::core::paper;
 use crate::studies::reproduce::fit::{self, Estimate};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -219,7 +220,7 @@ pub(super) const Z_ESTIMATOR_SPREAD: usize = 3;
 pub(super) fn z_quantities(t: &Table) -> Vec<(Quantity, Estimate)> {
     Z_ESTIMATORS
         .iter()
-        .map(|&(col, key, what)| t.exponent(key, what, col, (1.0, 0.0, "z = 1")))
+        .map(|&(col, key, what)| t.exponent(key, what, col, (paper::Z.value, paper::Z.se, "z = 1")))
         .collect()
 }
 
