@@ -180,6 +180,72 @@ fn crate_paths_full(text: &str) -> Vec<Vec<String>> {
     out
 }
 
+/// The module path of a file of `src/`: `a/b/c.rs` is `a::b::c`, `a/b/mod.rs` is `a::b`.
+fn module_of(src: &Path, file: &Path) -> Vec<String> {
+    let rel = file.strip_prefix(src).unwrap().with_extension("");
+    let mut segs: Vec<String> = rel
+        .components()
+        .map(|c| c.as_os_str().to_string_lossy().into_owned())
+        .collect();
+    if segs
+        .last()
+        .is_some_and(|s| s == "mod" || s == "lib" || s == "main")
+    {
+        segs.pop();
+    }
+    segs
+}
+
+/// Every `super::…` (and `super::super::…`) path in the code lines of `text`, a file of
+/// the module `module`, made absolute (the segments after `crate::`).
+fn super_paths(text: &str, module: &[String]) -> Vec<Vec<String>> {
+    let code: String = text
+        .lines()
+        .map(|l| l.split("//").next().unwrap_or(""))
+        .collect::<Vec<_>>()
+        .join("\n");
+    let mut out = Vec::new();
+    let mut from = 0;
+    while let Some(k) = code[from..].find("super::") {
+        let i = from + k;
+        let before = &code[..i];
+        let after_all = &code[i..];
+        from = i + 7;
+        // Only the first `super` of a chain, not one inside an identifier.
+        if before.ends_with("::") || before.ends_with(|c: char| c.is_alphanumeric() || c == '_') {
+            continue;
+        }
+        let mut t = after_all;
+        let mut ups = 0;
+        while let Some(r) = t.strip_prefix("super::") {
+            ups += 1;
+            t = r;
+        }
+        // `super` of module a::b is a, whether the module is a/b.rs or a/b/mod.rs.
+        if ups > module.len() {
+            continue;
+        }
+        let mut segs: Vec<String> = module[..module.len() - ups].to_vec();
+        loop {
+            let id: String = t
+                .chars()
+                .take_while(|c| c.is_alphanumeric() || *c == '_')
+                .collect();
+            if id.is_empty() {
+                break;
+            }
+            t = &t[id.len()..];
+            segs.push(id);
+            match t.strip_prefix("::") {
+                Some(r) => t = r,
+                None => break,
+            }
+        }
+        out.push(segs);
+    }
+    out
+}
+
 /// The file of `src/` that a path's module prefix names: the longest prefix that is a
 /// file (`a/b.rs` or `a/b/mod.rs`).
 fn file_of(src: &Path, segs: &[String]) -> Option<PathBuf> {
@@ -204,7 +270,9 @@ fn no_two_files_import_each_other_round_a_circle() {
     let mut edges: Vec<BTreeSet<usize>> = vec![BTreeSet::new(); files.len()];
     for (i, f) in files.iter().enumerate() {
         let text = std::fs::read_to_string(f).unwrap();
-        for segs in crate_paths_full(&text) {
+        let module = module_of(&src, f);
+        let relative = super_paths(&text, &module);
+        for segs in crate_paths_full(&text).into_iter().chain(relative) {
             if let Some(to) = file_of(&src, &segs) {
                 let j = index(&to);
                 // A module's own mod.rs declares its children: that is not an import.
@@ -252,6 +320,31 @@ fn no_two_files_import_each_other_round_a_circle() {
             }
         }
     }
+}
+
+#[test]
+fn super_paths_are_read_as_the_modules_they_name() {
+    // `super::` in a/b/c.rs names a::b, in a/b/mod.rs names a; chains climb once per
+    // `super`, and a `super` inside a longer path or a comment is not another import.
+    let m = |v: &[&str]| v.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+    let text =
+        "use super::table::Quantity;\nlet x = super::super::fit::power_law(a);\n// super::gone\n";
+    assert_eq!(
+        super_paths(text, &m(&["studies", "reproduce", "analyse", "figures"])),
+        vec![
+            m(&["studies", "reproduce", "analyse", "table", "Quantity"]),
+            m(&["studies", "reproduce", "fit", "power_law"]),
+        ]
+    );
+    let src = Path::new("/x/src");
+    assert_eq!(
+        module_of(src, Path::new("/x/src/a/b/mod.rs")),
+        m(&["a", "b"])
+    );
+    assert_eq!(
+        module_of(src, Path::new("/x/src/a/b/c.rs")),
+        m(&["a", "b", "c"])
+    );
 }
 
 #[test]

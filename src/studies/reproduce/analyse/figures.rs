@@ -130,7 +130,7 @@ pub(super) fn relaxation_plot(
 
 /// The systematic uncertainty of each quantity (by key), known once the variants of
 /// [`super::systematics`] are run; empty before (and for the variants themselves).
-pub type SysOf = std::collections::BTreeMap<&'static str, f64>;
+pub use super::table::SysOf;
 
 /// `value ± se (stat)` for a legend, with ` ± sys (sys)` when the quantity `key` has a
 /// systematic uncertainty in `sys` (a legend's ± is not only the statistical one).

@@ -54,6 +54,7 @@ mod report;
 mod runs;
 mod systematics;
 mod table;
+mod uncertainty;
 
 pub use figures::anchored;
 pub use lattice::lattice;

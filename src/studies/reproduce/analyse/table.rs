@@ -3,7 +3,7 @@
 //! meshes per seed, a value at the largest mesh), its CSV tables and its JSON.
 
 use super::runs::Run;
-use super::systematics::Systematic;
+use super::uncertainty::Systematic;
 use crate::core::paper;
 use crate::studies::reproduce::fit::{self, Estimate};
 use std::collections::BTreeMap;
@@ -25,7 +25,7 @@ pub struct Quantity {
     /// the second-largest mesh for τ and the box-counting dimension): a check of how much
     /// the choice of range moves it, beyond the statistical ±.
     pub alt: Option<(Estimate, String)>,
-    /// The spread over the analysis choices ([`super::systematics`]); zero until the
+    /// The spread over the analysis choices ([`super::uncertainty`]); zero until the
     /// variants are run.
     pub sys: Systematic,
 }
@@ -57,7 +57,7 @@ impl Quantity {
 
     /// crumble's σ: √(stat² + sys²).
     pub fn sigma(&self) -> f64 {
-        super::systematics::combined(self.value.se, self.sys.total)
+        super::uncertainty::combined(self.value.se, self.sys.total)
     }
 
     /// (crumble − paper) / √(stat² + sys² + paper_se²).
@@ -140,9 +140,12 @@ pub struct ModelAnalysis {
     pub json: serde_json::Value,
 }
 
+/// The systematic uncertainty of each quantity, by key (for the plots' legends).
+pub type SysOf = BTreeMap<&'static str, f64>;
+
 impl ModelAnalysis {
     /// The systematic uncertainty of each quantity, by key (for the plots' legends).
-    pub fn sys_of(&self) -> super::figures::SysOf {
+    pub fn sys_of(&self) -> SysOf {
         self.quantities
             .iter()
             .map(|q| (q.key, q.sys.total))
