@@ -42,6 +42,8 @@ pub fn max_atoms_in(len: usize) -> usize {
 struct Snapshot {
     timestep: u64,
     natoms: usize,
+    /// Line number (1-based) of the count, for messages.
+    natoms_line: usize,
     bounds: Option<BoxBounds>,
     /// Line index (0-based) of the `ITEM: ATOMS` line.
     atoms_at: Option<usize>,
@@ -90,6 +92,7 @@ pub fn read(
             snaps.push(Snapshot {
                 timestep: t,
                 natoms: 0,
+                natoms_line: 0,
                 bounds: None,
                 atoms_at: None,
             });
@@ -112,6 +115,7 @@ pub fn read(
                     format!("number of atoms `{t}` is not a whole number"),
                 )
             })?;
+            snap.natoms_line = k + 2;
             let most = max_atoms_in(text.len());
             if snap.natoms > most {
                 return Err(line_error(
@@ -160,7 +164,45 @@ pub fn read(
             k += 2; // a third line (z) for a 3D box is skipped as an atom-less line
         } else if item.starts_with("ATOMS") {
             snap.atoms_at = Some(k);
-            k += 1 + snap.natoms;
+            // The rows of the block run to the next `ITEM:` line or the file's end
+            // (blank lines at the very end aside). A count that disagrees with them is an
+            // error, not a note: a dump cut short or two dumps written into one file are
+            // a wrong input, and reading the declared count of rows would take some of
+            // the discs silently (or take the next snapshot's header for atoms).
+            let end = lines[k + 1..]
+                .iter()
+                .position(|l| l.trim_start().starts_with("ITEM:"))
+                .map_or(lines.len(), |p| k + 1 + p);
+            let rows = lines[k + 1..end]
+                .iter()
+                .rposition(|l| !l.trim().is_empty())
+                .map_or(0, |p| p + 1);
+            if rows != snap.natoms {
+                let declared = match snap.natoms_line {
+                    0 => "no `ITEM: NUMBER OF ATOMS` precedes it (0 atoms)".to_string(),
+                    l => format!(
+                        "`ITEM: NUMBER OF ATOMS` (line {l}) declares {} atoms",
+                        snap.natoms
+                    ),
+                };
+                let found = match rows {
+                    0 => "no atom line follows `ITEM: ATOMS`".to_string(),
+                    n => format!(
+                        "{n} atom lines follow `ITEM: ATOMS` (lines {}..={})",
+                        k + 2,
+                        k + 1 + n
+                    ),
+                };
+                return Err(line_error(
+                    path,
+                    k + 1,
+                    format!(
+                        "timestep {}: {declared}, but {found}: a dump cut short or two dumps in one file; make the count and the rows agree",
+                        snap.timestep
+                    ),
+                ));
+            }
+            k = end;
         } else {
             k += 1; // other ITEMs (none in dump custom): ignored
         }
