@@ -7,4 +7,5 @@ pub mod error;
 pub mod memory;
 pub mod nnls;
 pub mod rng;
+pub mod sum;
 pub mod tolerances;

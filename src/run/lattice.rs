@@ -212,7 +212,9 @@ impl Model for LatticeRun {
             .copied()
             .filter(|d| d.is_finite())
             .collect();
-        let late = half.iter().sum::<f64>() / half.len().max(1) as f64;
+        // A mean over no finite density is absent (null), never 0.
+        let late = (!half.is_empty())
+            .then(|| crate::core::sum::sum(half.iter().copied()) / half.len() as f64);
         let fields = serde_json::json!({
             "particles": s.particles,
             "width": s.width,

@@ -46,7 +46,8 @@ pub fn finish(hist: Vec<u64>) -> Coordination {
     let s: u64 = hist.iter().enumerate().map(|(z, &c)| z as u64 * c).sum();
     Coordination {
         discs: n as usize,
-        mean: if n > 0 { s as f64 / n as f64 } else { 0.0 },
+        // No disc in the slab: a mean over nothing is NaN (null in JSON), never 0.
+        mean: if n > 0 { s as f64 / n as f64 } else { f64::NAN },
         histogram: hist,
     }
 }

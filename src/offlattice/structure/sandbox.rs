@@ -94,7 +94,8 @@ pub fn finish(radii: &[f64], sums: &[f64], n: usize, mesh: f64) -> Sandbox {
     let mass: Vec<(f64, f64)> = radii
         .iter()
         .zip(sums)
-        .map(|(&r, &m)| (r, if n > 0 { m / n as f64 } else { 0.0 }))
+        // No centre: a mean over nothing is NaN (the fit leaves it out), never 0.
+        .map(|(&r, &m)| (r, if n > 0 { m / n as f64 } else { f64::NAN }))
         .collect();
     let fit = fit_loglog(&mass, 2.0, mesh);
     Sandbox {

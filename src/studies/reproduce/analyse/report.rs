@@ -143,7 +143,7 @@ of the machine that ran them: they are not benchmarks.\n",
         )
         .unwrap();
     }
-    let cpu: f64 = off_runs.iter().chain(lat_runs).map(|r| r.seconds).sum();
+    let cpu = crate::core::sum::sum(off_runs.iter().chain(lat_runs).map(|r| r.seconds));
     writeln!(md, "Sum of the runs' own wall times: {cpu:.0} s.\n").unwrap();
     writeln!(md, "## Results\n").unwrap();
     writeln!(md, "σ = √(stat² + sys²): stat is the standard error over seeds, sys the spread over the analysis choices (half-range per source, sources in quadrature; see Definitions). A difference from the paper is **significant** when |crumble − paper| > {SIGNIFICANT} √(σ² + σ_paper²).\n").unwrap();
