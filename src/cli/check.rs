@@ -41,6 +41,11 @@ pub fn run(args: Args) -> Result<(), String> {
             ));
         }
     }
+    if let Scene::OffLattice(o) = &s {
+        for w in o.settling_warnings() {
+            say(&format!("warning: {w}"));
+        }
+    }
     let mem = crumble::core::memory::machine_memory();
     say(&format!(
         "memory estimate (an upper bound): {} of the machine's {}",

@@ -131,5 +131,15 @@ pub fn run_model<M: Model>(
     summary["timing"] = serde_json::Value::Object(timing);
     dir.write_summary(&summary)?;
     checkpoint::remove(out)?;
+    // Fragments a cap left unsettled make every number of the run suspect: said even
+    // under --quiet, with the counts of summary.json.
+    if let Some(u) = summary["unsettled"].as_array().filter(|u| !u.is_empty()) {
+        let words: Vec<&str> = u.iter().filter_map(|w| w.as_str()).collect();
+        crate::io::output::say(&format!(
+            "warning: {}: fragments left unsettled over the run: {}; raise the cap or see summary.json",
+            out.display(),
+            words.join(", ")
+        ));
+    }
     Ok(())
 }

@@ -3,7 +3,7 @@
 //! `summary.json`, around [`Simulation`]'s cycles.
 
 use crate::io::output::{num, Progress};
-use crate::offlattice::cycles::packing::RestKind;
+use crate::offlattice::cycles::packing::{RestCounts, RestKind};
 use crate::offlattice::cycles::{GenerationStats, Simulation, GENERATION_COLUMNS};
 use crate::offlattice::model::deposit::Disc;
 use crate::run::checkpoint::ModelState;
@@ -197,10 +197,29 @@ impl Model for OffLatticeRun {
             "violations_total": all.iter().map(|a| a.rests.violations).sum::<u64>(),
             "wakeups_total": all.iter().map(|a| a.rests.wakeups).sum::<u64>(),
         });
+        // Totals over every generation of the fragments left unsettled, in words: present
+        // only when there are some.
+        let mut total = RestCounts::default();
+        for a in all {
+            total.frozen += a.rests.frozen;
+            total.step_cap += a.rests.step_cap;
+            total.violations += a.rests.violations;
+        }
+        let unsettled = unsettled(&total);
+        if !unsettled.is_empty() {
+            fields["unsettled"] = unsettled.into();
+        }
+        if last.fragments == 0 {
+            // A given packing before its first cut has no fragments: their mean mass is a
+            // mean over nothing, absent (null) with the reason beside it, never 0.
+            fields["final"]["mean_fragment_mass"] = serde_json::Value::Null;
+            fields["final"]["mean_fragment_mass_absent"] =
+                "no fragments: the packing was given and no cycle has cut it yet".into();
+        }
         if let Some(report) = &self.sim.load_report {
             fields["load_report"] = serde_json::to_value(report).unwrap_or_default();
         }
-        let generation_seconds: f64 = all[1..].iter().map(|a| a.seconds).sum();
+        let generation_seconds = crate::core::sum::sum(all[1..].iter().map(|a| a.seconds));
         let sediment_rate = all[0].fragments as f64 / all[0].seconds.max(1e-12);
         let timing = serde_json::json!({
             "initial_seconds": all[0].seconds,
@@ -276,13 +295,45 @@ fn record(
             crate::io::output::write_atomic(&dir.file(&format!("packing_{g:04}.vtp")), &bytes)?;
         }
     }
+    let unsettled = unsettled(&st.rests);
     dir.report(&format!(
-        "generation {g}: height {:.2}, solid fraction {:.4}, {} fragments, {} frozen/jammed, {:.2} s",
+        "generation {g}: height {:.2}, solid fraction {:.4}, {} fragments, {} frozen/jammed{}, {:.2} s",
         st.height_mean_surface,
         st.solid_fraction_bulk,
         st.fragments,
         st.rests.frozen + st.rests.jammed,
+        if unsettled.is_empty() {
+            String::new()
+        } else {
+            format!(" (unsettled: {})", unsettled.join(", "))
+        },
         st.seconds
     ));
     Ok(())
+}
+
+/// The fragments a cap or the method's own check left where they are rather than at
+/// rest, in words; empty when there are none. A cap reached is a setting's doing, not the
+/// physics': it is said wherever the counts are shown, never folded into the rests.
+pub fn unsettled(r: &RestCounts) -> Vec<String> {
+    let mut out = Vec::new();
+    if r.frozen > 0 {
+        out.push(format!(
+            "{} frozen at the max_pivot_steps cap (frozen_cap)",
+            r.frozen
+        ));
+    }
+    if r.step_cap > 0 {
+        out.push(format!(
+            "{} still moving at the settling's max_steps cap (step_cap)",
+            r.step_cap
+        ));
+    }
+    if r.violations > 0 {
+        out.push(format!(
+            "{} contacts overlapping a disc or the floor deeper than the settling's tolerance (violations)",
+            r.violations
+        ));
+    }
+    out
 }

@@ -371,6 +371,39 @@ impl Default for DynamicsParams {
     }
 }
 
+/// Below this `max_pivot_steps`, the cap freezes fragments that are still turning: in
+/// `scenes/dynamics_small.ron` with the kinematic rule (1200 discs, width 60, mesh 10,
+/// 3 generations) a cap of 1 froze 724 fragments, 3 froze 58, 10 froze 1, 30 and above
+/// none. A smaller cap is allowed (to study the cap), and `crumble check` warns.
+pub const FEW_PIVOT_STEPS: u32 = 30;
+
+impl OffLatticeScene {
+    /// Settings that leave fragments unsettled (frozen or still moving at a cap), in
+    /// words, for `crumble check`: each certain or measured, never a guess at the physics.
+    pub fn settling_warnings(&self) -> Vec<String> {
+        let mut out = Vec::new();
+        let kinematic = !matches!(self.settling, Settling::Dynamics(_));
+        if kinematic && self.max_pivot_steps < FEW_PIVOT_STEPS {
+            out.push(format!(
+                "max_pivot_steps = {} is below {FEW_PIVOT_STEPS}: fragments still turning at the cap are frozen where they are, not at rest (counted as frozen_cap in generations.csv and summary.json; a 1200-disc run froze 724 fragments at 1, none at {FEW_PIVOT_STEPS})",
+                self.max_pivot_steps
+            ));
+        }
+        if let Settling::Dynamics(p) = &self.settling {
+            // A body sleeps (settles) only after `time_until_sleep` below the sleep
+            // speeds: with no more steps than that, none can settle before the cap.
+            let sleep_steps = (p.time_until_sleep / p.dt).ceil();
+            if p.max_steps as f64 <= sleep_steps {
+                out.push(format!(
+                    "settling.Dynamics.max_steps = {} is at most time_until_sleep / dt ({sleep_steps} steps): no fragment can fall asleep before the cap, so every one is left where the cap stops it (counted as step_cap in generations.csv and summary.json)",
+                    p.max_steps
+                ));
+            }
+        }
+        out
+    }
+}
+
 fn default_max_pivot_steps() -> u32 {
     10_000
 }
