@@ -863,9 +863,22 @@ impl Scene {
         })?;
         let (key, value) = (key.trim(), value.trim());
         fn parse<T: serde::de::DeserializeOwned>(key: &str, value: &str) -> Result<T, SceneError> {
-            ron_options()
-                .from_str(value)
-                .map_err(|e| SceneError::Override(format!("override `{key}={value}`: {e}")))
+            ron_options().from_str(value).map_err(|e| {
+                // An integer out of its type's range names the field and its range, as
+                // the error of the same value in a scene file does: the key itself, or
+                // the field inside the value (`settling=Dynamics(max_steps: -1)`).
+                let field = matches!(e.code, ron::Error::IntegerOutOfBounds).then(|| {
+                    integer_out_of_bounds_field(value, &e)
+                        .unwrap_or_else(|| key.rsplit('.').next().unwrap_or(key).to_string())
+                });
+                match field {
+                    Some(f) => SceneError::Override(format!(
+                        "override `{key}={value}`: {e}: field `{f}` (allowed {})",
+                        integer_allowed(&f)
+                    )),
+                    None => SceneError::Override(format!("override `{key}={value}`: {e}")),
+                }
+            })
         }
         let unknown = |fields: &str| {
             SceneError::Override(format!(
@@ -958,9 +971,14 @@ pub fn integer_allowed(field: &str) -> String {
         "discs" => format!("1 ..= {MAX_DISCS}"),
         "particles" => format!("1 ..= {MAX_PARTICLES}"),
         "seed" => format!("0 ..= {}", u64::MAX),
-        "width" | "mesh" | "generations" | "max_pivot_steps" | "snapshot_every" | "snapshots" => {
+        "width" | "mesh" | "generations" | "snapshot_every" | "snapshots" | "checkpoint_every" => {
             format!("0 ..= {}", u32::MAX)
         }
+        // The ranges the scene's checks allow (validate), so that both errors agree.
+        "max_pivot_steps" | "max_steps" => format!("1 ..= {}", u32::MAX),
+        "solver_iterations" => "1 ..= 1000".into(),
+        "pgs_iterations" => "1 ..= 100".into(),
+        "batch" => format!("0 ..= {MAX_BATCH}"),
         _ => "the range of the field's integer type".into(),
     }
 }

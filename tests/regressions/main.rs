@@ -13,6 +13,7 @@ mod dynamics_batches_settle_each_fragment_as_alone;
 mod dynamics_cut_bonds_every_pair_closer_than_contact_tol;
 mod dump_atom_count_must_match_its_rows;
 mod means_over_nothing_are_absent_never_zero;
+mod set_names_the_allowed_range_as_the_scene_file_does;
 mod unsettled_fragments_are_reported_wherever_counts_are_shown;
 mod issue_10_soft_packing_run_creates_no_overlaps;
 #[cfg(feature = "dynamics")]
