@@ -59,7 +59,7 @@ pub fn run(args: Args) -> Result<(), String> {
         ),
         Some(p) => {
             crumble::io::ownership::register_input(p);
-            let text = std::fs::read_to_string(p).map_err(|e| format!("{}: {e}", p.display()))?;
+            let text = crumble::io::input::read_text(p, "plan file")?;
             let plan = rv::Plan::from_ron(&text).map_err(|e| format!("{}: {e}", p.display()))?;
             let stem = p
                 .file_stem()

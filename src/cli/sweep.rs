@@ -42,8 +42,7 @@ pub fn run(args: Args) -> Result<(), String> {
     // Runs of a sweep stop at a generation's end on SIGINT/SIGTERM, leaving a
     // checkpoint that the next sweep continues from.
     install_signals()?;
-    let text = std::fs::read_to_string(&sweep)
-        .map_err(|e| format!("cannot read {}: {e}", sweep.display()))?;
+    let text = crumble::io::input::read_text(&sweep, "sweep file")?;
     let s = SweepFile::from_ron(&text).map_err(|e| format!("{}: {e}", sweep.display()))?;
     let r = run_sweep(
         &s,

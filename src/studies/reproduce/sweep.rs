@@ -209,8 +209,7 @@ impl SweepFile {
     }
 
     pub fn load(path: &Path) -> Result<SweepFile, SweepError> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| SweepError::File(format!("cannot read {}: {e}", path.display())))?;
+        let text = crate::io::input::read_text(path, "sweep file").map_err(SweepError::File)?;
         SweepFile::from_ron(&text).map_err(|e| match e {
             SweepError::Parse(m) => SweepError::Parse(format!("{}:{m}", path.display())),
             other => other,
