@@ -755,8 +755,7 @@ impl Scene {
 
     /// Read a scene file; relative packing file paths are resolved against its folder.
     pub fn load(path: &Path) -> Result<Scene, SceneError> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| SceneError::File(format!("cannot read {}: {e}", path.display())))?;
+        let text = crate::io::input::read_text(path, "scene file").map_err(SceneError::File)?;
         let mut scene = Scene::from_ron(&text).map_err(|e| match e {
             SceneError::Parse(m) => SceneError::Parse(format!("{}:{m}", path.display())),
             other => other,
@@ -1095,6 +1094,23 @@ impl OffLatticeScene {
         if let Some(rmax) = rmax {
             self.check_sizes(rmax)?;
         }
+        // The smallest radius a sedimentation draws, against what f64 coordinates in a
+        // container this wide resolve.
+        if matches!(self.initial, InitialPacking::Sedimentation) {
+            let rmin = self.radius.range().0;
+            if rmin <= crate::core::tolerances::min_radius(self.width) {
+                let field = match self.radius {
+                    RadiusDistribution::Fixed(_) => "radius",
+                    RadiusDistribution::Uniform { .. } => "radius.min",
+                    RadiusDistribution::Gaussian { .. } => "radius (its smallest, mean * (1 - truncate_sd * relative_sd))",
+                };
+                return Err(SceneError::field(
+                    field,
+                    format!("{rmin:e}"),
+                    crate::core::tolerances::min_radius_allowed(self.width),
+                ));
+            }
+        }
         match &self.initial {
             InitialPacking::Sedimentation => match self.discs {
                 None => {
@@ -1231,6 +1247,13 @@ pub fn check_listed_discs(
                 &format!("{name}.r"),
                 r,
                 "a finite radius > 0",
+            ));
+        }
+        if r <= crate::core::tolerances::min_radius(width) {
+            return Err(SceneError::field(
+                &format!("{name}.r"),
+                format!("{r:e}"),
+                crate::core::tolerances::min_radius_allowed(width),
             ));
         }
         if !(x.is_finite() && (0.0..width).contains(&x)) {

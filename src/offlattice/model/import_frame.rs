@@ -197,6 +197,13 @@ pub fn apply(
             wrapped += 1;
         }
         let (y, r) = ((y - floor_at) * factor, r * factor);
+        if r <= crate::core::tolerances::min_radius(width) {
+            return Err(SceneError::field(
+                &format!("{}.r (of {})", name(raw.ids.as_deref(), i), spec.path.display()),
+                format!("{r:e}"),
+                crate::core::tolerances::min_radius_allowed(width),
+            ));
+        }
         let depth = r - y;
         if depth > tol {
             return Err(SceneError::field(
