@@ -100,7 +100,7 @@ fn one(dir: &Path, sel: report::Selection, tol: f64) -> Result<report::Structure
 /// `--table`: the d_f table over the run directories, printed and written to `--out`.
 fn table(args: Args, tol: f64) -> Result<(), String> {
     // The command line, each --note's text left out (it is printed above).
-    let mut argv = std::env::args();
+    let mut argv = std::env::args_os().map(|a| a.to_string_lossy().into_owned());
     argv.next();
     let mut cmd = vec!["crumble".to_string()];
     while let Some(a) = argv.next() {

@@ -64,7 +64,9 @@ impl From<LockError> for String {
 
 /// The command line of this process, for the lock file.
 fn this_command() -> String {
-    let mut args = std::env::args();
+    // Lossy: the lock file's words are for a message only, and an argument that is not
+    // UTF-8 (a Python host's argv, say) must not panic here.
+    let mut args = std::env::args_os().map(|a| a.to_string_lossy().into_owned());
     let prog = args
         .next()
         .map(|p| {

@@ -8,11 +8,14 @@ mod common;
 #[path = "../issue_8_support/mod.rs"]
 mod issue_8_support;
 
+mod arguments_that_are_not_utf8_are_refused;
 #[cfg(feature = "dynamics")]
 mod dynamics_batches_settle_each_fragment_as_alone;
 mod dynamics_cut_bonds_every_pair_closer_than_contact_tol;
 mod dump_atom_count_must_match_its_rows;
+mod inputs_that_are_not_regular_files_are_refused;
 mod means_over_nothing_are_absent_never_zero;
+mod radii_below_what_f64_resolves_at_the_width_are_refused;
 mod set_names_the_allowed_range_as_the_scene_file_does;
 mod unsettled_fragments_are_reported_wherever_counts_are_shown;
 mod issue_10_soft_packing_run_creates_no_overlaps;
