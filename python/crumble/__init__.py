@@ -183,6 +183,14 @@ class Scene:
         return f"Scene(model={self.model!r}, {fields})"
 
 
+def _index(value: Any, name: str) -> int:
+    """An index given from Python as an integer (int or numpy integer, not bool): a float
+    or a string is a TypeError, never truncated or parsed into another index."""
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+        raise TypeError(f"{name} must be an integer, not {type(value).__name__} ({value!r})")
+    return int(value)
+
+
 def _json_default(v: Any) -> Any:
     if isinstance(v, np.integer):
         return int(v)
@@ -271,7 +279,7 @@ class RunDir:
             if not gens:
                 raise FileNotFoundError(f"{self.path}: no snapshot")
             generation = gens[-1]
-        g = int(generation)
+        g = _index(generation, "generation")
         lat = self.path / f"lattice_{g:04}.bin"
         if lat.exists():
             return _lattice_array(*_crumble.read_lattice(str(lat)))

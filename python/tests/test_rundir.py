@@ -121,3 +121,13 @@ def test_simulation_in_memory_is_the_run(which, request):
             else:
                 for k in ("x", "y", "r", "fragment", "rest"):
                     assert (getattr(p, k) == getattr(snap, k)).all(), k
+
+
+def test_a_snapshot_index_that_is_not_an_integer_is_a_type_error(offlattice_run):
+    # 2.7 was truncated to generation 2 and "2" parsed as it: both name no generation.
+    _, rd = offlattice_run
+    g = rd.snapshot_generations()[-1]
+    for bad in (float(g) + 0.7, str(g), True, float(g)):
+        with pytest.raises(TypeError, match="generation must be an integer"):
+            rd.snapshot(bad)
+    assert rd.snapshot(np.int64(g)).generation == g
