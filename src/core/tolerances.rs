@@ -33,9 +33,20 @@ pub fn min_radius(width: f64) -> f64 {
 /// The refusal of a radius at or below [`min_radius`], in words (the allowed range).
 pub fn min_radius_allowed(width: f64) -> String {
     format!(
-        "> {:e} (mean radii: 2^20 ulps of the container width {width}; f64 coordinates in a container that wide cannot resolve a smaller disc)",
-        min_radius(width)
+        "> {:e} (mean radii: 2^20 ulps of the container width {}; f64 coordinates in a container that wide cannot resolve a smaller disc)",
+        min_radius(width),
+        short(width)
     )
+}
+
+/// A length for a message: in exponent form when extreme (Display writes 1e-300 with 300
+/// zeros), as written otherwise.
+pub fn short(v: f64) -> String {
+    if v != 0.0 && !(1e-4..1e15).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        v.to_string()
+    }
 }
 
 /// Widths are whole multiples of the mesh to this relative tolerance: scene values are

@@ -109,7 +109,11 @@ pub fn check(
         Scene::OffLattice(s) => estimate_offlattice(s, given, threads),
         Scene::Lattice(s) => estimate_lattice(s, threads),
     };
-    refuse_if_too_big(est)
+    let est = refuse_if_too_big(est)?;
+    if let Scene::OffLattice(s) = scene {
+        s.check_radius_floor()?;
+    }
+    Ok(est)
 }
 
 #[cfg(test)]

@@ -1094,23 +1094,6 @@ impl OffLatticeScene {
         if let Some(rmax) = rmax {
             self.check_sizes(rmax)?;
         }
-        // The smallest radius a sedimentation draws, against what f64 coordinates in a
-        // container this wide resolve.
-        if matches!(self.initial, InitialPacking::Sedimentation) {
-            let rmin = self.radius.range().0;
-            if rmin <= crate::core::tolerances::min_radius(self.width) {
-                let field = match self.radius {
-                    RadiusDistribution::Fixed(_) => "radius",
-                    RadiusDistribution::Uniform { .. } => "radius.min",
-                    RadiusDistribution::Gaussian { .. } => "radius (its smallest, mean * (1 - truncate_sd * relative_sd))",
-                };
-                return Err(SceneError::field(
-                    field,
-                    format!("{rmin:e}"),
-                    crate::core::tolerances::min_radius_allowed(self.width),
-                ));
-            }
-        }
         match &self.initial {
             InitialPacking::Sedimentation => match self.discs {
                 None => {
@@ -1157,6 +1140,31 @@ impl OffLatticeScene {
             }
         }
         self.output.validate(self.generations)
+    }
+
+    /// The smallest radius a sedimentation draws, against what f64 coordinates in a
+    /// container this wide resolve ([`crate::core::tolerances::min_radius`]). Checked
+    /// after the memory estimate: a container too wide for the memory is refused as such.
+    pub fn check_radius_floor(&self) -> Result<(), SceneError> {
+        if !matches!(self.initial, InitialPacking::Sedimentation) {
+            return Ok(());
+        }
+        let rmin = self.radius.range().0;
+        if rmin > crate::core::tolerances::min_radius(self.width) {
+            return Ok(());
+        }
+        let field = match self.radius {
+            RadiusDistribution::Fixed(_) => "radius",
+            RadiusDistribution::Uniform { .. } => "radius.min",
+            RadiusDistribution::Gaussian { .. } => {
+                "radius (its smallest, mean * (1 - truncate_sd * relative_sd))"
+            }
+        };
+        Err(SceneError::field(
+            field,
+            crate::core::tolerances::short(rmin),
+            crate::core::tolerances::min_radius_allowed(self.width),
+        ))
     }
 
     /// The import spec of a `File` or `Import` packing (None otherwise).
@@ -1252,7 +1260,7 @@ pub fn check_listed_discs(
         if r <= crate::core::tolerances::min_radius(width) {
             return Err(SceneError::field(
                 &format!("{name}.r"),
-                format!("{r:e}"),
+                crate::core::tolerances::short(r),
                 crate::core::tolerances::min_radius_allowed(width),
             ));
         }

@@ -200,7 +200,7 @@ pub fn apply(
         if r <= crate::core::tolerances::min_radius(width) {
             return Err(SceneError::field(
                 &format!("{}.r (of {})", name(raw.ids.as_deref(), i), spec.path.display()),
-                format!("{r:e}"),
+                crate::core::tolerances::short(r),
                 crate::core::tolerances::min_radius_allowed(width),
             ));
         }
