@@ -629,7 +629,7 @@ impl Checkpoint {
 
 /// The scene a run directory records (its `scene.ron`), if crumble wrote one that loads.
 pub fn recorded_scene(dir: &Path) -> Option<Scene> {
-    let text = std::fs::read_to_string(dir.join("scene.ron")).ok()?;
+    let text = crate::io::input::read_text(&dir.join("scene.ron"), "run scene").ok()?;
     if !text.starts_with(SCENE_HEADER) {
         return None;
     }

@@ -88,3 +88,20 @@ fn a_directory_as_the_packing_is_refused_naming_it() {
     let o = run_within(&["check", "s.ron"], dir.path(), LIMIT);
     assert_named_error(&o, "p.csv: packing file is a directory");
 }
+
+#[test]
+fn a_fifo_in_place_of_a_run_snapshot_is_refused_by_structure() {
+    let dir = tempfile::tempdir().unwrap();
+    write(
+        dir.path(),
+        "s.ron",
+        "OffLattice(discs: 200, width: 20.0, mesh: 10.0, generations: 1)",
+    );
+    let o = run(&["run", "s.ron", "--out", "r", "--quiet"], dir.path());
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let snap = dir.path().join("r/packing_0001.csv");
+    std::fs::remove_file(&snap).unwrap();
+    mkfifo(&snap);
+    let o = run_within(&["structure", "r"], dir.path(), LIMIT);
+    assert_named_error(&o, "packing_0001.csv: snapshot is a FIFO (named pipe)");
+}

@@ -59,8 +59,7 @@ impl Snapshot {
     /// Read `packing_NNNN.csv` (columns found by header name: `x,y,r` and, if present,
     /// `fragment`, `rest`).
     pub fn read(path: &Path, generation: u32, width: f64) -> Result<Snapshot, String> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+        let text = crate::io::input::read_text(path, "snapshot")?;
         let mut lines = text.lines();
         let header: Vec<&str> = lines
             .next()

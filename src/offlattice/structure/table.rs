@@ -30,8 +30,7 @@ pub const PAPER_2_MINUS_ALPHA: (f64, f64) = (1.67, 0.03);
 pub const PAPER_CHUNK_EXPONENT: f64 = 1.695;
 
 fn read_csv(path: &Path) -> Result<(Vec<String>, Vec<Vec<f64>>), String> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    let text = crate::io::input::read_text(path, "table")?;
     let mut lines = text.lines();
     let header: Vec<String> = lines
         .next()

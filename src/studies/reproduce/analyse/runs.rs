@@ -22,7 +22,7 @@ pub struct Run {
 }
 
 fn read_csv(path: &Path) -> Result<(Vec<String>, Vec<Vec<f64>>), String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let text = crate::io::input::read_text(path, "table")?;
     let mut lines = text.lines();
     let header: Vec<String> = lines
         .next()
@@ -262,7 +262,7 @@ pub fn read_sweep_model(dir: &Path, model: &str) -> Result<SweepRuns, String> {
     for rel in &found {
         let run_dir = model_dir.join(rel);
         let p = run_dir.join("scene.ron");
-        let text = std::fs::read_to_string(&p).map_err(|e| format!("{}: {e}", p.display()))?;
+        let text = crate::io::input::read_text(&p, "run scene")?;
         let theirs = Scene::from_ron(&text).map_err(|e| format!("{}: {e}", p.display()))?;
         let full_rel = Path::new(model).join(rel);
         match specs.iter().position(|s| s.rel_dir == full_rel) {
