@@ -8,4 +8,5 @@ pub mod memory;
 pub mod nnls;
 pub mod paper;
 pub mod rng;
+pub mod sum;
 pub mod tolerances;

@@ -372,6 +372,39 @@ impl Default for DynamicsParams {
     }
 }
 
+/// Below this `max_pivot_steps`, the cap freezes fragments that are still turning: in
+/// `scenes/dynamics_small.ron` with the kinematic rule (1200 discs, width 60, mesh 10,
+/// 3 generations) a cap of 1 froze 724 fragments, 3 froze 58, 10 froze 1, 30 and above
+/// none. A smaller cap is allowed (to study the cap), and `crumble check` warns.
+pub const FEW_PIVOT_STEPS: u32 = 30;
+
+impl OffLatticeScene {
+    /// Settings that leave fragments unsettled (frozen or still moving at a cap), in
+    /// words, for `crumble check`: each certain or measured, never a guess at the physics.
+    pub fn settling_warnings(&self) -> Vec<String> {
+        let mut out = Vec::new();
+        let kinematic = !matches!(self.settling, Settling::Dynamics(_));
+        if kinematic && self.max_pivot_steps < FEW_PIVOT_STEPS {
+            out.push(format!(
+                "max_pivot_steps = {} is below {FEW_PIVOT_STEPS}: fragments still turning at the cap are frozen where they are, not at rest (counted as frozen_cap in generations.csv and summary.json; a 1200-disc run froze 724 fragments at 1, none at {FEW_PIVOT_STEPS})",
+                self.max_pivot_steps
+            ));
+        }
+        if let Settling::Dynamics(p) = &self.settling {
+            // A body sleeps (settles) only after `time_until_sleep` below the sleep
+            // speeds: with no more steps than that, none can settle before the cap.
+            let sleep_steps = (p.time_until_sleep / p.dt).ceil();
+            if p.max_steps as f64 <= sleep_steps {
+                out.push(format!(
+                    "settling.Dynamics.max_steps = {} is at most time_until_sleep / dt ({sleep_steps} steps): no fragment can fall asleep before the cap, so every one is left where the cap stops it (counted as step_cap in generations.csv and summary.json)",
+                    p.max_steps
+                ));
+            }
+        }
+        out
+    }
+}
+
 fn default_max_pivot_steps() -> u32 {
     10_000
 }
@@ -723,8 +756,7 @@ impl Scene {
 
     /// Read a scene file; relative packing file paths are resolved against its folder.
     pub fn load(path: &Path) -> Result<Scene, SceneError> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| SceneError::File(format!("cannot read {}: {e}", path.display())))?;
+        let text = crate::io::input::read_text(path, "scene file").map_err(SceneError::File)?;
         let mut scene = Scene::from_ron(&text).map_err(|e| match e {
             SceneError::Parse(m) => SceneError::Parse(format!("{}:{m}", path.display())),
             other => other,
@@ -831,9 +863,22 @@ impl Scene {
         })?;
         let (key, value) = (key.trim(), value.trim());
         fn parse<T: serde::de::DeserializeOwned>(key: &str, value: &str) -> Result<T, SceneError> {
-            ron_options()
-                .from_str(value)
-                .map_err(|e| SceneError::Override(format!("override `{key}={value}`: {e}")))
+            ron_options().from_str(value).map_err(|e| {
+                // An integer out of its type's range names the field and its range, as
+                // the error of the same value in a scene file does: the key itself, or
+                // the field inside the value (`settling=Dynamics(max_steps: -1)`).
+                let field = matches!(e.code, ron::Error::IntegerOutOfBounds).then(|| {
+                    integer_out_of_bounds_field(value, &e)
+                        .unwrap_or_else(|| key.rsplit('.').next().unwrap_or(key).to_string())
+                });
+                match field {
+                    Some(f) => SceneError::Override(format!(
+                        "override `{key}={value}`: {e}: field `{f}` (allowed {})",
+                        integer_allowed(&f)
+                    )),
+                    None => SceneError::Override(format!("override `{key}={value}`: {e}")),
+                }
+            })
         }
         let unknown = |fields: &str| {
             SceneError::Override(format!(
@@ -926,9 +971,14 @@ pub fn integer_allowed(field: &str) -> String {
         "discs" => format!("1 ..= {MAX_DISCS}"),
         "particles" => format!("1 ..= {MAX_PARTICLES}"),
         "seed" => format!("0 ..= {}", u64::MAX),
-        "width" | "mesh" | "generations" | "max_pivot_steps" | "snapshot_every" | "snapshots" => {
+        "width" | "mesh" | "generations" | "snapshot_every" | "snapshots" | "checkpoint_every" => {
             format!("0 ..= {}", u32::MAX)
         }
+        // The ranges the scene's checks allow (validate), so that both errors agree.
+        "max_pivot_steps" | "max_steps" => format!("1 ..= {}", u32::MAX),
+        "solver_iterations" => "1 ..= 1000".into(),
+        "pgs_iterations" => "1 ..= 100".into(),
+        "batch" => format!("0 ..= {MAX_BATCH}"),
         _ => "the range of the field's integer type".into(),
     }
 }
@@ -1093,6 +1143,31 @@ impl OffLatticeScene {
         self.output.validate(self.generations)
     }
 
+    /// The smallest radius a sedimentation draws, against what f64 coordinates in a
+    /// container this wide resolve ([`crate::core::tolerances::min_radius`]). Checked
+    /// after the memory estimate: a container too wide for the memory is refused as such.
+    pub fn check_radius_floor(&self) -> Result<(), SceneError> {
+        if !matches!(self.initial, InitialPacking::Sedimentation) {
+            return Ok(());
+        }
+        let rmin = self.radius.range().0;
+        if rmin > crate::core::tolerances::min_radius(self.width) {
+            return Ok(());
+        }
+        let field = match self.radius {
+            RadiusDistribution::Fixed(_) => "radius",
+            RadiusDistribution::Uniform { .. } => "radius.min",
+            RadiusDistribution::Gaussian { .. } => {
+                "radius (its smallest, mean * (1 - truncate_sd * relative_sd))"
+            }
+        };
+        Err(SceneError::field(
+            field,
+            crate::core::tolerances::short(rmin),
+            crate::core::tolerances::min_radius_allowed(self.width),
+        ))
+    }
+
     /// The import spec of a `File` or `Import` packing (None otherwise).
     pub fn import_spec(&self) -> Option<crate::io::import::Import> {
         match &self.initial {
@@ -1181,6 +1256,13 @@ pub fn check_listed_discs(
                 &format!("{name}.r"),
                 r,
                 "a finite radius > 0",
+            ));
+        }
+        if r <= crate::core::tolerances::min_radius(width) {
+            return Err(SceneError::field(
+                &format!("{name}.r"),
+                crate::core::tolerances::short(r),
+                crate::core::tolerances::min_radius_allowed(width),
             ));
         }
         if !(x.is_finite() && (0.0..width).contains(&x)) {

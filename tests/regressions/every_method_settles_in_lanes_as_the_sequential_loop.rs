@@ -14,7 +14,7 @@ use crate::support::{offlattice, simulation};
 use crumble::offlattice::cycles::{Settled, Speculation};
 use crumble::offlattice::model::deposit::Deposit;
 use crumble::offlattice::settle::registry::method_for;
-use crumble::offlattice::settle::{settle_into, Fragment, Release, SettlingMethod};
+use crumble::offlattice::settle::{settle_into, Fragment, Release};
 
 fn pool(threads: usize) -> rayon::ThreadPool {
     rayon::ThreadPoolBuilder::new()
