@@ -113,7 +113,10 @@ mod tests {
         let p = d.path().join("big.csv");
         std::fs::write(&p, "0123456789").unwrap();
         let e = read_bytes(&p, "packing file", 9).unwrap_err();
-        assert!(e.contains("big.csv: packing file is 10 bytes; allowed at most 9 bytes"), "{e}");
+        assert!(
+            e.contains("big.csv: packing file is 10 bytes; allowed at most 9 bytes"),
+            "{e}"
+        );
         assert_eq!(read_bytes(&p, "packing file", 10).unwrap(), b"0123456789");
     }
 

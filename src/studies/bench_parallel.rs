@@ -99,17 +99,8 @@ fn one(s: &System, threads: usize) -> Run {
             sim.generation(g);
         }
         let (wall, cpu) = (w.elapsed().as_secs_f64(), process_cpu_seconds() - c);
-        let mut spec = Speculation::default();
         // The cycles' own counts: the simulation's sum less the sedimentation's.
-        spec.add(&sim.speculation);
-        spec.batches -= spec0.batches;
-        spec.speculated -= spec0.speculated;
-        spec.accepted -= spec0.accepted;
-        spec.rejected_top -= spec0.rejected_top;
-        spec.rejected_columns -= spec0.rejected_columns;
-        spec.rejected_unknown -= spec0.rejected_unknown;
-        spec.lane_seconds -= spec0.lane_seconds;
-        spec.critical_seconds -= spec0.critical_seconds;
+        let spec = sim.speculation.since(&spec0);
         Run {
             wall0,
             cpu0,

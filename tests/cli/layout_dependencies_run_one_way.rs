@@ -146,6 +146,27 @@ fn every_import_runs_down_the_layers() {
     assert!(wrong.is_empty(), "{}", wrong.join("\n"));
 }
 
+/// The identifiers `a`, `b`, … of a path `a::b::…` at the start of `t`.
+fn segments(mut t: &str) -> Vec<String> {
+    let mut segs = Vec::new();
+    loop {
+        let id: String = t
+            .chars()
+            .take_while(|c| c.is_alphanumeric() || *c == '_')
+            .collect();
+        if id.is_empty() {
+            break;
+        }
+        t = &t[id.len()..];
+        segs.push(id);
+        match t.strip_prefix("::") {
+            Some(r) => t = r,
+            None => break,
+        }
+    }
+    segs
+}
+
 /// Every `crate::a::b::…` path in the code lines of `text`, as its segments.
 fn crate_paths_full(text: &str) -> Vec<Vec<String>> {
     let mut out = Vec::new();
@@ -157,24 +178,7 @@ fn crate_paths_full(text: &str) -> Vec<Vec<String>> {
     let mut rest = code.as_str();
     while let Some(i) = rest.find("crate::") {
         let after = &rest[i + 7..];
-        let mut segs = Vec::new();
-        let mut t = after;
-        loop {
-            let id: String = t
-                .chars()
-                .take_while(|c| c.is_alphanumeric() || *c == '_')
-                .collect();
-            if id.is_empty() {
-                break;
-            }
-            t = &t[id.len()..];
-            segs.push(id);
-            match t.strip_prefix("::") {
-                Some(r) => t = r,
-                None => break,
-            }
-        }
-        out.push(segs);
+        out.push(segments(after));
         rest = after;
     }
     out
@@ -226,21 +230,7 @@ fn super_paths(text: &str, module: &[String]) -> Vec<Vec<String>> {
             continue;
         }
         let mut segs: Vec<String> = module[..module.len() - ups].to_vec();
-        loop {
-            let id: String = t
-                .chars()
-                .take_while(|c| c.is_alphanumeric() || *c == '_')
-                .collect();
-            if id.is_empty() {
-                break;
-            }
-            t = &t[id.len()..];
-            segs.push(id);
-            match t.strip_prefix("::") {
-                Some(r) => t = r,
-                None => break,
-            }
-        }
+        segs.extend(segments(t));
         out.push(segs);
     }
     out

@@ -19,12 +19,22 @@ fn a_non_utf8_out_or_set_is_refused_with_exit_1() {
     let bad_set = OsStr::from_bytes(b"discs=\xfe");
     for (args, k, shown) in [
         (
-            vec![OsStr::new("run"), OsStr::new("s.ron"), OsStr::new("--out"), bad_out],
+            vec![
+                OsStr::new("run"),
+                OsStr::new("s.ron"),
+                OsStr::new("--out"),
+                bad_out,
+            ],
             4,
             "out\u{fffd}",
         ),
         (
-            vec![OsStr::new("check"), OsStr::new("s.ron"), OsStr::new("--set"), bad_set],
+            vec![
+                OsStr::new("check"),
+                OsStr::new("s.ron"),
+                OsStr::new("--set"),
+                bad_set,
+            ],
             4,
             "discs=\u{fffd}",
         ),

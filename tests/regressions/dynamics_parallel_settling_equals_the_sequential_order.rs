@@ -36,8 +36,8 @@
 //! the validation rule on hand-worked geometry, the equality with the sequential loop is the
 //! independent check.
 
-use crate::support::{offlattice, simulation};
-use crumble::offlattice::cycles::{settle_speculatively, Settled, Speculation};
+use crate::support::{self, deposit_bits, offlattice, pool, simulation, Trace};
+use crumble::offlattice::cycles::{settle_speculatively, Speculation};
 use crumble::offlattice::model::deposit::Deposit;
 use crumble::offlattice::settle::dynamics::Dynamics;
 use crumble::offlattice::settle::{settle_into, Fragment, Release, SettlingMethod};
@@ -49,71 +49,8 @@ const SCENE: &str = "discs: 900, width: 96.0, mesh: 8.0, generations: 2, seed: 3
                      settling: Dynamics(friction: 0.5, parallel: true), \
                      output: (pictures: false)";
 
-fn pool(threads: usize) -> rayon::ThreadPool {
-    rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .unwrap()
-}
-
-/// Every fragment's final world positions and contacts, the figures of each generation
-/// (seconds aside), and the final deposit, bit for bit.
-#[derive(Debug, PartialEq)]
-struct Trace {
-    fragments: Vec<Vec<[u64; 3]>>,
-    contacts: Vec<Vec<(usize, Option<(u32, u64, u64)>, u64)>>,
-    generations: Vec<String>,
-    /// The sedimented packing (generation 0) and the final one.
-    initial: Vec<[u64; 3]>,
-    deposit: Vec<[u64; 3]>,
-}
-
-fn bits(d: &Deposit) -> Vec<[u64; 3]> {
-    d.discs()
-        .iter()
-        .map(|d| [d.x.to_bits(), d.y.to_bits(), d.r.to_bits()])
-        .collect()
-}
-
 fn trace(threads: usize, speculate: bool) -> (Trace, Speculation) {
-    let scene = offlattice(SCENE);
-    pool(threads).install(|| {
-        let mut sim = simulation(&scene);
-        sim.speculate = speculate;
-        let mut t = Trace {
-            fragments: Vec::new(),
-            contacts: Vec::new(),
-            generations: Vec::new(),
-            initial: bits(&sim.deposit),
-            deposit: Vec::new(),
-        };
-        for g in 1..=scene.generations {
-            let (mut stats, masses) = sim.generation_observed(g, &mut |s: &Settled| {
-                t.fragments.push(
-                    s.world
-                        .iter()
-                        .map(|&(x, y, r)| [x.to_bits(), y.to_bits(), r.to_bits()])
-                        .collect(),
-                );
-                t.contacts.push(
-                    s.contacts
-                        .iter()
-                        .map(|c| {
-                            (
-                                c.disc,
-                                c.with.map(|(j, x, y)| (j, x.to_bits(), y.to_bits())),
-                                c.x.to_bits(),
-                            )
-                        })
-                        .collect(),
-                );
-            });
-            stats.seconds = 0.0;
-            t.generations.push(format!("{stats:?} {masses:?}"));
-        }
-        t.deposit = bits(&sim.deposit);
-        (t, sim.speculation)
-    })
+    support::trace(&offlattice(SCENE), threads, speculate)
 }
 
 #[test]
@@ -293,8 +230,8 @@ fn pair(xa: f64, xb: f64) -> Speculation {
         &mut |_, _, _, _, _| {},
     );
     assert_eq!(
-        bits(&parallel),
-        bits(&sequential),
+        deposit_bits(&parallel),
+        deposit_bits(&sequential),
         "{xa} then {xb}: {spec:?}"
     );
     assert_eq!(spec.speculated, 1);

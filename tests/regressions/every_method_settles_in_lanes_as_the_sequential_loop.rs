@@ -10,70 +10,14 @@
 //! Each run must have kept speculative results and rejected some, else the validation
 //! would not be exercised.
 
-use crate::support::{offlattice, simulation};
-use crumble::offlattice::cycles::{Settled, Speculation};
+use crate::support::{self, offlattice, Trace};
+use crumble::offlattice::cycles::Speculation;
 use crumble::offlattice::model::deposit::Deposit;
 use crumble::offlattice::settle::registry::method_for;
 use crumble::offlattice::settle::{settle_into, Fragment, Release};
 
-fn pool(threads: usize) -> rayon::ThreadPool {
-    rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .unwrap()
-}
-
-/// Every fragment's final world positions and contacts, each generation's figures
-/// (seconds aside) and the sedimented and final packings, bit for bit.
-#[derive(Debug, PartialEq)]
-struct Trace {
-    fragments: Vec<Vec<[u64; 3]>>,
-    contacts: Vec<Vec<(usize, Option<u32>, u64)>>,
-    generations: Vec<String>,
-    initial: Vec<[u64; 3]>,
-    deposit: Vec<[u64; 3]>,
-}
-
-fn bits(d: &Deposit) -> Vec<[u64; 3]> {
-    d.discs()
-        .iter()
-        .map(|d| [d.x.to_bits(), d.y.to_bits(), d.r.to_bits()])
-        .collect()
-}
-
 fn trace(fields: &str, threads: usize, speculate: bool) -> (Trace, Speculation) {
-    let scene = offlattice(fields);
-    pool(threads).install(|| {
-        let mut sim = simulation(&scene);
-        sim.speculate = speculate;
-        let mut t = Trace {
-            fragments: Vec::new(),
-            contacts: Vec::new(),
-            generations: Vec::new(),
-            initial: bits(&sim.deposit),
-            deposit: Vec::new(),
-        };
-        for g in 1..=scene.generations {
-            let (mut stats, masses) = sim.generation_observed(g, &mut |s: &Settled| {
-                t.fragments.push(
-                    s.world
-                        .iter()
-                        .map(|&(x, y, r)| [x.to_bits(), y.to_bits(), r.to_bits()])
-                        .collect(),
-                );
-                t.contacts.push(
-                    s.contacts
-                        .iter()
-                        .map(|c| (c.disc, c.with.map(|w| w.0), c.x.to_bits()))
-                        .collect(),
-                );
-            });
-            stats.seconds = 0.0;
-            t.generations.push(format!("{stats:?} {masses:?}"));
-        }
-        t.deposit = bits(&sim.deposit);
-        (t, sim.speculation)
-    })
+    support::trace(&offlattice(fields), threads, speculate)
 }
 
 /// The scene of `settling` with many fragments per generation: polydisperse, a mesh of a

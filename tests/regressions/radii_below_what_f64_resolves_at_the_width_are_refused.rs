@@ -16,8 +16,7 @@ fn packing(tiny: f64) -> String {
     s
 }
 
-const SCENE: &str =
-    "OffLattice(width: 60.0, mesh: 10.0, generations: 1, initial: File(\"p.csv\"))";
+const SCENE: &str = "OffLattice(width: 60.0, mesh: 10.0, generations: 1, initial: File(\"p.csv\"))";
 
 #[test]
 fn the_floor_is_2_to_the_20_ulps_of_the_width() {
@@ -62,7 +61,12 @@ fn a_listed_disc_or_a_distribution_below_the_floor_is_refused() {
         "OffLattice(discs: 50, width: 60.0, mesh: 10.0, generations: 1)",
     );
     let o = run(
-        &["check", "s.ron", "--set", "radius=Uniform(min: 1e-300, max: 2.0)"],
+        &[
+            "check",
+            "s.ron",
+            "--set",
+            "radius=Uniform(min: 1e-300, max: 2.0)",
+        ],
         dir.path(),
     );
     assert_named_error(

@@ -9,7 +9,9 @@ const SCENE: &str = "OffLattice(discs: 50, width: 20.0, mesh: 10.0, generations:
 
 /// The part of the error after RON's words: `field `F` (allowed ..)`.
 fn field_and_range(e: &str) -> String {
-    let at = e.find("field `").unwrap_or_else(|| panic!("no field named: {e}"));
+    let at = e
+        .find("field `")
+        .unwrap_or_else(|| panic!("no field named: {e}"));
     e[at..].trim().to_string()
 }
 
@@ -17,7 +19,11 @@ fn field_and_range(e: &str) -> String {
 fn a_negative_disc_count_names_the_same_range_from_set_and_from_the_file() {
     let dir = tempfile::tempdir().unwrap();
     write(dir.path(), "s.ron", SCENE);
-    write(dir.path(), "neg.ron", &SCENE.replace("discs: 50", "discs: -5"));
+    write(
+        dir.path(),
+        "neg.ron",
+        &SCENE.replace("discs: 50", "discs: -5"),
+    );
     let from_set = run(&["check", "s.ron", "--set", "discs=-5"], dir.path());
     assert_named_error(
         &from_set,
@@ -30,7 +36,9 @@ fn a_negative_disc_count_names_the_same_range_from_set_and_from_the_file() {
         field_and_range(&stderr(&from_file))
     );
     let o = run(
-        &["run", "s.ron", "--set", "discs=-5", "--out", "out", "--quiet"],
+        &[
+            "run", "s.ron", "--set", "discs=-5", "--out", "out", "--quiet",
+        ],
         dir.path(),
     );
     assert_named_error(&o, "field `discs` (allowed 1 ..= 50000000)");
@@ -42,9 +50,18 @@ fn other_integers_name_their_field_and_range() {
     let dir = tempfile::tempdir().unwrap();
     write(dir.path(), "s.ron", SCENE);
     for (set, want) in [
-        ("seed=-1", "field `seed` (allowed 0 ..= 18446744073709551615)"),
-        ("generations=-1", "field `generations` (allowed 0 ..= 4294967295)"),
-        ("max_pivot_steps=-3", "field `max_pivot_steps` (allowed 1 ..= 4294967295)"),
+        (
+            "seed=-1",
+            "field `seed` (allowed 0 ..= 18446744073709551615)",
+        ),
+        (
+            "generations=-1",
+            "field `generations` (allowed 0 ..= 4294967295)",
+        ),
+        (
+            "max_pivot_steps=-3",
+            "field `max_pivot_steps` (allowed 1 ..= 4294967295)",
+        ),
         (
             "settling=Dynamics(max_steps: -1)",
             "field `max_steps` (allowed 1 ..= 4294967295)",

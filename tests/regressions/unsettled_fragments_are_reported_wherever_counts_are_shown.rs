@@ -27,7 +27,10 @@ fn rows_sum(dir: &std::path::Path, column: &str) -> u64 {
 fn a_pivot_cap_of_one_is_warned_by_check_and_counted_by_run() {
     let dir = tempfile::tempdir().unwrap();
     write(dir.path(), "s.ron", SCENE);
-    let o = run(&["check", "s.ron", "--set", "max_pivot_steps=1"], dir.path());
+    let o = run(
+        &["check", "s.ron", "--set", "max_pivot_steps=1"],
+        dir.path(),
+    );
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert!(
         stderr(&o).contains("warning: max_pivot_steps = 1 is below 30: fragments still turning at the cap are frozen where they are"),
@@ -86,14 +89,26 @@ fn a_dynamics_step_cap_of_one_is_warned_by_check_and_counted_in_the_progress_lin
         stderr(&o)
     );
     let o = run(
-        &["run", "s.ron", "--set", set, "--set", "generations=1", "--out", "out"],
+        &[
+            "run",
+            "s.ron",
+            "--set",
+            set,
+            "--set",
+            "generations=1",
+            "--out",
+            "out",
+        ],
         dir.path(),
     );
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let err = stderr(&o);
     // Generation 0 is a sedimentation of 300 single discs: all of them at the cap.
     assert!(
-        err.contains("generation 0:") && err.contains("(unsettled: 300 still moving at the settling's max_steps cap (step_cap)"),
+        err.contains("generation 0:")
+            && err.contains(
+                "(unsettled: 300 still moving at the settling's max_steps cap (step_cap)"
+            ),
         "{err}"
     );
     let s = summary(dir.path());

@@ -444,3 +444,78 @@ pub fn run_in_pool(scene: &Scene, threads: usize) -> tempfile::TempDir {
         .expect("run succeeds");
     dir
 }
+
+/// A rayon pool of `threads` threads (the lanes of the speculative settling).
+pub fn pool(threads: usize) -> rayon::ThreadPool {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap()
+}
+
+/// The discs of a deposit, bit for bit.
+pub fn deposit_bits(d: &crumble::offlattice::model::deposit::Deposit) -> Vec<[u64; 3]> {
+    d.discs()
+        .iter()
+        .map(|d| [d.x.to_bits(), d.y.to_bits(), d.r.to_bits()])
+        .collect()
+}
+
+/// Every fragment's final world positions and contacts, the figures of each generation
+/// (seconds aside), and the sedimented and final deposits of a whole run, bit for bit:
+/// what the speculative settling must reproduce.
+#[derive(Debug, PartialEq)]
+pub struct Trace {
+    pub fragments: Vec<Vec<[u64; 3]>>,
+    pub contacts: Vec<Vec<(usize, Option<(u32, u64, u64)>, u64)>>,
+    pub generations: Vec<String>,
+    /// The sedimented packing (generation 0) and the final one.
+    pub initial: Vec<[u64; 3]>,
+    pub deposit: Vec<[u64; 3]>,
+}
+
+/// The [`Trace`] of `scene` on a pool of `threads`, speculating or with the plain loop
+/// (`speculate: false`), and what the speculation did.
+pub fn trace(
+    scene: &OffLatticeScene,
+    threads: usize,
+    speculate: bool,
+) -> (Trace, crumble::offlattice::cycles::Speculation) {
+    pool(threads).install(|| {
+        let mut sim = simulation(scene);
+        sim.speculate = speculate;
+        let mut t = Trace {
+            fragments: Vec::new(),
+            contacts: Vec::new(),
+            generations: Vec::new(),
+            initial: deposit_bits(&sim.deposit),
+            deposit: Vec::new(),
+        };
+        for g in 1..=scene.generations {
+            let (mut stats, masses) = sim.generation_observed(g, &mut |s| {
+                t.fragments.push(
+                    s.world
+                        .iter()
+                        .map(|&(x, y, r)| [x.to_bits(), y.to_bits(), r.to_bits()])
+                        .collect(),
+                );
+                t.contacts.push(
+                    s.contacts
+                        .iter()
+                        .map(|c| {
+                            (
+                                c.disc,
+                                c.with.map(|(j, x, y)| (j, x.to_bits(), y.to_bits())),
+                                c.x.to_bits(),
+                            )
+                        })
+                        .collect(),
+                );
+            });
+            stats.seconds = 0.0;
+            t.generations.push(format!("{stats:?} {masses:?}"));
+        }
+        t.deposit = deposit_bits(&sim.deposit);
+        (t, sim.speculation)
+    })
+}

@@ -305,8 +305,8 @@ impl Import {
         let format = self.format()?;
         // An input of the run: never among what it overwrites or removes.
         crate::io::ownership::register_input(&self.path);
-        let text = crate::io::input::read_text(&self.path, "packing file")
-            .map_err(SceneError::File)?;
+        let text =
+            crate::io::input::read_text(&self.path, "packing file").map_err(SceneError::File)?;
         // A UTF-8 byte order mark (spreadsheets write one) is not part of the first line.
         let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
         let raw = match format {

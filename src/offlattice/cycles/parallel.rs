@@ -194,6 +194,22 @@ impl Speculation {
         self.serial_seconds += o.serial_seconds;
     }
 
+    /// What was done since `earlier` (a reading of the same running sum): e.g. the
+    /// cycles' own counts, the simulation's sum less the sedimentation's.
+    pub fn since(&self, earlier: &Speculation) -> Speculation {
+        Speculation {
+            batches: self.batches - earlier.batches,
+            speculated: self.speculated - earlier.speculated,
+            accepted: self.accepted - earlier.accepted,
+            rejected_top: self.rejected_top - earlier.rejected_top,
+            rejected_columns: self.rejected_columns - earlier.rejected_columns,
+            rejected_unknown: self.rejected_unknown - earlier.rejected_unknown,
+            lane_seconds: self.lane_seconds - earlier.lane_seconds,
+            critical_seconds: self.critical_seconds - earlier.critical_seconds,
+            serial_seconds: self.serial_seconds - earlier.serial_seconds,
+        }
+    }
+
     /// The share of the speculative results kept (None: nothing speculated).
     pub fn kept_share(&self) -> Option<f64> {
         (self.speculated > 0).then(|| self.accepted as f64 / self.speculated as f64)

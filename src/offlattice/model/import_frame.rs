@@ -199,7 +199,11 @@ pub fn apply(
         let (y, r) = ((y - floor_at) * factor, r * factor);
         if r <= crate::core::tolerances::min_radius(width) {
             return Err(SceneError::field(
-                &format!("{}.r (of {})", name(raw.ids.as_deref(), i), spec.path.display()),
+                &format!(
+                    "{}.r (of {})",
+                    name(raw.ids.as_deref(), i),
+                    spec.path.display()
+                ),
                 crate::core::tolerances::short(r),
                 crate::core::tolerances::min_radius_allowed(width),
             ));

@@ -406,9 +406,9 @@ pub fn at_mesh(a: &Value, l: f64, key: &str) -> (f64, f64) {
 
 /// Sum of a per-run key over every run.
 pub fn run_sum(a: &Value, key: &str) -> f64 {
-    a["runs"]
-        .as_array()
-        .map_or(f64::NAN, |r| crate::core::sum::sum(r.iter().map(|x| num(&x[key]))))
+    a["runs"].as_array().map_or(f64::NAN, |r| {
+        crate::core::sum::sum(r.iter().map(|x| num(&x[key])))
+    })
 }
 
 fn meshes(a: &Value) -> Vec<f64> {
