@@ -554,13 +554,16 @@ fn settle_pipelined(
     // A lane that panicked: the calling thread stops waiting for it and settles every
     // fragment itself; the panic is raised again when the lanes are joined.
     let failed = AtomicBool::new(false);
+    // Set when the calling thread leaves the commit loop, done or panicking: a lane
+    // waiting to be near enough must not wait for commits that will never come.
+    let gone = AtomicBool::new(false);
     let lanes_take_all = LANES_TAKE_EVERY_FRAGMENT.load(Ordering::Relaxed);
     let mut spec = Speculation::default();
     std::thread::scope(|scope| {
         for lane in others.iter_mut() {
             let mut replica = deposit.clone();
             let (taken, committed, log, slots, ready) = (&taken, &committed, &log, &slots, &ready);
-            let (lane_seconds, failed) = (&lane_seconds, &failed);
+            let (lane_seconds, failed, gone) = (&lane_seconds, &failed, &gone);
             scope.spawn(move || {
                 struct Failed<'a>(&'a AtomicBool);
                 impl Drop for Failed<'_> {
@@ -582,6 +585,9 @@ fn settle_pipelined(
                             break None;
                         }
                         if k > committed.load(Ordering::Acquire) + ahead {
+                            if gone.load(Ordering::Acquire) {
+                                break None;
+                            }
                             wait(&mut spins);
                             continue;
                         }
@@ -607,6 +613,13 @@ fn settle_pipelined(
                 *lane_seconds.lock().unwrap_or_else(|p| p.into_inner()) += thread_cpu_seconds() - t;
             });
         }
+        struct Gone<'a>(&'a AtomicBool);
+        impl Drop for Gone<'_> {
+            fn drop(&mut self) {
+                self.0.store(true, Ordering::Release);
+            }
+        }
+        let _gone = Gone(&gone);
         // The calling thread: commit in order; while the next result is not ready, settle
         // the next fragment nobody has taken, on the deposit as it is (exactly if it is
         // the next to commit, else speculatively like a lane).

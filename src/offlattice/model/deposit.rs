@@ -37,8 +37,14 @@ thread_local! {
 #[inline]
 fn note_search(xlo: f64, xhi: f64) {
     SEARCHED.with(|s| {
+        // A NaN bound (a broken pose) still reads some column: recorded as everything
+        // (f64::min and max would drop it).
         let (a, b) = s.get();
-        s.set((a.min(xlo), b.max(xhi)));
+        if xlo.is_nan() || xhi.is_nan() {
+            s.set((f64::NEG_INFINITY, f64::INFINITY));
+        } else {
+            s.set((a.min(xlo), b.max(xhi)));
+        }
     });
 }
 
