@@ -265,51 +265,21 @@ struct Pending {
     exact: bool,
 }
 
-/// Discs per lane and round the speculative settling aims at: enough work per lane for
-/// the round's synchronisation (a few µs) to be small beside it (about 2 µs per disc for
-/// the kinematic rule), few enough fragments per round that a fragment deep in a round is
-/// seldom overtaken by one settled before it in its columns.
-const DISCS_PER_LANE: usize = 48;
-
-/// A round that kept less than this share of the speculations it judged makes the next
-/// rounds shallower (fewer fragments per lane), one that kept more than [`KEPT_HIGH`]
-/// deeper: deep rounds pay their synchronisation over more work, shallow ones are
-/// overtaken less often. Any values give the same output.
-const KEPT_LOW: f64 = 0.7;
-const KEPT_HIGH: f64 = 0.9;
-
-/// The most fragments per lane in a round starting at fragment `n`: one for a method that reports
-/// its own footprint (a rapier world per fragment: ample work, and a fragment seldom
-/// overtaken), else about [`DISCS_PER_LANE`] discs' worth of the next fragments.
-fn per_lane(lane: &dyn SettlingMethod, frags: &[Fragment], lanes: usize) -> usize {
-    if !lane.footprint_is_its_searches() {
-        return 1;
-    }
-    let mut discs = 0;
-    let mut k: usize = 0;
-    for f in frags.iter().take(DISCS_PER_LANE * lanes) {
-        if discs >= DISCS_PER_LANE * lanes {
-            break;
-        }
-        discs += f.len();
-        k += 1;
-    }
-    k.div_ceil(lanes).max(1)
-}
-
 /// Settle `frags` (released at `releases`) in order into `deposit`, speculatively in
-/// parallel on the lanes `lanes` (one settling method each). Each round settles, at once
-/// on the deposit as it is, the next fragments without a result, a few per lane
-/// ([`per_lane`]), the first of them exactly; then results are committed in order. A
-/// result is kept only if nothing committed since its snapshot could have changed it
-/// ([`Footprint`]: no new disc in a column its searches visited, and the same top if it
-/// read it); the first that is not is settled again in the next round (exactly, as its
-/// first), and the results after it wait there with their own snapshots. Every result
-/// kept is therefore bit for bit what the method gives settling the fragments one after
-/// the other in a fresh state each (`settle_into` in order), for any number of lanes,
-/// provided the method reports a footprint only for a settling that depends on nothing
-/// else. `commit` is called for each fragment in order, after its discs joined the
-/// deposit, with its index, its outcome and its world positions and contacts.
+/// parallel on the lanes `lanes` (one settling method each). Methods whose footprint is
+/// their searches go through [`settle_pipelined`]; the others (the dynamics'
+/// `parallel: true`, a rapier world per fragment: ample work per fragment) in rounds: each
+/// settles the next fragments without a result at once, one per lane, on the deposit as it
+/// is, the first of them exactly; then results are committed in order. A result is kept
+/// only if nothing committed since its snapshot could have changed it ([`Footprint`]: no
+/// new disc in a column its searches visited, and the same top if it read it); the first
+/// that is not is settled again in the next round (exactly, as its first), and the
+/// results after it wait there with their own snapshots. Every result kept is therefore
+/// bit for bit what the method gives settling the fragments one after the other in a
+/// fresh state each (`settle_into` in order), for any number of lanes, provided the method
+/// reports a footprint only for a settling that depends on nothing else. `commit` is
+/// called for each fragment in order, after its discs joined the deposit, with its index,
+/// its outcome and its world positions and contacts.
 pub fn settle_speculatively(
     lanes: &mut [Box<dyn SettlingMethod>],
     frags: &[Fragment],
@@ -328,94 +298,73 @@ pub fn settle_speculatively(
     // waiting[i]: the result of fragment n + i, if settled and not yet judged.
     let mut waiting: VecDeque<Option<Pending>> = VecDeque::new();
     let mut n = 0;
-    // The depth of the rounds, as a share of the most fragments per lane: halved after a
-    // round that kept less than [`KEPT_LOW`] of its speculations, doubled after one that
-    // kept more than [`KEPT_HIGH`] (the output does not depend on it, only the time).
-    let mut depth = 1.0f64;
     while n < frags.len() {
-        // This round: the next fragments without a result, `per` for each lane.
-        let most = per_lane(&*lanes[0], &frags[n..], lanes.len());
-        let per = ((most as f64 * depth).ceil() as usize).clamp(1, most);
-        let judged =
-            spec.accepted + spec.rejected_top + spec.rejected_columns + spec.rejected_unknown;
-        let kept = spec.accepted;
+        // This round: the next fragments without a result, one for each lane.
         let todo: Vec<usize> = (n..frags.len())
             .filter(|&k| waiting.get(k - n).is_none_or(|p| p.is_none()))
-            .take(per * lanes.len())
+            .take(lanes.len())
             .collect();
-        let used = todo.len().div_ceil(per);
+        let used = todo.len();
         let (snap_len, snap_top) = (deposit.len(), deposit.top());
-        // One fragment per lane: the first lane, when done, stops the round's other
-        // settlings as soon as they are sure to be rejected (the top rose; a search
-        // visited the column of one of its discs). The time they would still take is
-        // saved; the result of a stopped settling is rejected in any case (`Cancel`).
-        let cancel = (per == 1 && used > 1).then(|| std::sync::Arc::new(Cancel::default()));
-        if let Some(c) = &cancel {
-            for lane in &mut lanes[1..used] {
-                lane.set_cancel(Some(c.clone()));
-            }
+        // The first lane, when done, stops the round's other settlings as soon as they
+        // are sure to be rejected (the top rose; a search visited the column of one of
+        // its discs). The time they would still take is saved; the result of a stopped
+        // settling is rejected in any case (`Cancel`).
+        let cancel = std::sync::Arc::new(Cancel::default());
+        for lane in &mut lanes[1..used] {
+            lane.set_cancel(Some(cancel.clone()));
         }
         let snapshot: &Deposit = deposit;
-        let settled: Vec<(Vec<(usize, Pending)>, f64)> = lanes[..used]
+        let settled: Vec<(usize, Pending, f64)> = lanes[..used]
             .par_iter_mut()
-            .zip(todo.par_chunks(per))
+            .zip(todo.par_iter())
             .enumerate()
-            .map(|(i, (lane, ks))| {
+            .map(|(i, (lane, &k))| {
                 let t = thread_cpu_seconds();
-                let mut out = Vec::with_capacity(ks.len());
-                for (j, &k) in ks.iter().enumerate() {
-                    let exact = i == 0 && j == 0;
-                    let (outcome, searched) =
-                        Deposit::searches_of(|| lane.settle(&frags[k], releases[k], snapshot));
-                    let footprint = if lane.footprint_is_its_searches() {
-                        Some(Footprint {
-                            xlo: searched.0,
-                            xhi: searched.1,
-                            reads_top: false,
-                        })
-                    } else {
-                        lane.footprint()
-                    };
-                    if exact {
-                        if let Some(c) = &cancel {
-                            // The top as `Deposit::insert` will make it.
-                            let world = lane.world();
-                            let top = world
-                                .iter()
-                                .fold(snap_top, |top, &(_, y, r)| top.max(y + r));
-                            let _ = c.ahead.set(world.iter().map(|d| d.0).collect());
-                            if top != snap_top {
-                                c.now.store(true, std::sync::atomic::Ordering::Relaxed);
-                            }
-                        }
+                let exact = i == 0;
+                let (outcome, searched) =
+                    Deposit::searches_of(|| lane.settle(&frags[k], releases[k], snapshot));
+                let footprint = if lane.footprint_is_its_searches() {
+                    Some(Footprint {
+                        xlo: searched.0,
+                        xhi: searched.1,
+                        reads_top: false,
+                    })
+                } else {
+                    lane.footprint()
+                };
+                if exact && used > 1 {
+                    // The top as `Deposit::insert` will make it.
+                    let world = lane.world();
+                    let top = world
+                        .iter()
+                        .fold(snap_top, |top, &(_, y, r)| top.max(y + r));
+                    let _ = cancel.ahead.set(world.iter().map(|d| d.0).collect());
+                    if top != snap_top {
+                        cancel.now.store(true, std::sync::atomic::Ordering::Relaxed);
                     }
-                    out.push((
-                        k,
-                        Pending {
-                            outcome,
-                            world: lane.world().to_vec(),
-                            contacts: lane.contacts().to_vec(),
-                            footprint,
-                            snap_len,
-                            snap_top,
-                            exact,
-                        },
-                    ));
                 }
-                (out, thread_cpu_seconds() - t)
+                let p = Pending {
+                    outcome,
+                    world: lane.world().to_vec(),
+                    contacts: lane.contacts().to_vec(),
+                    footprint,
+                    snap_len,
+                    snap_top,
+                    exact,
+                };
+                (k, p, thread_cpu_seconds() - t)
             })
             .collect();
-        if cancel.is_some() {
-            for lane in &mut lanes[1..used] {
-                lane.set_cancel(None);
-            }
+        for lane in &mut lanes[1..used] {
+            lane.set_cancel(None);
         }
         spec.batches += 1;
-        spec.speculated += (todo.len() - 1) as u64;
-        spec.lane_seconds += settled.iter().map(|o| o.1).sum::<f64>();
-        // On a free core per lane, the round lasts as long as its busiest lane.
-        spec.critical_seconds += settled.iter().map(|o| o.1).fold(0.0, f64::max);
-        for (k, p) in settled.into_iter().flat_map(|o| o.0) {
+        spec.speculated += (used - 1) as u64;
+        spec.lane_seconds += settled.iter().map(|o| o.2).sum::<f64>();
+        // On a free core per lane, the round lasts as long as its slowest lane.
+        spec.critical_seconds += settled.iter().map(|o| o.2).fold(0.0, f64::max);
+        for (k, p, _) in settled {
             let i = k - n;
             if waiting.len() <= i {
                 waiting.resize_with(i + 1, || None);
@@ -443,17 +392,6 @@ pub fn settle_speculatively(
                 if !spec.keeps_for_now(p.footprint, deposit, p.snap_len, p.snap_top) {
                     *w = None;
                 }
-            }
-        }
-        let judged =
-            spec.accepted + spec.rejected_top + spec.rejected_columns + spec.rejected_unknown
-                - judged;
-        if judged > 0 {
-            let share = (spec.accepted - kept) as f64 / judged as f64;
-            if share < KEPT_LOW {
-                depth = (depth * 0.5).max(1.0 / most.max(1) as f64);
-            } else if share > KEPT_HIGH {
-                depth = (depth * 2.0).min(1.0);
             }
         }
     }
