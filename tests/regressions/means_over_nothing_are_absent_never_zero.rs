@@ -31,6 +31,12 @@ fn a_given_packing_with_no_cycle_has_no_mean_fragment_mass_and_no_negative_zero(
     assert_no_negative_zero(&v, &text);
     let t = &v["timing"]["generation_seconds"];
     assert_eq!(t.as_f64().map(f64::to_bits), Some(0.0f64.to_bits()), "{t}");
+    // generations.csv's row 0: no fragments, so no mean fragment mass (NaN, not 0).
+    let rows = std::fs::read_to_string(dir.path().join("out/generations.csv")).unwrap();
+    let header: Vec<&str> = rows.lines().next().unwrap().split(',').collect();
+    let row0: Vec<&str> = rows.lines().nth(1).unwrap().split(',').collect();
+    let col = |name: &str| row0[header.iter().position(|c| *c == name).unwrap()];
+    assert_eq!((col("fragments"), col("mean_fragment_mass")), ("0", "NaN"), "{rows}");
 }
 
 #[test]

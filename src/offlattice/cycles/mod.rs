@@ -253,10 +253,12 @@ impl Simulation {
             solid_fraction_bulk: analysis::solid_fraction_bulk(discs, w, h),
             portions,
             fragments,
+            // A given packing before its first cut has no fragments: no mean, NaN
+            // (written "NaN"), never a 0 that reads as a mass.
             mean_fragment_mass: if fragments > 0 {
                 discs.len() as f64 / fragments as f64
             } else {
-                0.0
+                f64::NAN
             },
             rests,
             seconds,
