@@ -36,7 +36,11 @@ fn a_given_packing_with_no_cycle_has_no_mean_fragment_mass_and_no_negative_zero(
     let header: Vec<&str> = rows.lines().next().unwrap().split(',').collect();
     let row0: Vec<&str> = rows.lines().nth(1).unwrap().split(',').collect();
     let col = |name: &str| row0[header.iter().position(|c| *c == name).unwrap()];
-    assert_eq!((col("fragments"), col("mean_fragment_mass")), ("0", "NaN"), "{rows}");
+    assert_eq!(
+        (col("fragments"), col("mean_fragment_mass")),
+        ("0", "NaN"),
+        "{rows}"
+    );
 }
 
 #[test]
