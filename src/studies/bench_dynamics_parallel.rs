@@ -28,7 +28,6 @@ pub fn bench(quick: bool) -> String {
 mod imp {
     use crate::io::output::{process_cpu_seconds, Progress};
     use crate::offlattice::cycles::{Simulation, Speculation};
-    use crate::offlattice::model::deposit::Deposit;
     use crate::scene::{OffLatticeScene, Scene};
     use std::fmt::Write;
     use std::time::Instant;
@@ -54,13 +53,6 @@ mod imp {
         last: Vec<[u64; 3]>,
     }
 
-    fn bits(d: &Deposit) -> Vec<[u64; 3]> {
-        d.discs()
-            .iter()
-            .map(|d| [d.x.to_bits(), d.y.to_bits(), d.r.to_bits()])
-            .collect()
-    }
-
     fn scene(s: &System, parallel: bool) -> OffLatticeScene {
         let ron = format!(
             "OffLattice(discs: {}, width: {:?}, mesh: {:?}, generations: {}, seed: 1, settling: Dynamics(friction: 0.5, parallel: {parallel}))",
@@ -84,7 +76,7 @@ mod imp {
             let (mut sim, _) = Simulation::new(&scene, &mut progress).expect("built-in scene");
             let (wall0, cpu0) = (w.elapsed().as_secs_f64(), process_cpu_seconds() - c);
             let spec0 = sim.speculation;
-            let initial = bits(&sim.deposit);
+            let initial = sim.deposit.bits();
             let (w, c) = (Instant::now(), process_cpu_seconds());
             let mut fragments = 0;
             for g in 1..=s.generations {
@@ -104,7 +96,7 @@ mod imp {
                 spec0,
                 spec,
                 initial,
-                last: bits(&sim.deposit),
+                last: sim.deposit.bits(),
             }
         })
     }

@@ -14,7 +14,6 @@
 
 use crate::io::output::{peak_rss_bytes, process_cpu_seconds, Progress};
 use crate::offlattice::cycles::{Simulation, Speculation};
-use crate::offlattice::model::deposit::Deposit;
 use crate::scene::{OffLatticeScene, Scene};
 use std::fmt::Write;
 use std::time::Instant;
@@ -66,13 +65,6 @@ struct Run {
     last: Vec<[u64; 3]>,
 }
 
-fn bits(d: &Deposit) -> Vec<[u64; 3]> {
-    d.discs()
-        .iter()
-        .map(|d| [d.x.to_bits(), d.y.to_bits(), d.r.to_bits()])
-        .collect()
-}
-
 /// Reset the process's peak resident memory to its current value (Linux: `clear_refs` 5),
 /// so that the next reading of VmHWM is this run's own peak.
 fn reset_peak() -> bool {
@@ -93,7 +85,7 @@ fn one(s: &System, threads: usize) -> Run {
         let (mut sim, _) = Simulation::new(&scene, &mut progress).expect("built-in scene");
         let (wall0, cpu0) = (w.elapsed().as_secs_f64(), process_cpu_seconds() - c);
         let spec0 = sim.speculation;
-        let initial = bits(&sim.deposit);
+        let initial = sim.deposit.bits();
         let (w, c) = (Instant::now(), process_cpu_seconds());
         for g in 1..=s.generations {
             sim.generation(g);
@@ -110,7 +102,7 @@ fn one(s: &System, threads: usize) -> Run {
             spec,
             peak: if reset { peak_rss_bytes() } else { None },
             initial,
-            last: bits(&sim.deposit),
+            last: sim.deposit.bits(),
         }
     })
 }

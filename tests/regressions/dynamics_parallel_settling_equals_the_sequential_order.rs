@@ -36,7 +36,7 @@
 //! the validation rule on hand-worked geometry, the equality with the sequential loop is the
 //! independent check.
 
-use crate::support::{self, deposit_bits, offlattice, pool, simulation, Trace};
+use crate::support::{self, assert_same_trace, deposit_bits, offlattice, pool, simulation, Trace};
 use crumble::offlattice::cycles::{settle_speculatively, Speculation};
 use crumble::offlattice::model::deposit::Deposit;
 use crumble::offlattice::settle::dynamics::Dynamics;
@@ -63,23 +63,7 @@ fn two_lanes_settle_every_fragment_as_the_sequential_loop() {
         "the plain loop speculates nothing"
     );
     let (parallel, spec) = trace(2, true);
-    assert_eq!(
-        parallel.initial, reference.initial,
-        "the sedimentation differs"
-    );
-    assert_eq!(parallel.fragments.len(), reference.fragments.len());
-    for (k, (a, b)) in parallel
-        .fragments
-        .iter()
-        .zip(&reference.fragments)
-        .enumerate()
-    {
-        assert_eq!(
-            a, b,
-            "fragment {k} settled elsewhere in parallel ({spec:?})"
-        );
-    }
-    assert_eq!(parallel, reference, "{spec:?}");
+    assert_same_trace(&parallel, &reference, &format!("in parallel ({spec:?})"));
     // The validation was exercised both ways, for both reasons.
     assert!(spec.speculated > 0 && spec.accepted > 0, "{spec:?}");
     assert!(

@@ -10,7 +10,7 @@
 //! Each run must have kept speculative results and rejected some, else the validation
 //! would not be exercised.
 
-use crate::support::{self, offlattice, Trace};
+use crate::support::{self, assert_same_trace, offlattice, Trace};
 use crumble::offlattice::cycles::Speculation;
 use crumble::offlattice::model::deposit::Deposit;
 use crumble::offlattice::settle::registry::method_for;
@@ -44,23 +44,7 @@ fn lanes_equal_the_plain_loop(fields: &str) {
     );
     for lanes in [2, 3, 4] {
         let (parallel, spec) = trace(fields, lanes, true);
-        assert_eq!(
-            parallel.initial, reference.initial,
-            "{lanes} lanes: the sedimentation differs"
-        );
-        assert_eq!(parallel.fragments.len(), reference.fragments.len());
-        for (k, (a, b)) in parallel
-            .fragments
-            .iter()
-            .zip(&reference.fragments)
-            .enumerate()
-        {
-            assert_eq!(
-                a, b,
-                "{lanes} lanes: fragment {k} settled elsewhere ({spec:?})"
-            );
-        }
-        assert_eq!(parallel, reference, "{lanes} lanes: {spec:?}");
+        assert_same_trace(&parallel, &reference, &format!("{lanes} lanes ({spec:?})"));
         assert!(spec.accepted > 0, "{lanes} lanes kept nothing: {spec:?}");
         assert!(
             spec.rejected_top + spec.rejected_columns > 0,

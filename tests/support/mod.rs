@@ -455,10 +455,21 @@ pub fn pool(threads: usize) -> rayon::ThreadPool {
 
 /// The discs of a deposit, bit for bit.
 pub fn deposit_bits(d: &crumble::offlattice::model::deposit::Deposit) -> Vec<[u64; 3]> {
-    d.discs()
-        .iter()
-        .map(|d| [d.x.to_bits(), d.y.to_bits(), d.r.to_bits()])
-        .collect()
+    d.bits()
+}
+
+/// `got` is `want` bit for bit: the sedimentation, then fragment by fragment (the first
+/// that differs is named), then every figure. `what` says which run `got` is.
+pub fn assert_same_trace(got: &Trace, want: &Trace, what: &str) {
+    assert_eq!(
+        got.initial, want.initial,
+        "{what}: the sedimentation differs"
+    );
+    assert_eq!(got.fragments.len(), want.fragments.len(), "{what}");
+    for (k, (a, b)) in got.fragments.iter().zip(&want.fragments).enumerate() {
+        assert_eq!(a, b, "{what}: fragment {k} settled elsewhere");
+    }
+    assert_eq!(got, want, "{what}");
 }
 
 /// Every fragment's final world positions and contacts, the figures of each generation

@@ -133,6 +133,15 @@ impl Deposit {
         &self.discs
     }
 
+    /// The discs (x, y, r) as their bits, in deposit order: what two settlings that must
+    /// agree exactly are compared by.
+    pub fn bits(&self) -> Vec<[u64; 3]> {
+        self.discs
+            .iter()
+            .map(|d| [d.x.to_bits(), d.y.to_bits(), d.r.to_bits()])
+            .collect()
+    }
+
     /// Highest point of the deposit (0 for an empty container).
     pub fn top(&self) -> f64 {
         self.top
