@@ -48,9 +48,10 @@ pub fn run(args: Args) -> Result<(), String> {
     }
     let mem = crumble::core::memory::machine_memory();
     say(&format!(
-        "memory estimate (an upper bound): {} of the machine's {}",
+        "memory estimate (an upper bound): {} of the {} this process may use ({})",
         crumble::core::memory::human(est.bytes()),
-        crumble::core::memory::human(mem.bytes as f64)
+        crumble::core::memory::human(mem.bytes as f64),
+        mem.source
     ));
     let human = crumble::core::memory::human;
     say(&format!(

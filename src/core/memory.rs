@@ -39,22 +39,29 @@ pub const BYTES_PER_THREAD: f64 = 8.0 * 1024.0 * 1024.0;
 /// The program itself: code, libraries, allocator arenas.
 pub const BYTES_BASELINE: f64 = 32.0 * 1024.0 * 1024.0;
 
-/// Where the machine's memory figure comes from.
+/// Where the memory figure comes from.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MachineMemory {
     pub bytes: u64,
-    /// `/proc/meminfo` MemTotal, or the fixed fallback.
+    /// The limit that is lowest: `/proc/meminfo` MemTotal, the cgroup's memory limit,
+    /// RLIMIT_AS or RLIMIT_DATA, or the fixed fallback.
     pub source: &'static str,
 }
 
-/// The machine's memory: MemTotal of /proc/meminfo, else [`FALLBACK_MEMORY_BYTES`].
+/// A cgroup v1 limit at or above this is the kernel's "no limit" (it writes
+/// 2^63 − 1 rounded down to a page, 9223372036854771712, not a fixed sentinel).
+const CGROUP_V1_UNLIMITED: u64 = 1 << 62;
+
+/// The memory this process may use: the lowest of the machine's memory (MemTotal), the
+/// memory limit of its cgroup (v2 `memory.max` of its cgroup and every ancestor, v1
+/// `memory.limit_in_bytes`) and its address-space and data rlimits, so that a scene is
+/// refused under `ulimit -v` or in a container as on the bare machine, instead of
+/// aborting on allocation. Falls back to [`FALLBACK_MEMORY_BYTES`] when none can be read.
 pub fn machine_memory() -> MachineMemory {
-    let total = std::fs::read_to_string("/proc/meminfo").ok().and_then(|t| {
-        let line = t.lines().find(|l| l.starts_with("MemTotal:"))?;
-        let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
-        Some(kb * 1024)
-    });
-    match total {
+    let total = std::fs::read_to_string("/proc/meminfo")
+        .ok()
+        .and_then(|t| mem_total(&t));
+    let mut best = match total {
         Some(bytes) => MachineMemory {
             bytes,
             source: "MemTotal of /proc/meminfo",
@@ -63,7 +70,142 @@ pub fn machine_memory() -> MachineMemory {
             bytes: FALLBACK_MEMORY_BYTES,
             source: "fixed cap (no /proc/meminfo)",
         },
+    };
+    let mut lower = |bytes: Option<u64>, source: &'static str| {
+        if let Some(b) = bytes {
+            if b < best.bytes {
+                best = MachineMemory { bytes: b, source };
+            }
+        }
+    };
+    lower(cgroup_v2_limit(), "memory.max of the process's cgroup (v2)");
+    lower(
+        cgroup_v1_limit(),
+        "memory.limit_in_bytes of the process's cgroup (v1)",
+    );
+    let (address_space, data) = rlimits();
+    // The address space already holds the program's mappings; the estimate counts the
+    // program as BYTES_BASELINE, so the headroom is the limit less what is mapped beyond it.
+    let mapped = read_small(std::path::Path::new("/proc/self/status"))
+        .and_then(|t| vm_size(&t))
+        .unwrap_or(0);
+    lower(
+        address_space.map(|b| b.saturating_sub(mapped.saturating_sub(BYTES_BASELINE as u64))),
+        "RLIMIT_AS (ulimit -v) of the process, less its mapped address space",
+    );
+    lower(data, "RLIMIT_DATA (ulimit -d) of the process");
+    best
+}
+
+/// MemTotal of a `/proc/meminfo` text, in bytes.
+fn mem_total(meminfo: &str) -> Option<u64> {
+    let line = meminfo.lines().find(|l| l.starts_with("MemTotal:"))?;
+    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    kb.checked_mul(1024)
+}
+
+/// VmSize of a `/proc/self/status` text, in bytes.
+fn vm_size(status: &str) -> Option<u64> {
+    let line = status.lines().find(|l| l.starts_with("VmSize:"))?;
+    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    kb.checked_mul(1024)
+}
+
+/// A cgroup v2 `memory.max` text: bytes, or `max` (no limit).
+fn parse_v2_max(text: &str) -> Option<u64> {
+    text.trim().parse().ok()
+}
+
+/// A cgroup v1 `memory.limit_in_bytes` text: bytes, or no limit at the kernel's sentinel.
+fn parse_v1_limit(text: &str) -> Option<u64> {
+    text.trim()
+        .parse()
+        .ok()
+        .filter(|&b: &u64| b < CGROUP_V1_UNLIMITED)
+}
+
+/// The cgroup path of a controller in a `/proc/self/cgroup` text: the v2 line
+/// (`0::/path`) for `None`, the v1 line listing the controller otherwise.
+fn cgroup_path<'a>(proc_cgroup: &'a str, controller: Option<&str>) -> Option<&'a str> {
+    proc_cgroup.lines().find_map(|l| {
+        let mut parts = l.splitn(3, ':');
+        let (id, ctrls, path) = (parts.next()?, parts.next()?, parts.next()?);
+        let hit = match controller {
+            None => id == "0" && ctrls.is_empty(),
+            Some(c) => ctrls.split(',').any(|x| x == c),
+        };
+        hit.then_some(path)
+    })
+}
+
+/// Small kernel files only: a limit is one line.
+fn read_small(path: &std::path::Path) -> Option<String> {
+    use std::io::Read;
+    let mut s = String::new();
+    std::fs::File::open(path)
+        .ok()?
+        .take(4096)
+        .read_to_string(&mut s)
+        .ok()?;
+    Some(s)
+}
+
+/// The lowest `memory.max` of the process's v2 cgroup and its ancestors. A container's
+/// cgroup namespace may mount its own cgroup at the root, so the root file counts too.
+fn cgroup_v2_limit() -> Option<u64> {
+    let proc_cgroup = read_small(std::path::Path::new("/proc/self/cgroup"))?;
+    let path = cgroup_path(&proc_cgroup, None).unwrap_or("/");
+    let mut lowest = None::<u64>;
+    for mount in ["/sys/fs/cgroup", "/sys/fs/cgroup/unified"] {
+        let mut dir = std::path::PathBuf::from(mount).join(path.trim_start_matches('/'));
+        loop {
+            if let Some(b) = read_small(&dir.join("memory.max")).and_then(|t| parse_v2_max(&t)) {
+                lowest = Some(lowest.map_or(b, |l| l.min(b)));
+            }
+            if dir == std::path::Path::new(mount) || !dir.pop() {
+                break;
+            }
+        }
     }
+    lowest
+}
+
+/// The v1 memory controller's limit of the process's cgroup (at its path, or at the
+/// mount's root when the namespace mounts the cgroup itself there).
+fn cgroup_v1_limit() -> Option<u64> {
+    let proc_cgroup = read_small(std::path::Path::new("/proc/self/cgroup"))?;
+    let root = std::path::Path::new("/sys/fs/cgroup/memory");
+    let mut candidates = vec![root.join("memory.limit_in_bytes")];
+    if let Some(path) = cgroup_path(&proc_cgroup, Some("memory")) {
+        candidates.push(
+            root.join(path.trim_start_matches('/'))
+                .join("memory.limit_in_bytes"),
+        );
+    }
+    candidates
+        .iter()
+        .filter_map(|p| read_small(p).and_then(|t| parse_v1_limit(&t)))
+        .min()
+}
+
+/// The soft RLIMIT_AS and RLIMIT_DATA (None: unlimited or unreadable).
+#[cfg(target_os = "linux")]
+fn rlimits() -> (Option<u64>, Option<u64>) {
+    let get = |resource| {
+        let mut lim = libc::rlimit {
+            rlim_cur: 0,
+            rlim_max: 0,
+        };
+        // SAFETY: getrlimit writes one rlimit into the struct it is given.
+        let ok = unsafe { libc::getrlimit(resource, &mut lim) } == 0;
+        (ok && lim.rlim_cur != libc::RLIM_INFINITY).then_some(lim.rlim_cur as u64)
+    };
+    (get(libc::RLIMIT_AS), get(libc::RLIMIT_DATA))
+}
+
+#[cfg(not(target_os = "linux"))]
+fn rlimits() -> (Option<u64>, Option<u64>) {
+    (None, None)
 }
 
 /// An estimate of a scene's memory, by part (bytes, as f64: never overflows).
@@ -142,6 +284,22 @@ pub fn refuse_if_too_big(est: Estimate) -> Result<Estimate, SceneError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn cgroup_texts_are_read_as_the_kernel_writes_them() {
+        assert_eq!(parse_v2_max("max\n"), None);
+        assert_eq!(parse_v2_max("1073741824\n"), Some(1 << 30));
+        assert_eq!(parse_v1_limit("9223372036854771712\n"), None);
+        assert_eq!(parse_v1_limit("536870912\n"), Some(1 << 29));
+        let proc_cgroup =
+            "9:name=systemd:/\n4:memory:/box/job\n3:cpu,cpuacct:/\n0::/user.slice/x\n";
+        assert_eq!(cgroup_path(proc_cgroup, None), Some("/user.slice/x"));
+        assert_eq!(cgroup_path(proc_cgroup, Some("memory")), Some("/box/job"));
+        assert_eq!(cgroup_path(proc_cgroup, Some("cpuacct")), Some("/"));
+        assert_eq!(cgroup_path("4:memory:/a\n", None), None);
+        assert_eq!(mem_total("MemTotal:       25165824 kB\n"), Some(24 << 30));
+        assert_eq!(vm_size("Name:\tx\nVmSize:\t   2048 kB\n"), Some(2 << 20));
+    }
 
     #[test]
     fn human_sizes() {

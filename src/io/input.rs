@@ -60,6 +60,41 @@ pub fn read_text(path: &Path, what: &str) -> Result<String, String> {
 
 /// [`read_text`]'s bytes, with the bound `max` given.
 pub fn read_bytes(path: &Path, what: &str, max: u64) -> Result<Vec<u8>, String> {
+    bounded(path, max).map_err(|e| match e.kind() {
+        std::io::ErrorKind::InvalidInput => format!("{}: {what} {e}", path.display()),
+        _ => format!("cannot read {what} {}: {e}", path.display()),
+    })
+}
+
+/// A file of a directory crumble reads back (a run's `scene.ron`, `summary.json`,
+/// `checkpoint.bin`, tables; a sweep's or an analysis' JSON), bounded as every input is,
+/// as a drop-in for `std::fs::read`: a missing file is still `NotFound`, so "absent" keeps
+/// its meaning to the caller; a file that is not regular or is too large is
+/// `InvalidInput` naming why. As `std::fs::read`'s, the error does not repeat the path:
+/// the caller names it. The directory is the user's to point at, so its files are
+/// inputs like any other (a `summary.json` replaced by a FIFO or a huge file must not
+/// hang or exhaust the reader).
+pub fn read(path: impl AsRef<Path>) -> std::io::Result<Vec<u8>> {
+    bounded(path.as_ref(), max_input_bytes())
+}
+
+/// [`read`] as UTF-8 text (`InvalidData` when it is not).
+pub fn read_to_string(path: impl AsRef<Path>) -> std::io::Result<String> {
+    String::from_utf8(read(path)?).map_err(|e| {
+        std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            format!(
+                "not UTF-8 text (invalid byte at offset {})",
+                e.utf8_error().valid_up_to()
+            ),
+        )
+    })
+}
+
+/// Open without blocking, check the open descriptor is a regular file of at most `max`
+/// bytes, read it whole; refusals are `InvalidInput` ("is a FIFO …", "is N bytes …").
+fn bounded(path: &Path, max: u64) -> std::io::Result<Vec<u8>> {
+    let refuse = |m: String| std::io::Error::new(std::io::ErrorKind::InvalidInput, m);
     let mut options = std::fs::OpenOptions::new();
     options.read(true);
     #[cfg(target_os = "linux")]
@@ -69,36 +104,27 @@ pub fn read_bytes(path: &Path, what: &str, max: u64) -> Result<Vec<u8>, String> 
         // opens at once and is refused below. A regular file ignores the flag.
         options.custom_flags(libc::O_NONBLOCK);
     }
-    let file = options
-        .open(path)
-        .map_err(|e| format!("cannot read {what} {}: {e}", path.display()))?;
-    let meta = file
-        .metadata()
-        .map_err(|e| format!("cannot read {what} {}: {e}", path.display()))?;
+    let file = options.open(path)?;
+    let meta = file.metadata()?;
     if !meta.is_file() {
-        return Err(format!(
-            "{}: {what} is {}: crumble reads inputs only from regular files (a pipe or device has no size to check and may never end); copy it to a file first",
-            path.display(),
+        return Err(refuse(format!(
+            "is {}: crumble reads inputs only from regular files (a pipe or device has no size to check and may never end); copy it to a file first",
             kind(&meta.file_type())
-        ));
+        )));
     }
     if meta.len() > max {
-        return Err(format!(
-            "{}: {what} is {} bytes; allowed at most {max} bytes (1/{INPUT_MEMORY_SHARE} of the machine's memory: it is read whole)",
-            path.display(),
+        return Err(refuse(format!(
+            "is {} bytes; allowed at most {max} bytes (1/{INPUT_MEMORY_SHARE} of the machine's memory: it is read whole)",
             meta.len()
-        ));
+        )));
     }
     let mut bytes = Vec::with_capacity(meta.len() as usize);
     // Bounded again while reading: a file that grows after the check stops at the bound.
-    file.take(max + 1)
-        .read_to_end(&mut bytes)
-        .map_err(|e| format!("cannot read {what} {}: {e}", path.display()))?;
+    file.take(max + 1).read_to_end(&mut bytes)?;
     if bytes.len() as u64 > max {
-        return Err(format!(
-            "{}: {what} grew past {max} bytes while it was read (1/{INPUT_MEMORY_SHARE} of the machine's memory)",
-            path.display()
-        ));
+        return Err(refuse(format!(
+            "grew past {max} bytes while it was read (1/{INPUT_MEMORY_SHARE} of the machine's memory)"
+        )));
     }
     Ok(bytes)
 }

@@ -159,7 +159,7 @@ fn holder_of(text: &str) -> String {
 /// The pid recorded in `dir`'s lock file, if any (for messages and tests; ownership is the
 /// lock, not this).
 pub fn recorded_pid(dir: &Path) -> Option<u32> {
-    let text = std::fs::read_to_string(dir.join(LOCK_FILE)).ok()?;
+    let text = crate::io::input::read_to_string(&dir.join(LOCK_FILE)).ok()?;
     text.lines()
         .find_map(|l| l.strip_prefix("pid "))
         .and_then(|p| p.trim().parse().ok())

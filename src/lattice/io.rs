@@ -95,7 +95,7 @@ pub fn parse_lattice(b: &[u8]) -> std::io::Result<Lattice> {
 }
 
 pub fn read_lattice(path: &Path) -> std::io::Result<Lattice> {
-    parse_lattice(&std::fs::read(path)?)
+    parse_lattice(&crate::io::input::read(path)?)
 }
 
 /// Largest picture side in pixels; bigger lattices are drawn at 1 pixel per

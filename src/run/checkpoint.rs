@@ -588,7 +588,7 @@ impl Checkpoint {
     /// is of another scene or crumble version.
     pub fn read_for(dir: &Path, scene: &Scene) -> Result<Option<Checkpoint>, RunDirError> {
         let path = dir.join(FILE);
-        let bytes = match std::fs::read(&path) {
+        let bytes = match crate::io::input::read(&path) {
             Ok(b) => b,
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
             Err(e) => {
@@ -649,7 +649,7 @@ pub fn verify_finished(dir: &Path, scene: &crate::scene::Scene) -> Result<(), St
         Some(_) => return Err("its scene.ron records another scene".into()),
         None => return Err("no scene.ron written by crumble".into()),
     }
-    let summary = std::fs::read_to_string(file("summary.json"))
+    let summary = crate::io::input::read_to_string(file("summary.json"))
         .ok()
         .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok());
     if !summary.is_some_and(|v| v["status"] == "finished") {
@@ -659,7 +659,7 @@ pub fn verify_finished(dir: &Path, scene: &crate::scene::Scene) -> Result<(), St
         return Err("its checkpoint is still there".into());
     }
     let last = scene.generations();
-    let table = std::fs::read_to_string(file("generations.csv"))
+    let table = crate::io::input::read_to_string(file("generations.csv"))
         .map_err(|_| "no generations.csv".to_string())?;
     let rows: Vec<&str> = table.lines().skip(1).collect();
     let whole = table.ends_with('\n')
@@ -833,7 +833,7 @@ pub fn begin(dir: &Path, scene: &Scene, opts: RunOptions) -> Result<Begin, RunDi
             dir: dir.to_path_buf(),
         }),
         Some(_) => {
-            let finished = std::fs::read_to_string(dir.join("summary.json"))
+            let finished = crate::io::input::read_to_string(dir.join("summary.json"))
                 .ok()
                 .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
                 .is_some_and(|v| v["status"] == "finished");

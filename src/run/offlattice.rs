@@ -72,7 +72,7 @@ impl Model for OffLatticeRun {
         if !sim.import_notes.is_empty() {
             // What the import applied, as comments after the header of `scene.ron`.
             let path = dir.file("scene.ron");
-            let text = std::fs::read_to_string(&path)?;
+            let text = crate::io::input::read_to_string(&path)?;
             let split = text
                 .lines()
                 .take_while(|l| l.starts_with("//"))

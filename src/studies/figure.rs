@@ -184,7 +184,7 @@ pub fn figure(spec: &FigureSpec) -> Result<FigureReport, String> {
         ));
     }
     let scene_path = run.join("scene.ron");
-    let text = std::fs::read_to_string(&scene_path)
+    let text = crate::io::input::read_to_string(&scene_path)
         .map_err(|e| format!("{}: {e} (not a run directory?)", scene_path.display()))?;
     let scene = Scene::from_ron(&text).map_err(|e| format!("{}: {e}", scene_path.display()))?;
     if spec.generations.is_empty() || spec.generations.len() > MAX_PANELS {

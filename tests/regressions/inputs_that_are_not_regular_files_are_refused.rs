@@ -105,3 +105,33 @@ fn a_fifo_in_place_of_a_run_snapshot_is_refused_by_structure() {
     let o = run_within(&["structure", "r"], dir.path(), LIMIT);
     assert_named_error(&o, "packing_0001.csv: snapshot is a FIFO (named pipe)");
 }
+
+/// A run directory's own files are inputs when crumble reads them back: a FIFO in place of
+/// `summary.json`, `scene.ron` or (of an unfinished run) `checkpoint.bin` is refused at
+/// once naming the file, never waited on.
+#[test]
+fn a_fifo_in_place_of_a_run_directorys_own_file_is_refused_naming_it() {
+    for (file, args) in [
+        ("summary.json", &["structure", "r"][..]),
+        ("scene.ron", &["report-run", "r"][..]),
+        ("checkpoint.bin", &["run", "--resume", "r", "--quiet"][..]),
+    ] {
+        let dir = tempfile::tempdir().unwrap();
+        write(
+            dir.path(),
+            "s.ron",
+            "OffLattice(discs: 200, width: 20.0, mesh: 10.0, generations: 1)",
+        );
+        let o = run(&["run", "s.ron", "--out", "r", "--quiet"], dir.path());
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        let p = dir.path().join("r").join(file);
+        let _ = std::fs::remove_file(&p);
+        if file == "checkpoint.bin" {
+            // An unfinished run: the resume reads its checkpoint.
+            std::fs::remove_file(dir.path().join("r/summary.json")).unwrap();
+        }
+        mkfifo(&p);
+        let o = run_within(args, dir.path(), LIMIT);
+        assert_named_error(&o, &format!("{file}: is a FIFO (named pipe)"));
+    }
+}

@@ -60,7 +60,7 @@ pub struct RunInfo {
 /// Read `summary.json` of a run directory.
 pub fn run_info(dir: &Path) -> Result<RunInfo, String> {
     let p = dir.join("summary.json");
-    let text = std::fs::read_to_string(&p).map_err(|e| {
+    let text = crate::io::input::read_to_string(&p).map_err(|e| {
         format!(
             "{}: {e} (a run directory written by `crumble run`, run to its end)",
             p.display()

@@ -89,7 +89,7 @@ pub fn chunk_mass(dir: &Path, first_gen: u32) -> Result<f64, String> {
 }
 
 fn seconds_total(dir: &Path) -> f64 {
-    std::fs::read_to_string(dir.join("summary.json"))
+    crate::io::input::read_to_string(dir.join("summary.json"))
         .ok()
         .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
         // `timing.wall_seconds`; `seconds_total` in run directories of older crumbles.
@@ -122,7 +122,7 @@ struct LatRun {
 }
 
 fn overrides(dir: &Path) -> Vec<String> {
-    std::fs::read_to_string(dir.join("scene.ron"))
+    crate::io::input::read_to_string(dir.join("scene.ron"))
         .unwrap_or_default()
         .lines()
         .filter_map(|l| l.strip_prefix("// Override: ").map(str::to_string))
@@ -215,7 +215,7 @@ pub fn copy_plots(dirs: &[PathBuf], dest: &Path) -> Result<Vec<PathBuf>, String>
         let to = dest.join(name);
         std::fs::create_dir_all(&to).map_err(|e| format!("{}: {e}", to.display()))?;
         for f in COPIED {
-            if let Ok(bytes) = std::fs::read(src.join(f)) {
+            if let Ok(bytes) = crate::io::input::read(src.join(f)) {
                 crate::io::output::write_atomic(&to.join(f), &bytes)
                     .map_err(|e| format!("{}: {e}", to.display()))?;
             }

@@ -30,9 +30,11 @@ fn flatten(prefix: &str, v: &serde_json::Value, out: &mut Vec<(String, String)>)
 pub fn report_run(dir: &Path, command: &str, note: Option<&str>) -> Result<String, String> {
     let stamp = crate::io::output::Stamp::start();
     let run = read_run(dir)?;
-    let scene = std::fs::read_to_string(dir.join("scene.ron")).map_err(|e| e.to_string())?;
+    let scene = crate::io::input::read_to_string(dir.join("scene.ron"))
+        .map_err(|e| format!("{}: {e}", dir.join("scene.ron").display()))?;
     let summary: serde_json::Value = serde_json::from_str(
-        &std::fs::read_to_string(dir.join("summary.json")).map_err(|e| e.to_string())?,
+        &crate::io::input::read_to_string(dir.join("summary.json"))
+            .map_err(|e| format!("{}: {e}", dir.join("summary.json").display()))?,
     )
     .map_err(|e| e.to_string())?;
     let mut md = String::new();
@@ -75,8 +77,8 @@ pub fn report_run(dir: &Path, command: &str, note: Option<&str>) -> Result<Strin
     .unwrap();
     let cols: Vec<&String> = run.columns.keys().collect();
     // Columns in the file's order.
-    let header = std::fs::read_to_string(dir.join("generations.csv"))
-        .map_err(|e| e.to_string())?
+    let header = crate::io::input::read_to_string(dir.join("generations.csv"))
+        .map_err(|e| format!("{}: {e}", dir.join("generations.csv").display()))?
         .lines()
         .next()
         .unwrap_or_default()

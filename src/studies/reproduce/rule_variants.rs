@@ -213,7 +213,8 @@ fn check_finished_runs(sweep: &SweepFile, dir: &Path) -> Result<(), String> {
             continue;
         }
         let p = dir.join(&r.rel_dir).join("scene.ron");
-        let text = std::fs::read_to_string(&p).map_err(|e| format!("{}: {e}", p.display()))?;
+        let text =
+            crate::io::input::read_to_string(&p).map_err(|e| format!("{}: {e}", p.display()))?;
         let theirs = Scene::from_ron(&text).map_err(|e| format!("{}: {e}", p.display()))?;
         if theirs != r.scene {
             return Err(format!(
@@ -330,7 +331,8 @@ pub fn run(plan: &Plan, opts: &Options) -> Result<Vec<VariantResult>, String> {
         };
         analyse::analyse(&dir, &prov)?;
         let aj = dir.join("analysis.json");
-        let text = std::fs::read_to_string(&aj).map_err(|e| format!("{}: {e}", aj.display()))?;
+        let text =
+            crate::io::input::read_to_string(&aj).map_err(|e| format!("{}: {e}", aj.display()))?;
         let json: Value =
             serde_json::from_str(&text).map_err(|e| format!("{}: {e}", aj.display()))?;
         let analysis = json["offlattice"].clone();
@@ -340,7 +342,7 @@ pub fn run(plan: &Plan, opts: &Options) -> Result<Vec<VariantResult>, String> {
         // The equilibrium check, reused when it was made of the same scene and model.
         let scene = equilibrium_scene(&base, v, &profile.equilibrium)?;
         let ej = dir.join("equilibrium.json");
-        let cached: Option<EquilibriumResult> = std::fs::read_to_string(&ej)
+        let cached: Option<EquilibriumResult> = crate::io::input::read_to_string(&ej)
             .ok()
             .and_then(|t| serde_json::from_str(&t).ok())
             .filter(|e: &EquilibriumResult| e.scene == scene.to_ron() && e.model == v.check);

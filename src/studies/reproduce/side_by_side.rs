@@ -19,7 +19,8 @@ fn read_analysis(path: &Path) -> Result<Value, String> {
     } else {
         path.to_path_buf()
     };
-    let text = std::fs::read_to_string(&file).map_err(|e| format!("{}: {e}", file.display()))?;
+    let text =
+        crate::io::input::read_to_string(&file).map_err(|e| format!("{}: {e}", file.display()))?;
     serde_json::from_str(&text)
         .map_err(|e| format!("{}: not an analysis.json: {e}", file.display()))
 }

@@ -570,7 +570,7 @@ fn write_sweep_ron(model_dir: &Path, text: &str) -> Result<(), String> {
     // Already there as it would be written (a rerun, or the sweep file given is this very
     // copy, an input never replaced): left as it is.
     if std::fs::symlink_metadata(&path).is_ok_and(|m| m.is_file())
-        && std::fs::read(&path).is_ok_and(|b| b == text.as_bytes())
+        && crate::io::input::read(&path).is_ok_and(|b| b == text.as_bytes())
     {
         return Ok(());
     }

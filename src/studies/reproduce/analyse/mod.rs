@@ -186,7 +186,7 @@ pub fn analyse_into_partial(
     // What made the runs, if `crumble reproduce` did.
     let mut prov = prov.clone();
     if prov.sweep_seconds.is_none() {
-        if let Ok(t) = std::fs::read_to_string(dir.join("reproduce.json")) {
+        if let Ok(t) = crate::io::input::read_to_string(dir.join("reproduce.json")) {
             if let Ok(v) = serde_json::from_str::<serde_json::Value>(&t) {
                 prov.sweep_seconds = v["sweep_seconds"].as_f64();
                 prov.jobs = v["jobs"].as_u64().map(|j| j as usize);

@@ -40,7 +40,7 @@ fn read_csv(path: &Path) -> Result<(Vec<String>, Vec<Vec<f64>>), String> {
 
 /// Read a finished run directory.
 pub fn read_run(dir: &Path) -> Result<Run, String> {
-    let text = std::fs::read_to_string(dir.join("scene.ron"))
+    let text = crate::io::input::read_to_string(dir.join("scene.ron"))
         .map_err(|e| format!("{}: {e}", dir.join("scene.ron").display()))?;
     let scene = Scene::from_ron(&text).map_err(|e| format!("{}: {e}", dir.display()))?;
     let (mesh, seed, generations, width, size) = match &scene {
@@ -76,7 +76,8 @@ pub fn read_run(dir: &Path) -> Result<Run, String> {
         None
     };
     let summary: serde_json::Value = serde_json::from_str(
-        &std::fs::read_to_string(dir.join("summary.json")).map_err(|e| e.to_string())?,
+        &crate::io::input::read_to_string(dir.join("summary.json"))
+            .map_err(|e| format!("{}: {e}", dir.join("summary.json").display()))?,
     )
     .map_err(|e| format!("{}: {e}", dir.join("summary.json").display()))?;
     let seconds = summary["seconds_total"]
