@@ -7,6 +7,7 @@ mod support;
 
 #[cfg(feature = "dynamics")]
 mod dynamics_closed_forms;
+mod fuzz_binary;
 mod fuzz_scenes;
 mod import_formats;
 mod import_tolerances;
