@@ -10,6 +10,7 @@ mod bench;
 mod check;
 mod compare;
 mod figure;
+mod local_slopes;
 mod report_run;
 mod reproduce;
 mod rule_variants;
@@ -44,6 +45,7 @@ enum Command {
     Sweep(sweep::Args),
     Analyse(analyse::Args),
     SideBySide(side_by_side::Args),
+    LocalSlopes(local_slopes::Args),
     ReportRun(report_run::Args),
     Figure(figure::Args),
     Reproduce(reproduce::Args),
@@ -66,6 +68,7 @@ pub fn dispatch(cli: Cli) -> Result<(), String> {
         Command::Sweep(_) => "sweep",
         Command::Analyse(_) => "analyse",
         Command::SideBySide(_) => "side-by-side",
+        Command::LocalSlopes(_) => "local-slopes",
         Command::ReportRun(_) => "report-run",
         Command::Figure(_) => "figure",
         Command::Reproduce(_) => "reproduce",
@@ -81,6 +84,7 @@ pub fn dispatch(cli: Cli) -> Result<(), String> {
         Command::Sweep(a) => sweep::run(a),
         Command::Analyse(a) => analyse::run(a),
         Command::SideBySide(a) => side_by_side::run(a),
+        Command::LocalSlopes(a) => local_slopes::run(a),
         Command::ReportRun(a) => report_run::run(a),
         Command::Figure(a) => figure::run(a),
         Command::Reproduce(a) => reproduce::run(a),

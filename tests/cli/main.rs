@@ -7,6 +7,7 @@ mod figure_panels;
 mod import_cli;
 mod layout_dependencies_run_one_way;
 mod layout_outputs_unchanged;
+mod local_slopes_merges_analyses_of_a_reading;
 mod offlattice_scenes;
 mod reproduce_sweep;
 mod reproduce_sweep_files;

@@ -7,6 +7,7 @@
 
 pub mod analyse;
 pub mod fit;
+pub mod local_slopes;
 pub mod plots;
 pub mod report_run;
 pub mod rule_variants;

@@ -13,7 +13,7 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 /// The `analysis.json` of an analysis folder (or the file itself).
-fn read_analysis(path: &Path) -> Result<Value, String> {
+pub(crate) fn read_analysis(path: &Path) -> Result<Value, String> {
     let file = if path.is_dir() {
         path.join("analysis.json")
     } else {
