@@ -302,13 +302,28 @@ impl Import {
         &self,
         admit: &dyn Fn(usize) -> Result<(), SceneError>,
     ) -> Result<Raw, SceneError> {
-        let format = self.format()?;
+        let text = self.text()?;
+        self.parse_admitting(&text, admit)
+    }
+
+    /// The file's text, read once and bounded ([`crate::io::input::read_text`]), recorded
+    /// as an input of the run.
+    pub fn text(&self) -> Result<String, SceneError> {
+        self.format()?;
         // An input of the run: never among what it overwrites or removes.
         crate::io::ownership::register_input(&self.path);
-        let text =
-            crate::io::input::read_text(&self.path, "packing file").map_err(SceneError::File)?;
+        crate::io::input::read_text(&self.path, "packing file").map_err(SceneError::File)
+    }
+
+    /// [`Self::read_admitting`] of a text already read ([`Self::text`]).
+    pub fn parse_admitting(
+        &self,
+        text: &str,
+        admit: &dyn Fn(usize) -> Result<(), SceneError>,
+    ) -> Result<Raw, SceneError> {
+        let format = self.format()?;
         // A UTF-8 byte order mark (spreadsheets write one) is not part of the first line.
-        let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let raw = match format {
             Format::Csv => csv::read(text, &self.path)?,
             Format::LammpsDump { timestep } => lammps::read(text, &self.path, timestep, admit)?,
