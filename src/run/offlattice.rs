@@ -20,6 +20,10 @@ use std::error::Error;
 pub const PACKING_COLUMNS: &[&str] = &["x", "y", "r", "fragment", "rest"];
 
 /// Write `packing_NNNN.csv` for generation g: disc j with `body[j]` and `rest[j]`.
+/// Rows of a packing snapshot formatted as one task: large enough that a task's cost
+/// dwarfs its scheduling, small enough that 10^6 discs make tens of tasks.
+const PACKING_ROWS_PER_BLOCK: usize = 1 << 15;
+
 pub fn write_packing(
     dir: &RunDir,
     g: u32,
@@ -27,23 +31,41 @@ pub fn write_packing(
     body: &[u32],
     rest: &[RestKind],
 ) -> std::io::Result<()> {
-    let mut s = String::with_capacity(discs.len() * 56 + 24);
+    use rayon::prelude::*;
+    // Shortest-round-trip formatting of three f64 per disc is a tenth of a generation 0's
+    // time at 10^6 discs: the rows are formatted in blocks on the pool's threads and joined
+    // in order, the same bytes for any number of threads.
+    let rows = |range: std::ops::Range<usize>| {
+        let mut s = String::with_capacity(range.len() * 56);
+        for j in range {
+            let d = &discs[j];
+            s.push_str(&num(d.x));
+            s.push(',');
+            s.push_str(&num(d.y));
+            s.push(',');
+            s.push_str(&num(d.r));
+            s.push(',');
+            match rest[j] {
+                RestKind::Given => s.push_str("-1"),
+                _ => s.push_str(&body[j].to_string()),
+            }
+            s.push(',');
+            s.push_str(rest[j].word());
+            s.push('\n');
+        }
+        s
+    };
+    let blocks: Vec<String> = (0..discs.len().div_ceil(PACKING_ROWS_PER_BLOCK))
+        .into_par_iter()
+        .map(|b| {
+            rows(b * PACKING_ROWS_PER_BLOCK..((b + 1) * PACKING_ROWS_PER_BLOCK).min(discs.len()))
+        })
+        .collect();
+    let mut s = String::with_capacity(blocks.iter().map(String::len).sum::<usize>() + 64);
     s.push_str(&PACKING_COLUMNS.join(","));
     s.push('\n');
-    for (j, d) in discs.iter().enumerate() {
-        s.push_str(&num(d.x));
-        s.push(',');
-        s.push_str(&num(d.y));
-        s.push(',');
-        s.push_str(&num(d.r));
-        s.push(',');
-        match rest[j] {
-            RestKind::Given => s.push_str("-1"),
-            _ => s.push_str(&body[j].to_string()),
-        }
-        s.push(',');
-        s.push_str(rest[j].word());
-        s.push('\n');
+    for b in &blocks {
+        s.push_str(b);
     }
     crate::io::output::write_atomic(&dir.file(&format!("packing_{g:04}.csv")), s.as_bytes())
 }
@@ -279,17 +301,27 @@ fn record(
     }
     let out = &sim.scene.output;
     if out.is_snapshot(g, sim.scene.generations) {
-        write_packing(dir, g, sim.deposit.discs(), &sim.body, &sim.rest)?;
-        if out.pictures {
-            // Generation 0 has no fragments yet: it is drawn cut by the mesh, coloured by
-            // the fragments of its first cut (the paper's Fig. 1 a)).
-            let picture = if g == 0 {
-                sim.picture_cut()
-            } else {
-                sim.picture()
-            };
-            picture.write_png(&dir.file(&format!("packing_{g:04}.png")))?;
-        }
+        // The table and the picture read the same packing and write different files: made
+        // side by side on the pool. Generation 0 has no fragments yet: it is drawn cut by
+        // the mesh, coloured by the fragments of its first cut (the paper's Fig. 1 a)).
+        let next = sim.generation.saturating_add(1);
+        let colours = match (out.pictures, g) {
+            (false, _) => None,
+            (true, 0) => Some(std::borrow::Cow::Owned(sim.cut(next).fragment_of)),
+            (true, _) => Some(std::borrow::Cow::Borrowed(&sim.body[..])),
+        };
+        let (discs, width, mesh) = (sim.deposit.discs(), sim.scene.width, sim.mesh(next));
+        let (body, rest) = (&sim.body[..], &sim.rest[..]);
+        let (csv, png) = rayon::join(
+            || write_packing(dir, g, discs, body, rest),
+            || match &colours {
+                Some(c) => crate::offlattice::picture::draw_packing(discs, c, width, mesh)
+                    .write_png(&dir.file(&format!("packing_{g:04}.png"))),
+                None => Ok(()),
+            },
+        );
+        csv?;
+        png?;
         if out.vtk {
             let bytes = crate::run::vtk::packing_bytes(sim.deposit.discs(), &sim.body)?;
             crate::io::output::write_atomic(&dir.file(&format!("packing_{g:04}.vtp")), &bytes)?;
