@@ -161,6 +161,7 @@ impl Simulation {
             packing::initial_packing(scene, given.as_deref(), rmax, progress)?;
         let n = deposit.len();
         let settled = given.is_none();
+        let settler = method_for(scene);
         let sim = Simulation {
             scene: scene.clone(),
             body: (0..n as u32).collect(),
@@ -168,8 +169,8 @@ impl Simulation {
             rmax,
             bond_gap: imported
                 .as_ref()
-                .map_or(bond_gap_for(scene), |l| l.bond_gap.max(bond_gap_for(scene))),
-            settler: method_for(scene),
+                .map_or(settler.bond_gap(), |l| l.bond_gap.max(settler.bond_gap())),
+            settler,
             spare: None,
             load_report: imported
                 .as_ref()
@@ -463,13 +464,8 @@ impl Simulation {
     }
 }
 
-/// The bond gap of the cut of a packing settled by the scene's method: the kinematic
-/// rule's [`CONTACT_TOL`](crate::core::tolerances::CONTACT_TOL), or the dynamics' contact
-/// tolerance (rapier's resting gaps run from 1e-9 to about 1e-3 radii, its resting
-/// penetrations to a few 1e-3: the "Resting gaps" histogram of `results/speed_accuracy.md`).
+/// The bond gap of the cut of a packing settled by the scene's method
+/// ([`SettlingMethod::bond_gap`]).
 pub fn bond_gap_for(scene: &OffLatticeScene) -> f64 {
-    match &scene.settling {
-        crate::scene::Settling::Dynamics(p) => p.contact_tol,
-        _ => crate::core::tolerances::CONTACT_TOL,
-    }
+    method_for(scene).bond_gap()
 }

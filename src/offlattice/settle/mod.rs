@@ -167,6 +167,13 @@ pub trait SettlingMethod: Send {
     fn batch_size(&self) -> Option<usize> {
         None
     }
+    /// Two discs of a packing this method settled are bonded in the next cut when their
+    /// gap is below this. The kinematic rules place a resting disc exactly at contact, so
+    /// the default is [`CONTACT_TOL`](crate::core::tolerances::CONTACT_TOL); a method whose
+    /// rests leave gaps (rigid-body dynamics) answers its own contact tolerance.
+    fn bond_gap(&self) -> f64 {
+        crate::core::tolerances::CONTACT_TOL
+    }
     /// What may stop the next settlings under way ([`Cancel`]; None: nothing). The default
     /// ignores it (the settling runs to its end, which is also correct).
     fn set_cancel(&mut self, _cancel: Option<std::sync::Arc<Cancel>>) {}

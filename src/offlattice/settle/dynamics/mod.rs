@@ -505,6 +505,13 @@ impl SettlingMethod for Dynamics {
         (self.params.batch > 0).then_some(self.params.batch as usize)
     }
 
+    /// rapier's resting gaps run from 1e-9 to about 1e-3 radii and its resting
+    /// penetrations to a few 1e-3 (the "Resting gaps" histogram of
+    /// `results/speed_accuracy.md`): the cut bonds every pair within `contact_tol`.
+    fn bond_gap(&self) -> f64 {
+        self.params.contact_tol
+    }
+
     fn set_cancel(&mut self, cancel: Option<std::sync::Arc<Cancel>>) {
         self.cancel = cancel;
     }
