@@ -71,7 +71,55 @@ pub fn apply(
     scene_width: f64,
     guard: impl FnOnce(&[(f64, f64, f64)], f64) -> Result<(), SceneError>,
 ) -> Result<Loaded, SceneError> {
+    check_finite(&raw)?;
     let n = raw.discs.len();
+    let mut notes = vec![format!("read {n} discs: {}", raw.source)];
+    notes.extend(raw.notes.iter().cloned());
+    let mean_r = raw.discs.iter().map(|d| d.2).sum::<f64>() / n as f64;
+    let factor = scale_factor(spec, mean_r, &mut notes);
+    let floor_at = floor_of(spec, &raw, &mut notes)?;
+    let x_origin = raw.bounds.map_or(0.0, |b| b.xlo);
+    let width = width_of(spec, &raw, factor, scene_width, &mut notes)?;
+    let tol = spec.overlap_tolerance;
+    let frame = Frame {
+        x_origin,
+        floor_at,
+        factor,
+        width,
+    };
+    let (discs, wrapped, below_floor) = place(spec, &raw, &frame, &mut notes)?;
+    guard(&discs, width)?;
+    let inherited = inherited_overlaps(&discs, &raw, width, tol, &mut notes)?;
+    let rounding = ROUNDING_TO_GAP * raw.precision.rounding() * factor;
+    let bond_gap = spec.bond_gap;
+    notes.push(format!(
+        "bond_gap {bond_gap}: gaps below it are contacts (rounding of a printed gap: about {rounding:.1e}, {} significant digits)",
+        raw.precision.digits
+    ));
+    if bond_gap < rounding {
+        notes.push(format!("warning: bond_gap {bond_gap} is below the rounding of the printed numbers ({rounding:.1e}): contacts may be missed; see the gap histogram"));
+    }
+    Ok(Loaded {
+        discs,
+        ids: raw.ids,
+        width,
+        factor,
+        floor_at,
+        x_origin,
+        wrapped,
+        below_floor,
+        inherited,
+        overlap_tolerance: tol,
+        bond_gap,
+        rounding,
+        bounds: raw.bounds,
+        source: raw.source,
+        notes,
+    })
+}
+
+/// Every disc of the file with finite coordinates and a finite radius > 0.
+fn check_finite(raw: &Raw) -> Result<(), SceneError> {
     for (i, &(x, y, r)) in raw.discs.iter().enumerate() {
         if !(x.is_finite() && y.is_finite()) {
             return Err(SceneError::field(
@@ -88,10 +136,12 @@ pub fn apply(
             ));
         }
     }
-    let mut notes = vec![format!("read {n} discs: {}", raw.source)];
-    notes.extend(raw.notes.iter().cloned());
-    let mean_r = raw.discs.iter().map(|d| d.2).sum::<f64>() / n as f64;
-    let factor = match spec.scale {
+    Ok(())
+}
+
+/// The factor lengths are multiplied by.
+fn scale_factor(spec: &Import, mean_r: f64, notes: &mut Vec<String>) -> f64 {
+    match spec.scale {
         Scale::MeanRadius => {
             notes.push(format!(
                 "scale MeanRadius: lengths divided by the mean radius {mean_r} (factor {})",
@@ -106,17 +156,23 @@ pub fn apply(
             ));
             f
         }
-    };
-    let need_box = |what: &str| {
-        raw.bounds.ok_or_else(|| {
-            SceneError::field(
-                what,
-                "FromBox",
-                "FromBox only for files with a box (ITEM: BOX BOUNDS)",
-            )
-        })
-    };
-    let floor_at = match spec.floor {
+    }
+}
+
+/// The file's box, for a field that takes it `FromBox`.
+fn need_box(raw: &Raw, what: &str) -> Result<crate::io::import::BoxBounds, SceneError> {
+    raw.bounds.ok_or_else(|| {
+        SceneError::field(
+            what,
+            "FromBox",
+            "FromBox only for files with a box (ITEM: BOX BOUNDS)",
+        )
+    })
+}
+
+/// The floor's y in the file's units.
+fn floor_of(spec: &Import, raw: &Raw, notes: &mut Vec<String>) -> Result<f64, SceneError> {
+    Ok(match spec.floor {
         Floor::Lowest => {
             let y0 = raw
                 .discs
@@ -133,18 +189,27 @@ pub fn apply(
             y0
         }
         Floor::FromBox => {
-            let b = need_box("initial.floor")?;
+            let b = need_box(raw, "initial.floor")?;
             notes.push(format!(
                 "floor FromBox: at the box's lower y bound, y = {} (file units)",
                 b.ylo
             ));
             b.ylo
         }
-    };
-    let x_origin = raw.bounds.map_or(0.0, |b| b.xlo);
+    })
+}
+
+/// The container width in mean radii, checked against the scene's and the file's box.
+fn width_of(
+    spec: &Import,
+    raw: &Raw,
+    factor: f64,
+    scene_width: f64,
+    notes: &mut Vec<String>,
+) -> Result<f64, SceneError> {
     let width = match spec.width {
         WidthFrom::FromBox => {
-            let b = need_box("initial.width")?;
+            let b = need_box(raw, "initial.width")?;
             let w = (b.xhi - b.xlo) * factor;
             if scene_width != 0.0 && (w - scene_width).abs() > 1e-9 * w {
                 return Err(SceneError::field(
@@ -183,6 +248,33 @@ pub fn apply(
             notes.push("note: the box is not periodic in x; crumble's container is, so discs at x = 0 and x = W now touch across the boundary if close".into());
         }
     }
+    Ok(width)
+}
+
+/// The frame a file's coordinates are brought into crumble's by.
+struct Frame {
+    x_origin: f64,
+    floor_at: f64,
+    factor: f64,
+    width: f64,
+}
+
+/// The discs in crumble's frame (x wrapped into [0, width)), how many were wrapped, and
+/// those below the floor by more than the contact tolerance (within `overlap_tolerance`).
+#[allow(clippy::type_complexity)]
+fn place(
+    spec: &Import,
+    raw: &Raw,
+    frame: &Frame,
+    notes: &mut Vec<String>,
+) -> Result<(Vec<(f64, f64, f64)>, usize, Vec<(usize, f64)>), SceneError> {
+    let Frame {
+        x_origin,
+        floor_at,
+        factor,
+        width,
+    } = *frame;
+    let n = raw.discs.len();
     let tol = spec.overlap_tolerance;
     let mut wrapped = 0;
     let mut below_floor = Vec::new();
@@ -230,9 +322,20 @@ pub fn apply(
             below_floor.len()
         ));
     }
-    guard(&discs, width)?;
+    Ok((discs, wrapped, below_floor))
+}
+
+/// The overlapping pairs within `overlap_tolerance`, kept as contacts; a deeper overlap
+/// is refused naming the disc.
+fn inherited_overlaps(
+    discs: &[(f64, f64, f64)],
+    raw: &Raw,
+    width: f64,
+    tol: f64,
+    notes: &mut Vec<String>,
+) -> Result<Vec<(usize, usize, f64)>, SceneError> {
     let rmax = discs.iter().map(|d| d.2).fold(0.0, f64::max);
-    let found = overlaps::search_overlaps(&discs, width, rmax, CONTACT_TOL, tol.max(CONTACT_TOL));
+    let found = overlaps::search_overlaps(discs, width, rmax, CONTACT_TOL, tol.max(CONTACT_TOL));
     if let Some((i, j, ov)) = found.beyond {
         let (x, y, r) = discs[i];
         return Err(SceneError::field(
@@ -251,30 +354,5 @@ pub fn apply(
             inherited.len()
         ));
     }
-    let rounding = ROUNDING_TO_GAP * raw.precision.rounding() * factor;
-    let bond_gap = spec.bond_gap;
-    notes.push(format!(
-        "bond_gap {bond_gap}: gaps below it are contacts (rounding of a printed gap: about {rounding:.1e}, {} significant digits)",
-        raw.precision.digits
-    ));
-    if bond_gap < rounding {
-        notes.push(format!("warning: bond_gap {bond_gap} is below the rounding of the printed numbers ({rounding:.1e}): contacts may be missed; see the gap histogram"));
-    }
-    Ok(Loaded {
-        discs,
-        ids: raw.ids,
-        width,
-        factor,
-        floor_at,
-        x_origin,
-        wrapped,
-        below_floor,
-        inherited,
-        overlap_tolerance: tol,
-        bond_gap,
-        rounding,
-        bounds: raw.bounds,
-        source: raw.source,
-        notes,
-    })
+    Ok(inherited)
 }
