@@ -397,5 +397,6 @@ class Simulation:
 
 
 def _figures(pairs: Iterable) -> Dict[str, float]:
-    ints = {"generation", "discs", "particles", "portions", "fragments", "height_max"}
-    return {k: int(v) if k in ints else v for k, v in pairs}
+    # Counts and generation numbers come as ints, reals as floats: the kinds of the
+    # model's observable table (src/run/observables/).
+    return dict(pairs)

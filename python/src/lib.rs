@@ -14,6 +14,7 @@
 
 use crumble::offlattice::cycles::packing::RestKind;
 use crumble::run::checkpoint::RunOptions;
+use crumble::run::observables::Cell;
 use crumble::run::signals;
 use crumble::scene::{InitialPacking, Scene as RScene, SceneError as RSceneError};
 use pyo3::create_exception;
@@ -540,42 +541,56 @@ struct PySimulation {
     sim: Sim,
     generation: u32,
     /// The figures of `generations.csv` of the last generation built (without `seconds`).
-    last: Vec<(String, f64)>,
+    last: Vec<(String, Figure)>,
 }
 
-fn off_figures(st: &crumble::offlattice::cycles::GenerationStats) -> Vec<(String, f64)> {
-    vec![
-        ("generation".into(), st.generation as f64),
-        ("discs".into(), st.discs as f64),
-        ("height_mean_surface".into(), st.height_mean_surface),
-        ("height_2com".into(), st.height_2com),
-        ("solid_fraction_bulk".into(), st.solid_fraction_bulk),
-        ("portions".into(), st.portions as f64),
-        ("fragments".into(), st.fragments as f64),
-        ("mean_fragment_mass".into(), st.mean_fragment_mass),
-    ]
+/// A figure as Python sees it: an int for a count or a generation number, a float for a
+/// real number (the kind its column declares).
+#[derive(Clone, Copy, Debug)]
+enum Figure {
+    Int(u64),
+    Real(f64),
 }
 
+impl<'py> IntoPyObject<'py> for Figure {
+    type Target = PyAny;
+    type Output = Bound<'py, PyAny>;
+    type Error = std::convert::Infallible;
+
+    fn into_pyobject(self, py: Python<'py>) -> Result<Self::Output, Self::Error> {
+        Ok(match self {
+            Figure::Int(v) => v.into_pyobject(py)?.into_any(),
+            Figure::Real(x) => x.into_pyobject(py)?.into_any(),
+        })
+    }
+}
+
+fn figures(cells: Vec<(String, Cell)>) -> Vec<(String, Figure)> {
+    cells
+        .into_iter()
+        .map(|(name, c)| {
+            let f = match c {
+                Cell::Index(_) | Cell::Count(_) => Figure::Int(c.int()),
+                Cell::Real(x) | Cell::Seconds(x) => Figure::Real(x),
+            };
+            (name, f)
+        })
+        .collect()
+}
+
+/// The figures of an off-lattice generation, as its observable table names them.
+fn off_figures(st: &crumble::offlattice::cycles::GenerationStats) -> Vec<(String, Figure)> {
+    figures(crumble::run::observables::offlattice::TABLE.figures(st))
+}
+
+/// The figures of lattice generation `g` built by `cut` (a run's seconds are not among them).
 fn lat_figures(
     g: u32,
     st: &crumble::lattice::analysis::StateStats,
-    cut: Option<&crumble::lattice::deposit::CutStats>,
-    particles: u64,
-) -> Vec<(String, f64)> {
-    let (portions, fragments) = match cut {
-        Some(c) => (c.portions as f64, c.fragments as f64),
-        None => (0.0, particles as f64),
-    };
-    vec![
-        ("generation".into(), g as f64),
-        ("particles".into(), st.particles as f64),
-        ("height_mean_surface".into(), st.height_mean_surface),
-        ("height_2com".into(), st.height_2com),
-        ("height_max".into(), st.height_max as f64),
-        ("density_bulk".into(), st.density_bulk),
-        ("portions".into(), portions),
-        ("fragments".into(), fragments),
-    ]
+    cut: &crumble::lattice::deposit::CutStats,
+) -> Vec<(String, Figure)> {
+    let row = crumble::run::observables::lattice::Row::new(g, st, cut, f64::NAN);
+    figures(crumble::run::observables::lattice::TABLE.figures(&row))
 }
 
 #[pymethods]
@@ -599,7 +614,7 @@ impl PySimulation {
                 let state = crumble::lattice::initial_state(s);
                 let st = crumble::lattice::analysis::state_stats(&state.lattice, &state.heights);
                 Ok(PySimulation {
-                    last: lat_figures(0, &st, None, s.particles),
+                    last: lat_figures(0, &st, &crumble::lattice::initial_cut(s.particles)),
                     sim: Sim::Lat {
                         scene: s.clone(),
                         state,
@@ -618,7 +633,7 @@ impl PySimulation {
 
     /// Build the next generation; returns its figures (the columns of `generations.csv`
     /// that do not depend on the clock).
-    fn step(&mut self, py: Python<'_>) -> Vec<(String, f64)> {
+    fn step(&mut self, py: Python<'_>) -> Vec<(String, Figure)> {
         let g = self.generation + 1;
         let sim = &mut self.sim;
         let figures = py.detach(|| match sim {
@@ -627,7 +642,7 @@ impl PySimulation {
                 let (next, cut) = crumble::lattice::next_generation(scene, g, &state.lattice);
                 *state = next;
                 let st = crumble::lattice::analysis::state_stats(&state.lattice, &state.heights);
-                lat_figures(g, &st, Some(&cut), 0)
+                lat_figures(g, &st, &cut)
             }
         });
         self.generation = g;
@@ -636,7 +651,7 @@ impl PySimulation {
     }
 
     /// The figures of the current generation.
-    fn figures(&self) -> Vec<(String, f64)> {
+    fn figures(&self) -> Vec<(String, Figure)> {
         self.last.clone()
     }
 

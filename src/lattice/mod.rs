@@ -19,7 +19,8 @@
 //! - `scene.ron`, `summary.json`, `fragment_masses.csv` (`generation, mass, count`: the
 //!   fragments that built generation g; generation 0 lists the `particles` single
 //!   particles of the initial deposition).
-//! - `generations.csv`, one row per generation, generation 0 the initial state; columns:
+//! - `generations.csv`, one row per generation, generation 0 the initial state; columns
+//!   (declared in `run/observables/lattice.rs`):
 //!   - `generation`;
 //!   - `particles`: occupied sites;
 //!   - `height_mean_surface`: mean over the W columns of the column height, the top
@@ -63,44 +64,19 @@ pub mod io;
 pub mod memory;
 
 use crate::core::rng::Rng;
-use crate::io::output::num;
 use crate::scene::LatticeScene;
-use analysis::StateStats;
 use bits::Lattice;
 use deposit::{generation, generation_placed, initial, Container, CutStats};
 use fragments::CellMesh;
 
-/// Columns of `generations.csv`.
-pub const COLUMNS: &[&str] = &[
-    "generation",
-    "particles",
-    "height_mean_surface",
-    "height_2com",
-    "height_max",
-    "density_bulk",
-    "portions",
-    "fragments",
-    "mean_fragment_mass",
-    "seconds",
-];
-
-pub fn row(g: u32, s: &StateStats, cut: &CutStats, seconds: f64) -> Vec<String> {
-    vec![
-        g.to_string(),
-        s.particles.to_string(),
-        num(s.height_mean_surface),
-        num(s.height_2com),
-        s.height_max.to_string(),
-        num(s.density_bulk),
-        cut.portions.to_string(),
-        cut.fragments.to_string(),
-        num(if cut.fragments > 0 {
-            cut.particles() as f64 / cut.fragments as f64
-        } else {
-            f64::NAN
-        }),
-        num(seconds),
-    ]
+/// The figures of the "cut" that builds generation 0: no cell, the `particles` single
+/// particles of the initial deposition.
+pub fn initial_cut(particles: u64) -> CutStats {
+    CutStats {
+        portions: 0,
+        fragments: particles,
+        mass_counts: vec![0, particles],
+    }
 }
 
 /// The initial state of a scene (stream 0 of its seed).

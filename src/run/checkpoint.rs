@@ -15,11 +15,14 @@
 //! Layout, integers and f64 bits little-endian, strings as u64 length + UTF-8:
 //! `CRUMBCKP`, format u32, crumble version (string), scene hash u64 (FNV-1a of the
 //! resolved scene's RON), resolved scene (string), generation u32, `generations.csv` and
-//! `fragment_masses.csv` as written so far (strings), the model's state (off-lattice: rmax,
-//! bond gap, the discs `x, y, r` in deposit order and the fragment id of each, the
-//! per-generation figures; lattice: the bitset, the column heights, the last cut's
-//! figures, the bulk densities so far, the generation seconds), and an FNV-1a checksum of
-//! all that precedes it.
+//! `fragment_masses.csv` as written so far (strings), the model's state
+//! ([`crate::run::state`]; off-lattice: rmax, bond gap, the discs `x, y, r` in deposit
+//! order and the fragment id of each, the rows of `generations.csv` as their observable
+//! table keeps them, [`crate::run::observables`]; lattice: the bitset, the column heights,
+//! the last cut's figures, the bulk densities so far, the generation seconds), and an
+//! FNV-1a checksum of all that precedes it. This file holds the container only (the
+//! fields up to the state, the checksum, the atomic write, the refusals); the encoding is
+//! [`crate::run::codec`]'s.
 //!
 //! `crumble run --resume DIR` reads it, refuses it when the scene or the crumble version
 //! differ, and continues to the scene's last generation; every file then is byte-identical
@@ -37,17 +40,22 @@
 //! which removes the files the manifest lists and nothing else, or `--resume`.
 
 use crate::io::output::{say, with_path, write_atomic};
+use crate::run::codec::{Reader, Writer};
 use crate::run::dir::RunDir;
 use crate::run::signals;
 use crate::scene::Scene;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
+pub use crate::run::state::ModelState;
+
 pub const FILE: &str = "checkpoint.bin";
 const MAGIC: &[u8; 8] = b"CRUMBCKP";
 /// Raised whenever a checkpoint of an earlier build would resume into outputs that an
-/// uninterrupted run of this build does not give (a changed cut or default of a model):
-/// such a checkpoint is refused by name rather than resumed into a run of two rules.
+/// uninterrupted run of this build does not give (a changed cut or default of a model),
+/// or would not read back (a changed layout, such as a new stored column of an observable
+/// table): such a checkpoint is refused by name rather than resumed into a run of two
+/// rules or misread.
 const FORMAT: u32 = 2;
 
 /// Wall time between checkpoints when the scene does not set `output.checkpoint_every`.
@@ -231,30 +239,6 @@ impl<'a> Checkpoints<'a> {
     }
 }
 
-/// The state of the model after a generation.
-#[derive(Clone, Debug, PartialEq)]
-pub enum ModelState {
-    OffLattice {
-        rmax: f64,
-        bond_gap: f64,
-        discs: Vec<(f64, f64, f64)>,
-        body: Vec<u32>,
-        /// How each disc's fragment came to rest (the snapshots' `rest` column).
-        rest: Vec<crate::offlattice::cycles::packing::RestKind>,
-        /// Per generation: the figures of `generations.csv` (as numbers).
-        stats: Vec<crate::offlattice::cycles::GenerationStats>,
-    },
-    Lattice {
-        lattice: crate::lattice::bits::Lattice,
-        heights: Vec<u32>,
-        portions: u64,
-        fragments: u64,
-        mass_counts: Vec<u64>,
-        densities: Vec<f64>,
-        gen_seconds: f64,
-    },
-}
-
 #[derive(Clone, Debug, PartialEq)]
 pub struct Checkpoint {
     pub version: String,
@@ -264,96 +248,6 @@ pub struct Checkpoint {
     pub generations_csv: String,
     pub masses_csv: String,
     pub state: ModelState,
-}
-
-struct Writer(Vec<u8>);
-
-impl Writer {
-    fn u8(&mut self, v: u8) {
-        self.0.push(v);
-    }
-    fn u32(&mut self, v: u32) {
-        self.0.extend_from_slice(&v.to_le_bytes());
-    }
-    fn u64(&mut self, v: u64) {
-        self.0.extend_from_slice(&v.to_le_bytes());
-    }
-    fn f64(&mut self, v: f64) {
-        self.u64(v.to_bits());
-    }
-    fn str(&mut self, s: &str) {
-        self.u64(s.len() as u64);
-        self.0.extend_from_slice(s.as_bytes());
-    }
-    /// A sequence: its length (u64), then its items.
-    fn u32s(&mut self, v: &[u32]) {
-        self.u64(v.len() as u64);
-        v.iter().for_each(|&x| self.u32(x));
-    }
-    fn u64s(&mut self, v: &[u64]) {
-        self.u64(v.len() as u64);
-        v.iter().for_each(|&x| self.u64(x));
-    }
-    fn f64s(&mut self, v: &[f64]) {
-        self.u64(v.len() as u64);
-        v.iter().for_each(|&x| self.f64(x));
-    }
-}
-
-struct Reader<'a> {
-    b: &'a [u8],
-    at: usize,
-}
-
-impl Reader<'_> {
-    fn take(&mut self, n: u64) -> Result<&[u8], String> {
-        let n = usize::try_from(n).map_err(|_| "length out of range".to_string())?;
-        let end = self
-            .at
-            .checked_add(n)
-            .filter(|&e| e <= self.b.len())
-            .ok_or_else(|| format!("truncated at byte {}", self.at))?;
-        let s = &self.b[self.at..end];
-        self.at = end;
-        Ok(s)
-    }
-    fn u8(&mut self) -> Result<u8, String> {
-        Ok(self.take(1)?[0])
-    }
-    fn u32(&mut self) -> Result<u32, String> {
-        Ok(u32::from_le_bytes(self.take(4)?.try_into().unwrap()))
-    }
-    fn u64(&mut self) -> Result<u64, String> {
-        Ok(u64::from_le_bytes(self.take(8)?.try_into().unwrap()))
-    }
-    fn f64(&mut self) -> Result<f64, String> {
-        Ok(f64::from_bits(self.u64()?))
-    }
-    fn str(&mut self) -> Result<String, String> {
-        let n = self.u64()?;
-        String::from_utf8(self.take(n)?.to_vec()).map_err(|_| "a string is not UTF-8".into())
-    }
-    /// A count of items of `size` bytes each, checked against the bytes left.
-    fn count(&mut self, size: u64) -> Result<usize, String> {
-        let n = self.u64()?;
-        if n.saturating_mul(size) > (self.b.len() - self.at) as u64 {
-            return Err(format!("count {n} beyond the end of the file"));
-        }
-        Ok(n as usize)
-    }
-    /// A sequence written by `Writer::u32s` (likewise `u64s`, `f64s`).
-    fn u32s(&mut self) -> Result<Vec<u32>, String> {
-        let n = self.count(4)?;
-        (0..n).map(|_| self.u32()).collect()
-    }
-    fn u64s(&mut self) -> Result<Vec<u64>, String> {
-        let n = self.count(8)?;
-        (0..n).map(|_| self.u64()).collect()
-    }
-    fn f64s(&mut self) -> Result<Vec<f64>, String> {
-        let n = self.count(8)?;
-        (0..n).map(|_| self.f64()).collect()
-    }
 }
 
 impl Checkpoint {
@@ -367,64 +261,7 @@ impl Checkpoint {
         w.u32(self.generation);
         w.str(&self.generations_csv);
         w.str(&self.masses_csv);
-        match &self.state {
-            ModelState::OffLattice {
-                rmax,
-                bond_gap,
-                discs,
-                body,
-                rest,
-                stats,
-            } => {
-                w.u8(0);
-                w.f64(*rmax);
-                w.f64(*bond_gap);
-                w.u64(discs.len() as u64);
-                for &(x, y, r) in discs {
-                    w.f64(x);
-                    w.f64(y);
-                    w.f64(r);
-                }
-                w.u32s(body);
-                w.u64(rest.len() as u64);
-                for k in rest {
-                    w.u8(k.index());
-                }
-                w.u64(stats.len() as u64);
-                for s in stats {
-                    w.u32(s.generation);
-                    w.u64(s.discs as u64);
-                    w.f64(s.height_mean_surface);
-                    w.f64(s.height_2com);
-                    w.f64(s.solid_fraction_bulk);
-                    w.u64(s.portions as u64);
-                    w.u64(s.fragments as u64);
-                    w.f64(s.mean_fragment_mass);
-                    w.u64s(&s.rests.to_vec());
-                    w.f64(s.seconds);
-                }
-            }
-            ModelState::Lattice {
-                lattice,
-                heights,
-                portions,
-                fragments,
-                mass_counts,
-                densities,
-                gen_seconds,
-            } => {
-                w.u8(1);
-                w.u32(lattice.width);
-                w.u32(lattice.rows);
-                w.u64s(&lattice.bits[..lattice.rows as usize * lattice.words_per_row]);
-                w.u32s(heights);
-                w.u64(*portions);
-                w.u64(*fragments);
-                w.u64s(mass_counts);
-                w.f64s(densities);
-                w.f64(*gen_seconds);
-            }
-        }
+        self.state.write(&mut w);
         let sum = fnv1a(&w.0);
         w.u64(sum);
         w.0
@@ -438,7 +275,7 @@ impl Checkpoint {
         if fnv1a(body) != u64::from_le_bytes(sum.try_into().unwrap()) {
             return Err("checksum mismatch: the file is damaged".into());
         }
-        let mut r = Reader { b: body, at: 8 };
+        let mut r = Reader::new(body, 8);
         let format = r.u32()?;
         if format != FORMAT {
             return Err(format!("checkpoint format {format}, expected {FORMAT}"));
@@ -449,100 +286,7 @@ impl Checkpoint {
         let generation = r.u32()?;
         let generations_csv = r.str()?;
         let masses_csv = r.str()?;
-        let state = match r.u8()? {
-            0 => {
-                let rmax = r.f64()?;
-                let bond_gap = r.f64()?;
-                let n = r.count(24)?;
-                let mut discs = Vec::with_capacity(n);
-                for _ in 0..n {
-                    discs.push((r.f64()?, r.f64()?, r.f64()?));
-                }
-                let body = r.u32s()?;
-                let n = r.count(1)?;
-                let rest = (0..n)
-                    .map(|_| {
-                        let i = r.u8()?;
-                        crate::offlattice::cycles::packing::RestKind::from_index(i)
-                            .ok_or_else(|| format!("rest kind {i} unknown"))
-                    })
-                    .collect::<Result<Vec<_>, String>>()?;
-                let n = r.count(4 + 8 * 14)?;
-                let mut stats = Vec::with_capacity(n);
-                for _ in 0..n {
-                    let generation = r.u32()?;
-                    let discs = r.u64()? as usize;
-                    let height_mean_surface = r.f64()?;
-                    let height_2com = r.f64()?;
-                    let solid_fraction_bulk = r.f64()?;
-                    let portions = r.u64()? as usize;
-                    let fragments = r.u64()? as usize;
-                    let mean_fragment_mass = r.f64()?;
-                    let counts = r.u64s()?;
-                    let rests = crate::offlattice::cycles::packing::RestCounts::from_slice(&counts)
-                        .ok_or_else(|| {
-                            "the checkpoint's rest counters do not match this crumble".to_string()
-                        })?;
-                    let seconds = r.f64()?;
-                    stats.push(crate::offlattice::cycles::GenerationStats {
-                        generation,
-                        discs,
-                        height_mean_surface,
-                        height_2com,
-                        solid_fraction_bulk,
-                        portions,
-                        fragments,
-                        mean_fragment_mass,
-                        rests,
-                        seconds,
-                    });
-                }
-                if body.len() != discs.len() || rest.len() != discs.len() {
-                    return Err("fragment ids, rest kinds and discs differ in number".into());
-                }
-                ModelState::OffLattice {
-                    rmax,
-                    bond_gap,
-                    discs,
-                    body,
-                    rest,
-                    stats,
-                }
-            }
-            1 => {
-                let width = r.u32()?;
-                let rows = r.u32()?;
-                let bits = r.u64s()?;
-                let words_per_row = (width as usize).div_ceil(64);
-                if bits.len() != rows as usize * words_per_row {
-                    return Err("lattice words do not fit its width and rows".into());
-                }
-                let heights = r.u32s()?;
-                if heights.len() != width as usize {
-                    return Err("column heights do not fit the lattice width".into());
-                }
-                let portions = r.u64()?;
-                let fragments = r.u64()?;
-                let mass_counts = r.u64s()?;
-                let densities = r.f64s()?;
-                let gen_seconds = r.f64()?;
-                ModelState::Lattice {
-                    lattice: crate::lattice::bits::Lattice {
-                        width,
-                        rows,
-                        words_per_row,
-                        bits,
-                    },
-                    heights,
-                    portions,
-                    fragments,
-                    mass_counts,
-                    densities,
-                    gen_seconds,
-                }
-            }
-            m => return Err(format!("unknown model tag {m}")),
-        };
+        let state = ModelState::read(&mut r)?;
         if r.at != body.len() {
             return Err("trailing bytes after the state".into());
         }

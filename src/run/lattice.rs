@@ -8,10 +8,11 @@ use crate::lattice::analysis::{box_counts_pow2, StateStats};
 use crate::lattice::bits::Lattice;
 use crate::lattice::deposit::{Container, CutStats};
 use crate::lattice::io;
-use crate::lattice::{initial_state, next_generation, next_generation_placed, row, COLUMNS};
+use crate::lattice::{initial_cut, initial_state, next_generation, next_generation_placed};
 use crate::run::checkpoint::ModelState;
 use crate::run::dir::RunDir;
 use crate::run::driver::Model;
+use crate::run::observables::lattice::{Row, COLUMNS, TABLE};
 use crate::scene::{LatticeScene, Scene};
 use std::error::Error;
 use std::fmt::Write as _;
@@ -46,7 +47,8 @@ impl LatticeRun {
     ) -> Result<(), Box<dyn Error>> {
         let (s, st, cut) = (&self.s, &self.st, &self.cut);
         self.densities.push(st.density_bulk);
-        dir.generations.push(&row(g, st, cut, seconds))?;
+        dir.generations
+            .push(&TABLE.cells(&Row::new(g, st, cut, seconds)))?;
         dir.push_masses(g, &cut.histogram())?;
         if s.output.is_snapshot(g, s.generations) {
             snapshot(dir, g, &self.state.lattice, st, picture.as_ref())?;
@@ -78,11 +80,7 @@ impl Model for LatticeRun {
         let s = lat(scene)?;
         let t = Instant::now();
         let state = initial_state(s);
-        let cut = CutStats {
-            portions: 0,
-            fragments: s.particles,
-            mass_counts: vec![0, s.particles],
-        };
+        let cut = initial_cut(s.particles);
         let seconds = t.elapsed().as_secs_f64();
         let st = state_stats(&state.lattice, &state.heights);
         let mut run = LatticeRun {
@@ -215,21 +213,20 @@ impl Model for LatticeRun {
         // A mean over no finite density is absent (null), never 0.
         let late = (!half.is_empty())
             .then(|| crate::core::sum::sum(half.iter().copied()) / half.len() as f64);
+        // The last generation's row, its seconds aside (not in `final`, and not kept by a
+        // checkpoint).
+        let mut final_ = TABLE.last(&Row::new(last, st, cut, f64::NAN));
+        final_.insert(
+            "bulk_slab_rows".into(),
+            serde_json::json!([st.slab.0, st.slab.1]),
+        );
         let fields = serde_json::json!({
             "particles": s.particles,
             "width": s.width,
             "mesh": s.mesh,
             "generations": last,
             "seed": s.seed,
-            "final": {
-                "height_mean_surface": st.height_mean_surface,
-                "height_2com": st.height_2com,
-                "height_max": st.height_max,
-                "density_bulk": st.density_bulk,
-                "bulk_slab_rows": [st.slab.0, st.slab.1],
-                "fragments": cut.fragments,
-                "portions": cut.portions,
-            },
+            "final": final_,
             "density_bulk_mean_second_half": late,
         });
         let peak = peak_rss_bytes();

@@ -1,14 +1,19 @@
 //! `crumble run` for both models: the run directory, its checkpoints and resume
-//! ([`checkpoint`]), SIGINT/SIGTERM ([`signals`]), the one run loop ([`driver`]) and each
-//! model's part in it ([`offlattice`], [`lattice`]).
+//! ([`checkpoint`], the models' states in it [`state`], their encoding [`codec`]),
+//! SIGINT/SIGTERM ([`signals`]), the one run loop ([`driver`]), each model's part in it
+//! ([`offlattice`], [`lattice`]) and the columns of its `generations.csv`
+//! ([`observables`]).
 
 pub mod checkpoint;
+pub mod codec;
 pub mod dir;
 pub mod driver;
 pub mod lattice;
+pub mod observables;
 pub mod offlattice;
 pub mod prepare;
 pub mod signals;
+pub mod state;
 pub mod vtk;
 
 use checkpoint::RunOptions;

@@ -4,11 +4,12 @@
 
 use crate::io::output::{num, Progress};
 use crate::offlattice::cycles::packing::{RestCounts, RestKind};
-use crate::offlattice::cycles::{GenerationStats, Simulation, GENERATION_COLUMNS};
+use crate::offlattice::cycles::{GenerationStats, Simulation};
 use crate::offlattice::model::deposit::Disc;
 use crate::run::checkpoint::ModelState;
 use crate::run::dir::RunDir;
 use crate::run::driver::Model;
+use crate::run::observables::offlattice::{COLUMNS, TABLE};
 use crate::scene::{OffLatticeScene, Scene};
 use std::collections::BTreeMap;
 use std::error::Error;
@@ -58,7 +59,7 @@ pub struct OffLatticeRun {
 
 impl Model for OffLatticeRun {
     const NAME: &'static str = "OffLattice";
-    const COLUMNS: &'static [&'static str] = GENERATION_COLUMNS;
+    const COLUMNS: &'static [&'static str] = COLUMNS;
 
     fn fresh(scene: &Scene, dir: &mut RunDir, quiet: bool) -> Result<Self, Box<dyn Error>> {
         let s = off(scene)?;
@@ -170,33 +171,18 @@ impl Model for OffLatticeRun {
     ) {
         let (s, all) = (&self.s, &self.all);
         let last = all.last().unwrap();
-        let frozen: u64 = all.iter().map(|a| a.rests.frozen + a.rests.jammed).sum();
         let mut fields = serde_json::json!({
             "discs": last.discs,
             "width": s.width,
             "mesh": s.mesh,
             "generations": s.generations,
             "seed": s.seed,
-            "initial": {
-                "height_mean_surface": all[0].height_mean_surface,
-                "solid_fraction_bulk": all[0].solid_fraction_bulk,
-            },
-            "final": {
-                "height_mean_surface": last.height_mean_surface,
-                "height_2com": last.height_2com,
-                "solid_fraction_bulk": last.solid_fraction_bulk,
-                "fragments": last.fragments,
-                "mean_fragment_mass": last.mean_fragment_mass,
-            },
-            "frozen_unresolved_total": frozen,
-            "frozen_cap_total": all.iter().map(|a| a.rests.frozen).sum::<u64>(),
-            "jammed_total": all.iter().map(|a| a.rests.jammed).sum::<u64>(),
-            "jammed_hooked_total": all.iter().map(|a| a.rests.jammed_hooked).sum::<u64>(),
-            "hanging_total": all.iter().map(|a| a.rests.hanging).sum::<u64>(),
-            "step_cap_total": all.iter().map(|a| a.rests.step_cap).sum::<u64>(),
-            "violations_total": all.iter().map(|a| a.rests.violations).sum::<u64>(),
-            "wakeups_total": all.iter().map(|a| a.rests.wakeups).sum::<u64>(),
+            "initial": TABLE.initial(&all[0]),
+            "final": TABLE.last(last),
         });
+        if let Some(f) = fields.as_object_mut() {
+            f.extend(TABLE.totals(all));
+        }
         // Totals over every generation of the fragments left unsettled, in words: present
         // only when there are some.
         let mut total = RestCounts::default();
@@ -269,7 +255,7 @@ fn record(
     masses: Option<&BTreeMap<u64, u64>>,
 ) -> std::io::Result<()> {
     let g = st.generation;
-    dir.generations.push(&st.cells())?;
+    dir.generations.push(&TABLE.cells(st))?;
     match masses {
         Some(m) => dir.push_masses(g, m)?,
         None if st.fragments > 0 => {

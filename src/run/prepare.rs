@@ -79,10 +79,14 @@ pub fn disk_estimate(scene: &Scene, given: Option<&[(f64, f64, f64)]>) -> DiskEs
         Scene::OffLattice(s) => disk_offlattice(
             s,
             given,
-            crate::offlattice::cycles::GENERATION_COLUMNS.len(),
+            crate::run::observables::offlattice::COLUMNS.len(),
             scene_bytes,
         ),
-        Scene::Lattice(s) => disk_lattice(s, crate::lattice::COLUMNS.len(), scene_bytes),
+        Scene::Lattice(s) => disk_lattice(
+            s,
+            crate::run::observables::lattice::COLUMNS.len(),
+            scene_bytes,
+        ),
     }
 }
 

@@ -8,7 +8,7 @@
 use crate::support;
 
 use crumble::core::tolerances::CONTACT_TOL;
-use crumble::offlattice::cycles::GENERATION_COLUMNS;
+use crumble::run::observables::offlattice::COLUMNS as GENERATION_COLUMNS;
 
 fn brute_violations(
     world: &[(f64, f64, f64)],

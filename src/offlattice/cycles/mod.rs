@@ -15,7 +15,7 @@ pub use parallel::{
 };
 
 use crate::core::rng::Rng;
-use crate::io::output::{num, Picture, Progress};
+use crate::io::output::{Picture, Progress};
 use crate::offlattice::model::analysis;
 use crate::offlattice::model::deposit::Deposit;
 use crate::offlattice::model::fragments;
@@ -27,31 +27,9 @@ use packing::{RestCounts, RestKind};
 use std::collections::BTreeMap;
 use std::time::Instant;
 
-/// Columns of `generations.csv` (see the README for their definitions).
-pub const GENERATION_COLUMNS: &[&str] = &[
-    "generation",
-    "discs",
-    "height_mean_surface",
-    "height_2com",
-    "solid_fraction_bulk",
-    "portions",
-    "fragments",
-    "mean_fragment_mass",
-    "frozen_unresolved",
-    "frozen_cap",
-    "jammed",
-    "jammed_hooked",
-    "hanging",
-    "pivots",
-    "own_disc_pivots",
-    "seconds",
-    "step_cap",
-    "violations",
-    "wakeups",
-];
-
-/// One generation's figures.
-#[derive(Clone, Debug, PartialEq)]
+/// One generation's figures: a row of `generations.csv`, whose columns are declared over
+/// it in `run/observables/offlattice.rs`.
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct GenerationStats {
     pub generation: u32,
     pub discs: usize,
@@ -63,32 +41,6 @@ pub struct GenerationStats {
     pub mean_fragment_mass: f64,
     pub rests: RestCounts,
     pub seconds: f64,
-}
-
-impl GenerationStats {
-    pub(crate) fn cells(&self) -> Vec<String> {
-        vec![
-            self.generation.to_string(),
-            self.discs.to_string(),
-            num(self.height_mean_surface),
-            num(self.height_2com),
-            num(self.solid_fraction_bulk),
-            self.portions.to_string(),
-            self.fragments.to_string(),
-            num(self.mean_fragment_mass),
-            (self.rests.frozen + self.rests.jammed).to_string(),
-            self.rests.frozen.to_string(),
-            self.rests.jammed.to_string(),
-            self.rests.jammed_hooked.to_string(),
-            self.rests.hanging.to_string(),
-            self.rests.pivots.to_string(),
-            self.rests.own_disc_pivots.to_string(),
-            format!("{:.3}", self.seconds),
-            self.rests.step_cap.to_string(),
-            self.rests.violations.to_string(),
-            self.rests.wakeups.to_string(),
-        ]
-    }
 }
 
 /// What a test may look at after each fragment settles.

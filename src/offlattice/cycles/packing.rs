@@ -32,7 +32,8 @@ pub struct RestCounts {
 
 impl RestCounts {
     /// Every counter in a fixed order (a checkpoint stores them so): a new counter is
-    /// added here and in [`Self::from_slice`] only.
+    /// added at the end, here and in [`Self::from_slice`], and shown as a column of the
+    /// observable table (`run/observables/offlattice.rs`).
     pub fn to_vec(&self) -> Vec<u64> {
         vec![
             self.stable,
