@@ -87,7 +87,7 @@ fn dynamics_plan_runs_every_variant_through_the_sweep_and_analysis() {
             .unwrap();
         let cells: Vec<&str> = row.trim_matches('|').split(" | ").collect();
         for (i, l) in [5.0, 10.0].iter().enumerate() {
-            let (v, _) = rv::at_mesh(&r.analysis, *l, "solid_fraction");
+            let (v, _) = r.analysis.at_mesh_value(*l, |c| c.solid_fraction);
             let cell: f64 = cells[i + 1]
                 .split_whitespace()
                 .next()

@@ -20,6 +20,7 @@ use crumble::offlattice::checks::rest_check::{EquilibriumModel, Tally};
 use crumble::offlattice::cycles::Settled;
 use crumble::offlattice::model::deposit::Deposit;
 use crumble::offlattice::settle::{Fragment, Rest};
+use crumble::studies::reproduce::analyse::AnalysisFile;
 use crumble::studies::reproduce::rule_variants::{self as rv, Options, Plan, Variant};
 use crumble::studies::reproduce::sweep::SweepFile;
 use serde_json::Value;
@@ -109,15 +110,17 @@ fn quick_plan_end_to_end_writes_every_row_and_the_table_matches_analysis_json() 
                 close(parse_pm(cells[i + 1]), json, *d, &format!("{} {k}", v.slug));
             }
         }
-        let lref = rv::reference_mesh(&a);
+        // The typed reading rule-variants uses, against the raw JSON above.
+        let typed = AnalysisFile::read(&d).unwrap().offlattice.unwrap();
+        let lref = typed.reference_mesh();
         let n = rv::COLUMNS.len() + 1;
         close(
             parse_pm(cells[n]),
-            rv::at_mesh(&a, lref, "solid_fraction"),
+            typed.at_mesh_value(lref, |c| c.solid_fraction),
             4,
             "solid fraction",
         );
-        let (j, js) = rv::at_mesh(&a, lref, "jammed_share");
+        let (j, js) = typed.at_mesh_value(lref, |c| c.jammed_share);
         close(
             parse_pm(cells[n + 1]),
             (100.0 * j, 100.0 * js),
@@ -136,7 +139,7 @@ fn quick_plan_end_to_end_writes_every_row_and_the_table_matches_analysis_json() 
             cells[n + 6]
         );
         // The kinematic methods are exact: the sweep's violations are 0, as the table says.
-        assert_eq!(rv::run_sum(&a, "violations"), 0.0);
+        assert_eq!(typed.run_sum(|c| c.violations), 0.0);
         assert_eq!(cells[n + 5].trim(), "0");
         assert!(fig.contains(&v.label.replace(['"', ','], ";")));
         // Every run of the variant's sweep has the variant's fields.

@@ -131,7 +131,7 @@ fn per_mesh(
 pub fn local_slopes(sources: &[Source], model: &str, key: &str) -> Result<Vec<Slope>, String> {
     let mut readings: Vec<(String, Vec<(f64, AtMesh)>)> = Vec::new();
     for s in sources {
-        let a = crate::studies::reproduce::side_by_side::read_analysis(&s.path)?;
+        let a = read_analysis(&s.path)?;
         let meshes = per_mesh(&a, model, key, &s.path)?;
         let at = match readings.iter().position(|(r, _)| *r == s.reading) {
             Some(i) => i,
@@ -283,6 +283,20 @@ pub fn plot(stem: &Path, slopes: &[Slope], key: &str) -> Result<(), String> {
             series,
         }],
     )
+}
+
+/// The `analysis.json` of an analysis folder (or the file itself), untyped: the column
+/// whose local slope is taken is the user's choice (`--quantity`), any of the model's.
+fn read_analysis(path: &Path) -> Result<Value, String> {
+    let file = if path.is_dir() {
+        path.join("analysis.json")
+    } else {
+        path.to_path_buf()
+    };
+    let text =
+        crate::io::input::read_to_string(&file).map_err(|e| format!("{}: {e}", file.display()))?;
+    serde_json::from_str(&text)
+        .map_err(|e| format!("{}: not an analysis.json: {e}", file.display()))
 }
 
 #[cfg(test)]

@@ -10,6 +10,7 @@ pub mod fit;
 pub mod local_slopes;
 pub mod plots;
 pub mod report_run;
+pub mod rest_equilibrium;
 pub mod rule_variants;
 pub mod side_by_side;
 pub mod sweep;

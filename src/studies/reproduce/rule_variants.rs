@@ -21,16 +21,15 @@
 //!    ([`rest_check::Tally`]); the counts are kept in `RUNS/<slug>/equilibrium.json`
 //!    (reused when its scene and model are those of the plan).
 
-use super::analyse::{self, Provenance};
+use super::analyse::{self, AnalysisFile, Columns, EstimateFile, ModelFile, Provenance};
 use super::fit;
 use super::plots::{self, Panel, Series};
+pub use super::rest_equilibrium::{equilibrium_pass, EquilibriumResult};
 use super::sweep::{self, Shard, SweepFile};
-use crate::io::output::{write_atomic, Progress};
-use crate::offlattice::checks::rest_check::{EquilibriumModel, Tally};
-use crate::offlattice::cycles::{bond_gap_for, Simulation};
+use crate::io::output::write_atomic;
+use crate::offlattice::checks::rest_check::EquilibriumModel;
 use crate::scene::Scene;
 use serde::{Deserialize, Serialize};
-use serde_json::Value;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -227,43 +226,6 @@ fn check_finished_runs(sweep: &SweepFile, dir: &Path) -> Result<(), String> {
     Ok(())
 }
 
-/// The equilibrium check of one variant (`RUNS/<slug>/equilibrium.json`).
-#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
-pub struct EquilibriumResult {
-    /// The scene run (RON).
-    pub scene: String,
-    pub model: EquilibriumModel,
-    /// Gap below which a pair is a contact (the method's contact tolerance).
-    pub contact_tol: f64,
-    pub tally: Tally,
-    pub seconds: f64,
-}
-
-/// Run `scene` and check every fragment settled in generations 1..=G against `model`.
-pub fn equilibrium_pass(
-    scene: &Scene,
-    model: EquilibriumModel,
-) -> Result<EquilibriumResult, String> {
-    let Scene::OffLattice(s) = scene else {
-        return Err("rule-variants: the equilibrium run needs an off-lattice scene".into());
-    };
-    let t0 = Instant::now();
-    let mut progress = Progress::new("rule-variants equilibrium", 0, "discs", true);
-    let (mut sim, _) = Simulation::new(s, &mut progress).map_err(|e| e.to_string())?;
-    let tol = bond_gap_for(s);
-    let mut tally = Tally::default();
-    for g in 1..=s.generations {
-        sim.generation_observed(g, &mut |st| tally.observe(st, model, tol));
-    }
-    Ok(EquilibriumResult {
-        scene: scene.to_ron(),
-        model,
-        contact_tol: tol,
-        tally,
-        seconds: t0.elapsed().as_secs_f64(),
-    })
-}
-
 /// How to run the comparison.
 #[derive(Clone, Debug)]
 pub struct Options {
@@ -286,8 +248,8 @@ pub struct Options {
 pub struct VariantResult {
     pub variant: Variant,
     pub dir: PathBuf,
-    /// `analysis.json`'s `offlattice` object.
-    pub analysis: Value,
+    /// `analysis.json`'s off-lattice analysis.
+    pub analysis: ModelFile,
     pub equilibrium: EquilibriumResult,
     /// Runs made now, and runs found finished.
     pub ran: usize,
@@ -331,14 +293,9 @@ pub fn run(plan: &Plan, opts: &Options) -> Result<Vec<VariantResult>, String> {
         };
         analyse::analyse(&dir, &prov)?;
         let aj = dir.join("analysis.json");
-        let text =
-            crate::io::input::read_to_string(&aj).map_err(|e| format!("{}: {e}", aj.display()))?;
-        let json: Value =
-            serde_json::from_str(&text).map_err(|e| format!("{}: {e}", aj.display()))?;
-        let analysis = json["offlattice"].clone();
-        if analysis.is_null() {
-            return Err(format!("{}: no off-lattice analysis", aj.display()));
-        }
+        let analysis = AnalysisFile::read(&aj)?
+            .offlattice
+            .ok_or_else(|| format!("{}: no off-lattice analysis", aj.display()))?;
         // The equilibrium check, reused when it was made of the same scene and model.
         let scene = equilibrium_scene(&base, v, &profile.equilibrium)?;
         let ej = dir.join("equilibrium.json");
@@ -385,65 +342,6 @@ pub fn run(plan: &Plan, opts: &Options) -> Result<Vec<VariantResult>, String> {
     Ok(results)
 }
 
-/// A number of `analysis.json` (null: NaN).
-fn num(v: &Value) -> f64 {
-    v.as_f64().unwrap_or(f64::NAN)
-}
-
-/// (value, se) of a quantity of the analysis.
-pub fn quantity(a: &Value, key: &str) -> (f64, f64) {
-    let q = &a["quantities"][key];
-    (num(&q["value"]), num(&q["se"]))
-}
-
-/// (value, se) of a per-run key at mesh `l` (mean ± standard error over seeds).
-pub fn at_mesh(a: &Value, l: f64, key: &str) -> (f64, f64) {
-    let m = a["per_mesh"]
-        .as_array()
-        .and_then(|v| v.iter().find(|m| num(&m["mesh"]) == l));
-    m.map_or((f64::NAN, f64::NAN), |m| {
-        (num(&m[key]["value"]), num(&m[key]["se"]))
-    })
-}
-
-/// Sum of a per-run key over every run.
-pub fn run_sum(a: &Value, key: &str) -> f64 {
-    a["runs"].as_array().map_or(f64::NAN, |r| {
-        crate::core::sum::sum(r.iter().map(|x| num(&x[key])))
-    })
-}
-
-fn meshes(a: &Value) -> Vec<f64> {
-    a["meshes"]
-        .as_array()
-        .map(|v| v.iter().map(num).collect())
-        .unwrap_or_default()
-}
-
-fn seeds(a: &Value) -> Vec<u64> {
-    a["seeds"]
-        .as_array()
-        .map(|v| v.iter().filter_map(|s| s.as_u64()).collect())
-        .unwrap_or_default()
-}
-
-/// The per-run value of `key` at mesh `l` and seed `s`.
-fn run_value(a: &Value, l: f64, s: u64, key: &str) -> f64 {
-    a["runs"]
-        .as_array()
-        .and_then(|r| {
-            r.iter()
-                .find(|x| num(&x["mesh"]) == l && x["seed"].as_u64() == Some(s))
-        })
-        .map_or(f64::NAN, |x| num(&x[key]))
-}
-
-/// The reference mesh of the per-mesh columns: the middle one of the sweep.
-pub fn reference_mesh(a: &Value) -> f64 {
-    let m = meshes(a);
-    m.get(m.len() / 2).copied().unwrap_or(f64::NAN)
-}
-
 /// `v ± se` with `d` decimals ("n/a" for NaN; "(one seed)" without a standard error).
 pub fn pm(v: f64, se: f64, d: usize) -> String {
     if !v.is_finite() {
@@ -455,21 +353,6 @@ pub fn pm(v: f64, se: f64, d: usize) -> String {
     }
 }
 
-/// The local slope of ln h_∞ between neighbouring meshes, per seed, mean ± se.
-pub fn local_slopes(a: &Value) -> Vec<((f64, f64), fit::Estimate)> {
-    let m = meshes(a);
-    let s = seeds(a);
-    m.windows(2)
-        .map(|w| {
-            let y: Vec<Vec<f64>> = s
-                .iter()
-                .map(|&sd| w.iter().map(|&l| run_value(a, l, sd, "h_inf")).collect())
-                .collect();
-            ((w[0], w[1]), fit::power_law_over_seeds(w, &y).0)
-        })
-        .collect()
-}
-
 /// The h_∞(l) figure of every variant (`stem.svg`, `.png`, `.csv`).
 fn figure(stem: &Path, results: &[VariantResult]) -> Result<(), String> {
     let mut series = Vec::new();
@@ -478,11 +361,13 @@ fn figure(stem: &Path, results: &[VariantResult]) -> Result<(), String> {
     let mut paper_alpha = f64::NAN;
     for r in results {
         let a = &r.analysis;
-        let ms = meshes(a);
-        let pts: Vec<(f64, f64)> = ms.iter().map(|&l| (l, at_mesh(a, l, "h_inf").0)).collect();
-        let err: Vec<f64> = ms.iter().map(|&l| at_mesh(a, l, "h_inf").1).collect();
-        let (al, ae) = quantity(a, "alpha");
-        paper_alpha = num(&a["quantities"]["alpha"]["paper"]);
+        let ms = a.mesh_values();
+        let h = |l| a.at_mesh_value(l, |c| c.h_inf);
+        let pts: Vec<(f64, f64)> = ms.iter().map(|&l| (l, h(l).0)).collect();
+        let err: Vec<f64> = ms.iter().map(|&l| h(l).1).collect();
+        let alpha = a.quantity("alpha");
+        let (al, ae) = (alpha.value.get(), alpha.se.get());
+        paper_alpha = alpha.paper.get();
         for &l in &ms {
             l0 = l0.min(l);
             l1 = l1.max(l);
@@ -512,6 +397,20 @@ fn figure(stem: &Path, results: &[VariantResult]) -> Result<(), String> {
         }],
     )
 }
+
+/// A per-mesh column of the analysis (mean ± se over seeds).
+type MeshColumn = fn(&Columns<EstimateFile>) -> EstimateFile;
+
+/// The rest kinds tabulated as shares of the steady state's fragments, with the caption
+/// of their per-mesh table.
+const SHARES: [(MeshColumn, &str); 3] = [
+    (|c| c.jammed_share, "Jammed share"),
+    (
+        |c| c.jammed_hooked_share,
+        "Hooked share (jammed with a non-supporting contact)",
+    ),
+    (|c| c.hanging_share, "Hanging share"),
+];
 
 /// The analysis quantities of the main table: (key, header, decimals).
 pub const COLUMNS: [(&str, &str, usize); 10] = [
@@ -543,8 +442,7 @@ fn report(
             .into_owned()
     };
     let a0 = &results[0].analysis;
-    let lref = reference_mesh(a0);
-    let ln = crate::io::output::num(lref);
+    let lref = a0.reference_mesh();
     if profile.sweep.is_none() {
         writeln!(md, "# Rule variants: the quick off-lattice reproduction of each, side by side with the paper\n").unwrap();
     } else {
@@ -558,10 +456,28 @@ fn report(
             (Some(_), true) => "the plan's quick sweep",
             (Some(_), false) => "the plan's sweep",
         },
-        a0["system"].as_str().unwrap_or("?"),
+        a0.system.as_deref().unwrap_or("?"),
         results.iter().map(|r| format!("{} ran {}, found {}", r.variant.slug, r.ran, r.skipped)).collect::<Vec<_>>().join("; ")).unwrap();
+    main_table(&mut md, results, lref);
+    notes(&mut md, results, lref);
+    variants_table(&mut md, results);
+    equilibrium_table(&mut md, profile, results);
+    per_mesh_tables(&mut md, results);
+    alpha_readings(&mut md, results);
+    writeln!(
+        md,
+        "\n## Figure\n\n![h_∞(l) of every variant]({})\n",
+        file("png")
+    )
+    .unwrap();
+    md
+}
 
-    // The main table.
+/// The main table: every variant's quantities beside the paper's, the rest shares at the
+/// reference mesh `lref`, the capped outcomes, the equilibrium failures and the cost.
+fn main_table(md: &mut String, results: &[VariantResult], lref: f64) {
+    let a0 = &results[0].analysis;
+    let ln = crate::io::output::num(lref);
     let mut head = String::from("| variant |");
     for (_, h, _) in COLUMNS {
         write!(head, " {h} |").unwrap();
@@ -571,9 +487,9 @@ fn report(
     writeln!(md, "|{}", "---|".repeat(COLUMNS.len() + 9)).unwrap();
     let mut paper = String::from("| paper |");
     for (k, _, _) in COLUMNS {
-        let q = &a0["quantities"][k];
-        let (p, ps) = (num(&q["paper"]), num(&q["paper_se"]));
-        let note = q["paper_note"].as_str().unwrap_or("");
+        let q = a0.quantity(k);
+        let (p, ps) = (q.paper.get(), q.paper_se.get());
+        let note = &q.paper_note;
         if ps > 0.0 {
             write!(paper, " {p} ± {ps} ({note}) |").unwrap();
         } else {
@@ -586,27 +502,27 @@ fn report(
         let a = &r.analysis;
         let mut row = format!("| {} |", r.variant.label);
         for (k, _, d) in COLUMNS {
-            let (v, se) = quantity(a, k);
-            let q = &a["quantities"][k];
-            let sig = num(&q["difference_in_sigmas"]);
-            if num(&q["paper_se"]) > 0.0 && sig.is_finite() {
+            let q = a.quantity(k);
+            let (v, se) = (q.value.get(), q.se.get());
+            let sig = q.difference_in_sigmas.get();
+            if q.paper_se.get() > 0.0 && sig.is_finite() {
                 write!(row, " {} ({sig:+.1} σ) |", pm(v, se, d)).unwrap();
             } else {
                 write!(row, " {} |", pm(v, se, d)).unwrap();
             }
         }
-        let (phi, phie) = at_mesh(a, lref, "solid_fraction");
+        let (phi, phie) = a.at_mesh_value(lref, |c| c.solid_fraction);
         write!(row, " {} |", pm(phi, phie, 4)).unwrap();
-        for k in ["jammed_share", "jammed_hooked_share", "hanging_share"] {
-            let (v, se) = at_mesh(a, lref, k);
+        for k in SHARES {
+            let (v, se) = a.at_mesh_value(lref, k.0);
             write!(row, " {} % |", pm(100.0 * v, 100.0 * se, 2)).unwrap();
         }
         write!(
             row,
             " {} / {} | {} |",
-            run_sum(a, "frozen_cap_count"),
-            run_sum(a, "step_cap_count"),
-            run_sum(a, "violations")
+            a.run_sum(|c| c.frozen_cap_count),
+            a.run_sum(|c| c.step_cap_count),
+            a.run_sum(|c| c.violations)
         )
         .unwrap();
         let t = &r.equilibrium.tally;
@@ -618,19 +534,16 @@ fn report(
             r.variant.check.name()
         )
         .unwrap();
-        let costs: Vec<f64> = meshes(a)
+        let costs: Vec<f64> = a
+            .mesh_values()
             .iter()
-            .map(|&l| 1e6 * at_mesh(a, l, "seconds_per_disc_generation").0)
+            .map(|&l| 1e6 * a.at_mesh_value(l, |c| c.seconds_per_disc_generation).0)
             .collect();
         let all = fit::mean_se(
-            &a["runs"]
-                .as_array()
-                .map(|v| {
-                    v.iter()
-                        .map(|x| 1e6 * num(&x["seconds_per_disc_generation"]))
-                        .collect::<Vec<_>>()
-                })
-                .unwrap_or_default(),
+            &a.runs
+                .iter()
+                .map(|r| 1e6 * r.columns.seconds_per_disc_generation.get())
+                .collect::<Vec<_>>(),
         );
         write!(
             row,
@@ -642,6 +555,12 @@ fn report(
         .unwrap();
         writeln!(md, "{row}").unwrap();
     }
+}
+
+/// The notes under the main table, and which variants reach the paper's α.
+fn notes(md: &mut String, results: &[VariantResult], lref: f64) {
+    let a0 = &results[0].analysis;
+    let ln = crate::io::output::num(lref);
     writeln!(md, "\n- ± is the standard error over seeds (each seed an independent run of the whole mesh series; the analysis's definitions, in each variant's `REPORT.md`). (… σ) is (crumble − paper)/√(se² + se_paper²), given where the paper gives an uncertainty (α and d_f from d_f = 1.67 ± 0.03; the solid-fraction exponent d_f − 2 implied by it). The paper's other values are point values (z = 1, M/N_f ∝ l, τ = 1.41 from d_f(2 − τ) = 1, m_c = 0.304 l^1.695).").unwrap();
     writeln!(md, "- Shares: of the fragments of the steady-state generations at l = {ln} (the middle mesh), mean ± se over seeds; every mesh below. Frozen (cap), step cap and violations: counts summed over every generation (the initial sedimentation included) of every run of the sweep.").unwrap();
     writeln!(md, "- Cost: the `seconds` of `generations.csv` (settling and cutting, generations ≥ 1) per disc and generation, mean over the runs of every mesh, and the range of the per-mesh means; on the loaded 2-core machine, one or two runs at a time, beside other jobs.").unwrap();
@@ -649,18 +568,31 @@ fn report(
     // Which variants reach the paper's α within the combined uncertainty.
     let within: Vec<String> = results
         .iter()
-        .filter(|r| num(&r.analysis["quantities"]["alpha"]["difference_in_sigmas"]).abs() <= 1.0)
+        .filter(|r| {
+            r.analysis
+                .quantity("alpha")
+                .difference_in_sigmas
+                .get()
+                .abs()
+                <= 1.0
+        })
         .map(|r| r.variant.label.clone())
         .collect();
-    let alpha_p = num(&a0["quantities"]["alpha"]["paper"]);
-    let alpha_ps = num(&a0["quantities"]["alpha"]["paper_se"]);
+    let alpha0 = a0.quantity("alpha");
+    let (alpha_p, alpha_ps) = (alpha0.paper.get(), alpha0.paper_se.get());
     let se_max = results
         .iter()
-        .map(|r| quantity(&r.analysis, "alpha").1)
+        .map(|r| r.analysis.quantity("alpha").se.get())
         .fold(0.0f64, f64::max);
     let sigs: Vec<f64> = results
         .iter()
-        .map(|r| num(&r.analysis["quantities"]["alpha"]["difference_in_sigmas"]).abs())
+        .map(|r| {
+            r.analysis
+                .quantity("alpha")
+                .difference_in_sigmas
+                .get()
+                .abs()
+        })
         .collect();
     let sig_lo = sigs.iter().copied().fold(f64::INFINITY, f64::min);
     let sig_hi = sigs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
@@ -678,13 +610,15 @@ fn report(
         "- The runs' own wall times (`summary.json`), summed per variant: {} (one or two runs at a time).\n",
         results
             .iter()
-            .map(|r| format!("{} {:.0} s", r.variant.slug, run_sum(&r.analysis, "seconds")))
+            .map(|r| format!("{} {:.0} s", r.variant.slug, r.analysis.run_sum(|c| c.seconds)))
             .collect::<Vec<_>>()
             .join(", ")
     )
     .unwrap();
+}
 
-    // Variants' fields.
+/// Every variant's scene fields and equilibrium model.
+fn variants_table(md: &mut String, results: &[VariantResult]) {
     writeln!(md, "## The variants\n").unwrap();
     writeln!(
         md,
@@ -708,8 +642,10 @@ fn report(
         )
         .unwrap();
     }
+}
 
-    // Equilibrium.
+/// The equilibrium check of every variant, by rest kind.
+fn equilibrium_table(md: &mut String, profile: &Profile, results: &[VariantResult]) {
     let e = &profile.equilibrium;
     writeln!(
         md,
@@ -759,9 +695,12 @@ fn report(
         }
         writeln!(md, " {:.0} |", r.equilibrium.seconds).unwrap();
     }
+}
 
-    // h_∞ per mesh.
-    let ms = meshes(a0);
+/// h_∞, the solid fraction and the rest shares of every variant, per mesh.
+fn per_mesh_tables(md: &mut String, results: &[VariantResult]) {
+    let a0 = &results[0].analysis;
+    let ms = a0.mesh_values();
     writeln!(md, "\n## h_∞ and the rest shares per mesh\n").unwrap();
     writeln!(
         md,
@@ -769,7 +708,7 @@ fn report(
     )
     .unwrap();
     // One row per variant, one column per mesh: key's mean ± se over seeds, × scale.
-    let per_mesh = |md: &mut String, key: &str, scale: f64, digits: usize| {
+    let per_mesh = |md: &mut String, key: MeshColumn, scale: f64, digits: usize| {
         write!(md, "| variant |").unwrap();
         for l in &ms {
             write!(md, " l = {} |", crate::io::output::num(*l)).unwrap();
@@ -778,43 +717,40 @@ fn report(
         for r in results {
             write!(md, "| {} |", r.variant.label).unwrap();
             for &l in &ms {
-                let (v, se) = at_mesh(&r.analysis, l, key);
+                let (v, se) = r.analysis.at_mesh_value(l, key);
                 write!(md, " {} |", pm(scale * v, scale * se, digits)).unwrap();
             }
             writeln!(md).unwrap();
         }
     };
-    per_mesh(&mut md, "h_inf", 1.0, 1);
+    per_mesh(&mut *md, |c| c.h_inf, 1.0, 1);
     writeln!(
         md,
         "\nBulk solid fraction of the steady state (`solid_fraction`), mean ± se over seeds:\n"
     )
     .unwrap();
-    per_mesh(&mut md, "solid_fraction", 1.0, 4);
-    for (k, what) in [
-        ("jammed_share", "Jammed share"),
-        (
-            "jammed_hooked_share",
-            "Hooked share (jammed with a non-supporting contact)",
-        ),
-        ("hanging_share", "Hanging share"),
-    ] {
+    per_mesh(&mut *md, |c| c.solid_fraction, 1.0, 4);
+    for (k, what) in SHARES {
         writeln!(
             md,
             "\n{what} of the steady-state fragments, %, mean ± se over seeds:\n"
         )
         .unwrap();
-        per_mesh(&mut md, k, 100.0, 2);
+        per_mesh(&mut *md, k, 100.0, 2);
     }
+}
 
-    // α by other readings.
+/// α by the other readings: from height_2com, over the three largest meshes, and the
+/// local slopes.
+fn alpha_readings(md: &mut String, results: &[VariantResult]) {
+    let a0 = &results[0].analysis;
     writeln!(md, "\n## α by other readings\n").unwrap();
     writeln!(md, "From `height_2com` (twice the mean centre height) instead of the mean surface height (`alpha_2com`); fitted over the three largest meshes only (the analysis's other range of `alpha`); and the local slopes of ln h_∞ between neighbouring meshes (per seed, then mean ± se). All from `analysis.json`.\n").unwrap();
-    let slopes0 = local_slopes(a0);
-    let alt_range = a0["quantities"]["alpha"]["other_range"]["range"]
-        .as_str()
-        .unwrap_or("–")
-        .to_string();
+    let slopes0 = a0.local_slopes(|c| c.h_inf);
+    let alt_range = a0
+        .quantity("alpha")
+        .other_range
+        .map_or("–".to_string(), |o| o.range);
     write!(md, "| variant | α (h_2com) | α ({alt_range}) |").unwrap();
     for ((x, y), _) in &slopes0 {
         write!(
@@ -828,26 +764,20 @@ fn report(
     writeln!(md, "\n|---|---|---|{}", "---|".repeat(slopes0.len())).unwrap();
     for r in results {
         let a = &r.analysis;
-        let (v2, s2) = quantity(a, "alpha_2com");
-        let o = &a["quantities"]["alpha"]["other_range"];
+        let q2 = a.quantity("alpha_2com");
+        let (v2, s2) = (q2.value.get(), q2.se.get());
+        let o = a.quantity("alpha").other_range.unwrap_or_default();
         write!(
             md,
             "| {} | {} | {} |",
             r.variant.label,
             pm(v2, s2, 3),
-            pm(num(&o["value"]), num(&o["se"]), 3)
+            pm(o.value.get(), o.se.get(), 3)
         )
         .unwrap();
-        for (_, e) in local_slopes(a) {
+        for (_, e) in a.local_slopes(|c| c.h_inf) {
             write!(md, " {} |", pm(e.value, e.se, 3)).unwrap();
         }
         writeln!(md).unwrap();
     }
-    writeln!(
-        md,
-        "\n## Figure\n\n![h_∞(l) of every variant]({})\n",
-        file("png")
-    )
-    .unwrap();
-    md
 }

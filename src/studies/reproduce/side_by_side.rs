@@ -6,24 +6,12 @@
 //! of the number of fragments by every estimator, the late-approach fits
 //! ([`fit::late_exponential`]) among them.
 
-use crate::studies::reproduce::analyse::{read_sweep_model, relax, N0_RESOLVED_MIN};
+use crate::studies::reproduce::analyse::{
+    read_sweep_model, relax, AnalysisFile, Columns, EstimateFile, MeshRow, N0_RESOLVED_MIN,
+};
 use crate::studies::reproduce::fit;
-use serde_json::Value;
 use std::fmt::Write as _;
 use std::path::Path;
-
-/// The `analysis.json` of an analysis folder (or the file itself).
-pub(crate) fn read_analysis(path: &Path) -> Result<Value, String> {
-    let file = if path.is_dir() {
-        path.join("analysis.json")
-    } else {
-        path.to_path_buf()
-    };
-    let text =
-        crate::io::input::read_to_string(&file).map_err(|e| format!("{}: {e}", file.display()))?;
-    serde_json::from_str(&text)
-        .map_err(|e| format!("{}: not an analysis.json: {e}", file.display()))
-}
 
 /// `v ± se` with se to two significant digits and v to the same decimal place.
 fn pm(v: f64, se: f64) -> String {
@@ -45,19 +33,6 @@ fn round_sig(v: f64, sig: i32) -> String {
     format!("{v:.digits$}")
 }
 
-/// The mesh of a per-mesh row of analysis.json (a number, or an estimate's `value`).
-fn mesh_of(row: &Value) -> f64 {
-    match row.get("mesh") {
-        Some(Value::Number(n)) => n.as_f64().unwrap_or(f64::NAN),
-        Some(m) => num(m, "value"),
-        None => f64::NAN,
-    }
-}
-
-fn num(v: &Value, key: &str) -> f64 {
-    v.get(key).and_then(Value::as_f64).unwrap_or(f64::NAN)
-}
-
 /// The side-by-side report of analyses `a` and `b` (folders `crumble analyse` wrote, or
 /// their `analysis.json`), named `names`; `command` is the command line that asked for it,
 /// `note` a paragraph put under the title.
@@ -69,7 +44,7 @@ pub fn side_by_side(
     note: Option<&str>,
 ) -> Result<String, String> {
     let stamp = crate::io::output::Stamp::start();
-    let (ja, jb) = (read_analysis(a)?, read_analysis(b)?);
+    let (ja, jb) = (AnalysisFile::read(a)?, AnalysisFile::read(b)?);
     let (na, nb) = names;
     let mut md = String::new();
     let _ = writeln!(md, "# Side by side: {na} and {nb}\n");
@@ -83,7 +58,7 @@ pub fn side_by_side(
         let _ = writeln!(md, "{n}\n");
     }
     for (n, j) in [(na, &ja), (nb, &jb)] {
-        if let Some(c) = j.get("command").and_then(Value::as_str) {
+        if let Some(c) = &j.command {
             let _ = writeln!(md, "- {n}: made by `{c}`");
         }
     }
@@ -97,13 +72,13 @@ pub fn side_by_side(
     );
     let mut any = false;
     for model in ["offlattice", "lattice"] {
-        let (Some(ma), Some(mb)) = (ja.get(model), jb.get(model)) else {
+        let (Some(ma), Some(mb)) = (ja.model(model), jb.model(model)) else {
             continue;
         };
         any = true;
         let _ = writeln!(md, "## {model}\n");
         for (n, m) in [(na, ma), (nb, mb)] {
-            if let Some(s) = m.get("system").and_then(Value::as_str) {
+            if let Some(s) = &m.system {
                 let _ = writeln!(md, "- {n}: {s}");
             }
         }
@@ -112,22 +87,14 @@ pub fn side_by_side(
             "\n| quantity | key | paper | {na} ± stat | sys | {nb} ± stat | sys | Δ | Δ/stat | Δ/σ | fit range |"
         );
         let _ = writeln!(md, "|---|---|---|---|---|---|---|---|---|---|---|");
-        let empty = serde_json::Map::new();
-        let qa = ma
-            .get("quantities")
-            .and_then(Value::as_object)
-            .unwrap_or(&empty);
-        let qb = mb
-            .get("quantities")
-            .and_then(Value::as_object)
-            .unwrap_or(&empty);
+        let (qa, qb) = (&ma.quantities, &mb.quantities);
         for (key, x) in qa {
             let Some(y) = qb.get(key) else {
                 let _ = writeln!(md, "| | `{key}` | | | | (not in {nb}) | | | | | |");
                 continue;
             };
-            let (va, sa, ya) = (num(x, "value"), num(x, "se"), num(x, "sys"));
-            let (vb, sb, yb) = (num(y, "value"), num(y, "se"), num(y, "sys"));
+            let (va, sa, ya) = (x.value.get(), x.se.get(), x.sys.get());
+            let (vb, sb, yb) = (y.value.get(), y.se.get(), y.sys.get());
             let d = vb - va;
             let stat = (sa * sa + sb * sb).sqrt();
             let sig = (sa * sa + ya * ya + sb * sb + yb * yb).sqrt();
@@ -138,13 +105,15 @@ pub fn side_by_side(
                     "n/a".into()
                 }
             };
-            let paper = match (x.get("paper").and_then(Value::as_f64), num(x, "paper_se")) {
-                (Some(p), se) if se > 0.0 => pm(p, se),
-                (Some(p), _) => round_sig(p, 4),
-                (None, _) => String::new(),
+            let (p, se) = (x.paper.get(), x.paper_se.get());
+            let paper = if p.is_nan() {
+                String::new()
+            } else if se > 0.0 {
+                pm(p, se)
+            } else {
+                round_sig(p, 4)
             };
-            let what = x.get("what").and_then(Value::as_str).unwrap_or("");
-            let range = x.get("fit_range").and_then(Value::as_str).unwrap_or("");
+            let (what, range) = (&x.what, &x.fit_range);
             let _ = writeln!(
                 md,
                 "| {what} | `{key}` | {paper} | {} | {} | {} | {} | {} | {} | {} | {range} |",
@@ -171,23 +140,19 @@ pub fn side_by_side(
             "| l | n0 {na} | n0 {nb} | n_int {na} | n_int {nb} | n_frac {na} | n_frac {nb} | n_slow {na} | n_slow {nb} |"
         );
         let _ = writeln!(md, "|---|---|---|---|---|---|---|---|---|");
-        let pa = ma.get("per_mesh").and_then(Value::as_array);
-        let pb = mb.get("per_mesh").and_then(Value::as_array);
-        if let (Some(pa), Some(pb)) = (pa, pb) {
-            for x in pa {
-                let l = mesh_of(x);
-                let y = pb.iter().find(|y| mesh_of(y) == l);
-                let cell = |v: Option<&Value>, k: &str| {
-                    v.and_then(|v| v.get(k))
-                        .map(|q| pm(num(q, "value"), num(q, "se")))
-                        .unwrap_or_else(|| "n/a".into())
-                };
-                let _ = write!(md, "| {l} |");
-                for k in ["n0", "n_int", "n_frac", "n_slow"] {
-                    let _ = write!(md, " {} | {} |", cell(Some(x), k), cell(y, k));
-                }
-                md.push('\n');
+        for x in &ma.per_mesh {
+            let l = x.mesh.get();
+            let y = mb.per_mesh.iter().find(|y| y.mesh.get() == l);
+            let cell = |v: Option<&MeshRow>, k: &TimeColumn| {
+                v.map(|v| k(&v.columns))
+                    .map(|q| pm(q.value.get(), q.se.get()))
+                    .unwrap_or_else(|| "n/a".into())
+            };
+            let _ = write!(md, "| {l} |");
+            for k in &RELAXATION_TIMES {
+                let _ = write!(md, " {} | {} |", cell(Some(x), k), cell(y, k));
             }
+            md.push('\n');
         }
         md.push('\n');
         late_section(&mut md, model, (a, b), names)?;
@@ -201,6 +166,12 @@ pub fn side_by_side(
     }
     Ok(stamp.stamp(&md))
 }
+
+/// A per-mesh relaxation time of the analysis (mean ± se over seeds).
+type TimeColumn = fn(&Columns<EstimateFile>) -> EstimateFile;
+
+/// The relaxation times of the per-mesh table: `n0`, `n_int`, `n_frac`, `n_slow`.
+const RELAXATION_TIMES: [TimeColumn; 4] = [|c| c.n0, |c| c.n_int, |c| c.n_frac, |c| c.n_slow];
 
 /// The columns whose approach to the steady state the relaxation section fits: the filling
 /// height, the bulk density, the number of fragments per cut.

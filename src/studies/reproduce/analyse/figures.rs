@@ -1,6 +1,7 @@
 //! Pieces of the analysis' plots that both models draw: measured points over the meshes,
 //! fitted and paper power laws, the relaxation of a column against the generation.
 
+use super::quantities::Fitted;
 use super::runs::Run;
 use super::table::{n, Quantity, Table};
 use crate::studies::reproduce::fit::{self, Estimate};
@@ -169,21 +170,22 @@ pub(super) fn exponent_panel(
 }
 
 /// The relaxation times of every estimator of [`super::table::Z_ESTIMATORS`] over the
-/// meshes (mean ± se over seeds), each with its fitted power law, against the paper's
-/// z = 1 (`zs`: the z quantities and prefactors in that order).
+/// meshes (mean ± se over seeds), each with its fitted power law (its z quantity in
+/// `fitted`), against the paper's z = 1.
 pub(super) fn relaxation_time_panel(
     t: &Table,
     title: &str,
     x_label: &str,
-    zs: &[(Quantity, Estimate)],
+    fitted: &Fitted,
     sys: &SysOf,
 ) -> Panel {
     let mut series = Vec::new();
     let mut all = Vec::new();
-    for ((col, _, _), (q, pref)) in super::table::Z_ESTIMATORS.iter().zip(zs) {
+    for (col, key, _) in super::table::Z_ESTIMATORS {
+        let (q, pref) = (fitted.get(key), fitted.prefactor(key));
         let (p, e) = points(t, col);
         all.extend(p.iter().copied());
-        let name = match *col {
+        let name = match col {
             "n_int" => "integrated",
             "n_frac" => "to 10 %, / ln 10",
             "n_slow" => "two-exp. slow",
@@ -197,7 +199,7 @@ pub(super) fn relaxation_time_panel(
             p,
             e,
         ));
-        let mut f = fit_line(String::new(), q, *pref, t);
+        let mut f = fit_line(String::new(), q, pref, t);
         f.legend = false;
         f.same_colour = true;
         series.push(f);

@@ -40,15 +40,22 @@
 //!   two exponentials, and the single exponential, each fitted as n0 ∝ l^z.
 //!
 //! # Files
-//! [`runs`] reads the run directories back; [`relax`] fits the relaxation and picks the
-//! steady state; [`systematics`] holds the analysis choices and their spread; [`table`] holds what both models share (the per-run table, the
-//! exponent-over-seeds quantities, the CSV tables and the JSON) and [`figures`] the shared
-//! plot pieces; [`offlattice`] and [`lattice`] are each model's physics (observables, fits,
-//! the paper's values); [`report`] writes REPORT.md.
+//! Each model's analysis is declared as data in [`offlattice`] and [`lattice`]: its
+//! per-run columns, its fitted quantities (key, fit, the paper's value, its figure) and
+//! its figures; [`quantities`] holds the declaration types and evaluates them (the fits,
+//! apart from the plots, which [`offlattice_figures`] and [`lattice`] draw from the fitted
+//! values). [`runs`] reads the run directories back; [`relax`] fits the relaxation and
+//! picks the steady state; [`systematics`] holds the analysis choices and their spread;
+//! [`table`] holds what both models share (the per-run table, the quantity type, the CSV
+//! tables and the JSON) and [`figures`] the shared plot pieces; [`report`] writes
+//! REPORT.md; [`analysis_file`] reads analysis.json back, typed.
 
+mod analysis_file;
 mod figures;
 mod lattice;
 mod offlattice;
+mod offlattice_figures;
+mod quantities;
 mod relax;
 mod report;
 mod runs;
@@ -56,6 +63,9 @@ mod systematics;
 mod table;
 mod uncertainty;
 
+pub use analysis_file::{
+    AnalysisFile, Columns, EstimateFile, MeshRow, ModelFile, Num, OtherRange, QuantityFile, RunRow,
+};
 pub use figures::anchored;
 pub use lattice::lattice;
 pub use offlattice::offlattice;
@@ -161,57 +171,10 @@ pub fn analyse_into_partial(
             dir.display()
         ));
     }
-    let mut models = Vec::new();
-    // The nominal analysis, its variants for the systematic spread, then the nominal
-    // analysis again writing its tables and plots, whose legends show the systematic
-    // uncertainties beside the statistical ones.
-    let nominal = &systematics::Choices::NOMINAL;
-    let none = figures::SysOf::new();
-    if !off_runs.is_empty() {
-        let mut m = offlattice::offlattice_with(&off_runs, None, nominal, &none)?;
-        systematics::apply(&mut m, &off_runs, |r, c| {
-            offlattice::offlattice_with(r, None, c, &none)
-        })?;
-        offlattice::offlattice_with(&off_runs, Some(out), nominal, &m.sys_of())?;
-        models.push(m);
-    }
-    if !lat_runs.is_empty() {
-        let mut m = lattice::lattice_with(&lat_runs, None, nominal, &none)?;
-        systematics::apply(&mut m, &lat_runs, |r, c| {
-            lattice::lattice_with(r, None, c, &none)
-        })?;
-        lattice::lattice_with(&lat_runs, Some(out), nominal, &m.sys_of())?;
-        models.push(m);
-    }
-    // What made the runs, if `crumble reproduce` did.
-    let mut prov = prov.clone();
-    if prov.sweep_seconds.is_none() {
-        if let Ok(t) = crate::io::input::read_to_string(dir.join("reproduce.json")) {
-            if let Ok(v) = serde_json::from_str::<serde_json::Value>(&t) {
-                prov.sweep_seconds = v["sweep_seconds"].as_f64();
-                prov.jobs = v["jobs"].as_u64().map(|j| j as usize);
-                if let Some(c) = v["command"].as_str() {
-                    prov.command = format!("{c}`, then `{}", prov.command);
-                }
-            }
-        }
-    }
+    let models = analyse_models(&off_runs, &lat_runs, out)?;
+    let prov = provenance(dir, prov);
     let prov = &prov;
-    let mut json = serde_json::Map::new();
-    json.insert("definitions".into(), serde_json::json!(DEFINITIONS));
-    for m in &models {
-        json.insert(m.model.into(), m.json.clone());
-    }
-    if !missing.is_empty() {
-        json.insert("missing_runs".into(), serde_json::json!(missing));
-        json.insert("left_out_runs".into(), serde_json::json!(left_out));
-    }
-    json.insert("command".into(), serde_json::json!(prov.command));
-    json.insert(
-        "sweep_seconds".into(),
-        serde_json::json!(prov.sweep_seconds),
-    );
-    let text = serde_json::to_string_pretty(&serde_json::Value::Object(json)).unwrap() + "\n";
+    let text = analysis_json(&models, &missing, &left_out, prov);
     crate::io::output::write_atomic(&out.join("analysis.json"), text.as_bytes())
         .map_err(|e| e.to_string())?;
     let sweeps: Vec<String> = ["offlattice", "lattice"]
@@ -219,21 +182,7 @@ pub fn analyse_into_partial(
         .filter(|m| dir.join(m).join("sweep.ron").exists())
         .map(|m| format!("`{}`", dir.join(m).join("sweep.ron").display()))
         .collect();
-    let notice = (!missing.is_empty()).then(|| {
-        let mut n = format!(
-            "**Partial analysis** (`--partial`): {} of the sweep's runs are missing and not in any number below: {}.",
-            missing.len(),
-            list_runs(&missing)
-        );
-        if !left_out.is_empty() {
-            n.push_str(&format!(
-                " Left out with them, finished but of a seed with a run missing ({}): {}. A seed is one independent estimate of every quantity, a fit over its whole mesh series; a seed with meshes missing would enter the mean over seeds with a fit over fewer meshes.",
-                left_out.len(),
-                list_runs(&left_out)
-            ));
-        }
-        n
-    });
+    let notice = partial_notice(&missing, &left_out);
     let report = |link: &str| {
         let md = report_md(&models, prov, &sweeps, link, &off_runs, &lat_runs);
         let md = match &notice {
@@ -261,7 +210,98 @@ pub fn analyse_into_partial(
     Ok(())
 }
 
-/// What the analysis writes in its output directory.
+/// Both models' analyses of their runs (a model without runs left out): the nominal
+/// analysis, its variants for the systematic spread, then the nominal analysis again
+/// writing its tables and plots into `out`, whose legends show the systematic
+/// uncertainties beside the statistical ones.
+fn analyse_models(
+    off_runs: &[Run],
+    lat_runs: &[Run],
+    out: &Path,
+) -> Result<Vec<ModelAnalysis>, String> {
+    let mut models = Vec::new();
+    let nominal = &systematics::Choices::NOMINAL;
+    let none = figures::SysOf::new();
+    if !off_runs.is_empty() {
+        let mut m = offlattice::offlattice_with(off_runs, None, nominal, &none)?;
+        systematics::apply(&mut m, off_runs, |r, c| {
+            offlattice::offlattice_with(r, None, c, &none)
+        })?;
+        offlattice::offlattice_with(off_runs, Some(out), nominal, &m.sys_of())?;
+        models.push(m);
+    }
+    if !lat_runs.is_empty() {
+        let mut m = lattice::lattice_with(lat_runs, None, nominal, &none)?;
+        systematics::apply(&mut m, lat_runs, |r, c| {
+            lattice::lattice_with(r, None, c, &none)
+        })?;
+        lattice::lattice_with(lat_runs, Some(out), nominal, &m.sys_of())?;
+        models.push(m);
+    }
+    Ok(models)
+}
+
+/// `prov` with what made the runs, if `crumble reproduce` did (its `reproduce.json`).
+fn provenance(dir: &Path, prov: &Provenance) -> Provenance {
+    let mut prov = prov.clone();
+    if prov.sweep_seconds.is_none() {
+        if let Ok(t) = crate::io::input::read_to_string(dir.join("reproduce.json")) {
+            if let Ok(v) = serde_json::from_str::<serde_json::Value>(&t) {
+                prov.sweep_seconds = v["sweep_seconds"].as_f64();
+                prov.jobs = v["jobs"].as_u64().map(|j| j as usize);
+                if let Some(c) = v["command"].as_str() {
+                    prov.command = format!("{c}`, then `{}", prov.command);
+                }
+            }
+        }
+    }
+    prov
+}
+
+/// The text of analysis.json: the definitions, each model's analysis, the missing and
+/// left-out runs of a partial analysis, and who made it.
+fn analysis_json(
+    models: &[ModelAnalysis],
+    missing: &[String],
+    left_out: &[String],
+    prov: &Provenance,
+) -> String {
+    let mut json = serde_json::Map::new();
+    json.insert("definitions".into(), serde_json::json!(DEFINITIONS));
+    for m in models {
+        json.insert(m.model.into(), m.json.clone());
+    }
+    if !missing.is_empty() {
+        json.insert("missing_runs".into(), serde_json::json!(missing));
+        json.insert("left_out_runs".into(), serde_json::json!(left_out));
+    }
+    json.insert("command".into(), serde_json::json!(prov.command));
+    json.insert(
+        "sweep_seconds".into(),
+        serde_json::json!(prov.sweep_seconds),
+    );
+    serde_json::to_string_pretty(&serde_json::Value::Object(json)).unwrap() + "\n"
+}
+
+/// The first lines of the REPORT.md of a partial analysis (None for a whole one).
+fn partial_notice(missing: &[String], left_out: &[String]) -> Option<String> {
+    (!missing.is_empty()).then(|| {
+        let mut n = format!(
+            "**Partial analysis** (`--partial`): {} of the sweep's runs are missing and not in any number below: {}.",
+            missing.len(),
+            list_runs(missing)
+        );
+        if !left_out.is_empty() {
+            n.push_str(&format!(
+                " Left out with them, finished but of a seed with a run missing ({}): {}. A seed is one independent estimate of every quantity, a fit over its whole mesh series; a seed with meshes missing would enter the mean over seeds with a fit over fewer meshes.",
+                left_out.len(),
+                list_runs(left_out)
+            ));
+        }
+        n
+    })
+}
+
 /// What `analyse` writes, as one set; `analysis.json`, last, is its completion marker
 /// (`io::lock::StagedSet`): the other outputs beside it are of the same analysis.
 const OUTPUTS: &[&str] = &["tables", "plots", "REPORT.md", "analysis.json"];

@@ -129,21 +129,6 @@ pub fn relax_with(values: &[f64], c: &Choices) -> Relaxed {
     }
 }
 
-/// The relaxation times of `rel` into a run's row: `n_int`, `n_frac`, `n_slow`, and the
-/// two-exponential fit's fast time and slow amplitude share (`n_fast`, `slow_share`).
-pub(super) fn insert_times(m: &mut BTreeMap<&'static str, f64>, rel: &Relaxed) {
-    m.insert("n_int", rel.n_int);
-    m.insert("n_frac", rel.n_frac);
-    m.insert("n_slow", rel.n_slow);
-    m.insert("n_fast", rel.two.map_or(f64::NAN, |t| t.n_fast));
-    m.insert(
-        "slow_share",
-        rel.two.map_or(f64::NAN, |t| {
-            t.a_slow.abs() / (t.a_fast.abs() + t.a_slow.abs())
-        }),
-    );
-}
-
 pub(super) fn steady_mean(v: &[f64], start: usize) -> f64 {
     let w: Vec<f64> = v[start.min(v.len())..]
         .iter()

@@ -119,6 +119,20 @@ pub(super) fn report_md(
     off_runs: &[Run],
     lat_runs: &[Run],
 ) -> String {
+    let mut md = header(prov, sweeps, off_runs, lat_runs);
+    results(&mut md, models);
+    writeln!(md, "\n## Definitions\n\n{DEFINITIONS}").unwrap();
+    runs_table(&mut md, models);
+    plots(&mut md, models, link);
+    differences(&mut md, models);
+    unmeasured(&mut md, models);
+    agree_with_method(&mut md, models);
+    reasons(&mut md);
+    md
+}
+
+/// The title, what made the runs and their wall times.
+fn header(prov: &Provenance, sweeps: &[String], off_runs: &[Run], lat_runs: &[Run]) -> String {
     let mut md = String::new();
     writeln!(md, "# crumble against the paper\n").unwrap();
     writeln!(
@@ -145,6 +159,11 @@ of the machine that ran them: they are not benchmarks.\n",
     }
     let cpu = crate::core::sum::sum(off_runs.iter().chain(lat_runs).map(|r| r.seconds));
     writeln!(md, "Sum of the runs' own wall times: {cpu:.0} s.\n").unwrap();
+    md
+}
+
+/// The table of every quantity beside the paper.
+fn results(md: &mut String, models: &[ModelAnalysis]) {
     writeln!(md, "## Results\n").unwrap();
     writeln!(md, "σ = √(stat² + sys²): stat is the standard error over seeds, sys the spread over the analysis choices (half-range per source, sources in quadrature; see Definitions). A difference from the paper is **significant** when |crumble − paper| > {SIGNIFICANT} √(σ² + σ_paper²).\n").unwrap();
     for m in models {
@@ -210,7 +229,10 @@ of the machine that ran them: they are not benchmarks.\n",
             .unwrap();
         }
     }
-    writeln!(md, "\n## Definitions\n\n{DEFINITIONS}").unwrap();
+}
+
+/// The relaxation times and steady state of every run.
+fn runs_table(md: &mut String, models: &[ModelAnalysis]) {
     writeln!(md, "## Runs: relaxation times run\n").unwrap();
     writeln!(md, "Generations / n0 of each run (n0 fitted to that run), and the first steady-state generation. \"not resolved\": the fitted n0 is below 0.5 (the transient is over by generation 1) or longer than the run.\n").unwrap();
     writeln!(
@@ -251,50 +273,19 @@ of the machine that ran them: they are not benchmarks.\n",
             }
         }
     }
+}
+
+/// Every figure of the models analysed ([`ModelAnalysis::figures`]).
+fn plots(md: &mut String, models: &[ModelAnalysis], link: &str) {
     writeln!(md, "\n## Plots\n").unwrap();
     writeln!(md, "Each plot is an SVG and a PNG; the CSV beside it holds every series drawn (`panel,series,x,y,y_se`). Tables of every run and mesh: `{link}tables/`. The paper's lines are dashed black; where the paper gives only an exponent, its line has the paper's slope through the geometric mean of crumble's points.\n").unwrap();
-    let figs: &[(&str, &str)] = &[
-        ("fig2_height", "Fig. 2: h_∞(l) and n0(l), off-lattice"),
-        (
-            "height_relaxation",
-            "h_n against n for every mesh, off-lattice",
-        ),
-        (
-            "height_deviation",
-            "h_∞ − h_n against n on a log axis, off-lattice",
-        ),
-        ("fig3_fragment_mass", "Fig. 3: M/N_f(l), and M/N_p(l)"),
-        ("fig4_mass_distribution", "Fig. 4: f(m, l) and its collapse"),
-        ("fig5_chunk_mass", "Fig. 5: m_c(l)"),
-        (
-            "solid_fraction",
-            "steady-state bulk solid fraction, off-lattice",
-        ),
-        ("fig7_density", "Fig. 7: ν(l), lattice"),
-        (
-            "fig8_boxcount",
-            "Fig. 8: box counting and local slopes, lattice",
-        ),
-        ("lattice_relaxation_time", "n0(l), lattice"),
-        (
-            "lattice_density_deviation",
-            "|ν_n − ν_∞| against n on a log axis, lattice",
-        ),
-        (
-            "lattice_density_relaxation",
-            "ν_n against n for every mesh, lattice",
-        ),
-    ];
-    let has_off = models.iter().any(|m| m.model == "offlattice");
-    let has_lat = models.iter().any(|m| m.model == "lattice");
-    for (stem, what) in figs {
-        let lat =
-            stem.starts_with("fig7") || stem.starts_with("fig8") || stem.starts_with("lattice");
-        if (lat && !has_lat) || (!lat && !has_off) {
-            continue;
-        }
+    for (stem, what) in models.iter().flat_map(|m| m.figures) {
         writeln!(md, "### {what}\n\n![{what}]({link}plots/{stem}.png)\n\n(`{link}plots/{stem}.svg`, `{link}plots/{stem}.csv`)\n").unwrap();
     }
+}
+
+/// The quantities that differ from the paper by more than [`SIGNIFICANT`] σ.
+fn differences(md: &mut String, models: &[ModelAnalysis]) {
     writeln!(md, "## Where crumble and the paper differ\n").unwrap();
     writeln!(
         md,
@@ -328,6 +319,10 @@ of the machine that ran them: they are not benchmarks.\n",
     if !any {
         writeln!(md, "none.").unwrap();
     }
+}
+
+/// The quantities within [`SIGNIFICANT`] σ only because σ is large.
+fn unmeasured(md: &mut String, models: &[ModelAnalysis]) {
     writeln!(md, "\nWithin {SIGNIFICANT} σ only because σ exceeds {:.0} % of the paper's value: not measured at this size (the choices of the analysis move it more than the test could resolve), neither reproduced nor refuted:\n", 100.0 * UNMEASURED).unwrap();
     let mut any = false;
     for m in models {
@@ -357,6 +352,11 @@ of the machine that ran them: they are not benchmarks.\n",
     if !any {
         writeln!(md, "none.").unwrap();
     }
+}
+
+/// The quantities significant on the statistical error alone, within [`SIGNIFICANT`] σ
+/// once the systematic is counted.
+fn agree_with_method(md: &mut String, models: &[ModelAnalysis]) {
     writeln!(md, "\nSignificant on the statistical error alone, but within {SIGNIFICANT} σ once the method is counted, with σ small enough to be a test (these agree with the paper; the analysis choices, not the seeds, set their uncertainty):\n").unwrap();
     let mut any = false;
     for m in models {
@@ -387,6 +387,10 @@ of the machine that ran them: they are not benchmarks.\n",
     if !any {
         writeln!(md, "none.").unwrap();
     }
+}
+
+/// Why crumble and the paper may differ, as hypotheses.
+fn reasons(md: &mut String) {
     writeln!(
         md,
         "\nPossible reasons, as hypotheses to test rather than findings: (1) system size — a \
@@ -403,5 +407,4 @@ method: the sys column is the spread over the choices listed in Definitions only
 not varied (e.g. another form than a power law, the paper's own estimators) is not in it."
     )
     .unwrap();
-    md
 }

@@ -21,6 +21,13 @@ pub struct Run {
     pub seconds: f64,
 }
 
+impl Run {
+    /// Column `name` of its `generations.csv`; empty when the run did not write it.
+    pub fn column(&self, name: &str) -> &[f64] {
+        self.columns.get(name).map_or(&[], |v| v.as_slice())
+    }
+}
+
 fn read_csv(path: &Path) -> Result<(Vec<String>, Vec<Vec<f64>>), String> {
     let text = crate::io::input::read_text(path, "table")?;
     let mut lines = text.lines();

@@ -4,7 +4,6 @@
 
 use super::runs::Run;
 use super::uncertainty::Systematic;
-use crate::core::paper;
 use crate::studies::reproduce::fit::{self, Estimate};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -138,6 +137,8 @@ pub struct ModelAnalysis {
     pub per_run: PerRun,
     pub system: String,
     pub json: serde_json::Value,
+    /// The figures its analysis draws (`plots/<stem>.*`) and their captions, for REPORT.md.
+    pub figures: &'static [(&'static str, &'static str)],
 }
 
 /// The systematic uncertainty of each quantity, by key (for the plots' legends).
@@ -218,14 +219,6 @@ pub(super) const Z_ESTIMATORS: [(&str, &str, &str); 4] = [
 
 /// How many of [`Z_ESTIMATORS`], from the first, make the "z estimator" systematic.
 pub(super) const Z_ESTIMATOR_SPREAD: usize = 3;
-
-/// The exponent z of each of [`Z_ESTIMATORS`] (paper: 1), with its prefactor.
-pub(super) fn z_quantities(t: &Table) -> Vec<(Quantity, Estimate)> {
-    Z_ESTIMATORS
-        .iter()
-        .map(|&(col, key, what)| t.exponent(key, what, col, (paper::Z.value, paper::Z.se, "z = 1")))
-        .collect()
-}
 
 pub(super) fn csv_write(path: &Path, header: &str, rows: &[String]) -> Result<(), String> {
     let mut s = String::from(header);
@@ -397,13 +390,15 @@ impl Table {
         )
     }
 
-    /// The model's analysis, its JSON holding the columns `run_keys` of every run.
+    /// The model's analysis, its JSON holding the columns `run_keys` of every run;
+    /// `figures` as [`ModelAnalysis::figures`].
     pub fn finish(
         self,
         model: &'static str,
         quantities: Vec<Quantity>,
         system: String,
         run_keys: &[&str],
+        figures: &'static [(&'static str, &'static str)],
     ) -> ModelAnalysis {
         let json = self.json(model, &quantities, &system, run_keys);
         ModelAnalysis {
@@ -414,6 +409,7 @@ impl Table {
             per_run: self.per,
             system,
             json,
+            figures,
         }
     }
 
