@@ -216,9 +216,18 @@ pub fn report(slopes: &[Slope], key: &str, command: &str, note: Option<&str>) ->
     );
     let _ = writeln!(md, "|---|---|---|---|---|---|---|");
     for r in slopes {
-        let dev = paper.map_or("–".to_string(), |p| {
-            format!("{:+.1}", (r.slope - p.value) / r.se.hypot(p.se))
-        });
+        // A mesh with one seed has no spread over seeds: no se, no deviation in σ.
+        let dev = match paper {
+            Some(p) if r.se.is_finite() => {
+                format!("{:+.1}", (r.slope - p.value) / r.se.hypot(p.se))
+            }
+            _ => "–".to_string(),
+        };
+        let value = if r.se.is_finite() {
+            format!("{:.4} ± {:.4}", r.slope, r.se)
+        } else {
+            format!("{:.4} (no se: one seed at a mesh)", r.slope)
+        };
         let src = if r.source_low == r.source_high {
             format!("`{}`", r.source_low.display())
         } else {
@@ -230,12 +239,10 @@ pub fn report(slopes: &[Slope], key: &str, command: &str, note: Option<&str>) ->
         };
         let _ = writeln!(
             md,
-            "| {} | {} | {} | {:.4} ± {:.4} | {dev} | {}, {} | {src} |",
+            "| {} | {} | {} | {value} | {dev} | {}, {} | {src} |",
             r.reading,
             crate::io::output::num(r.l_low),
             crate::io::output::num(r.l_high),
-            r.slope,
-            r.se,
             r.seeds_low,
             r.seeds_high
         );
