@@ -12,11 +12,10 @@ use crate::support::*;
 use crumble::scene::Scene;
 use crumble::studies::reproduce::sweep::SweepFile;
 use proptest::prelude::*;
-use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-use std::process::{Output, Stdio};
-use std::time::{Duration, Instant};
+use std::process::Output;
+use std::time::Duration;
 
 /// A command given a small input ends well within this on any test machine (the largest
 /// work the cases allow, [`MAX_DISC_GENERATIONS`], takes a fraction of a second); a process
@@ -29,17 +28,8 @@ const LIMIT: Duration = Duration::from_secs(90);
 const MAX_DISC_GENERATIONS: f64 = 3e4;
 const LATTICE_PER_DISC: f64 = 50.0;
 
-fn runner(cases: u32, seed: u8) -> TestRunner {
-    let config = Config {
-        cases,
-        failure_persistence: None,
-        max_shrink_iters: 20,
-        ..Config::default()
-    };
-    TestRunner::new_with_rng(
-        config,
-        TestRng::from_seed(RngAlgorithm::ChaCha, &[seed; 32]),
-    )
+fn runner(cases: u32, seed: u8) -> proptest::test_runner::TestRunner {
+    fixed_runner(cases, seed, 20)
 }
 
 /// Tokens a mutation inserts: numbers at and beyond the limits, RON and CSV punctuation.
@@ -79,37 +69,12 @@ const TOKENS: &[&str] = &[
     ".",
 ];
 
-#[derive(Clone, Debug)]
-enum Edit {
-    Insert(usize, usize),
-    Delete(usize, usize),
-    Replace(usize, usize, usize),
-}
-
 fn edits() -> impl Strategy<Value = Vec<Edit>> {
-    let one = prop_oneof![
-        (any::<usize>(), 0..TOKENS.len()).prop_map(|(a, t)| Edit::Insert(a, t)),
-        (any::<usize>(), 1usize..6).prop_map(|(a, n)| Edit::Delete(a, n)),
-        (any::<usize>(), 1usize..5, 0..TOKENS.len()).prop_map(|(a, n, t)| Edit::Replace(a, n, t)),
-    ];
-    prop::collection::vec(one, 1..4)
+    prop::collection::vec(edit(TOKENS.len(), 6), 1..4)
 }
 
 fn apply(text: &str, edits: &[Edit]) -> String {
-    let mut chars: Vec<char> = text.chars().collect();
-    for e in edits {
-        let len = chars.len().max(1);
-        let (at, end, token) = match *e {
-            Edit::Insert(a, t) => (a % (chars.len() + 1), a % (chars.len() + 1), Some(t)),
-            Edit::Delete(a, n) => (a % len, (a % len + n).min(chars.len()), None),
-            Edit::Replace(a, n, t) => (a % len, (a % len + n).min(chars.len()), Some(t)),
-        };
-        if at <= end && end <= chars.len() {
-            let with: Vec<char> = token.map_or(vec![], |t| TOKENS[t].chars().collect());
-            chars.splice(at..end, with);
-        }
-    }
-    chars.into_iter().collect()
+    mutate(text, edits, TOKENS)
 }
 
 /// A folder with the good test scenes and their packings (inputs the cases refer to), and
@@ -149,43 +114,7 @@ fn files_outside_out(root: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
 /// Run the binary in `cwd`; a process still running after [`LIMIT`] is killed and fails
 /// the case.
 fn run_bounded(args: &[&str], cwd: &Path) -> Result<Output, TestCaseError> {
-    let mut child = crumble()
-        .args(args)
-        .current_dir(cwd)
-        .stdin(Stdio::null())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("crumble starts");
-    let start = Instant::now();
-    // Drained while it runs, so that a full pipe cannot stop it.
-    let mut out = child.stdout.take().unwrap();
-    let mut err = child.stderr.take().unwrap();
-    let o = std::thread::spawn(move || {
-        let mut v = Vec::new();
-        std::io::Read::read_to_end(&mut out, &mut v).ok();
-        v
-    });
-    let e = std::thread::spawn(move || {
-        let mut v = Vec::new();
-        std::io::Read::read_to_end(&mut err, &mut v).ok();
-        v
-    });
-    while child.try_wait().unwrap().is_none() {
-        if start.elapsed() > LIMIT {
-            child.kill().unwrap();
-            let _ = child.wait();
-            return Err(TestCaseError::fail(format!(
-                "crumble {args:?} still running after {LIMIT:?}: a hang"
-            )));
-        }
-        std::thread::sleep(Duration::from_millis(5));
-    }
-    Ok(Output {
-        status: child.wait().unwrap(),
-        stdout: o.join().unwrap(),
-        stderr: e.join().unwrap(),
-    })
+    crate::support::run_bounded(args, cwd, LIMIT).map_err(TestCaseError::fail)
 }
 
 /// Exit 0, or exit 1 with a `crumble:` line that names a field (in backticks or as

@@ -8,19 +8,9 @@
 use crate::support;
 use crumble::scene::Scene;
 use proptest::prelude::*;
-use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
 
-fn runner(cases: u32, seed: u8) -> TestRunner {
-    let config = Config {
-        cases,
-        failure_persistence: None,
-        max_shrink_iters: 200,
-        ..Config::default()
-    };
-    TestRunner::new_with_rng(
-        config,
-        TestRng::from_seed(RngAlgorithm::ChaCha, &[seed; 32]),
-    )
+fn runner(cases: u32, seed: u8) -> proptest::test_runner::TestRunner {
+    support::fixed_runner(cases, seed, 200)
 }
 
 /// Scene texts to mutate: every shipped and test scene.
@@ -108,47 +98,12 @@ fn check_text(text: &str) -> bool {
     }
 }
 
-#[derive(Clone, Debug)]
-enum Edit {
-    Insert(usize, usize),
-    Delete(usize, usize),
-    Replace(usize, usize, usize),
+fn edit() -> impl Strategy<Value = support::Edit> {
+    support::edit(TOKENS.len(), 8)
 }
 
-fn edit() -> impl Strategy<Value = Edit> {
-    prop_oneof![
-        (any::<usize>(), 0..TOKENS.len()).prop_map(|(a, t)| Edit::Insert(a, t)),
-        (any::<usize>(), 1usize..8).prop_map(|(a, n)| Edit::Delete(a, n)),
-        (any::<usize>(), 1usize..6, 0..TOKENS.len()).prop_map(|(a, n, t)| Edit::Replace(a, n, t)),
-    ]
-}
-
-fn apply(text: &str, edits: &[Edit]) -> String {
-    let mut chars: Vec<char> = text.chars().collect();
-    for e in edits {
-        let len = chars.len().max(1);
-        match *e {
-            Edit::Insert(a, t) => {
-                let at = a % (chars.len() + 1);
-                chars.splice(at..at, TOKENS[t].chars());
-            }
-            Edit::Delete(a, n) => {
-                let at = a % len;
-                let end = (at + n).min(chars.len());
-                if at < end {
-                    chars.drain(at..end);
-                }
-            }
-            Edit::Replace(a, n, t) => {
-                let at = a % len;
-                let end = (at + n).min(chars.len());
-                if at <= end {
-                    chars.splice(at..end, TOKENS[t].chars());
-                }
-            }
-        }
-    }
-    chars.into_iter().collect()
+fn apply(text: &str, edits: &[support::Edit]) -> String {
+    support::mutate(text, edits, TOKENS)
 }
 
 #[test]

@@ -5,29 +5,12 @@
 
 use crate::support::*;
 use std::path::Path;
-use std::process::{Output, Stdio};
-use std::time::{Duration, Instant};
+use std::process::Output;
+use std::time::Duration;
 
 /// Run the binary, killed if it takes longer than `limit` (the test then fails: a hang).
 fn run_within(args: &[&str], cwd: &Path, limit: Duration) -> Output {
-    let mut child = crumble()
-        .args(args)
-        .current_dir(cwd)
-        .stdin(Stdio::null())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("crumble starts");
-    let start = Instant::now();
-    while child.try_wait().unwrap().is_none() {
-        if start.elapsed() > limit {
-            child.kill().unwrap();
-            let _ = child.wait();
-            panic!("crumble {args:?} still running after {limit:?}: it hangs on its input");
-        }
-        std::thread::sleep(Duration::from_millis(10));
-    }
-    child.wait_with_output().unwrap()
+    run_bounded(args, cwd, limit).unwrap_or_else(|e| panic!("{e} on its input"))
 }
 
 fn mkfifo(p: &Path) {

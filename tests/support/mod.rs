@@ -264,17 +264,107 @@ pub fn assert_refused_while_frozen(
     );
 }
 
-/// Run the binary with its stdout a pipe closed before it gets to write (as `| head -0`
-/// would): a closed pipe must be no error and no panic.
-pub fn run_into_closed_stdout(args: &[&str], cwd: &Path) -> Output {
-    let mut child = crumble()
+/// The binary started in `cwd` with stdin closed and stdout and stderr piped.
+pub fn spawn_piped(args: &[&str], cwd: &Path) -> std::process::Child {
+    crumble()
         .args(args)
         .current_dir(cwd)
         .stdin(Stdio::null())
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
-        .expect("crumble starts");
+        .expect("crumble starts")
+}
+
+/// Run the binary to its end, or kill it after `limit` and say so (a hang): its output
+/// is drained while it runs, so a full pipe cannot stop it.
+pub fn run_bounded(args: &[&str], cwd: &Path, limit: Duration) -> Result<Output, String> {
+    use std::io::Read;
+    let mut child = spawn_piped(args, cwd);
+    let drain = |mut r: Box<dyn Read + Send>| {
+        std::thread::spawn(move || {
+            let mut v = Vec::new();
+            r.read_to_end(&mut v).ok();
+            v
+        })
+    };
+    let out = drain(Box::new(child.stdout.take().unwrap()));
+    let err = drain(Box::new(child.stderr.take().unwrap()));
+    let start = Instant::now();
+    while child.try_wait().unwrap().is_none() {
+        if start.elapsed() > limit {
+            child.kill().unwrap();
+            let _ = child.wait();
+            return Err(format!(
+                "crumble {args:?} still running after {limit:?}: it hangs"
+            ));
+        }
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    Ok(Output {
+        status: child.wait().unwrap(),
+        stdout: out.join().unwrap(),
+        stderr: err.join().unwrap(),
+    })
+}
+
+/// A proptest runner that runs the same cases on every run: a fixed seed, no failure
+/// file, `cases` cases, at most `shrink` shrinking steps.
+pub fn fixed_runner(cases: u32, seed: u8, shrink: u32) -> proptest::test_runner::TestRunner {
+    use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
+    let config = Config {
+        cases,
+        failure_persistence: None,
+        max_shrink_iters: shrink,
+        ..Config::default()
+    };
+    TestRunner::new_with_rng(
+        config,
+        TestRng::from_seed(RngAlgorithm::ChaCha, &[seed; 32]),
+    )
+}
+
+/// One edit of a text a fuzz test mutates: insert a token, delete up to n characters,
+/// or replace up to n characters by a token (positions taken modulo the text's length).
+#[derive(Clone, Debug)]
+pub enum Edit {
+    Insert(usize, usize),
+    Delete(usize, usize),
+    Replace(usize, usize, usize),
+}
+
+/// Edits with tokens drawn from `tokens` tokens, deletions up to `longest` characters.
+pub fn edit(tokens: usize, longest: usize) -> impl proptest::strategy::Strategy<Value = Edit> {
+    use proptest::prelude::*;
+    prop_oneof![
+        (any::<usize>(), 0..tokens).prop_map(|(a, t)| Edit::Insert(a, t)),
+        (any::<usize>(), 1..longest).prop_map(|(a, n)| Edit::Delete(a, n)),
+        (any::<usize>(), 1..longest, 0..tokens).prop_map(|(a, n, t)| Edit::Replace(a, n, t)),
+    ]
+}
+
+/// `text` with `edits` applied in order, tokens from `tokens`.
+pub fn mutate(text: &str, edits: &[Edit], tokens: &[&str]) -> String {
+    let mut chars: Vec<char> = text.chars().collect();
+    for e in edits {
+        let len = chars.len().max(1);
+        let (at, end, token) = match *e {
+            Edit::Insert(a, t) => (a % (chars.len() + 1), a % (chars.len() + 1), Some(t)),
+            Edit::Delete(a, n) => (a % len, (a % len + n).min(chars.len()), None),
+            Edit::Replace(a, n, t) => (a % len, (a % len + n).min(chars.len()), Some(t)),
+        };
+        if at <= end && end <= chars.len() {
+            let with: Vec<char> = token.map_or(vec![], |t| tokens[t].chars().collect());
+            chars.splice(at..end, with);
+        }
+    }
+    chars.into_iter().collect()
+}
+
+/// Run the binary with its stdout a pipe closed before it gets to write (as `| head -0`
+/// would): a closed pipe must be no error and no panic.
+pub fn run_into_closed_stdout(args: &[&str], cwd: &Path) -> Output {
+    let mut child = spawn_piped(args, cwd);
     drop(child.stdout.take());
     let out = child.wait_with_output().unwrap();
     let e = stderr(&out);
