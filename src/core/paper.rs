@@ -41,6 +41,13 @@ pub const TAU: PaperValue = PaperValue {
     se: 0.0,
 };
 
+/// The box-counting dimension of the lattice model's bulk below l, d_f = 1.5 ± 0.1 (Fig. 8:
+/// the figure's slope, read off it).
+pub const LATTICE_BOXCOUNT_D_F: PaperValue = PaperValue {
+    value: 1.5,
+    se: 0.1,
+};
+
 /// The lattice model's steady bulk density ν ∝ l^(d_f − 2) = l^(−0.387 ± 0.005) (Fig. 7 and
 /// its text).
 pub const LATTICE_NU_EXPONENT: PaperValue = PaperValue {

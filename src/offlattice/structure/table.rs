@@ -232,6 +232,21 @@ pub fn table(
     notes: &[String],
 ) -> Result<String, String> {
     let stamp = crate::io::output::Stamp::start();
+    let (off, lat) = read_runs(dirs, contact_tol)?;
+    let mut md = header(command, notes, &off, &lat);
+    let meshes = by_mesh(&off);
+    if !meshes.is_empty() {
+        off_estimators(&mut md, &meshes);
+        off_per_mesh(&mut md, &meshes);
+    }
+    if !lat.is_empty() {
+        lattice(&mut md, &lat);
+    }
+    Ok(stamp.stamp(&md))
+}
+
+/// Each run directory read back and measured, by model.
+fn read_runs(dirs: &[PathBuf], contact_tol: f64) -> Result<(Vec<OffRun>, Vec<LatRun>), String> {
     let mut off: Vec<OffRun> = Vec::new();
     let mut lat: Vec<LatRun> = Vec::new();
     for dir in dirs {
@@ -289,6 +304,11 @@ pub fn table(
             return Err(format!("{}: unknown model `{}`", dir.display(), info.model));
         }
     }
+    Ok((off, lat))
+}
+
+/// The title, the command and notes, and one line per run directory.
+fn header(command: &str, notes: &[String], off: &[OffRun], lat: &[LatRun]) -> String {
     let mut md = String::new();
     let _ = writeln!(
         md,
@@ -299,16 +319,20 @@ pub fn table(
         let _ = writeln!(md, "{n}\n");
     }
     let _ = writeln!(md, "Run directories (the overrides of each, as its `scene.ron` records them beside the resolved scene):\n");
-    for r in &off {
+    for r in off {
         let _ = writeln!(md, "- `{}`: off-lattice, {} discs, W = {}, mesh {}, {} generations, seed {}, {:.0} s (`summary.json` `seconds_total`); overrides `{}`", r.dir.display(), r.info.discs, r.info.width, r.info.mesh, r.info.generations, r.info.seed, r.seconds, r.overrides.join(" "));
     }
-    for r in &lat {
+    for r in lat {
         let _ = writeln!(md, "- `{}`: lattice, {} particles, W = {}, mesh {}, {} generations, seed {}; overrides `{}`", r.dir.display(), r.info.discs, r.info.width, r.info.mesh, r.info.generations, r.info.seed, r.overrides.join(" "));
     }
     let _ = writeln!(md);
-    // Off-lattice per mesh.
+    md
+}
+
+/// The off-lattice runs grouped by mesh, smallest first.
+fn by_mesh(off: &[OffRun]) -> Vec<(f64, Vec<&OffRun>)> {
     let mut by_mesh: BTreeMap<u64, Vec<&OffRun>> = BTreeMap::new();
-    for r in &off {
+    for r in off {
         by_mesh.entry(r.info.mesh.to_bits()).or_default().push(r);
     }
     let mut meshes: Vec<(f64, Vec<&OffRun>)> = by_mesh
@@ -316,190 +340,204 @@ pub fn table(
         .map(|(k, v)| (f64::from_bits(k), v))
         .collect();
     meshes.sort_by(|a, b| a.0.total_cmp(&b.0));
-    if !meshes.is_empty() {
-        let hl: Vec<(f64, f64)> = meshes
-            .iter()
-            .map(|(l, v)| {
-                (
-                    l.ln(),
-                    mean(&v.iter().map(|r| r.h_inf).collect::<Vec<_>>()).ln(),
-                )
-            })
-            .collect();
-        let pl: Vec<(f64, f64)> = meshes
-            .iter()
-            .map(|(l, v)| {
-                (
-                    l.ln(),
-                    mean(&v.iter().map(|r| r.phi).collect::<Vec<_>>()).ln(),
-                )
-            })
-            .collect();
-        let ml: Vec<(f64, f64)> = meshes
-            .iter()
-            .map(|(l, v)| {
-                (
-                    l.ln(),
-                    mean(&v.iter().map(|r| r.m_c).collect::<Vec<_>>()).ln(),
-                )
-            })
-            .collect();
-        let lrange = format!("l = {}–{}", meshes[0].0, meshes.last().unwrap().0);
-        let _ = writeln!(md, "## Off-lattice model: d_f by estimator\n");
-        let _ = writeln!(md, "| estimator | d_f | range | paper |");
-        let _ = writeln!(md, "|---|---|---|---|");
-        match fit_line(&hl) {
-            Some((a, se, _)) => {
-                let _ = writeln!(
-                    md,
-                    "| 2 − α, h_∞ ∝ l^α (α = {}) | {} | {lrange} | 1.67 ± 0.03 (α = 0.327) |",
-                    pm(a, se, 3),
-                    pm(2.0 - a, se, 3)
-                );
-            }
-            None => {
-                let _ = writeln!(
-                    md,
-                    "| 2 − α | — (needs two meshes) | {lrange} | 1.67 ± 0.03 |"
-                );
-            }
-        }
-        if let Some((b, se, _)) = fit_line(&pl) {
+    meshes
+}
+
+/// The d_f of the off-lattice model by each estimator, against the paper's.
+fn off_estimators(md: &mut String, meshes: &[(f64, Vec<&OffRun>)]) {
+    use crate::core::paper::{ALPHA, D_F, LATTICE_NU_EXPONENT, M_C_EXPONENT, M_C_PREFACTOR};
+    let d_f = format!("{} ± {}", D_F.value, D_F.se);
+    // A minus sign, not a hyphen, as the report's other negative exponents.
+    let nu = format!(
+        "ν ∝ l^({} ± {})",
+        LATTICE_NU_EXPONENT.value.to_string().replace('-', "−"),
+        LATTICE_NU_EXPONENT.se
+    );
+    let m_c = M_C_EXPONENT.value;
+    let hl: Vec<(f64, f64)> = meshes
+        .iter()
+        .map(|(l, v)| {
+            (
+                l.ln(),
+                mean(&v.iter().map(|r| r.h_inf).collect::<Vec<_>>()).ln(),
+            )
+        })
+        .collect();
+    let pl: Vec<(f64, f64)> = meshes
+        .iter()
+        .map(|(l, v)| {
+            (
+                l.ln(),
+                mean(&v.iter().map(|r| r.phi).collect::<Vec<_>>()).ln(),
+            )
+        })
+        .collect();
+    let ml: Vec<(f64, f64)> = meshes
+        .iter()
+        .map(|(l, v)| {
+            (
+                l.ln(),
+                mean(&v.iter().map(|r| r.m_c).collect::<Vec<_>>()).ln(),
+            )
+        })
+        .collect();
+    let lrange = format!("l = {}–{}", meshes[0].0, meshes.last().unwrap().0);
+    let _ = writeln!(md, "## Off-lattice model: d_f by estimator\n");
+    let _ = writeln!(md, "| estimator | d_f | range | paper |");
+    let _ = writeln!(md, "|---|---|---|---|");
+    match fit_line(&hl) {
+        Some((a, se, _)) => {
             let _ = writeln!(
                 md,
-                "| 2 + β, bulk solid fraction φ ∝ l^β (β = {}) | {} | {lrange} | (lattice: ν ∝ l^(−0.387 ± 0.005)) |",
-                pm(b, se, 3),
-                pm(2.0 + b, se, 3)
+                "| 2 − α, h_∞ ∝ l^α (α = {}) | {} | {lrange} | {d_f} (α = {}) |",
+                pm(a, se, 3),
+                pm(2.0 - a, se, 3),
+                ALPHA.value
             );
         }
-        match fit_line(&ml) {
-            Some((b, se, a)) => {
-                let _ = writeln!(md, "| m_c ∝ l^d_f (m_c = Σm²n / Σmn; prefactor {:.3}) | {} | {lrange} | 1.695 (m_c = 0.304 l^1.695) |", a.exp(), pm(b, se, 3));
-            }
-            None => {
-                let _ = writeln!(md, "| m_c(l) | — (needs two meshes) | {lrange} | 1.695 |");
-            }
+        None => {
+            let _ = writeln!(md, "| 2 − α | — (needs two meshes) | {lrange} | {d_f} |");
         }
-        let (l, big) = meshes.last().unwrap();
-        let pick = |f: &dyn Fn(&OffRun) -> Option<Fit>| {
-            combine(&big.iter().map(|r| f(r)).collect::<Vec<_>>())
+    }
+    if let Some((b, se, _)) = fit_line(&pl) {
+        let _ = writeln!(
+            md,
+            "| 2 + β, bulk solid fraction φ ∝ l^β (β = {}) | {} | {lrange} | (lattice: {nu}) |",
+            pm(b, se, 3),
+            pm(2.0 + b, se, 3)
+        );
+    }
+    match fit_line(&ml) {
+        Some((b, se, a)) => {
+            let _ = writeln!(md, "| m_c ∝ l^d_f (m_c = Σm²n / Σmn; prefactor {:.3}) | {} | {lrange} | {m_c} (m_c = {} l^{m_c}) |", a.exp(), pm(b, se, 3), M_C_PREFACTOR.value);
+        }
+        None => {
+            let _ = writeln!(md, "| m_c(l) | — (needs two meshes) | {lrange} | {m_c} |");
+        }
+    }
+    let (l, big) = meshes.last().unwrap();
+    let pick =
+        |f: &dyn Fn(&OffRun) -> Option<Fit>| combine(&big.iter().map(|r| f(r)).collect::<Vec<_>>());
+    for (name, c) in [
+        (
+            "box counting of the bulk, ε from a diameter to l",
+            pick(&|r| r.rep.boxcount.fit),
+        ),
+        (
+            "sandbox, R from a diameter to l",
+            pick(&|r| r.rep.sandbox.fit),
+        ),
+        (
+            "mass–radius of fragments ≥ 10 discs (range: R_g)",
+            pick(&|r| r.rep.mass_radius.as_ref().and_then(|m| m.fit)),
+        ),
+    ] {
+        let (v, range) = match c {
+            Some((v, e, lo, hi)) => (pm(v, e, 3), format!("{lo:.2}–{hi:.2} at l = {l}")),
+            None => ("—".into(), "—".into()),
         };
-        for (name, c) in [
-            (
-                "box counting of the bulk, ε from a diameter to l",
-                pick(&|r| r.rep.boxcount.fit),
-            ),
-            (
-                "sandbox, R from a diameter to l",
-                pick(&|r| r.rep.sandbox.fit),
-            ),
-            (
-                "mass–radius of fragments ≥ 10 discs (range: R_g)",
-                pick(&|r| r.rep.mass_radius.as_ref().and_then(|m| m.fit)),
-            ),
-        ] {
-            let (v, range) = match c {
-                Some((v, e, lo, hi)) => (pm(v, e, 3), format!("{lo:.2}–{hi:.2} at l = {l}")),
-                None => ("—".into(), "—".into()),
-            };
-            let _ = writeln!(md, "| {name} | {v} | {range} | (not measured) |");
-        }
-        let _ = writeln!(md, "\nThe direct estimators in this table are those of the largest mesh (l = {l}), whose fractal range (a diameter to l) is the widest; every mesh is below.\n");
-        let _ = writeln!(md, "## Off-lattice model: per mesh\n");
-        let _ = writeln!(md, "| l | runs | h_∞ | φ | m_c | box counting d_f | ε range | smallest local slope | sandbox d_f | R range | smallest local slope | mass–radius d_f | R_g range | chunks | coordination |");
-        let _ = writeln!(
-            md,
-            "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
-        );
-        for (l, v) in &meshes {
-            let h: Vec<f64> = v.iter().map(|r| r.h_inf).collect();
-            let m: Vec<f64> = v.iter().map(|r| r.m_c).collect();
-            let phi: Vec<f64> = v.iter().map(|r| r.phi).collect();
-            let bc = combine(&v.iter().map(|r| r.rep.boxcount.fit).collect::<Vec<_>>());
-            let sb = combine(&v.iter().map(|r| r.rep.sandbox.fit).collect::<Vec<_>>());
-            let mr = combine(
-                &v.iter()
-                    .map(|r| r.rep.mass_radius.as_ref().and_then(|m| m.fit))
-                    .collect::<Vec<_>>(),
-            );
-            let chunks: usize = v
-                .iter()
-                .map(|r| r.rep.mass_radius.as_ref().map_or(0, |m| m.chunks))
-                .sum();
-            let z = mean(
-                &v.iter()
-                    .map(|r| r.rep.coordination.mean)
-                    .collect::<Vec<_>>(),
-            );
-            let bmin = mean(
-                &v.iter()
-                    .map(|r| smallest_slope(&r.rep.boxcount.local_slopes, *l))
-                    .collect::<Vec<_>>(),
-            );
-            let smin = mean(
-                &v.iter()
-                    .map(|r| smallest_slope(&local_slopes(&r.rep.sandbox.mass), *l))
-                    .collect::<Vec<_>>(),
-            );
-            let _ = writeln!(
-                md,
-                "| {l} | {} | {} | {} | {} | {} | {bmin:.3} | {} | {smin:.3} | {} | {chunks} | {z:.3} |",
-                v.len(),
-                pm(mean(&h), sem(&h), 1),
-                pm(mean(&phi), sem(&phi), 4),
-                pm(mean(&m), sem(&m), 2),
-                cell(bc),
-                cell(sb),
-                cell(mr)
-            );
-        }
-        let _ = writeln!(md, "\nh_∞, φ (steady-state mean `solid_fraction_bulk`), m_c: mean ± standard error over the runs of a mesh. d_f: mean over the runs of each run's fit (snapshots of its steady state pooled); ± the larger of the standard error over the runs and the fits' standard error. Smallest local slope: the smallest d ln N / d ln(1/ε) (box counting) or d ln M / d ln R (sandbox) between neighbouring points (factor √2, slope placed at their geometric mean) inside [4, l], mean over the runs: the flattest part of the curve past the neighbour shells of the discs (below two diameters the sandbox's M(R) oscillates with them), less pulled towards 2 by the crossover at l than the fit over the whole range. Plots and CSV files of each run: `RUNDIR/structure/`.\n");
+        let _ = writeln!(md, "| {name} | {v} | {range} | (not measured) |");
     }
-    if !lat.is_empty() {
-        let mut lm: BTreeMap<u64, Vec<&LatRun>> = BTreeMap::new();
-        for r in &lat {
-            lm.entry(r.info.mesh.to_bits()).or_default().push(r);
-        }
-        let mut lm: Vec<(f64, Vec<&LatRun>)> = lm
-            .into_iter()
-            .map(|(k, v)| (f64::from_bits(k), v))
-            .collect();
-        lm.sort_by(|a, b| a.0.total_cmp(&b.0));
-        let _ = writeln!(md, "## Lattice model: box counting beside ν\n");
-        let nl: Vec<(f64, f64)> = lm
+    let _ = writeln!(md, "\nThe direct estimators in this table are those of the largest mesh (l = {l}), whose fractal range (a diameter to l) is the widest; every mesh is below.\n");
+}
+
+/// The off-lattice model's figures mesh by mesh.
+fn off_per_mesh(md: &mut String, meshes: &[(f64, Vec<&OffRun>)]) {
+    let _ = writeln!(md, "## Off-lattice model: per mesh\n");
+    let _ = writeln!(md, "| l | runs | h_∞ | φ | m_c | box counting d_f | ε range | smallest local slope | sandbox d_f | R range | smallest local slope | mass–radius d_f | R_g range | chunks | coordination |");
+    let _ = writeln!(
+        md,
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+    );
+    for (l, v) in meshes {
+        let h: Vec<f64> = v.iter().map(|r| r.h_inf).collect();
+        let m: Vec<f64> = v.iter().map(|r| r.m_c).collect();
+        let phi: Vec<f64> = v.iter().map(|r| r.phi).collect();
+        let bc = combine(&v.iter().map(|r| r.rep.boxcount.fit).collect::<Vec<_>>());
+        let sb = combine(&v.iter().map(|r| r.rep.sandbox.fit).collect::<Vec<_>>());
+        let mr = combine(
+            &v.iter()
+                .map(|r| r.rep.mass_radius.as_ref().and_then(|m| m.fit))
+                .collect::<Vec<_>>(),
+        );
+        let chunks: usize = v
             .iter()
-            .map(|(l, v)| {
-                (
-                    l.ln(),
-                    mean(&v.iter().map(|r| r.nu).collect::<Vec<_>>()).ln(),
-                )
-            })
-            .collect();
-        match fit_line(&nl) {
-            Some((b, se, _)) => {
-                let _ = writeln!(md, "Bulk density ν ∝ l^(d_f − 2): exponent {} → d_f = {} over l = {}–{} (paper: ν ∝ l^(−0.387 ± 0.005), d_f = 1.5 ± 0.1 from box counting).\n", pm(b, se, 3), pm(2.0 + b, se, 3), lm[0].0, lm.last().unwrap().0);
-            }
-            None => {
-                let _ = writeln!(md, "Bulk density exponent: needs two meshes.\n");
-            }
-        }
+            .map(|r| r.rep.mass_radius.as_ref().map_or(0, |m| m.chunks))
+            .sum();
+        let z = mean(
+            &v.iter()
+                .map(|r| r.rep.coordination.mean)
+                .collect::<Vec<_>>(),
+        );
+        let bmin = mean(
+            &v.iter()
+                .map(|r| smallest_slope(&r.rep.boxcount.local_slopes, *l))
+                .collect::<Vec<_>>(),
+        );
+        let smin = mean(
+            &v.iter()
+                .map(|r| smallest_slope(&local_slopes(&r.rep.sandbox.mass), *l))
+                .collect::<Vec<_>>(),
+        );
         let _ = writeln!(
             md,
-            "| l | runs | ν (bulk density) | box counting d_f, ε from 1 to l | ε range |"
+            "| {l} | {} | {} | {} | {} | {} | {bmin:.3} | {} | {smin:.3} | {} | {chunks} | {z:.3} |",
+            v.len(),
+            pm(mean(&h), sem(&h), 1),
+            pm(mean(&phi), sem(&phi), 4),
+            pm(mean(&m), sem(&m), 2),
+            cell(bc),
+            cell(sb),
+            cell(mr)
         );
-        let _ = writeln!(md, "|---|---|---|---|---|");
-        for (l, v) in &lm {
-            let nu: Vec<f64> = v.iter().map(|r| r.nu).collect();
-            let bc = combine(&v.iter().map(|r| r.boxfit).collect::<Vec<_>>());
-            let _ = writeln!(
-                md,
-                "| {l} | {} | {} | {} |",
-                v.len(),
-                pm(mean(&nu), sem(&nu), 4),
-                cell(bc)
-            );
-        }
-        let _ = writeln!(md);
     }
-    Ok(stamp.stamp(&md))
+    let _ = writeln!(md, "\nh_∞, φ (steady-state mean `solid_fraction_bulk`), m_c: mean ± standard error over the runs of a mesh. d_f: mean over the runs of each run's fit (snapshots of its steady state pooled); ± the larger of the standard error over the runs and the fits' standard error. Smallest local slope: the smallest d ln N / d ln(1/ε) (box counting) or d ln M / d ln R (sandbox) between neighbouring points (factor √2, slope placed at their geometric mean) inside [4, l], mean over the runs: the flattest part of the curve past the neighbour shells of the discs (below two diameters the sandbox's M(R) oscillates with them), less pulled towards 2 by the crossover at l than the fit over the whole range. Plots and CSV files of each run: `RUNDIR/structure/`.\n");
+}
+
+/// The lattice model's box counting beside its bulk density.
+fn lattice(md: &mut String, lat: &[LatRun]) {
+    let mut lm: BTreeMap<u64, Vec<&LatRun>> = BTreeMap::new();
+    for r in lat {
+        lm.entry(r.info.mesh.to_bits()).or_default().push(r);
+    }
+    let mut lm: Vec<(f64, Vec<&LatRun>)> = lm
+        .into_iter()
+        .map(|(k, v)| (f64::from_bits(k), v))
+        .collect();
+    lm.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let _ = writeln!(md, "## Lattice model: box counting beside ν\n");
+    let nl: Vec<(f64, f64)> = lm
+        .iter()
+        .map(|(l, v)| {
+            (
+                l.ln(),
+                mean(&v.iter().map(|r| r.nu).collect::<Vec<_>>()).ln(),
+            )
+        })
+        .collect();
+    match fit_line(&nl) {
+        Some((b, se, _)) => {
+            let _ = writeln!(md, "Bulk density ν ∝ l^(d_f − 2): exponent {} → d_f = {} over l = {}–{} (paper: ν ∝ l^(−0.387 ± 0.005), d_f = 1.5 ± 0.1 from box counting).\n", pm(b, se, 3), pm(2.0 + b, se, 3), lm[0].0, lm.last().unwrap().0);
+        }
+        None => {
+            let _ = writeln!(md, "Bulk density exponent: needs two meshes.\n");
+        }
+    }
+    let _ = writeln!(
+        md,
+        "| l | runs | ν (bulk density) | box counting d_f, ε from 1 to l | ε range |"
+    );
+    let _ = writeln!(md, "|---|---|---|---|---|");
+    for (l, v) in &lm {
+        let nu: Vec<f64> = v.iter().map(|r| r.nu).collect();
+        let bc = combine(&v.iter().map(|r| r.boxfit).collect::<Vec<_>>());
+        let _ = writeln!(
+            md,
+            "| {l} | {} | {} | {} |",
+            v.len(),
+            pm(mean(&nu), sem(&nu), 4),
+            cell(bc)
+        );
+    }
+    let _ = writeln!(md);
 }

@@ -57,13 +57,6 @@ pub(super) const COLUMNS: &[RunColumn<LatticeRun>] = &[
     },
 ];
 
-/// The box-counting dimension of the bulk below l, Fig. 8 (not in [`paper`]: the figure's
-/// slope, read off it).
-const BOXCOUNT_D_F: paper::PaperValue = paper::PaperValue {
-    value: 1.5,
-    se: 0.1,
-};
-
 /// The lattice quantities of the report, in its order.
 pub(super) const QUANTITIES: &[FittedQuantity] = &[
     FittedQuantity {
@@ -82,7 +75,7 @@ pub(super) const QUANTITIES: &[FittedQuantity] = &[
             range: |l| format!("l = {}, 2 ≤ ε ≤ l/2 = {}", n(l), n(l / 2.0)),
             alt_range: |l| format!("l = {}, 2 ≤ ε ≤ {}", n(l), n(l / 2.0)),
         },
-        paper: BOXCOUNT_D_F,
+        paper: paper::LATTICE_BOXCOUNT_D_F,
         paper_note: "Fig. 8",
         plot: Some("fig8_boxcount"),
     },
