@@ -334,7 +334,6 @@ pub fn measure(
 
 pub fn write(out: &Path, r: &StructureReport) -> Result<(), String> {
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
-    let n = crate::io::output::num;
     let l = r.run.mesh;
     let gens = if r.generations.len() == 1 {
         format!("generation {}", r.generations[0])
@@ -346,7 +345,20 @@ pub fn write(out: &Path, r: &StructureReport) -> Result<(), String> {
             r.generations.len()
         )
     };
-    // Box counting.
+    write_boxcount(out, r, l, &gens)?;
+    write_sandbox(out, r, l, &gens)?;
+    write_mass_radius(out, r, l, &gens)?;
+    write_pair_correlation(out, r, l, &gens)?;
+    write_coordination(out, r, l, &gens)?;
+    write_porosity(out, r, l)?;
+    let json = serde_json::to_string_pretty(r).map_err(|e| e.to_string())?;
+    crate::io::output::write_atomic(&out.join("structure.json"), json.as_bytes())
+        .map_err(|e| e.to_string())
+}
+
+/// Box counting of the bulk slab: counts, local slopes, fit.
+fn write_boxcount(out: &Path, r: &StructureReport, l: f64, gens: &str) -> Result<(), String> {
+    let n = crate::io::output::num;
     let bc = &r.boxcount;
     csv(
         out.join("boxcount.csv"),
@@ -395,7 +407,13 @@ pub fn write(out: &Path, r: &StructureReport) -> Result<(), String> {
             ),
         ],
     )?;
-    // Sandbox.
+
+    Ok(())
+}
+
+/// The sandbox mass around centres of the bulk, and its local slopes.
+fn write_sandbox(out: &Path, r: &StructureReport, l: f64, gens: &str) -> Result<(), String> {
+    let n = crate::io::output::num;
     let sb = &r.sandbox;
     csv(
         out.join("sandbox.csv"),
@@ -442,7 +460,13 @@ pub fn write(out: &Path, r: &StructureReport) -> Result<(), String> {
             ),
         ],
     )?;
-    // Mass–radius.
+
+    Ok(())
+}
+
+/// Fragments' mass against radius of gyration, binned and fitted.
+fn write_mass_radius(out: &Path, r: &StructureReport, l: f64, gens: &str) -> Result<(), String> {
+    let n = crate::io::output::num;
     if let Some(mr) = &r.mass_radius {
         csv(
             out.join("mass_radius.csv"),
@@ -496,7 +520,18 @@ pub fn write(out: &Path, r: &StructureReport) -> Result<(), String> {
             &series,
         )?;
     }
-    // Pair correlation.
+
+    Ok(())
+}
+
+/// The pair correlation g(r) of the bulk.
+fn write_pair_correlation(
+    out: &Path,
+    r: &StructureReport,
+    l: f64,
+    gens: &str,
+) -> Result<(), String> {
+    let n = crate::io::output::num;
     let pc = &r.pair_correlation;
     csv(
         out.join("pair_correlation.csv"),
@@ -519,7 +554,13 @@ pub fn write(out: &Path, r: &StructureReport) -> Result<(), String> {
             ),
         ],
     )?;
-    // Coordination.
+
+    Ok(())
+}
+
+/// The contacts per disc of the bulk.
+fn write_coordination(out: &Path, r: &StructureReport, l: f64, gens: &str) -> Result<(), String> {
+    let n = crate::io::output::num;
     let co = &r.coordination;
     let total = co.discs.max(1) as f64;
     csv(
@@ -550,7 +591,13 @@ pub fn write(out: &Path, r: &StructureReport) -> Result<(), String> {
             Style::Points,
         )],
     )?;
-    // Porosity profile.
+
+    Ok(())
+}
+
+/// The solid fraction in slabs against height.
+fn write_porosity(out: &Path, r: &StructureReport, l: f64) -> Result<(), String> {
+    let n = crate::io::output::num;
     csv(
         out.join("porosity.csv"),
         "generation,z_low,z_high,solid_fraction",
@@ -604,9 +651,7 @@ pub fn write(out: &Path, r: &StructureReport) -> Result<(), String> {
         false,
         &series,
     )?;
-    let json = serde_json::to_string_pretty(r).map_err(|e| e.to_string())?;
-    crate::io::output::write_atomic(&out.join("structure.json"), json.as_bytes())
-        .map_err(|e| e.to_string())
+    Ok(())
 }
 
 /// One-paragraph summary for the terminal.
