@@ -187,6 +187,34 @@ pub fn figure(spec: &FigureSpec) -> Result<FigureReport, String> {
     let text = crate::io::input::read_to_string(&scene_path)
         .map_err(|e| format!("{}: {e} (not a run directory?)", scene_path.display()))?;
     let scene = Scene::from_ron(&text).map_err(|e| format!("{}: {e}", scene_path.display()))?;
+    check(spec)?;
+    let pictures = read_pictures(run, &scene, &spec.generations)?;
+    let sheet = lay_out(spec, &pictures)?;
+    let title = spec.title.clone().unwrap_or_else(|| default_title(&scene));
+    let png = draw(&title, &sheet)?;
+    let md_path = spec.out.with_extension("md");
+    let md = stamp.stamp(&markdown(spec, &title, &sheet, &text));
+    // Both are single files the user named (the .md by the PNG's name): never a file of an
+    // output folder, nor one crumble did not write without --force; checked before either
+    // is written.
+    for p in [&spec.out, &md_path] {
+        crate::io::ownership::before_write(p, crate::io::ownership::Kind::FileOut)
+            .map_err(|e| e.to_string())?;
+    }
+    let bytes = png
+        .png_bytes()
+        .map_err(|e| format!("{}: {e}", spec.out.display()))?;
+    write_file_out(&spec.out, &bytes).map_err(|e| e.to_string())?;
+    write_file_out(&md_path, md.as_bytes()).map_err(|e| e.to_string())?;
+    Ok(FigureReport {
+        size: (sheet.width, sheet.height),
+        panels: sheet.panels,
+        markdown: md_path,
+    })
+}
+
+/// The options against their ranges.
+fn check(spec: &FigureSpec) -> Result<(), String> {
     if spec.generations.is_empty() || spec.generations.len() > MAX_PANELS {
         return Err(format!(
             "--generations: {} generations given; allowed 1 ..= {MAX_PANELS}",
@@ -212,15 +240,24 @@ pub fn figure(spec: &FigureSpec) -> Result<FigureReport, String> {
             spec.out.display()
         ));
     }
+    Ok(())
+}
+
+/// The run's picture of each generation, read.
+fn read_pictures(
+    run: &Path,
+    scene: &Scene,
+    generations: &[u32],
+) -> Result<Vec<(u32, PathBuf, Picture)>, String> {
     let mut pictures = Vec::new();
-    for &g in &spec.generations {
-        let p = run.join(picture_name(&scene, g));
+    for &g in generations {
+        let p = run.join(picture_name(scene, g));
         if !p.is_file() {
-            let have = pictured_generations(run, &scene);
+            let have = pictured_generations(run, scene);
             return Err(format!(
                 "generation {g}: no picture {} in {} (generations with a picture: {}; a run \
                  writes them at its snapshots, with output.pictures on)",
-                picture_name(&scene, g),
+                picture_name(scene, g),
                 run.display(),
                 if have.is_empty() {
                     "none".to_string()
@@ -238,6 +275,20 @@ pub fn figure(spec: &FigureSpec) -> Result<FigureReport, String> {
         }
         pictures.push((g, p, pic));
     }
+    Ok(pictures)
+}
+
+/// The panels placed on the sheet: each picture scaled to one width, in rows of
+/// `spec.columns`.
+struct Sheet {
+    panels: Vec<SubPanel>,
+    scaled: Vec<Picture>,
+    cell_w: u32,
+    width: u32,
+    height: u32,
+}
+
+fn lay_out(spec: &FigureSpec, pictures: &[(u32, PathBuf, Picture)]) -> Result<Sheet, String> {
     // Every picture spans the container's width: scaled to one width, all share a scale.
     let widest = pictures.iter().map(|(_, _, p)| p.width).max().unwrap_or(1);
     let cell_w = spec
@@ -279,7 +330,25 @@ pub fn figure(spec: &FigureSpec) -> Result<FigureReport, String> {
             picture: (x, y + cell_h - s.height, s.width, s.height),
         });
     }
-    let title = spec.title.clone().unwrap_or_else(|| default_title(&scene));
+    Ok(Sheet {
+        panels,
+        scaled,
+        cell_w,
+        width,
+        height,
+    })
+}
+
+/// The sheet drawn: the title, each picture in its cell with a frame and its label.
+fn draw(title: &str, sheet: &Sheet) -> Result<Picture, String> {
+    let Sheet {
+        panels,
+        scaled,
+        width,
+        height,
+        ..
+    } = sheet;
+    let (width, height) = (*width, *height);
     crate::io::plot::register_font();
     let mut rgb = vec![255u8; width as usize * height as usize * 3];
     {
@@ -288,12 +357,12 @@ pub fn figure(spec: &FigureSpec) -> Result<FigureReport, String> {
         root.fill(&WHITE).map_err(draw)?;
         let font = ("sans-serif", FONT_SIZE).into_font().color(&BLACK);
         root.draw(&Text::new(
-            title.clone(),
+            title.to_string(),
             (MARGIN as i32, (MARGIN + 8) as i32),
             font.clone(),
         ))
         .map_err(draw)?;
-        for (sp, s) in panels.iter().zip(&scaled) {
+        for (sp, s) in panels.iter().zip(scaled) {
             let (x, y, w, h) = sp.picture;
             let bitmap = BitMapElement::with_ref((x as i32, y as i32), (w, h), &s.rgb)
                 .ok_or("a scaled picture of the wrong size")?;
@@ -317,8 +386,13 @@ pub fn figure(spec: &FigureSpec) -> Result<FigureReport, String> {
         }
         root.present().map_err(draw)?;
     }
-    let png = Picture { width, height, rgb };
-    let md_path = spec.out.with_extension("md");
+    Ok(Picture { width, height, rgb })
+}
+
+/// The figure's Markdown: command, what it shows, each panel's source and place, the scene.
+fn markdown(spec: &FigureSpec, title: &str, sheet: &Sheet, scene_text: &str) -> String {
+    let (run, cell_w, width, height) = (&spec.run, sheet.cell_w, sheet.width, sheet.height);
+    let panels = &sheet.panels;
     let mut md = String::new();
     let name = spec
         .out
@@ -350,7 +424,7 @@ pub fn figure(spec: &FigureSpec) -> Result<FigureReport, String> {
     )
     .unwrap();
     let rect = |r: (u32, u32, u32, u32)| format!("{}, {}, {}, {}", r.0, r.1, r.2, r.3);
-    for sp in &panels {
+    for sp in panels {
         writeln!(
             md,
             "| {} | {} | `{}` | {} × {} | {} | {} |",
@@ -370,25 +444,8 @@ pub fn figure(spec: &FigureSpec) -> Result<FigureReport, String> {
     writeln!(
         md,
         "\n## The run's scene (`scene.ron`)\n\n```ron\n{}\n```",
-        text.trim_end()
+        scene_text.trim_end()
     )
     .unwrap();
-    let md = stamp.stamp(&md);
-    // Both are single files the user named (the .md by the PNG's name): never a file of an
-    // output folder, nor one crumble did not write without --force; checked before either
-    // is written.
-    for p in [&spec.out, &md_path] {
-        crate::io::ownership::before_write(p, crate::io::ownership::Kind::FileOut)
-            .map_err(|e| e.to_string())?;
-    }
-    let bytes = png
-        .png_bytes()
-        .map_err(|e| format!("{}: {e}", spec.out.display()))?;
-    write_file_out(&spec.out, &bytes).map_err(|e| e.to_string())?;
-    write_file_out(&md_path, md.as_bytes()).map_err(|e| e.to_string())?;
-    Ok(FigureReport {
-        size: (width, height),
-        panels,
-        markdown: md_path,
-    })
+    md
 }
