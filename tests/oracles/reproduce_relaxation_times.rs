@@ -235,3 +235,28 @@ fn late_exponential_of_two_exponentials_finds_the_slow_time() {
     assert!(fit::late_exponential(&flat, 2.0, 0.5).is_none());
     assert!(fit::late_exponential(&x, 5.0, 1.0).is_none());
 }
+
+#[test]
+fn the_late_approach_of_two_exponentials_is_the_slow_one() {
+    // x_n = 10 − 6 e^(−n/2) − 4 e^(−n/30): the fast front covers 60 % of the way in a few
+    // generations; past 75 % covered the fast term is below 1e-3 of the slow one after
+    // about 20 more generations, so the fit sees the slow time, n0 = 30.
+    let x: Vec<f64> = (0..400)
+        .map(|n| {
+            let n = n as f64;
+            10.0 - 6.0 * (-n / 2.0).exp() - 4.0 * (-n / 30.0).exp()
+        })
+        .collect();
+    let late = fit::late_relaxation_time(&x, 10.0, 0.75);
+    assert!((late - 30.0).abs() < 0.5, "{late}");
+    // A single exponential is its own late approach, from any share.
+    let y: Vec<f64> = (0..200)
+        .map(|n| 5.0 - 3.0 * (-(n as f64) / 12.0).exp())
+        .collect();
+    for c in [0.5, 0.75] {
+        let t = fit::late_relaxation_time(&y, 5.0, c);
+        assert!((t - 12.0).abs() < 1e-3, "{c}: {t}");
+    }
+    // Never 75 % of the way: not measured.
+    assert!(fit::late_relaxation_time(&[1.0, 1.1, 1.2, 1.25], 2.0, 0.75).is_nan());
+}

@@ -432,6 +432,31 @@ pub fn relaxed_fraction_log() -> f64 {
     (1.0 / RELAXED_FRACTION).ln()
 }
 
+/// The relaxation time of the late approach: one exponential fitted ([`relaxation`]) to
+/// the part of `x` (one value per generation, from n_s) from the first generation where
+/// `covered` of the distance from x_s to `x_inf` is behind (e.g. 0.5, 0.75) to the end.
+/// The front of the approach (a fast first drop, the lattice's compact start eaten away)
+/// then weighs nothing, and a slow tail sets the time. NaN when the approach never covers
+/// that share or leaves fewer than four generations to fit.
+pub fn late_relaxation_time(x: &[f64], x_inf: f64, covered: f64) -> f64 {
+    let Some(&x0) = x.first() else {
+        return f64::NAN;
+    };
+    let d0 = (x_inf - x0).abs();
+    if !(d0.is_finite() && d0 > 0.0 && (0.0..1.0).contains(&covered)) {
+        return f64::NAN;
+    }
+    let Some(k) = x
+        .iter()
+        .position(|v| (x_inf - v).abs() <= (1.0 - covered) * d0)
+    else {
+        return f64::NAN;
+    };
+    let tail = &x[k..];
+    let n: Vec<f64> = (0..tail.len()).map(|i| i as f64).collect();
+    relaxation(&n, tail).map_or(f64::NAN, |f| f.n0)
+}
+
 /// The first k (generations after x_0) at which |x_∞ − x_k| ≤ `frac` |x_∞ − x_0|, linearly
 /// interpolated between the generation before and the one at the crossing (so a pure
 /// exponential gives n0 ln(1/frac) to second order in the step, not rounded up to an

@@ -129,6 +129,8 @@ pub struct Columns<T: Default> {
     pub n_int: T,
     pub n_frac: T,
     pub n_slow: T,
+    pub n_late50: T,
+    pub n_late75: T,
     pub h_inf: T,
     pub solid_fraction: T,
     pub jammed_share: T,

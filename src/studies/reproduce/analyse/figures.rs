@@ -189,6 +189,8 @@ pub(super) fn relaxation_time_panel(
             "n_int" => "integrated",
             "n_frac" => "to 10 %, / ln 10",
             "n_slow" => "two-exp. slow",
+            "n_late50" => "from 50 %",
+            "n_late75" => "from 75 %",
             _ => "one exp.",
         };
         series.push(Series::points(

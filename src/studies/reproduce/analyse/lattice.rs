@@ -83,6 +83,8 @@ pub(super) const QUANTITIES: &[FittedQuantity] = &[
     z_quantity(1, "lattice_relaxation_time"),
     z_quantity(2, "lattice_relaxation_time"),
     z_quantity(3, "lattice_relaxation_time"),
+    z_quantity(4, "lattice_relaxation_time"),
+    z_quantity(5, "lattice_relaxation_time"),
 ];
 
 /// The lattice figures (`plots/<stem>.*`) and their captions in REPORT.md.

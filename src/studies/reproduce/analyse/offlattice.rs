@@ -171,6 +171,8 @@ pub(super) const QUANTITIES: &[FittedQuantity] = &[
     z_quantity(1, "fig2_height"),
     z_quantity(2, "fig2_height"),
     z_quantity(3, "fig2_height"),
+    z_quantity(4, "fig2_height"),
+    z_quantity(5, "fig2_height"),
     FittedQuantity {
         key: "d_f",
         what: "d_f = 2 − α",

@@ -56,6 +56,14 @@ pub(super) const RELAXATION_COLUMNS: &[RunColumn<Relaxed>] = &[
         value: Extract::Run(|_, rel| rel.n_slow),
     },
     RunColumn {
+        key: "n_late50",
+        value: Extract::Run(|_, rel| rel.n_late50),
+    },
+    RunColumn {
+        key: "n_late75",
+        value: Extract::Run(|_, rel| rel.n_late75),
+    },
+    RunColumn {
         key: "n_fast",
         value: Extract::Run(|_, rel| rel.two.map_or(f64::NAN, |t| t.n_fast)),
     },

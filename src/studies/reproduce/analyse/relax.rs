@@ -22,6 +22,11 @@ pub struct Relaxed {
     /// Generations after n_s to come within [`fit::RELAXED_FRACTION`] of x_∞, divided by
     /// ln(1/f) (n0 for one exponential: [`fit::time_to_fraction`]); NaN where not resolved.
     pub n_frac: f64,
+    /// One exponential fitted from where half (`n_late50`) or three quarters (`n_late75`)
+    /// of the distance from x_{n_s} to x_∞ is covered ([`fit::late_relaxation_time`]): the
+    /// late approach, apart from the front; NaN where not resolved.
+    pub n_late50: f64,
+    pub n_late75: f64,
     /// Two-exponential fit from n_s ([`fit::two_exponentials`]).
     pub two: Option<fit::TwoExponentials>,
     /// Its slow time; NaN where not resolved (outside [N0_RESOLVED_MIN, G], an amplitude
@@ -124,6 +129,8 @@ pub fn relax_with(values: &[f64], c: &Choices) -> Relaxed {
                 / fit::relaxed_fraction_log(),
             g,
         ),
+        n_late50: resolved(fit::late_relaxation_time(approach, x_steady, 0.5), g),
+        n_late75: resolved(fit::late_relaxation_time(approach, x_steady, 0.75), g),
         two,
         n_slow,
     }

@@ -67,7 +67,7 @@ max(n_s + 3 n0, 2G/3 + 1); relaxation-fit start [n_s]: n_s + 1, n_s + 2; binning
 (M/N_p)/10]: upper end (M/N_p)/5, (M/N_p)/20, lower end m ≥ 2; m_c estimator [parabola \
 through the highest bin of m^τ f and its neighbours]: the highest bin unrefined, a \
 least-squares parabola through five bins; z estimator (z quantities but `z_exp`): the \
-spread of `z`, `z_fraction`, `z_two_exp_slow`.
+spread of `z`, `z_fraction`, `z_two_exp_slow`, `z_late50`, `z_late75`.
 - **Relaxation times** (each fitted as n0 ∝ l^z, the paper's z = 1): `z`: the integrated \
 relaxation time Σ_{n ≥ n_s} (x_∞ − x_n)/(x_∞ − x_{n_s}) − ½, x_∞ the steady mean (n0 for \
 one exponential to 1/(12 n0); the amplitude-weighted mean time of several); `z_fraction`: \
@@ -75,7 +75,9 @@ the generations after n_s to come within 10 % of x_∞ − x_{n_s} (log-interpol
 (n0 for one exponential; 10 %: above the quick profile's noise, a few per cent of the \
 initial distance); `z_two_exp_slow`: the slow time of x_n = x_∞ − a₁ e^(−n/n₁) − \
 a₂ e^(−n/n₂), n₂ ≥ 2 n₁, not resolved where its share of the amplitude is below 2 % or it \
-sits at n₂ = 2 n₁ (one time only); `z_exp`: the single exponential below (kept for \
+sits at n₂ = 2 n₁ (one time only); `z_late50`, `z_late75`: one exponential fitted from \
+the first generation where 50 % or 75 % of the distance x_∞ − x_{n_s} is covered, so that \
+the front of the approach weighs nothing (the late approach); `z_exp`: the single exponential below (kept for \
 comparison; it catches the lattice's fast drop, so it is not in the z-estimator \
 spread). Each not resolved below 0.5 or above G generations.
 - **Exponents**: a least-squares power law (log–log) per seed over every mesh of the sweep.

@@ -202,7 +202,7 @@ pub(super) fn exponent_quantity(
 /// n_s (`z_exp`, kept for comparison) is last and is not one of the estimators
 /// whose spread is the "z estimator" systematic (it catches the fast drop of a two-time
 /// approach, the lattice's ν_n, and not the slow tail).
-pub(super) const Z_ESTIMATORS: [(&str, &str, &str); 4] = [
+pub(super) const Z_ESTIMATORS: [(&str, &str, &str); 6] = [
     ("n_int", "z", "n0 ∝ l^z, n0 the integrated relaxation time"),
     (
         "n_frac",
@@ -214,11 +214,21 @@ pub(super) const Z_ESTIMATORS: [(&str, &str, &str); 4] = [
         "z_two_exp_slow",
         "n0 ∝ l^z, n0 the slow time of two exponentials",
     ),
+    (
+        "n_late50",
+        "z_late50",
+        "n0 ∝ l^z, n0 of one exponential from 50 % of the approach",
+    ),
+    (
+        "n_late75",
+        "z_late75",
+        "n0 ∝ l^z, n0 of one exponential from 75 % of the approach",
+    ),
     ("n0", "z_exp", "n0 ∝ l^z, n0 of one exponential from n_s"),
 ];
 
 /// How many of [`Z_ESTIMATORS`], from the first, make the "z estimator" systematic.
-pub(super) const Z_ESTIMATOR_SPREAD: usize = 3;
+pub(super) const Z_ESTIMATOR_SPREAD: usize = 5;
 
 pub(super) fn csv_write(path: &Path, header: &str, rows: &[String]) -> Result<(), String> {
     let mut s = String::from(header);
