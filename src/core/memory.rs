@@ -86,14 +86,19 @@ pub fn machine_memory() -> MachineMemory {
     let (address_space, data) = rlimits();
     // The address space already holds the program's mappings; the estimate counts the
     // program as BYTES_BASELINE, so the headroom is the limit less what is mapped beyond it.
-    let mapped = read_small(std::path::Path::new("/proc/self/status"))
-        .and_then(|t| vm_size(&t))
-        .unwrap_or(0);
+    let status = read_small(std::path::Path::new("/proc/self/status")).unwrap_or_default();
+    let mapped = vm_field(&status, "VmSize:").unwrap_or(0);
+    // RLIMIT_DATA counts the private writable mappings (heap, stacks, arenas) since Linux
+    // 4.7: its headroom is the limit less what they hold already (VmData).
+    let data_used = vm_field(&status, "VmData:").unwrap_or(0);
     lower(
         address_space.map(|b| b.saturating_sub(mapped.saturating_sub(BYTES_BASELINE as u64))),
         "RLIMIT_AS (ulimit -v) of the process, less its mapped address space",
     );
-    lower(data, "RLIMIT_DATA (ulimit -d) of the process");
+    lower(
+        data.map(|b| b.saturating_sub(data_used.saturating_sub(BYTES_BASELINE as u64))),
+        "RLIMIT_DATA (ulimit -d) of the process, less its data already mapped",
+    );
     best
 }
 
@@ -104,9 +109,9 @@ fn mem_total(meminfo: &str) -> Option<u64> {
     kb.checked_mul(1024)
 }
 
-/// VmSize of a `/proc/self/status` text, in bytes.
-fn vm_size(status: &str) -> Option<u64> {
-    let line = status.lines().find(|l| l.starts_with("VmSize:"))?;
+/// A `kB` field (`VmSize:`, `VmData:`) of a `/proc/self/status` text, in bytes.
+fn vm_field(status: &str, field: &str) -> Option<u64> {
+    let line = status.lines().find(|l| l.starts_with(field))?;
     let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
     kb.checked_mul(1024)
 }
@@ -170,22 +175,25 @@ fn cgroup_v2_limit() -> Option<u64> {
     lowest
 }
 
-/// The v1 memory controller's limit of the process's cgroup (at its path, or at the
-/// mount's root when the namespace mounts the cgroup itself there).
+/// The lowest v1 memory-controller limit of the process's cgroup and its ancestors (a
+/// batch system may set it on the job's cgroup above the step's), at its path under the
+/// mount or, when the namespace mounts the cgroup itself there, at the mount's root.
 fn cgroup_v1_limit() -> Option<u64> {
     let proc_cgroup = read_small(std::path::Path::new("/proc/self/cgroup"))?;
     let root = std::path::Path::new("/sys/fs/cgroup/memory");
-    let mut candidates = vec![root.join("memory.limit_in_bytes")];
-    if let Some(path) = cgroup_path(&proc_cgroup, Some("memory")) {
-        candidates.push(
-            root.join(path.trim_start_matches('/'))
-                .join("memory.limit_in_bytes"),
-        );
+    let path = cgroup_path(&proc_cgroup, Some("memory")).unwrap_or("/");
+    let mut lowest = None::<u64>;
+    let mut dir = root.join(path.trim_start_matches('/'));
+    loop {
+        let limit = read_small(&dir.join("memory.limit_in_bytes")).and_then(|t| parse_v1_limit(&t));
+        if let Some(b) = limit {
+            lowest = Some(lowest.map_or(b, |l| l.min(b)));
+        }
+        if dir == root || !dir.pop() {
+            break;
+        }
     }
-    candidates
-        .iter()
-        .filter_map(|p| read_small(p).and_then(|t| parse_v1_limit(&t)))
-        .min()
+    lowest
 }
 
 /// The soft RLIMIT_AS and RLIMIT_DATA (None: unlimited or unreadable).
@@ -298,7 +306,9 @@ mod tests {
         assert_eq!(cgroup_path(proc_cgroup, Some("cpuacct")), Some("/"));
         assert_eq!(cgroup_path("4:memory:/a\n", None), None);
         assert_eq!(mem_total("MemTotal:       25165824 kB\n"), Some(24 << 30));
-        assert_eq!(vm_size("Name:\tx\nVmSize:\t   2048 kB\n"), Some(2 << 20));
+        let status = "Name:\tx\nVmSize:\t   2048 kB\nVmData:\t  1024 kB\n";
+        assert_eq!(vm_field(status, "VmSize:"), Some(2 << 20));
+        assert_eq!(vm_field(status, "VmData:"), Some(1 << 20));
     }
 
     #[test]

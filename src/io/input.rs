@@ -17,7 +17,11 @@ pub const INPUT_MEMORY_SHARE: u64 = 4;
 /// The largest input crumble reads, in bytes: [`INPUT_MEMORY_SHARE`] of the machine's
 /// memory.
 pub fn max_input_bytes() -> u64 {
-    crate::core::memory::machine_memory().bytes / INPUT_MEMORY_SHARE
+    // Once per process: the limits do not change during a run, and under `ulimit -v` a
+    // bound recomputed later (less the address space mapped since) would refuse an input
+    // that an earlier read of the same process accepted.
+    static MAX: std::sync::OnceLock<u64> = std::sync::OnceLock::new();
+    *MAX.get_or_init(|| crate::core::memory::machine_memory().bytes / INPUT_MEMORY_SHARE)
 }
 
 /// What a file that is not regular is, in words.
