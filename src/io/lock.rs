@@ -82,6 +82,12 @@ fn this_command() -> String {
         .join(" ")
 }
 
+/// How long a lock recorded by this process itself may stay taken after it released it:
+/// a child being started by another thread holds a copy of the lock's descriptor from its
+/// fork to its exec. Milliseconds on a loaded machine; half a second leaves a wide margin
+/// and delays only a refusal of this process by itself.
+const OWN_FORK_WINDOW: std::time::Duration = std::time::Duration::from_millis(500);
+
 /// Lock `dir` (created if missing) for this process alone, or say who holds it.
 pub fn lock_dir(dir: &Path) -> Result<DirLock, LockError> {
     lock_file(dir, LOCK_FILE, false)
@@ -110,23 +116,42 @@ pub fn lock_file(dir: &Path, name: &str, shared: bool) -> Result<DirLock, LockEr
             path.display()
         ))));
     }
-    let got = if shared {
-        file.try_lock_shared()
-    } else {
-        file.try_lock()
-    };
-    match got {
-        Ok(()) => {}
-        Err(std::fs::TryLockError::WouldBlock) => {
-            let mut text = String::new();
-            let _ = file.read_to_string(&mut text);
-            let holder = holder_of(&text);
-            return Err(LockError::Busy {
-                dir: dir.to_path_buf(),
-                holder,
-            });
+    let try_lock = |file: &File| {
+        if shared {
+            file.try_lock_shared()
+        } else {
+            file.try_lock()
         }
-        Err(std::fs::TryLockError::Error(e)) => return Err(io(&path, e)),
+    };
+    let waited = std::time::Instant::now();
+    loop {
+        match try_lock(&file) {
+            Ok(()) => break,
+            Err(std::fs::TryLockError::WouldBlock) => {
+                let mut text = String::new();
+                let _ = file.seek(SeekFrom::Start(0));
+                let _ = file.read_to_string(&mut text);
+                // Recorded by this very process and released by it: a child another
+                // thread is starting still has the lock's descriptor between its fork and
+                // its exec (which closes it); that lasts milliseconds, so wait that long.
+                // Anyone else, or this process still holding it, is refused at once or
+                // after the window.
+                let ours = text
+                    .lines()
+                    .find_map(|l| l.strip_prefix("pid "))
+                    .and_then(|p| p.trim().parse::<u32>().ok())
+                    == Some(std::process::id());
+                if ours && waited.elapsed() < OWN_FORK_WINDOW {
+                    std::thread::sleep(std::time::Duration::from_millis(2));
+                    continue;
+                }
+                return Err(LockError::Busy {
+                    dir: dir.to_path_buf(),
+                    holder: holder_of(&text),
+                });
+            }
+            Err(std::fs::TryLockError::Error(e)) => return Err(io(&path, e)),
+        }
     }
     // The record, for the message of a refused process (of shared holders, the last one's).
     let record = format!("pid {}\ncommand {}\n", std::process::id(), this_command());
