@@ -413,6 +413,31 @@ mod tests {
     use super::*;
 
     #[test]
+    fn a_lock_this_process_released_but_a_starting_child_still_holds_is_waited_for() {
+        let d = tempfile::tempdir().unwrap();
+        let first = lock_dir(d.path()).unwrap();
+        // A second descriptor of the same open lock file, as a child between fork and exec
+        // holds one: the lock stays taken after `first` is dropped.
+        let child_copy = first._file.try_clone().unwrap();
+        drop(first);
+        let released = std::thread::spawn(move || {
+            std::thread::sleep(std::time::Duration::from_millis(100));
+            drop(child_copy);
+        });
+        let again = lock_dir(d.path());
+        released.join().unwrap();
+        assert!(again.is_ok(), "{:?}", again.err());
+        drop(again);
+        // Held by this process itself past the window: refused, naming the holder.
+        let held = lock_dir(d.path()).unwrap();
+        let t = std::time::Instant::now();
+        let e = lock_dir(d.path()).unwrap_err().to_string();
+        assert!(t.elapsed() >= OWN_FORK_WINDOW, "refused before the window");
+        assert!(e.contains(&format!("pid {}", std::process::id())), "{e}");
+        drop(held);
+    }
+
+    #[test]
     fn a_second_lock_is_refused_and_the_record_kept() {
         let d = tempfile::tempdir().unwrap();
         let a = lock_dir(d.path()).unwrap();
