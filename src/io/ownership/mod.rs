@@ -474,6 +474,12 @@ fn walk(dir: &Path, only: Option<&[String]>, out: &mut Vec<PathBuf>) -> std::io:
     // listed above that crumble made (another process, live) is in the manifest by now.
     // An unreadable manifest (a link, not crumble's): nothing in the folder is known.
     let listed = read_manifest(dir).unwrap_or_default();
+    if listed.is_empty() && std::fs::symlink_metadata(dir).is_err() {
+        // The folder is gone since the listing (a live sweep renamed its finished
+        // `.seed_N.partial` into place): its entries went with it, none is left here to be
+        // foreign. Read as "no manifest", they were taken for the user's files.
+        return Ok(());
+    }
     for e in found {
         let name = e.file_name().to_string_lossy().into_owned();
         if let Some(only) = only {
