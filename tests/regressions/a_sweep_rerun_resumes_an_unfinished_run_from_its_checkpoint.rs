@@ -41,14 +41,21 @@ fn a_sweep_killed_mid_run_resumes_that_run_from_its_checkpoint() {
         .unwrap();
     let mesh = dir.path().join("out/offlattice/mesh_10");
     let start = Instant::now();
-    // The first run done, the second past its first checkpoint: SIGKILL.
+    // The first run done, the second past its first checkpoint: SIGKILL. The finished run
+    // must be the *other* seed: a run read from its `.partial` folder just before its own
+    // rename would otherwise pass as the unfinished one, and be gone by the kill.
     let (partial, generation) = loop {
-        let found = ["seed_1", "seed_2"].iter().find_map(|s| {
-            let p = mesh.join(format!(".{s}.partial"));
-            let c = Checkpoint::from_bytes(&std::fs::read(p.join("checkpoint.bin")).ok()?).ok()?;
-            let done = mesh.join("seed_1").is_dir() || mesh.join("seed_2").is_dir();
-            (done && c.generation >= 20).then_some((p, c.generation))
-        });
+        let found = [("seed_1", "seed_2"), ("seed_2", "seed_1")]
+            .iter()
+            .find_map(|(s, other)| {
+                if !mesh.join(other).is_dir() {
+                    return None;
+                }
+                let p = mesh.join(format!(".{s}.partial"));
+                let c =
+                    Checkpoint::from_bytes(&std::fs::read(p.join("checkpoint.bin")).ok()?).ok()?;
+                (c.generation >= 20).then_some((p, c.generation))
+            });
         if let Some(f) = found {
             break f;
         }
