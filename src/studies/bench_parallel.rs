@@ -1,10 +1,13 @@
-//! `crumble bench parallel`: what the speculative lanes of the off-lattice settling
-//! (`offlattice::cycles::parallel`) gain, per method and per number of lanes.
+//! `crumble bench parallel`: what the two ways of settling a generation on several threads
+//! gain: the split of a large fragment's searches over the pool (`Deposit::min_over`) and
+//! the speculative lanes (`offlattice::cycles::parallel`), per method and number of lanes.
 //!
 //! Three parts, each in this one process:
 //! - **Threads**: the sedimentation of 300,000 discs (W = 600; the plain loop on any
 //!   number of threads) and the cycles of 10^6 discs at l = 20 and l = 160 with the
-//!   kinematic rule, on one thread (the plain loop) and on two lanes: wall and CPU time per disc and generation, the kept share, the peak resident
+//!   kinematic rule (after warm-up generations), on one thread (the plain loop), on two
+//!   threads with the splits, and on two lanes: wall and CPU time per disc and
+//!   generation, the kept share, the share of discs in split fragments, the peak resident
 //!   memory per disc, and whether the two-thread packings equal the one-thread ones bit
 //!   for bit.
 //! - **Lanes**: every method that settles in lanes, on 1, 2 and 4 lanes: the kept share,
@@ -28,6 +31,9 @@ struct System {
     discs: usize,
     width: f64,
     mesh: f64,
+    /// Generations run before the clock starts (the cycles' timings are then of a state
+    /// past the dense start's transient, whose first cuts give few, huge fragments).
+    warmup: u32,
     generations: u32,
 }
 
@@ -35,7 +41,11 @@ impl System {
     fn scene(&self) -> OffLatticeScene {
         let ron = format!(
             "OffLattice(discs: {}, width: {:?}, mesh: {:?}, generations: {}, seed: 1, settling: {})",
-            self.discs, self.width, self.mesh, self.generations, self.settling
+            self.discs,
+            self.width,
+            self.mesh,
+            self.warmup + self.generations,
+            self.settling
         );
         match Scene::from_ron(&ron) {
             Ok(Scene::OffLattice(s)) => s,
@@ -59,6 +69,8 @@ struct Run {
     wall: f64,
     cpu: f64,
     spec: Speculation,
+    /// Share of the timed cycles' discs in fragments of at least `SPLIT_DISCS` discs.
+    large_share: f64,
     /// Peak resident memory of the run (the high-water mark reset before it), bytes.
     peak: Option<u64>,
     initial: Vec<[u64; 3]>,
@@ -71,8 +83,10 @@ fn reset_peak() -> bool {
     std::fs::write("/proc/self/clear_refs", "5").is_ok()
 }
 
-fn one(s: &System, threads: usize) -> Run {
-    crate::offlattice::cycles::SPECULATIVE_LANES.store(true, std::sync::atomic::Ordering::Relaxed);
+/// One run on a pool of `threads` threads, with the lanes on or off: its timings,
+/// speculation and final packing.
+fn one(s: &System, threads: usize, lanes: bool) -> Run {
+    crate::offlattice::cycles::SPECULATIVE_LANES.store(lanes, std::sync::atomic::Ordering::Relaxed);
     let scene = s.scene();
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
@@ -86,13 +100,24 @@ fn one(s: &System, threads: usize) -> Run {
         let (wall0, cpu0) = (w.elapsed().as_secs_f64(), process_cpu_seconds() - c);
         let spec0 = sim.speculation;
         let initial = sim.deposit.bits();
-        let (w, c) = (Instant::now(), process_cpu_seconds());
-        for g in 1..=s.generations {
+        for g in 1..=s.warmup {
             sim.generation(g);
         }
+        let before = sim.speculation;
+        let (w, c) = (Instant::now(), process_cpu_seconds());
+        let (mut all, mut large) = (0u64, 0u64);
+        for g in s.warmup + 1..=s.warmup + s.generations {
+            let (_, masses) = sim.generation(g);
+            for (&m, &n) in &masses {
+                all += m * n;
+                if m as usize >= crate::offlattice::model::deposit::SPLIT_DISCS {
+                    large += m * n;
+                }
+            }
+        }
         let (wall, cpu) = (w.elapsed().as_secs_f64(), process_cpu_seconds() - c);
-        // The cycles' own counts: the simulation's sum less the sedimentation's.
-        let spec = sim.speculation.since(&spec0);
+        // The timed cycles' own counts: the simulation's sum less what came before.
+        let spec = sim.speculation.since(&before);
         Run {
             wall0,
             cpu0,
@@ -100,6 +125,11 @@ fn one(s: &System, threads: usize) -> Run {
             wall,
             cpu,
             spec,
+            large_share: if all > 0 {
+                large as f64 / all as f64
+            } else {
+                0.0
+            },
             peak: if reset { peak_rss_bytes() } else { None },
             initial,
             last: sim.deposit.bits(),
@@ -126,7 +156,9 @@ process's (every thread's) or the lanes' own thread clocks, which do not count t
 replica of the deposit, brought up to date with the fragments committed so far, and settles the next fragment \
 nobody has taken, a few ahead of the last committed one; the calling thread commits in order, keeps a lane's \
 result if no disc committed since its replica's length lies in a column its searches visited (its footprint), \
-else settles it again itself, and settles the next untaken fragment itself while it waits. Generation 0 (single \
+else settles it again itself, and settles the next untaken fragment itself while it waits; a fragment of at least \
+`SPLIT_DISCS` discs is left to the calling thread, which settles it at its turn with its searches split over the \
+pool. Generation 0 (single \
 discs, about 1 µs each) is settled by the plain loop on any number of threads. The output is the plain sequential \
 loop's for any number of lanes (tested: tests/regressions/every_method_settles_in_lanes_as_the_sequential_loop.rs; \
 the **same** column below checks it again on these runs). **kept** = the share of the speculative results kept.\n",
@@ -137,8 +169,18 @@ the **same** column below checks it again on these runs). **kept** = the share o
     let _ = writeln!(
         md,
         "## One thread against two (Kinematic)\n\n\
-| system | phase | threads | wall s | CPU s | µs per disc (wall) | kept | wall 1 / wall 2 | peak RSS B/disc | same |\n\
-|---|---|---:|---:|---:|---:|---:|---:|---:|---|"
+Three configurations per system: **1** thread (the plain loop); **2 split**: two threads, the plain loop, each \
+fragment of at least {split} discs having its per-disc searches (fall, pivot turns) split over the pool \
+(`Deposit::min_over`; on by default); **2 lanes**: two threads with `--lanes` as well (a generation with more \
+than {share:.0} % of its discs in such fragments settles as **2 split** does, `LANES_MAX_LARGE_SHARE`). The \
+cycles are timed after {warm} warm-up generations (l = 20: {warm20}), past the dense start's transient. \
+**large** = share of the timed cycles' discs in fragments of at least {split} discs.\n\n\
+| system | phase | configuration | wall s | CPU s | µs per disc (wall) | kept | large | speed-up (wall 1 / wall) | peak RSS B/disc | same |\n\
+|---|---|---|---:|---:|---:|---:|---:|---:|---:|---|",
+        split = crate::offlattice::model::deposit::SPLIT_DISCS,
+        share = 100.0 * crate::offlattice::cycles::parallel::LANES_MAX_LARGE_SHARE,
+        warm = if quick { 10 } else { 60 },
+        warm20 = if quick { 10 } else { 40 },
     );
     let big = [
         System {
@@ -146,6 +188,7 @@ the **same** column below checks it again on these runs). **kept** = the share o
             discs: scale(300_000),
             width: if quick { 120.0 } else { 600.0 },
             mesh: 20.0,
+            warmup: 0,
             generations: 0,
         },
         System {
@@ -153,72 +196,75 @@ the **same** column below checks it again on these runs). **kept** = the share o
             discs: scale(1_000_000),
             width: if quick { 320.0 } else { 1280.0 },
             mesh: 20.0,
-            generations: 2,
+            warmup: if quick { 10 } else { 40 },
+            generations: 4,
         },
         System {
             settling: "Kinematic",
             discs: scale(1_000_000),
             width: if quick { 320.0 } else { 1280.0 },
             mesh: 160.0,
-            generations: 2,
+            warmup: if quick { 10 } else { 60 },
+            generations: 4,
         },
     ];
     for s in &big {
-        let a = one(s, 1);
-        let b = one(s, 2);
-        let same = a.initial == b.initial && a.last == b.last;
+        let configs = [("1", 1, false), ("2 split", 2, false), ("2 lanes", 2, true)];
+        let runs: Vec<Run> = configs.iter().map(|&(_, t, l)| one(s, t, l)).collect();
         let per_disc = |wall: f64, gens: u32| 1e6 * wall / (s.discs as f64 * gens.max(1) as f64);
         let rss = |r: &Run| {
             r.peak.map_or("—".into(), |p| {
                 format!("{:.0}", p as f64 / s.discs as f64)
             })
         };
-        let mut phases = vec![(
-            "generation 0",
-            a.wall0,
-            a.cpu0,
-            a.spec0,
-            b.wall0,
-            b.cpu0,
-            b.spec0,
-            1,
-        )];
+        let mut phases = vec![("generation 0", true)];
         if s.generations > 0 {
-            phases.push((
-                "cycles",
-                a.wall,
-                a.cpu,
-                a.spec,
-                b.wall,
-                b.cpu,
-                b.spec,
-                s.generations,
-            ));
+            phases.push(("cycles", false));
         }
-        for (name, wa, ca, _, wb, cb, sb, gens) in phases {
-            let _ = writeln!(
-                md,
-                "| {} | {name} | 1 | {wa:.2} | {ca:.2} | {:.3} | — | | {} | |",
-                s.label(),
-                per_disc(wa, gens),
-                rss(&a)
-            );
-            let _ = writeln!(
-                md,
-                "| {} | {name} | 2 | {wb:.2} | {cb:.2} | {:.3} | {} | **{:.2}** | {} | {} |",
-                s.label(),
-                per_disc(wb, gens),
-                share(&sb),
-                wa / wb,
-                rss(&b),
-                if same { "yes" } else { "**NO**" }
-            );
+        for (name, gen0) in phases {
+            let pick = |r: &Run| {
+                if gen0 {
+                    (r.wall0, r.cpu0, r.spec0, 1)
+                } else {
+                    (r.wall, r.cpu, r.spec, s.generations)
+                }
+            };
+            let (w1, ..) = pick(&runs[0]);
+            for (k, ((label, ..), r)) in configs.iter().zip(&runs).enumerate() {
+                let (w, c, sp, gens) = pick(r);
+                let same = r.initial == runs[0].initial && r.last == runs[0].last;
+                let _ = writeln!(
+                    md,
+                    "| {} | {name} | {label} | {w:.2} | {c:.2} | {:.3} | {} | {} | {} | {} | {} |",
+                    s.label(),
+                    per_disc(w, gens),
+                    share(&sp),
+                    if gen0 {
+                        "—".into()
+                    } else {
+                        format!("{:.0} %", 100.0 * r.large_share)
+                    },
+                    if k == 0 {
+                        String::new()
+                    } else {
+                        format!("**{:.2}**", w1 / w)
+                    },
+                    rss(r),
+                    if k == 0 {
+                        ""
+                    } else if same {
+                        "yes"
+                    } else {
+                        "**NO**"
+                    }
+                );
+            }
         }
     }
     let _ = writeln!(
         md,
-        "\n**wall 1 / wall 2** > 1 is a gain in elapsed time. **peak RSS** is the process's high-water mark over the run \
-(reset before it), per disc, both phases together.\n"
+        "\n**speed-up** > 1 is a gain in elapsed time. **peak RSS** is the process's high-water mark over the run \
+(reset before it), per disc, every phase together.\n"
     );
 
     // Part 2: every method on 1, 2 and 4 lanes.
@@ -251,9 +297,10 @@ a generation outside the settling are left out).\n\n\
             }),
             width: if quick { 160.0 } else { 640.0 },
             mesh,
+            warmup: 0,
             generations: 2,
         };
-        let runs: Vec<Run> = lanes.iter().map(|&l| one(&s, l)).collect();
+        let runs: Vec<Run> = lanes.iter().map(|&l| one(&s, l, true)).collect();
         let same = runs
             .iter()
             .all(|r| r.initial == runs[0].initial && r.last == runs[0].last);

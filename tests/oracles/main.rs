@@ -11,6 +11,7 @@ mod fuzz_binary;
 mod fuzz_scenes;
 mod import_formats;
 mod import_tolerances;
+mod large_fragment_searches_split;
 mod lattice_boxcount;
 mod lattice_model;
 mod lattice_output;

@@ -141,3 +141,37 @@ fn a_different_seed_gives_a_different_packing() {
         );
     }
 }
+
+/// Cells of 80 × 80 over a dense start: the first cuts give fragments of over a thousand
+/// discs, whose searches are split over the pool (`Deposit::min_over`).
+const LARGE_FRAGMENTS: &str =
+    "OffLattice(discs: 20000, width: 160.0, mesh: 80.0, generations: 3, seed: 3)";
+
+#[test]
+fn runs_whose_large_fragments_are_split_over_threads_are_the_one_thread_run() {
+    let scene = Scene::from_ron(LARGE_FRAGMENTS).unwrap();
+    let a = run_with_threads(&scene, 1);
+    let masses = std::fs::read_to_string(a.path().join("run/fragment_masses.csv")).unwrap();
+    let largest = masses
+        .lines()
+        .skip(1)
+        .filter_map(|l| l.split(',').nth(1)?.parse::<usize>().ok())
+        .max()
+        .unwrap();
+    assert!(
+        largest >= crumble::offlattice::model::deposit::SPLIT_DISCS,
+        "the scene must hold fragments that are split: largest {largest}"
+    );
+    for threads in [2, 3] {
+        let b = run_with_threads(&scene, threads);
+        for name in [
+            "packing_0000.csv",
+            "packing_0003.csv",
+            "fragment_masses.csv",
+        ] {
+            let pa = std::fs::read(a.path().join("run").join(name)).unwrap();
+            let pb = std::fs::read(b.path().join("run").join(name)).unwrap();
+            assert!(pa == pb, "{name} differs between 1 and {threads} threads");
+        }
+    }
+}

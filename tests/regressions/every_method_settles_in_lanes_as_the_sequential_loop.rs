@@ -146,3 +146,75 @@ fn a_kinematic_settling_depends_only_on_the_columns_its_searches_visited() {
     let mut m4 = method_for(&scene);
     assert_eq!(settle_into(&mut *m4, &frag, release, &mut seq), first);
 }
+
+#[test]
+fn lanes_leave_large_fragments_to_the_committer_and_settle_as_the_sequential_loop() {
+    // Small fragments with a few blocks of at least `SPLIT_DISCS` discs among them: the
+    // lanes leave the blocks to the calling thread (which settles them exactly, their
+    // searches split), and the result is still the sequential loop's, bit for bit.
+    use crumble::offlattice::model::deposit::SPLIT_DISCS;
+    crumble::offlattice::cycles::LANES_TAKE_EVERY_FRAGMENT
+        .store(true, std::sync::atomic::Ordering::Relaxed);
+    let scene = offlattice(&scene("Kinematic", ""));
+    let mut rng = crumble::core::rng::Rng::new(21, 0);
+    let mut frags = Vec::new();
+    for k in 0..120 {
+        if k % 40 == 17 {
+            let side = (SPLIT_DISCS as f64).sqrt().ceil() as usize;
+            frags.push(Fragment::from_world(
+                (0..side * side).map(|i| ((i % side) as f64 * 2.0, (i / side) as f64 * 2.0, 1.0)),
+            ));
+        } else {
+            let n = 1 + (rng.uniform() * 4.0) as usize;
+            frags.push(Fragment::from_world((0..n).map(|i| {
+                (
+                    i as f64 * 1.9,
+                    0.3 * (i % 2) as f64,
+                    0.9 + 0.1 * rng.uniform(),
+                )
+            })));
+        }
+    }
+    let releases: Vec<Release> = frags
+        .iter()
+        .map(|_| Release {
+            x: rng.uniform() * 80.0,
+            angle: rng.uniform() * std::f64::consts::TAU,
+        })
+        .collect();
+    let bed = || {
+        let mut d = Deposit::new(80.0, 1.1);
+        for i in 0..60 {
+            d.insert(0.7 + 1.3 * i as f64, 1.0 + 0.05 * (i % 3) as f64, 1.0);
+        }
+        d
+    };
+    let mut reference = bed();
+    let mut m = method_for(&scene);
+    let expected: Vec<_> = frags
+        .iter()
+        .zip(&releases)
+        .map(|(f, &r)| settle_into(&mut *m, f, r, &mut reference))
+        .collect();
+    for threads in [2, 3] {
+        let mut lanes: Vec<_> = (0..threads).map(|_| method_for(&scene)).collect();
+        let mut deposit = bed();
+        let mut got = Vec::new();
+        let spec = support::pool(threads).install(|| {
+            crumble::offlattice::cycles::settle_speculatively(
+                &mut lanes,
+                &frags,
+                &releases,
+                &mut deposit,
+                &mut |_, out, _, _, _| got.push(out.clone()),
+            )
+        });
+        assert_eq!(got, expected, "{threads} lanes ({spec:?})");
+        assert_eq!(
+            deposit.bits(),
+            reference.bits(),
+            "{threads} lanes: the deposit"
+        );
+        assert!(spec.accepted > 0, "{threads} lanes kept nothing: {spec:?}");
+    }
+}

@@ -221,7 +221,11 @@ impl Simulation {
     /// One fragmentation–reagglomeration cycle (generation `g` ≥ 1). Returns its figures and
     /// the histogram of fragment masses.
     pub fn generation(&mut self, g: u32) -> (GenerationStats, BTreeMap<u64, u64>) {
-        self.generation_observed(g, &mut |_| {})
+        // On a worker of the pool (the calling thread already is one, or the generation
+        // waits for one): the splits of a large fragment's searches (`Deposit::min_over`)
+        // are then joins within the pool, which cost a few µs, rather than jobs injected
+        // from outside it, which cost as much as the searches they split.
+        rayon::scope(|_| self.generation_observed(g, &mut |_| {}))
     }
 
     /// [`Self::generation`], calling `observe` after each fragment settles.
@@ -241,7 +245,11 @@ impl Simulation {
         let mut body = Vec::with_capacity(self.deposit.len());
         let mut kinds = Vec::with_capacity(self.deposit.len());
         let mut rests = RestCounts::default();
-        if let Some(order) = self.in_order() {
+        let order = self.in_order().filter(|o| {
+            !matches!(o, InOrder::Lanes(_))
+                || parallel::lanes_pay(&*self.settler, cut.fragments.iter().map(|f| f.len()))
+        });
+        if let Some(order) = order {
             // The same draws, in the same order, as the sequential loop below.
             let frags: Vec<Fragment> = cut
                 .fragments

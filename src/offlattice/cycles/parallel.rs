@@ -53,6 +53,34 @@ pub fn in_order_for(method: &dyn SettlingMethod) -> Option<InOrder> {
     }
 }
 
+/// Above this share of a generation's discs in large fragments (at least
+/// [`SPLIT_DISCS`](crate::offlattice::model::deposit::SPLIT_DISCS)), the kinematic methods
+/// settle it one after the other, each large fragment's searches split over the pool,
+/// rather than in lanes: a lane leaves a large fragment to the committing thread, which
+/// then settles most of the generation itself while the lanes wait, their few results
+/// often stale. Measured (1e6 discs, W = 1280, 4 generations from generation 60, 2 threads:
+/// `results/parallel_scaling.md`): l = 160 holds about 80 % of its discs in large
+/// fragments, and its lanes took 1.3× the splits' time; l = 20 holds none, and its lanes
+/// took 0.8×. The choice sets the cost only: both give the sequential output.
+pub const LANES_MAX_LARGE_SHARE: f64 = 0.5;
+
+/// Do lanes pay for a generation of fragments of these sizes ([`LANES_MAX_LARGE_SHARE`])?
+/// Always for a method whose footprint is not its searches (the dynamics' rounds: its
+/// searches are not split).
+pub fn lanes_pay(method: &dyn SettlingMethod, sizes: impl Iterator<Item = usize>) -> bool {
+    if !method.footprint_is_its_searches() {
+        return true;
+    }
+    let (mut all, mut large) = (0usize, 0usize);
+    for n in sizes {
+        all += n;
+        if n >= crate::offlattice::model::deposit::SPLIT_DISCS {
+            large += n;
+        }
+    }
+    (large as f64) <= LANES_MAX_LARGE_SHARE * all as f64
+}
+
 /// What is committed of a fragment settled in order: its index, outcome, world positions
 /// and contacts, and the deposit it has just joined.
 pub type Commit<'a> = dyn FnMut(usize, &Outcome, &[(f64, f64, f64)], &[Contact], &Deposit) + 'a;
@@ -488,6 +516,12 @@ fn settle_pipelined(
     let log: Mutex<Vec<(f64, f64, f64)>> = Mutex::new(Vec::new());
     let slots: Vec<Mutex<Option<Pending>>> = (0..len).map(|_| Mutex::new(None)).collect();
     let ready: Vec<AtomicBool> = (0..len).map(|_| AtomicBool::new(false)).collect();
+    // Large fragments are left to the calling thread, settled exactly at their turn with
+    // their searches split over the pool: a large fragment's footprint is wide and it
+    // takes long, so a lane's result for it is often stale by its turn, and the calling
+    // thread would wait for it with nothing to do.
+    let left: Vec<AtomicBool> = (0..len).map(|_| AtomicBool::new(false)).collect();
+    let large = |k: usize| frags[k].len() >= crate::offlattice::model::deposit::SPLIT_DISCS;
     let lane_seconds = Mutex::new(0.0f64);
     // A lane that panicked: the calling thread stops waiting for it and settles every
     // fragment itself; the panic is raised again when the lanes are joined.
@@ -500,7 +534,8 @@ fn settle_pipelined(
     std::thread::scope(|scope| {
         for lane in others.iter_mut() {
             let mut replica = deposit.clone();
-            let (taken, committed, log, slots, ready) = (&taken, &committed, &log, &slots, &ready);
+            let (taken, committed, log, slots, ready, left) =
+                (&taken, &committed, &log, &slots, &ready, &left);
             let (lane_seconds, failed, gone) = (&lane_seconds, &failed, &gone);
             scope.spawn(move || {
                 struct Failed<'a>(&'a AtomicBool);
@@ -537,6 +572,10 @@ fn settle_pipelined(
                         }
                     };
                     let Some(k) = k else { break };
+                    if large(k) {
+                        left[k].store(true, Ordering::Release);
+                        continue;
+                    }
                     {
                         let log = log.lock().unwrap_or_else(|p| p.into_inner());
                         for &(x, y, r) in &log[applied..] {
@@ -544,7 +583,9 @@ fn settle_pipelined(
                         }
                         applied = log.len();
                     }
-                    let p = settle_on(&mut **lane, &frags[k], releases[k], &replica, false);
+                    let p = Deposit::without_splitting(|| {
+                        settle_on(&mut **lane, &frags[k], releases[k], &replica, false)
+                    });
                     *slots[k].lock().unwrap_or_else(|p| p.into_inner()) = Some(p);
                     ready[k].store(true, Ordering::Release);
                 }
@@ -579,6 +620,10 @@ fn settle_pipelined(
                     spec.keeps(p.footprint, deposit, p.snap_len, p.snap_top)
                         .then_some(p)
                 }
+                None if left[n].load(Ordering::Acquire) => {
+                    mine[n] = Some(settle_on(&mut **own, &frags[n], releases[n], deposit, true));
+                    continue;
+                }
                 None => {
                     let k = taken.load(Ordering::Acquire);
                     let may = failed.load(Ordering::Acquire) || !lanes_take_all;
@@ -589,6 +634,10 @@ fn settle_pipelined(
                             .compare_exchange(k, k + 1, Ordering::AcqRel, Ordering::Acquire)
                             .is_ok()
                     {
+                        if k != n && large(k) {
+                            left[k].store(true, Ordering::Release);
+                            continue;
+                        }
                         mine[k] = Some(settle_on(
                             &mut **own,
                             &frags[k],

@@ -48,6 +48,21 @@ fn note_search(xlo: f64, xhi: f64) {
     });
 }
 
+thread_local! {
+    /// Off on the threads of the speculative lanes ([`Deposit::without_splitting`]): each
+    /// already holds a core, and a split would wait on a pool they do not belong to.
+    static SPLITS: std::cell::Cell<bool> = const { std::cell::Cell::new(true) };
+}
+
+/// Fragments of at least this many discs have their per-disc searches split over the
+/// thread pool ([`Deposit::min_over`]). A search costs about 0.1–1 µs per disc and a split
+/// a few µs to hand out and join, so below a few hundred discs the split costs more than it
+/// saves; the threshold only sets the cost, never the result.
+pub const SPLIT_DISCS: usize = 512;
+
+/// The smallest share of a split: as many discs as make a task worth its hand-off.
+const SPLIT_CHUNK: usize = 128;
+
 /// A settled disc.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Disc {
@@ -220,6 +235,46 @@ impl Deposit {
         let inner = SEARCHED.with(|s| s.get());
         SEARCHED.with(|s| s.set((outer.0.min(inner.0), outer.1.max(inner.1))));
         (r, inner)
+    }
+
+    /// The smallest of `f(chunk)` over chunks of `items` that cover them all, each chunk
+    /// searched on any thread of the pool, with this thread's searched range
+    /// ([`Self::searches_of`]) widened by every chunk's. `f` must return the smallest of a
+    /// per-item value (a fall distance, a turning angle) so that the answer does not
+    /// depend on how the items are chunked: the minimum of a set of floats is the same in
+    /// any order, so the result is the sequential one, bit for bit, on any number of
+    /// threads. Split only for at least [`SPLIT_DISCS`] items, on a pool of more than one
+    /// thread, and off the lanes' threads.
+    pub fn min_over<T: Sync>(items: &[T], f: impl Fn(&[T]) -> f64 + Sync) -> f64 {
+        use rayon::prelude::*;
+        let threads = rayon::current_num_threads();
+        if items.len() < SPLIT_DISCS || threads < 2 || !SPLITS.with(|s| s.get()) {
+            return f(items);
+        }
+        let chunk = (items.len() / (4 * threads)).max(SPLIT_CHUNK);
+        let (best, (lo, hi)) = items
+            .par_chunks(chunk)
+            .map(|c| {
+                let (m, range) = Self::searches_of(|| f(c));
+                (m, range)
+            })
+            .reduce(
+                || (f64::INFINITY, NO_SEARCH),
+                |(a, (alo, ahi)), (b, (blo, bhi))| (a.min(b), (alo.min(blo), ahi.max(bhi))),
+            );
+        if lo <= hi {
+            note_search(lo, hi);
+        }
+        best
+    }
+
+    /// Run `f` with [`Self::min_over`] never splitting on this thread (a lane's: it holds
+    /// a core of its own already).
+    pub fn without_splitting<R>(f: impl FnOnce() -> R) -> R {
+        let before = SPLITS.with(|s| s.replace(false));
+        let r = f();
+        SPLITS.with(|s| s.set(before));
+        r
     }
 
     /// Has a disc been inserted, since the deposit held `len` discs, into a column that a

@@ -488,38 +488,48 @@ pub fn pivot_sweep(
     loop {
         let b = (a + window).min(limit);
         let rot_b = (sense * b).sin_cos();
-        for &(x, y, r) in world {
-            let u = (x - px, y - py);
-            let du = (u.0 * u.0 + u.1 * u.1).sqrt();
-            if du == 0.0 {
-                continue; // the disc on the pivot does not move
-            }
-            let ua = rotate(u, rot_a);
-            let ub = rotate(u, rot_b);
-            let (lo, hi) = arc_bounds(ua, ub, du, sense);
-            let m = r + rmax + CONTACT_TOL;
-            deposit.for_each_in_box(
-                px + lo.0 - m,
-                px + hi.0 + m,
-                py + lo.1 - m,
-                py + hi.1 + m,
-                |_, xj, d| {
-                    let v = (xj - px, d.y - py);
-                    let dd = (v.0 * v.0 + v.1 * v.1).sqrt();
-                    let rr = r + d.r;
-                    if dd == 0.0 || !can_meet_within(ua, ub, v, du, dd, rr, sense) {
-                        return; // the pivot disc itself, or out of reach in this window
-                    }
-                    if let Some(phi) = pivot_disc_disc(u, v, rr, sense) {
-                        if phi < phi_hit {
-                            phi_hit = phi;
+        // The first contact in this window over every disc: a minimum, so a large
+        // fragment's discs may be searched on several threads ([`Deposit::min_over`]).
+        let window_hit = Deposit::min_over(world, |discs| {
+            let mut hit = f64::INFINITY;
+            for &(x, y, r) in discs {
+                let u = (x - px, y - py);
+                let du = (u.0 * u.0 + u.1 * u.1).sqrt();
+                if du == 0.0 {
+                    continue; // the disc on the pivot does not move
+                }
+                let ua = rotate(u, rot_a);
+                let ub = rotate(u, rot_b);
+                let (lo, hi) = arc_bounds(ua, ub, du, sense);
+                let m = r + rmax + CONTACT_TOL;
+                deposit.for_each_in_box(
+                    px + lo.0 - m,
+                    px + hi.0 + m,
+                    py + lo.1 - m,
+                    py + hi.1 + m,
+                    |_, xj, d| {
+                        let v = (xj - px, d.y - py);
+                        let dd = (v.0 * v.0 + v.1 * v.1).sqrt();
+                        let rr = r + d.r;
+                        if dd == 0.0 || !can_meet_within(ua, ub, v, du, dd, rr, sense) {
+                            return; // the pivot disc itself, or out of reach in this window
                         }
-                    }
-                },
-            );
-            if phi_hit == 0.0 {
-                return 0.0;
+                        if let Some(phi) = pivot_disc_disc(u, v, rr, sense) {
+                            if phi < hit {
+                                hit = phi;
+                            }
+                        }
+                    },
+                );
+                if hit == 0.0 {
+                    return 0.0; // nothing can come before a contact pressed at once
+                }
             }
+            hit
+        });
+        phi_hit = phi_hit.min(window_hit);
+        if phi_hit == 0.0 {
+            return 0.0;
         }
         if phi_hit <= b || b >= limit {
             break;

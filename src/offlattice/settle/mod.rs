@@ -352,11 +352,14 @@ pub struct Pose {
 
 /// How far the discs `world` of a rigid fragment fall straight down before the first
 /// touches a deposited disc or the floor: the smallest closed-form fall over its discs
-/// ([`Deposit::fall_distance_within`]).
+/// ([`Deposit::fall_distance_within`]); a large fragment's discs are searched on every
+/// thread of the pool ([`Deposit::min_over`]: the same value on any number of threads).
 #[inline]
 pub fn fall_distance(world: &[(f64, f64, f64)], deposit: &Deposit) -> f64 {
-    world.iter().fold(f64::INFINITY, |best, &(x, y, r)| {
-        deposit.fall_distance_within(x, y, r, best)
+    Deposit::min_over(world, |discs| {
+        discs.iter().fold(f64::INFINITY, |best, &(x, y, r)| {
+            deposit.fall_distance_within(x, y, r, best)
+        })
     })
 }
 
