@@ -110,7 +110,12 @@ pub fn check(
     threads: usize,
 ) -> Result<Estimate, SceneError> {
     let est = match scene {
-        Scene::OffLattice(s) => estimate_offlattice(s, given, threads),
+        Scene::OffLattice(s) => {
+            let lanes = crate::offlattice::cycles::SPECULATIVE_LANES
+                .load(std::sync::atomic::Ordering::Relaxed);
+            let replicas = if lanes { threads.saturating_sub(1) } else { 0 };
+            estimate_offlattice(s, given, threads, replicas)
+        }
         Scene::Lattice(s) => estimate_lattice(s, threads),
     };
     let est = refuse_if_too_big(est)?;

@@ -59,3 +59,31 @@ fn the_same_scene_under_a_limit_above_its_estimate_is_accepted() {
         "check does not say the limit it compared against: {out}"
     );
 }
+
+#[test]
+fn the_lanes_replicas_of_the_deposit_count_in_the_memory_a_run_needs() {
+    // The scene fits under 8 GiB alone (the test above); seven lanes past the first each
+    // replicate its deposit, which does not fit: refused before anything is written,
+    // the lanes named as the largest part.
+    let dir = tempfile::tempdir().unwrap();
+    write(dir.path(), "s.ron", SCENE);
+    let o = under_ulimit_v(
+        8 << 20,
+        &[
+            "run",
+            "s.ron",
+            "--out",
+            "out",
+            "--lanes",
+            "--threads",
+            "8",
+            "--quiet",
+        ],
+        dir.path(),
+    );
+    assert_named_error(&o, "replicas of the deposit for the speculative lanes");
+    assert!(
+        !dir.path().join("out").exists(),
+        "run created its directory"
+    );
+}

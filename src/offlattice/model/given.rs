@@ -54,7 +54,7 @@ impl OffLatticeScene {
         check_mean_radius("initial (mean radius of the given discs)", mean)?;
         let rmax = discs.iter().fold(0.0f64, |m, d| m.max(d.2));
         self.check_sizes(rmax)?;
-        refuse_if_too_big(estimate_offlattice(self, Some(&discs), 1))?;
+        refuse_if_too_big(estimate_offlattice(self, Some(&discs), 1, 0))?;
         crate::offlattice::model::overlaps::check_no_overlaps(&discs, self.width, rmax)?;
         self.check_disc_count(discs.len())?;
         Ok(Some(discs))
@@ -75,7 +75,7 @@ impl OffLatticeScene {
             check_mean_radius("initial (mean radius of the given discs)", mean)?;
             let mut sized = self.clone();
             sized.width = width;
-            refuse_if_too_big(estimate_offlattice(&sized, Some(discs), 1)).map(|_| ())
+            refuse_if_too_big(estimate_offlattice(&sized, Some(discs), 1, 0)).map(|_| ())
         };
         // A declared count (a dump's NUMBER OF ATOMS) against the memory its discs alone
         // need, before the reader allocates for them.

@@ -13,6 +13,13 @@ use crate::scene::OffLatticeScene;
 /// no pictures; before the cut kept each disc's fragment); twice that here.
 const BYTES_PER_DISC: f64 = 512.0;
 
+/// Bytes per disc of each speculative lane past the first (`crumble run --lanes`): its
+/// replica of the deposit, the log of committed discs it replays, the results waiting
+/// for their turn. Measured: 395 B per disc per extra lane (peak RSS of 10^6 discs, l =
+/// 20, 2 lanes against 2 threads without lanes, `results/parallel_scaling.md`); twice
+/// that here, as for [`BYTES_PER_DISC`].
+const LANE_BYTES_PER_DISC: f64 = 800.0;
+
 /// A lower bound on the memory of `n` discs a packing file declares (the discs alone, no
 /// grid or picture), to refuse a declared count before reading it.
 pub fn estimate_declared_discs(n: usize) -> Estimate {
@@ -24,11 +31,14 @@ pub fn estimate_declared_discs(n: usize) -> Estimate {
     }
 }
 
-/// Memory of an off-lattice scene; `given`: its discs (packing file or list), if any.
+/// Memory of an off-lattice scene; `given`: its discs (packing file or list), if any;
+/// `lane_replicas`: the deposit replicas of the speculative lanes (threads past the first
+/// with `--lanes`, else 0).
 pub fn estimate_offlattice(
     s: &OffLatticeScene,
     given: Option<&[(f64, f64, f64)]>,
     threads: usize,
+    lane_replicas: usize,
 ) -> Estimate {
     let Bounds {
         n, rmax, height, ..
@@ -47,6 +57,10 @@ pub fn estimate_offlattice(
                 8.0 * (w / super::analysis::SURFACE_COLUMN_WIDTH).max(1.0),
             ),
             ("discs", BYTES_PER_DISC * n),
+            (
+                "replicas of the deposit for the speculative lanes (--lanes, one per thread past the first)",
+                LANE_BYTES_PER_DISC * n * lane_replicas as f64,
+            ),
             (
                 "portions of the cut (mesh cells up to the packing's height)",
                 16.0 * portions,
