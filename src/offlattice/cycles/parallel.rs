@@ -509,88 +509,38 @@ fn settle_pipelined(
     let mean = discs as f64 / len.max(1) as f64;
     let ahead =
         others.len() * ((AHEAD_DISCS_PER_LANE as f64 / mean.max(1.0)) as usize).clamp(1, AHEAD_MAX);
-    // The next fragment nobody has taken, and the number committed.
-    let taken = AtomicUsize::new(0);
-    let committed = AtomicUsize::new(0);
-    // The discs committed during this call, in order (the replicas' source).
-    let log: Mutex<Vec<(f64, f64, f64)>> = Mutex::new(Vec::new());
-    let slots: Vec<Mutex<Option<Pending>>> = (0..len).map(|_| Mutex::new(None)).collect();
-    let ready: Vec<AtomicBool> = (0..len).map(|_| AtomicBool::new(false)).collect();
-    // Large fragments are left to the calling thread, settled exactly at their turn with
-    // their searches split over the pool: a large fragment's footprint is wide and it
-    // takes long, so a lane's result for it is often stale by its turn, and the calling
-    // thread would wait for it with nothing to do.
-    let left: Vec<AtomicBool> = (0..len).map(|_| AtomicBool::new(false)).collect();
-    let large = |k: usize| frags[k].len() >= crate::offlattice::model::deposit::SPLIT_DISCS;
-    let lane_seconds = Mutex::new(0.0f64);
-    // A lane that panicked: the calling thread stops waiting for it and settles every
-    // fragment itself; the panic is raised again when the lanes are joined.
-    let failed = AtomicBool::new(false);
-    // Set when the calling thread leaves the commit loop, done or panicking: a lane
-    // waiting to be near enough must not wait for commits that will never come.
-    let gone = AtomicBool::new(false);
+    let shared = Pipeline {
+        frags,
+        releases,
+        ahead,
+        taken: AtomicUsize::new(0),
+        committed: AtomicUsize::new(0),
+        log: Mutex::new(Vec::new()),
+        slots: (0..len).map(|_| Mutex::new(None)).collect(),
+        ready: (0..len).map(|_| AtomicBool::new(false)).collect(),
+        left: (0..len).map(|_| AtomicBool::new(false)).collect(),
+        lane_seconds: Mutex::new(0.0),
+        failed: AtomicBool::new(false),
+        gone: AtomicBool::new(false),
+    };
+    let Pipeline {
+        taken,
+        committed,
+        log,
+        slots,
+        ready,
+        left,
+        failed,
+        gone,
+        ..
+    } = &shared;
     let lanes_take_all = LANES_TAKE_EVERY_FRAGMENT.load(Ordering::Relaxed);
     let mut spec = Speculation::default();
     std::thread::scope(|scope| {
         for lane in others.iter_mut() {
-            let mut replica = deposit.clone();
-            let (taken, committed, log, slots, ready, left) =
-                (&taken, &committed, &log, &slots, &ready, &left);
-            let (lane_seconds, failed, gone) = (&lane_seconds, &failed, &gone);
-            scope.spawn(move || {
-                struct Failed<'a>(&'a AtomicBool);
-                impl Drop for Failed<'_> {
-                    fn drop(&mut self) {
-                        if std::thread::panicking() {
-                            self.0.store(true, Ordering::Release);
-                        }
-                    }
-                }
-                let _failed = Failed(failed);
-                let t = thread_cpu_seconds();
-                let mut applied = 0;
-                loop {
-                    // Take the next fragment once it is near enough.
-                    let mut spins = 0;
-                    let k = loop {
-                        let k = taken.load(Ordering::Acquire);
-                        if k >= len {
-                            break None;
-                        }
-                        if k > committed.load(Ordering::Acquire) + ahead {
-                            if gone.load(Ordering::Acquire) {
-                                break None;
-                            }
-                            wait(&mut spins);
-                            continue;
-                        }
-                        if taken
-                            .compare_exchange(k, k + 1, Ordering::AcqRel, Ordering::Acquire)
-                            .is_ok()
-                        {
-                            break Some(k);
-                        }
-                    };
-                    let Some(k) = k else { break };
-                    if large(k) {
-                        left[k].store(true, Ordering::Release);
-                        continue;
-                    }
-                    {
-                        let log = log.lock().unwrap_or_else(|p| p.into_inner());
-                        for &(x, y, r) in &log[applied..] {
-                            replica.insert(x, y, r);
-                        }
-                        applied = log.len();
-                    }
-                    let p = Deposit::without_splitting(|| {
-                        settle_on(&mut **lane, &frags[k], releases[k], &replica, false)
-                    });
-                    *slots[k].lock().unwrap_or_else(|p| p.into_inner()) = Some(p);
-                    ready[k].store(true, Ordering::Release);
-                }
-                *lane_seconds.lock().unwrap_or_else(|p| p.into_inner()) += thread_cpu_seconds() - t;
-            });
+            let replica = deposit.clone();
+            let shared = &shared;
+            scope.spawn(move || shared.lane(&mut **lane, replica));
         }
         struct Gone<'a>(&'a AtomicBool);
         impl Drop for Gone<'_> {
@@ -598,7 +548,7 @@ fn settle_pipelined(
                 self.0.store(true, Ordering::Release);
             }
         }
-        let _gone = Gone(&gone);
+        let _gone = Gone(gone);
         // The calling thread: commit in order; while the next result is not ready, settle
         // the next fragment nobody has taken, on the deposit as it is (exactly if it is
         // the next to commit, else speculatively like a lane).
@@ -634,7 +584,7 @@ fn settle_pipelined(
                             .compare_exchange(k, k + 1, Ordering::AcqRel, Ordering::Acquire)
                             .is_ok()
                     {
-                        if k != n && large(k) {
+                        if k != n && shared.large(k) {
                             left[k].store(true, Ordering::Release);
                             continue;
                         }
@@ -676,6 +626,104 @@ fn settle_pipelined(
         }
     });
     spec.batches = 1;
-    spec.lane_seconds = lane_seconds.into_inner().unwrap_or_else(|p| p.into_inner());
+    spec.lane_seconds = shared
+        .lane_seconds
+        .into_inner()
+        .unwrap_or_else(|p| p.into_inner());
     spec
+}
+
+/// What the threads of [`settle_pipelined`] share.
+struct Pipeline<'a> {
+    frags: &'a [Fragment],
+    releases: &'a [Release],
+    /// How many fragments past the last committed one a lane may take.
+    ahead: usize,
+    /// The next fragment nobody has taken.
+    taken: std::sync::atomic::AtomicUsize,
+    /// The number committed.
+    committed: std::sync::atomic::AtomicUsize,
+    /// The discs committed during the call, in order (the replicas' source).
+    log: std::sync::Mutex<Vec<(f64, f64, f64)>>,
+    /// A lane's result for each fragment, and whether it is there.
+    slots: Vec<std::sync::Mutex<Option<Pending>>>,
+    ready: Vec<std::sync::atomic::AtomicBool>,
+    /// Fragments a lane took and left to the calling thread ([`Self::large`]).
+    left: Vec<std::sync::atomic::AtomicBool>,
+    lane_seconds: std::sync::Mutex<f64>,
+    /// A lane that panicked: the calling thread stops waiting for it and settles every
+    /// fragment itself; the panic is raised again when the lanes are joined.
+    failed: std::sync::atomic::AtomicBool,
+    /// Set when the calling thread leaves the commit loop, done or panicking: a lane
+    /// waiting to be near enough must not wait for commits that will never come.
+    gone: std::sync::atomic::AtomicBool,
+}
+
+impl Pipeline<'_> {
+    /// Is fragment k left to the calling thread? A large fragment's footprint is wide and
+    /// it takes long, so a lane's result for it is often stale by its turn, and the
+    /// calling thread would wait for it with nothing to do; settled exactly at its turn,
+    /// its searches are split over the pool instead.
+    fn large(&self, k: usize) -> bool {
+        self.frags[k].len() >= crate::offlattice::model::deposit::SPLIT_DISCS
+    }
+
+    /// One lane: take the next fragment nobody has taken once it is near enough, bring
+    /// the replica up to the committed fragments, settle it there, and post the result.
+    fn lane(&self, method: &mut dyn SettlingMethod, mut replica: Deposit) {
+        use std::sync::atomic::{AtomicBool, Ordering};
+        struct Failed<'a>(&'a AtomicBool);
+        impl Drop for Failed<'_> {
+            fn drop(&mut self) {
+                if std::thread::panicking() {
+                    self.0.store(true, Ordering::Release);
+                }
+            }
+        }
+        let _failed = Failed(&self.failed);
+        let len = self.frags.len();
+        let t = thread_cpu_seconds();
+        let mut applied = 0;
+        loop {
+            let mut spins = 0;
+            let k = loop {
+                let k = self.taken.load(Ordering::Acquire);
+                if k >= len {
+                    break None;
+                }
+                if k > self.committed.load(Ordering::Acquire) + self.ahead {
+                    if self.gone.load(Ordering::Acquire) {
+                        break None;
+                    }
+                    wait(&mut spins);
+                    continue;
+                }
+                if self
+                    .taken
+                    .compare_exchange(k, k + 1, Ordering::AcqRel, Ordering::Acquire)
+                    .is_ok()
+                {
+                    break Some(k);
+                }
+            };
+            let Some(k) = k else { break };
+            if self.large(k) {
+                self.left[k].store(true, Ordering::Release);
+                continue;
+            }
+            {
+                let log = self.log.lock().unwrap_or_else(|p| p.into_inner());
+                for &(x, y, r) in &log[applied..] {
+                    replica.insert(x, y, r);
+                }
+                applied = log.len();
+            }
+            let p = Deposit::without_splitting(|| {
+                settle_on(method, &self.frags[k], self.releases[k], &replica, false)
+            });
+            *self.slots[k].lock().unwrap_or_else(|p| p.into_inner()) = Some(p);
+            self.ready[k].store(true, Ordering::Release);
+        }
+        *self.lane_seconds.lock().unwrap_or_else(|p| p.into_inner()) += thread_cpu_seconds() - t;
+    }
 }
