@@ -208,6 +208,8 @@ cycles are timed after {warm} warm-up generations (l = 20: {warm20}), past the d
             generations: 4,
         },
     ];
+    // (system, configuration, two-thread speed-up of the cycles), for the prediction.
+    let mut measured: Vec<(String, &str, f64)> = Vec::new();
     for s in &big {
         let configs = [("1", 1, false), ("2 split", 2, false), ("2 lanes", 2, true)];
         let runs: Vec<Run> = configs.iter().map(|&(_, t, l)| one(s, t, l)).collect();
@@ -232,6 +234,9 @@ cycles are timed after {warm} warm-up generations (l = 20: {warm20}), past the d
             let (w1, ..) = pick(&runs[0]);
             for (k, ((label, ..), r)) in configs.iter().zip(&runs).enumerate() {
                 let (w, c, sp, gens) = pick(r);
+                if !gen0 && k > 0 {
+                    measured.push((s.label(), label, w1 / w));
+                }
                 let same = r.initial == runs[0].initial && r.last == runs[0].last;
                 let _ = writeln!(
                     md,
@@ -266,6 +271,31 @@ cycles are timed after {warm} warm-up generations (l = 20: {warm20}), past the d
         "\n**speed-up** > 1 is a gain in elapsed time. **peak RSS** is the process's high-water mark over the run \
 (reset before it), per disc, every phase together.\n"
     );
+    let _ = writeln!(
+        md,
+        "### What more cores would give (a model, not a measurement)\n\n\
+Amdahl's law fitted to each measured two-thread speed-up S2 of the cycles: the share of the work that stays on \
+one thread is s = 2 / S2 − 1, and T cores give 1 / (s + (1 − s) / T). It assumes the rest splits evenly over any \
+number of cores; the lanes' kept share falls with more lanes (the table below: 4 lanes keep fewer results than 2), \
+and a split of a fragment's searches has fewer discs per core, so these are upper bounds. What would raise them: \
+the parts of a generation that stay on one thread (the commits into the deposit, the per-generation statistics, \
+parts of the cut), done in parallel.\n\n\
+| system | configuration | S2 measured | s | 4 cores | 8 | 16 | 32 | 64 |\n|---|---|---:|---:|---:|---:|---:|---:|---:|"
+    );
+    for (system, label, s2) in &measured {
+        let serial = (2.0 / s2 - 1.0).clamp(0.0, 1.0);
+        let at = |t: f64| 1.0 / (serial + (1.0 - serial) / t);
+        let _ = writeln!(
+            md,
+            "| {system} | {label} | {s2:.2} | {serial:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} |",
+            at(4.0),
+            at(8.0),
+            at(16.0),
+            at(32.0),
+            at(64.0)
+        );
+    }
+    let _ = writeln!(md);
 
     // Part 2: every method on 1, 2 and 4 lanes.
     let lanes: &[usize] = &[1, 2, 4];
