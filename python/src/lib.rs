@@ -138,7 +138,9 @@ fn interruptible<T: Send>(
     signals::clear();
     let mut ctrl_c: Option<PyErr> = None;
     let out = std::thread::scope(|scope| {
-        let h = scope.spawn(work);
+        // The work on a thread of the pool, where a large fragment's searches split over
+        // it (`Deposit::min_over`).
+        let h = scope.spawn(|| rayon::scope(|_| work()));
         loop {
             let finished = py.detach(|| {
                 let t = std::time::Instant::now();

@@ -93,9 +93,15 @@ pub fn run(args: Args) -> Result<(), String> {
         force,
         resume: resume.is_some(),
     };
-    let done = crumble::run::run_with(&s, &overrides, &out, opts);
+    // The run on a thread of the pool, so that a large fragment's searches split over the
+    // pool (`Deposit::min_over` splits only there); its errors come back as their text and,
+    // for a run directory's, their kind.
+    let done = rayon::scope(|_| {
+        crumble::run::run_with(&s, &overrides, &out, opts)
+            .map_err(|e| (e.to_string(), e.downcast_ref::<RunDirError>().cloned()))
+    });
     // A run stopped by a signal exits 128 + its number (in `main`, as every command).
-    done.map_err(|e| match e.downcast_ref::<RunDirError>() {
+    done.map_err(|(e, kind)| match kind {
         // Nothing was given but the directory: its own scene.ron was edited.
         Some(RunDirError::SceneChanged { dir }) if scene.is_none() && overrides.is_empty() => {
             format!(
@@ -105,7 +111,7 @@ pub fn run(args: Args) -> Result<(), String> {
                 dir.join(crumble::run::checkpoint::FILE).display()
             )
         }
-        _ => e.to_string(),
+        _ => e,
     })?;
     if !quiet {
         say(&format!("run directory: {}", out.display()));

@@ -5,7 +5,10 @@
 //!   column the one-thread search visited (a consistency check of the split against the
 //!   unsplit code path);
 //! - independently, its fall equals a brute-force minimum over every pair of fragment disc
-//!   and deposited disc (each periodic image) and the floor, with no column pruning.
+//!   and deposited disc (each periodic image) and the floor, with no column pruning;
+//! - a fall whose rounded value lies an ulp under the pruning bound that guards it (a case
+//!   found by review) is the same on any number of threads: the pruning never skips a
+//!   fall below the best so far, whatever order the discs come in.
 
 use crumble::core::rng::Rng;
 use crumble::offlattice::contact::fall_disc_disc::fall_disc_disc;
@@ -140,4 +143,34 @@ fn check_fall_against_brute_force(d: &Deposit, world: &[(f64, f64, f64)]) {
         (fall - brute).abs() <= 1e-12 * brute.max(1.0),
         "split fall {fall}, brute force {brute}"
     );
+}
+
+#[test]
+fn a_fall_an_ulp_under_its_pruning_bound_is_the_same_on_any_number_of_threads() {
+    // Disc A falls to the floor (38.34692592423691). Disc B, later and in another chunk of a
+    // split, lies straight above J: its fall rounds to 38.346925924236906, an ulp below
+    // A's, while the bound that prunes it rounds to A's value. A loop carrying A's fall as
+    // its best must still visit B, as a chunk starting from nothing does.
+    let mut d = Deposit::new(WIDTH, 0.6);
+    d.insert(10.0, 30.787210140087947, 0.45101380514788436);
+    let a = (30.0, 38.84692592423691, 0.5);
+    let b = (10.0, 70.15463661686019, 0.5694867473874465);
+    let mut world = vec![a];
+    for i in 1..600 {
+        if i == 300 {
+            world.push(b);
+        } else {
+            world.push((40.0 + (i % 20) as f64 * 0.5, 100.0 + (i / 20) as f64, 0.2));
+        }
+    }
+    let one = pool(1).install(|| fall_distance(&world, &d));
+    for threads in [2, 3] {
+        let split = pool(threads).install(|| fall_distance(&world, &d));
+        assert_eq!(
+            split.to_bits(),
+            one.to_bits(),
+            "{threads} threads: {split} against {one}"
+        );
+    }
+    check_fall_against_brute_force(&d, &world);
 }

@@ -221,11 +221,7 @@ impl Simulation {
     /// One fragmentation–reagglomeration cycle (generation `g` ≥ 1). Returns its figures and
     /// the histogram of fragment masses.
     pub fn generation(&mut self, g: u32) -> (GenerationStats, BTreeMap<u64, u64>) {
-        // On a worker of the pool (the calling thread already is one, or the generation
-        // waits for one): the splits of a large fragment's searches (`Deposit::min_over`)
-        // are then joins within the pool, which cost a few µs, rather than jobs injected
-        // from outside it, which cost as much as the searches they split.
-        rayon::scope(|_| self.generation_observed(g, &mut |_| {}))
+        self.generation_observed(g, &mut |_| {})
     }
 
     /// [`Self::generation`], calling `observe` after each fragment settles.

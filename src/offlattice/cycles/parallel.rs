@@ -350,8 +350,10 @@ pub fn settle_speculatively(
             .map(|(i, (lane, &k))| {
                 let t = thread_cpu_seconds();
                 let exact = i == 0;
-                let (outcome, searched) =
-                    Deposit::searches_of(|| lane.settle(&frags[k], releases[k], snapshot));
+                // Each lane holds a thread of the pool already, and its CPU time is its own.
+                let (outcome, searched) = Deposit::without_splitting(|| {
+                    Deposit::searches_of(|| lane.settle(&frags[k], releases[k], snapshot))
+                });
                 let footprint = if lane.footprint_is_its_searches() {
                     Some(Footprint {
                         xlo: searched.0,

@@ -60,6 +60,12 @@ thread_local! {
 /// saves; the threshold only sets the cost, never the result.
 pub const SPLIT_DISCS: usize = 512;
 
+/// Relative slack of the pruning bounds of [`Deposit::fall_distance_within`]: a fall and
+/// its bound are each a few roundings of heights of size |y|, so they differ from their
+/// exact values by a few ulps of |y| (2.2e-16 each); 1e-12 is thousands of those, and far
+/// below any gap that matters (it only makes the search visit a few more candidates).
+const FALL_BOUND_SLACK: f64 = 1e-12;
+
 /// The smallest share of a split: as many discs as make a task worth its hand-off.
 const SPLIT_CHUNK: usize = 128;
 
@@ -230,10 +236,23 @@ impl Deposit {
     /// [`Self::search_visits`] (an empty range, +∞ to −∞, when it searched nothing).
     /// Nested calls are fine: an enclosing call's range includes the inner one's.
     pub fn searches_of<R>(f: impl FnOnce() -> R) -> (R, (f64, f64)) {
-        let outer = SEARCHED.with(|s| s.replace(NO_SEARCH));
+        // The enclosing range is widened by this one even when `f` unwinds: a pool's
+        // worker that ran a panicking job stolen while it waited goes on with its own
+        // searches, whose range must still hold everything they read.
+        struct Merge((f64, f64));
+        impl Drop for Merge {
+            fn drop(&mut self) {
+                let outer = self.0;
+                SEARCHED.with(|s| {
+                    let inner = s.get();
+                    s.set((outer.0.min(inner.0), outer.1.max(inner.1)));
+                });
+            }
+        }
+        let merge = Merge(SEARCHED.with(|s| s.replace(NO_SEARCH)));
         let r = f();
         let inner = SEARCHED.with(|s| s.get());
-        SEARCHED.with(|s| s.set((outer.0.min(inner.0), outer.1.max(inner.1))));
+        drop(merge);
         (r, inner)
     }
 
@@ -244,11 +263,18 @@ impl Deposit {
     /// depend on how the items are chunked: the minimum of a set of floats is the same in
     /// any order, so the result is the sequential one, bit for bit, on any number of
     /// threads. Split only for at least [`SPLIT_DISCS`] items, on a pool of more than one
-    /// thread, and off the lanes' threads.
+    /// thread, on a thread of the pool (from outside it, each split would be a job
+    /// injected into the pool and waited for, which costs as much as the searches it
+    /// splits, and the calling thread's CPU clock would miss them), and off the lanes'
+    /// threads.
     pub fn min_over<T: Sync>(items: &[T], f: impl Fn(&[T]) -> f64 + Sync) -> f64 {
         use rayon::prelude::*;
         let threads = rayon::current_num_threads();
-        if items.len() < SPLIT_DISCS || threads < 2 || !SPLITS.with(|s| s.get()) {
+        if items.len() < SPLIT_DISCS
+            || threads < 2
+            || rayon::current_thread_index().is_none()
+            || !SPLITS.with(|s| s.get())
+        {
             return f(items);
         }
         let chunk = (items.len() / (4 * threads)).max(SPLIT_CHUNK);
@@ -271,10 +297,15 @@ impl Deposit {
     /// Run `f` with [`Self::min_over`] never splitting on this thread (a lane's: it holds
     /// a core of its own already).
     pub fn without_splitting<R>(f: impl FnOnce() -> R) -> R {
-        let before = SPLITS.with(|s| s.replace(false));
-        let r = f();
-        SPLITS.with(|s| s.set(before));
-        r
+        // Restored on unwinding too: the thread may go on (a pool's worker).
+        struct Restore(bool);
+        impl Drop for Restore {
+            fn drop(&mut self) {
+                SPLITS.with(|s| s.set(self.0));
+            }
+        }
+        let _restore = Restore(SPLITS.with(|s| s.replace(false)));
+        f()
     }
 
     /// Has a disc been inserted, since the deposit held `len` discs, into a column that a
@@ -370,11 +401,18 @@ impl Deposit {
         use crate::offlattice::contact::{fall_disc_disc, fall_disc_floor};
         let mut best = best.min(fall_disc_floor(y, r).unwrap_or(0.0));
         let reach = r + self.rmax;
+        // The two bounds below are below the fall they guard in exact arithmetic; rounded,
+        // a fall can come out a few ulps under its bound. A candidate is skipped only when
+        // its bound clears `best` by more than that, so a skipped fall is never below
+        // `best`: the result is then the least fall over every candidate, whatever `best`
+        // came in with, and a fragment's fall is the same in any order of its discs
+        // (`Deposit::min_over`). Thousands of ulps of the heights involved.
+        let slack = FALL_BOUND_SLACK * (y.abs() + reach + 1.0);
         note_search(x - reach, x + reach);
         for (c, shift) in self.columns(x - reach, x + reach) {
             // Nothing in this column is higher than col_top: the disc falls at least
             // (y - r) - col_top before it can touch any of it.
-            if y - r - self.col_top[c] >= best {
+            if y - r - self.col_top[c] - slack >= best {
                 continue;
             }
             // Only discs with centre at most y (+ tolerance) can be met on the way down.
@@ -385,7 +423,7 @@ impl Deposit {
                 let d = &column[k].0;
                 // The highest centre height at which the disc can rest on this disc, or on
                 // any lower one, is d.y + reach.
-                if y - (d.y + reach) >= best {
+                if y - (d.y + reach) - slack >= best {
                     break;
                 }
                 if let Some(t) = fall_disc_disc(x - (d.x + shift), y, r, d.y, d.r) {
