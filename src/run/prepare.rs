@@ -111,16 +111,9 @@ pub fn check(
 ) -> Result<Estimate, SceneError> {
     let est = match scene {
         Scene::OffLattice(s) => {
-            // Only the methods that settle in the pipelined lanes keep a replica per lane
-            // (the dynamics' rounds share the deposit; KinematicParry settles in order).
             let lanes = crate::offlattice::cycles::SPECULATIVE_LANES
                 .load(std::sync::atomic::Ordering::Relaxed)
-                && matches!(
-                    s.settling,
-                    crate::scene::Settling::Kinematic
-                        | crate::scene::Settling::Rolling
-                        | crate::scene::Settling::QuasiStatic
-                );
+                && crate::offlattice::settle::registry::method(&s.settling).lane_replicas;
             let replicas = if lanes { threads.saturating_sub(1) } else { 0 };
             estimate_offlattice(s, given, threads, replicas)
         }

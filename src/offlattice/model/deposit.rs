@@ -269,12 +269,15 @@ impl Deposit {
     /// threads.
     pub fn min_over<T: Sync>(items: &[T], f: impl Fn(&[T]) -> f64 + Sync) -> f64 {
         use rayon::prelude::*;
-        let threads = rayon::current_num_threads();
+        // The length first: most fragments are small, and this is on the settling's path.
         if items.len() < SPLIT_DISCS
-            || threads < 2
             || rayon::current_thread_index().is_none()
             || !SPLITS.with(|s| s.get())
         {
+            return f(items);
+        }
+        let threads = rayon::current_num_threads();
+        if threads < 2 {
             return f(items);
         }
         let chunk = (items.len() / (4 * threads)).max(SPLIT_CHUNK);

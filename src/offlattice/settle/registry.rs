@@ -16,6 +16,10 @@ pub struct Method {
     pub default: Settling,
     /// The method for a scene whose `settling` is this variant (with its settings).
     pub build: fn(&OffLatticeScene) -> Box<dyn SettlingMethod>,
+    /// With `--lanes`, each lane past the first keeps a replica of the deposit: the
+    /// methods whose footprint is their searches (`footprint_is_its_searches`), which settle
+    /// in the pipelined lanes. Known before the method is built, for the memory estimate.
+    pub lane_replicas: bool,
 }
 
 /// Every settling method, the paper's rule first.
@@ -24,31 +28,37 @@ pub const METHODS: &[Method] = &[
         name: "Kinematic",
         default: Settling::Kinematic,
         build: |s| Box::new(Settler::new(s.max_pivot_steps).with_own_disc_pivot(s.own_disc_pivot)),
+        lane_replicas: true,
     },
     Method {
         name: "KinematicParry",
         default: Settling::KinematicParry,
         build: |s| Box::new(kinematic_parry(s, false)),
+        lane_replicas: false,
     },
     Method {
         name: "KinematicParryNonlinearPivot",
         default: Settling::KinematicParryNonlinearPivot,
         build: |s| Box::new(kinematic_parry(s, true)),
+        lane_replicas: false,
     },
     Method {
         name: "Rolling",
         default: Settling::Rolling,
         build: |s| Box::new(super::rolling::Roller::new(s.max_pivot_steps)),
+        lane_replicas: true,
     },
     Method {
         name: "QuasiStatic",
         default: Settling::QuasiStatic,
         build: |s| Box::new(super::quasi_static::QuasiStatic::new(s.max_pivot_steps)),
+        lane_replicas: true,
     },
     Method {
         name: "Dynamics",
         default: Settling::Dynamics(DynamicsParams::DEFAULT),
         build: dynamics,
+        lane_replicas: false,
     },
 ];
 
@@ -117,6 +127,29 @@ mod tests {
             Settling::QuasiStatic => "QuasiStatic",
             Settling::Dynamics(_) => "Dynamics",
         }
+    }
+
+    #[test]
+    fn a_methods_lane_replicas_are_those_its_built_method_keeps() {
+        // Consistency of the registry with the methods themselves (the dynamics needs its
+        // feature to be built; it settles in rounds on the shared deposit).
+        let scene = match crate::scene::Scene::from_ron(
+            "OffLattice(discs: 100, width: 20.0, mesh: 10.0, generations: 1)",
+        ) {
+            Ok(crate::scene::Scene::OffLattice(s)) => s,
+            other => panic!("{other:?}"),
+        };
+        for m in METHODS.iter().filter(|m| m.name != "Dynamics") {
+            let mut s = scene.clone();
+            s.settling = m.default.clone();
+            assert_eq!(
+                (m.build)(&s).footprint_is_its_searches(),
+                m.lane_replicas,
+                "{}",
+                m.name
+            );
+        }
+        assert!(!method(&Settling::Dynamics(DynamicsParams::DEFAULT)).lane_replicas);
     }
 
     #[test]
