@@ -6,7 +6,6 @@ use crumble::scene::Scene;
 use std::path::{Path, PathBuf};
 
 mod analyse;
-mod bench;
 mod check;
 mod compare;
 mod figure;
@@ -37,7 +36,6 @@ pub struct Cli {
 enum Command {
     Run(run::Args),
     Check(check::Args),
-    Bench(bench::Args),
     RuleVariants(rule_variants::Args),
     Structure(structure::Args),
     Compare(compare::Args),
@@ -60,7 +58,6 @@ pub fn dispatch(cli: Cli) -> Result<(), String> {
     crumble::io::ownership::set_command(match &command {
         Command::Run(_) => "run",
         Command::Check(_) => "check",
-        Command::Bench(_) => "bench",
         Command::RuleVariants(_) => "rule-variants",
         Command::Structure(_) => "structure",
         Command::Compare(_) => "compare",
@@ -76,7 +73,6 @@ pub fn dispatch(cli: Cli) -> Result<(), String> {
     match command {
         Command::Run(a) => run::run(a),
         Command::Check(a) => check::run(a),
-        Command::Bench(a) => bench::run(a),
         Command::RuleVariants(a) => rule_variants::run(a),
         Command::Structure(a) => structure::run(a),
         Command::Compare(a) => compare::run(a),

@@ -149,17 +149,3 @@ fn same_scene_and_seed_give_identical_files_with_1_and_2_threads() {
         .skip(1)
         .all(|l| l.split(',').nth(1) == Some("40000")));
 }
-
-#[test]
-fn quick_bench_reports_both_sizes_with_finite_costs() {
-    let md = crumble::studies::bench_lattice::bench(true);
-    assert!(md.starts_with("Command: `cargo run --release -- bench lattice --quick`"));
-    for n in ["2^16", "2^18"] {
-        let line = md
-            .lines()
-            .find(|l| l.starts_with(&format!("| {n} |")))
-            .unwrap_or_else(|| panic!("no row for {n} in\n{md}"));
-        let ns: f64 = line.split('|').nth(2).unwrap().trim().parse().unwrap();
-        assert!(ns.is_finite() && ns > 0.0, "{line}");
-    }
-}

@@ -1,6 +1,6 @@
 //! The dynamics' fragment is one rapier collider, a compound of its balls (cheaper per step
 //! than one ball collider per disc: one broad-phase leaf and one contact pair per deposited
-//! disc it nears; `crumble bench dynamics`), with the mass, centre of mass and moment of
+//! disc it nears; `crumble-bench dynamics`), with the mass, centre of mass and moment of
 //! inertia of its discs, and the contacts of the same discs as balls.
 //!
 //! Pins: what the compound could break: the body's mass, centre of mass or moment of

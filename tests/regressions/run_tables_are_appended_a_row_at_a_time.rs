@@ -1,7 +1,7 @@
 //! A table is created once and then appended to, each push writing its own row and nothing
 //! else: the file keeps its inode (never replaced), grows by exactly the row, and the bytes
 //! written over a long table equal its length (counted, never timed). The cost of a
-//! generation against the run's length: `crumble bench run-tables`
+//! generation against the run's length: `crumble-bench run-tables`
 //! (results/run_tables_bench.md).
 //!
 //! Pins: `generations.csv` and `fragment_masses.csv` were rewritten whole after every

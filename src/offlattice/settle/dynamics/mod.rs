@@ -93,7 +93,7 @@ pub struct Dynamics {
     /// sleep freezes bodies that are not at rest; true only for the measurement.
     pub rapier_sleep: bool,
     /// The fragment is one compound collider of balls (true in runs: cheaper
-    /// per step, `crumble bench dynamics`); false gives it a ball collider per disc, the
+    /// per step, `crumble-bench dynamics`); false gives it a ball collider per disc, the
     /// baseline of the measurement.
     pub compound: bool,
     cache: Option<World>,

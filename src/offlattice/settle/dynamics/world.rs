@@ -60,7 +60,7 @@ fn with_types(b: ColliderBuilder, alone: bool) -> ColliderBuilder {
 /// The rapier world of a deposit: its floor, the deposited discs modelled so far (fixed
 /// colliders), and the fragment being settled (one dynamic body). It is kept between the
 /// fragments settled onto one growing deposit (so that the world, broad phase and narrow
-/// phase are not rebuilt per fragment: `crumble bench dynamics` measures what it saves);
+/// phase are not rebuilt per fragment: `crumble-bench dynamics` measures what it saves);
 /// [`World::fits`] says whether a deposit is the one it models (every modelled disc still
 /// there, unchanged), else a new one is built.
 pub struct World {

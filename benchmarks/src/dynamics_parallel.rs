@@ -1,4 +1,4 @@
-//! `crumble bench dynamics-parallel`: what the speculative parallel settling of
+//! `crumble-bench dynamics-parallel`: what the speculative parallel settling of
 //! `Dynamics(parallel: true)` (`offlattice::cycles::parallel`) costs and gains.
 //!
 //! Whole runs of two systems at μ = 0.5 (the shipped dynamics scene's, and a wider one with
@@ -14,21 +14,17 @@
 
 /// The report (Markdown, with the stamp).
 pub fn bench(quick: bool) -> String {
-    use super::bench_dynamics::stamped;
     #[cfg(feature = "dynamics")]
-    return stamped(|| imp::run(quick));
+    return crate::report::stamped(|| imp::run(quick));
     #[cfg(not(feature = "dynamics"))]
-    {
-        let _ = quick;
-        stamped(|| "crumble bench dynamics-parallel needs `--features dynamics`\n".to_string())
-    }
+    crate::report::needs_dynamics("dynamics-parallel", quick)
 }
 
 #[cfg(feature = "dynamics")]
 mod imp {
-    use crate::io::output::{process_cpu_seconds, Progress};
-    use crate::offlattice::cycles::{Simulation, Speculation};
-    use crate::scene::{OffLatticeScene, Scene};
+    use crumble::io::output::{process_cpu_seconds, Progress};
+    use crumble::offlattice::cycles::{Simulation, Speculation};
+    use crumble::scene::{OffLatticeScene, Scene};
     use std::fmt::Write;
     use std::time::Instant;
 
@@ -206,7 +202,7 @@ mod imp {
         let _ = writeln!(
             md,
             "# Rigid-body dynamics settled in parallel: speculation kept and rejected\n\n\
-Written by `crumble bench dynamics-parallel{}` (src/studies/bench_dynamics_parallel.rs) in {:.0} s. Release build. \
+Written by `crumble-bench dynamics-parallel{}` (benchmarks/src/dynamics_parallel.rs) in {:.0} s. Release build. \
 The machine was shared with other jobs (see the stamp's load): wall times are the least reliable figures here; \
 CPU times (the process's, every thread's: CLOCK_PROCESS_CPUTIME_ID) do not count the time a thread waited for a core, \
 and the ratios are of runs in this one process.\n\n\

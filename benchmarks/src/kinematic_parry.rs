@@ -1,4 +1,4 @@
-//! `crumble bench kinematic-parry`: the kinematic rule with crumble's closed forms
+//! `crumble-bench kinematic-parry`: the kinematic rule with crumble's closed forms
 //! (`Kinematic`), with parry2d-f64 doing the fall and the contacts (`KinematicParry`), and
 //! with parry's rotational cast for the pivot turn (`KinematicParryNonlinearPivot`), side
 //! by side on the same fragments.
@@ -16,15 +16,15 @@
 //! (each its own packing), to show how far whole runs part. Single-threaded; wall times
 //! depend on the machine's load.
 
-use crate::core::rng::Rng;
-use crate::io::output::Progress;
-use crate::offlattice::cycles::Simulation;
-use crate::offlattice::model::deposit::Deposit;
-use crate::offlattice::model::fragments;
-use crate::offlattice::settle::kinematic::Settler;
-use crate::offlattice::settle::kinematic_parry::{KinematicParry, NonlinearStats};
-use crate::offlattice::settle::{Fragment, Release, Rest, SettlingMethod};
-use crate::scene::{OffLatticeScene, Scene};
+use crumble::core::rng::Rng;
+use crumble::io::output::Progress;
+use crumble::offlattice::cycles::Simulation;
+use crumble::offlattice::model::deposit::Deposit;
+use crumble::offlattice::model::fragments;
+use crumble::offlattice::settle::kinematic::Settler;
+use crumble::offlattice::settle::kinematic_parry::{KinematicParry, NonlinearStats};
+use crumble::offlattice::settle::{Fragment, Release, Rest, SettlingMethod};
+use crumble::scene::{OffLatticeScene, Scene};
 use std::fmt::Write;
 use std::time::{Duration, Instant};
 
@@ -45,7 +45,7 @@ struct Tally {
 }
 
 pub fn kinematic_parry(quick: bool) -> String {
-    let stamp = crate::io::output::Stamp::start();
+    let stamp = crumble::io::output::Stamp::start();
     let one = rayon::ThreadPoolBuilder::new()
         .num_threads(1)
         .build()
@@ -132,7 +132,7 @@ fn run(quick: bool) -> String {
     let _ = writeln!(
         out,
         "# Kinematic rule: closed forms against parry2d-f64\n\n\
-         Written by `crumble bench kinematic-parry{}` (src/studies/bench_kinematic_parry.rs).\n\
+         Written by `crumble-bench kinematic-parry{}` (benchmarks/src/kinematic_parry.rs).\n\
          Scene: {discs} discs, width {width}, mesh 10, seed 1, radii Gaussian (mean 1, 10 % sd);\n\
          a kinematic run to generation {warm}, then generations {}–{} measured: every fragment\n\
          released from the same pose onto the same (kinematic) deposit and settled by each\n\
@@ -198,7 +198,7 @@ fn run(quick: bool) -> String {
          closed form's own turns (the fragment moves by the closed form); own turns: the\n\
          `KinematicParryNonlinearPivot` method, which moves by the cast.\n\n\
          | run | turns solved | closed-form contacts within the turn | missed | later | earlier | closed form blocked at once | of those, cast not at 0 |\n|---|---|---|---|---|---|---|---|",
-        crate::offlattice::settle::kinematic_parry::NONLINEAR_ANGLE_TOL
+        crumble::offlattice::settle::kinematic_parry::NONLINEAR_ANGLE_TOL
     );
     let _ = writeln!(
         out,
@@ -219,7 +219,7 @@ fn run(quick: bool) -> String {
 
 /// Largest distance from a disc of `a` to the nearest disc of `b` (x periodic): the two
 /// packings compared as sets of discs (their order differs where equal heights tie).
-fn set_distance(a: &[crate::offlattice::model::deposit::Disc], b: &Deposit) -> f64 {
+fn set_distance(a: &[crumble::offlattice::model::deposit::Disc], b: &Deposit) -> f64 {
     let mut worst = 0.0f64;
     for p in a {
         let mut best = f64::INFINITY;
@@ -237,7 +237,7 @@ fn set_distance(a: &[crate::offlattice::model::deposit::Disc], b: &Deposit) -> f
 fn whole_runs(ron: &str, generations: u32) -> String {
     let mut sims = Vec::new();
     let mut seconds = Vec::new();
-    let mut snaps: Vec<Vec<Vec<crate::offlattice::model::deposit::Disc>>> = Vec::new();
+    let mut snaps: Vec<Vec<Vec<crumble::offlattice::model::deposit::Disc>>> = Vec::new();
     for settling in ["Kinematic", "KinematicParry"] {
         let text = ron.replacen("seed: 1", &format!("seed: 1, settling: {settling}"), 1);
         let scene: OffLatticeScene = match Scene::from_ron(&text) {

@@ -1,11 +1,11 @@
-//! `crumble bench run-tables`: the cost of a generation of `crumble run` as the run grows
+//! `crumble-bench run-tables`: the cost of a generation of `crumble run` as the run grows
 //! long. The tables are appended to, one generation's rows at a time, so a
 //! generation's cost must not grow with the generations before it: a tiny off-lattice
 //! scene (200 discs) is run for a short and a ten times longer run, and the wall time
 //! per generation outside the model's own settling and cutting (the tables, snapshots,
 //! checkpoints) and the bytes written per generation are compared.
 
-use crate::scene::Scene;
+use crumble::scene::Scene;
 use std::fmt::Write as _;
 use std::time::Instant;
 
@@ -24,7 +24,7 @@ fn one(generations: u32) -> Row {
     let dir = tempfile::tempdir().expect("a temporary directory");
     let out = dir.path().join("run");
     let t = Instant::now();
-    crate::run::run(&scene, &[], &out, true).expect("the benchmark's run");
+    crumble::run::run(&scene, &[], &out, true).expect("the benchmark's run");
     let wall = t.elapsed().as_secs_f64();
     let summary: serde_json::Value = serde_json::from_str(
         &std::fs::read_to_string(out.join("summary.json")).expect("summary.json"),
@@ -44,7 +44,7 @@ fn one(generations: u32) -> Row {
 
 /// The report (Markdown), stamped with the commit and the load.
 pub fn bench(quick: bool) -> String {
-    let stamp = crate::io::output::Stamp::start();
+    let stamp = crumble::io::output::Stamp::start();
     let sizes: &[u32] = if quick {
         &[100, 1_000]
     } else {
@@ -52,9 +52,9 @@ pub fn bench(quick: bool) -> String {
     };
     let mut md = String::new();
     let cmd = if quick {
-        "cargo run --release -- bench run-tables --quick"
+        "cargo run --release -p crumble-bench -- run-tables --quick"
     } else {
-        "cargo run --release -- bench run-tables --out results/run_tables_bench.md"
+        "cargo run --release -p crumble-bench -- run-tables --out results/run_tables_bench.md"
     };
     writeln!(md, "Command: `{cmd}`\n").unwrap();
     writeln!(

@@ -1,4 +1,4 @@
-//! `crumble bench dynamics-batch`: what settling fragments in batches (`Dynamics(batch:
+//! `crumble-bench dynamics-batch`: what settling fragments in batches (`Dynamics(batch:
 //! K)`, one rapier world for K bodies) costs per body-step against the bodies per world,
 //! and whole runs of a wide system against the kinematic rule on the same scene in the same
 //! process.
@@ -16,20 +16,20 @@
 /// The report (Markdown, with the stamp).
 pub fn bench(quick: bool) -> String {
     #[cfg(feature = "dynamics")]
-    return crate::studies::bench_dynamics::stamped(|| imp::run(quick));
+    return crate::report::stamped(|| imp::run(quick));
     #[cfg(not(feature = "dynamics"))]
-    crate::studies::bench_dynamics::needs_dynamics("dynamics-batch", quick)
+    crate::report::needs_dynamics("dynamics-batch", quick)
 }
 
 #[cfg(feature = "dynamics")]
 mod imp {
-    use crate::core::rng::Rng;
-    use crate::io::output::{thread_cpu_seconds, Progress};
-    use crate::offlattice::cycles::Simulation;
-    use crate::offlattice::model::fragments;
-    use crate::offlattice::settle::dynamics::Dynamics;
-    use crate::offlattice::settle::{Fragment, Release};
-    use crate::scene::{DynamicsParams, OffLatticeScene, Scene};
+    use crumble::core::rng::Rng;
+    use crumble::io::output::{thread_cpu_seconds, Progress};
+    use crumble::offlattice::cycles::Simulation;
+    use crumble::offlattice::model::fragments;
+    use crumble::offlattice::settle::dynamics::Dynamics;
+    use crumble::offlattice::settle::{Fragment, Release};
+    use crumble::scene::{DynamicsParams, OffLatticeScene, Scene};
     use std::fmt::Write;
 
     fn scene(discs: usize, width: f64, gens: u32, settling: &str) -> OffLatticeScene {
@@ -52,7 +52,7 @@ mod imp {
         let _ = write!(
             md,
             "# Dynamics in batches: cost per body-step and whole runs\n\n\
-Written by `crumble bench dynamics-batch{}` (src/studies/bench_dynamics_batch.rs) in {{SECONDS}} s, one thread, release build. CPU times are the thread's own clock.\n\n",
+Written by `crumble-bench dynamics-batch{}` (benchmarks/src/dynamics_batch.rs) in {{SECONDS}} s, one thread, release build. CPU times are the thread's own clock.\n\n",
             if quick { " --quick" } else { "" }
         );
         // Per body-step: generation 1's fragments onto the deposit they built.

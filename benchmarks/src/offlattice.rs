@@ -1,4 +1,4 @@
-//! `crumble bench off-lattice`: speed and memory of the off-lattice model.
+//! `crumble-bench off-lattice`: speed and memory of the off-lattice model.
 //!
 //! For N = 10^5 (width 400) and 10^6 (width 4000), mesh 20 (so both have the same height
 //! and their costs per disc can be compared), it reports the sedimentation rate of the
@@ -8,11 +8,11 @@
 //! closed-form fall crumble uses, on the same deposit. Single-threaded figures: the
 //! settling is sequential; only the fragmentation uses rayon.
 
-use crate::core::rng::Rng;
-use crate::io::output::{peak_rss_bytes, Progress};
-use crate::offlattice::cycles::Simulation;
-use crate::offlattice::model::deposit::Deposit;
-use crate::scene::{OffLatticeScene, Scene};
+use crumble::core::rng::Rng;
+use crumble::io::output::{peak_rss_bytes, Progress};
+use crumble::offlattice::cycles::Simulation;
+use crumble::offlattice::model::deposit::Deposit;
+use crumble::scene::{OffLatticeScene, Scene};
 use std::fmt::Write;
 use std::time::Instant;
 
@@ -24,7 +24,7 @@ struct Case {
 }
 
 pub fn offlattice(quick: bool) -> String {
-    let stamp = crate::io::output::Stamp::start();
+    let stamp = crumble::io::output::Stamp::start();
     // The targets are for one core: everything but the last column runs in a pool of one
     // thread; the last column times a few more generations with two.
     let one = rayon::ThreadPoolBuilder::new()
@@ -62,11 +62,11 @@ fn offlattice_one_thread(quick: bool) -> String {
     let base = peak_rss_bytes().unwrap_or(0);
     writeln!(
         out,
-        "# crumble bench off-lattice{}\n",
+        "# crumble-bench off-lattice{}\n",
         if quick { " --quick" } else { "" }
     )
     .unwrap();
-    writeln!(out, "Command: `cargo run --release -- bench off-lattice{}`. One thread (a rayon pool of 1) for everything but the last column, which times 5 more generations with 2 threads (the cut runs in parallel; the settling is sequential by nature).\n", if quick { " --quick" } else { "" }).unwrap();
+    writeln!(out, "Command: `cargo run --release -p crumble-bench -- off-lattice{}`. One thread (a rayon pool of 1) for everything but the last column, which times 5 more generations with 2 threads (the cut runs in parallel; the settling is sequential by nature).\n", if quick { " --quick" } else { "" }).unwrap();
     writeln!(out, "Targets: sedimentation >= 750,000 discs/s; cycles <= 1 µs per disc per generation; <= 300 bytes per disc; cost per disc within 1.5x between 10^5 and 10^6.\n").unwrap();
     writeln!(out, "| discs | width | mesh | sedimentation (discs/s, best of 3) | generations run | cycles (µs/disc/generation, mean of last {}) | solid fraction (last) | fragments (last) | jammed+frozen (last) | of which hooked | peak RSS (bytes/disc) | cycles, 2 threads (µs/disc/generation) |", cases[0].measured).unwrap();
     writeln!(out, "|---|---|---|---|---|---|---|---|---|---|---|---|").unwrap();
@@ -98,7 +98,7 @@ fn offlattice_one_thread(quick: bool) -> String {
         for g in 1..=c.generations {
             let (st, _) = sim.generation(g);
             per_gen.push(st.seconds * 1e6 / c.discs as f64);
-            crate::io::output::say(&format!(
+            crumble::io::output::say(&format!(
                 "bench N={}: generation {g}: {:.3} µs/disc, solid fraction {:.4}",
                 c.discs,
                 per_gen[per_gen.len() - 1],

@@ -1,4 +1,4 @@
-//! `crumble bench dynamics-convergence`: are the statistics of whole dynamics runs converged
+//! `crumble-bench dynamics-convergence`: are the statistics of whole dynamics runs converged
 //! in rapier's numerical settings? The pose of one rolling fragment is chaotic (two equally
 //! valid integrations end apart), so what is compared is what a user reads off a run: the
 //! bulk solid fraction, the mean fragment mass and the height of the emergent packing, and
@@ -13,12 +13,15 @@
 //! reference) / its standard error, the difference taken seed by seed (the rows share their
 //! seeds). The cost is the CPU time of the run's thread.
 
+// The statistics below serve the dynamics build only; their unit tests run in every build.
+#![cfg_attr(not(feature = "dynamics"), allow(dead_code))]
+
 /// The report (Markdown, with the stamp).
 pub fn bench(quick: bool) -> String {
     #[cfg(feature = "dynamics")]
-    return crate::studies::bench_dynamics::stamped(|| imp::run(quick));
+    return crate::report::stamped(|| imp::run(quick));
     #[cfg(not(feature = "dynamics"))]
-    crate::studies::bench_dynamics::needs_dynamics("dynamics-convergence", quick)
+    crate::report::needs_dynamics("dynamics-convergence", quick)
 }
 
 /// Mean and standard error of the mean (0 for a single value).
@@ -189,9 +192,9 @@ mod tests {
 #[cfg(feature = "dynamics")]
 mod imp {
     use super::{holm_min, mean_se, paired};
-    use crate::io::output::{thread_cpu_seconds, Progress};
-    use crate::offlattice::cycles::Simulation;
-    use crate::scene::{DynamicsParams, OffLatticeScene, Settling, SleepSpeed};
+    use crumble::io::output::{thread_cpu_seconds, Progress};
+    use crumble::offlattice::cycles::Simulation;
+    use crumble::scene::{DynamicsParams, OffLatticeScene, Settling, SleepSpeed};
     use rayon::prelude::*;
     use std::fmt::Write;
 
@@ -237,10 +240,10 @@ mod imp {
     }
 
     fn scene(discs: usize, gens: u32, seed: u64, p: &DynamicsParams) -> OffLatticeScene {
-        let mut s = match crate::scene::Scene::from_ron(&format!(
+        let mut s = match crumble::scene::Scene::from_ron(&format!(
             "OffLattice(discs: {discs}, width: 60.0, mesh: 10.0, generations: {gens}, seed: {seed}, settling: Dynamics(), output: (pictures: false))"
         )) {
-            Ok(crate::scene::Scene::OffLattice(s)) => s,
+            Ok(crumble::scene::Scene::OffLattice(s)) => s,
             other => panic!("built-in scene: {other:?}"),
         };
         s.settling = Settling::Dynamics(p.clone());
@@ -464,7 +467,7 @@ mod imp {
         let _ = write!(
             md,
             "# Whole-run statistics of the dynamics against its numerical settings\n\n\
-Written by `crumble bench dynamics-convergence{}` (src/studies/dynamics_convergence.rs) in {{SECONDS}} s, release build, runs spread over the machine's cores (each run on one thread).\n\n\
+Written by `crumble-bench dynamics-convergence{}` (benchmarks/src/dynamics_convergence.rs) in {{SECONDS}} s, release build, runs spread over the machine's cores (each run on one thread).\n\n\
 System: {discs} discs, width 60, mesh 10, {gens} generations (the shipped `scenes/dynamics_small.ron`), whole runs (generation 0 sedimented by the same dynamics), seeds {}–{}. Each row changes one setting of the default `Dynamics` alone (rows of another `dt` scale `max_steps` to cap the same simulated time, {:.0} s). Per run: the bulk solid fraction, the mean fragment mass and the mean surface height averaged over generations {}–{gens}, and the shares of the fragments of generations 1–{gens} frozen by the step cap and overlapping the deposit beyond `contact_tol`; mean ± standard error over the seeds. Δ: the mean over seeds of the per-seed difference row − reference, over its standard error (a paired t statistic, 9 degrees of freedom with 10 seeds: the rows share their seeds, so their runs share the release draws of every generation), the reference (**ref**) being the finest value of the family's setting, or the default (*) where the setting has no finer end. ✓: every |Δ| ≤ 1 (the criterion of the default's choice; it is a noisy one: with no real change each |Δ| exceeds 1 about a third of the time, and the statistics are correlated). p (Holm): the smallest two-sided p-value of the paired t-tests of the statistics that vary, times their number (Holm's bound that any of them differs this much by chance); ≈: p ≥ 0.05, no difference at the 5 % level. The shares are rare counts (0.0001 is one fragment in the ten runs): their tests are rough. Cost: mean CPU seconds of a run's thread.\n\n",
             if quick { " --quick" } else { "" },
             seeds[0],

@@ -1,8 +1,8 @@
-//! `crumble bench lattice`: speed and memory of the lattice model's generations.
+//! `crumble-bench lattice`: speed and memory of the lattice model's generations.
 
-use crate::io::output::peak_rss_bytes;
-use crate::lattice::{initial_state, next_generation};
-use crate::scene::LatticeScene;
+use crumble::io::output::peak_rss_bytes;
+use crumble::lattice::{initial_state, next_generation};
+use crumble::scene::LatticeScene;
 use std::fmt::Write as _;
 use std::time::Instant;
 
@@ -57,7 +57,7 @@ fn bench_size(particles: u64, width: u32, mesh: u32, warmup: u32, measured: u32)
 }
 
 pub fn bench(quick: bool) -> String {
-    let stamp = crate::io::output::Stamp::start();
+    let stamp = crumble::io::output::Stamp::start();
     let (width, mesh) = (4096u32, 32u32);
     let (sizes, warmup, measured): (&[u64], u32, u32) = if quick {
         (&[1 << 16, 1 << 18], 2, 3)
@@ -67,9 +67,9 @@ pub fn bench(quick: bool) -> String {
     };
     let mut md = String::new();
     let cmd = if quick {
-        "cargo run --release -- bench lattice --quick"
+        "cargo run --release -p crumble-bench -- lattice --quick"
     } else {
-        "cargo run --release -- bench lattice --out results/lattice_bench.md"
+        "cargo run --release -p crumble-bench -- lattice --out results/lattice_bench.md"
     };
     writeln!(md, "Command: `{cmd}`\n").unwrap();
     writeln!(md, "# Lattice model benchmark\n").unwrap();
@@ -102,4 +102,23 @@ pub fn bench(quick: bool) -> String {
         .unwrap();
     }
     stamp.stamp(&md)
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn quick_bench_reports_both_sizes_with_finite_costs() {
+        let md = super::bench(true);
+        assert!(
+            md.starts_with("Command: `cargo run --release -p crumble-bench -- lattice --quick`")
+        );
+        for n in ["2^16", "2^18"] {
+            let line = md
+                .lines()
+                .find(|l| l.starts_with(&format!("| {n} |")))
+                .unwrap_or_else(|| panic!("no row for {n} in\n{md}"));
+            let ns: f64 = line.split('|').nth(2).unwrap().trim().parse().unwrap();
+            assert!(ns.is_finite() && ns > 0.0, "{line}");
+        }
+    }
 }

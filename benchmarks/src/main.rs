@@ -1,14 +1,31 @@
-//! `crumble bench`: the speed and memory benchmark of a model, printed as Markdown (and
-//! written to `--out`).
+//! `crumble-bench`: the speed and memory benchmarks of crumble, each printed as Markdown
+//! (and written to `--out`), apart from the library so that what exists only to be
+//! measured is neither compiled into crumble nor shipped in its Python wheel (as rapier's
+//! `benchmarks2d`). Every report carries the stamp of the library it measured: commit,
+//! machine, load.
+//!
+//!   cargo run --release -p crumble-bench -- off-lattice --out results/offlattice_bench.md
 
-use super::write_out;
-use clap::ValueEnum;
+mod dynamics;
+mod dynamics_batch;
+mod dynamics_convergence;
+mod dynamics_parallel;
+mod kinematic_parry;
+mod lattice;
+mod offlattice;
+mod parallel;
+mod report;
+mod run_tables;
+
+use clap::{Parser, ValueEnum};
 use crumble::io::output::print_out;
 use std::path::PathBuf;
+use std::process::ExitCode;
 
 /// Speed and memory benchmark of a model; prints a Markdown report.
-#[derive(clap::Args)]
-pub struct Args {
+#[derive(Parser)]
+#[command(name = "crumble-bench", version)]
+struct Args {
     #[arg(value_enum)]
     model: BenchModel,
     /// Small sizes only (a minute), for a smoke test of the benchmark itself.
@@ -52,22 +69,33 @@ enum BenchModel {
     Parallel,
 }
 
-pub fn run(args: Args) -> Result<(), String> {
-    let quick = args.quick;
+/// The report of the chosen benchmark.
+fn report(model: BenchModel, quick: bool) -> String {
+    match model {
+        BenchModel::OffLattice => offlattice::offlattice(quick),
+        BenchModel::Lattice => lattice::bench(quick),
+        BenchModel::KinematicParry => kinematic_parry::kinematic_parry(quick),
+        BenchModel::RunTables => run_tables::bench(quick),
+        BenchModel::Dynamics => dynamics::bench(quick),
+        BenchModel::DynamicsParallel => dynamics_parallel::bench(quick),
+        BenchModel::DynamicsConvergence => dynamics_convergence::bench(quick),
+        BenchModel::DynamicsBatch => dynamics_batch::bench(quick),
+        BenchModel::Parallel => parallel::bench(quick),
+    }
+}
+
+fn main() -> ExitCode {
+    let args = Args::parse();
+    // The name the manifests record as the writer of an --out file.
+    crumble::io::ownership::set_command("bench");
     crumble::io::ownership::set_force(args.force);
-    let report = match args.model {
-        BenchModel::OffLattice => crumble::studies::bench_offlattice::offlattice(quick),
-        BenchModel::Lattice => crumble::studies::bench_lattice::bench(quick),
-        BenchModel::KinematicParry => {
-            crumble::studies::bench_kinematic_parry::kinematic_parry(quick)
-        }
-        BenchModel::RunTables => crumble::studies::bench_run_tables::bench(quick),
-        BenchModel::Dynamics => crumble::studies::bench_dynamics::bench(quick),
-        BenchModel::DynamicsParallel => crumble::studies::bench_dynamics_parallel::bench(quick),
-        BenchModel::DynamicsConvergence => crumble::studies::dynamics_convergence::bench(quick),
-        BenchModel::DynamicsBatch => crumble::studies::bench_dynamics_batch::bench(quick),
-        BenchModel::Parallel => crumble::studies::bench_parallel::bench(quick),
-    };
+    let report = report(args.model, args.quick);
     print_out(&report);
-    write_out(args.out, &report)
+    if let Some(out) = args.out {
+        if let Err(e) = crumble::io::output::write_file_out(&out, report.as_bytes()) {
+            eprintln!("crumble-bench: {e}");
+            return ExitCode::FAILURE;
+        }
+    }
+    ExitCode::SUCCESS
 }

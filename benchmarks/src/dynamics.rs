@@ -1,4 +1,4 @@
-//! `crumble bench dynamics`: where the rigid-body dynamics' time goes, in the plain method
+//! `crumble-bench dynamics`: where the rigid-body dynamics' time goes, in the plain method
 //! (stepped free fall, a world per fragment, rapier's sleep) and with each of the default's
 //! speed-ups added (ballistic start, world kept, equilibrium gate, shorter sleep, compound
 //! collider), on the same fragments in one process, and how often its rests are static
@@ -24,51 +24,31 @@
 //! `settle::balance`) and by the brute force over contact-force vertices that shares no code
 //! with it (`checks::vertex_balance`), both at the run's own friction.
 
-use std::fmt::Write;
-
 /// The report (Markdown, with the stamp).
 pub fn bench(quick: bool) -> String {
     #[cfg(feature = "dynamics")]
-    return stamped(|| imp::run(quick));
+    return crate::report::stamped(|| imp::run(quick));
     #[cfg(not(feature = "dynamics"))]
-    {
-        let _ = quick;
-        stamped(|| "crumble bench dynamics needs `--features dynamics`\n".to_string())
-    }
-}
-
-/// The report of a dynamics benchmark in a build without the feature.
-#[cfg(not(feature = "dynamics"))]
-pub fn needs_dynamics(name: &str, _quick: bool) -> String {
-    stamped(|| format!("crumble bench {name} needs `--features dynamics`\n"))
-}
-
-/// A dynamics benchmark's report: its body, with the stamp taken around it (shared by
-/// `bench dynamics` and `bench dynamics-parallel`).
-pub fn stamped(body: impl FnOnce() -> String) -> String {
-    let stamp = crate::io::output::Stamp::start();
-    let mut md = String::new();
-    let _ = write!(md, "{}", body());
-    stamp.stamp(&md)
+    crate::report::needs_dynamics("dynamics", quick)
 }
 
 #[cfg(feature = "dynamics")]
 mod imp {
-    use crate::core::rng::Rng;
-    use crate::io::output::Progress;
-    use crate::offlattice::checks::vertex_balance;
-    use crate::offlattice::cycles::Simulation;
-    use crate::offlattice::model::deposit::Deposit;
-    use crate::offlattice::model::fragments;
-    use crate::offlattice::settle::balance::{
+    use crumble::core::rng::Rng;
+    use crumble::io::output::Progress;
+    use crumble::offlattice::checks::vertex_balance;
+    use crumble::offlattice::cycles::Simulation;
+    use crumble::offlattice::model::deposit::Deposit;
+    use crumble::offlattice::model::fragments;
+    use crumble::offlattice::settle::balance::{
         equilibrium_tol_for, in_equilibrium, supports_from_contacts,
     };
-    use crate::offlattice::settle::dynamics::Dynamics;
-    use crate::offlattice::settle::kinematic::Settler;
-    use crate::offlattice::settle::{
+    use crumble::offlattice::settle::dynamics::Dynamics;
+    use crumble::offlattice::settle::kinematic::Settler;
+    use crumble::offlattice::settle::{
         centre_of_mass, find_contacts_tol, Fragment, Release, Rest, SettlingMethod,
     };
-    use crate::scene::{DynamicsParams, OffLatticeScene, Scene, Settling};
+    use crumble::scene::{DynamicsParams, OffLatticeScene, Scene, Settling};
     use std::fmt::Write;
     use std::time::Instant;
 
@@ -76,12 +56,12 @@ mod imp {
     /// 0.5 s below the thresholds, rapier's order).
     pub const BEFORE: DynamicsParams = DynamicsParams {
         contact_recycling: true,
-        ..crate::studies::speed_accuracy::STRICT_SLEEP
+        ..crumble::studies::speed_accuracy::STRICT_SLEEP
     };
 
     /// Fragments within this distance (radii) of the plain dynamics' pose "agree" (the
     /// speed–accuracy chart's `agree`, `compare::MOVED_TOL`).
-    const AGREE: f64 = crate::studies::compare::MOVED_TOL;
+    const AGREE: f64 = crumble::studies::compare::MOVED_TOL;
 
     struct Setting {
         name: String,
@@ -290,7 +270,7 @@ mod imp {
                 "reference (dt 1/480, 8 iterations)",
                 &DynamicsParams {
                     friction: mu,
-                    ..crate::studies::speed_accuracy::REFERENCE
+                    ..crumble::studies::speed_accuracy::REFERENCE
                 },
                 true,
                 true,
@@ -414,7 +394,7 @@ mod imp {
         let _ = write!(
             md,
             "# Rigid-body dynamics: where the time goes, the plain method and its speed-ups\n\n\
-Written by `crumble bench dynamics{}` (src/studies/bench_dynamics.rs) in {{SECONDS}} s. One thread, release build.\n\n\
+Written by `crumble-bench dynamics{}` (benchmarks/src/dynamics.rs) in {{SECONDS}} s. One thread, release build.\n\n\
 ## Per fragment, same fragments, one process\n\n\
 Fragments: the {nfrag} fragments of generation {g} of a kinematic run ({discs} discs, width 60, mesh 10, seed 1: the system of `scenes/dynamics_small.ron`), each released from the run's own pose onto the same kinematic deposit (grown fragment by fragment) and settled by `Kinematic` and by every setting below, in turn. \
 **ratio** = mean cost per fragment / the kinematic rule's on the same fragments in this process ({kin_us:.1} µs per fragment here): the figure that the machine's load cancels out of. Costs are the settling thread's CPU time (CLOCK_THREAD_CPUTIME_ID: the time it waited for a core on the loaded machine is not counted; caches shared with other jobs still are); the shares of the phases are of the method's wall time inside the call. \
@@ -438,7 +418,7 @@ Time shares of the dynamics' own wall time: **world** = building (or checking an
             let mean_r = t.dist_ref.iter().sum::<f64>() / n;
             let mut sorted = t.dist_ref.clone();
             sorted.sort_by(f64::total_cmp);
-            let p90_r = crate::studies::compare::quantile(&sorted, 0.9);
+            let p90_r = crumble::studies::compare::quantile(&sorted, 0.9);
             let _ = writeln!(
                 md,
                 "| {} | {us:.0} | {:.1} | {:.0} | {:.0} | {:.0} | {:.0} | {:.0} | {:.0} % | {:.0} % | {:.1} % | {:.1} % | {} | {} | {} | {} | {agree:.2} | {mean_d:.3} | {mean_r:.3} | {p90_r:.3} | {} | {} |",
@@ -658,12 +638,12 @@ rapier recycles a contact pair's points while the pair's relative pose has drift
         }
     }
 
-    use crate::io::output::thread_cpu_seconds as cpu_now;
+    use crumble::io::output::thread_cpu_seconds as cpu_now;
 
     /// CPU µs per rapier step of the smallest world of a settling: the floor and one disc
     /// of radius 1 resting on it (never put to sleep), at the default parameters.
     fn step_floor(n: u32) -> f64 {
-        use crate::offlattice::settle::dynamics::world::World;
+        use crumble::offlattice::settle::dynamics::world::World;
         let dep = Deposit::with_capacity(60.0, 1.0, 0);
         let mut w = World::new(&dep, &DynamicsParams::DEFAULT, 1.0);
         w.begin(&[(0.0, 0.0, 1.0)], (30.0, 1.0, 0.0), 0.0, false, true, &dep);

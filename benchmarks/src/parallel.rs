@@ -1,4 +1,4 @@
-//! `crumble bench parallel`: what the two ways of settling a generation on several threads
+//! `crumble-bench parallel`: what the two ways of settling a generation on several threads
 //! gain: the split of a large fragment's searches over the pool (`Deposit::min_over`) and
 //! the speculative lanes (`offlattice::cycles::parallel`), per method and number of lanes.
 //!
@@ -15,15 +15,15 @@
 //!   puts on any number of lanes.
 //! - The figures of the stamp (commit, machine, load).
 
-use crate::io::output::{peak_rss_bytes, process_cpu_seconds, Progress};
-use crate::offlattice::cycles::{Simulation, Speculation};
-use crate::scene::{OffLatticeScene, Scene};
+use crumble::io::output::{peak_rss_bytes, process_cpu_seconds, Progress};
+use crumble::offlattice::cycles::{Simulation, Speculation};
+use crumble::scene::{OffLatticeScene, Scene};
 use std::fmt::Write;
 use std::time::Instant;
 
 /// The report (Markdown, with the stamp).
 pub fn bench(quick: bool) -> String {
-    super::bench_dynamics::stamped(|| run(quick))
+    crate::report::stamped(|| run(quick))
 }
 
 struct System {
@@ -86,7 +86,8 @@ fn reset_peak() -> bool {
 /// One run on a pool of `threads` threads, with the lanes on or off: its timings,
 /// speculation and final packing.
 fn one(s: &System, threads: usize, lanes: bool) -> Run {
-    crate::offlattice::cycles::SPECULATIVE_LANES.store(lanes, std::sync::atomic::Ordering::Relaxed);
+    crumble::offlattice::cycles::SPECULATIVE_LANES
+        .store(lanes, std::sync::atomic::Ordering::Relaxed);
     let scene = s.scene();
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
@@ -110,7 +111,7 @@ fn one(s: &System, threads: usize, lanes: bool) -> Run {
             let (_, masses) = sim.generation(g);
             for (&m, &n) in &masses {
                 all += m * n;
-                if m as usize >= crate::offlattice::model::deposit::SPLIT_DISCS {
+                if m as usize >= crumble::offlattice::model::deposit::SPLIT_DISCS {
                     large += m * n;
                 }
             }
@@ -149,7 +150,7 @@ fn run(quick: bool) -> String {
     let _ = writeln!(
         md,
         "# Speculative parallel settling: threads, lanes and the kept share\n\n\
-Written by `crumble bench parallel{}` (src/studies/bench_parallel.rs). Release build, one process. \
+Written by `crumble-bench parallel{}` (benchmarks/src/parallel.rs). Release build, one process. \
 The machine may be shared (the stamp gives its load): wall times are the least reliable figures; CPU times are the \
 process's (every thread's) or the lanes' own thread clocks, which do not count time spent waiting for a core.\n\n\
 `crumble run --lanes` settles the cycles' fragments of the kinematic methods on lanes: each extra thread keeps a \
@@ -177,8 +178,8 @@ cycles are timed after {warm} warm-up generations (l = 20: {warm20}), past the d
 **large** = share of the timed cycles' discs in fragments of at least {split} discs.\n\n\
 | system | phase | configuration | wall s | CPU s | µs per disc (wall) | kept | large | speed-up (wall 1 / wall) | peak RSS B/disc | same |\n\
 |---|---|---|---:|---:|---:|---:|---:|---:|---:|---|",
-        split = crate::offlattice::model::deposit::SPLIT_DISCS,
-        share = 100.0 * crate::offlattice::cycles::parallel::LANES_MAX_LARGE_SHARE,
+        split = crumble::offlattice::model::deposit::SPLIT_DISCS,
+        share = 100.0 * crumble::offlattice::cycles::parallel::LANES_MAX_LARGE_SHARE,
         warm = if quick { 10 } else { 60 },
         warm20 = if quick { 10 } else { 40 },
     );
