@@ -43,7 +43,7 @@ mod imp {
     use crumble::offlattice::settle::balance::{
         equilibrium_tol_for, in_equilibrium, supports_from_contacts,
     };
-    use crumble::offlattice::settle::dynamics::Dynamics;
+    use crumble::offlattice::settle::dynamics::{Dynamics, Speedups};
     use crumble::offlattice::settle::kinematic::Settler;
     use crumble::offlattice::settle::{
         centre_of_mass, find_contacts_tol, Fragment, Release, Rest, SettlingMethod,
@@ -322,11 +322,13 @@ mod imp {
             .flat_map(settings)
             .map(|s| {
                 let mut d = Dynamics::new(s.params.clone());
-                d.ballistic = s.ballistic;
-                d.reuse = s.reuse;
-                d.equilibrium_gate = s.gate;
-                d.rapier_sleep = s.rapier_sleep;
-                d.compound = s.compound;
+                d.speedups = Speedups {
+                    ballistic: s.ballistic,
+                    reuse: s.reuse,
+                    equilibrium_gate: s.gate,
+                    own_sleep: !s.rapier_sleep,
+                    compound: s.compound,
+                };
                 (s, d, Tally::default())
             })
             .collect();

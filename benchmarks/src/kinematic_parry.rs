@@ -21,12 +21,86 @@ use crumble::io::output::Progress;
 use crumble::offlattice::cycles::Simulation;
 use crumble::offlattice::model::deposit::Deposit;
 use crumble::offlattice::model::fragments;
-use crumble::offlattice::settle::kinematic::Settler;
-use crumble::offlattice::settle::kinematic_parry::{KinematicParry, NonlinearStats};
+use crumble::offlattice::settle::kinematic::{pivot_sweep, Settler};
+use crumble::offlattice::settle::kinematic_parry::{
+    KinematicParry, ParryGeometry, PivotObserver, PivotTurn, NONLINEAR_ANGLE_TOL,
+};
 use crumble::offlattice::settle::{Fragment, Release, Rest, SettlingMethod};
 use crumble::scene::{OffLatticeScene, Scene};
 use std::fmt::Write;
+use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
+
+/// How a pivot turn's first contact by parry's rotational cast compared with the closed
+/// form, over the turns a [`Shadow`] watched.
+#[derive(Clone, Copy, Debug, Default)]
+struct NonlinearStats {
+    /// Pivot turns solved.
+    turns: u64,
+    /// Turns whose closed-form first contact lies within the turn (≤ its limit).
+    closed_contacts: u64,
+    /// Of those, turns where the cast found no contact within the turn.
+    missed: u64,
+    /// Of those, turns where the cast found a contact later than the closed form.
+    later: u64,
+    /// Turns where the cast found a contact earlier than the closed form (within the turn).
+    earlier: u64,
+    /// Of the closed form's contacts, those pressed at once (turning angle 0), and how many
+    /// of these the cast did not report at 0.
+    closed_blocked: u64,
+    missed_blocked: u64,
+    /// Seconds in the closed-form sweep and in the rotational casts.
+    closed_secs: f64,
+    cast_secs: f64,
+}
+
+/// Solves each pivot turn a `KinematicParry` makes by the solver the method did not use
+/// (the rotational cast for the closed-form method, the closed form for the
+/// `KinematicParryNonlinearPivot` one) and tallies how the two compare; the method still
+/// moves by its own answer. For the nonlinear method its answer is the cast as it moves by
+/// it: a cast within `NONLINEAR_ANGLE_TOL` of the start counts as 0.
+struct Shadow(Arc<Mutex<NonlinearStats>>);
+
+impl PivotObserver for Shadow {
+    fn pivot_turn(&mut self, g: &ParryGeometry, t: &PivotTurn<'_>, answer: f64, secs: f64) {
+        let t0 = Instant::now();
+        let (closed, cast, closed_secs, cast_secs) = if g.nonlinear_pivot {
+            let closed = pivot_sweep(t.world, t.pivot, t.sense, t.limit, t.deposit);
+            (closed, answer, t0.elapsed().as_secs_f64(), secs)
+        } else {
+            let cast = g.nonlinear_pivot_contact(t.world, t.pivot, t.sense, t.limit, t.deposit);
+            (answer, cast, secs, t0.elapsed().as_secs_f64())
+        };
+        let mut st = self.0.lock().expect("the stats' lock");
+        st.closed_secs += closed_secs;
+        st.cast_secs += cast_secs;
+        st.turns += 1;
+        let cast_in = cast <= t.limit;
+        if closed <= t.limit {
+            st.closed_contacts += 1;
+            if closed == 0.0 {
+                st.closed_blocked += 1;
+                st.missed_blocked += (cast > NONLINEAR_ANGLE_TOL) as u64;
+            }
+            if !cast_in {
+                st.missed += 1;
+            } else if cast > closed + NONLINEAR_ANGLE_TOL {
+                st.later += 1;
+            }
+        }
+        if cast_in && cast < closed - NONLINEAR_ANGLE_TOL {
+            st.earlier += 1;
+        }
+    }
+}
+
+/// A `KinematicParry` (nonlinear pivot or not) watched by a [`Shadow`], and its tally.
+fn shadowed(max_pivot_steps: u32, nonlinear: bool) -> (KinematicParry, Arc<Mutex<NonlinearStats>>) {
+    let mut m = KinematicParry::new(Settler::new(max_pivot_steps), nonlinear);
+    let stats = Arc::new(Mutex::new(NonlinearStats::default()));
+    m.geometry.observe(Box::new(Shadow(stats.clone())));
+    (m, stats)
+}
 
 #[derive(Default)]
 struct Tally {
@@ -79,9 +153,8 @@ fn run(quick: bool) -> String {
     ];
     let mut kin = Settler::new(scene.max_pivot_steps);
     let mut par = KinematicParry::new(Settler::new(scene.max_pivot_steps), false);
-    let mut non = KinematicParry::new(Settler::new(scene.max_pivot_steps), true);
-    let mut shadow = KinematicParry::new(Settler::new(scene.max_pivot_steps), false);
-    shadow.geometry.nonlinear_shadow = true;
+    let (mut non, non_stats) = shadowed(scene.max_pivot_steps, true);
+    let (mut shadow, shadow_stats) = shadowed(scene.max_pivot_steps, false);
     let mut tally: [Tally; 3] = Default::default();
     for g in warm + 1..=warm + measured {
         let cut = fragments::cut(&sim.deposit, scene.mesh, sim.bond_gap);
@@ -198,20 +271,18 @@ fn run(quick: bool) -> String {
          closed form's own turns (the fragment moves by the closed form); own turns: the\n\
          `KinematicParryNonlinearPivot` method, which moves by the cast.\n\n\
          | run | turns solved | closed-form contacts within the turn | missed | later | earlier | closed form blocked at once | of those, cast not at 0 |\n|---|---|---|---|---|---|---|---|",
-        crumble::offlattice::settle::kinematic_parry::NONLINEAR_ANGLE_TOL
+        NONLINEAR_ANGLE_TOL
     );
-    let _ = writeln!(
-        out,
-        "| shadow (closed form's turns) {}",
-        st(&shadow.geometry.nonlinear)
-    );
-    let _ = writeln!(out, "| own turns {}", st(&non.geometry.nonlinear));
-    let turns = shadow.geometry.nonlinear.turns.max(1) as f64;
+    let shadow_stats = *shadow_stats.lock().expect("the stats' lock");
+    let non_stats = *non_stats.lock().expect("the stats' lock");
+    let _ = writeln!(out, "| shadow (closed form's turns) {}", st(&shadow_stats));
+    let _ = writeln!(out, "| own turns {}", st(&non_stats));
+    let turns = shadow_stats.turns.max(1) as f64;
     let _ = writeln!(
         out,
         "\nCost per pivot turn (shadow): closed form {:.2} µs, rotational cast {:.0} µs.",
-        shadow.geometry.closed_time.as_secs_f64() * 1e6 / turns,
-        shadow.geometry.cast_time.as_secs_f64() * 1e6 / turns
+        shadow_stats.closed_secs * 1e6 / turns,
+        shadow_stats.cast_secs * 1e6 / turns
     );
     let _ = writeln!(out, "\n{}", whole_runs(&ron, warm + measured));
     out

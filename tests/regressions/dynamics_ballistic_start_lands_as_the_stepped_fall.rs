@@ -36,7 +36,7 @@ const AGREE: f64 = 0.1;
 
 fn method(p: &DynamicsParams, ballistic: bool) -> Dynamics {
     let mut m = Dynamics::new(p.clone());
-    m.ballistic = ballistic;
+    m.speedups.ballistic = ballistic;
     m
 }
 

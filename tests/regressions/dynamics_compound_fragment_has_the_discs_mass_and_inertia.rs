@@ -81,7 +81,7 @@ fn a_tilted_dimer_dropped_on_the_floor_lies_flat_with_either_body() {
     let frag = Fragment::from_world([(0.0, 0.0, 1.0), (2.0, 0.0, 1.0)]);
     for compound in [true, false] {
         let mut m = Dynamics::new(DynamicsParams::DEFAULT);
-        m.compound = compound;
+        m.speedups.compound = compound;
         let out = m.settle(
             &frag,
             Release {

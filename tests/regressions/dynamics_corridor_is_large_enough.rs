@@ -30,8 +30,8 @@ fn a_larger_corridor_changes_nothing() {
     large.corridor_scale = 3.0;
     // A world per fragment (a world kept between fragments holds every disc modelled for
     // earlier ones): here only the corridor's size may differ.
-    small.reuse = false;
-    large.reuse = false;
+    small.speedups.reuse = false;
+    large.speedups.reuse = false;
     let mut rng = crumble::core::rng::Rng::new(6, 1);
     let mut dep = Deposit::new(scene.width, sim.rmax);
     let (mut same, mut n, mut worst) = (0, 0, 0.0f64);

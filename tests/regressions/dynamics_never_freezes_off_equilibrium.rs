@@ -90,7 +90,7 @@ fn a_tilted_upright_dimer_is_not_frozen_standing() {
 
     // The same setting without the gate freezes it standing: what the gate prevents.
     let mut off = Dynamics::new(p.clone());
-    off.equilibrium_gate = false;
+    off.speedups.equilibrium_gate = false;
     off.settle(
         &dimer(),
         Release {

@@ -425,7 +425,7 @@ fn every_disc_a_world_models_lies_in_a_column_its_footprint_visits() {
     assert!(grown > 0, "no corridor grew");
 }
 
-/// The exactness argument needs a world per fragment; `Dynamics.reuse` is a public field,
+/// The exactness argument needs a world per fragment; `Dynamics.speedups.reuse` is a public field,
 /// and a lane with it set would carry the world (and its contact order) of the fragment
 /// before into the next one. With `parallel: true` it is ignored: the second of two
 /// settlings on one lane builds its own world, reports a footprint, and gives the bits of
@@ -438,7 +438,7 @@ fn a_parallel_lane_builds_a_world_per_fragment_even_with_reuse_set() {
         ..DynamicsParams::DEFAULT
     };
     let mut lane = Dynamics::new(params.clone());
-    lane.reuse = true;
+    lane.speedups.reuse = true;
     let mut dep = towered_bed();
     settle_into(
         &mut lane,

@@ -55,7 +55,7 @@ fn release_drop(dt: f64, ccd: bool) -> (f64, bool) {
     let mut m = Dynamics::new(p);
     // The release fall stepped, as the limit above describes (the default ballistic start
     // would skip it: it starts 0.1 radii above the contact at the same landing speed).
-    m.ballistic = false;
+    m.speedups.ballistic = false;
     let frag = Fragment {
         discs: vec![(0.0, 0.0, 1.0)],
     };

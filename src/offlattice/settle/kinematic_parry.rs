@@ -14,9 +14,10 @@
 //!
 //! `settling: KinematicParryNonlinearPivot` finds the pivot turn's first contact by
 //! parry's rotational casts instead (each fragment ball turning about the pivot, a
-//! `NonlinearRigidMotion`, cast against the deposit's composite shape and the floor), to
-//! measure how that cast fails: each turn is also solved in closed form and the two are
-//! compared ([`NonlinearStats`]).
+//! `NonlinearRigidMotion`, cast against the deposit's composite shape and the floor): a
+//! method a scene can select and `crumble compare` sets beside the others, to show where
+//! that cast fails. A [`PivotObserver`] sees every turn (`crumble-bench kinematic-parry`
+//! solves each by the other solver too and counts where the two part).
 //!
 //! Periodic sides: the `Bvh` holds each disc once, at its wrapped x in [0, W); every query
 //! is made once per periodic image of the fragment that can reach [0, W).
@@ -217,24 +218,32 @@ fn cast_down(shape: &DepositShape, at: &PPose, compound: &Compound) -> f64 {
         .map_or(f64::INFINITY, |(_, t)| t)
 }
 
-/// How a pivot turn's first contact by parry's rotational cast compared with the closed
-/// form, over the turns of a `KinematicParryNonlinearPivot` method.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct NonlinearStats {
-    /// Pivot turns solved.
-    pub turns: u64,
-    /// Turns whose closed-form first contact lies within the turn (≤ its limit).
-    pub closed_contacts: u64,
-    /// Of those, turns where the cast found no contact within the turn.
-    pub missed: u64,
-    /// Of those, turns where the cast found a contact later than the closed form.
-    pub later: u64,
-    /// Turns where the cast found a contact earlier than the closed form (within the turn).
-    pub earlier: u64,
-    /// Of the closed form's contacts, those pressed at once (turning angle 0), and how many
-    /// of these the cast did not report at 0.
-    pub closed_blocked: u64,
-    pub missed_blocked: u64,
+/// One pivot turn of [`ParryGeometry`], as a [`PivotObserver`] sees it: the fragment's
+/// discs (world frame), the pivot, the sense of the turn (+1 counter-clockwise), the
+/// largest angle it may turn, and the deposit.
+pub struct PivotTurn<'a> {
+    pub world: &'a [(f64, f64, f64)],
+    pub pivot: (f64, f64),
+    pub sense: f64,
+    pub limit: f64,
+    pub deposit: &'a Deposit,
+}
+
+/// Watches the pivot turns of [`ParryGeometry`]; every method is a no-op by default (as
+/// rapier's `PhysicsHooks`). A measurement sees each turn with the method's answer (the
+/// angle to the first contact) and the seconds it took, and may ask the geometry for the
+/// same turn by the other solver ([`pivot_sweep`], [`ParryGeometry::nonlinear_pivot_contact`]),
+/// so the method carries no timers or statistics that only a benchmark reads, and costs
+/// nothing extra when nothing watches.
+pub trait PivotObserver: Send {
+    fn pivot_turn(
+        &mut self,
+        _geometry: &ParryGeometry,
+        _turn: &PivotTurn<'_>,
+        _answer: f64,
+        _secs: f64,
+    ) {
+    }
 }
 
 /// parry's answers to the rule's geometric questions.
@@ -244,13 +253,8 @@ pub struct ParryGeometry {
     compound: Option<Compound>,
     /// Use parry's `cast_shapes_nonlinear` for the pivot turn's first contact.
     pub nonlinear_pivot: bool,
-    /// Solve every pivot turn by the rotational cast too, for [`Self::nonlinear`], but move
-    /// by the closed form (a measurement on the closed form's own turns).
-    pub nonlinear_shadow: bool,
-    pub nonlinear: NonlinearStats,
-    /// Time spent in the closed-form sweep and in the rotational casts (when made).
-    pub closed_time: std::time::Duration,
-    pub cast_time: std::time::Duration,
+    /// What watches the pivot turns (none in runs).
+    observer: Option<Box<dyn PivotObserver>>,
 }
 
 impl ParryGeometry {
@@ -259,11 +263,13 @@ impl ParryGeometry {
             bvh: DepositBvh::default(),
             compound: None,
             nonlinear_pivot,
-            nonlinear_shadow: false,
-            nonlinear: NonlinearStats::default(),
-            closed_time: Default::default(),
-            cast_time: Default::default(),
+            observer: None,
         }
+    }
+
+    /// Let `observer` watch every pivot turn from now on ([`PivotObserver`]).
+    pub fn observe(&mut self, observer: Box<dyn PivotObserver>) {
+        self.observer = Some(observer);
     }
 
     /// Prepare for a fragment on `deposit`: the deposit's `Bvh` brought up to date, the
@@ -435,36 +441,39 @@ impl RuleGeometry for ParryGeometry {
         limit: f64,
         deposit: &Deposit,
     ) -> f64 {
-        if !self.nonlinear_pivot && !self.nonlinear_shadow {
+        let Some(mut observer) = self.observer.take() else {
+            return self.pivot_answer(world, pivot, sense, limit, deposit);
+        };
+        let t0 = std::time::Instant::now();
+        let answer = self.pivot_answer(world, pivot, sense, limit, deposit);
+        let secs = t0.elapsed().as_secs_f64();
+        let turn = PivotTurn {
+            world,
+            pivot,
+            sense,
+            limit,
+            deposit,
+        };
+        observer.pivot_turn(self, &turn, answer, secs);
+        self.observer = Some(observer);
+        answer
+    }
+}
+
+impl ParryGeometry {
+    /// The pivot turn's first contact by the solver this geometry uses.
+    fn pivot_answer(
+        &self,
+        world: &[(f64, f64, f64)],
+        pivot: (f64, f64),
+        sense: f64,
+        limit: f64,
+        deposit: &Deposit,
+    ) -> f64 {
+        if !self.nonlinear_pivot {
             return pivot_sweep(world, pivot, sense, limit, deposit);
         }
-        let t0 = std::time::Instant::now();
-        let closed = pivot_sweep(world, pivot, sense, limit, deposit);
-        let t1 = std::time::Instant::now();
         let cast = self.nonlinear_pivot_contact(world, pivot, sense, limit, deposit);
-        self.closed_time += t1 - t0;
-        self.cast_time += t1.elapsed();
-        let st = &mut self.nonlinear;
-        st.turns += 1;
-        let cast_in = cast <= limit;
-        if closed <= limit {
-            st.closed_contacts += 1;
-            if closed == 0.0 {
-                st.closed_blocked += 1;
-                st.missed_blocked += (cast > NONLINEAR_ANGLE_TOL) as u64;
-            }
-            if !cast_in {
-                st.missed += 1;
-            } else if cast > closed + NONLINEAR_ANGLE_TOL {
-                st.later += 1;
-            }
-        }
-        if cast_in && cast < closed - NONLINEAR_ANGLE_TOL {
-            st.earlier += 1;
-        }
-        if !self.nonlinear_pivot {
-            return closed;
-        }
         // A hit within the angle tolerance of the start is the turn blocked at once (else the
         // rule would creep by turns of that size).
         if cast <= NONLINEAR_ANGLE_TOL {

@@ -74,28 +74,9 @@ pub struct Dynamics {
     pub params: DynamicsParams,
     /// Corridor scale (1 in runs; tests use larger to show it changes nothing).
     pub corridor_scale: f64,
-    /// Start the body at the closed-form first contact of its vertical fall with the
-    /// velocity √(2 g d) of that fall (true in runs; false steps the fall, for the
-    /// measurement and the test that both land alike).
-    pub ballistic: bool,
-    /// Keep the rapier world between fragments settled onto one growing deposit (true in
-    /// runs; false builds one per fragment, the baseline of the measurement). Ignored with
-    /// `parallel: true`: a speculative settling's result must depend on its own reads of
-    /// the deposit only, so it always gets a world of its own.
-    pub reuse: bool,
-    /// Before freezing a sleeping body, check its static equilibrium at the scene's
-    /// friction and wake it if it fails (true in runs; false freezes whatever sleeps).
-    pub equilibrium_gate: bool,
-    /// Let rapier decide when the body sleeps (its island manager; sleep zeroes the
-    /// velocity) instead of crumble's own countdown (`time_until_sleep` of consecutive
-    /// steps with the COM speed below `sleep_linear` and the angular speed below
-    /// `sleep_angular`, the body never put to sleep by rapier). false in runs: rapier's
-    /// sleep freezes bodies that are not at rest; true only for the measurement.
-    pub rapier_sleep: bool,
-    /// The fragment is one compound collider of balls (true in runs: cheaper
-    /// per step, `crumble-bench dynamics`); false gives it a ball collider per disc, the
-    /// baseline of the measurement.
-    pub compound: bool,
+    /// The method's speed-ups, each of which a measurement or a test may turn off
+    /// ([`Speedups`]; all on in runs).
+    pub speedups: Speedups,
     cache: Option<World>,
     /// The fragment's discs, contacts and searches of the settling under way (or last).
     probe: Probe,
@@ -107,6 +88,48 @@ pub struct Dynamics {
     cancel: Option<std::sync::Arc<Cancel>>,
     /// Figures of the last settling.
     pub last: LastRun,
+}
+
+/// The speed-ups of [`Dynamics`] over the plain method (a stepped fall, a world per
+/// fragment, a ball collider per disc, rapier's sleep, whatever sleeps frozen). All are on
+/// in runs ([`Speedups::ALL`]); `crumble-bench dynamics` turns them off one by one to
+/// measure what each saves, and the tests that each leaves the landing as it was turn
+/// them off to compare. No scene sets them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Speedups {
+    /// Start the body at the closed-form first contact of its vertical fall with the
+    /// velocity √(2 g d) of that fall (off: rapier steps the fall, for the measurement and
+    /// the test that both land alike).
+    pub ballistic: bool,
+    /// Keep the rapier world between fragments settled onto one growing deposit (off:
+    /// one world per fragment, the baseline of the measurement). Ignored with `parallel:
+    /// true`: a speculative settling's result must depend on its own reads of the deposit
+    /// only, so it always gets a world of its own.
+    pub reuse: bool,
+    /// Before freezing a sleeping body, check its static equilibrium at the scene's
+    /// friction and wake it if it fails (off: whatever sleeps is frozen).
+    pub equilibrium_gate: bool,
+    /// crumble's own sleep countdown (`time_until_sleep` of consecutive steps with the COM
+    /// speed below `sleep_linear` and the angular speed below `sleep_angular`, the body
+    /// never put to sleep by rapier). Off: rapier's island manager decides when the body
+    /// sleeps (sleep zeroes the velocity) and freezes bodies that are not at rest; only
+    /// for the measurement.
+    pub own_sleep: bool,
+    /// The fragment is one compound collider of balls (cheaper per step,
+    /// `crumble-bench dynamics`); off: a ball collider per disc, the baseline of the
+    /// measurement.
+    pub compound: bool,
+}
+
+impl Speedups {
+    /// Every speed-up on: the method as it runs.
+    pub const ALL: Speedups = Speedups {
+        ballistic: true,
+        reuse: true,
+        equilibrium_gate: true,
+        own_sleep: true,
+        compound: true,
+    };
 }
 
 /// What the last settling did, for measurements and tests.
@@ -155,11 +178,10 @@ impl Dynamics {
         Dynamics {
             params,
             corridor_scale: 1.0,
-            ballistic: true,
-            reuse: !parallel,
-            equilibrium_gate: true,
-            rapier_sleep: false,
-            compound: true,
+            speedups: Speedups {
+                reuse: !parallel,
+                ..Speedups::ALL
+            },
             cache: None,
             probe: Probe::default(),
             footprint: None,
@@ -348,8 +370,10 @@ impl SettlingMethod for Dynamics {
         let t_build = Instant::now();
         let p = self.params.clone();
         let rmax = deposit.rmax();
-        let (start, vy, drop) = self.probe.start(frag, release, deposit, self.ballistic);
-        let keep = self.reuse && !p.parallel;
+        let (start, vy, drop) = self
+            .probe
+            .start(frag, release, deposit, self.speedups.ballistic);
+        let keep = self.speedups.reuse && !p.parallel;
         let reuse = keep && self.cache.as_ref().is_some_and(|w| w.fits(deposit));
         let built = !reuse;
         if !reuse {
@@ -360,8 +384,8 @@ impl SettlingMethod for Dynamics {
             &frag.discs,
             (start.x, start.y, start.angle),
             vy,
-            self.rapier_sleep,
-            self.compound,
+            !self.speedups.own_sleep,
+            self.speedups.compound,
             deposit,
         );
         let mut count = Countdown::new(&p, vy, frag);
@@ -398,13 +422,13 @@ impl SettlingMethod for Dynamics {
             let b = w.body();
             let (v, om) = (b.linvel(), b.angvel());
             let slow = count.slow_for_long(&p, (v.x, v.y), om);
-            let asleep = if self.rapier_sleep {
+            let asleep = if !self.speedups.own_sleep {
                 b.is_sleeping()
             } else {
                 slow
             };
             if asleep {
-                if !self.equilibrium_gate {
+                if !self.speedups.equilibrium_gate {
                     rest = Rest::Stable;
                     break;
                 }
@@ -420,10 +444,10 @@ impl SettlingMethod for Dynamics {
                 // Slow for long enough but not in equilibrium (a balance on one contact
                 // beside the COM, within the sleep thresholds): not frozen, stepped on with
                 // its velocity as it is (no nudge: its unbalanced weight or torque moves it
-                // on by itself). Under rapier's own sleep (`rapier_sleep`) sleep has zeroed
+                // on by itself). Under rapier's own sleep (`own_sleep` off) sleep has zeroed
                 // the velocity; it is woken from rest.
                 count.woken();
-                if self.rapier_sleep {
+                if !self.speedups.own_sleep {
                     w.body_mut().wake_up(true);
                 }
                 continue;
@@ -546,7 +570,7 @@ impl Dynamics {
     /// that of the fragment alone on the deposit; its bits may depend on the other bodies
     /// of the batch (rapier solves every awake body's contacts together), so the batch's
     /// composition is part of the result: it is a function of the fragments' order and
-    /// the batch size only, never of the threads. rapier's own sleep (`rapier_sleep`) and
+    /// the batch size only, never of the threads. rapier's own sleep (`own_sleep` off) and
     /// a [`Cancel`] do not apply to a batch (its bodies always count down themselves and
     /// run to their rest), and [`Self::last`] is left as the last single settling set it.
     pub fn batch(
@@ -563,13 +587,13 @@ impl Dynamics {
             .zip(releases)
             .map(|(frag, &release)| {
                 let mut probe = Probe::default();
-                let (start, vy, _) = probe.start(frag, release, deposit, self.ballistic);
+                let (start, vy, _) = probe.start(frag, release, deposit, self.speedups.ballistic);
                 let (body, corridor) = w.add_body(
                     &frag.discs,
                     (start.x, start.y, start.angle),
                     vy,
                     false,
-                    self.compound,
+                    self.speedups.compound,
                     true,
                     deposit,
                 );
@@ -598,7 +622,7 @@ impl Dynamics {
                 let pose = pose_of(b);
                 let mut rest = None;
                 if slot.count.slow_for_long(&p, (v.x, v.y), om) {
-                    if !self.equilibrium_gate {
+                    if !self.speedups.equilibrium_gate {
                         rest = Some(Rest::Stable);
                     } else {
                         place(frag, &pose, &mut slot.probe.world);
