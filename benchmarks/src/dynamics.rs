@@ -37,16 +37,17 @@ mod imp {
     use crumble::core::rng::Rng;
     use crumble::io::output::Progress;
     use crumble::offlattice::checks::vertex_balance;
+    use crumble::offlattice::cycles::packing::RestCounts;
     use crumble::offlattice::cycles::Simulation;
     use crumble::offlattice::model::deposit::Deposit;
     use crumble::offlattice::model::fragments;
     use crumble::offlattice::settle::balance::{
         equilibrium_tol_for, in_equilibrium, supports_from_contacts,
     };
-    use crumble::offlattice::settle::dynamics::{Dynamics, Speedups};
+    use crumble::offlattice::settle::dynamics::{Dynamics, LastRun, Speedups};
     use crumble::offlattice::settle::kinematic::Settler;
     use crumble::offlattice::settle::{
-        centre_of_mass, find_contacts_tol, Fragment, Release, Rest, SettlingMethod,
+        centre_of_mass, find_contacts_tol, Fragment, Outcome, Release, Rest, SettlingMethod,
     };
     use crumble::scene::{DynamicsParams, OffLatticeScene, Scene, Settling};
     use std::fmt::Write;
@@ -100,6 +101,27 @@ mod imp {
         dist_ref: Vec<f64>,
     }
 
+    impl Tally {
+        /// Counts one settling from its outcome `out` and the method's record of it, `l`
+        /// (its cost and the judgement of its rest are added by the caller).
+        fn add(&mut self, out: &Outcome, l: &LastRun) {
+            self.n += 1;
+            self.steps += out.steps.sim_steps as u64;
+            self.fall += l.fall_steps as u64;
+            self.tail += l.tail_steps as u64;
+            self.creep += l.creep_steps as u64;
+            self.build += l.build_secs;
+            self.step += l.step_secs;
+            self.grow += l.grow_secs;
+            self.gate += l.gate_secs;
+            self.finish += l.finish_secs;
+            self.built += l.built as u64;
+            self.wakeups += l.wakeups as u64;
+            self.step_cap += (out.rest == Rest::StepCap) as u64;
+            self.violations += out.steps.violations as u64;
+        }
+    }
+
     fn scene(discs: usize, generations: u32, seed: u64, settling: &str) -> OffLatticeScene {
         let ron = format!(
             "OffLattice(discs: {discs}, width: 60.0, mesh: 10.0, generations: {generations}, seed: {seed}, settling: {settling})"
@@ -110,173 +132,218 @@ mod imp {
         }
     }
 
-    fn settings(mu: f64) -> Vec<Setting> {
-        let before = DynamicsParams {
-            friction: mu,
-            ..BEFORE
-        };
-        let dflt = DynamicsParams {
-            friction: mu,
-            ..DynamicsParams::DEFAULT
-        };
-        let s = |name: &str, params: &DynamicsParams, b, r, g| Setting {
-            name: format!("μ={mu} {name}"),
-            params: params.clone(),
-            ballistic: b,
-            reuse: r,
-            gate: g,
-            rapier_sleep: false,
-            compound: true,
-        };
-        let old = |name: &str, params: &DynamicsParams, b, r, g| Setting {
-            rapier_sleep: true,
-            compound: false,
-            ..s(name, params, b, r, g)
-        };
-        let cand = |dt: f64, sleep: f64, thr: f64, it: u32| DynamicsParams {
-            dt,
-            time_until_sleep: sleep,
-            sleep_linear: BEFORE.sleep_linear * thr,
-            sleep_angular: BEFORE.sleep_angular * thr,
-            solver_iterations: it,
-            ..dflt.clone()
-        };
-        // Every speed-up but the compound: a ball collider per disc, to measure the compound.
-        let balls = |name: &str, params: &DynamicsParams| Setting {
-            compound: false,
-            ..s(name, params, true, true, true)
-        };
-        // The default with rapier's contact recycling on, to measure what turning it off
-        // costs.
-        let recycling = DynamicsParams {
-            contact_recycling: true,
-            ..dflt.clone()
-        };
-        let half = DynamicsParams {
-            dt: before.dt / 2.0,
-            ..before.clone()
-        };
-        vec![
-            old(
-                "before (stepped fall, world per fragment, rapier's sleep, no gate)",
-                &before,
-                false,
-                false,
-                false,
-            ),
-            old(
-                "before at dt/2 (noise of the comparison)",
-                &half,
-                false,
-                false,
-                false,
-            ),
-            old("+ ballistic start", &before, true, false, false),
-            old(
-                "+ ballistic start + world reuse",
-                &before,
-                true,
-                true,
-                false,
-            ),
-            old("+ world reuse only", &before, false, true, false),
-            old(
-                "+ ballistic + reuse + gate (rapier's sleep, woken from rest)",
-                &before,
-                true,
-                true,
-                true,
-            ),
-            balls(
-                "+ ballistic + reuse + gate, own sleep countdown (velocity kept)",
-                &before,
-            ),
-            balls(
-                "default but a ball collider per disc and contact recycling on (the default up to b82ef2c)",
-                &recycling,
-            ),
-            s(
-                "default but contact recycling on (the default up to 3922492)",
-                &recycling,
-                true,
-                true,
-                true,
-            ),
-            s(
-                "default (all: the default sleep 0.1 s, one compound collider, no contact recycling)",
-                &dflt,
-                true,
-                true,
-                true,
-            ),
-            s(
-                "candidate: sleep 0.1 s",
-                &cand(1.0 / 120.0, 0.1, 1.0, 4),
-                true,
-                true,
-                true,
-            ),
-            s(
-                "candidate: sleep 0.1 s, thresholds ×4",
-                &cand(1.0 / 120.0, 0.1, 4.0, 4),
-                true,
-                true,
-                true,
-            ),
-            s(
-                "candidate: dt 1/60, sleep 0.1 s, thresholds ×4",
-                &cand(1.0 / 60.0, 0.1, 4.0, 4),
-                true,
-                true,
-                true,
-            ),
-            s(
-                "candidate: dt 1/60, sleep 0.1 s, thresholds ×10",
-                &cand(1.0 / 60.0, 0.1, 10.0, 4),
-                true,
-                true,
-                true,
-            ),
-            s(
-                "candidate: dt 1/60, sleep 0.1 s, thresholds ×10, 2 iterations",
-                &cand(1.0 / 60.0, 0.1, 10.0, 2),
-                true,
-                true,
-                true,
-            ),
-            s(
-                "candidate: dt 1/60, sleep 0.1 s, thresholds ×10, 1 iteration",
-                &cand(1.0 / 60.0, 0.1, 10.0, 1),
-                true,
-                true,
-                true,
-            ),
-            s(
-                "candidate: dt 1/30, sleep 0.1 s, thresholds ×10, 2 iterations",
-                &cand(1.0 / 30.0, 0.1, 10.0, 2),
-                true,
-                true,
-                true,
-            ),
-            s(
-                "candidate: dt 1/30, 16 iterations (the default's substep, dt / iterations = 1/480)",
-                &cand(1.0 / 30.0, 0.1, 1.0, 16),
-                true,
-                true,
-                true,
-            ),
-            // Last of each friction: the finest reference (speed–accuracy chart's).
-            s(
+    /// The settings of one friction, built on the plain dynamics (`before`) and the default
+    /// at that friction.
+    struct SettingsAt {
+        mu: f64,
+        before: DynamicsParams,
+        dflt: DynamicsParams,
+    }
+
+    impl SettingsAt {
+        fn new(mu: f64) -> Self {
+            SettingsAt {
+                mu,
+                before: DynamicsParams {
+                    friction: mu,
+                    ..BEFORE
+                },
+                dflt: DynamicsParams {
+                    friction: mu,
+                    ..DynamicsParams::DEFAULT
+                },
+            }
+        }
+
+        /// A setting with the speed-ups `ballistic`, `reuse` and `gate` as given, crumble's
+        /// own sleep countdown and the compound collider.
+        fn row(
+            &self,
+            name: &str,
+            params: &DynamicsParams,
+            ballistic: bool,
+            reuse: bool,
+            gate: bool,
+        ) -> Setting {
+            Setting {
+                name: format!("μ={} {name}", self.mu),
+                params: params.clone(),
+                ballistic,
+                reuse,
+                gate,
+                rapier_sleep: false,
+                compound: true,
+            }
+        }
+
+        /// A setting as [`Self::row`] with rapier's sleep and a ball collider per disc, as
+        /// the plain dynamics has.
+        fn old(
+            &self,
+            name: &str,
+            params: &DynamicsParams,
+            ballistic: bool,
+            reuse: bool,
+            gate: bool,
+        ) -> Setting {
+            Setting {
+                rapier_sleep: true,
+                compound: false,
+                ..self.row(name, params, ballistic, reuse, gate)
+            }
+        }
+
+        /// Every speed-up but the compound: a ball collider per disc, to measure the compound.
+        fn balls(&self, name: &str, params: &DynamicsParams) -> Setting {
+            Setting {
+                compound: false,
+                ..self.all(name, params)
+            }
+        }
+
+        /// Every speed-up.
+        fn all(&self, name: &str, params: &DynamicsParams) -> Setting {
+            self.row(name, params, true, true, true)
+        }
+
+        /// The default at time step `dt`, sleep after `sleep` s below the plain dynamics'
+        /// thresholds times `thr`, with `it` solver iterations.
+        fn cand(&self, dt: f64, sleep: f64, thr: f64, it: u32) -> DynamicsParams {
+            DynamicsParams {
+                dt,
+                time_until_sleep: sleep,
+                sleep_linear: BEFORE.sleep_linear * thr,
+                sleep_angular: BEFORE.sleep_angular * thr,
+                solver_iterations: it,
+                ..self.dflt.clone()
+            }
+        }
+
+        /// The plain dynamics (first: the baseline of the poses), the same at half its time
+        /// step, and the speed-ups added to it one after another.
+        fn baselines(&self) -> Vec<Setting> {
+            let before = &self.before;
+            let half = DynamicsParams {
+                dt: before.dt / 2.0,
+                ..before.clone()
+            };
+            vec![
+                self.old(
+                    "before (stepped fall, world per fragment, rapier's sleep, no gate)",
+                    before,
+                    false,
+                    false,
+                    false,
+                ),
+                self.old(
+                    "before at dt/2 (noise of the comparison)",
+                    &half,
+                    false,
+                    false,
+                    false,
+                ),
+                self.old("+ ballistic start", before, true, false, false),
+                self.old("+ ballistic start + world reuse", before, true, true, false),
+                self.old("+ world reuse only", before, false, true, false),
+                self.old(
+                    "+ ballistic + reuse + gate (rapier's sleep, woken from rest)",
+                    before,
+                    true,
+                    true,
+                    true,
+                ),
+                self.balls(
+                    "+ ballistic + reuse + gate, own sleep countdown (velocity kept)",
+                    before,
+                ),
+            ]
+        }
+
+        /// The default as it was before its last changes, and the default.
+        fn defaults(&self) -> Vec<Setting> {
+            // The default with rapier's contact recycling on, to measure what turning it off
+            // costs.
+            let recycling = DynamicsParams {
+                contact_recycling: true,
+                ..self.dflt.clone()
+            };
+            vec![
+                self.balls(
+                    "default but a ball collider per disc and contact recycling on (the default up to b82ef2c)",
+                    &recycling,
+                ),
+                self.all(
+                    "default but contact recycling on (the default up to 3922492)",
+                    &recycling,
+                ),
+                self.all(
+                    "default (all: the default sleep 0.1 s, one compound collider, no contact recycling)",
+                    &self.dflt,
+                ),
+            ]
+        }
+
+        /// Candidates for the default: coarser time steps, shorter sleep, higher thresholds,
+        /// fewer iterations.
+        fn candidates(&self) -> Vec<Setting> {
+            vec![
+                self.all(
+                    "candidate: sleep 0.1 s",
+                    &self.cand(1.0 / 120.0, 0.1, 1.0, 4),
+                ),
+                self.all(
+                    "candidate: sleep 0.1 s, thresholds ×4",
+                    &self.cand(1.0 / 120.0, 0.1, 4.0, 4),
+                ),
+                self.all(
+                    "candidate: dt 1/60, sleep 0.1 s, thresholds ×4",
+                    &self.cand(1.0 / 60.0, 0.1, 4.0, 4),
+                ),
+                self.all(
+                    "candidate: dt 1/60, sleep 0.1 s, thresholds ×10",
+                    &self.cand(1.0 / 60.0, 0.1, 10.0, 4),
+                ),
+                self.all(
+                    "candidate: dt 1/60, sleep 0.1 s, thresholds ×10, 2 iterations",
+                    &self.cand(1.0 / 60.0, 0.1, 10.0, 2),
+                ),
+                self.all(
+                    "candidate: dt 1/60, sleep 0.1 s, thresholds ×10, 1 iteration",
+                    &self.cand(1.0 / 60.0, 0.1, 10.0, 1),
+                ),
+                self.all(
+                    "candidate: dt 1/30, sleep 0.1 s, thresholds ×10, 2 iterations",
+                    &self.cand(1.0 / 30.0, 0.1, 10.0, 2),
+                ),
+                self.all(
+                    "candidate: dt 1/30, 16 iterations (the default's substep, dt / iterations = 1/480)",
+                    &self.cand(1.0 / 30.0, 0.1, 1.0, 16),
+                ),
+            ]
+        }
+
+        /// The finest reference (speed–accuracy chart's).
+        fn reference(&self) -> Setting {
+            self.all(
                 "reference (dt 1/480, 8 iterations)",
                 &DynamicsParams {
-                    friction: mu,
+                    friction: self.mu,
                     ..crumble::studies::speed_accuracy::REFERENCE
                 },
-                true,
-                true,
-                true,
-            ),
-        ]
+            )
+        }
+    }
+
+    /// The settings at friction `mu`, in the report's order: the plain dynamics first (the
+    /// baseline of the poses), the reference last.
+    fn settings(mu: f64) -> Vec<Setting> {
+        let at = SettingsAt::new(mu);
+        let mut all = at.baselines();
+        all.extend(at.defaults());
+        all.extend(at.candidates());
+        // Last of each friction: the finest reference (speed–accuracy chart's).
+        all.push(at.reference());
+        all
     }
 
     /// Gate predicate and vertex check of the rest whose discs are `world` on `deposit`
@@ -307,6 +374,46 @@ mod imp {
             (1200, 5, 10, vec![1, 2, 3])
         };
         let t_all = Instant::now();
+        let pf = per_fragment(discs, warm);
+        let mut md = String::new();
+        per_fragment_intro(&mut md, quick, discs, &pf);
+        per_fragment_table(&mut md, &pf);
+        floor_section(&mut md, quick, &pf);
+        equilibria_section(&mut md, discs, gens, &seeds);
+        recycling_runs(&mut md, discs, gens, quick);
+        md.replace(
+            "{SECONDS}",
+            &format!("{:.0}", t_all.elapsed().as_secs_f64()),
+        )
+    }
+
+    /// What the part "per fragment" measured: the `nfrag` fragments of generation `g`,
+    /// the kinematic rule's mean cost on them (µs), and each setting with its method and
+    /// tally.
+    struct PerFragment {
+        g: u32,
+        nfrag: usize,
+        kin_us: f64,
+        all: Vec<(Setting, Dynamics, Tally)>,
+    }
+
+    /// The method of setting `s`, with an empty tally.
+    fn method(s: Setting) -> (Setting, Dynamics, Tally) {
+        let mut d = Dynamics::new(s.params.clone());
+        d.speedups = Speedups {
+            ballistic: s.ballistic,
+            reuse: s.reuse,
+            equilibrium_gate: s.gate,
+            own_sleep: !s.rapier_sleep,
+            compound: s.compound,
+        };
+        (s, d, Tally::default())
+    }
+
+    /// A kinematic run of `discs` discs to generation `warm`; the fragments of the next
+    /// generation released from the run's own poses onto the same deposit, grown by the
+    /// kinematic rule's rests, and settled by `Kinematic` and by every setting in turn.
+    fn per_fragment(discs: usize, warm: u32) -> PerFragment {
         let base = scene(discs, warm + 1, 1, "Kinematic");
         let mut progress = Progress::new("dynamics bench", 0, "discs", true);
         let (mut sim, _) = Simulation::new(&base, &mut progress).expect("scene runs");
@@ -320,17 +427,7 @@ mod imp {
         let mut all: Vec<(Setting, Dynamics, Tally)> = [0.5, 0.0]
             .into_iter()
             .flat_map(settings)
-            .map(|s| {
-                let mut d = Dynamics::new(s.params.clone());
-                d.speedups = Speedups {
-                    ballistic: s.ballistic,
-                    reuse: s.reuse,
-                    equilibrium_gate: s.gate,
-                    own_sleep: !s.rapier_sleep,
-                    compound: s.compound,
-                };
-                (s, d, Tally::default())
-            })
+            .map(method)
             .collect();
         let mut rng = Rng::new(base.seed, g as u64);
         let mut dep = Deposit::with_capacity(base.width, sim.rmax, sim.deposit.len());
@@ -344,46 +441,7 @@ mod imp {
             kin.settle(&frag, rel, &dep);
             kin_tally.secs += cpu_now() - t0;
             kin_tally.n += 1;
-            let mut before: [(f64, f64); 2] = [(0.0, 0.0); 2];
-            let mut poses = Vec::with_capacity(all.len());
-            for (i, (s, d, t)) in all.iter_mut().enumerate() {
-                let t0 = cpu_now();
-                let out = d.settle(&frag, rel, &dep);
-                t.secs += cpu_now() - t0;
-                t.n += 1;
-                t.steps += out.steps.sim_steps as u64;
-                let l = &d.last;
-                t.fall += l.fall_steps as u64;
-                t.tail += l.tail_steps as u64;
-                t.creep += l.creep_steps as u64;
-                t.build += l.build_secs;
-                t.step += l.step_secs;
-                t.grow += l.grow_secs;
-                t.gate += l.gate_secs;
-                t.finish += l.finish_secs;
-                t.built += l.built as u64;
-                t.wakeups += l.wakeups as u64;
-                t.step_cap += (out.rest == Rest::StepCap) as u64;
-                t.violations += out.steps.violations as u64;
-                let (a, b) = judge(d.world(), &dep, s.params.friction, s.params.contact_tol);
-                t.fail_nnls += a as u64;
-                t.fail_vertex += b as u64;
-                let per_mu = i / (all_len_per_mu());
-                if i % all_len_per_mu() == 0 {
-                    before[per_mu] = (out.pose.x, out.pose.y);
-                }
-                let (bx, by) = before[per_mu];
-                t.dist
-                    .push(((out.pose.x - bx).powi(2) + (out.pose.y - by).powi(2)).sqrt());
-                poses.push((out.pose.x, out.pose.y));
-            }
-            let per = all_len_per_mu();
-            for (i, (_, _, t)) in all.iter_mut().enumerate() {
-                let (rx, ry) = poses[(i / per) * per + per - 1];
-                let (x, y) = poses[i];
-                t.dist_ref
-                    .push(((x - rx).powi(2) + (y - ry).powi(2)).sqrt());
-            }
+            settle_all(&mut all, &frag, rel, &dep);
             for &(x, y, r) in kin.world() {
                 dep.insert(x, y, r);
             }
@@ -391,8 +449,57 @@ mod imp {
                 eprintln!("bench dynamics: fragment {k} of {nfrag}");
             }
         }
-        let kin_us = kin_tally.secs / kin_tally.n as f64 * 1e6;
-        let mut md = String::new();
+        PerFragment {
+            g,
+            nfrag,
+            kin_us: kin_tally.secs / kin_tally.n as f64 * 1e6,
+            all,
+        }
+    }
+
+    /// Settles `frag` from `rel` onto `dep` by every setting's method in turn, into its
+    /// tally: the cost, the method's figures, the judgement of the rest, and the final
+    /// COM's distances from the plain dynamics' and from the reference's at the same
+    /// friction.
+    fn settle_all(
+        all: &mut [(Setting, Dynamics, Tally)],
+        frag: &Fragment,
+        rel: Release,
+        dep: &Deposit,
+    ) {
+        let mut before: [(f64, f64); 2] = [(0.0, 0.0); 2];
+        let mut poses = Vec::with_capacity(all.len());
+        for (i, (s, d, t)) in all.iter_mut().enumerate() {
+            let t0 = cpu_now();
+            let out = d.settle(frag, rel, dep);
+            t.secs += cpu_now() - t0;
+            t.add(&out, &d.last);
+            let (a, b) = judge(d.world(), dep, s.params.friction, s.params.contact_tol);
+            t.fail_nnls += a as u64;
+            t.fail_vertex += b as u64;
+            let per_mu = i / (all_len_per_mu());
+            if i % all_len_per_mu() == 0 {
+                before[per_mu] = (out.pose.x, out.pose.y);
+            }
+            let (bx, by) = before[per_mu];
+            t.dist
+                .push(((out.pose.x - bx).powi(2) + (out.pose.y - by).powi(2)).sqrt());
+            poses.push((out.pose.x, out.pose.y));
+        }
+        let per = all_len_per_mu();
+        for (i, (_, _, t)) in all.iter_mut().enumerate() {
+            let (rx, ry) = poses[(i / per) * per + per - 1];
+            let (x, y) = poses[i];
+            t.dist_ref
+                .push(((x - rx).powi(2) + (y - ry).powi(2)).sqrt());
+        }
+    }
+
+    /// The report's title and the explanation of the part "per fragment".
+    fn per_fragment_intro(md: &mut String, quick: bool, discs: usize, pf: &PerFragment) {
+        let PerFragment {
+            g, nfrag, kin_us, ..
+        } = *pf;
         let _ = write!(
             md,
             "# Rigid-body dynamics: where the time goes, the plain method and its speed-ups\n\n\
@@ -408,8 +515,12 @@ Time shares of the dynamics' own wall time: **world** = building (or checking an
             if quick { " --quick" } else { "" },
             BEFORE.time_until_sleep
         );
+    }
+
+    /// The table of the part "per fragment": a row per setting, and the parameters.
+    fn per_fragment_table(md: &mut String, pf: &PerFragment) {
         md.push_str("| setting | µs per fragment | ratio | steps | fall | contact | of which creep | tail | world | steps | grow | gate | worlds built | wakeups | step cap | violations | agree | mean d | mean d ref | p90 d ref | not eq. NNLS | not eq. vertex |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
-        for (s, _, t) in &all {
+        for (s, _, t) in &pf.all {
             let n = t.n as f64;
             // Shares of the method's wall time inside its calls (the phases are timed in
             // wall time; dividing by the CPU-time cost would exceed 100 % under load).
@@ -425,7 +536,7 @@ Time shares of the dynamics' own wall time: **world** = building (or checking an
                 md,
                 "| {} | {us:.0} | {:.1} | {:.0} | {:.0} | {:.0} | {:.0} | {:.0} | {:.0} % | {:.0} % | {:.1} % | {:.1} % | {} | {} | {} | {} | {agree:.2} | {mean_d:.3} | {mean_r:.3} | {p90_r:.3} | {} | {} |",
                 s.name,
-                us / kin_us,
+                us / pf.kin_us,
                 t.steps as f64 / n,
                 t.fall as f64 / n,
                 (t.steps - t.fall - t.tail) as f64 / n,
@@ -449,8 +560,12 @@ Time shares of the dynamics' own wall time: **world** = building (or checking an
             DynamicsParams::DEFAULT,
             BEFORE
         );
+    }
 
-        // The floor of one rapier step, and what it leaves of the 30× target.
+    /// The floor of one rapier step, and what it leaves of the 30× target: measured, then
+    /// set against the default's own steps on the fragments of the part "per fragment".
+    fn floor_section(md: &mut String, quick: bool, pf: &PerFragment) {
+        let kin_us = pf.kin_us;
         let floor_steps = if quick { 2_000 } else { 20_000 };
         let floor = step_floor(floor_steps);
         let budget = 30.0 * kin_us;
@@ -464,7 +579,8 @@ The last column is the ratio to the kinematic rule of the default's rapier steps
 | default | µs per step | steps per fragment | of which after the first contact | simulated seconds after the first contact | steps the 30× target allows at the floor | at the default's µs per step | ratio of its steps above the one-disc step |\n|---|---:|---:|---:|---:|---:|---:|---:|\n",
             budget / floor
         );
-        for (s, _, t) in all
+        for (s, _, t) in pf
+            .all
             .iter()
             .filter(|(s, _, _)| s.name.contains("default (all"))
         {
@@ -489,8 +605,42 @@ The last column is the ratio to the kinematic rule of the default's rapier steps
             );
         }
         md.push('\n');
+    }
 
-        // Whole runs.
+    /// The rests of whole runs at one friction, judged as they are frozen, and what the
+    /// runs' statistics counted.
+    #[derive(Default)]
+    struct Judged {
+        n: u64,
+        wake: u64,
+        cap: u64,
+        viol: u64,
+        f_nnls: u64,
+        f_vertex: u64,
+        /// Seconds of the runs, summed.
+        secs: f64,
+    }
+
+    impl Judged {
+        /// Judges the rest whose discs are `world` on `deposit` ([`judge`]).
+        fn judge(&mut self, world: &[(f64, f64, f64)], deposit: &Deposit, mu: f64, tol: f64) {
+            let (a, b) = judge(world, deposit, mu, tol);
+            self.n += 1;
+            self.f_nnls += a as u64;
+            self.f_vertex += b as u64;
+        }
+
+        /// Adds a phase's wakeups, step caps and violations.
+        fn rests(&mut self, r: &RestCounts) {
+            self.wake += r.wakeups;
+            self.cap += r.step_cap;
+            self.viol += r.violations;
+        }
+    }
+
+    /// Whole runs by the default `Dynamics` at μ = 0.5 and μ = 0 over `seeds`: how many of
+    /// their rests are static equilibria at their own friction.
+    fn equilibria_section(md: &mut String, discs: usize, gens: u32, seeds: &[u64]) {
         let _ = write!(
             md,
             "## Rests of whole dynamics runs: static equilibria at their own friction\n\n\
@@ -498,53 +648,19 @@ Runs of the shipped dynamics scene's system ({discs} discs, width 60, mesh 10, {
 | μ | fragments | wakeups | step cap | violations | not eq. NNLS | not eq. vertex | equilibria (vertex) | seconds per run |\n|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n"
         );
         for mu in [0.5, 0.0] {
-            let (mut n, mut wake, mut cap, mut viol, mut f_nnls, mut f_vertex) =
-                (0u64, 0u64, 0u64, 0u64, 0u64, 0u64);
-            let mut secs = 0.0;
-            for &seed in &seeds {
-                let sc = scene(discs, gens, seed, &format!("Dynamics(friction: {mu:?})"));
-                let tol = match &sc.settling {
-                    Settling::Dynamics(p) => p.contact_tol,
-                    _ => unreachable!(),
-                };
-                let t0 = Instant::now();
-                let mut progress = Progress::new("dynamics run", 0, "discs", true);
-                let (mut sim, s0) = Simulation::new(&sc, &mut progress).expect("scene runs");
-                wake += s0.rests.wakeups;
-                cap += s0.rests.step_cap;
-                viol += s0.rests.violations;
-                // Generation 0's rests: the deposit's discs one by one, each against those
-                // before it (every one settled alone, in order).
-                let d0 = &sim.deposit;
-                let mut prefix = Deposit::with_capacity(sc.width, sim.rmax, d0.len());
-                for disc in d0.discs() {
-                    let w = [(disc.x, disc.y, disc.r)];
-                    let (a, b) = judge(&w, &prefix, mu, tol);
-                    n += 1;
-                    f_nnls += a as u64;
-                    f_vertex += b as u64;
-                    prefix.insert(disc.x, disc.y, disc.r);
-                }
-                for g in 1..=gens {
-                    let (st, _) = sim.generation_observed(g, &mut |s| {
-                        let before = s.deposit.len() - s.fragment.len();
-                        let mut prior =
-                            Deposit::with_capacity(s.deposit.width(), s.deposit.rmax(), before);
-                        for d in &s.deposit.discs()[..before] {
-                            prior.insert(d.x, d.y, d.r);
-                        }
-                        let (a, b) = judge(s.world, &prior, mu, tol);
-                        n += 1;
-                        f_nnls += a as u64;
-                        f_vertex += b as u64;
-                    });
-                    wake += st.rests.wakeups;
-                    cap += st.rests.step_cap;
-                    viol += st.rests.violations;
-                }
-                secs += t0.elapsed().as_secs_f64();
-                eprintln!("bench dynamics: run μ = {mu} seed {seed} done");
+            let mut j = Judged::default();
+            for &seed in seeds {
+                judged_run(&mut j, discs, gens, seed, mu);
             }
+            let Judged {
+                n,
+                wake,
+                cap,
+                viol,
+                f_nnls,
+                f_vertex,
+                secs,
+            } = j;
             let _ = writeln!(
                 md,
                 "| {mu} | {n} | {wake} | {cap} | {viol} | {f_nnls} | {f_vertex} | {:.4} | {:.1} |",
@@ -552,11 +668,42 @@ Runs of the shipped dynamics scene's system ({discs} discs, width 60, mesh 10, {
                 secs / seeds.len() as f64
             );
         }
-        recycling_runs(&mut md, discs, gens, quick);
-        md.replace(
-            "{SECONDS}",
-            &format!("{:.0}", t_all.elapsed().as_secs_f64()),
-        )
+    }
+
+    /// A whole run by the default `Dynamics` at friction `mu`, every rest judged into `j`
+    /// at the moment it is frozen.
+    fn judged_run(j: &mut Judged, discs: usize, gens: u32, seed: u64, mu: f64) {
+        let sc = scene(discs, gens, seed, &format!("Dynamics(friction: {mu:?})"));
+        let tol = match &sc.settling {
+            Settling::Dynamics(p) => p.contact_tol,
+            _ => unreachable!(),
+        };
+        let t0 = Instant::now();
+        let mut progress = Progress::new("dynamics run", 0, "discs", true);
+        let (mut sim, s0) = Simulation::new(&sc, &mut progress).expect("scene runs");
+        j.rests(&s0.rests);
+        // Generation 0's rests: the deposit's discs one by one, each against those
+        // before it (every one settled alone, in order).
+        let d0 = &sim.deposit;
+        let mut prefix = Deposit::with_capacity(sc.width, sim.rmax, d0.len());
+        for disc in d0.discs() {
+            let w = [(disc.x, disc.y, disc.r)];
+            j.judge(&w, &prefix, mu, tol);
+            prefix.insert(disc.x, disc.y, disc.r);
+        }
+        for g in 1..=gens {
+            let (st, _) = sim.generation_observed(g, &mut |s| {
+                let before = s.deposit.len() - s.fragment.len();
+                let mut prior = Deposit::with_capacity(s.deposit.width(), s.deposit.rmax(), before);
+                for d in &s.deposit.discs()[..before] {
+                    prior.insert(d.x, d.y, d.r);
+                }
+                j.judge(s.world, &prior, mu, tol);
+            });
+            j.rests(&st.rests);
+        }
+        j.secs += t0.elapsed().as_secs_f64();
+        eprintln!("bench dynamics: run μ = {mu} seed {seed} done");
     }
 
     /// Mean and standard error of the mean.

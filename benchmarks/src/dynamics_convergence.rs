@@ -286,28 +286,55 @@ mod imp {
         (d.max_steps as f64 * d.dt / dt).round() as u32
     }
 
+    /// Appends to `rows` a family of `settings` (label, parameters), the one at index
+    /// `reference` being its reference.
+    fn family(
+        rows: &mut Vec<Row>,
+        family: &'static str,
+        reference: usize,
+        settings: Vec<(String, DynamicsParams)>,
+    ) {
+        for (i, (label, params)) in settings.into_iter().enumerate() {
+            let default = params == DynamicsParams::DEFAULT;
+            rows.push(Row {
+                family,
+                label,
+                params,
+                reference: i == reference,
+                default,
+            });
+        }
+    }
+
+    /// The default with one change, `f`.
+    fn with(f: impl FnOnce(&mut DynamicsParams)) -> DynamicsParams {
+        let mut p = DynamicsParams::DEFAULT;
+        f(&mut p);
+        p
+    }
+
     fn rows() -> Vec<Row> {
-        let d = DynamicsParams::DEFAULT;
         let mut rows = Vec::new();
-        let mut family =
-            |family: &'static str, reference: usize, settings: Vec<(String, DynamicsParams)>| {
-                for (i, (label, params)) in settings.into_iter().enumerate() {
-                    let default = params == d;
-                    rows.push(Row {
-                        family,
-                        label,
-                        params,
-                        reference: i == reference,
-                        default,
-                    });
-                }
-            };
-        let with = |f: &dyn Fn(&mut DynamicsParams)| {
-            let mut p = d.clone();
-            f(&mut p);
-            p
-        };
+        time_step_families(&mut rows);
+        contact_families(&mut rows);
+        sleep_families(&mut rows);
         family(
+            &mut rows,
+            "bond tolerance = contact tolerance (radii; no finer end: the default is the reference)",
+            2,
+            [0.005, 0.01, 0.02, 0.05]
+                .iter()
+                .map(|&t| (format!("contact_tol {t}"), with(|p| p.contact_tol = t)))
+                .collect(),
+        );
+        rows
+    }
+
+    /// The families of the integration: the time step (at the default's substeps and at a
+    /// fixed substep), the substeps and the PGS iterations.
+    fn time_step_families(rows: &mut Vec<Row>) {
+        family(
+            rows,
             "dt, the default's substeps",
             3,
             [60.0, 120.0, 240.0, 480.0]
@@ -315,7 +342,7 @@ mod imp {
                 .map(|&h| {
                     (
                         format!("dt = 1/{h}"),
-                        with(&|p| {
+                        with(|p| {
                             p.dt = 1.0 / h;
                             p.max_steps = same_cap(p.dt)
                         }),
@@ -324,6 +351,7 @@ mod imp {
                 .collect(),
         );
         family(
+            rows,
             "dt, substep 1/960 s",
             3,
             [(60.0, 16), (120.0, 8), (240.0, 4), (480.0, 2)]
@@ -331,7 +359,7 @@ mod imp {
                 .map(|&(h, n)| {
                     (
                         format!("dt = 1/{h}, {n} substeps"),
-                        with(&|p| {
+                        with(|p| {
                             p.dt = 1.0 / h;
                             p.max_steps = same_cap(p.dt);
                             p.solver_iterations = n
@@ -341,14 +369,16 @@ mod imp {
                 .collect(),
         );
         family(
+            rows,
             "substeps at dt = 1/120",
             4,
             [1u32, 2, 4, 8, 16]
                 .iter()
-                .map(|&n| (format!("{n} substeps"), with(&|p| p.solver_iterations = n)))
+                .map(|&n| (format!("{n} substeps"), with(|p| p.solver_iterations = n)))
                 .collect(),
         );
         family(
+            rows,
             "PGS iterations",
             2,
             [1u32, 2, 4]
@@ -356,28 +386,36 @@ mod imp {
                 .map(|&n| {
                     (
                         format!("{n} PGS iterations"),
-                        with(&|p| p.pgs_iterations = n),
+                        with(|p| p.pgs_iterations = n),
                     )
                 })
                 .collect(),
         );
+    }
+
+    /// The families of the contacts: their natural frequency and damping ratio, the
+    /// prediction distance and rapier's contact recycling.
+    fn contact_families(rows: &mut Vec<Row>) {
         family(
+            rows,
             "contact natural frequency",
             3,
             [60.0, 120.0, 240.0, 480.0]
                 .iter()
-                .map(|&f| (format!("{f} Hz"), with(&|p| p.contact_frequency = f)))
+                .map(|&f| (format!("{f} Hz"), with(|p| p.contact_frequency = f)))
                 .collect(),
         );
         family(
+            rows,
             "contact damping ratio (no finer end: the default is the reference)",
             1,
             [5.0, 10.0, 20.0]
                 .iter()
-                .map(|&z| (format!("damping {z}"), with(&|p| p.contact_damping = z)))
+                .map(|&z| (format!("damping {z}"), with(|p| p.contact_damping = z)))
                 .collect(),
         );
         family(
+            rows,
             "prediction distance (no finer end: the default is the reference)",
             1,
             [0.01, 0.02, 0.05]
@@ -385,12 +423,13 @@ mod imp {
                 .map(|&x| {
                     (
                         format!("prediction {x}"),
-                        with(&|p| p.prediction_distance = x),
+                        with(|p| p.prediction_distance = x),
                     )
                 })
                 .collect(),
         );
         family(
+            rows,
             "contact recycling (off: every pair recomputed every step, the finest)",
             0,
             [false, true]
@@ -398,12 +437,18 @@ mod imp {
                 .map(|&r| {
                     (
                         format!("recycling {}", if r { "on" } else { "off" }),
-                        with(&|p| p.contact_recycling = r),
+                        with(|p| p.contact_recycling = r),
                     )
                 })
                 .collect(),
         );
+    }
+
+    /// The families of the sleep: its thresholds, its duration and where the speed is
+    /// judged.
+    fn sleep_families(rows: &mut Vec<Row>) {
         family(
+            rows,
             "sleep thresholds (× the default's 0.05 radii/s and 0.5 rad/s)",
             0,
             [0.25, 0.5, 1.0, 4.0]
@@ -411,7 +456,7 @@ mod imp {
                 .map(|&k| {
                     (
                         format!("thresholds × {k}"),
-                        with(&|p| {
+                        with(|p| {
                             p.sleep_linear = DynamicsParams::DEFAULT.sleep_linear * k;
                             p.sleep_angular = DynamicsParams::DEFAULT.sleep_angular * k
                         }),
@@ -420,30 +465,23 @@ mod imp {
                 .collect(),
         );
         family(
+            rows,
             "sleep duration",
             3,
             [0.05, 0.1, 0.2, 0.4]
                 .iter()
-                .map(|&t| (format!("{t} s"), with(&|p| p.time_until_sleep = t)))
+                .map(|&t| (format!("{t} s"), with(|p| p.time_until_sleep = t)))
                 .collect(),
         );
         family(
+            rows,
             "sleep speed judged at",
             1,
             [SleepSpeed::CentreOfMass, SleepSpeed::FarthestPoint]
                 .iter()
-                .map(|&s| (format!("{s:?}"), with(&|p| p.sleep_speed = s)))
+                .map(|&s| (format!("{s:?}"), with(|p| p.sleep_speed = s)))
                 .collect(),
         );
-        family(
-            "bond tolerance = contact tolerance (radii; no finer end: the default is the reference)",
-            2,
-            [0.005, 0.01, 0.02, 0.05]
-                .iter()
-                .map(|&t| (format!("contact_tol {t}"), with(&|p| p.contact_tol = t)))
-                .collect(),
-        );
-        rows
     }
 
     /// The rows run at μ = 0 too: the switches the packing was found to depend on, and the

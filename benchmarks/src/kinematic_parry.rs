@@ -127,30 +127,83 @@ pub fn kinematic_parry(quick: bool) -> String {
     stamp.stamp(&one.install(|| run(quick)))
 }
 
+/// The methods compared, in the order each fragment is settled by them (the first is the
+/// reference the others are compared with).
+const NAMES: [&str; 3] = [
+    "Kinematic",
+    "KinematicParry",
+    "KinematicParryNonlinearPivot",
+];
+
+/// The benchmark's scene: its size, the generations of warm-up and those measured.
+struct Sizes {
+    discs: usize,
+    width: f64,
+    warm: u32,
+    measured: u32,
+}
+
+impl Sizes {
+    fn new(quick: bool) -> Self {
+        let (discs, width, warm, measured) = if quick {
+            (1500, 60.0, 2, 1)
+        } else {
+            (4000, 100.0, 4, 3)
+        };
+        Sizes {
+            discs,
+            width,
+            warm,
+            measured,
+        }
+    }
+
+    /// The scene, as RON (the whole runs change its settling).
+    fn ron(&self) -> String {
+        format!(
+            "OffLattice(discs: {}, width: {:.1}, mesh: 10.0, generations: {}, seed: 1)",
+            self.discs,
+            self.width,
+            self.warm + self.measured
+        )
+    }
+}
+
 fn run(quick: bool) -> String {
-    let (discs, width, warm, measured) = if quick {
-        (1500, 60.0, 2, 1)
-    } else {
-        (4000, 100.0, 4, 3)
-    };
-    let ron = format!(
-        "OffLattice(discs: {discs}, width: {width:.1}, mesh: 10.0, generations: {}, seed: 1)",
-        warm + measured
-    );
+    let sizes = Sizes::new(quick);
+    let ron = sizes.ron();
     let scene: OffLatticeScene = match Scene::from_ron(&ron) {
         Ok(Scene::OffLattice(s)) => s,
         _ => unreachable!("the benchmark scene is valid"),
     };
+    let m = measure(&scene, sizes.warm, sizes.measured);
+    let mut out = String::new();
+    header(&mut out, quick, &sizes);
+    methods_table(&mut out, &m.tally);
+    cast_table(&mut out, &m.shadow, &m.own);
+    let _ = writeln!(out, "\n{}", whole_runs(&ron, sizes.warm + sizes.measured));
+    out
+}
+
+/// What the measured generations gave: each method's tally (in the order of [`NAMES`]),
+/// and how the rotational cast compared with the closed form on the closed form's own
+/// turns (`shadow`) and on the nonlinear method's (`own`).
+struct Measured {
+    tally: [Tally; 3],
+    shadow: NonlinearStats,
+    own: NonlinearStats,
+}
+
+/// Runs `scene` by `Kinematic` to generation `warm`, then, for each of the `measured`
+/// generations after it, settles every fragment of the cut by each method (and by the
+/// shadowed `KinematicParry`) from the same release onto the same deposit, grown by
+/// `Kinematic`'s rests.
+fn measure(scene: &OffLatticeScene, warm: u32, measured: u32) -> Measured {
     let mut progress = Progress::new("kinematic-parry bench", 0, "discs", true);
-    let (mut sim, _) = Simulation::new(&scene, &mut progress).expect("scene runs");
+    let (mut sim, _) = Simulation::new(scene, &mut progress).expect("scene runs");
     for g in 1..=warm {
         sim.generation(g);
     }
-    let names = [
-        "Kinematic",
-        "KinematicParry",
-        "KinematicParryNonlinearPivot",
-    ];
     let mut kin = Settler::new(scene.max_pivot_steps);
     let mut par = KinematicParry::new(Settler::new(scene.max_pivot_steps), false);
     let (mut non, non_stats) = shadowed(scene.max_pivot_steps, true);
@@ -166,33 +219,7 @@ fn run(quick: bool) -> String {
             let x = rng.uniform() * scene.width;
             let rel = Release { x, angle };
             let methods: [&mut dyn SettlingMethod; 3] = [&mut kin, &mut par, &mut non];
-            let mut reference: Vec<(f64, f64, f64)> = Vec::new();
-            let mut ref_rest = Rest::Stable;
-            for (k, m) in methods.into_iter().enumerate() {
-                let t0 = Instant::now();
-                let out = m.settle(&frag, rel, &dep);
-                let t = &mut tally[k];
-                t.time += t0.elapsed();
-                t.fragments += 1;
-                t.discs += frag.len() as u64;
-                t.pivots += out.steps.pivots as u64;
-                t.violations += out.steps.violations as u64;
-                t.jammed += (out.rest == Rest::Jammed) as u64;
-                t.hanging += (out.rest == Rest::Hanging) as u64;
-                t.frozen += (out.rest == Rest::Frozen) as u64;
-                if k == 0 {
-                    reference = m.world().to_vec();
-                    ref_rest = out.rest;
-                }
-                let d = reference
-                    .iter()
-                    .zip(m.world())
-                    .map(|(p, q)| (p.0 - q.0).abs().max((p.1 - q.1).abs()))
-                    .fold(0.0f64, f64::max);
-                t.worst = t.worst.max(d);
-                t.moved += (d > 1e-9) as u64;
-                t.same_rest += (out.rest == ref_rest) as u64;
-            }
+            let reference = settle_each(methods, &frag, rel, &dep, &mut tally);
             shadow.settle(&frag, rel, &dep);
             for &(x, y, r) in &reference {
                 dep.insert(x, y, r);
@@ -200,8 +227,59 @@ fn run(quick: bool) -> String {
         }
         sim.generation(g);
     }
+    let shadow = *shadow_stats.lock().expect("the stats' lock");
+    let own = *non_stats.lock().expect("the stats' lock");
+    Measured { tally, shadow, own }
+}
 
-    let mut out = String::new();
+/// Settles `frag` by each of `methods` in turn from `rel` onto `dep`, each timed and
+/// compared with the first's rest into its tally; returns the first's discs (the
+/// reference, which the deposit grows by).
+fn settle_each(
+    methods: [&mut dyn SettlingMethod; 3],
+    frag: &Fragment,
+    rel: Release,
+    dep: &Deposit,
+    tally: &mut [Tally; 3],
+) -> Vec<(f64, f64, f64)> {
+    let mut reference: Vec<(f64, f64, f64)> = Vec::new();
+    let mut ref_rest = Rest::Stable;
+    for (k, m) in methods.into_iter().enumerate() {
+        let t0 = Instant::now();
+        let out = m.settle(frag, rel, dep);
+        let t = &mut tally[k];
+        t.time += t0.elapsed();
+        t.fragments += 1;
+        t.discs += frag.len() as u64;
+        t.pivots += out.steps.pivots as u64;
+        t.violations += out.steps.violations as u64;
+        t.jammed += (out.rest == Rest::Jammed) as u64;
+        t.hanging += (out.rest == Rest::Hanging) as u64;
+        t.frozen += (out.rest == Rest::Frozen) as u64;
+        if k == 0 {
+            reference = m.world().to_vec();
+            ref_rest = out.rest;
+        }
+        let d = reference
+            .iter()
+            .zip(m.world())
+            .map(|(p, q)| (p.0 - q.0).abs().max((p.1 - q.1).abs()))
+            .fold(0.0f64, f64::max);
+        t.worst = t.worst.max(d);
+        t.moved += (d > 1e-9) as u64;
+        t.same_rest += (out.rest == ref_rest) as u64;
+    }
+    reference
+}
+
+/// The report's title and what was measured on what.
+fn header(out: &mut String, quick: bool, sizes: &Sizes) {
+    let Sizes {
+        discs,
+        width,
+        warm,
+        measured,
+    } = *sizes;
     let _ = writeln!(
         out,
         "# Kinematic rule: closed forms against parry2d-f64\n\n\
@@ -215,11 +293,15 @@ fn run(quick: bool) -> String {
         warm + 1,
         warm + measured
     );
+}
+
+/// The methods' table (cost and outcomes against Kinematic's) and their cost ratios.
+fn methods_table(out: &mut String, tally: &[Tally; 3]) {
     let _ = writeln!(
         out,
         "| method | fragments | µs per fragment | µs per disc | pivot steps per fragment | rest kind as Kinematic | fragments moved > 1e-9 from Kinematic | largest position difference | jammed | hanging | frozen | violations |\n|---|---|---|---|---|---|---|---|---|---|---|---|"
     );
-    for (name, t) in names.iter().zip(&tally) {
+    for (name, t) in NAMES.iter().zip(tally) {
         let _ = writeln!(
             out,
             "| {name} | {} | {:.1} | {:.2} | {:.2} | {} | {} | {:.1e} | {} | {} | {} | {} |",
@@ -243,23 +325,12 @@ fn run(quick: bool) -> String {
         tally[1].time.as_secs_f64() / base,
         tally[2].time.as_secs_f64() / base
     );
-    let st = |s: &NonlinearStats| {
-        let pct = |a: u64, b: u64| 100.0 * a as f64 / b.max(1) as f64;
-        format!(
-            "| {} | {} | {} ({:.1} %) | {} ({:.1} %) | {} ({:.1} %) | {} | {} ({:.1} %) |",
-            s.turns,
-            s.closed_contacts,
-            s.missed,
-            pct(s.missed, s.closed_contacts),
-            s.later,
-            pct(s.later, s.closed_contacts),
-            s.earlier,
-            pct(s.earlier, s.turns),
-            s.closed_blocked,
-            s.missed_blocked,
-            pct(s.missed_blocked, s.closed_blocked)
-        )
-    };
+}
+
+/// The section on parry's rotational cast: how its first contacts compare with the closed
+/// form's on the closed form's own turns (`shadow`) and on the nonlinear method's (`own`),
+/// and what a turn costs by each.
+fn cast_table(out: &mut String, shadow: &NonlinearStats, own: &NonlinearStats) {
     let _ = writeln!(
         out,
         "## parry's rotational cast for the pivot turn\n\n\
@@ -273,19 +344,34 @@ fn run(quick: bool) -> String {
          | run | turns solved | closed-form contacts within the turn | missed | later | earlier | closed form blocked at once | of those, cast not at 0 |\n|---|---|---|---|---|---|---|---|",
         NONLINEAR_ANGLE_TOL
     );
-    let shadow_stats = *shadow_stats.lock().expect("the stats' lock");
-    let non_stats = *non_stats.lock().expect("the stats' lock");
-    let _ = writeln!(out, "| shadow (closed form's turns) {}", st(&shadow_stats));
-    let _ = writeln!(out, "| own turns {}", st(&non_stats));
-    let turns = shadow_stats.turns.max(1) as f64;
+    let _ = writeln!(out, "| shadow (closed form's turns) {}", cast_row(shadow));
+    let _ = writeln!(out, "| own turns {}", cast_row(own));
+    let turns = shadow.turns.max(1) as f64;
     let _ = writeln!(
         out,
         "\nCost per pivot turn (shadow): closed form {:.2} µs, rotational cast {:.0} µs.",
-        shadow_stats.closed_secs * 1e6 / turns,
-        shadow_stats.cast_secs * 1e6 / turns
+        shadow.closed_secs * 1e6 / turns,
+        shadow.cast_secs * 1e6 / turns
     );
-    let _ = writeln!(out, "\n{}", whole_runs(&ron, warm + measured));
-    out
+}
+
+/// The cells of one row of the cast's table after its name.
+fn cast_row(s: &NonlinearStats) -> String {
+    let pct = |a: u64, b: u64| 100.0 * a as f64 / b.max(1) as f64;
+    format!(
+        "| {} | {} | {} ({:.1} %) | {} ({:.1} %) | {} ({:.1} %) | {} | {} ({:.1} %) |",
+        s.turns,
+        s.closed_contacts,
+        s.missed,
+        pct(s.missed, s.closed_contacts),
+        s.later,
+        pct(s.later, s.closed_contacts),
+        s.earlier,
+        pct(s.earlier, s.turns),
+        s.closed_blocked,
+        s.missed_blocked,
+        pct(s.missed_blocked, s.closed_blocked)
+    )
 }
 
 /// Largest distance from a disc of `a` to the nearest disc of `b` (x periodic): the two

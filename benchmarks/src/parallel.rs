@@ -143,10 +143,61 @@ fn share(sp: &Speculation) -> String {
         .map_or("—".into(), |k| format!("{:.0} %", 100.0 * k))
 }
 
+/// A size of the full benchmark, or of the quick one (a twentieth).
+fn scale(quick: bool, n: usize) -> usize {
+    if quick {
+        n / 20
+    } else {
+        n
+    }
+}
+
+/// The configurations of the part "one thread against two": (label, threads, lanes).
+const CONFIGS: [(&str, usize, bool); 3] =
+    [("1", 1, false), ("2 split", 2, false), ("2 lanes", 2, true)];
+
+/// The numbers of lanes of the part "lanes".
+const LANES: [usize; 3] = [1, 2, 4];
+
 fn run(quick: bool) -> String {
     let t0 = Instant::now();
-    let scale = |n: usize| if quick { n / 20 } else { n };
     let mut md = String::new();
+    intro(&mut md, quick);
+
+    // Part 1: one thread against two, the kinematic rule at the issue's sizes.
+    threads_header(&mut md, quick);
+    // (system, configuration, two-thread speed-up of the cycles), for the prediction.
+    let mut measured: Vec<(String, &'static str, f64)> = Vec::new();
+    for s in &big_systems(quick) {
+        let runs: Vec<Run> = CONFIGS.iter().map(|&(_, t, l)| one(s, t, l)).collect();
+        threads_rows(&mut md, s, &runs, &mut measured);
+    }
+    let _ = writeln!(
+        md,
+        "\n**speed-up** > 1 is a gain in elapsed time. **peak RSS** is the process's high-water mark over the run \
+(reset before it), per disc, every phase together.\n"
+    );
+    more_cores(&mut md, &measured);
+
+    // Part 2: every method on 1, 2 and 4 lanes.
+    lanes_header(&mut md);
+    let methods = [
+        ("Kinematic", 20.0),
+        ("Kinematic", 80.0),
+        ("Rolling", 20.0),
+        ("QuasiStatic", 20.0),
+    ];
+    for (settling, mesh) in methods {
+        let s = lanes_system(quick, settling, mesh);
+        let runs: Vec<Run> = LANES.iter().map(|&l| one(&s, l, true)).collect();
+        lanes_row(&mut md, &s, &runs);
+    }
+    let _ = writeln!(md, "\nWritten in {:.0} s.", t0.elapsed().as_secs_f64());
+    md
+}
+
+/// The report's title and how the speculative lanes work.
+fn intro(md: &mut String, quick: bool) {
     let _ = writeln!(
         md,
         "# Speculative parallel settling: threads, lanes and the kept share\n\n\
@@ -165,8 +216,10 @@ loop's for any number of lanes (tested: tests/regressions/every_method_settles_i
 the **same** column below checks it again on these runs). **kept** = the share of the speculative results kept.\n",
         if quick { " --quick" } else { "" }
     );
+}
 
-    // Part 1: one thread against two, the kinematic rule at the issue's sizes.
+/// The heading, the explanation and the table head of the part "one thread against two".
+fn threads_header(md: &mut String, quick: bool) {
     let _ = writeln!(
         md,
         "## One thread against two (Kinematic)\n\n\
@@ -183,10 +236,15 @@ cycles are timed after {warm} warm-up generations (l = 20: {warm20}), past the d
         warm = if quick { 10 } else { 60 },
         warm20 = if quick { 10 } else { 40 },
     );
-    let big = [
+}
+
+/// The systems of the part "one thread against two": the sedimentation of 300,000 discs,
+/// and the cycles of 10^6 discs at l = 20 and l = 160.
+fn big_systems(quick: bool) -> [System; 3] {
+    [
         System {
             settling: "Kinematic",
-            discs: scale(300_000),
+            discs: scale(quick, 300_000),
             width: if quick { 120.0 } else { 600.0 },
             mesh: 20.0,
             warmup: 0,
@@ -194,7 +252,7 @@ cycles are timed after {warm} warm-up generations (l = 20: {warm20}), past the d
         },
         System {
             settling: "Kinematic",
-            discs: scale(1_000_000),
+            discs: scale(quick, 1_000_000),
             width: if quick { 320.0 } else { 1280.0 },
             mesh: 20.0,
             warmup: if quick { 10 } else { 40 },
@@ -202,76 +260,81 @@ cycles are timed after {warm} warm-up generations (l = 20: {warm20}), past the d
         },
         System {
             settling: "Kinematic",
-            discs: scale(1_000_000),
+            discs: scale(quick, 1_000_000),
             width: if quick { 320.0 } else { 1280.0 },
             mesh: 160.0,
             warmup: if quick { 10 } else { 60 },
             generations: 4,
         },
-    ];
-    // (system, configuration, two-thread speed-up of the cycles), for the prediction.
-    let mut measured: Vec<(String, &str, f64)> = Vec::new();
-    for s in &big {
-        let configs = [("1", 1, false), ("2 split", 2, false), ("2 lanes", 2, true)];
-        let runs: Vec<Run> = configs.iter().map(|&(_, t, l)| one(s, t, l)).collect();
-        let per_disc = |wall: f64, gens: u32| 1e6 * wall / (s.discs as f64 * gens.max(1) as f64);
-        let rss = |r: &Run| {
-            r.peak.map_or("—".into(), |p| {
-                format!("{:.0}", p as f64 / s.discs as f64)
-            })
-        };
-        let mut phases = vec![("generation 0", true)];
-        if s.generations > 0 {
-            phases.push(("cycles", false));
-        }
-        for (name, gen0) in phases {
-            let pick = |r: &Run| {
-                if gen0 {
-                    (r.wall0, r.cpu0, r.spec0, 1)
-                } else {
-                    (r.wall, r.cpu, r.spec, s.generations)
-                }
-            };
-            let (w1, ..) = pick(&runs[0]);
-            for (k, ((label, ..), r)) in configs.iter().zip(&runs).enumerate() {
-                let (w, c, sp, gens) = pick(r);
-                if !gen0 && k > 0 {
-                    measured.push((s.label(), label, w1 / w));
-                }
-                let same = r.initial == runs[0].initial && r.last == runs[0].last;
-                let _ = writeln!(
-                    md,
-                    "| {} | {name} | {label} | {w:.2} | {c:.2} | {:.3} | {} | {} | {} | {} | {} |",
-                    s.label(),
-                    per_disc(w, gens),
-                    share(&sp),
-                    if gen0 {
-                        "—".into()
-                    } else {
-                        format!("{:.0} %", 100.0 * r.large_share)
-                    },
-                    if k == 0 {
-                        String::new()
-                    } else {
-                        format!("**{:.2}**", w1 / w)
-                    },
-                    rss(r),
-                    if k == 0 {
-                        ""
-                    } else if same {
-                        "yes"
-                    } else {
-                        "**NO**"
-                    }
-                );
+    ]
+}
+
+/// The rows of system `s`, whose `runs` are those of [`CONFIGS`] in order: per phase
+/// (generation 0, and the cycles if it has any), one row per configuration. The cycles'
+/// two-thread speed-ups are pushed onto `measured`.
+fn threads_rows(
+    md: &mut String,
+    s: &System,
+    runs: &[Run],
+    measured: &mut Vec<(String, &'static str, f64)>,
+) {
+    let per_disc = |wall: f64, gens: u32| 1e6 * wall / (s.discs as f64 * gens.max(1) as f64);
+    let rss = |r: &Run| {
+        r.peak.map_or("—".into(), |p| {
+            format!("{:.0}", p as f64 / s.discs as f64)
+        })
+    };
+    let mut phases = vec![("generation 0", true)];
+    if s.generations > 0 {
+        phases.push(("cycles", false));
+    }
+    for (name, gen0) in phases {
+        let pick = |r: &Run| {
+            if gen0 {
+                (r.wall0, r.cpu0, r.spec0, 1)
+            } else {
+                (r.wall, r.cpu, r.spec, s.generations)
             }
+        };
+        let (w1, ..) = pick(&runs[0]);
+        for (k, ((label, ..), r)) in CONFIGS.iter().zip(runs).enumerate() {
+            let (w, c, sp, gens) = pick(r);
+            if !gen0 && k > 0 {
+                measured.push((s.label(), label, w1 / w));
+            }
+            let same = r.initial == runs[0].initial && r.last == runs[0].last;
+            let _ = writeln!(
+                md,
+                "| {} | {name} | {label} | {w:.2} | {c:.2} | {:.3} | {} | {} | {} | {} | {} |",
+                s.label(),
+                per_disc(w, gens),
+                share(&sp),
+                if gen0 {
+                    "—".into()
+                } else {
+                    format!("{:.0} %", 100.0 * r.large_share)
+                },
+                if k == 0 {
+                    String::new()
+                } else {
+                    format!("**{:.2}**", w1 / w)
+                },
+                rss(r),
+                if k == 0 {
+                    ""
+                } else if same {
+                    "yes"
+                } else {
+                    "**NO**"
+                }
+            );
         }
     }
-    let _ = writeln!(
-        md,
-        "\n**speed-up** > 1 is a gain in elapsed time. **peak RSS** is the process's high-water mark over the run \
-(reset before it), per disc, every phase together.\n"
-    );
+}
+
+/// The section "what more cores would give": Amdahl's law fitted to each `measured`
+/// two-thread speed-up.
+fn more_cores(md: &mut String, measured: &[(String, &str, f64)]) {
     let _ = writeln!(
         md,
         "### What more cores would give (a model, not a measurement)\n\n\
@@ -283,7 +346,7 @@ the parts of a generation that stay on one thread (the commits into the deposit,
 parts of the cut), done in parallel.\n\n\
 | system | configuration | S2 measured | s | 4 cores | 8 | 16 | 32 | 64 |\n|---|---|---:|---:|---:|---:|---:|---:|---:|"
     );
-    for (system, label, s2) in &measured {
+    for (system, label, s2) in measured {
         let serial = (2.0 / s2 - 1.0).clamp(0.0, 1.0);
         let at = |t: f64| 1.0 / (serial + (1.0 - serial) / t);
         let _ = writeln!(
@@ -297,9 +360,10 @@ parts of the cut), done in parallel.\n\n\
         );
     }
     let _ = writeln!(md);
+}
 
-    // Part 2: every method on 1, 2 and 4 lanes.
-    let lanes: &[usize] = &[1, 2, 4];
+/// The heading, the explanation and the table head of the part "lanes".
+fn lanes_header(md: &mut String) {
     let _ = writeln!(
         md,
         "## Lanes: kept share, wall time and the committing thread's bound\n\n\
@@ -312,57 +376,57 @@ a generation outside the settling are left out).\n\n\
 | system | phase | 2 lanes: kept | 2 lanes: wall × 1 lane | 4 lanes: kept | 4 lanes: wall × 1 lane | bound |\n\
 |---|---|---:|---:|---:|---:|---:|"
     );
-    let methods = [
-        ("Kinematic", 20.0),
-        ("Kinematic", 80.0),
-        ("Rolling", 20.0),
-        ("QuasiStatic", 20.0),
-    ];
-    for (settling, mesh) in methods {
-        let s = System {
-            settling,
-            discs: scale(if settling == "QuasiStatic" {
+}
+
+/// The system of the part "lanes" for a method (`settling`) at `mesh`.
+fn lanes_system(quick: bool, settling: &'static str, mesh: f64) -> System {
+    System {
+        settling,
+        discs: scale(
+            quick,
+            if settling == "QuasiStatic" {
                 60_000
             } else {
                 200_000
-            }),
-            width: if quick { 160.0 } else { 640.0 },
-            mesh,
-            warmup: 0,
-            generations: 2,
-        };
-        let runs: Vec<Run> = lanes.iter().map(|&l| one(&s, l, true)).collect();
-        let same = runs
-            .iter()
-            .all(|r| r.initial == runs[0].initial && r.last == runs[0].last);
-        for (phase, cycles) in [("cycles", true)] {
-            let pick = |r: &Run| {
-                if cycles {
-                    (r.wall, r.spec)
-                } else {
-                    (r.wall0, r.spec0)
-                }
-            };
-            let (w1, _) = pick(&runs[0]);
-            let (w2, s2) = pick(&runs[1]);
-            let (w4, s4) = pick(&runs[2]);
-            let bound = if s2.serial_seconds > 0.0 {
-                format!("{:.1}", w1 / s2.serial_seconds)
-            } else {
-                "—".into()
-            };
-            let _ = writeln!(
-                md,
-                "| {}{} | {phase} | {} | {:.2} | {} | {:.2} | {bound} |",
-                s.label(),
-                if same { "" } else { " (**packings differ**)" },
-                share(&s2),
-                w1 / w2,
-                share(&s4),
-                w1 / w4,
-            );
-        }
+            },
+        ),
+        width: if quick { 160.0 } else { 640.0 },
+        mesh,
+        warmup: 0,
+        generations: 2,
     }
-    let _ = writeln!(md, "\nWritten in {:.0} s.", t0.elapsed().as_secs_f64());
-    md
+}
+
+/// The row of system `s`, whose `runs` are those on [`LANES`] in order.
+fn lanes_row(md: &mut String, s: &System, runs: &[Run]) {
+    let same = runs
+        .iter()
+        .all(|r| r.initial == runs[0].initial && r.last == runs[0].last);
+    for (phase, cycles) in [("cycles", true)] {
+        let pick = |r: &Run| {
+            if cycles {
+                (r.wall, r.spec)
+            } else {
+                (r.wall0, r.spec0)
+            }
+        };
+        let (w1, _) = pick(&runs[0]);
+        let (w2, s2) = pick(&runs[1]);
+        let (w4, s4) = pick(&runs[2]);
+        let bound = if s2.serial_seconds > 0.0 {
+            format!("{:.1}", w1 / s2.serial_seconds)
+        } else {
+            "—".into()
+        };
+        let _ = writeln!(
+            md,
+            "| {}{} | {phase} | {} | {:.2} | {} | {:.2} | {bound} |",
+            s.label(),
+            if same { "" } else { " (**packings differ**)" },
+            share(&s2),
+            w1 / w2,
+            share(&s4),
+            w1 / w4,
+        );
+    }
 }
