@@ -7,6 +7,7 @@
 //! released at a random x drawn from stream g of the scene's seed. The mesh of the cut is
 //! anchored at the scene's `mesh_offset` for generation g ([`Simulation::mesh`]).
 
+pub mod in_order;
 pub mod packing;
 pub mod parallel;
 
@@ -21,7 +22,7 @@ use crate::offlattice::model::deposit::Deposit;
 use crate::offlattice::model::fragments;
 use crate::offlattice::picture::draw_packing;
 use crate::offlattice::settle::registry::method_for;
-use crate::offlattice::settle::{settle_into, Contact, Fragment, Release, Rest, SettlingMethod};
+use crate::offlattice::settle::{Contact, Fragment, Release, Rest, SettlingMethod};
 use crate::scene::{OffLatticeScene, SceneError};
 use packing::{RestCounts, RestKind};
 use std::collections::BTreeMap;
@@ -245,86 +246,49 @@ impl Simulation {
             !matches!(o, InOrder::Lanes(_))
                 || parallel::lanes_pay(&*self.settler, cut.fragments.iter().map(|f| f.len()))
         });
-        if let Some(order) = order {
-            // The same draws, in the same order, as the sequential loop below.
-            let frags: Vec<Fragment> = cut
-                .fragments
-                .iter()
-                .map(|discs| Fragment::from_world(discs.iter().copied()))
-                .collect();
-            let releases: Vec<Release> = frags
-                .iter()
-                .map(|_| {
-                    let angle = rng.uniform() * std::f64::consts::TAU;
-                    let x = rng.uniform() * self.scene.width;
-                    Release { x, angle }
-                })
-                .collect();
-            let mut commit = |k: usize,
-                              out: &crate::offlattice::settle::Outcome,
-                              world: &[(f64, f64, f64)],
-                              contacts: &[Contact],
-                              deposit: &Deposit| {
-                let frag = &frags[k];
-                rests.add(out.rest, out.steps);
-                body.extend(std::iter::repeat_n(k as u32, frag.len()));
-                kinds.extend(std::iter::repeat_n(
-                    RestKind::of(out.rest, out.steps),
-                    frag.len(),
-                ));
-                observe(&Settled {
-                    fragment: frag,
-                    world,
-                    contacts,
-                    rest: out.rest,
-                    deposit,
-                });
-            };
-            let spec = match order {
-                InOrder::Lanes(threads) => {
-                    while self.lanes.len() < threads {
-                        self.lanes.push(method_for(&self.scene));
-                    }
-                    settle_speculatively(
-                        &mut self.lanes[..threads],
-                        &frags,
-                        &releases,
-                        &mut next,
-                        &mut commit,
-                    )
-                }
-                InOrder::Batches(size) => parallel::settle_batched(
-                    &mut *self.settler,
-                    size,
-                    &frags,
-                    &releases,
-                    &mut next,
-                    &mut commit,
-                ),
-            };
-            self.speculation.add(&spec);
-        } else {
-            for (k, discs) in cut.fragments.iter().enumerate() {
-                let frag = Fragment::from_world(discs.iter().copied());
-                let angle = rng.uniform() * std::f64::consts::TAU;
-                let x = rng.uniform() * self.scene.width;
-                let out = settle_into(&mut *self.settler, &frag, Release { x, angle }, &mut next);
-                let rest = out.rest;
-                rests.add(rest, out.steps);
-                body.extend(std::iter::repeat_n(k as u32, frag.len()));
-                kinds.extend(std::iter::repeat_n(
-                    RestKind::of(rest, out.steps),
-                    frag.len(),
-                ));
-                observe(&Settled {
-                    fragment: &frag,
-                    world: self.settler.world(),
-                    contacts: self.settler.contacts(),
-                    rest,
-                    deposit: &next,
-                });
+        if let Some(InOrder::Lanes(threads)) = order {
+            while self.lanes.len() < threads {
+                self.lanes.push(method_for(&self.scene));
             }
         }
+        // Each fragment's release angle, then its x: a cycle's draws.
+        let width = self.scene.width;
+        let mut make = |k: usize, frag: &mut Fragment| {
+            frag.set_from_world(&cut.fragments[k]);
+            let angle = rng.uniform() * std::f64::consts::TAU;
+            let x = rng.uniform() * width;
+            Release { x, angle }
+        };
+        let mut commit = |k: usize,
+                          frag: &Fragment,
+                          out: &crate::offlattice::settle::Outcome,
+                          world: &[(f64, f64, f64)],
+                          contacts: &[Contact],
+                          deposit: &Deposit| {
+            rests.add(out.rest, out.steps);
+            body.extend(std::iter::repeat_n(k as u32, frag.len()));
+            kinds.extend(std::iter::repeat_n(
+                RestKind::of(out.rest, out.steps),
+                frag.len(),
+            ));
+            observe(&Settled {
+                fragment: frag,
+                world,
+                contacts,
+                rest: out.rest,
+                deposit,
+            });
+        };
+        let spec = in_order::settle_in_order(
+            &mut *self.settler,
+            &mut self.lanes,
+            order,
+            cut.fragments.len(),
+            &mut make,
+            &mut next,
+            &mut commit,
+        );
+        self.speculation.add(&spec);
         let mut old = std::mem::replace(&mut self.deposit, next);
         old.clear();
         self.spare = Some(old);

@@ -2,12 +2,13 @@
 //! discs by the settling rule (Visscher & Bolsterli 1972), or discs given by the user (a
 //! file of `x,y,r` rows, or a list in the scene), checked for overlaps.
 
+use super::in_order::settle_in_order;
 use super::parallel::InOrder;
 use crate::core::rng::Rng;
 use crate::io::output::Progress;
 use crate::offlattice::model::deposit::Deposit;
 use crate::offlattice::settle::registry::method_for;
-use crate::offlattice::settle::{settle_into, Fragment, Outcome, Release, Rest};
+use crate::offlattice::settle::{Fragment, Outcome, Release, Rest};
 use crate::scene::{OffLatticeScene, SceneError};
 
 /// How the settlings of a phase ended.
@@ -160,10 +161,6 @@ impl RestKind {
     }
 }
 
-/// Discs of the sedimentation drawn and settled in parallel at a time: their fragments and
-/// releases are held only for a block (a few MB), whatever the number of discs.
-const SEDIMENT_BLOCK: usize = 1 << 16;
-
 /// Build the initial packing into an empty container; returns it with the rest counts of
 /// the sedimentation (all zero for given discs), the rest of each disc, and what the
 /// speculative parallel settling did (nothing unless the scene asks for it).
@@ -202,76 +199,37 @@ pub fn initial_packing(
             let order = super::parallel::in_order_for(&*settler).filter(|o| {
                 !matches!(o, InOrder::Lanes(_)) || !settler.footprint_is_its_searches()
             });
-            if let Some(order) = order {
-                // The same draws, in the same order, as the sequential loop below, a block
-                // at a time for the lanes (their output does not depend on where a block
-                // ends; a batch's does, so batches take the whole sedimentation at once).
-                let block = match order {
-                    InOrder::Lanes(_) => SEDIMENT_BLOCK,
-                    InOrder::Batches(_) => n.max(1),
-                };
-                let mut lanes: Vec<_> = match order {
-                    InOrder::Lanes(threads) => (0..threads).map(|_| method_for(scene)).collect(),
-                    InOrder::Batches(_) => Vec::new(),
-                };
-                let mut spec = super::Speculation::default();
-                let mut done = 0;
-                while done < n {
-                    let m = block.min(n - done);
-                    let (mut frags, mut releases) = (Vec::with_capacity(m), Vec::with_capacity(m));
-                    for _ in 0..m {
-                        let r = scene.radius.sample(&mut rng);
-                        frags.push(Fragment {
-                            discs: vec![(0.0, 0.0, r)],
-                        });
-                        let x = rng.uniform() * scene.width;
-                        releases.push(Release { x, angle: 0.0 });
-                    }
-                    let mut commit = |k: usize, out: &Outcome, _: &[_], _: &[_], _: &Deposit| {
-                        counts.add(out.rest, out.steps);
-                        kinds.push(RestKind::of(out.rest, out.steps));
-                        if (done + k) % 4096 == 4095 {
-                            progress.inc(4096);
-                        }
-                    };
-                    let s = match order {
-                        InOrder::Lanes(_) => super::parallel::settle_speculatively(
-                            &mut lanes,
-                            &frags,
-                            &releases,
-                            &mut dep,
-                            &mut commit,
-                        ),
-                        InOrder::Batches(size) => super::parallel::settle_batched(
-                            &mut *settler,
-                            size,
-                            &frags,
-                            &releases,
-                            &mut dep,
-                            &mut commit,
-                        ),
-                    };
-                    spec.add(&s);
-                    done += m;
-                }
-                progress.inc((n % 4096) as u64);
-                return Ok((dep, counts, kinds, spec));
-            }
-            let mut frag = Fragment {
-                discs: vec![(0.0, 0.0, 1.0)],
+            let mut lanes: Vec<_> = match order {
+                Some(InOrder::Lanes(threads)) => (0..threads).map(|_| method_for(scene)).collect(),
+                _ => Vec::new(),
             };
-            for k in 0..n {
-                frag.discs[0].2 = scene.radius.sample(&mut rng);
+            // Each disc's radius, then its release x: the sedimentation's draws.
+            let mut next = |_: usize, frag: &mut Fragment| {
+                let r = scene.radius.sample(&mut rng);
                 let x = rng.uniform() * scene.width;
-                let out = settle_into(&mut *settler, &frag, Release { x, angle: 0.0 }, &mut dep);
-                counts.add(out.rest, out.steps);
-                kinds.push(RestKind::of(out.rest, out.steps));
-                if k % 4096 == 4095 {
-                    progress.inc(4096);
-                }
-            }
+                frag.discs.clear();
+                frag.discs.push((0.0, 0.0, r));
+                Release { x, angle: 0.0 }
+            };
+            let mut commit =
+                |k: usize, _: &Fragment, out: &Outcome, _: &[_], _: &[_], _: &Deposit| {
+                    counts.add(out.rest, out.steps);
+                    kinds.push(RestKind::of(out.rest, out.steps));
+                    if k % 4096 == 4095 {
+                        progress.inc(4096);
+                    }
+                };
+            let spec = settle_in_order(
+                &mut *settler,
+                &mut lanes,
+                order,
+                n,
+                &mut next,
+                &mut dep,
+                &mut commit,
+            );
             progress.inc((n % 4096) as u64);
-            Ok((dep, counts, kinds, Default::default()))
+            Ok((dep, counts, kinds, spec))
         }
     }
 }

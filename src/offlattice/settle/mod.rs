@@ -39,6 +39,15 @@ impl Fragment {
         }
     }
 
+    /// [`Self::from_world`] into this fragment's own storage (no allocation once it is
+    /// large enough): the same discs, bit for bit.
+    pub fn set_from_world(&mut self, discs: &[(f64, f64, f64)]) {
+        let (cx, cy) = centre_of_mass(discs);
+        self.discs.clear();
+        self.discs
+            .extend(discs.iter().map(|&(x, y, r)| (x - cx, y - cy, r)));
+    }
+
     pub fn len(&self) -> usize {
         self.discs.len()
     }
