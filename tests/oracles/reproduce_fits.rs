@@ -204,7 +204,7 @@ fn box_counting_of_random_cantor_dust_covers_its_dimension() {
 
 // ---- Plots: power laws straight in log–log, ticks at round values ----------------------
 
-use crumble::studies::reproduce::plots;
+use crumble::io::plot as plots;
 
 #[test]
 fn a_fitted_power_law_is_sampled_collinear_in_log_log_and_drawn_as_one_segment() {

@@ -19,7 +19,6 @@ pub mod boxcount;
 pub mod coordination;
 pub mod mass_radius;
 pub mod pair_correlation;
-pub mod plot;
 pub mod porosity;
 pub mod report;
 pub mod sandbox;

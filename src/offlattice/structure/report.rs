@@ -5,10 +5,10 @@
 //! averaged at equal ε and R, pair counts and coordination histograms summed, fragments
 //! pooled for the mass–radius fit; each snapshot's own fitted dimensions are listed too.
 
-use super::plot::{power_law, write_svg, Series, Style};
 use super::{
     boxcount, coordination, mass_radius, pair_correlation, porosity, sandbox, Fit, Snapshot,
 };
+use crate::io::plot::{Panel, Series};
 use std::path::{Path, PathBuf};
 
 /// Fragments drawn at most in `mass_radius.svg` (the CSV lists them all).
@@ -368,9 +368,9 @@ fn write_boxcount(out: &Path, r: &StructureReport, l: f64, gens: &str) -> Result
             format!("{},{},{}", n(e), n(c), s)
         }),
     )?;
-    let mut series = vec![Series::new("N(ε)", bc.counts.clone(), Style::Points)];
+    let mut series = vec![line_of("N(ε)", bc.counts.clone(), Style::Points)];
     if let Some(f) = &bc.fit {
-        series.push(Series::new(
+        series.push(line_of(
             fit_label("d_f", &bc.fit),
             power_law(f.intercept, -f.slope, f.x_min, f.x_max),
             Style::Fit,
@@ -393,8 +393,8 @@ fn write_boxcount(out: &Path, r: &StructureReport, l: f64, gens: &str) -> Result
         true,
         false,
         &[
-            Series::new("local slope", bc.local_slopes.clone(), Style::Line),
-            Series::new(
+            line_of("local slope", bc.local_slopes.clone(), Style::Line),
+            line_of(
                 "mesh l",
                 vec![
                     (
@@ -420,9 +420,9 @@ fn write_sandbox(out: &Path, r: &StructureReport, l: f64, gens: &str) -> Result<
         "radius,mass",
         sb.mass.iter().map(|&(a, b)| format!("{},{}", n(a), n(b))),
     )?;
-    let mut series = vec![Series::new("M(R)", sb.mass.clone(), Style::Points)];
+    let mut series = vec![line_of("M(R)", sb.mass.clone(), Style::Points)];
     if let Some(f) = &sb.fit {
-        series.push(Series::new(
+        series.push(line_of(
             fit_label("d_f", &sb.fit),
             power_law(f.intercept, f.slope, f.x_min, f.x_max),
             Style::Fit,
@@ -449,8 +449,8 @@ fn write_sandbox(out: &Path, r: &StructureReport, l: f64, gens: &str) -> Result<
         true,
         false,
         &[
-            Series::new("local slope", sl.clone(), Style::Line),
-            Series::new(
+            line_of("local slope", sl.clone(), Style::Line),
+            line_of(
                 "mesh l",
                 vec![
                     (l, sl.iter().map(|p| p.1).fold(2.0, f64::min) - 0.05),
@@ -492,19 +492,19 @@ fn write_mass_radius(out: &Path, r: &StructureReport, l: f64, gens: &str) -> Res
         let step = chunks.len().div_ceil(PLOT_POINTS).max(1);
         let chunks: Vec<(f64, f64)> = chunks.into_iter().step_by(step).collect();
         let mut series = vec![
-            Series::new(
+            line_of(
                 format!("fragments of ≥ {} discs", mass_radius::MIN_MASS),
                 chunks,
                 Style::Points,
             ),
-            Series::new(
+            line_of(
                 "log-binned (all fragments)",
                 mr.bins.iter().map(|b| (b.3, b.2)).collect(),
                 Style::Line,
             ),
         ];
         if let Some(f) = &mr.fit {
-            series.push(Series::new(
+            series.push(line_of(
                 fit_label("d_f", &mr.fit),
                 power_law(f.intercept, f.slope, f.x_min, f.x_max),
                 Style::Fit,
@@ -546,8 +546,8 @@ fn write_pair_correlation(
         false,
         false,
         &[
-            Series::new("g(r)", pc.g.clone(), Style::Line),
-            Series::new(
+            line_of("g(r)", pc.g.clone(), Style::Line),
+            line_of(
                 "1",
                 vec![(0.0, 1.0), (pc.g.last().map_or(1.0, |p| p.0), 1.0)],
                 Style::Fit,
@@ -581,7 +581,7 @@ fn write_coordination(out: &Path, r: &StructureReport, l: f64, gens: &str) -> Re
         "fraction of discs",
         false,
         false,
-        &[Series::new(
+        &[line_of(
             "P(z)",
             co.histogram
                 .iter()
@@ -612,7 +612,7 @@ fn write_porosity(out: &Path, r: &StructureReport, l: f64) -> Result<(), String>
         .iter()
         .take(5)
         .map(|(g, p)| {
-            Series::new(
+            line_of(
                 format!("generation {g}"),
                 p.solid_fraction
                     .iter()
@@ -623,7 +623,7 @@ fn write_porosity(out: &Path, r: &StructureReport, l: f64) -> Result<(), String>
         })
         .collect();
     if let Some((_, p)) = r.porosity.last() {
-        series.push(Series::new(
+        series.push(line_of(
             format!("bulk slab, generation {}", r.porosity.last().unwrap().0),
             vec![
                 (p.bulk_slab.0, 0.0),
@@ -633,7 +633,7 @@ fn write_porosity(out: &Path, r: &StructureReport, l: f64) -> Result<(), String>
             ],
             Style::Fit,
         ));
-        series.push(Series::new(
+        series.push(line_of(
             "mean surface height",
             vec![(p.height_mean_surface, 0.0), (p.height_mean_surface, 1.0)],
             Style::Fit,
@@ -666,4 +666,52 @@ pub fn summary(r: &StructureReport) -> String {
         fit_label("mass–radius", &mr),
         r.coordination.mean
     )
+}
+
+/// How a series of the structure plots is drawn.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Style {
+    Line,
+    Points,
+    /// A fitted line or a marker line, dashed black (as the paper's lines of the analysis).
+    Fit,
+}
+
+/// A series of a structure plot (a line, points or a fit), drawn by the one plot module
+/// (`io::plot`).
+fn line_of(name: impl Into<String>, points: Vec<(f64, f64)>, style: Style) -> Series {
+    match style {
+        Style::Points => Series::points(name, points, vec![]),
+        Style::Line => Series::line(name, points),
+        Style::Fit => Series::paper(name, points),
+    }
+}
+
+/// One panel written as SVG (`io::plot::write_svg`), each axis logarithmic or linear.
+fn write_svg(
+    path: &Path,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    log_x: bool,
+    log_y: bool,
+    series: &[Series],
+) -> Result<(), String> {
+    let panel = Panel {
+        title: title.into(),
+        x_label: x_label.into(),
+        y_label: y_label.into(),
+        log_x,
+        log_y,
+        series: series.to_vec(),
+    };
+    crate::io::plot::write_svg(path, &panel)
+}
+
+/// Points of a fitted power law y = e^a x^b at the ends of [x0, x1].
+fn power_law(intercept: f64, slope: f64, x0: f64, x1: f64) -> Vec<(f64, f64)> {
+    [x0, x1]
+        .iter()
+        .map(|&x| (x, (intercept + slope * x.ln()).exp()))
+        .collect()
 }

@@ -10,7 +10,7 @@
 //! first cut), and two analyses of one reading are independent too, so the errors add in
 //! quadrature whether the two meshes come from one sweep or two.
 
-use crate::studies::reproduce::plots::{figure, Panel, Series};
+use crate::io::plot::{figure, Panel, Series};
 use serde_json::Value;
 use std::collections::BTreeMap;
 use std::fmt::Write;

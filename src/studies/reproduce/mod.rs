@@ -8,7 +8,6 @@
 pub mod analyse;
 pub mod fit;
 pub mod local_slopes;
-pub mod plots;
 pub mod report_run;
 pub mod rest_equilibrium;
 pub mod rule_variants;

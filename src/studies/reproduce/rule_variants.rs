@@ -23,10 +23,10 @@
 
 use super::analyse::{self, AnalysisFile, Columns, EstimateFile, ModelFile, Provenance};
 use super::fit;
-use super::plots::{self, Panel, Series};
 pub use super::rest_equilibrium::{equilibrium_pass, EquilibriumResult};
 use super::sweep::{self, Shard, SweepFile};
 use crate::io::output::write_atomic;
+use crate::io::plot::{self as plots, Panel, Series};
 use crate::offlattice::checks::rest_check::EquilibriumModel;
 use crate::scene::Scene;
 use serde::{Deserialize, Serialize};

@@ -4,8 +4,8 @@
 use super::quantities::Fitted;
 use super::runs::Run;
 use super::table::{n, Quantity, Table};
+use crate::io::plot::{self as plots, power_line, Panel, Series};
 use crate::studies::reproduce::fit::{self, Estimate};
-use crate::studies::reproduce::plots::{self, power_line, Panel, Series};
 use std::path::{Path, PathBuf};
 
 /// `out/tables` and `out/plots`, made.

@@ -15,8 +15,8 @@ use super::runs::Run;
 use super::systematics::Choices;
 use super::table::{csv_write, n, ModelAnalysis, Table};
 use crate::core::paper;
+use crate::io::plot::{self as plots, power_line, Panel, Series};
 use crate::studies::reproduce::fit;
-use crate::studies::reproduce::plots::{self, power_line, Panel, Series};
 use std::path::Path;
 
 /// What the lattice analysis derives once per run: the relaxation of its bulk density ν_n

@@ -11,8 +11,8 @@ use super::relax::steady_histogram;
 use super::runs::Run;
 use super::table::{n, Table};
 use crate::core::paper;
+use crate::io::plot::{self as plots, power_line, Series};
 use crate::studies::reproduce::fit;
-use crate::studies::reproduce::plots::{self, power_line, Series};
 use std::collections::BTreeMap;
 use std::path::Path;
 
