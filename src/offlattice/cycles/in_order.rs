@@ -10,13 +10,23 @@ use super::parallel::{settle_batched, settle_speculatively, InOrder, Speculation
 use crate::offlattice::model::deposit::Deposit;
 use crate::offlattice::settle::{settle_into, Contact, Fragment, Outcome, Release, SettlingMethod};
 
-/// Discs the lanes get ahead of the settling at most (one block): their fragments and
-/// releases are drawn a block at a time so that neither the sedimentation of 10^6 discs
-/// nor a generation of large fragments holds a second copy of the packing; 65,536 discs
-/// (about 2 MB) keep the lanes' pipeline, which drains at a block's end, full for about
-/// 0.1 s of settling between drains. The lanes' output does not depend on where a block
-/// ends; batches take every fragment in one block, as their output does.
-pub const BLOCK_DISCS: usize = 1 << 16;
+/// How many fragments the lanes get at a time ([`settle_in_order`]'s `lane_block`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LaneBlock {
+    /// Every fragment in one call: the cycles, whose lanes clone the deposit once per call
+    /// (the generation's new deposit, empty when the call begins), so the copies of the
+    /// fragments and their releases are the one price of a single clone.
+    Whole,
+    /// Blocks of about this many discs: the sedimentation of single discs, whose copies
+    /// would otherwise be as large as the packing; each block's lanes clone the deposit as
+    /// it has grown (cheap beside the dynamics, the only method with lanes there).
+    Discs(usize),
+}
+
+/// The sedimentation's [`LaneBlock`]: 65,536 discs (about 2 MB of fragments and releases)
+/// keep the lanes' pipeline, which drains at a block's end, busy for many fragments
+/// between drains. The lanes' output does not depend on where a block ends.
+pub const SEDIMENT_BLOCK_DISCS: usize = 1 << 16;
 
 /// What each settled fragment is committed with: its index in the run, the fragment, its
 /// outcome, its discs' world positions and contacts, and the deposit it joined.
@@ -27,7 +37,8 @@ pub type Committed<'a> =
 /// in `frag` (whose discs it replaces: the storage is reused from block to block, so the
 /// sedimentation of single discs allocates nothing per disc) and draws its release; it is
 /// called for k = 0, 1, … in that order, so the random draws come in one order whatever
-/// the blocks. `order` None settles them one after the other on
+/// the blocks. Lanes take `lane_block` at a time; batches take every fragment at once
+/// (which fragments share a batch is part of its result). `order` None settles them one after the other on
 /// `settler`; `Lanes(t)` on the first `t` of `lanes` ([`settle_speculatively`]);
 /// `Batches(size)` on `settler` ([`settle_batched`]). `commit` sees each fragment, in
 /// order, after it joined the deposit.
@@ -35,6 +46,7 @@ pub fn settle_in_order(
     settler: &mut dyn SettlingMethod,
     lanes: &mut [Box<dyn SettlingMethod>],
     order: Option<InOrder>,
+    lane_block: LaneBlock,
     n: usize,
     next: &mut dyn FnMut(usize, &mut Fragment) -> Release,
     deposit: &mut Deposit,
@@ -53,8 +65,11 @@ pub fn settle_in_order(
         return Speculation::default();
     };
     let block_discs = match order {
+        InOrder::Lanes(_) => match lane_block {
+            LaneBlock::Discs(d) => d,
+            LaneBlock::Whole => usize::MAX,
+        },
         InOrder::Batches(_) => usize::MAX,
-        InOrder::Lanes(_) => BLOCK_DISCS,
     };
     let mut spec = Speculation::default();
     let mut store: Vec<Fragment> = Vec::new();

@@ -283,6 +283,7 @@ impl Simulation {
             &mut *self.settler,
             &mut self.lanes,
             order,
+            in_order::LaneBlock::Whole,
             cut.fragments.len(),
             &mut make,
             &mut next,

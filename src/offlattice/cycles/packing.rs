@@ -2,7 +2,7 @@
 //! discs by the settling rule (Visscher & Bolsterli 1972), or discs given by the user (a
 //! file of `x,y,r` rows, or a list in the scene), checked for overlaps.
 
-use super::in_order::settle_in_order;
+use super::in_order::{settle_in_order, LaneBlock, SEDIMENT_BLOCK_DISCS};
 use super::parallel::InOrder;
 use crate::core::rng::Rng;
 use crate::io::output::Progress;
@@ -223,6 +223,7 @@ pub fn initial_packing(
                 &mut *settler,
                 &mut lanes,
                 order,
+                LaneBlock::Discs(SEDIMENT_BLOCK_DISCS),
                 n,
                 &mut next,
                 &mut dep,
