@@ -385,3 +385,106 @@ fn architecture_page_names_every_folder_and_file() {
         "docs/architecture.md does not name: {missing:?}"
     );
 }
+
+/// The length in lines of every `fn` of `text` (from its `fn` line to the line of its
+/// closing brace), by counting braces outside string literals and line comments; a
+/// declaration without a body (a trait's) is skipped.
+fn function_lengths(text: &str) -> Vec<(String, usize)> {
+    let code: Vec<String> = text
+        .lines()
+        .map(|l| {
+            // Char literals that would read as a string's quote or as a brace go first,
+            // then string literals (escapes included), then a line comment.
+            let l = l
+                .replace("'\\\"'", "")
+                .replace("'\"'", "")
+                .replace("'{'", "")
+                .replace("'}'", "");
+            let mut out = String::new();
+            let mut chars = l.chars();
+            while let Some(c) = chars.next() {
+                if c == '"' {
+                    while let Some(d) = chars.next() {
+                        if d == '\\' {
+                            chars.next();
+                        } else if d == '"' {
+                            break;
+                        }
+                    }
+                } else {
+                    out.push(c);
+                }
+            }
+            match out.find("//") {
+                Some(k) => out[..k].to_string(),
+                None => out,
+            }
+        })
+        .collect();
+    let mut lengths = Vec::new();
+    for (i, line) in code.iter().enumerate() {
+        let t = line.trim_start();
+        let t = t
+            .strip_prefix("pub(crate) ")
+            .or_else(|| t.strip_prefix("pub(super) "))
+            .or_else(|| t.strip_prefix("pub "))
+            .unwrap_or(t);
+        let t = t.strip_prefix("const ").unwrap_or(t);
+        let Some(rest) = t.strip_prefix("fn ") else {
+            continue;
+        };
+        let name: String = rest
+            .chars()
+            .take_while(|c| c.is_alphanumeric() || *c == '_')
+            .collect();
+        let (mut depth, mut started) = (0i64, false);
+        for (j, l) in code.iter().enumerate().skip(i) {
+            let opens = l.matches('{').count() as i64;
+            depth += opens - l.matches('}').count() as i64;
+            started |= opens > 0;
+            if started && depth <= 0 {
+                lengths.push((name.clone(), j - i + 1));
+                break;
+            }
+            if !started && l.trim_end().ends_with(';') {
+                break;
+            }
+        }
+    }
+    lengths
+}
+
+#[test]
+fn function_lengths_counts_a_hand_worked_case() {
+    let text = "fn a() {\n    let s = \"{\";\n    if x { y } // }\n    let q = '\"';\n}\ntrait T {\n    fn b(&self);\n}\npub fn c() -> u8 { 1 }\n";
+    assert_eq!(
+        function_lengths(text),
+        vec![("a".to_string(), 5), ("c".to_string(), 1)]
+    );
+}
+
+/// The sizes the redesign keeps: no function longer than 150 lines and no file longer than
+/// 800 in the library (`src/`) and the benchmarks (`benchmarks/src/`), so that each stays
+/// readable as one piece.
+#[test]
+fn no_function_over_150_lines_and_no_file_over_800() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut files = Vec::new();
+    rs_files(&root.join("src"), &mut files);
+    rs_files(&root.join("benchmarks/src"), &mut files);
+    let mut over = Vec::new();
+    for f in &files {
+        let text = std::fs::read_to_string(f).unwrap();
+        let rel = f.strip_prefix(root).unwrap().display().to_string();
+        let lines = text.lines().count();
+        if lines > 800 {
+            over.push(format!("{rel}: {lines} lines"));
+        }
+        for (name, n) in function_lengths(&text) {
+            if n > 150 {
+                over.push(format!("{rel}: fn {name}, {n} lines"));
+            }
+        }
+    }
+    assert!(over.is_empty(), "over the bounds: {over:#?}");
+}

@@ -32,8 +32,11 @@ pub fn bench(quick: bool) -> String {
     crate::report::needs_dynamics("dynamics", quick)
 }
 
+mod settings;
+
 #[cfg(feature = "dynamics")]
 mod imp {
+    use super::settings::{settings, Setting};
     use crumble::core::rng::Rng;
     use crumble::io::output::Progress;
     use crumble::offlattice::checks::vertex_balance;
@@ -63,17 +66,6 @@ mod imp {
     /// Fragments within this distance (radii) of the plain dynamics' pose "agree" (the
     /// speed–accuracy chart's `agree`, `compare::MOVED_TOL`).
     const AGREE: f64 = crumble::studies::compare::MOVED_TOL;
-
-    struct Setting {
-        name: String,
-        params: DynamicsParams,
-        ballistic: bool,
-        reuse: bool,
-        gate: bool,
-        rapier_sleep: bool,
-        /// The fragment as one compound collider (false: a ball collider per disc).
-        compound: bool,
-    }
 
     #[derive(Default, Clone)]
     struct Tally {
@@ -130,220 +122,6 @@ mod imp {
             Ok(Scene::OffLattice(s)) => s,
             other => panic!("built-in scene: {other:?}"),
         }
-    }
-
-    /// The settings of one friction, built on the plain dynamics (`before`) and the default
-    /// at that friction.
-    struct SettingsAt {
-        mu: f64,
-        before: DynamicsParams,
-        dflt: DynamicsParams,
-    }
-
-    impl SettingsAt {
-        fn new(mu: f64) -> Self {
-            SettingsAt {
-                mu,
-                before: DynamicsParams {
-                    friction: mu,
-                    ..BEFORE
-                },
-                dflt: DynamicsParams {
-                    friction: mu,
-                    ..DynamicsParams::DEFAULT
-                },
-            }
-        }
-
-        /// A setting with the speed-ups `ballistic`, `reuse` and `gate` as given, crumble's
-        /// own sleep countdown and the compound collider.
-        fn row(
-            &self,
-            name: &str,
-            params: &DynamicsParams,
-            ballistic: bool,
-            reuse: bool,
-            gate: bool,
-        ) -> Setting {
-            Setting {
-                name: format!("μ={} {name}", self.mu),
-                params: params.clone(),
-                ballistic,
-                reuse,
-                gate,
-                rapier_sleep: false,
-                compound: true,
-            }
-        }
-
-        /// A setting as [`Self::row`] with rapier's sleep and a ball collider per disc, as
-        /// the plain dynamics has.
-        fn old(
-            &self,
-            name: &str,
-            params: &DynamicsParams,
-            ballistic: bool,
-            reuse: bool,
-            gate: bool,
-        ) -> Setting {
-            Setting {
-                rapier_sleep: true,
-                compound: false,
-                ..self.row(name, params, ballistic, reuse, gate)
-            }
-        }
-
-        /// Every speed-up but the compound: a ball collider per disc, to measure the compound.
-        fn balls(&self, name: &str, params: &DynamicsParams) -> Setting {
-            Setting {
-                compound: false,
-                ..self.all(name, params)
-            }
-        }
-
-        /// Every speed-up.
-        fn all(&self, name: &str, params: &DynamicsParams) -> Setting {
-            self.row(name, params, true, true, true)
-        }
-
-        /// The default at time step `dt`, sleep after `sleep` s below the plain dynamics'
-        /// thresholds times `thr`, with `it` solver iterations.
-        fn cand(&self, dt: f64, sleep: f64, thr: f64, it: u32) -> DynamicsParams {
-            DynamicsParams {
-                dt,
-                time_until_sleep: sleep,
-                sleep_linear: BEFORE.sleep_linear * thr,
-                sleep_angular: BEFORE.sleep_angular * thr,
-                solver_iterations: it,
-                ..self.dflt.clone()
-            }
-        }
-
-        /// The plain dynamics (first: the baseline of the poses), the same at half its time
-        /// step, and the speed-ups added to it one after another.
-        fn baselines(&self) -> Vec<Setting> {
-            let before = &self.before;
-            let half = DynamicsParams {
-                dt: before.dt / 2.0,
-                ..before.clone()
-            };
-            vec![
-                self.old(
-                    "before (stepped fall, world per fragment, rapier's sleep, no gate)",
-                    before,
-                    false,
-                    false,
-                    false,
-                ),
-                self.old(
-                    "before at dt/2 (noise of the comparison)",
-                    &half,
-                    false,
-                    false,
-                    false,
-                ),
-                self.old("+ ballistic start", before, true, false, false),
-                self.old("+ ballistic start + world reuse", before, true, true, false),
-                self.old("+ world reuse only", before, false, true, false),
-                self.old(
-                    "+ ballistic + reuse + gate (rapier's sleep, woken from rest)",
-                    before,
-                    true,
-                    true,
-                    true,
-                ),
-                self.balls(
-                    "+ ballistic + reuse + gate, own sleep countdown (velocity kept)",
-                    before,
-                ),
-            ]
-        }
-
-        /// The default as it was before its last changes, and the default.
-        fn defaults(&self) -> Vec<Setting> {
-            // The default with rapier's contact recycling on, to measure what turning it off
-            // costs.
-            let recycling = DynamicsParams {
-                contact_recycling: true,
-                ..self.dflt.clone()
-            };
-            vec![
-                self.balls(
-                    "default but a ball collider per disc and contact recycling on (the default up to b82ef2c)",
-                    &recycling,
-                ),
-                self.all(
-                    "default but contact recycling on (the default up to 3922492)",
-                    &recycling,
-                ),
-                self.all(
-                    "default (all: the default sleep 0.1 s, one compound collider, no contact recycling)",
-                    &self.dflt,
-                ),
-            ]
-        }
-
-        /// Candidates for the default: coarser time steps, shorter sleep, higher thresholds,
-        /// fewer iterations.
-        fn candidates(&self) -> Vec<Setting> {
-            vec![
-                self.all(
-                    "candidate: sleep 0.1 s",
-                    &self.cand(1.0 / 120.0, 0.1, 1.0, 4),
-                ),
-                self.all(
-                    "candidate: sleep 0.1 s, thresholds ×4",
-                    &self.cand(1.0 / 120.0, 0.1, 4.0, 4),
-                ),
-                self.all(
-                    "candidate: dt 1/60, sleep 0.1 s, thresholds ×4",
-                    &self.cand(1.0 / 60.0, 0.1, 4.0, 4),
-                ),
-                self.all(
-                    "candidate: dt 1/60, sleep 0.1 s, thresholds ×10",
-                    &self.cand(1.0 / 60.0, 0.1, 10.0, 4),
-                ),
-                self.all(
-                    "candidate: dt 1/60, sleep 0.1 s, thresholds ×10, 2 iterations",
-                    &self.cand(1.0 / 60.0, 0.1, 10.0, 2),
-                ),
-                self.all(
-                    "candidate: dt 1/60, sleep 0.1 s, thresholds ×10, 1 iteration",
-                    &self.cand(1.0 / 60.0, 0.1, 10.0, 1),
-                ),
-                self.all(
-                    "candidate: dt 1/30, sleep 0.1 s, thresholds ×10, 2 iterations",
-                    &self.cand(1.0 / 30.0, 0.1, 10.0, 2),
-                ),
-                self.all(
-                    "candidate: dt 1/30, 16 iterations (the default's substep, dt / iterations = 1/480)",
-                    &self.cand(1.0 / 30.0, 0.1, 1.0, 16),
-                ),
-            ]
-        }
-
-        /// The finest reference (speed–accuracy chart's).
-        fn reference(&self) -> Setting {
-            self.all(
-                "reference (dt 1/480, 8 iterations)",
-                &DynamicsParams {
-                    friction: self.mu,
-                    ..crumble::studies::speed_accuracy::REFERENCE
-                },
-            )
-        }
-    }
-
-    /// The settings at friction `mu`, in the report's order: the plain dynamics first (the
-    /// baseline of the poses), the reference last.
-    fn settings(mu: f64) -> Vec<Setting> {
-        let at = SettingsAt::new(mu);
-        let mut all = at.baselines();
-        all.extend(at.defaults());
-        all.extend(at.candidates());
-        // Last of each friction: the finest reference (speed–accuracy chart's).
-        all.push(at.reference());
-        all
     }
 
     /// Gate predicate and vertex check of the rest whose discs are `world` on `deposit`
