@@ -1,8 +1,9 @@
 //! The one loop that settles a run of fragments in their order: the sedimentation of
 //! generation 0 (single discs) and the fragments of every cycle. Each fragment is made,
-//! with its release drawn, in that order, a block at a time, and settled one after the
-//! other, on the speculative lanes or in batches ([`InOrder`]); every result is committed
-//! in the order, after it joined the deposit. Which way it settles changes the bits of a
+//! with its release drawn, in that order, and settled one after the other (each made just
+//! before it settles), on the speculative lanes (a [`LaneBlock`] of fragments made at a
+//! time) or in batches (all made first) ([`InOrder`]); every result is committed in the
+//! order, after it joined the deposit. Which way it settles changes the bits of a
 //! batched settling only (a batch's composition is part of its result); the plain loop and
 //! the lanes give the one-by-one order's output.
 
@@ -13,9 +14,9 @@ use crate::offlattice::settle::{settle_into, Contact, Fragment, Outcome, Release
 /// How many fragments the lanes get at a time ([`settle_in_order`]'s `lane_block`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum LaneBlock {
-    /// Every fragment in one call: the cycles, whose lanes clone the deposit once per call
-    /// (the generation's new deposit, empty when the call begins), so the copies of the
-    /// fragments and their releases are the one price of a single clone.
+    /// Every fragment in one call: the cycles. The lanes clone the deposit once per call,
+    /// and here it is the generation's new deposit, empty when the call begins; blocks
+    /// would clone it again, grown, at every block.
     Whole,
     /// Blocks of about this many discs: the sedimentation of single discs, whose copies
     /// would otherwise be as large as the packing; each block's lanes clone the deposit as
