@@ -73,8 +73,23 @@ struct Run {
     large_share: f64,
     /// Peak resident memory of the run (the high-water mark reset before it), bytes.
     peak: Option<u64>,
-    initial: Vec<[u64; 3]>,
-    last: Vec<[u64; 3]>,
+    /// Digests of the bits of the packing after generation 0 and at the end (a digest,
+    /// not a copy: a copy of 10^6 discs would count in this run's peak and stay resident
+    /// through the next runs').
+    initial: u64,
+    last: u64,
+}
+
+/// A digest of the bits of every disc of the deposit, in order.
+fn digest(deposit: &crumble::offlattice::model::deposit::Deposit) -> u64 {
+    use std::hash::Hasher;
+    let mut h = std::hash::DefaultHasher::new();
+    for d in deposit.discs() {
+        h.write_u64(d.x.to_bits());
+        h.write_u64(d.y.to_bits());
+        h.write_u64(d.r.to_bits());
+    }
+    h.finish()
 }
 
 /// Reset the process's peak resident memory to its current value (Linux: `clear_refs` 5),
@@ -100,7 +115,7 @@ fn one(s: &System, threads: usize, lanes: bool) -> Run {
         let (mut sim, _) = Simulation::new(&scene, &mut progress).expect("built-in scene");
         let (wall0, cpu0) = (w.elapsed().as_secs_f64(), process_cpu_seconds() - c);
         let spec0 = sim.speculation;
-        let initial = sim.deposit.bits();
+        let initial = digest(&sim.deposit);
         for g in 1..=s.warmup {
             sim.generation(g);
         }
@@ -133,7 +148,7 @@ fn one(s: &System, threads: usize, lanes: bool) -> Run {
             },
             peak: if reset { peak_rss_bytes() } else { None },
             initial,
-            last: sim.deposit.bits(),
+            last: digest(&sim.deposit),
         }
     })
 }
@@ -178,6 +193,7 @@ fn run(quick: bool) -> String {
 (reset before it), per disc, every phase together.\n"
     );
     more_cores(&mut md, &measured);
+    ceiling(&mut md, &big_systems(quick)[1], &measured);
 
     // Part 2: every method on 1, 2 and 4 lanes.
     lanes_header(&mut md);
@@ -360,6 +376,42 @@ parts of the cut), done in parallel.\n\n\
         );
     }
     let _ = writeln!(md);
+}
+
+/// The section "the machine's own ceiling": system `s` run twice at once, each copy on a
+/// one-thread pool of its own, against one copy alone. Two copies share nothing but the
+/// machine (its caches, its memory bandwidth, the host under a virtual machine), so their
+/// throughput is what any way of splitting this work over two threads could reach at best.
+fn ceiling(md: &mut String, s: &System, measured: &[(String, &str, f64)]) {
+    let alone = one(s, 1, false);
+    let (a, b) = std::thread::scope(|scope| {
+        let a = scope.spawn(|| one(s, 1, false));
+        let b = one(s, 1, false);
+        (a.join().expect("a copy of the run"), b)
+    });
+    let pair = 0.5 * (a.wall + b.wall);
+    let limit = 2.0 * alone.wall / pair;
+    let label = s.label();
+    let _ = writeln!(
+        md,
+        "### The machine's own ceiling
+
+The cycles of {label} run alone on one thread, then twice at once, each copy on a one-thread pool of its own (same scene, same seed, nothing shared but the machine: its caches, its memory bandwidth, and under a virtual machine the host). Two copies at once do the work of a perfectly split run on two threads; their throughput, **ceiling** = 2 × wall alone / mean wall of the pair, is the most any parallel settling of this work can reach on this machine at this moment.
+
+| system | wall alone s | wall of the pair s (each) | ceiling | measured 2-thread speed-ups of this system |
+|---|---:|---:|---:|---|
+| {label} | {:.2} | {:.2}, {:.2} | **{limit:.2}** | {} |
+",
+        alone.wall,
+        a.wall,
+        b.wall,
+        measured
+            .iter()
+            .filter(|(system, _, _)| *system == label)
+            .map(|(_, config, s2)| format!("{config}: {s2:.2}"))
+            .collect::<Vec<_>>()
+            .join(", "),
+    );
 }
 
 /// The heading, the explanation and the table head of the part "lanes".

@@ -34,13 +34,27 @@ pub fn write_atomic_as(
     kind: crate::io::ownership::Kind,
 ) -> std::io::Result<()> {
     crate::io::ownership::before_write(path, kind)?;
-    write_atomic_inner(path, bytes).map_err(|e| with_path(path, e))
+    write_atomic_inner(path, &mut |f| f.write_all(bytes)).map_err(|e| with_path(path, e))
+}
+
+/// [`write_atomic`] of a file written in pieces by `write` (to the temporary file, renamed
+/// over `path` only once `write` and the sync succeeded): for an output too large to hold
+/// whole in memory beside the run (a packing of 10^6 discs is about 50 MB of text).
+pub fn write_atomic_streamed(
+    path: &Path,
+    write: &mut dyn FnMut(&mut dyn Write) -> std::io::Result<()>,
+) -> std::io::Result<()> {
+    crate::io::ownership::before_write(path, crate::io::ownership::Kind::Output)?;
+    write_atomic_inner(path, &mut |f| write(f)).map_err(|e| with_path(path, e))
 }
 
 /// Temporary files of this process get distinct names: `.crumble-<pid>-<n>.tmp`.
 static TMP_COUNTER: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
 
-fn write_atomic_inner(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+fn write_atomic_inner(
+    path: &Path,
+    write: &mut dyn FnMut(&mut std::fs::File) -> std::io::Result<()>,
+) -> std::io::Result<()> {
     let dir = path
         .parent()
         .filter(|p| !p.as_os_str().is_empty())
@@ -57,7 +71,7 @@ fn write_atomic_inner(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
             .write(true)
             .create_new(true)
             .open(&tmp)?;
-        f.write_all(bytes)?;
+        write(&mut f)?;
         f.sync_data()?;
         drop(f);
         std::fs::rename(&tmp, path)

@@ -56,19 +56,27 @@ pub fn write_packing(
         }
         s
     };
-    let blocks: Vec<String> = (0..discs.len().div_ceil(PACKING_ROWS_PER_BLOCK))
-        .into_par_iter()
-        .map(|b| {
-            rows(b * PACKING_ROWS_PER_BLOCK..((b + 1) * PACKING_ROWS_PER_BLOCK).min(discs.len()))
-        })
-        .collect();
-    let mut s = String::with_capacity(blocks.iter().map(String::len).sum::<usize>() + 64);
-    s.push_str(&PACKING_COLUMNS.join(","));
-    s.push('\n');
-    for b in &blocks {
-        s.push_str(b);
-    }
-    crate::io::output::write_atomic(&dir.file(&format!("packing_{g:04}.csv")), s.as_bytes())
+    let blocks = discs.len().div_ceil(PACKING_ROWS_PER_BLOCK);
+    // A few blocks per thread at a time, written as soon as formatted: the text in memory
+    // stays a few MB, not the whole file's size beside the run's peak.
+    let wave = 2 * rayon::current_num_threads();
+    crate::io::output::write_atomic_streamed(&dir.file(&format!("packing_{g:04}.csv")), &mut |f| {
+        f.write_all(PACKING_COLUMNS.join(",").as_bytes())?;
+        f.write_all(b"\n")?;
+        for first in (0..blocks).step_by(wave) {
+            let texts: Vec<String> = (first..(first + wave).min(blocks))
+                .into_par_iter()
+                .map(|b| {
+                    let end = ((b + 1) * PACKING_ROWS_PER_BLOCK).min(discs.len());
+                    rows(b * PACKING_ROWS_PER_BLOCK..end)
+                })
+                .collect();
+            for t in &texts {
+                f.write_all(t.as_bytes())?;
+            }
+        }
+        Ok(())
+    })
 }
 
 /// An off-lattice run as the run loop drives it: the simulation and the statistics of

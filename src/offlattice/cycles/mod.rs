@@ -65,9 +65,6 @@ pub struct Simulation {
     /// Two discs are bonded in the cut when their gap is below this (see [`fragments::cut`]).
     pub bond_gap: f64,
     settler: Box<dyn SettlingMethod>,
-    /// The container of the next generation, kept empty between generations so that its
-    /// cells' memory is reused.
-    spare: Option<Deposit>,
     /// The load report of an imported (`File` or `Import`) packing.
     pub load_report: Option<crate::offlattice::model::import_report::LoadReport>,
     /// What the import applied, one line each (for the run directory's `scene.ron`).
@@ -124,7 +121,6 @@ impl Simulation {
                 .as_ref()
                 .map_or(settler.bond_gap(), |l| l.bond_gap.max(settler.bond_gap())),
             settler,
-            spare: None,
             load_report: imported
                 .as_ref()
                 .map(crate::offlattice::model::import_report::LoadReport::of),
@@ -170,7 +166,6 @@ impl Simulation {
             rmax,
             bond_gap,
             settler: method_for(scene),
-            spare: None,
             load_report: None,
             import_notes: Vec::new(),
             imported_uncut: false,
@@ -235,17 +230,27 @@ impl Simulation {
         let cut = self.cut(g);
         self.imported_uncut = false;
         let masses = analysis::mass_histogram(cut.fragments.iter().map(|f| f.len() as u64));
+        let (portions, fragments) = (cut.portions, cut.fragments.len());
         let mut rng = Rng::new(self.scene.seed, g as u64);
-        let mut next = self.spare.take().unwrap_or_else(|| {
-            Deposit::with_capacity(self.scene.width, self.rmax, self.deposit.len())
-        });
-        let mut body = Vec::with_capacity(self.deposit.len());
-        let mut kinds = Vec::with_capacity(self.deposit.len());
+        // The cut holds every disc of the packing (as its fragments): the packing's own
+        // storage, emptied, receives the next generation, so that a cycle holds one
+        // deposit and the fragments, never two deposits (a deposit's columns are most of
+        // a run's memory).
+        let n = self.deposit.len();
+        let mut next =
+            std::mem::replace(&mut self.deposit, Deposit::new(self.scene.width, self.rmax));
+        next.clear();
+        let mut body = Vec::with_capacity(n);
+        let mut kinds = Vec::with_capacity(n);
         let mut rests = RestCounts::default();
         let order = self.in_order().filter(|o| {
             !matches!(o, InOrder::Lanes(_))
                 || parallel::lanes_pay(&*self.settler, cut.fragments.iter().map(|f| f.len()))
         });
+        // Each fragment takes its discs out of the cut as it is made, so that the cut's
+        // copy of the packing shrinks as the fragments are made.
+        let mut world = cut.fragments;
+        drop(cut.fragment_of);
         if let Some(InOrder::Lanes(threads)) = order {
             while self.lanes.len() < threads {
                 self.lanes.push(method_for(&self.scene));
@@ -254,7 +259,7 @@ impl Simulation {
         // Each fragment's release angle, then its x: a cycle's draws.
         let width = self.scene.width;
         let mut make = |k: usize, frag: &mut Fragment| {
-            frag.set_from_world(&cut.fragments[k]);
+            frag.take_world(std::mem::take(&mut world[k]));
             let angle = rng.uniform() * std::f64::consts::TAU;
             let x = rng.uniform() * width;
             Release { x, angle }
@@ -284,25 +289,17 @@ impl Simulation {
             &mut self.lanes,
             order,
             in_order::LaneBlock::Whole,
-            cut.fragments.len(),
+            fragments,
             &mut make,
             &mut next,
             &mut commit,
         );
         self.speculation.add(&spec);
-        let mut old = std::mem::replace(&mut self.deposit, next);
-        old.clear();
-        self.spare = Some(old);
+        self.deposit = next;
         self.body = body;
         self.rest = kinds;
         self.generation = g;
-        let stats = self.stats(
-            g,
-            cut.portions,
-            cut.fragments.len(),
-            rests,
-            t0.elapsed().as_secs_f64(),
-        );
+        let stats = self.stats(g, portions, fragments, rests, t0.elapsed().as_secs_f64());
         (stats, masses)
     }
 

@@ -517,7 +517,8 @@ fn settle_pipelined(
         ahead,
         taken: AtomicUsize::new(0),
         committed: AtomicUsize::new(0),
-        log: Mutex::new(Vec::new()),
+        done: (0..len).map(|_| Mutex::new(None)).collect(),
+        unapplied: (0..len).map(|_| AtomicUsize::new(others.len())).collect(),
         slots: (0..len).map(|_| Mutex::new(None)).collect(),
         ready: (0..len).map(|_| AtomicBool::new(false)).collect(),
         left: (0..len).map(|_| AtomicBool::new(false)).collect(),
@@ -528,7 +529,7 @@ fn settle_pipelined(
     let Pipeline {
         taken,
         committed,
-        log,
+        done,
         slots,
         ready,
         left,
@@ -537,6 +538,7 @@ fn settle_pipelined(
         ..
     } = &shared;
     let lanes_take_all = LANES_TAKE_EVERY_FRAGMENT.load(Ordering::Relaxed);
+    let has_lanes = !others.is_empty();
     let mut spec = Speculation::default();
     std::thread::scope(|scope| {
         for lane in others.iter_mut() {
@@ -554,7 +556,7 @@ fn settle_pipelined(
         // The calling thread: commit in order; while the next result is not ready, settle
         // the next fragment nobody has taken, on the deposit as it is (exactly if it is
         // the next to commit, else speculatively like a lane).
-        let mut mine: Vec<Option<Pending>> = (0..len).map(|_| None).collect();
+        let mut mine: Vec<Option<Box<Pending>>> = (0..len).map(|_| None).collect();
         let mut n = 0;
         let mut spins = 0;
         while n < len {
@@ -573,7 +575,7 @@ fn settle_pipelined(
                         .then_some(p)
                 }
                 None if left[n].load(Ordering::Acquire) => {
-                    mine[n] = Some(settle_on(&mut **own, &frags[n], releases[n], deposit, true));
+                    mine[n] = Some(shared.settle_here(&mut **own, n, deposit, true));
                     continue;
                 }
                 None => {
@@ -590,20 +592,13 @@ fn settle_pipelined(
                             left[k].store(true, Ordering::Release);
                             continue;
                         }
-                        mine[k] = Some(settle_on(
-                            &mut **own,
-                            &frags[k],
-                            releases[k],
-                            deposit,
-                            k == n,
-                        ));
+                        mine[k] = Some(shared.settle_here(&mut **own, k, deposit, k == n));
                     } else if failed.load(Ordering::Acquire)
                         && k > n
                         && !ready[n].load(Ordering::Acquire)
                     {
                         // A lane died holding it: settle it here.
-                        mine[n] =
-                            Some(settle_on(&mut **own, &frags[n], releases[n], deposit, true));
+                        mine[n] = Some(shared.settle_here(&mut **own, n, deposit, true));
                     } else {
                         wait(&mut spins);
                     }
@@ -612,17 +607,16 @@ fn settle_pipelined(
             };
             let serial = judged_at.elapsed().as_secs_f64();
             // A stale result: settled here, exactly.
-            let p =
-                p.unwrap_or_else(|| settle_on(&mut **own, &frags[n], releases[n], deposit, true));
+            let p = p.unwrap_or_else(|| shared.settle_here(&mut **own, n, deposit, true));
             let committed_at = std::time::Instant::now();
             for &(x, y, r) in &p.world {
                 deposit.insert(x, y, r);
             }
-            log.lock()
-                .unwrap_or_else(|p| p.into_inner())
-                .extend_from_slice(&p.world);
-            committed.store(n + 1, Ordering::Release);
             commit(n, &p.outcome, &p.world, &p.contacts, deposit);
+            if has_lanes {
+                *done[n].lock().unwrap_or_else(|p| p.into_inner()) = Some(p.world);
+            }
+            committed.store(n + 1, Ordering::Release);
             spec.serial_seconds += serial + committed_at.elapsed().as_secs_f64();
             n += 1;
         }
@@ -645,10 +639,14 @@ struct Pipeline<'a> {
     taken: std::sync::atomic::AtomicUsize,
     /// The number committed.
     committed: std::sync::atomic::AtomicUsize,
-    /// The discs committed during the call, in order (the replicas' source).
-    log: std::sync::Mutex<Vec<(f64, f64, f64)>>,
-    /// A lane's result for each fragment, and whether it is there.
-    slots: Vec<std::sync::Mutex<Option<Pending>>>,
+    /// The discs of each committed fragment (the replicas' source), until every lane has
+    /// brought its replica past it: held for the lanes' lag only, not the whole call.
+    done: Vec<std::sync::Mutex<Option<Vec<(f64, f64, f64)>>>>,
+    /// How many lanes have still to insert fragment k's committed discs.
+    unapplied: Vec<std::sync::atomic::AtomicUsize>,
+    /// A lane's result for each fragment (boxed: most slots stay empty), and whether it
+    /// is there.
+    slots: Vec<std::sync::Mutex<Option<Box<Pending>>>>,
     ready: Vec<std::sync::atomic::AtomicBool>,
     /// Fragments a lane took and left to the calling thread ([`Self::large`]).
     left: Vec<std::sync::atomic::AtomicBool>,
@@ -662,6 +660,24 @@ struct Pipeline<'a> {
 }
 
 impl Pipeline<'_> {
+    /// Fragment k settled by the calling thread on the deposit itself ([`settle_on`]),
+    /// boxed: the slots hold a result for a few fragments at a time.
+    fn settle_here(
+        &self,
+        method: &mut dyn SettlingMethod,
+        k: usize,
+        deposit: &Deposit,
+        exact: bool,
+    ) -> Box<Pending> {
+        Box::new(settle_on(
+            method,
+            &self.frags[k],
+            self.releases[k],
+            deposit,
+            exact,
+        ))
+    }
+
     /// Is fragment k left to the calling thread? A large fragment's footprint is wide and
     /// it takes long, so a lane's result for it is often stale by its turn, and the
     /// calling thread would wait for it with nothing to do; settled exactly at its turn,
@@ -713,17 +729,21 @@ impl Pipeline<'_> {
                 self.left[k].store(true, Ordering::Release);
                 continue;
             }
-            {
-                let log = self.log.lock().unwrap_or_else(|p| p.into_inner());
-                for &(x, y, r) in &log[applied..] {
+            let upto = self.committed.load(Ordering::Acquire);
+            for j in applied..upto {
+                let mut world = self.done[j].lock().unwrap_or_else(|p| p.into_inner());
+                for &(x, y, r) in world.iter().flatten() {
                     replica.insert(x, y, r);
                 }
-                applied = log.len();
+                if self.unapplied[j].fetch_sub(1, Ordering::AcqRel) == 1 {
+                    *world = None;
+                }
             }
+            applied = upto;
             let p = Deposit::without_splitting(|| {
                 settle_on(method, &self.frags[k], self.releases[k], &replica, false)
             });
-            *self.slots[k].lock().unwrap_or_else(|p| p.into_inner()) = Some(p);
+            *self.slots[k].lock().unwrap_or_else(|p| p.into_inner()) = Some(Box::new(p));
             self.ready[k].store(true, Ordering::Release);
         }
         *self.lane_seconds.lock().unwrap_or_else(|p| p.into_inner()) += thread_cpu_seconds() - t;

@@ -48,6 +48,17 @@ impl Fragment {
             .extend(discs.iter().map(|&(x, y, r)| (x - cx, y - cy, r)));
     }
 
+    /// [`Self::set_from_world`] taking the world positions' storage, moved to the body
+    /// frame in place: the fragment costs no second copy of its discs.
+    pub fn take_world(&mut self, mut discs: Vec<(f64, f64, f64)>) {
+        let (cx, cy) = centre_of_mass(&discs);
+        for d in &mut discs {
+            d.0 -= cx;
+            d.1 -= cy;
+        }
+        self.discs = discs;
+    }
+
     pub fn len(&self) -> usize {
         self.discs.len()
     }
