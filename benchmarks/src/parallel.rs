@@ -378,39 +378,65 @@ parts of the cut), done in parallel.\n\n\
     let _ = writeln!(md);
 }
 
-/// The section "the machine's own ceiling": system `s` run twice at once, each copy on a
+/// Repetitions of the ceiling's measurement, alone and in pairs alternated: the median
+/// of each, as a virtual machine's neighbours come and go within a minute.
+const CEILING_REPEATS: usize = 3;
+
+/// The section "the machine's own ceiling": system `s` (with fewer warm-up generations:
+/// a throughput, not the steady state, is measured) run twice at once, each copy on a
 /// one-thread pool of its own, against one copy alone. Two copies share nothing but the
 /// machine (its caches, its memory bandwidth, the host under a virtual machine), so their
 /// throughput is what any way of splitting this work over two threads could reach at best.
 fn ceiling(md: &mut String, s: &System, measured: &[(String, &str, f64)]) {
-    let alone = one(s, 1, false);
-    let (a, b) = std::thread::scope(|scope| {
-        let a = scope.spawn(|| one(s, 1, false));
-        let b = one(s, 1, false);
-        (a.join().expect("a copy of the run"), b)
-    });
-    let pair = 0.5 * (a.wall + b.wall);
-    let limit = 2.0 * alone.wall / pair;
+    let s = System {
+        warmup: s.warmup.min(10),
+        generations: 8,
+        ..*s
+    };
+    let (mut alone, mut pair) = (Vec::new(), Vec::new());
+    for _ in 0..CEILING_REPEATS {
+        alone.push(one(&s, 1, false).wall);
+        let (a, b) = std::thread::scope(|scope| {
+            let a = scope.spawn(|| one(&s, 1, false));
+            let b = one(&s, 1, false);
+            (a.join().expect("a copy of the run"), b)
+        });
+        pair.push(0.5 * (a.wall + b.wall));
+    }
+    let median = |v: &mut Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    let limit = 2.0 * median(&mut alone) / median(&mut pair);
+    let list = |v: &[f64]| {
+        v.iter()
+            .map(|t| format!("{t:.2}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
     let label = s.label();
     let _ = writeln!(
         md,
-        "### The machine's own ceiling
-
-The cycles of {label} run alone on one thread, then twice at once, each copy on a one-thread pool of its own (same scene, same seed, nothing shared but the machine: its caches, its memory bandwidth, and under a virtual machine the host). Two copies at once do the work of a perfectly split run on two threads; their throughput, **ceiling** = 2 × wall alone / mean wall of the pair, is the most any parallel settling of this work can reach on this machine at this moment.
-
-| system | wall alone s | wall of the pair s (each) | ceiling | measured 2-thread speed-ups of this system |
-|---|---:|---:|---:|---|
-| {label} | {:.2} | {:.2}, {:.2} | **{limit:.2}** | {} |
-",
-        alone.wall,
-        a.wall,
-        b.wall,
+        "### The machine's own ceiling\n\n\
+The cycles of {label} ({warm} warm-up generations, {gens} timed) run alone on one thread, then twice at once, \
+each copy on a one-thread pool of its own (same scene, same seed, nothing shared but the machine: its caches, its \
+memory bandwidth, and under a virtual machine the host), {CEILING_REPEATS} times alternated. Two copies at once \
+do the work of a perfectly split run on two threads; their throughput, **ceiling** = 2 × median wall alone / \
+median mean wall of a pair, is the most any parallel settling of this work can reach on this machine at this \
+moment.\n\n\
+| system | wall alone s | mean wall of the pair s | ceiling | measured 2-thread speed-ups of this system (above) |\n\
+|---|---:|---:|---:|---|\n\
+| {label} | {} | {} | **{limit:.2}** | {} |\n",
+        list(&alone),
+        list(&pair),
         measured
             .iter()
             .filter(|(system, _, _)| *system == label)
             .map(|(_, config, s2)| format!("{config}: {s2:.2}"))
             .collect::<Vec<_>>()
             .join(", "),
+        warm = s.warmup,
+        gens = s.generations,
     );
 }
 

@@ -21,11 +21,16 @@ pub struct Args {
     #[arg(long, value_parser = clap::value_parser!(u16).range(1..))]
     threads: Option<u16>,
     /// Settle the cycles' fragments of the kinematic methods (Kinematic, Rolling,
-    /// QuasiStatic) speculatively on every thread. The output is the same byte for byte;
-    /// whether it is faster depends on the machine and the mesh (results/parallel_scaling.md),
-    /// so it is off unless asked.
-    #[arg(long)]
+    /// QuasiStatic) speculatively on every thread: the default (kept so scripts may ask
+    /// for it). The output is the same byte for byte either way.
+    #[arg(long, conflicts_with = "no_lanes")]
     lanes: bool,
+    /// Settle the cycles' fragments one after the other (large fragments' searches still
+    /// split over the threads), without the lanes' replica of the deposit per extra
+    /// thread: the same output, less memory, and on the machine of
+    /// results/parallel_scaling.md slower.
+    #[arg(long)]
+    no_lanes: bool,
     /// No progress output.
     #[arg(long)]
     quiet: bool,
@@ -46,14 +51,17 @@ pub fn run(args: Args) -> Result<(), String> {
         out,
         overrides,
         threads,
-        lanes,
+        lanes: _,
+        no_lanes,
         quiet,
         force,
         resume,
     } = args;
     crumble::io::ownership::set_force(force);
+    // Lanes by default here, where the run has the machine to itself; a sweep, which runs
+    // a run per core, and the library leave them off (`SPECULATIVE_LANES`).
     crumble::offlattice::cycles::SPECULATIVE_LANES
-        .store(lanes, std::sync::atomic::Ordering::Relaxed);
+        .store(!no_lanes, std::sync::atomic::Ordering::Relaxed);
 
     if let Some(n) = threads {
         rayon::ThreadPoolBuilder::new()

@@ -62,9 +62,9 @@ fn the_same_scene_under_a_limit_above_its_estimate_is_accepted() {
 
 #[test]
 fn the_lanes_replicas_of_the_deposit_count_in_the_memory_a_run_needs() {
-    // The scene fits under 8 GiB alone (the test above); seven lanes past the first each
-    // replicate its deposit, which does not fit: refused before anything is written,
-    // the lanes named as the largest part.
+    // The scene fits under 8 GiB alone (the test above); fifteen lanes past the first
+    // each replicate its deposit, which does not fit: refused before anything is
+    // written, the lanes named as the largest part.
     let dir = tempfile::tempdir().unwrap();
     write(dir.path(), "s.ron", SCENE);
     let o = under_ulimit_v(
@@ -76,7 +76,7 @@ fn the_lanes_replicas_of_the_deposit_count_in_the_memory_a_run_needs() {
             "out",
             "--lanes",
             "--threads",
-            "8",
+            "16",
             "--quiet",
         ],
         dir.path(),

@@ -64,3 +64,41 @@ fn rolling_with_lanes_writes_the_one_thread_run() {
 fn quasi_static_with_lanes_writes_the_one_thread_run() {
     same_with_lanes("QuasiStatic");
 }
+
+/// `crumble run` on two threads settles in lanes without being asked, and `--no-lanes`
+/// settles one fragment after the other: both write the same run.
+#[test]
+fn lanes_are_the_default_of_run_and_no_lanes_writes_the_same_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let set = [
+        "--set",
+        "discs=6000",
+        "--set",
+        "width=120.0",
+        "--set",
+        "mesh=10.0",
+        "--set",
+        "generations=3",
+        "--set",
+        "output.pictures=false",
+    ];
+    let speculated = |out: &str| {
+        let summary: serde_json::Value = serde_json::from_slice(
+            &std::fs::read(dir.path().join(out).join("summary.json")).unwrap(),
+        )
+        .unwrap();
+        summary["timing"]["speculation"]["speculated"]
+            .as_u64()
+            .unwrap_or(0)
+    };
+    for (out, extra) in [("default", None), ("plain", Some("--no-lanes"))] {
+        let mut args: Vec<&str> = vec!["run", "--quiet", "--threads", "2", "--out", out];
+        args.extend(set);
+        args.extend(extra);
+        let o = run(&args, dir.path());
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    assert!(speculated("default") > 0, "the default run used no lanes");
+    assert_eq!(speculated("plain"), 0, "--no-lanes still speculated");
+    assert_same_run(&dir.path().join("default"), &dir.path().join("plain"));
+}

@@ -14,10 +14,10 @@ use crate::offlattice::settle::{
 };
 
 /// Settle the methods whose footprint is their searches (the kinematic methods) in
-/// speculative lanes when the run has more than one thread (`crumble run --lanes`). Off by
-/// default: on the 2-core machine of `results/parallel_scaling.md` they pay at small
-/// meshes only, and a sweep already runs a run per core. The output is the same either
-/// way.
+/// speculative lanes when the run has more than one thread. `crumble run` sets it (unless
+/// `--no-lanes`): on the 2-core machine of `results/parallel_scaling.md` the lanes beat
+/// the plain loop at l = 20 and 160 and stay under 300 bytes per disc. Off for the library
+/// and for sweeps, which already run a run per core. The output is the same either way.
 pub static SPECULATIVE_LANES: std::sync::atomic::AtomicBool =
     std::sync::atomic::AtomicBool::new(false);
 

@@ -14,11 +14,12 @@ use crate::scene::OffLatticeScene;
 const BYTES_PER_DISC: f64 = 512.0;
 
 /// Bytes per disc of each speculative lane past the first (`crumble run --lanes`): its
-/// replica of the deposit, the log of committed discs it replays, the results waiting
-/// for their turn. Measured: 395 B per disc per extra lane (peak RSS of 10^6 discs, l =
-/// 20, 2 lanes against 2 threads without lanes, `results/parallel_scaling.md`); twice
-/// that here, as for [`BYTES_PER_DISC`].
-const LANE_BYTES_PER_DISC: f64 = 800.0;
+/// replica of the deposit (the disc and its column entry, with the columns' growth), the
+/// committed fragments it has yet to replay, the results waiting for their turn. Measured:
+/// about 110 B per disc per extra lane (peak RSS of 10^6 discs, l = 20, 2 lanes against
+/// one thread, `results/parallel_scaling.md`); about twice that here, as for
+/// [`BYTES_PER_DISC`].
+const LANE_BYTES_PER_DISC: f64 = 256.0;
 
 /// A lower bound on the memory of `n` discs a packing file declares (the discs alone, no
 /// grid or picture), to refuse a declared count before reading it.
