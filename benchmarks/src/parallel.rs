@@ -93,8 +93,16 @@ fn digest(deposit: &crumble::offlattice::model::deposit::Deposit) -> u64 {
 }
 
 /// Reset the process's peak resident memory to its current value (Linux: `clear_refs` 5),
-/// so that the next reading of VmHWM is this run's own peak.
+/// so that the next reading of VmHWM is this run's own peak. The memory the earlier runs
+/// of this process freed is handed back to the system first (glibc's `malloc_trim`):
+/// kept by the allocator, it would count in every later run's peak, which a run of its
+/// own (`crumble run`, its `peak_rss_bytes`) does not pay.
 fn reset_peak() -> bool {
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    // SAFETY: malloc_trim only returns free memory of the allocator to the system.
+    unsafe {
+        libc::malloc_trim(0);
+    }
     std::fs::write("/proc/self/clear_refs", "5").is_ok()
 }
 
