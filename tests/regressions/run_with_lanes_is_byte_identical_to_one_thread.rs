@@ -8,20 +8,23 @@
 
 use crate::support::{assert_same_run, run};
 
+/// The runs compared: 6000 discs, mesh 10, 4 generations, no pictures.
+const SMALL_RUN: [&str; 10] = [
+    "--set",
+    "discs=6000",
+    "--set",
+    "width=120.0",
+    "--set",
+    "mesh=10.0",
+    "--set",
+    "generations=4",
+    "--set",
+    "output.pictures=false",
+];
+
 fn same_with_lanes(settling: &str) {
     let dir = tempfile::tempdir().unwrap();
-    let set = [
-        "--set",
-        "discs=6000",
-        "--set",
-        "width=120.0",
-        "--set",
-        "mesh=10.0",
-        "--set",
-        "generations=4",
-        "--set",
-        "output.pictures=false",
-    ];
+    let set = SMALL_RUN;
     let settle = format!("settling={settling}");
     let mut one: Vec<&str> = vec!["run", "--quiet", "--threads", "1", "--out", "one"];
     one.extend(set);
@@ -70,18 +73,7 @@ fn quasi_static_with_lanes_writes_the_one_thread_run() {
 #[test]
 fn lanes_are_the_default_of_run_and_no_lanes_writes_the_same_run() {
     let dir = tempfile::tempdir().unwrap();
-    let set = [
-        "--set",
-        "discs=6000",
-        "--set",
-        "width=120.0",
-        "--set",
-        "mesh=10.0",
-        "--set",
-        "generations=3",
-        "--set",
-        "output.pictures=false",
-    ];
+    let set = SMALL_RUN;
     let speculated = |out: &str| {
         let summary: serde_json::Value = serde_json::from_slice(
             &std::fs::read(dir.path().join(out).join("summary.json")).unwrap(),
