@@ -732,7 +732,12 @@ impl Pipeline<'_> {
             let upto = self.committed.load(Ordering::Acquire);
             for j in applied..upto {
                 let mut world = self.done[j].lock().unwrap_or_else(|p| p.into_inner());
-                for &(x, y, r) in world.iter().flatten() {
+                // Set before `committed` passed j, freed only after every lane read it: a
+                // replica missing a fragment would not be the deposit at its length.
+                let discs = world
+                    .as_ref()
+                    .expect("a committed fragment not yet replayed");
+                for &(x, y, r) in discs {
                     replica.insert(x, y, r);
                 }
                 if self.unapplied[j].fetch_sub(1, Ordering::AcqRel) == 1 {
