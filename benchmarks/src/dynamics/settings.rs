@@ -173,42 +173,14 @@ mod imp {
         }
 
         /// Candidates for the default: coarser time steps, shorter sleep, higher thresholds,
-        /// fewer iterations.
+        /// fewer iterations ([`CANDIDATES`]).
         fn candidates(&self) -> Vec<Setting> {
-            vec![
-                self.all(
-                    "candidate: sleep 0.1 s",
-                    &self.cand(1.0 / 120.0, 0.1, 1.0, 4),
-                ),
-                self.all(
-                    "candidate: sleep 0.1 s, thresholds ×4",
-                    &self.cand(1.0 / 120.0, 0.1, 4.0, 4),
-                ),
-                self.all(
-                    "candidate: dt 1/60, sleep 0.1 s, thresholds ×4",
-                    &self.cand(1.0 / 60.0, 0.1, 4.0, 4),
-                ),
-                self.all(
-                    "candidate: dt 1/60, sleep 0.1 s, thresholds ×10",
-                    &self.cand(1.0 / 60.0, 0.1, 10.0, 4),
-                ),
-                self.all(
-                    "candidate: dt 1/60, sleep 0.1 s, thresholds ×10, 2 iterations",
-                    &self.cand(1.0 / 60.0, 0.1, 10.0, 2),
-                ),
-                self.all(
-                    "candidate: dt 1/60, sleep 0.1 s, thresholds ×10, 1 iteration",
-                    &self.cand(1.0 / 60.0, 0.1, 10.0, 1),
-                ),
-                self.all(
-                    "candidate: dt 1/30, sleep 0.1 s, thresholds ×10, 2 iterations",
-                    &self.cand(1.0 / 30.0, 0.1, 10.0, 2),
-                ),
-                self.all(
-                    "candidate: dt 1/30, 16 iterations (the default's substep, dt / iterations = 1/480)",
-                    &self.cand(1.0 / 30.0, 0.1, 1.0, 16),
-                ),
-            ]
+            CANDIDATES
+                .iter()
+                .map(|&(label, dt, sleep, thresholds, iterations)| {
+                    self.all(label, &self.cand(dt, sleep, thresholds, iterations))
+                })
+                .collect()
         }
 
         /// The finest reference (speed–accuracy chart's).
@@ -222,6 +194,61 @@ mod imp {
             )
         }
     }
+
+    /// The candidates for the default, in the report's order: (label, dt, time until
+    /// sleep, sleep thresholds × the default's, solver iterations).
+    const CANDIDATES: [(&str, f64, f64, f64, u32); 8] = [
+        ("candidate: sleep 0.1 s", 1.0 / 120.0, 0.1, 1.0, 4),
+        (
+            "candidate: sleep 0.1 s, thresholds ×4",
+            1.0 / 120.0,
+            0.1,
+            4.0,
+            4,
+        ),
+        (
+            "candidate: dt 1/60, sleep 0.1 s, thresholds ×4",
+            1.0 / 60.0,
+            0.1,
+            4.0,
+            4,
+        ),
+        (
+            "candidate: dt 1/60, sleep 0.1 s, thresholds ×10",
+            1.0 / 60.0,
+            0.1,
+            10.0,
+            4,
+        ),
+        (
+            "candidate: dt 1/60, sleep 0.1 s, thresholds ×10, 2 iterations",
+            1.0 / 60.0,
+            0.1,
+            10.0,
+            2,
+        ),
+        (
+            "candidate: dt 1/60, sleep 0.1 s, thresholds ×10, 1 iteration",
+            1.0 / 60.0,
+            0.1,
+            10.0,
+            1,
+        ),
+        (
+            "candidate: dt 1/30, sleep 0.1 s, thresholds ×10, 2 iterations",
+            1.0 / 30.0,
+            0.1,
+            10.0,
+            2,
+        ),
+        (
+            "candidate: dt 1/30, 16 iterations (the default's substep, dt / iterations = 1/480)",
+            1.0 / 30.0,
+            0.1,
+            1.0,
+            16,
+        ),
+    ];
 
     /// The settings at friction `mu`, in the report's order: the plain dynamics first (the
     /// baseline of the poses), the reference last.
