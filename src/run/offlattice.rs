@@ -248,8 +248,9 @@ impl Model for OffLatticeRun {
         let serde_json::Value::Object(mut timing) = timing else {
             unreachable!()
         };
-        // The speculative parallel settling (`Dynamics(parallel: true)`, or `--lanes`, on
-        // more than one thread): its figures depend on the thread count, like the timings.
+        // The speculative parallel settling (`Dynamics(parallel: true)`, or the lanes of
+        // `crumble run`, on more than one thread): its figures depend on the thread count,
+        // like the timings.
         let sp = &self.sim.speculation;
         if sp.batches > 0 {
             timing.insert(

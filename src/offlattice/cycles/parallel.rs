@@ -4,7 +4,7 @@
 //! output is the sequential loop's for any number of threads. Two ways: rounds of a few
 //! fragments per lane on the deposit as it is ([`settle_speculatively`], the dynamics'
 //! `parallel: true`), and for the kinematic methods a pipeline of lanes with replicas of
-//! the deposit ([`settle_pipelined`], `crumble run --lanes`); and the dynamics' batches,
+//! the deposit ([`settle_pipelined`], `crumble run`'s default); and the dynamics' batches,
 //! several fragments in one world ([`settle_batched`]).
 
 use crate::io::output::thread_cpu_seconds;

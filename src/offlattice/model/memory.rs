@@ -9,11 +9,12 @@ use crate::scene::OffLatticeScene;
 /// Bytes per disc: two containers (the disc, 24 B, and its grid entry, 32 B, each), the
 /// fragment id (4 B), the cut's fragment lists (24 B + list headers), its fragment of each
 /// disc (4 B) and its sort keys and order (8 B), the vectors' growth (up to twice their
-/// length). Measured: 274 B per disc (peak RSS of 200,000 and 20,000 discs, 3 generations,
-/// no pictures; before the cut kept each disc's fragment); twice that here.
+/// length). Measured: 138 B per disc at l = 20 and 228 at l = 160 (peak RSS of 10^6 discs
+/// on one thread, `results/parallel_scaling.md`); more than twice that here, for the
+/// methods and imports that bench does not run.
 const BYTES_PER_DISC: f64 = 512.0;
 
-/// Bytes per disc of each speculative lane past the first (`crumble run --lanes`): its
+/// Bytes per disc of each speculative lane past the first (`crumble run`, unless `--no-lanes`): its
 /// replica of the deposit (the disc and its column entry, with the columns' growth), the
 /// committed fragments it has yet to replay, the results waiting for their turn. Measured:
 /// about 110 B per disc per extra lane (peak RSS of 10^6 discs, l = 20, 2 lanes against
@@ -34,7 +35,7 @@ pub fn estimate_declared_discs(n: usize) -> Estimate {
 
 /// Memory of an off-lattice scene; `given`: its discs (packing file or list), if any;
 /// `lane_replicas`: the deposit replicas of the speculative lanes (threads past the first
-/// with `--lanes`, else 0).
+/// when the run settles in lanes, else 0).
 pub fn estimate_offlattice(
     s: &OffLatticeScene,
     given: Option<&[(f64, f64, f64)]>,
@@ -59,7 +60,7 @@ pub fn estimate_offlattice(
             ),
             ("discs", BYTES_PER_DISC * n),
             (
-                "replicas of the deposit for the speculative lanes (--lanes, one per thread past the first)",
+                "replicas of the deposit for the speculative lanes (one per thread past the first; --no-lanes: none)",
                 LANE_BYTES_PER_DISC * n * lane_replicas as f64,
             ),
             (

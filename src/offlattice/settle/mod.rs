@@ -39,17 +39,8 @@ impl Fragment {
         }
     }
 
-    /// [`Self::from_world`] into this fragment's own storage (no allocation once it is
-    /// large enough): the same discs, bit for bit.
-    pub fn set_from_world(&mut self, discs: &[(f64, f64, f64)]) {
-        let (cx, cy) = centre_of_mass(discs);
-        self.discs.clear();
-        self.discs
-            .extend(discs.iter().map(|&(x, y, r)| (x - cx, y - cy, r)));
-    }
-
-    /// [`Self::set_from_world`] taking the world positions' storage, moved to the body
-    /// frame in place: the fragment costs no second copy of its discs.
+    /// [`Self::from_world`] in the world positions' own storage, moved to the body frame in
+    /// place (the same discs, bit for bit): the fragment costs no second copy of its discs.
     pub fn take_world(&mut self, mut discs: Vec<(f64, f64, f64)>) {
         let (cx, cy) = centre_of_mass(&discs);
         for d in &mut discs {

@@ -16,7 +16,7 @@ pub struct Method {
     pub default: Settling,
     /// The method for a scene whose `settling` is this variant (with its settings).
     pub build: fn(&OffLatticeScene) -> Box<dyn SettlingMethod>,
-    /// With `--lanes`, each lane past the first keeps a replica of the deposit: the
+    /// When a run settles in lanes, each lane past the first keeps a replica of the deposit: the
     /// methods whose footprint is their searches (`footprint_is_its_searches`), which settle
     /// in the pipelined lanes. Known before the method is built, for the memory estimate.
     pub lane_replicas: bool,
