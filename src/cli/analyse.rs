@@ -2,7 +2,7 @@
 //! plots/.
 
 use super::push_flag;
-use crumble::studies::reproduce::analyse::{analyse_into_partial, Provenance};
+use crumble::studies::reproduce::analyse::{analyse_into_partial, Beside, Provenance};
 use std::path::PathBuf;
 
 /// Analyse a sweep directory: analysis.json, REPORT.md, tables/ and plots/.
@@ -25,6 +25,12 @@ pub struct Args {
     /// manifest lists).
     #[arg(long)]
     force: bool,
+    /// NAME=DIR: the analysis (folder or analysis.json) of the same profile under another
+    /// reading of the model, e.g. `--beside 'mesh_offset Random=results/paper_random'`.
+    /// REPORT.md's differences from the paper then say, under each, whether it persists
+    /// under that reading. Repeatable.
+    #[arg(long, value_name = "NAME=DIR")]
+    beside: Vec<String>,
 }
 
 pub fn run(args: Args) -> Result<(), String> {
@@ -34,6 +40,7 @@ pub fn run(args: Args) -> Result<(), String> {
         report,
         partial,
         force,
+        beside,
     } = args;
     crumble::io::ownership::set_force(force);
 
@@ -55,11 +62,19 @@ pub fn run(args: Args) -> Result<(), String> {
     if partial {
         cmd.push_str(" --partial");
     }
+    for b in &beside {
+        cmd.push_str(&format!(" --beside {b:?}"));
+    }
+    let beside = beside
+        .iter()
+        .map(|b| Beside::parse(b))
+        .collect::<Result<Vec<_>, _>>()?;
     analyse_into_partial(
         &dir,
         &target,
         &Provenance {
             command: cmd,
+            beside,
             ..Default::default()
         },
         report.as_deref(),

@@ -19,3 +19,21 @@ fn a_file_is_not_a_sweep_directory() {
     let o = run(&["analyse", "missing"], dir.path());
     assert_named_error(&o, "missing: not a sweep directory (it does not exist)");
 }
+
+#[test]
+fn a_beside_reading_must_be_a_name_and_an_analysis() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::create_dir(dir.path().join("sweep")).unwrap();
+    let o = run(&["analyse", "sweep", "--beside", "results"], dir.path());
+    assert_named_error(&o, "--beside \"results\": expected NAME=DIR");
+    let o = run(
+        &["analyse", "sweep", "--beside", "Random=nowhere"],
+        dir.path(),
+    );
+    assert_named_error(&o, "--beside Random: nowhere: it does not exist");
+    // Nothing was written for the refused command.
+    assert!(std::fs::read_dir(dir.path().join("sweep"))
+        .unwrap()
+        .next()
+        .is_none());
+}

@@ -57,6 +57,7 @@ pub fn reproduce(
         command: format!("crumble reproduce {profile_name} --out {}", out.display()),
         sweep_seconds: Some(sweep_seconds),
         jobs: Some(jobs),
+        beside: Vec::new(),
     };
     // Kept beside the runs, so that a later `crumble analyse DIR` can say what made them.
     let record = serde_json::json!({

@@ -290,6 +290,7 @@ pub fn run(plan: &Plan, opts: &Options) -> Result<Vec<VariantResult>, String> {
             command: opts.command.clone(),
             sweep_seconds: Some(t.elapsed().as_secs_f64()),
             jobs: Some(opts.jobs),
+            beside: Vec::new(),
         };
         analyse::analyse(&dir, &prov)?;
         let aj = dir.join("analysis.json");

@@ -83,6 +83,40 @@ pub struct Provenance {
     pub command: String,
     pub sweep_seconds: Option<f64>,
     pub jobs: Option<usize>,
+    /// Analyses of the same profile under another reading of the model (`crumble analyse
+    /// --beside NAME=DIR`): REPORT.md's differences from the paper say, for each, whether
+    /// the difference persists under that reading.
+    pub beside: Vec<Beside>,
+}
+
+/// An analysis of another reading of the model, put beside this one's differences from
+/// the paper ([`Provenance::beside`]).
+#[derive(Clone, Debug)]
+pub struct Beside {
+    /// What differs (e.g. `mesh_offset: Random`).
+    pub name: String,
+    /// Its folder or analysis.json, as given.
+    pub path: PathBuf,
+    pub file: AnalysisFile,
+}
+
+impl Beside {
+    /// `NAME=DIR` of the command line, its analysis.json read.
+    pub fn parse(arg: &str) -> Result<Beside, String> {
+        let (name, path) = arg.split_once('=').filter(|(n, p)| !n.is_empty() && !p.is_empty()).ok_or_else(|| {
+            format!("--beside {arg:?}: expected NAME=DIR, the name of the other reading and the folder `crumble analyse` wrote for it")
+        })?;
+        let path = PathBuf::from(path);
+        if !path.exists() {
+            return Err(format!("--beside {name}: {}: it does not exist; give the folder `crumble analyse` wrote for that reading", path.display()));
+        }
+        let file = AnalysisFile::read(&path).map_err(|e| format!("--beside {name}: {e}"))?;
+        Ok(Beside {
+            name: name.to_string(),
+            path,
+            file,
+        })
+    }
 }
 
 /// `crumble analyse DIR`: read both models' runs, write everything into `out`

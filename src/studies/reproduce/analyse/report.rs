@@ -3,7 +3,7 @@
 
 use super::runs::Run;
 use super::table::{get, key, n, ModelAnalysis};
-use super::Provenance;
+use super::{Beside, Provenance};
 use std::fmt::Write as _;
 
 fn fmt_est(v: f64, se: f64) -> String {
@@ -126,8 +126,8 @@ pub(super) fn report_md(
     writeln!(md, "\n## Definitions\n\n{DEFINITIONS}").unwrap();
     runs_table(&mut md, models);
     plots(&mut md, models, link);
-    differences(&mut md, models);
-    unmeasured(&mut md, models);
+    differences(&mut md, models, &prov.beside);
+    unmeasured(&mut md, models, &prov.beside);
     agree_with_method(&mut md, models);
     reasons(&mut md);
     md
@@ -287,8 +287,13 @@ fn plots(md: &mut String, models: &[ModelAnalysis], link: &str) {
 }
 
 /// The quantities that differ from the paper by more than [`SIGNIFICANT`] σ.
-fn differences(md: &mut String, models: &[ModelAnalysis]) {
+fn differences(md: &mut String, models: &[ModelAnalysis], beside: &[Beside]) {
     writeln!(md, "## Where crumble and the paper differ\n").unwrap();
+    if beside.is_empty() {
+        writeln!(md, "No analysis of another reading of the model was given (`crumble analyse --beside NAME=DIR`): each difference below is open unless one of the hypotheses at the end is measured.\n").unwrap();
+    } else {
+        writeln!(md, "Under each difference, the same quantity in the analyses of other readings of the model (`--beside`), and whether the difference persists there: a difference that vanishes under a reading is explained by that reading (a measurement: `crumble side-by-side` of the two analyses gives every quantity of both); one that persists under every reading is open.\n").unwrap();
+    }
     writeln!(
         md,
         "Counting the method (σ = √(stat² + sys²)), these differ by more than {SIGNIFICANT} σ:\n"
@@ -312,6 +317,9 @@ fn differences(md: &mut String, models: &[ModelAnalysis]) {
                     s
                 )
                 .unwrap();
+                for line in beside_lines(m.model, q.key, beside) {
+                    writeln!(md, "{line}").unwrap();
+                }
             } else if !s.is_finite() {
                 any = true;
                 writeln!(md, "- {} `{}`: no uncertainty could be estimated (too few seeds or meshes with a value).", m.model, q.key).unwrap();
@@ -323,8 +331,52 @@ fn differences(md: &mut String, models: &[ModelAnalysis]) {
     }
 }
 
+/// The sub-bullets under a difference from the paper: quantity `key` of `model` in each
+/// analysis of another reading, and what it says of the difference (explained by that
+/// reading, persisting, or not measured there).
+fn beside_lines(model: &str, key: &str, beside: &[Beside]) -> Vec<String> {
+    let mut out = Vec::new();
+    for b in beside {
+        let Some(q) = b.file.model(model).map(|f| f.quantity(key)) else {
+            out.push(format!(
+                "  - under {}: `{}` has no {model} analysis.",
+                b.name,
+                b.path.display()
+            ));
+            continue;
+        };
+        let (v, se, sys) = (q.value.get(), q.se.get(), q.sys.get());
+        let paper = q.paper.get();
+        let paper_se = if q.paper_se.get().is_finite() {
+            q.paper_se.get()
+        } else {
+            0.0
+        };
+        let sigma = super::uncertainty::combined(se, if sys.is_finite() { sys } else { 0.0 });
+        let sigmas = (v - paper) / (sigma.powi(2) + paper_se.powi(2)).sqrt();
+        let verdict = if !(v.is_finite() && sigmas.is_finite()) {
+            "not estimated under that reading: open".to_string()
+        } else if sigmas.abs() > SIGNIFICANT {
+            format!("it differs under that reading too ({sigmas:+.1} σ): not explained by the reading, open")
+        } else if sigma > UNMEASURED * paper.abs() {
+            format!("within {SIGNIFICANT} σ there, but σ exceeds {:.0} % of the paper's value: not a test, open", 100.0 * UNMEASURED)
+        } else {
+            format!("within {SIGNIFICANT} σ of the paper there ({sigmas:+.1} σ): the difference goes with the reading")
+        };
+        out.push(format!(
+            "  - under {} (`{}`): {} ± {} (stat) ± {} (sys); {verdict}.",
+            b.name,
+            b.path.display(),
+            fmt_num(v, se),
+            fmt_num(se, se),
+            fmt_num(sys, se),
+        ));
+    }
+    out
+}
+
 /// The quantities within [`SIGNIFICANT`] σ only because σ is large.
-fn unmeasured(md: &mut String, models: &[ModelAnalysis]) {
+fn unmeasured(md: &mut String, models: &[ModelAnalysis], beside: &[Beside]) {
     writeln!(md, "\nWithin {SIGNIFICANT} σ only because σ exceeds {:.0} % of the paper's value: not measured at this size (the choices of the analysis move it more than the test could resolve), neither reproduced nor refuted:\n", 100.0 * UNMEASURED).unwrap();
     let mut any = false;
     for m in models {
@@ -348,6 +400,9 @@ fn unmeasured(md: &mut String, models: &[ModelAnalysis]) {
                         ))
                 )
                 .unwrap();
+                for line in beside_lines(m.model, q.key, beside) {
+                    writeln!(md, "{line}").unwrap();
+                }
             }
         }
     }
@@ -409,4 +464,52 @@ method: the sys column is the spread over the choices listed in Definitions only
 not varied (e.g. another form than a power law, the paper's own estimators) is not in it."
     )
     .unwrap();
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn beside(name: &str, value: f64, se: f64, sys: f64) -> Beside {
+        let json = serde_json::json!({"lattice": {"quantities": {"z": {
+            "value": value, "se": se, "sys": sys, "paper": 1.0, "paper_se": 0.0
+        }}}});
+        Beside {
+            name: name.into(),
+            path: format!("runs/{name}").into(),
+            file: serde_json::from_str(&json.to_string()).unwrap(),
+        }
+    }
+
+    #[test]
+    fn another_reading_explains_a_difference_only_if_it_is_a_test_within_two_sigma() {
+        // Hand-worked: (0.95 − 1) / √(0.03² + 0.04²) = −1.0 σ, σ = 0.05 ≤ 0.2: explained;
+        // (0.5 − 1) / 0.05 = −10 σ: persists; (0.9 − 1) / √(0.3² + 0.4²) = −0.2 σ but
+        // σ = 0.5 > 0.2: no test; a model the file lacks is said so.
+        let readings = [
+            beside("explains", 0.95, 0.03, 0.04),
+            beside("persists", 0.5, 0.03, 0.04),
+            beside("wide", 0.9, 0.3, 0.4),
+        ];
+        let lines = beside_lines("lattice", "z", &readings);
+        assert_eq!(lines.len(), 3, "{lines:?}");
+        assert!(
+            lines[0].contains("(-1.0 σ): the difference goes with the reading"),
+            "{}",
+            lines[0]
+        );
+        assert!(
+            lines[0].contains("0.95 ± 0.03 (stat) ± 0.04 (sys)"),
+            "{}",
+            lines[0]
+        );
+        assert!(lines[1].contains("too (-10.0 σ)"), "{}", lines[1]);
+        assert!(lines[2].contains("not a test, open"), "{}", lines[2]);
+        let other = beside_lines("offlattice", "z", &readings[..1]);
+        assert!(
+            other[0].contains("has no offlattice analysis"),
+            "{}",
+            other[0]
+        );
+    }
 }
