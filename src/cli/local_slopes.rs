@@ -6,7 +6,7 @@ use crumble::studies::reproduce::local_slopes::{self, Source};
 use std::path::PathBuf;
 
 /// The local slope d ln q / d ln l between neighbouring meshes of a per-run quantity of
-/// the analyses (`h_inf`: α; `m_c`: the chunk-mass exponent), one series per reading;
+/// the analyses (`h_inf`: α; `m_c`: the chunk-mass exponent; `n0`: the relaxation exponent z), one series per reading;
 /// several analyses of one reading are merged into one mesh series (e.g. the paper profile
 /// and a sweep at larger meshes). Writes OUT (CSV: l_low,l_high,slope,se, then the reading
 /// and the analyses), OUT with .md (command, stamp, table against the paper) and the plot

@@ -41,10 +41,12 @@ impl std::str::FromStr for Source {
 
 /// The quantities whose local exponent the command knows, with the paper's value of it.
 pub fn paper_exponent(key: &str) -> Option<(&'static str, crate::core::paper::PaperValue)> {
-    use crate::core::paper::{ALPHA, M_C_EXPONENT};
+    use crate::core::paper::{ALPHA, M_C_EXPONENT, Z};
     match key {
         "h_inf" | "h_inf_2com" => Some(("α", ALPHA)),
         "m_c" => Some(("m_c exponent", M_C_EXPONENT)),
+        // n0 of one exponential fitted from n_s (the analysis's `z_exp`), n0 ∝ l^z.
+        "n0" => Some(("z", Z)),
         _ => None,
     }
 }
