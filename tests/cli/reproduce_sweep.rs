@@ -296,6 +296,60 @@ fn analysis_of_a_tiny_sweep_writes_the_report_tables_and_every_plot() {
     assert!(std::fs::read_to_string(out.join("REPORT.md"))
         .unwrap()
         .contains("](plots/fig2_height.png)"));
+
+    // The same analysis again, beside the sweep's runs and with the first one as another
+    // reading: its differences from the paper name the other reading under each.
+    let beside = format!("first={}", out.display());
+    crumble::studies::reproduce::analyse::analyse_into(
+        a.path(),
+        a.path(),
+        &crumble::studies::reproduce::analyse::Provenance {
+            command: "test".into(),
+            beside: vec![crumble::studies::reproduce::analyse::Beside::parse(&beside).unwrap()],
+            ..Default::default()
+        },
+        None,
+    )
+    .unwrap();
+    let md = std::fs::read_to_string(a.path().join("REPORT.md")).unwrap();
+    let section = &md[md.find("## Where crumble and the paper differ").unwrap()..];
+    assert!(section.contains("Under each difference"), "{section}");
+    // One line of the other reading under every difference and every wide quantity.
+    let lists = &section[..section.find("Significant on the statistical").unwrap()];
+    let listed = lists
+        .lines()
+        .filter(|l| l.starts_with("- ") && !l.contains("no uncertainty could be estimated"))
+        .count();
+    assert!(
+        listed > 0,
+        "the tiny sweep has differences to explain: {section}"
+    );
+    let under = format!("  - under first (`{}`)", out.display());
+    assert_eq!(
+        lists.lines().filter(|l| l.starts_with(&under)).count(),
+        listed,
+        "{section}"
+    );
+    // Side by side with a folder that holds no runs: the relaxation estimators of the one
+    // that does are still given, the other's column empty.
+    let sbs = crumble::studies::reproduce::side_by_side::side_by_side(
+        a.path(),
+        &out,
+        ("with runs", "without"),
+        "test",
+        None,
+    )
+    .unwrap();
+    assert!(
+        sbs.contains("The runs of without are not in its folder"),
+        "{sbs}"
+    );
+    let row = sbs
+        .lines()
+        .find(|l| l.starts_with("| height_mean_surface: "))
+        .unwrap_or_else(|| panic!("no h_n row: {sbs}"));
+    let cells: Vec<&str> = row.split('|').map(str::trim).collect();
+    assert!(cells[2] != "n/a" && cells[3] == "n/a", "{row}");
 }
 
 #[test]

@@ -260,17 +260,56 @@ fn sweep_times(dir: &Path, model: &str) -> Result<Option<Times>, String> {
     Ok(Some(out))
 }
 
-/// The relaxation section of one model, when both folders hold its runs.
+/// `t`'s rows with every time and z unknown (NaN): the column of a reading whose runs are
+/// not on disk.
+fn empty_times(t: &Times) -> Times {
+    let nan = fit::Estimate {
+        value: f64::NAN,
+        se: f64::NAN,
+        n: 0,
+    };
+    t.iter()
+        .map(|(name, per_mesh, _)| {
+            (
+                name.clone(),
+                per_mesh.iter().map(|(l, _)| (*l, nan)).collect(),
+                nan,
+            )
+        })
+        .collect()
+}
+
+/// The relaxation section of one model, when a folder holds its runs.
 fn late_section(
     md: &mut String,
     model: &str,
     dirs: (&Path, &Path),
     names: (&str, &str),
 ) -> Result<(), String> {
-    let (Some(ta), Some(tb)) = (sweep_times(dirs.0, model)?, sweep_times(dirs.1, model)?) else {
-        return Ok(());
-    };
+    let (ta, tb) = (sweep_times(dirs.0, model)?, sweep_times(dirs.1, model)?);
     let (na, nb) = names;
+    // A folder whose runs are not on disk (an analysis kept without them) leaves its
+    // column empty: the other reading's estimators are still a measurement.
+    let (ta, tb) = match (ta, tb) {
+        (None, None) => return Ok(()),
+        (Some(a), Some(b)) => (a, b),
+        (Some(a), None) => {
+            let _ = writeln!(
+                md,
+                "The runs of {nb} are not in its folder: its column is empty.\n"
+            );
+            let b = empty_times(&a);
+            (a, b)
+        }
+        (None, Some(b)) => {
+            let _ = writeln!(
+                md,
+                "The runs of {na} are not in its folder: its column is empty.\n"
+            );
+            let a = empty_times(&b);
+            (a, b)
+        }
+    };
     let _ = writeln!(
         md,
         "Relaxation exponent z (n0 ∝ l^z; per seed a power law over the meshes, then mean ± stat over seeds) of each column by each estimator, from the runs. n_s and the steady mean x_∞ are the analysis's (`relax`); \"from 50 % / 75 % covered\": one exponential fitted from the first generation at which that share of the distance |x_∞ − x_(n_s)| is covered (`fit::late_exponential`), so that the fast front of the first cuts is left out. A seed with n0 not resolved at a mesh (NaN) is fitted over its other meshes.\n"
