@@ -20,9 +20,13 @@ use crate::studies::reproduce::fit;
 use std::path::Path;
 
 /// What the lattice analysis derives once per run: the relaxation of its bulk density ν_n
-/// (`density_bulk`), which sets the steady state.
+/// (`density_bulk`), which sets the steady state, and those of its height h_n and of its
+/// number of fragments, whose relaxation times are fitted as well (the paper's n0 ∝ l
+/// does not say of which observable; they differ on the lattice).
 pub(super) struct LatticeRun {
     rel: Relaxed,
+    rel_h: Relaxed,
+    rel_fragments: Relaxed,
 }
 
 /// The columns of `tables/lattice_runs.csv` and of each run in analysis.json, after the
@@ -50,6 +54,15 @@ pub(super) const COLUMNS: &[RunColumn<LatticeRun>] = &[
                 .as_ref()
                 .map_or(f64::NAN, |c| fit::box_dimension(c, 2.0, r.mesh / 2.0))
         }),
+    },
+    // n0 of one exponential from n_s of h_n and of the number of fragments.
+    RunColumn {
+        key: "n0_h",
+        value: Extract::Run(|_, d| d.rel_h.fit.map_or(f64::NAN, |f| f.n0)),
+    },
+    RunColumn {
+        key: "n0_fragments",
+        value: Extract::Run(|_, d| d.rel_fragments.fit.map_or(f64::NAN, |f| f.n0)),
     },
     RunColumn {
         key: "seconds",
@@ -85,6 +98,22 @@ pub(super) const QUANTITIES: &[FittedQuantity] = &[
     z_quantity(3, "lattice_relaxation_time"),
     z_quantity(4, "lattice_relaxation_time"),
     z_quantity(5, "lattice_relaxation_time"),
+    FittedQuantity {
+        key: "z_h",
+        what: "n0 ∝ l^z, n0 of h_n (one exponential from n_s)",
+        fit: Fit::Exponent("n0_h"),
+        paper: paper::Z,
+        paper_note: "z = 1",
+        plot: None,
+    },
+    FittedQuantity {
+        key: "z_fragments",
+        what: "n0 ∝ l^z, n0 of the number of fragments (one exponential from n_s)",
+        fit: Fit::Exponent("n0_fragments"),
+        paper: paper::Z,
+        paper_note: "z = 1",
+        plot: None,
+    },
 ];
 
 /// The lattice figures (`plots/<stem>.*`) and their captions in REPORT.md.
@@ -124,6 +153,8 @@ pub fn lattice_with(
     for r in runs {
         let d = LatticeRun {
             rel: relax_with(r.column("density_bulk"), c),
+            rel_h: relax_with(r.column("height_mean_surface"), c),
+            rel_fragments: relax_with(r.column("fragments"), c),
         };
         t.insert(r, run_row(r, &d.rel, &d, COLUMNS));
     }
@@ -297,4 +328,63 @@ fn boxcount_figure(plots_dir: &Path, runs: &[Run], t: &Table) -> Result<(), Stri
         ],
     )?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::collections::BTreeMap;
+
+    /// Runs whose h_n relaxes with n0 = l / 4, their number of fragments with
+    /// n0 = 2 l^0.8 and their ν_n with n0 = 3 (no l): exact exponentials from n = 1.
+    fn runs() -> Vec<Run> {
+        let mut out = Vec::new();
+        for l in [16.0, 32.0, 64.0, 128.0] {
+            for seed in 1..=3 {
+                let g = 400u32;
+                let series = |inf: f64, a: f64, n0: f64| -> Vec<f64> {
+                    (0..=g)
+                        .map(|n| match n {
+                            0 => inf - 2.0 * a,
+                            _ => inf - a * (-(n as f64 - 1.0) / n0).exp(),
+                        })
+                        .collect()
+                };
+                let mut columns = BTreeMap::new();
+                columns.insert("generation".into(), (0..=g).map(f64::from).collect());
+                columns.insert("height_mean_surface".into(), series(500.0, 200.0, l / 4.0));
+                columns.insert("fragments".into(), series(900.0, 300.0, 2.0 * l.powf(0.8)));
+                columns.insert("density_bulk".into(), series(0.3, 0.1, 3.0));
+                out.push(Run {
+                    mesh: l,
+                    seed,
+                    generations: g,
+                    width: 1024.0,
+                    size: 1e5,
+                    columns,
+                    masses: Vec::new(),
+                    boxcount: None,
+                    seconds: 1.0,
+                });
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn the_relaxation_exponents_of_h_and_of_the_fragments_are_those_of_their_own_n0() {
+        let m = lattice_with(&runs(), None, &Choices::NOMINAL, &SysOf::new()).unwrap();
+        let z = |key: &str| {
+            m.quantities
+                .iter()
+                .find(|q| q.key == key)
+                .unwrap_or_else(|| panic!("no {key}"))
+                .value
+                .value
+        };
+        // Exact exponentials: n0 ∝ l (h), ∝ l^0.8 (fragments), constant (ν).
+        assert!((z("z_h") - 1.0).abs() < 1e-3, "z_h = {}", z("z_h"));
+        assert!((z("z_fragments") - 0.8).abs() < 1e-3, "z_fragments = {}", z("z_fragments"));
+        assert!(z("z_exp").abs() < 1e-3, "z_exp = {}", z("z_exp"));
+    }
 }

@@ -79,7 +79,7 @@ sits at n₂ = 2 n₁ (one time only); `z_late50`, `z_late75`: one exponential f
 the first generation where 50 % or 75 % of the distance x_∞ − x_{n_s} is covered, so that \
 the front of the approach weighs nothing (the late approach); `z_exp`: the single exponential below (kept for \
 comparison; it catches the lattice's fast drop, so it is not in the z-estimator \
-spread). Each not resolved below 0.5 or above G generations.
+spread). Each not resolved below 0.5 or above G generations. These are of the column the model relaxes by (off-lattice h_n, lattice ν_n); the lattice's `z_h` and `z_fragments` are the single exponential of its height h_n and of its number of fragments (the paper's n0 ∝ l does not name the observable, and on the lattice they relax differently).
 - **Exponents**: a least-squares power law (log–log) per seed over every mesh of the sweep.
 - **Height h_n** (off-lattice): `height_mean_surface` (mean over columns one radius wide \
 of the highest disc point), the filling height that sets the number of portions of the \
