@@ -162,8 +162,9 @@ pub struct LatticeScene {
     pub width: u32,
     /// Cell size l of the fragmentation, in sites.
     pub mesh: u32,
-    /// Where the cells are anchored in each cycle (default: at the origin, every cycle).
-    #[serde(default, skip_serializing_if = "MeshOffset::is_origin")]
+    /// Where the cells are anchored in each cycle (default: a random offset drawn in each cycle,
+    /// the reading whose relaxation time grows as the paper says; see [`MeshOffset`]).
+    #[serde(default, skip_serializing_if = "MeshOffset::is_random")]
     pub mesh_offset: MeshOffset<u32>,
     pub generations: u32,
     #[serde(default)]

@@ -382,7 +382,7 @@ fn offlattice_offset_cut_equals_the_brute_force_portions_and_components() {
 }
 
 #[test]
-fn fixed_zero_offset_is_the_aligned_cut_and_leaves_the_scene_text_unchanged() {
+fn fixed_zero_offset_is_the_aligned_cut_and_each_models_default_is_the_scene_without_the_field() {
     let d = settled_packing();
     let a = cut(&d, 10.0, crumble::core::tolerances::CONTACT_TOL);
     let b = cut_by(
@@ -392,15 +392,16 @@ fn fixed_zero_offset_is_the_aligned_cut_and_leaves_the_scene_text_unchanged() {
     );
     assert_eq!(a.fragments, b.fragments);
     assert_eq!(a.fragment_of, b.fragment_of);
-    // A scene that writes `Fixed(0.0, 0.0)` is the scene without the field: the same text
-    // (so the same checkpoint hash) and the same run.
+    // A scene that writes its model's default offset (off-lattice `Fixed(0.0, 0.0)`, the
+    // lattice `Random`) is the scene without the field: the same text (so the same
+    // checkpoint hash) and the same run.
     for (with, without) in [
         (
             "OffLattice(discs: 500, width: 40.0, mesh: 10.0, mesh_offset: Fixed(0.0, 0.0), generations: 2, seed: 3)",
             "OffLattice(discs: 500, width: 40.0, mesh: 10.0, generations: 2, seed: 3)",
         ),
         (
-            "Lattice(particles: 4000, width: 64, mesh: 8, mesh_offset: Fixed(0, 0), generations: 3, seed: 3)",
+            "Lattice(particles: 4000, width: 64, mesh: 8, mesh_offset: Random, generations: 3, seed: 3)",
             "Lattice(particles: 4000, width: 64, mesh: 8, generations: 3, seed: 3)",
         ),
     ] {
@@ -409,6 +410,17 @@ fn fixed_zero_offset_is_the_aligned_cut_and_leaves_the_scene_text_unchanged() {
         assert_eq!(a.to_ron(), b.to_ron());
         assert!(!a.to_ron().contains("mesh_offset"));
     }
+    // The lattice's fixed mesh at the origin is not its default: it is written out.
+    let fixed = Scene::from_ron(
+        "Lattice(particles: 4000, width: 64, mesh: 8, mesh_offset: Fixed(0, 0), generations: 3, seed: 3)",
+    )
+    .unwrap();
+    assert!(
+        fixed.to_ron().contains("mesh_offset: Fixed(0, 0)"),
+        "{}",
+        fixed.to_ron()
+    );
+    assert_eq!(Scene::from_ron(&fixed.to_ron()).unwrap(), fixed);
 }
 
 /// Every file of a run directory, with the clock's figures taken out (the `seconds`

@@ -19,7 +19,10 @@ fn lattice_run_with_pictures_peaks_below_its_memory_estimate() {
     if !std::path::Path::new("/proc/self/status").exists() {
         return; // no VmHWM to measure the peak with
     }
-    let text = "Lattice(particles: 1048576, width: 1024, mesh: 32, generations: 10, seed: 1,
+    // The fixed mesh keeps the packing below 4096 rows at generation 10 (the random offset
+    // loosens it faster and past that height, drawn at 2 sites per pixel), so its picture
+    // is the case pinned: the largest drawn at one pixel per site.
+    let text = "Lattice(particles: 1048576, width: 1024, mesh: 32, mesh_offset: Fixed(0, 0), generations: 10, seed: 1,
                 output: (snapshot_every: 5, pictures: true))";
     let dir = tempfile::tempdir().unwrap();
     let scene_file = dir.path().join("s.ron");

@@ -384,7 +384,11 @@ mod tests {
         };
         // Exact exponentials: n0 ∝ l (h), ∝ l^0.8 (fragments), constant (ν).
         assert!((z("z_h") - 1.0).abs() < 1e-3, "z_h = {}", z("z_h"));
-        assert!((z("z_fragments") - 0.8).abs() < 1e-3, "z_fragments = {}", z("z_fragments"));
+        assert!(
+            (z("z_fragments") - 0.8).abs() < 1e-3,
+            "z_fragments = {}",
+            z("z_fragments")
+        );
         assert!(z("z_exp").abs() < 1e-3, "z_exp = {}", z("z_exp"));
     }
 }
