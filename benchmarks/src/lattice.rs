@@ -2,7 +2,7 @@
 
 use crumble::io::output::peak_rss_bytes;
 use crumble::lattice::{initial_state, next_generation};
-use crumble::scene::LatticeScene;
+use crumble::scene::{LatticeScene, MeshOffset};
 use std::fmt::Write as _;
 use std::time::Instant;
 
@@ -22,7 +22,8 @@ fn bench_size(particles: u64, width: u32, mesh: u32, warmup: u32, measured: u32)
         particles,
         width,
         mesh,
-        mesh_offset: Default::default(),
+        // The mesh fixed at the origin: the workload results/lattice_bench.md was measured on.
+        mesh_offset: MeshOffset::Fixed(0, 0),
         generations: warmup + measured,
         seed: 1,
         output: Default::default(),

@@ -63,7 +63,7 @@ pub fn run(args: Args) -> Result<(), String> {
         cmd.push_str(" --partial");
     }
     for b in &beside {
-        cmd.push_str(&format!(" --beside {b:?}"));
+        cmd.push_str(&format!(" --beside '{b}'"));
     }
     let beside = beside
         .iter()

@@ -4,8 +4,8 @@
 //! 4-connected adjacencies. The initial state is `particles` single particles, each
 //! dropped into a uniformly random column and stopping on top of it ([`deposit::initial`],
 //! stream 0 of the seed). Each generation g (stream g) cuts the lattice into
-//! `mesh × mesh` cells anchored at the scene's `mesh_offset` (by default (x = 0, y = 0);
-//! `Random`: drawn for each generation from a stream of its own,
+//! `mesh × mesh` cells anchored at the scene's `mesh_offset` (`Fixed(x, y)`; or `Random`, the default: drawn
+//! for each generation from a stream of its own,
 //! [`crate::core::rng::Rng::mesh_offset`]; [`fragments::CellMesh`]), traverses the cells
 //! from the bottom row up, each row left to right (from the cell at the x offset; the
 //! last one straddles the periodic side), finds each cell's 4-connected fragments (connectivity

@@ -377,7 +377,7 @@ pub fn recorded_scene(dir: &Path) -> Option<Scene> {
     if !text.starts_with(SCENE_HEADER) {
         return None;
     }
-    Scene::from_ron(&text).ok()
+    Scene::from_recorded_ron(&text).ok()
 }
 
 /// Is the run of `scene` in `dir` finished, every file it must have there? `scene.ron`

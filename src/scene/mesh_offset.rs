@@ -28,8 +28,8 @@ impl Default for MeshOffset<f64> {
 /// cycle, the dense start's aligned cuts leave compact pieces that the next aligned cut finds
 /// again, and the lattice's relaxation time does not grow with l (z < 0 of the bulk density
 /// at the paper's sizes); with a random offset h_n and the number of fragments relax with
-/// n0 ∝ l^z, z ≈ 0.9–1, the paper's z = 1, and the static exponents are those of the fixed
-/// mesh (`results/paper_offset.md`). docs/settling-rule.md, "Where the mesh lies".
+/// n0 ∝ l^z, z ≈ 0.9–1 (the paper says n0 ∝ l), and the static exponents are those of the
+/// fixed mesh (`results/paper_offset.md`). docs/settling-rule.md, "Where the mesh lies".
 impl Default for MeshOffset<u32> {
     fn default() -> Self {
         MeshOffset::Random
@@ -37,11 +37,6 @@ impl Default for MeshOffset<u32> {
 }
 
 impl<T: Default + PartialEq> MeshOffset<T> {
-    /// The lattice's default, left out of a written lattice scene.
-    pub fn is_random(&self) -> bool {
-        matches!(self, MeshOffset::Random)
-    }
-
     /// The mesh anchored at the origin in every cycle, the off-lattice default: left out of a
     /// written off-lattice scene, so that a scene without the field and one with it have the
     /// same text and checkpoint hash.

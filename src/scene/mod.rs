@@ -164,7 +164,9 @@ pub struct LatticeScene {
     pub mesh: u32,
     /// Where the cells are anchored in each cycle (default: a random offset drawn in each cycle,
     /// the reading whose relaxation time grows as the paper says; see [`MeshOffset`]).
-    #[serde(default, skip_serializing_if = "MeshOffset::is_random")]
+    /// Always written: a lattice scene crumble wrote without it ran the fixed mesh, the
+    /// default then ([`Scene::from_recorded_ron`]).
+    #[serde(default)]
     pub mesh_offset: MeshOffset<u32>,
     pub generations: u32,
     #[serde(default)]

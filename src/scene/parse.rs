@@ -58,6 +58,21 @@ impl Scene {
         Scene::from_ron(DEFAULT_SCENE).expect("the embedded default scene is valid")
     }
 
+    /// A scene crumble wrote itself (a run's `scene.ron`). A lattice scene written before
+    /// the lattice's default offset became `Random` leaves `mesh_offset` out for the mesh
+    /// fixed at the origin, then the default; today every written lattice scene names its
+    /// offset, so a crumble-written lattice scene without the field is read as
+    /// `Fixed(0, 0)`, the run it records, and never as a run of today's default.
+    pub fn from_recorded_ron(text: &str) -> Result<Scene, SceneError> {
+        let mut scene = Scene::from_ron(text)?;
+        if let Scene::Lattice(l) = &mut scene {
+            if !text.contains("mesh_offset") {
+                l.mesh_offset = MeshOffset::Fixed(0, 0);
+            }
+        }
+        Ok(scene)
+    }
+
     pub fn to_ron(&self) -> String {
         let config = ron::ser::PrettyConfig::default().extensions(
             ron::extensions::Extensions::IMPLICIT_SOME

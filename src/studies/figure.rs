@@ -186,7 +186,8 @@ pub fn figure(spec: &FigureSpec) -> Result<FigureReport, String> {
     let scene_path = run.join("scene.ron");
     let text = crate::io::input::read_to_string(&scene_path)
         .map_err(|e| format!("{}: {e} (not a run directory?)", scene_path.display()))?;
-    let scene = Scene::from_ron(&text).map_err(|e| format!("{}: {e}", scene_path.display()))?;
+    let scene =
+        Scene::from_recorded_ron(&text).map_err(|e| format!("{}: {e}", scene_path.display()))?;
     check(spec)?;
     let pictures = read_pictures(run, &scene, &spec.generations)?;
     let sheet = lay_out(spec, &pictures)?;

@@ -214,7 +214,8 @@ fn check_finished_runs(sweep: &SweepFile, dir: &Path) -> Result<(), String> {
         let p = dir.join(&r.rel_dir).join("scene.ron");
         let text =
             crate::io::input::read_to_string(&p).map_err(|e| format!("{}: {e}", p.display()))?;
-        let theirs = Scene::from_ron(&text).map_err(|e| format!("{}: {e}", p.display()))?;
+        let theirs =
+            Scene::from_recorded_ron(&text).map_err(|e| format!("{}: {e}", p.display()))?;
         if theirs != r.scene {
             return Err(format!(
                 "{} is a finished run of another scene than this variant's; move {} away (or give another --runs) and rerun",

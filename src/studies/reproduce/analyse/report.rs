@@ -292,7 +292,7 @@ fn differences(md: &mut String, models: &[ModelAnalysis], beside: &[Beside]) {
     if beside.is_empty() {
         writeln!(md, "No analysis of another reading of the model was given (`crumble analyse --beside NAME=DIR`): each difference below is open unless one of the hypotheses at the end is measured.\n").unwrap();
     } else {
-        writeln!(md, "Under each difference, the same quantity in the analyses of other readings of the model (`--beside`), and whether the difference persists there: a difference that vanishes under a reading is explained by that reading (a measurement: `crumble side-by-side` of the two analyses gives every quantity of both); one that persists under every reading is open.\n").unwrap();
+        writeln!(md, "Under each quantity listed, the same quantity in the analyses of other readings of the model (`--beside`) and where it stands there against the paper: a difference that is within {SIGNIFICANT} σ under a reading, with σ small enough to be a test, goes with that reading (a measurement: `crumble side-by-side` of the two analyses gives every quantity of both); one that differs from the paper under every reading is not explained by the reading, and is open.\n").unwrap();
     }
     writeln!(
         md,
@@ -337,7 +337,7 @@ fn differences(md: &mut String, models: &[ModelAnalysis], beside: &[Beside]) {
 fn beside_lines(model: &str, key: &str, beside: &[Beside]) -> Vec<String> {
     let mut out = Vec::new();
     for b in beside {
-        let Some(q) = b.file.model(model).map(|f| f.quantity(key)) else {
+        let Some(f) = b.file.model(model) else {
             out.push(format!(
                 "  - under {}: `{}` has no {model} analysis.",
                 b.name,
@@ -345,6 +345,15 @@ fn beside_lines(model: &str, key: &str, beside: &[Beside]) -> Vec<String> {
             ));
             continue;
         };
+        if !f.quantities.contains_key(key) {
+            out.push(format!(
+                "  - under {} (`{}`): not in that analysis (made before the quantity existed, or of another profile).",
+                b.name,
+                b.path.display()
+            ));
+            continue;
+        }
+        let q = f.quantity(key);
         let (v, se, sys) = (q.value.get(), q.se.get(), q.sys.get());
         let paper = q.paper.get();
         let paper_se = if q.paper_se.get().is_finite() {
@@ -355,13 +364,16 @@ fn beside_lines(model: &str, key: &str, beside: &[Beside]) -> Vec<String> {
         let sigma = super::uncertainty::combined(se, if sys.is_finite() { sys } else { 0.0 });
         let sigmas = (v - paper) / (sigma.powi(2) + paper_se.powi(2)).sqrt();
         let verdict = if !(v.is_finite() && sigmas.is_finite()) {
-            "not estimated under that reading: open".to_string()
+            "not estimated there".to_string()
         } else if sigmas.abs() > SIGNIFICANT {
-            format!("it differs under that reading too ({sigmas:+.1} σ): not explained by the reading, open")
+            format!("differs from the paper there ({sigmas:+.1} σ)")
         } else if sigma > UNMEASURED * paper.abs() {
-            format!("within {SIGNIFICANT} σ there, but σ exceeds {:.0} % of the paper's value: not a test, open", 100.0 * UNMEASURED)
+            format!(
+                "within {SIGNIFICANT} σ there, but σ exceeds {:.0} % of the paper's value: not a test",
+                100.0 * UNMEASURED
+            )
         } else {
-            format!("within {SIGNIFICANT} σ of the paper there ({sigmas:+.1} σ): the difference goes with the reading")
+            format!("within {SIGNIFICANT} σ of the paper there ({sigmas:+.1} σ), σ small enough to be a test")
         };
         out.push(format!(
             "  - under {} (`{}`): {} ± {} (stat) ± {} (sys); {verdict}.",
@@ -494,7 +506,7 @@ mod tests {
         let lines = beside_lines("lattice", "z", &readings);
         assert_eq!(lines.len(), 3, "{lines:?}");
         assert!(
-            lines[0].contains("(-1.0 σ): the difference goes with the reading"),
+            lines[0].contains("(-1.0 σ), σ small enough to be a test"),
             "{}",
             lines[0]
         );
@@ -503,8 +515,22 @@ mod tests {
             "{}",
             lines[0]
         );
-        assert!(lines[1].contains("too (-10.0 σ)"), "{}", lines[1]);
-        assert!(lines[2].contains("not a test, open"), "{}", lines[2]);
+        assert!(
+            lines[1].contains("differs from the paper there (-10.0 σ)"),
+            "{}",
+            lines[1]
+        );
+        assert!(lines[2].contains("not a test"), "{}", lines[2]);
+        // A quantity the other analysis does not have, and one it could not estimate.
+        let missing = beside_lines("lattice", "z_h", &readings[..1]);
+        assert!(
+            missing[0].contains("not in that analysis"),
+            "{}",
+            missing[0]
+        );
+        let nan = beside("nan", f64::NAN, f64::NAN, f64::NAN);
+        let lines = beside_lines("lattice", "z", &[nan]);
+        assert!(lines[0].contains("not estimated there"), "{}", lines[0]);
         let other = beside_lines("offlattice", "z", &readings[..1]);
         assert!(
             other[0].contains("has no offlattice analysis"),

@@ -49,7 +49,7 @@ fn read_csv(path: &Path) -> Result<(Vec<String>, Vec<Vec<f64>>), String> {
 pub fn read_run(dir: &Path) -> Result<Run, String> {
     let text = crate::io::input::read_to_string(dir.join("scene.ron"))
         .map_err(|e| format!("{}: {e}", dir.join("scene.ron").display()))?;
-    let scene = Scene::from_ron(&text).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let scene = Scene::from_recorded_ron(&text).map_err(|e| format!("{}: {e}", dir.display()))?;
     let (mesh, seed, generations, width, size) = match &scene {
         Scene::OffLattice(s) => (
             s.mesh,
@@ -272,7 +272,8 @@ pub fn read_sweep_model(dir: &Path, model: &str) -> Result<SweepRuns, String> {
         let run_dir = model_dir.join(rel);
         let p = run_dir.join("scene.ron");
         let text = crate::io::input::read_text(&p, "run scene")?;
-        let theirs = Scene::from_ron(&text).map_err(|e| format!("{}: {e}", p.display()))?;
+        let theirs =
+            Scene::from_recorded_ron(&text).map_err(|e| format!("{}: {e}", p.display()))?;
         let full_rel = Path::new(model).join(rel);
         match specs.iter().position(|s| s.rel_dir == full_rel) {
             Some(i) if specs[i].scene == theirs => {
