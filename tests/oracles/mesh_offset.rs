@@ -394,7 +394,9 @@ fn fixed_zero_offset_is_the_aligned_cut_and_each_models_default_is_the_scene_wit
     assert_eq!(a.fragment_of, b.fragment_of);
     // A scene that writes its model's default offset (off-lattice `Fixed(0.0, 0.0)`, the
     // lattice `Random`) is the scene without the field: the same text (so the same
-    // checkpoint hash) and the same run.
+    // checkpoint hash) and the same run. The off-lattice default is left out of the written
+    // scene; the lattice writes its offset always (a recorded lattice scene without it is
+    // the fixed mesh, the default when it was written: the test below).
     for (with, without) in [
         (
             "OffLattice(discs: 500, width: 40.0, mesh: 10.0, mesh_offset: Fixed(0.0, 0.0), generations: 2, seed: 3)",
@@ -408,9 +410,14 @@ fn fixed_zero_offset_is_the_aligned_cut_and_each_models_default_is_the_scene_wit
         let (a, b) = (Scene::from_ron(with).unwrap(), Scene::from_ron(without).unwrap());
         assert_eq!(a, b);
         assert_eq!(a.to_ron(), b.to_ron());
-        assert!(!a.to_ron().contains("mesh_offset"));
+        assert_eq!(
+            a.to_ron().contains("mesh_offset"),
+            matches!(a, Scene::Lattice(_)),
+            "{}",
+            a.to_ron()
+        );
     }
-    // The lattice's fixed mesh at the origin is not its default: it is written out.
+    // The lattice's fixed mesh at the origin reads back as itself.
     let fixed = Scene::from_ron(
         "Lattice(particles: 4000, width: 64, mesh: 8, mesh_offset: Fixed(0, 0), generations: 3, seed: 3)",
     )
@@ -688,4 +695,33 @@ fn the_offset_draw_leaves_the_release_draws_unchanged() {
     let fixed = run("Fixed(0.0, 0.0)");
     assert_eq!(run("Random"), fixed);
     assert_eq!(run("Fixed(5.5, 3.0)"), fixed);
+}
+
+#[test]
+fn a_recorded_lattice_scene_without_an_offset_is_the_fixed_mesh_run_it_records() {
+    // A lattice scene.ron crumble wrote while the fixed mesh was the default leaves the field
+    // out; it must not be taken for a run of today's default (the random offset).
+    let old = "// Resolved scene written by crumble\nLattice(particles: 4000, width: 64, mesh: 8, generations: 3, seed: 3)";
+    let Scene::Lattice(recorded) = Scene::from_recorded_ron(old).unwrap() else {
+        unreachable!()
+    };
+    assert_eq!(recorded.mesh_offset, MeshOffset::Fixed(0, 0));
+    // A scene file a user writes without the field is today's default.
+    let Scene::Lattice(user) = Scene::from_ron(old).unwrap() else {
+        unreachable!()
+    };
+    assert_eq!(user.mesh_offset, MeshOffset::Random);
+    // Every lattice scene crumble writes now names its offset, so it reads back as itself.
+    let written = Scene::Lattice(user).to_ron();
+    assert!(written.contains("mesh_offset: Random"), "{written}");
+    let Scene::Lattice(back) = Scene::from_recorded_ron(&written).unwrap() else {
+        unreachable!()
+    };
+    assert_eq!(back.mesh_offset, MeshOffset::Random);
+    // A finished run recorded that way is not a finished run of the random-offset scene.
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("scene.ron"), old).unwrap();
+    let today = Scene::from_ron(old).unwrap();
+    let e = crumble::run::checkpoint::verify_finished(dir.path(), &today).unwrap_err();
+    assert!(e.contains("records another scene"), "{e}");
 }
