@@ -313,7 +313,7 @@ fn analysis_of_a_tiny_sweep_writes_the_report_tables_and_every_plot() {
     .unwrap();
     let md = std::fs::read_to_string(a.path().join("REPORT.md")).unwrap();
     let section = &md[md.find("## Where crumble and the paper differ").unwrap()..];
-    assert!(section.contains("Under each difference"), "{section}");
+    assert!(section.contains("Under each quantity listed"), "{section}");
     // One line of the other reading under every difference and every wide quantity.
     let lists = &section[..section.find("Significant on the statistical").unwrap()];
     let listed = lists

@@ -230,6 +230,29 @@ fn finished_dirs(model_dir: &Path) -> Result<Vec<std::path::PathBuf>, String> {
     Ok(dirs)
 }
 
+/// A lattice sweep recorded while the fixed mesh was the lattice's default: its
+/// `sweep.ron` and its runs' `scene.ron` leave the offset out (every lattice scene crumble
+/// writes today names it), and its runs are of the fixed mesh, which its base is set to so
+/// that they are recognised as the sweep's ([`Scene::from_recorded_ron`]).
+fn legacy_lattice_offset(
+    sweep: &mut crate::studies::reproduce::sweep::SweepFile,
+    sweep_path: &Path,
+    model_dir: &Path,
+    found: &[std::path::PathBuf],
+) {
+    let Scene::Lattice(base) = &mut sweep.base else {
+        return;
+    };
+    let names_offset =
+        |p: &Path| crate::io::input::read_to_string(p).map_or(true, |t| t.contains("mesh_offset"));
+    let legacy_run = found
+        .first()
+        .is_some_and(|rel| !names_offset(&model_dir.join(rel).join("scene.ron")));
+    if legacy_run && !names_offset(sweep_path) {
+        base.mesh_offset = crate::scene::MeshOffset::Fixed(0, 0);
+    }
+}
+
 /// Every finished run under `DIR/<model>/`, each checked against the sweep it belongs to,
 /// `DIR/<model>/sweep.ron`, so that no foreign run is folded into the fits: its `scene.ron`
 /// must be the scene the sweep gives its mesh and seed
@@ -254,8 +277,9 @@ pub fn read_sweep_model(dir: &Path, model: &str) -> Result<SweepRuns, String> {
             model_dir.display()
         ));
     }
-    let sweep =
+    let mut sweep =
         SweepFile::load(&sweep_path).map_err(|e| format!("{}: {e}", sweep_path.display()))?;
+    legacy_lattice_offset(&mut sweep, &sweep_path, &model_dir, &found);
     if model_name(&sweep.base) != model {
         return Err(format!(
             "{}: a sweep of the {} model under {model}/",
