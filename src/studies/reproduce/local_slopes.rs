@@ -225,7 +225,9 @@ pub fn report(slopes: &[Slope], key: &str, command: &str, note: Option<&str>) ->
             }
             _ => "–".to_string(),
         };
-        let value = if r.se.is_finite() {
+        let value = if !r.slope.is_finite() {
+            "n/a (no seed has a value at one of the two meshes)".to_string()
+        } else if r.se.is_finite() {
             format!("{:.4} ± {:.4}", r.slope, r.se)
         } else {
             format!("{:.4} (no se: one seed at a mesh)", r.slope)
