@@ -66,11 +66,17 @@ impl Scene {
     pub fn from_recorded_ron(text: &str) -> Result<Scene, SceneError> {
         let mut scene = Scene::from_ron(text)?;
         if let Scene::Lattice(l) = &mut scene {
-            if !text.contains("mesh_offset") {
+            if Scene::recorded_before_lattice_offsets(text) {
                 l.mesh_offset = MeshOffset::Fixed(0, 0);
             }
         }
         Ok(scene)
+    }
+
+    /// Does a lattice scene (or sweep) text crumble wrote leave the mesh offset out, as
+    /// every one did while the fixed mesh was the lattice's default?
+    pub fn recorded_before_lattice_offsets(text: &str) -> bool {
+        !text.contains("mesh_offset")
     }
 
     pub fn to_ron(&self) -> String {

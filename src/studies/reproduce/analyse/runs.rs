@@ -243,8 +243,10 @@ fn legacy_lattice_offset(
     let Scene::Lattice(base) = &mut sweep.base else {
         return;
     };
-    let names_offset =
-        |p: &Path| crate::io::input::read_to_string(p).map_or(true, |t| t.contains("mesh_offset"));
+    let names_offset = |p: &Path| {
+        crate::io::input::read_to_string(p)
+            .map_or(true, |t| !Scene::recorded_before_lattice_offsets(&t))
+    };
     let legacy_run = found
         .first()
         .is_some_and(|rel| !names_offset(&model_dir.join(rel).join("scene.ron")));
