@@ -28,8 +28,9 @@ mod imp {
     use crumble::offlattice::cycles::Simulation;
     use crumble::offlattice::model::fragments;
     use crumble::offlattice::settle::dynamics::Dynamics;
+    use crumble::offlattice::settle::dynamics::DynamicsParams;
     use crumble::offlattice::settle::{Fragment, Release};
-    use crumble::scene::{DynamicsParams, OffLatticeScene, Scene};
+    use crumble::scene::{OffLatticeScene, Scene};
     use std::fmt::Write;
 
     fn scene(discs: usize, width: f64, gens: u32, settling: &str) -> OffLatticeScene {

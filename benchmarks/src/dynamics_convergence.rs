@@ -194,7 +194,8 @@ mod imp {
     use super::{holm_min, mean_se, paired};
     use crumble::io::output::{thread_cpu_seconds, Progress};
     use crumble::offlattice::cycles::Simulation;
-    use crumble::scene::{DynamicsParams, OffLatticeScene, Settling, SleepSpeed};
+    use crumble::offlattice::settle::dynamics::{DynamicsParams, SleepSpeed};
+    use crumble::scene::{OffLatticeScene, Settling};
     use rayon::prelude::*;
     use std::fmt::Write;
 
@@ -246,7 +247,7 @@ mod imp {
             Ok(crumble::scene::Scene::OffLattice(s)) => s,
             other => panic!("built-in scene: {other:?}"),
         };
-        s.settling = Settling::Dynamics(p.clone());
+        s.settling = Settling::new(p.clone());
         s
     }
 

@@ -17,18 +17,18 @@ use crate::core::tolerances::MESH_MULTIPLE_TOL;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
-mod dynamics;
 mod mesh_offset;
 mod output;
 mod parse;
 mod radius;
+mod settling;
 mod validate;
 
-pub use dynamics::*;
 pub use mesh_offset::*;
 pub use output::*;
 pub use parse::*;
 pub use radius::*;
+pub use settling::*;
 pub use validate::*;
 
 /// The scene compiled into the binary: what `cargo run --release` runs.
@@ -84,37 +84,6 @@ pub struct OffLatticeScene {
     pub settling: Settling,
 }
 
-/// The settling method of an off-lattice scene.
-#[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
-pub enum Settling {
-    /// The paper's rule (fall, then pivot until the COM is between two contacts), with
-    /// crumble's closed-form contact solvers (`src/offlattice/settle/kinematic.rs`).
-    #[default]
-    Kinematic,
-    /// The same rule with parry2d-f64 doing the geometry: the fragment a `Compound` of
-    /// balls, the fall by parry's linear shape cast against the deposit (a composite shape
-    /// over a `Bvh` of the deposit), contacts by parry's contact queries; the pivot turn in
-    /// closed form (`src/offlattice/settle/kinematic_parry.rs`).
-    KinematicParry,
-    /// As `KinematicParry`, but the pivot turn's first contact found by parry's rotational
-    /// cast (`cast_shapes_nonlinear` about the pivot) instead of the closed form: it misses
-    /// contacts (measured in `results/kinematic_parry.md`); kept to show where it fails.
-    KinematicParryNonlinearPivot,
-    /// Rule variant: the fragment rolls without slipping on its support instead of pivoting
-    /// about the support's centre (`src/offlattice/settle/rolling.rs`; the README, "Rule variants").
-    Rolling,
-    /// Rule variant: quasi-static descent without friction: from its first contact the
-    /// fragment moves along the rigid velocity that lowers its COM fastest with no contact
-    /// penetrating, to the next event, until no such motion exists (the frictionless
-    /// equilibrium) (`src/offlattice/settle/quasi_static.rs`; the README, "Rule variants").
-    QuasiStatic,
-    /// Rigid-body dynamics (rapier2d-f64; crumble built with `--features dynamics`): the
-    /// fragment a dynamic body (one compound collider of its balls), released from the same pose as the
-    /// kinematic rule, falls under gravity onto the deposit's discs near its path (fixed)
-    /// until it sleeps (`src/offlattice/settle/dynamics/`).
-    Dynamics(DynamicsParams),
-}
-
 /// Below this `max_pivot_steps`, the cap freezes fragments that are still turning: in
 /// `scenes/dynamics_small.ron` with the kinematic rule (1200 discs, width 60, mesh 10,
 /// 3 generations) a cap of 1 froze 724 fragments, 3 froze 58, 10 froze 1, 30 and above
@@ -126,24 +95,13 @@ impl OffLatticeScene {
     /// words, for `crumble check`: each certain or measured, never a guess at the physics.
     pub fn settling_warnings(&self) -> Vec<String> {
         let mut out = Vec::new();
-        let kinematic = !matches!(self.settling, Settling::Dynamics(_));
-        if kinematic && self.max_pivot_steps < FEW_PIVOT_STEPS {
+        if self.settling.settings().uses_pivot_steps() && self.max_pivot_steps < FEW_PIVOT_STEPS {
             out.push(format!(
                 "max_pivot_steps = {} is below {FEW_PIVOT_STEPS}: fragments still turning at the cap are frozen where they are, not at rest (counted as frozen_cap in generations.csv and summary.json; a 1200-disc run froze 724 fragments at 1, none at {FEW_PIVOT_STEPS})",
                 self.max_pivot_steps
             ));
         }
-        if let Settling::Dynamics(p) = &self.settling {
-            // A body sleeps (settles) only after `time_until_sleep` below the sleep
-            // speeds: with no more steps than that, none can settle before the cap.
-            let sleep_steps = (p.time_until_sleep / p.dt).ceil();
-            if p.max_steps as f64 <= sleep_steps {
-                out.push(format!(
-                    "settling.Dynamics.max_steps = {} is at most time_until_sleep / dt ({sleep_steps} steps): no fragment can fall asleep before the cap, so every one is left where the cap stops it (counted as step_cap in generations.csv and summary.json)",
-                    p.max_steps
-                ));
-            }
-        }
+        out.extend(self.settling.settings().warnings(self));
         out
     }
 }

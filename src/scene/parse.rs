@@ -149,7 +149,7 @@ impl Scene {
                 // An integer out of its type's range names the field and its range, as
                 // the error of the same value in a scene file does: the key itself, or
                 // the field inside the value (`settling=Dynamics(max_steps: -1)`).
-                let field = matches!(e.code, ron::Error::IntegerOutOfBounds).then(|| {
+                let field = is_integer_out_of_bounds(&e.code).then(|| {
                     integer_out_of_bounds_field(value, &e)
                         .unwrap_or_else(|| key.rsplit('.').next().unwrap_or(key).to_string())
                 });
@@ -241,10 +241,21 @@ pub(super) fn parse_error(text: &str, e: &ron::error::SpannedError) -> SceneErro
 /// The field of an "Integer is out of bounds" error of RON (which names none), found in
 /// the text before the error's position; None for other errors.
 pub fn integer_out_of_bounds_field(text: &str, e: &ron::error::SpannedError) -> Option<String> {
-    if !matches!(e.code, ron::Error::IntegerOutOfBounds) {
+    if !is_integer_out_of_bounds(&e.code) {
         return None;
     }
     field_before(text, e.position.line, e.position.col)
+}
+
+/// RON's "Integer is out of bounds", also as the message a settling method's parameters
+/// hand back: they are read through an erased deserializer (`scene::settling`), which
+/// returns RON's error as its text.
+fn is_integer_out_of_bounds(code: &ron::Error) -> bool {
+    match code {
+        ron::Error::IntegerOutOfBounds => true,
+        ron::Error::Message(m) => m.ends_with(&ron::Error::IntegerOutOfBounds.to_string()),
+        _ => false,
+    }
 }
 
 /// The allowed range of an integer field of a scene, in words.
@@ -257,11 +268,13 @@ pub fn integer_allowed(field: &str) -> String {
             format!("0 ..= {}", u32::MAX)
         }
         // The ranges the scene's checks allow (validate), so that both errors agree.
-        "max_pivot_steps" | "max_steps" => format!("1 ..= {}", u32::MAX),
-        "solver_iterations" => "1 ..= 1000".into(),
-        "pgs_iterations" => "1 ..= 100".into(),
-        "batch" => format!("0 ..= {MAX_BATCH}"),
-        _ => "the range of the field's integer type".into(),
+        "max_pivot_steps" => format!("1 ..= {}", u32::MAX),
+        // A settling method's own integer fields, as its settings say.
+        _ => method_names()
+            .iter()
+            .filter_map(|m| Settling::named(m)?.settings().integer_allowed(field))
+            .next()
+            .unwrap_or_else(|| "the range of the field's integer type".into()),
     }
 }
 

@@ -98,16 +98,7 @@ impl OffLatticeScene {
         if self.max_pivot_steps == 0 {
             return Err(SceneError::field("max_pivot_steps", 0, ">= 1"));
         }
-        if let Settling::Dynamics(p) = &self.settling {
-            p.validate()?;
-            if !cfg!(feature = "dynamics") {
-                return Err(SceneError::field(
-                    "settling",
-                    "Dynamics(..)",
-                    "Kinematic: this crumble was built without rigid-body dynamics; build with `--features dynamics` (e.g. `cargo run --release --features dynamics -- run SCENE`)",
-                ));
-            }
-        }
+        self.settling.settings().validate()?;
         self.output.validate(self.generations)
     }
 

@@ -17,9 +17,10 @@ use crate::offlattice::checks::equilibrium::{
 use crate::offlattice::cycles::Simulation;
 use crate::offlattice::model::deposit::Deposit;
 use crate::offlattice::model::fragments;
+use crate::offlattice::settle::dynamics::DynamicsParams;
 use crate::offlattice::settle::registry::method_for;
 use crate::offlattice::settle::{centre_of_mass, Fragment, Outcome, Release, Rest, SettlingMethod};
-use crate::scene::{DynamicsParams, OffLatticeScene, Settling};
+use crate::scene::{OffLatticeScene, Settling};
 
 /// The methods `crumble compare` and the equilibrium table compare: every method of the
 /// registry with its default settings (`offlattice::settle::registry::METHODS`; the first
@@ -28,11 +29,11 @@ use crate::scene::{DynamicsParams, OffLatticeScene, Settling};
 pub fn methods() -> Vec<(&'static str, Settling)> {
     let mut v: Vec<(&'static str, Settling)> = crate::offlattice::settle::registry::METHODS
         .iter()
-        .map(|m| (m.name, m.default.clone()))
+        .map(|m| (m.name, m.default_settling()))
         .collect();
     v.push((
         "Dynamics mu=0",
-        Settling::Dynamics(DynamicsParams {
+        Settling::new(DynamicsParams {
             friction: 0.0,
             ..DynamicsParams::DEFAULT
         }),
@@ -122,11 +123,11 @@ pub fn settle_generation(
     if generation == 0 {
         return Err("--generation must be >= 1 (generation 0 is the initial packing)".into());
     }
-    if !matches!(methods.first(), Some((_, Settling::Kinematic))) {
+    if methods.first().map(|(_, s)| s.name()) != Some(crate::scene::DEFAULT_METHOD) {
         return Err("the first method compared must be Kinematic".into());
     }
     let mut base = scene.clone();
-    base.settling = Settling::Kinematic;
+    base.settling = Settling::default();
     let mut progress = Progress::new("kinematic run", 0, "discs", quiet);
     let (mut sim, _) = Simulation::new(&base, &mut progress).map_err(|e| e.to_string())?;
     progress.finish();

@@ -1,4 +1,4 @@
-//! The rigid-body dynamics of `Settling::Dynamics` (rapier's world as crumble sets it up,
+//! The rigid-body dynamics of `settling: Dynamics` (rapier's world as crumble sets it up,
 //! `offlattice::settle::dynamics::world`) against closed forms of classical mechanics:
 //!
 //! - a frictionless disc released at rest at angle θ₀ from the top of a fixed disc slides
@@ -16,7 +16,8 @@
 
 use crumble::offlattice::model::deposit::Deposit;
 use crumble::offlattice::settle::dynamics::world::World;
-use crumble::scene::{DynamicsParams, DYNAMICS_GRAVITY as G};
+use crumble::offlattice::settle::dynamics::DynamicsParams;
+use crumble::offlattice::settle::dynamics::DYNAMICS_GRAVITY as G;
 
 /// Sum of the two radii: the slide's radius.
 const R: f64 = 2.0;

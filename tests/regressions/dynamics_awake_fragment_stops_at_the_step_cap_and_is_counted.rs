@@ -12,8 +12,9 @@
 
 use crumble::offlattice::model::deposit::Deposit;
 use crumble::offlattice::settle::dynamics::Dynamics;
+use crumble::offlattice::settle::dynamics::DynamicsParams;
 use crumble::offlattice::settle::{Fragment, Release, Rest, SettlingMethod};
-use crumble::scene::{DynamicsParams, Scene};
+use crumble::scene::Scene;
 
 #[test]
 fn awake_fragment_stops_at_the_cap_and_says_so() {

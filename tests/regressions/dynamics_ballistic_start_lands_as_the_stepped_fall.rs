@@ -25,8 +25,8 @@ use crumble::core::rng::Rng;
 use crumble::offlattice::model::deposit::Deposit;
 use crumble::offlattice::model::fragments;
 use crumble::offlattice::settle::dynamics::Dynamics;
+use crumble::offlattice::settle::dynamics::DynamicsParams;
 use crumble::offlattice::settle::{Fragment, Release, SettlingMethod};
-use crumble::scene::DynamicsParams;
 
 /// Resting penetration of rapier's soft contacts plus the contact tolerance (radii).
 const REST_TOL: f64 = 0.02;

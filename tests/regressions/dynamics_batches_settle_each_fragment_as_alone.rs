@@ -13,8 +13,9 @@
 use crate::support::{brute_max_overlap, offlattice, simulation};
 use crumble::offlattice::model::deposit::Deposit;
 use crumble::offlattice::settle::dynamics::Dynamics;
+use crumble::offlattice::settle::dynamics::DynamicsParams;
 use crumble::offlattice::settle::{Fragment, Release, SettlingMethod};
-use crumble::scene::{DynamicsParams, Scene};
+use crumble::scene::Scene;
 
 /// A bed of unit discs touching on the floor (grooves at every even x).
 fn bed() -> Deposit {

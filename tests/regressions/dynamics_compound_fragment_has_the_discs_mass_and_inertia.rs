@@ -17,8 +17,8 @@
 use crumble::offlattice::model::deposit::Deposit;
 use crumble::offlattice::settle::dynamics::world::World;
 use crumble::offlattice::settle::dynamics::Dynamics;
+use crumble::offlattice::settle::dynamics::DynamicsParams;
 use crumble::offlattice::settle::{Fragment, Release, SettlingMethod};
-use crumble::scene::DynamicsParams;
 use std::f64::consts::PI;
 
 /// Relative agreement of rapier's mass properties with the closed form: rounding only.

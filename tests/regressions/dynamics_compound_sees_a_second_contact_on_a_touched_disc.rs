@@ -19,7 +19,7 @@
 
 use crumble::offlattice::model::deposit::Deposit;
 use crumble::offlattice::settle::dynamics::world::World;
-use crumble::scene::DynamicsParams;
+use crumble::offlattice::settle::dynamics::DynamicsParams;
 
 /// Deepest sinking of a ball into D allowed during the motion (radii): in this case the
 /// ball-per-disc body sinks at most ~1e-4 (rapier's soft contacts); ten times that. With the

@@ -16,8 +16,8 @@ use crumble::offlattice::model::deposit::Deposit;
 use crumble::offlattice::model::fragments;
 use crumble::offlattice::settle::count_violations;
 use crumble::offlattice::settle::dynamics::Dynamics;
+use crumble::offlattice::settle::dynamics::DynamicsParams;
 use crumble::offlattice::settle::{Fragment, Release, SettlingMethod};
-use crumble::scene::DynamicsParams;
 
 #[test]
 fn a_larger_corridor_changes_nothing() {

@@ -23,8 +23,8 @@ const POCKET_X_TOL: f64 = 1e-5;
 use crumble::offlattice::model::deposit::Deposit;
 use crumble::offlattice::settle::count_violations;
 use crumble::offlattice::settle::dynamics::Dynamics;
+use crumble::offlattice::settle::dynamics::DynamicsParams;
 use crumble::offlattice::settle::{Fragment, Release, Rest, SettlingMethod};
-use crumble::scene::DynamicsParams;
 
 fn single() -> Fragment {
     Fragment {
@@ -102,10 +102,11 @@ fn monodisperse_dynamics_packings_are_overlap_free() {
         let scene = support::offlattice(&format!(
             "discs: 500, radius: Fixed(1.0), width: 40.0, mesh: 10.0, generations: 2, seed: 11, settling: Dynamics(friction: {mu})"
         ));
-        let tol = match &scene.settling {
-            crumble::scene::Settling::Dynamics(p) => p.contact_tol,
-            _ => unreachable!(),
-        };
+        let tol = scene
+            .settling
+            .get::<crumble::offlattice::settle::dynamics::DynamicsParams>()
+            .expect("a Dynamics scene")
+            .contact_tol;
         let mut sim = support::simulation(&scene);
         for g in 1..=2 {
             let (st, _) = sim.generation(g);

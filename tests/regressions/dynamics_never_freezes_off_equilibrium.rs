@@ -23,8 +23,9 @@
 use crumble::offlattice::checks::vertex_balance;
 use crumble::offlattice::model::deposit::Deposit;
 use crumble::offlattice::settle::dynamics::Dynamics;
+use crumble::offlattice::settle::dynamics::DynamicsParams;
 use crumble::offlattice::settle::{Fragment, Release, Rest, SettlingMethod};
-use crumble::scene::{DynamicsParams, Scene};
+use crumble::scene::Scene;
 
 /// Resting penetration of rapier's soft contacts at the default contact frequency
 /// (results/speed_accuracy.md's "max penetration" column is below 5e-3 at the default dt),

@@ -40,8 +40,9 @@ use crate::support::{self, assert_same_trace, deposit_bits, offlattice, pool, si
 use crumble::offlattice::cycles::{settle_speculatively, Speculation};
 use crumble::offlattice::model::deposit::Deposit;
 use crumble::offlattice::settle::dynamics::Dynamics;
+use crumble::offlattice::settle::dynamics::DynamicsParams;
 use crumble::offlattice::settle::{settle_into, Fragment, Release, SettlingMethod};
-use crumble::scene::{DynamicsParams, Scene};
+use crumble::scene::Scene;
 use std::path::Path;
 
 /// A dynamics scene with many fragments per generation, settled in parallel.

@@ -15,8 +15,8 @@ use crate::support;
 use crumble::offlattice::model::deposit::Deposit;
 use crumble::offlattice::model::fragments;
 use crumble::offlattice::settle::dynamics::Dynamics;
+use crumble::offlattice::settle::dynamics::DynamicsParams;
 use crumble::offlattice::settle::{Fragment, Release, SettlingMethod};
-use crumble::scene::DynamicsParams;
 
 fn brute(world: &[(f64, f64, f64)], dep: &Deposit, tol: f64) -> Vec<(usize, Option<u32>)> {
     let w = dep.width();

@@ -14,8 +14,8 @@
 
 use crumble::offlattice::model::deposit::Deposit;
 use crumble::offlattice::settle::dynamics::Dynamics;
+use crumble::offlattice::settle::dynamics::DynamicsParams;
 use crumble::offlattice::settle::{settle_into, Fragment, Release, SettlingMethod};
-use crumble::scene::DynamicsParams;
 
 /// Sediment 120 single discs onto a row of equal discs centred at height `base`; the
 /// largest and the median penetration of their contacts.

@@ -35,7 +35,8 @@ fn opts(dir: &Path) -> Options {
 #[cfg(feature = "dynamics")]
 #[test]
 fn dynamics_plan_runs_every_variant_through_the_sweep_and_analysis() {
-    use crumble::scene::{Scene, Settling};
+    use crumble::offlattice::settle::dynamics::DynamicsParams;
+    use crumble::scene::Scene;
     let plan = Plan::from_ron(PLAN).unwrap();
     let dir = tempfile::tempdir().unwrap();
     let o = opts(dir.path());
@@ -62,7 +63,7 @@ fn dynamics_plan_runs_every_variant_through_the_sweep_and_analysis() {
                 let Scene::OffLattice(s) = Scene::from_ron(&text).unwrap() else {
                     panic!("{}: not off-lattice", d.display())
                 };
-                let Settling::Dynamics(p) = &s.settling else {
+                let Some(p) = s.settling.get::<DynamicsParams>() else {
                     panic!("{}: not settled by dynamics", d.display())
                 };
                 mu = p.friction;

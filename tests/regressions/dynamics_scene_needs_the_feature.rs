@@ -3,7 +3,9 @@
 //! (`--features dynamics`); built with it, the scene loads with every parameter, and the
 //! resolved scene (as written to a run directory) loads again.
 
-use crumble::scene::{DynamicsParams, Scene, Settling};
+use crumble::scene::{Scene, Settling};
+
+use crumble::offlattice::settle::dynamics::DynamicsParams;
 
 const TEXT: &str = "OffLattice(discs: 100, width: 40.0, mesh: 10.0, generations: 1, \
     settling: Dynamics(dt: 0.005, solver_iterations: 6, friction: 0.3, restitution: 0.1, ccd: false, \
@@ -18,7 +20,7 @@ fn dynamics_scene_loads_only_with_the_feature() {
         let Scene::OffLattice(o) = &s else { panic!() };
         assert_eq!(
             o.settling,
-            Settling::Dynamics(DynamicsParams {
+            Settling::new(DynamicsParams {
                 dt: 0.005,
                 solver_iterations: 6,
                 friction: 0.3,
@@ -36,7 +38,7 @@ fn dynamics_scene_loads_only_with_the_feature() {
                 pgs_iterations: 1,
                 contact_damping: 10.0,
                 prediction_distance: 0.02,
-                sleep_speed: crumble::scene::SleepSpeed::CentreOfMass,
+                sleep_speed: crumble::offlattice::settle::dynamics::SleepSpeed::CentreOfMass,
                 batch: 0,
             })
         );
@@ -47,7 +49,7 @@ fn dynamics_scene_loads_only_with_the_feature() {
         )
         .unwrap();
         let Scene::OffLattice(o) = d else { panic!() };
-        assert_eq!(o.settling, Settling::Dynamics(DynamicsParams::DEFAULT));
+        assert_eq!(o.settling, Settling::new(DynamicsParams::DEFAULT));
     } else {
         let e = r.expect_err("refused without the feature").to_string();
         assert!(e.contains("settling"), "{e}");
@@ -74,7 +76,10 @@ fn the_shipped_dynamics_scene_needs_the_feature_too() {
     if cfg!(feature = "dynamics") {
         let s = r.expect("loads with the feature");
         let Scene::OffLattice(o) = &s else { panic!() };
-        assert!(matches!(o.settling, Settling::Dynamics(ref p) if p.friction == 0.5));
+        assert_eq!(
+            o.settling.get::<DynamicsParams>().map(|p| p.friction),
+            Some(0.5)
+        );
     } else {
         let e = r.expect_err("refused without the feature").to_string();
         assert!(

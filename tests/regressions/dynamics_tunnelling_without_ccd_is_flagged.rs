@@ -20,8 +20,8 @@ use crumble::offlattice::model::deposit::Deposit;
 use crumble::offlattice::settle::count_violations;
 use crumble::offlattice::settle::dynamics::world::World;
 use crumble::offlattice::settle::dynamics::Dynamics;
+use crumble::offlattice::settle::dynamics::DynamicsParams;
 use crumble::offlattice::settle::{Fragment, Release, SettlingMethod};
-use crumble::scene::DynamicsParams;
 
 /// The sleep of rapier's order (0.5 s, stricter than the default's): these drops are about
 /// tunnelling, and a body must not count as asleep while it still falls.

@@ -47,12 +47,13 @@ mod imp {
     use crumble::offlattice::settle::balance::{
         equilibrium_tol_for, in_equilibrium, supports_from_contacts,
     };
+    use crumble::offlattice::settle::dynamics::DynamicsParams;
     use crumble::offlattice::settle::dynamics::{Dynamics, LastRun, Speedups};
     use crumble::offlattice::settle::kinematic::Settler;
     use crumble::offlattice::settle::{
         centre_of_mass, find_contacts_tol, Fragment, Outcome, Release, Rest, SettlingMethod,
     };
-    use crumble::scene::{DynamicsParams, OffLatticeScene, Scene, Settling};
+    use crumble::scene::{OffLatticeScene, Scene};
     use std::fmt::Write;
     use std::time::Instant;
 
@@ -452,10 +453,11 @@ Runs of the shipped dynamics scene's system ({discs} discs, width 60, mesh 10, {
     /// at the moment it is frozen.
     fn judged_run(j: &mut Judged, discs: usize, gens: u32, seed: u64, mu: f64) {
         let sc = scene(discs, gens, seed, &format!("Dynamics(friction: {mu:?})"));
-        let tol = match &sc.settling {
-            Settling::Dynamics(p) => p.contact_tol,
-            _ => unreachable!(),
-        };
+        let tol = sc
+            .settling
+            .get::<DynamicsParams>()
+            .expect("a Dynamics scene")
+            .contact_tol;
         let t0 = Instant::now();
         let mut progress = Progress::new("dynamics run", 0, "discs", true);
         let (mut sim, s0) = Simulation::new(&sc, &mut progress).expect("scene runs");

@@ -8,7 +8,7 @@ pub(crate) use imp::*;
 #[cfg(feature = "dynamics")]
 mod imp {
     use super::super::imp::BEFORE;
-    use crumble::scene::DynamicsParams;
+    use crumble::offlattice::settle::dynamics::DynamicsParams;
 
     pub(crate) struct Setting {
         pub(crate) name: String,

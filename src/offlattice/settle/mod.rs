@@ -6,7 +6,6 @@
 //! registry that picks one for a scene are beside this file; nothing here imports them.
 
 pub mod balance;
-#[cfg(feature = "dynamics")]
 pub mod dynamics;
 pub mod kinematic;
 pub mod kinematic_parry;

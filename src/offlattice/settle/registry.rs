@@ -1,20 +1,22 @@
 //! The registry of settling methods: one line per method — its name in the scene's
-//! `settling` field, its default settings, and how it is built for a scene. A new method
-//! is one file beside this one, one variant of `scene::Settling` (the scene format), and
-//! one line in [`METHODS`]; `crumble compare` and the speed–accuracy chart take the list
-//! from here.
+//! `settling` field, its settings (none, or the parameter type its file defines), how it is
+//! built for a scene, and whether its lanes keep a replica of the deposit. A new method is
+//! one file beside this one (the method, and its parameters with their defaults and
+//! validation, implementing [`crate::scene::MethodSettings`]) and one line in the
+//! `methods!` list below, which puts it in [`METHODS`] and in the scene format; `crumble
+//! compare` and the speed–accuracy chart take the list from here. (Rust also needs the
+//! file's `mod` line in `settle/mod.rs`.)
 
+use super::dynamics::DynamicsParams;
 use super::kinematic::Settler;
 use super::SettlingMethod;
-use crate::scene::{DynamicsParams, OffLatticeScene, Settling};
+use crate::scene::{OffLatticeScene, SettingsEntry, Settling};
 
 /// A settling method as the registry knows it.
 pub struct Method {
     /// Its name: the variant of `settling` in a scene file.
     pub name: &'static str,
-    /// The method with its default settings.
-    pub default: Settling,
-    /// The method for a scene whose `settling` is this variant (with its settings).
+    /// The method for a scene whose `settling` names it (with its settings).
     pub build: fn(&OffLatticeScene) -> Box<dyn SettlingMethod>,
     /// When a run settles in lanes, each lane past the first keeps a replica of the deposit: the
     /// methods whose footprint is their searches (`footprint_is_its_searches`), which settle
@@ -22,45 +24,43 @@ pub struct Method {
     pub lane_replicas: bool,
 }
 
-/// Every settling method, the paper's rule first.
-pub const METHODS: &[Method] = &[
-    Method {
-        name: "Kinematic",
-        default: Settling::Kinematic,
-        build: |s| Box::new(Settler::new(s.max_pivot_steps).with_own_disc_pivot(s.own_disc_pivot)),
-        lane_replicas: true,
-    },
-    Method {
-        name: "KinematicParry",
-        default: Settling::KinematicParry,
-        build: |s| Box::new(kinematic_parry(s, false)),
-        lane_replicas: false,
-    },
-    Method {
-        name: "KinematicParryNonlinearPivot",
-        default: Settling::KinematicParryNonlinearPivot,
-        build: |s| Box::new(kinematic_parry(s, true)),
-        lane_replicas: false,
-    },
-    Method {
-        name: "Rolling",
-        default: Settling::Rolling,
-        build: |s| Box::new(super::rolling::Roller::new(s.max_pivot_steps)),
-        lane_replicas: true,
-    },
-    Method {
-        name: "QuasiStatic",
-        default: Settling::QuasiStatic,
-        build: |s| Box::new(super::quasi_static::QuasiStatic::new(s.max_pivot_steps)),
-        lane_replicas: true,
-    },
-    Method {
-        name: "Dynamics",
-        default: Settling::Dynamics(DynamicsParams::DEFAULT),
-        build: dynamics,
-        lane_replicas: false,
-    },
-];
+impl Method {
+    /// The method at its default settings, as a scene's `settling`.
+    pub fn default_settling(&self) -> Settling {
+        Settling::named(self.name).expect("every method of METHODS is in the scene format (tested)")
+    }
+}
+
+/// The scene format's entry of a method: a bare name, or a name with parameters `T`.
+macro_rules! settings_entry {
+    ($name:literal, unit) => {
+        SettingsEntry::unit($name)
+    };
+    ($name:literal, $params:ty) => {
+        SettingsEntry::with_params::<$params>($name)
+    };
+}
+
+/// One line per method: `name, settings (unit or the parameter type), build, lane replicas`.
+macro_rules! methods {
+    ($( $name:literal, $settings:tt, $build:expr, $replicas:expr; )*) => {
+        /// Every settling method, the paper's rule first.
+        pub const METHODS: &[Method] = &[
+            $( Method { name: $name, build: $build, lane_replicas: $replicas }, )*
+        ];
+        $( inventory::submit! { settings_entry!($name, $settings) } )*
+    };
+}
+
+#[rustfmt::skip]
+methods! {
+    "Kinematic", unit, |s| Box::new(Settler::new(s.max_pivot_steps).with_own_disc_pivot(s.own_disc_pivot)), true;
+    "KinematicParry", unit, |s| Box::new(kinematic_parry(s, false)), false;
+    "KinematicParryNonlinearPivot", unit, |s| Box::new(kinematic_parry(s, true)), false;
+    "Rolling", unit, |s| Box::new(super::rolling::Roller::new(s.max_pivot_steps)), true;
+    "QuasiStatic", unit, |s| Box::new(super::quasi_static::QuasiStatic::new(s.max_pivot_steps)), true;
+    "Dynamics", DynamicsParams, dynamics, false;
+}
 
 fn kinematic_parry(s: &OffLatticeScene, nonlinear: bool) -> super::kinematic_parry::KinematicParry {
     super::kinematic_parry::KinematicParry::new(
@@ -71,10 +71,11 @@ fn kinematic_parry(s: &OffLatticeScene, nonlinear: bool) -> super::kinematic_par
 
 #[cfg(feature = "dynamics")]
 fn dynamics(s: &OffLatticeScene) -> Box<dyn SettlingMethod> {
-    match &s.settling {
-        Settling::Dynamics(p) => Box::new(super::dynamics::Dynamics::new(p.clone())),
-        _ => unreachable!("the registry builds Dynamics for a Dynamics scene only"),
-    }
+    let p = s
+        .settling
+        .get::<DynamicsParams>()
+        .expect("the registry builds Dynamics for a Dynamics scene only");
+    Box::new(super::dynamics::Dynamics::new(p.clone()))
 }
 
 #[cfg(not(feature = "dynamics"))]
@@ -82,12 +83,12 @@ fn dynamics(_: &OffLatticeScene) -> Box<dyn SettlingMethod> {
     panic!("settling: Dynamics needs crumble built with `--features dynamics` (scene validation reports this)")
 }
 
-/// The registry's entry of a scene's `settling` (its variant; the settings may differ).
+/// The registry's entry of a scene's `settling` (its method; the settings may differ).
 pub fn method(settling: &Settling) -> &'static Method {
     METHODS
         .iter()
-        .find(|m| std::mem::discriminant(&m.default) == std::mem::discriminant(settling))
-        .expect("every variant of Settling is in METHODS (tested)")
+        .find(|m| m.name == settling.name())
+        .expect("every method of the scene format is in METHODS (tested)")
 }
 
 /// The settling method a scene asks for (`settling`).
@@ -100,33 +101,28 @@ mod tests {
     use super::*;
 
     #[test]
-    fn every_variant_is_registered_once_under_its_scene_name() {
+    fn every_method_is_registered_once_under_its_scene_name() {
         for m in METHODS {
-            // The name is the variant as a scene file writes it.
-            let ron = ron::to_string(&m.default).unwrap();
-            assert!(ron.starts_with(m.name), "{} written as {ron}", m.name);
-            let same = METHODS
-                .iter()
-                .filter(|n| {
-                    std::mem::discriminant(&n.default) == std::mem::discriminant(&m.default)
-                })
-                .count();
+            // The name is the variant as a scene file writes it, and reads back.
+            let written = ron::to_string(&m.default_settling()).unwrap();
+            assert!(
+                written.starts_with(m.name),
+                "{} written as {written}",
+                m.name
+            );
+            let read: Settling = ron::from_str(&written).unwrap();
+            assert_eq!(read, m.default_settling(), "{written}");
+            let same = METHODS.iter().filter(|n| n.name == m.name).count();
             assert_eq!(same, 1, "{} registered {same} times", m.name);
-            assert_eq!(method(&m.default).name, m.name);
+            assert_eq!(method(&m.default_settling()).name, m.name);
         }
     }
 
-    /// Every variant of `Settling`: this match stops compiling when a variant is added,
-    /// which is the reminder to add its line to [`METHODS`] (checked below).
-    fn variant_name(s: &Settling) -> &'static str {
-        match s {
-            Settling::Kinematic => "Kinematic",
-            Settling::KinematicParry => "KinematicParry",
-            Settling::KinematicParryNonlinearPivot => "KinematicParryNonlinearPivot",
-            Settling::Rolling => "Rolling",
-            Settling::QuasiStatic => "QuasiStatic",
-            Settling::Dynamics(_) => "Dynamics",
-        }
+    #[test]
+    fn the_scene_format_knows_exactly_the_registered_methods() {
+        let mut registered: Vec<&str> = METHODS.iter().map(|m| m.name).collect();
+        registered.sort_unstable();
+        assert_eq!(crate::scene::method_names(), registered.as_slice());
     }
 
     #[test]
@@ -141,7 +137,7 @@ mod tests {
         };
         for m in METHODS.iter().filter(|m| m.name != "Dynamics") {
             let mut s = scene.clone();
-            s.settling = m.default.clone();
+            s.settling = m.default_settling();
             assert_eq!(
                 (m.build)(&s).footprint_is_its_searches(),
                 m.lane_replicas,
@@ -149,18 +145,6 @@ mod tests {
                 m.name
             );
         }
-        assert!(!method(&Settling::Dynamics(DynamicsParams::DEFAULT)).lane_replicas);
-    }
-
-    #[test]
-    fn every_variant_of_the_scene_format_is_registered() {
-        assert_eq!(
-            METHODS.len(),
-            6,
-            "a variant of Settling without a registry line?"
-        );
-        for m in METHODS {
-            assert_eq!(variant_name(&m.default), m.name);
-        }
+        assert!(!method(&Settling::new(DynamicsParams::DEFAULT)).lane_replicas);
     }
 }

@@ -20,7 +20,8 @@ mod chart;
 mod report;
 use crate::io::output::Progress;
 use crate::offlattice::cycles::{GenerationStats, Simulation};
-use crate::scene::{DynamicsParams, OffLatticeScene, Scene, Settling};
+use crate::offlattice::settle::dynamics::DynamicsParams;
+use crate::scene::{OffLatticeScene, Scene, Settling};
 use crate::studies::compare::{quantile, settle_generation, Row};
 use chart::*;
 use report::*;
@@ -61,7 +62,7 @@ pub struct Setting {
 fn dynamics(name: &str, p: DynamicsParams) -> Setting {
     Setting {
         name: name.to_string(),
-        settling: Settling::Dynamics(p),
+        settling: Settling::new(p),
     }
 }
 
@@ -72,7 +73,7 @@ pub fn settings() -> Vec<Setting> {
     // and any method added to that list), then the dynamics settings.
     let mut v: Vec<Setting> = crate::studies::compare::methods()
         .iter()
-        .filter(|(_, s)| !matches!(s, Settling::Dynamics(_)))
+        .filter(|(_, s)| s.get::<DynamicsParams>().is_none())
         .map(|(name, s)| Setting {
             name: name.to_string(),
             settling: s.clone(),
@@ -189,10 +190,7 @@ pub fn settings() -> Vec<Setting> {
 }
 
 fn friction_of(s: &Settling) -> Option<f64> {
-    match s {
-        Settling::Dynamics(p) => Some(p.friction),
-        _ => None,
-    }
+    s.get::<DynamicsParams>().map(|p| p.friction)
 }
 
 /// Settings whose emergent error is measured (the dt series, the kinematic rule and the

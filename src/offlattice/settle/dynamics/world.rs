@@ -12,8 +12,8 @@
 //! `tests/regressions/dynamics_corridor_is_large_enough.rs` shows that a corridor three times
 //! as large gives the same final poses.
 
+use super::params::{DynamicsParams, DYNAMICS_GRAVITY};
 use crate::offlattice::model::deposit::Deposit;
-use crate::scene::{DynamicsParams, DYNAMICS_GRAVITY};
 use rapier2d_f64::prelude::*;
 use std::collections::HashSet;
 

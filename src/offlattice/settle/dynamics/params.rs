@@ -1,10 +1,12 @@
-//! The parameters of the rigid-body dynamics settling (`Settling::Dynamics`), their
-//! defaults and their validation: the tunables of the solver, named and bounded here so a
-//! scene file can set them and `crumble check` can refuse a value before a run starts.
+//! The parameters of the rigid-body dynamics settling (`settling: Dynamics(...)` in a
+//! scene), their defaults and their validation: the tunables of the solver, named and
+//! bounded here so a scene file can set them and `crumble check` can refuse a value before
+//! a run starts.
 
-use super::*;
+use crate::scene::{MethodSettings, OffLatticeScene, SceneError};
+use serde::{Deserialize, Serialize};
 
-/// Parameters of [`Settling::Dynamics`]. Lengths in mean radii, time in seconds under a
+/// Parameters of `settling: Dynamics(...)`. Lengths in mean radii, time in seconds under a
 /// gravity of [`DYNAMICS_GRAVITY`] radii/s² (so a disc falls its own radius in 0.45 s).
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
@@ -110,7 +112,7 @@ pub const MAX_BATCH: u32 = 4096;
 /// prediction distance (0.02 radii at length_unit 1 by default; `prediction_distance` is kept below this gap).
 pub const BALLISTIC_GAP: f64 = 0.1;
 
-/// Gravity of [`Settling::Dynamics`], radii/s².
+/// Gravity of the dynamics settling, radii/s².
 pub const DYNAMICS_GRAVITY: f64 = 9.81;
 
 impl DynamicsParams {
@@ -168,7 +170,7 @@ impl DynamicsParams {
         *v == Self::DEFAULT.prediction_distance
     }
 
-    pub fn validate(&self) -> Result<(), SceneError> {
+    fn check_ranges(&self) -> Result<(), SceneError> {
         let f = |name: &str| format!("settling.Dynamics.{name}");
         if !(self.dt.is_finite() && self.dt > 0.0 && self.dt <= 1.0) {
             return Err(SceneError::field(
@@ -272,5 +274,56 @@ impl DynamicsParams {
 impl Default for DynamicsParams {
     fn default() -> Self {
         DynamicsParams::DEFAULT
+    }
+}
+
+impl MethodSettings for DynamicsParams {
+    fn name(&self) -> &'static str {
+        "Dynamics"
+    }
+
+    fn params(&self) -> Option<&dyn erased_serde::Serialize> {
+        Some(self)
+    }
+
+    fn validate(&self) -> Result<(), SceneError> {
+        self.check_ranges()?;
+        if !cfg!(feature = "dynamics") {
+            return Err(SceneError::field(
+                "settling",
+                "Dynamics(..)",
+                "Kinematic: this crumble was built without rigid-body dynamics; build with `--features dynamics` (e.g. `cargo run --release --features dynamics -- run SCENE`)",
+            ));
+        }
+        Ok(())
+    }
+
+    fn warnings(&self, _scene: &OffLatticeScene) -> Vec<String> {
+        // A body sleeps (settles) only after `time_until_sleep` below the sleep speeds:
+        // with no more steps than that, none can settle before the cap.
+        let sleep_steps = (self.time_until_sleep / self.dt).ceil();
+        if self.max_steps as f64 <= sleep_steps {
+            vec![format!(
+                "settling.Dynamics.max_steps = {} is at most time_until_sleep / dt ({sleep_steps} steps): no fragment can fall asleep before the cap, so every one is left where the cap stops it (counted as step_cap in generations.csv and summary.json)",
+                self.max_steps
+            )]
+        } else {
+            Vec::new()
+        }
+    }
+
+    fn integer_allowed(&self, field: &str) -> Option<String> {
+        // The ranges of `check_ranges`, so that both errors agree.
+        Some(match field {
+            "max_steps" => format!("1 ..= {}", u32::MAX),
+            "solver_iterations" => "1 ..= 1000".into(),
+            "pgs_iterations" => "1 ..= 100".into(),
+            "batch" => format!("0 ..= {MAX_BATCH}"),
+            _ => return None,
+        })
+    }
+
+    fn uses_pivot_steps(&self) -> bool {
+        false
     }
 }
