@@ -15,6 +15,7 @@ mod lattice;
 mod offlattice;
 mod parallel;
 mod report;
+mod reproduce;
 mod run_tables;
 
 use clap::{Parser, ValueEnum};
@@ -67,6 +68,8 @@ enum BenchModel {
     /// The speculative parallel settling of every method: one thread against two at 10^6
     /// discs, and the kept share and the speed-up on a free core per lane for 1 … 16 lanes.
     Parallel,
+    /// `crumble reproduce quick` as a whole, on one thread and on every core.
+    Reproduce,
 }
 
 /// The report of the chosen benchmark.
@@ -81,10 +84,22 @@ fn report(model: BenchModel, quick: bool) -> String {
         BenchModel::DynamicsConvergence => dynamics_convergence::bench(quick),
         BenchModel::DynamicsBatch => dynamics_batch::bench(quick),
         BenchModel::Parallel => parallel::bench(quick),
+        BenchModel::Reproduce => reproduce::bench(quick),
     }
 }
 
 fn main() -> ExitCode {
+    // A profile of the `reproduce` benchmark, run in a process of its own.
+    if let Ok(spec) = std::env::var(reproduce::CHILD) {
+        crumble::io::ownership::set_command("bench");
+        return match reproduce::child(&spec) {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(e) => {
+                eprintln!("crumble-bench: {e}");
+                ExitCode::FAILURE
+            }
+        };
+    }
     let args = Args::parse();
     // The name the manifests record as the writer of an --out file.
     crumble::io::ownership::set_command("bench");
