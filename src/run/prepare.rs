@@ -103,7 +103,7 @@ pub fn check_runnable(scene: &Scene, threads: usize) -> Result<Estimate, SceneEr
 }
 
 /// Refuse a scene whose estimate exceeds the machine's memory; `given`: the discs of an
-/// off-lattice scene that gives them (read by [`OffLatticeScene::given_discs`]).
+/// off-lattice scene that gives them (read by [`OffLatticeScene::given_discs`](crate::scene::OffLatticeScene::given_discs)).
 pub fn check(
     scene: &Scene,
     given: Option<&[(f64, f64, f64)]>,

@@ -156,7 +156,7 @@ impl Scene {
                 match field {
                     Some(f) => SceneError::Override(format!(
                         "override `{key}={value}`: {e}: field `{f}` (allowed {})",
-                        integer_allowed(&f)
+                        integer_allowed(&f, &e)
                     )),
                     None => SceneError::Override(format!("override `{key}={value}`: {e}")),
                 }
@@ -233,7 +233,10 @@ pub(super) fn resolve_from_cwd(initial: InitialPacking) -> InitialPacking {
 pub(super) fn parse_error(text: &str, e: &ron::error::SpannedError) -> SceneError {
     let mut m = e.to_string();
     if let Some(field) = integer_out_of_bounds_field(text, e) {
-        m = format!("{m}: field `{field}` (allowed {})", integer_allowed(&field));
+        m = format!(
+            "{m}: field `{field}` (allowed {})",
+            integer_allowed(&field, e)
+        );
     }
     SceneError::Parse(m)
 }
@@ -258,8 +261,16 @@ fn is_integer_out_of_bounds(code: &ron::Error) -> bool {
     }
 }
 
-/// The allowed range of an integer field of a scene, in words.
-pub fn integer_allowed(field: &str) -> String {
+/// The allowed range of an integer field of a scene, in words, for RON's error `e` of it:
+/// a field of a settling method's parameters is looked up in the method the error names.
+pub fn integer_allowed(field: &str, e: &ron::error::SpannedError) -> String {
+    let message = e.code.to_string();
+    if let Some(range) = method_named_in(&message)
+        .and_then(Settling::named)
+        .and_then(|s| s.settings().integer_allowed(field))
+    {
+        return range;
+    }
     match field {
         "discs" => format!("1 ..= {MAX_DISCS}"),
         "particles" => format!("1 ..= {MAX_PARTICLES}"),
@@ -269,12 +280,7 @@ pub fn integer_allowed(field: &str) -> String {
         }
         // The ranges the scene's checks allow (validate), so that both errors agree.
         "max_pivot_steps" => format!("1 ..= {}", u32::MAX),
-        // A settling method's own integer fields, as its settings say.
-        _ => method_names()
-            .iter()
-            .filter_map(|m| Settling::named(m)?.settings().integer_allowed(field))
-            .next()
-            .unwrap_or_else(|| "the range of the field's integer type".into()),
+        _ => "the range of the field's integer type".into(),
     }
 }
 

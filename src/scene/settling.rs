@@ -66,9 +66,10 @@ impl<T: MethodSettings + Clone + PartialEq> SettingsObject for T {
     }
 }
 
-/// The settings of a method without parameters: its name alone.
+/// The settings of a method without parameters: its name alone (made only from a
+/// registered entry, so that every `Settling` names a registered method).
 #[derive(Clone, Debug, PartialEq, Eq)]
-pub struct Unit(pub &'static str);
+pub struct Unit(&'static str);
 
 impl MethodSettings for Unit {
     fn name(&self) -> &'static str {
@@ -145,7 +146,8 @@ impl SettingsEntry {
     }
 }
 
-/// Every method the scene format knows, in the order of their names.
+/// Every method the scene format knows: the default (the paper's rule) first, then the
+/// others in the order of their names (the registry's submissions come in no fixed order).
 pub fn method_names() -> &'static [&'static str] {
     static NAMES: OnceLock<Vec<&'static str>> = OnceLock::new();
     NAMES.get_or_init(|| {
@@ -153,9 +155,20 @@ pub fn method_names() -> &'static [&'static str] {
             .into_iter()
             .map(|e| e.name)
             .collect();
-        v.sort_unstable();
+        v.sort_unstable_by_key(|n| (*n != DEFAULT_METHOD, *n));
         v
     })
+}
+
+/// The method an error inside a method's parameters names: RON's message of an error
+/// there is put after `in `Name`: ` ([`ParamsSeed`]), and this reads the name back.
+pub fn method_named_in(message: &str) -> Option<&str> {
+    let (name, _) = message.strip_prefix("in `")?.split_once("`: ")?;
+    Some(name)
+}
+
+fn in_method(name: &str, e: impl fmt::Display) -> String {
+    format!("in `{name}`: {e}")
 }
 
 fn entry(name: &str) -> Option<&'static SettingsEntry> {
@@ -200,7 +213,7 @@ impl Settling {
 
 impl Default for Settling {
     fn default() -> Self {
-        Settling(Box::new(Unit(DEFAULT_METHOD)))
+        Settling::named(DEFAULT_METHOD).expect("the default method is registered (tested)")
     }
 }
 
@@ -305,6 +318,34 @@ impl<'de> DeserializeSeed<'de> for ParamsSeed {
         let mut erased = <dyn erased_serde::Deserializer>::erase(d);
         (self.parse)(&mut erased)
             .map(Settling)
-            .map_err(|e| de::Error::custom(format!("in `{}`: {e}", self.name)))
+            .map_err(|e| de::Error::custom(in_method(self.name, e)))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_registered_method_reads_back_under_its_own_name() {
+        // A settings type whose `name` differs from its registry line would be written
+        // under another name than it is read.
+        for name in method_names() {
+            let s = Settling::named(name).unwrap();
+            assert_eq!(s.name(), *name);
+        }
+        assert_eq!(method_names()[0], DEFAULT_METHOD);
+        assert_eq!(Settling::default().name(), DEFAULT_METHOD);
+    }
+
+    #[test]
+    fn an_error_in_a_methods_parameters_names_the_method() {
+        let e = ron::from_str::<Settling>("Dynamics((frction: 0.5))").unwrap_err();
+        assert_eq!(
+            method_named_in(&e.code.to_string()),
+            Some("Dynamics"),
+            "{e}"
+        );
+        assert_eq!(method_named_in("Expected float"), None);
     }
 }

@@ -2,9 +2,9 @@
 //!
 //! One file per format ([`csv`]: `x,y,r` rows; [`lammps`]: LAMMPS/LIGGGHTS `dump custom`;
 //! [`columns`]: whitespace-separated text with a column map, e.g. Yade's `x y z r`), each
-//! reading the file into a [`Raw`] packing in the file's own units; [`frame`] brings it to
+//! reading the file into a [`Raw`] packing in the file's own units; `offlattice::model::import_frame` brings it to
 //! crumble's frame (lengths in mean radii, floor at y = 0, x in [0, W)) and checks its
-//! contacts against the declared tolerances; [`report`] describes what was loaded.
+//! contacts against the declared tolerances; `offlattice::model::import_report` describes what was loaded.
 //!
 //! The scene names an import as
 //!

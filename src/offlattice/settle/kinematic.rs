@@ -4,13 +4,13 @@
 //!
 //! 1. The fragment is turned by a uniformly random angle about its centre of mass (COM),
 //!    the COM put at a uniformly random x in [0, W), and the fragment lifted so that its
-//!    lowest point is [`LIFT_CLEARANCE`] above the highest point of the deposit.
+//!    lowest point is [`LIFT_CLEARANCE`](super::LIFT_CLEARANCE) above the highest point of the deposit.
 //! 2. **Fall**: it translates straight down to the first contact with a deposited disc or
 //!    the floor ([`Deposit::fall_distance`], closed form per disc pair; the same answers
 //!    as parry's shape cast of the fragment's compound, see
 //!    `tests/oracles/offlattice_fall_matches_parry.rs`).
 //! 3. **Stable** when the COM's x lies between the leftmost and rightmost contact point,
-//!    floor contacts included (within [`STABILITY_TOL`]; a COM exactly above a single
+//!    floor contacts included (within [`STABILITY_TOL`](crate::core::tolerances::STABILITY_TOL); a COM exactly above a single
 //!    contact is stable).
 //! 4. **Pivot** otherwise: the fragment turns rigidly, in the sense that lowers its COM,
 //!    about the centre of the deposited disc of the outermost *supporting* contact on the

@@ -7,7 +7,6 @@
 //! compare` and the speed–accuracy chart take the list from here. (Rust also needs the
 //! file's `mod` line in `settle/mod.rs`.)
 
-use super::dynamics::DynamicsParams;
 use super::kinematic::Settler;
 use super::SettlingMethod;
 use crate::scene::{OffLatticeScene, SettingsEntry, Settling};
@@ -31,17 +30,19 @@ impl Method {
     }
 }
 
-/// The scene format's entry of a method: a bare name, or a name with parameters `T`.
+/// The scene format's entry of a method: a bare name, or a name with parameters of the
+/// type in parentheses.
 macro_rules! settings_entry {
     ($name:literal, unit) => {
         SettingsEntry::unit($name)
     };
-    ($name:literal, $params:ty) => {
+    ($name:literal, ($params:ty)) => {
         SettingsEntry::with_params::<$params>($name)
     };
 }
 
-/// One line per method: `name, settings (unit or the parameter type), build, lane replicas`.
+/// One line per method: `name, settings (unit, or the parameter type in parentheses),
+/// build, lane replicas`.
 macro_rules! methods {
     ($( $name:literal, $settings:tt, $build:expr, $replicas:expr; )*) => {
         /// Every settling method, the paper's rule first.
@@ -59,7 +60,7 @@ methods! {
     "KinematicParryNonlinearPivot", unit, |s| Box::new(kinematic_parry(s, true)), false;
     "Rolling", unit, |s| Box::new(super::rolling::Roller::new(s.max_pivot_steps)), true;
     "QuasiStatic", unit, |s| Box::new(super::quasi_static::QuasiStatic::new(s.max_pivot_steps)), true;
-    "Dynamics", DynamicsParams, dynamics, false;
+    "Dynamics", (super::dynamics::DynamicsParams), dynamics, false;
 }
 
 fn kinematic_parry(s: &OffLatticeScene, nonlinear: bool) -> super::kinematic_parry::KinematicParry {
@@ -73,7 +74,7 @@ fn kinematic_parry(s: &OffLatticeScene, nonlinear: bool) -> super::kinematic_par
 fn dynamics(s: &OffLatticeScene) -> Box<dyn SettlingMethod> {
     let p = s
         .settling
-        .get::<DynamicsParams>()
+        .get::<super::dynamics::DynamicsParams>()
         .expect("the registry builds Dynamics for a Dynamics scene only");
     Box::new(super::dynamics::Dynamics::new(p.clone()))
 }
@@ -121,8 +122,10 @@ mod tests {
     #[test]
     fn the_scene_format_knows_exactly_the_registered_methods() {
         let mut registered: Vec<&str> = METHODS.iter().map(|m| m.name).collect();
+        let mut known = crate::scene::method_names().to_vec();
         registered.sort_unstable();
-        assert_eq!(crate::scene::method_names(), registered.as_slice());
+        known.sort_unstable();
+        assert_eq!(known, registered);
     }
 
     #[test]
@@ -145,6 +148,7 @@ mod tests {
                 m.name
             );
         }
-        assert!(!method(&Settling::new(DynamicsParams::DEFAULT)).lane_replicas);
+        let dynamics = Settling::new(crate::offlattice::settle::dynamics::DynamicsParams::DEFAULT);
+        assert!(!method(&dynamics).lane_replicas);
     }
 }

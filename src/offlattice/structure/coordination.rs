@@ -10,7 +10,7 @@ use super::Snapshot;
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct Coordination {
     pub discs: usize,
-    /// count[z] = number of discs with z contacts.
+    /// `count[z]` = number of discs with z contacts.
     pub histogram: Vec<u64>,
     pub mean: f64,
 }

@@ -1,6 +1,6 @@
 //! Reproducing the paper: sweeps over mesh sizes and seeds ([`sweep`]), fits
 //! with uncertainties from the spread over seeds ([`fit`]), the paper's observables, the
-//! report and its tables ([`analyse`]) and one plot per figure of the paper ([`plots`]).
+//! report and its tables ([`analyse`]) and one plot per figure of the paper (`analyse::figures`).
 //!
 //! `crumble reproduce quick|paper --out DIR` runs the two sweep files of the profile
 //! (embedded in the binary, so it works from any directory) and then the analysis.

@@ -16,9 +16,9 @@
 //! 2. [`analyse::analyse`] writes `RUNS/<slug>/analysis.json` (and its REPORT.md, tables,
 //!    plots), which the table reads: every number of the table comes from it;
 //! 3. one separate, smaller run ([`EquilibriumRun`]) settles fragments through
-//!    [`Simulation::generation_observed`], and every settled fragment of every generation
+//!    [`Simulation::generation_observed`](crate::offlattice::cycles::Simulation::generation_observed), and every settled fragment of every generation
 //!    is checked against the variant's model at the moment it comes to rest
-//!    ([`rest_check::Tally`]); the counts are kept in `RUNS/<slug>/equilibrium.json`
+//!    ([`rest_check::Tally`](crate::offlattice::checks::rest_check::Tally)); the counts are kept in `RUNS/<slug>/equilibrium.json`
 //!    (reused when its scene and model are those of the plan).
 
 use super::analyse::{self, AnalysisFile, Columns, EstimateFile, ModelFile, Provenance};

@@ -1,6 +1,6 @@
 //! The dynamics settling method itself (feature `dynamics`): see the module's description.
 
-use super::params::{DynamicsParams, SleepSpeed, DYNAMICS_GRAVITY};
+use super::params::{DynamicsParams, SleepSpeed, BALLISTIC_GAP, DYNAMICS_GRAVITY};
 use super::world::{World, CORRIDOR_CHECK_STEPS};
 use crate::offlattice::model::deposit::Deposit;
 use crate::offlattice::settle::balance::{
@@ -15,8 +15,6 @@ use std::time::Instant;
 /// Far below the floor: a body there has tunnelled through it; the run stops it and the
 /// outcome check counts the violation.
 const BELOW_FLOOR: f64 = -10.0;
-
-use super::params::BALLISTIC_GAP;
 
 /// A velocity change below this (radii/s) from one step to the next, beyond gravity's
 /// g·dt, is no contact: the body is still in free fall (a measured phase, `LastRun`).

@@ -3,11 +3,11 @@
 //!
 //! The fragment is one dynamic rigid body whose collider is a compound of a ball per disc,
 //! all of density 1 (mass ∝ r², the kinematic rule's COM), released from the kinematic
-//! rule's release height above the whole deposit ([`release_pose_above_top`]: the same
+//! rule's release height above the whole deposit (`method::release_pose_above_top`: the same
 //! random numbers give the same start),
 //! with zero velocity,
-//! under gravity [`crate::offlattice::settle::dynamics::DYNAMICS_GRAVITY`]. The deposit's discs near its path are fixed
-//! colliders ([`world`]: a corridor around the fall column, grown when the body nears its
+//! under gravity [`DYNAMICS_GRAVITY`]. The deposit's discs near its path are fixed
+//! colliders (`world`: a corridor around the fall column, grown when the body nears its
 //! edges; the world is kept between the fragments of one growing deposit). The vertical
 //! free fall from the release to the first contact is not stepped: the body starts
 //! [`BALLISTIC_GAP`] above the closed-form first contact with the speed √(2 g d) of that
@@ -20,12 +20,12 @@
 //! generations.csv). It is
 //! then frozen into the deposit at its final pose. A body
 //! still awake after `max_steps` steps is frozen where it is and reported as
-//! [`Rest::StepCap`] (counted in generations.csv's `step_cap`), never silently kept.
+//! `Rest::StepCap` (counted in generations.csv's `step_cap`), never silently kept.
 //!
 //! With `batch: K` up to K fragments share one world at once, each meeting only the deposit
-//! ([`Dynamics::batch`]). With `parallel: true` each fragment gets a world of its own and
+//! (`Dynamics::batch`). With `parallel: true` each fragment gets a world of its own and
 //! the method reports its
-//! [`Footprint`]: the x range of every search of the deposit it made (the corridor with its
+//! `Footprint`: the x range of every search of the deposit it made (the corridor with its
 //! growths and surface probe, the fall, the gate's and the final contact searches), for the
 //! speculative parallel settling (`offlattice::cycles::parallel`).
 //!

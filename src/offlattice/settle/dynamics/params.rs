@@ -101,6 +101,14 @@ impl SleepSpeed {
     }
 }
 
+/// The most substeps per step: rapier's cost grows with them, and past a few hundred a
+/// step of the default dt is shorter than anything a resting fragment resolves.
+pub const MAX_SOLVER_ITERATIONS: u32 = 1000;
+
+/// The most PGS iterations per substep: substeps, not inner iterations, are what
+/// converges the whole-run statistics (results/dynamics_convergence.md).
+pub const MAX_PGS_ITERATIONS: u32 = 100;
+
 /// The largest `batch` of [`DynamicsParams`]: a batch's bodies and corridors are held at
 /// once, and past a few thousand fragments nothing more is gained per step.
 pub const MAX_BATCH: u32 = 4096;
@@ -179,11 +187,11 @@ impl DynamicsParams {
                 "0 < dt <= 1 (seconds)",
             ));
         }
-        if !(1..=1000).contains(&self.solver_iterations) {
+        if !(1..=MAX_SOLVER_ITERATIONS).contains(&self.solver_iterations) {
             return Err(SceneError::field(
                 &f("solver_iterations"),
                 self.solver_iterations,
-                "1 ..= 1000",
+                format!("1 ..= {MAX_SOLVER_ITERATIONS}"),
             ));
         }
         if !(self.friction.is_finite() && self.friction >= 0.0) {
@@ -233,11 +241,11 @@ impl DynamicsParams {
                 "0 with `parallel: true` (batches and parallel lanes are two ways of settling in order: choose one)",
             ));
         }
-        if !(1..=100).contains(&self.pgs_iterations) {
+        if !(1..=MAX_PGS_ITERATIONS).contains(&self.pgs_iterations) {
             return Err(SceneError::field(
                 &f("pgs_iterations"),
                 self.pgs_iterations,
-                "1 ..= 100",
+                format!("1 ..= {MAX_PGS_ITERATIONS}"),
             ));
         }
         if !(self.contact_damping.is_finite() && self.contact_damping > 0.0) {
@@ -316,8 +324,8 @@ impl MethodSettings for DynamicsParams {
         // The ranges of `check_ranges`, so that both errors agree.
         Some(match field {
             "max_steps" => format!("1 ..= {}", u32::MAX),
-            "solver_iterations" => "1 ..= 1000".into(),
-            "pgs_iterations" => "1 ..= 100".into(),
+            "solver_iterations" => format!("1 ..= {MAX_SOLVER_ITERATIONS}"),
+            "pgs_iterations" => format!("1 ..= {MAX_PGS_ITERATIONS}"),
             "batch" => format!("0 ..= {MAX_BATCH}"),
             _ => return None,
         })

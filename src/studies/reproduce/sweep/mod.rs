@@ -186,7 +186,7 @@ impl SweepFile {
                     let allowed = match field.as_str() {
                         "seeds" => format!("Count(n) with 1 <= n <= {} (at most {MAX_RUNS} runs in all), or List([..]) of seeds in 0 ..= {}", u32::MAX, u64::MAX),
                         "min" | "cap" => format!("generations 0 ..= {MAX_GENERATIONS}"),
-                        other => crate::scene::integer_allowed(other),
+                        other => crate::scene::integer_allowed(other, &e),
                     };
                     m = format!("{m}: field `{field}` (allowed {allowed})");
                 }
