@@ -233,15 +233,10 @@ impl PyScene {
     }
 }
 
-/// `--set` as `run::prepare` applies it (an imported packing read again afterwards).
+/// `--set` as `run::prepare` applies it (the packing read again afterwards).
 fn apply_overrides(s: &mut RScene, overrides: &[String]) -> Result<(), RSceneError> {
     s.apply_overrides(overrides)?;
-    if let RScene::OffLattice(o) = s {
-        if o.import_spec().is_some() && !overrides.is_empty() {
-            o.resolve_packing()?;
-        }
-    }
-    Ok(())
+    crumble::run::prepare::read_given(s)
 }
 
 /// `Scene.from_file`: a RON scene file, read as `crumble run FILE` reads it.
@@ -255,7 +250,8 @@ fn writer(command: &str, force: bool) {
 
 #[pyfunction]
 fn scene_from_file(py: Python<'_>, path: PathBuf) -> PyResult<PyScene> {
-    let scene = RScene::load(&path).map_err(|e| scene_err(py, &e))?;
+    let scene =
+        crumble::run::prepare::load_with(Some(&path), &[]).map_err(|e| scene_err(py, &e))?;
     Ok(PyScene {
         scene,
         overrides: Vec::new(),

@@ -1,5 +1,6 @@
 //! The one step between a scene file and a run: parse and validate the scene
-//! ([`Scene::load`], pure), apply `--set` overrides, then read what it names (a packing
+//! ([`Scene::load`], pure: it reads no file but the scene's), apply `--set` overrides
+//! ([`Scene::apply_overrides`], pure), then read what it names (a packing
 //! file, an import, listed discs checked for overlaps) and admit it against the machine's
 //! memory, and the disk its run writes against the free space of the run directory's
 //! filesystem. `crumble run`, `crumble check`, sweeps and the tests all go through here,
@@ -24,22 +25,29 @@ pub fn prepare(
     Ok((s, est))
 }
 
-/// The scene of `path` (the embedded default for `None`) with `overrides` applied.
-fn load_with(path: Option<&Path>, overrides: &[String]) -> Result<Scene, SceneError> {
+/// The scene of `path` (the embedded default for `None`) with `overrides` applied, and
+/// the packing it names read and checked ([`read_given`]).
+pub fn load_with(path: Option<&Path>, overrides: &[String]) -> Result<Scene, SceneError> {
     let mut s = match path {
         Some(p) => Scene::load(p)?,
         None => Scene::default_scene(),
     };
     // Every override first, then one validation (coupled fields change together).
     s.apply_overrides(overrides)?;
-    if let Scene::OffLattice(o) = &mut s {
-        if o.import_spec().is_some() && !overrides.is_empty() {
-            // An imported packing is read again against the overridden scene (mesh,
-            // width, the import itself), and a width from its box filled in.
-            o.resolve_packing()?;
-        }
-    }
+    read_given(&mut s)?;
     Ok(s)
+}
+
+/// The discs an off-lattice scene gives, read and checked against the scene as it is
+/// (after its overrides: mesh, width, the import itself): a `File` or `Import` packing
+/// read once (its width filled in when it comes from the file's box), listed discs
+/// checked. Nothing for a sedimentation or a lattice scene.
+pub fn read_given(s: &mut Scene) -> Result<(), SceneError> {
+    if let Scene::OffLattice(o) = s {
+        o.resolve_packing()?;
+        o.given_discs()?;
+    }
+    Ok(())
 }
 
 /// [`prepare`], and the disk the run into `out` writes admitted against the free space of

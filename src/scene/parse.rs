@@ -16,19 +16,14 @@ impl Scene {
     }
 
     /// Read a scene file; relative packing file paths are resolved against its folder.
+    /// The packing it names is not read here: `run::prepare` reads and checks it.
     pub fn load(path: &Path) -> Result<Scene, SceneError> {
         let text = crate::io::input::read_text(path, "scene file").map_err(SceneError::File)?;
         let mut scene = Scene::from_ron(&text).map_err(|e| match e {
             SceneError::Parse(m) => SceneError::Parse(format!("{}:{m}", path.display())),
             other => other,
         })?;
-        if scene.absolute_packing_path(path.parent().unwrap_or(Path::new("."))) {
-            if let Scene::OffLattice(s) = &mut scene {
-                // Read and check the packing now, so that `crumble check` reports its
-                // errors (and a width taken from the file's box is filled in).
-                s.resolve_packing()?;
-            }
-        }
+        scene.absolute_packing_path(path.parent().unwrap_or(Path::new(".")));
         Ok(scene)
     }
 
@@ -126,10 +121,6 @@ impl Scene {
             s.set(o)?;
         }
         s.validate()?;
-        if let Scene::OffLattice(o) = &s {
-            // A packing file is read and checked, as `Scene::load` does.
-            o.given_discs()?;
-        }
         *self = s;
         Ok(())
     }

@@ -87,6 +87,7 @@ mod sweep_meshes_within_1e_6_are_refused_as_repeats;
 mod sweep_out_of_range_seeds_name_their_field;
 mod sweep_sigint_exits_130_and_resumes;
 mod the_overlap_search_stops_at_the_first_pair_beyond_tolerance;
+mod the_scene_layer_reads_no_packing_file;
 mod unsettled_fragments_are_reported_wherever_counts_are_shown;
 mod vtk_snapshots_read_back_as_the_packing_files;
 mod wedged_disc_pivots_in_its_pocket;
