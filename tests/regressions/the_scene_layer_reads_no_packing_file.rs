@@ -35,13 +35,19 @@ fn the_prepare_step_reads_and_checks_the_packing_after_the_overrides() {
     let dir = tempfile::tempdir().unwrap();
     // Two discs of radius 1 at x = 1 and x = 11.5: apart in a width of 20; in a periodic
     // width of 10 the second is at 1.5, half a radius from the first.
-    std::fs::write(dir.path().join("p.csv"), "x,y,r\n1.0,1.0,1.0\n11.5,1.0,1.0\n").unwrap();
+    std::fs::write(
+        dir.path().join("p.csv"),
+        "x,y,r\n1.0,1.0,1.0\n11.5,1.0,1.0\n",
+    )
+    .unwrap();
     let p = scene_naming(dir.path(), "p.csv");
     let Scene::OffLattice(s) = load_with(Some(&p), &[]).unwrap() else {
         panic!("off-lattice")
     };
     assert_eq!(s.width, 20.0);
     // The same file against the overridden width is checked again, and refused.
-    let e = load_with(Some(&p), &["width=10".into()]).unwrap_err().to_string();
+    let e = load_with(Some(&p), &["width=10".into()])
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("overlap"), "{e}");
 }
