@@ -2,7 +2,7 @@
 # Sampling profile (perf) of crumble at 10^6 discs: generation 0 (the sedimentation and its
 # snapshot) and the cycles at l = 20 and l = 160 (started from that generation 0 read back,
 # so the cycles' profile holds no sedimentation; it holds the reading of that packing, named
-# in its inclusive list), one thread, the default output.
+# in its inclusive list), on PROFILE_THREADS threads (default 1), the default output.
 # Writes OUT (default results/profile.md): per case the command, the wall time, and the
 # functions by their own share of the samples (`perf report --no-children`), then by
 # their inclusive share (children counted), with the stamp (commit, machine load).
@@ -14,6 +14,7 @@ out=${1:-results/profile.md}
 discs=${PROFILE_DISCS:-1000000}
 width=${PROFILE_WIDTH:-4000.0}
 cycles=${PROFILE_GENERATIONS:-6}
+threads=${PROFILE_THREADS:-1}
 export CARGO_TARGET_DIR=${CARGO_TARGET_DIR:-target}
 cargo build --release --quiet
 bin=$CARGO_TARGET_DIR/release/crumble
@@ -26,7 +27,7 @@ md=$work/profile.md
 {
   echo "# Where the time goes: a sampling profile at $discs discs"
   echo
-  echo "Written by \`scripts/profile.sh $out\` (perf record -F 99 --call-graph dwarf, one thread, release build with debug info; PROFILE_DISCS=$discs, PROFILE_WIDTH=$width, PROFILE_GENERATIONS=$cycles). Stamp: crumble commit \`$commit\`, machine with $(nproc) cores, load average (1 min) $load0 at the start; the end's is under the last case. Shares are of the samples of the crumble process (all its threads); a loaded machine slows every function alike to first order, so shares move less than times."
+  echo "Written by \`scripts/profile.sh $out\` (perf record -F 99 --call-graph dwarf, $threads thread(s), release build with debug info; PROFILE_DISCS=$discs, PROFILE_WIDTH=$width, PROFILE_GENERATIONS=$cycles, PROFILE_THREADS=$threads). Stamp: crumble commit \`$commit\`, machine with $(nproc) cores, load average (1 min) $load0 at the start; the end's is under the last case. Shares are of the samples of the crumble process (all its threads); a loaded machine slows every function alike to first order, so shares move less than times."
   echo
 } > "$md"
 profile() { # name, scene, extra args
@@ -35,7 +36,7 @@ profile() { # name, scene, extra args
   echo "$scene" > "$work/$name.ron"
   local t0 t1
   t0=$(date +%s.%N)
-  if ! perf record -q -F 99 --call-graph dwarf,16384 -o "$work/$name.data" -- "$bin" run "$work/$name.ron" --out "$work/$name" --quiet --threads 1 "$@" > /dev/null 2> "$work/$name.err"; then
+  if ! perf record -q -F 99 --call-graph dwarf,16384 -o "$work/$name.data" -- "$bin" run "$work/$name.ron" --out "$work/$name" --quiet --threads "$threads" "$@" > /dev/null 2> "$work/$name.err"; then
     echo "scripts/profile.sh: case $name failed:" >&2
     cat "$work/$name.err" >&2
     exit 1
@@ -44,8 +45,16 @@ profile() { # name, scene, extra args
   {
     echo "## $name"
     echo
-    echo "Scene: \`$scene\`; \`crumble run SCENE --out DIR --quiet --threads 1\`, wall $(echo "$t1 - $t0" | bc) s under perf, load $(load) at its end."
+    echo "Scene: \`$scene\`; \`crumble run SCENE --out DIR --quiet --threads $threads\`, wall $(echo "$t1 - $t0" | bc) s under perf, load $(load) at its end."
     echo
+    if [ "$threads" -gt 1 ]; then
+      echo "Share of the samples per thread (the committing thread is the one named crumble; the others are the pool's):"
+      echo
+      echo '```'
+      perf report -i "$work/$name.data" --no-children --stdio -g none --sort tid --percent-limit 0.5 2>/dev/null | grep -v '^#' | grep -v '^$' | sed 's/ *$//'
+      echo '```'
+      echo
+    fi
     echo "Own share (self time) of the functions above 0.5 %:"
     echo
     echo '```'
