@@ -48,10 +48,10 @@ profile() { # name, scene, extra args
     echo "Scene: \`$scene\`; \`crumble run SCENE --out DIR --quiet --threads $threads\`, wall $(echo "$t1 - $t0" | bc) s under perf, load $(load) at its end."
     echo
     if [ "$threads" -gt 1 ]; then
-      echo "Share of the samples per thread (the committing thread is the one named crumble; the others are the pool's):"
+      echo "Share of the samples per thread (TID:command; the lowest TID is the process's main thread, the others the pool's):"
       echo
       echo '```'
-      perf report -i "$work/$name.data" --no-children --stdio -g none --sort tid --percent-limit 0.5 2>/dev/null | grep -v '^#' | grep -v '^$' | sed 's/ *$//'
+      perf report -i "$work/$name.data" --no-children --stdio -g none --sort pid --percent-limit 0.5 2>/dev/null | grep -v '^#' | grep -v '^$' | sed 's/ *$//'
       echo '```'
       echo
     fi
