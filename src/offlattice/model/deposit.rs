@@ -268,9 +268,20 @@ impl Deposit {
     /// splits, and the calling thread's CPU clock would miss them), and off the lanes'
     /// threads.
     pub fn min_over<T: Sync>(items: &[T], f: impl Fn(&[T]) -> f64 + Sync) -> f64 {
+        Self::min_over_sized(items, items.len(), f)
+    }
+
+    /// [`Self::min_over`] over items that each stand for several discs (groups of a
+    /// fragment's discs), `discs` in all: split as a fragment of that many discs would be,
+    /// in shares of as many discs.
+    pub fn min_over_sized<T: Sync>(
+        items: &[T],
+        discs: usize,
+        f: impl Fn(&[T]) -> f64 + Sync,
+    ) -> f64 {
         use rayon::prelude::*;
-        // The length first: most fragments are small, and this is on the settling's path.
-        if items.len() < SPLIT_DISCS
+        // The size first: most fragments are small, and this is on the settling's path.
+        if discs < SPLIT_DISCS
             || rayon::current_thread_index().is_none()
             || !SPLITS.with(|s| s.get())
         {
@@ -280,7 +291,10 @@ impl Deposit {
         if threads < 2 {
             return f(items);
         }
-        let chunk = (items.len() / (4 * threads)).max(SPLIT_CHUNK);
+        let per_item = (discs / items.len().max(1)).max(1);
+        let chunk = (items.len() / (4 * threads))
+            .max(SPLIT_CHUNK / per_item)
+            .max(1);
         let (best, (lo, hi)) = items
             .par_chunks(chunk)
             .map(|c| {
@@ -347,6 +361,20 @@ impl Deposit {
             let c = cu.rem_euclid(n);
             (c as usize, (cu.div_euclid(n)) as f64 * self.width)
         })
+    }
+
+    /// Is every disc of the columns covering [xlo, xhi] (x unwrapped) below `ylo` (as the
+    /// columns' tops bound them)? Then [`Self::for_each_in_box`] over any box inside
+    /// [xlo, xhi] × [ylo, ∞) visits nothing: a search ([`Self::searches_of`]) over a
+    /// whole group of boxes at once. No (without looking) for a range not finite or as
+    /// wide as the container.
+    #[inline]
+    pub fn is_clear_from(&self, xlo: f64, xhi: f64, ylo: f64) -> bool {
+        if !(xlo.is_finite() && xhi.is_finite() && ylo.is_finite()) || xhi - xlo >= self.width {
+            return false;
+        }
+        note_search(xlo, xhi);
+        self.columns(xlo, xhi).all(|(c, _)| self.col_top[c] < ylo)
     }
 
     /// Visit every disc whose centre lies in the box [x ± reach] × [y ± reach] (x: the

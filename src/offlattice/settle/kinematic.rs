@@ -41,9 +41,10 @@
 //! ([`SupportMotion`]: the pivot turn about the support disc's centre described above,
 //! [`Pivot`], or rolling without slipping, `rolling.rs`).
 
+use super::sweep_cells::{Groups, CELL_DISCS, CELL_SIDE};
 use super::{
-    contact_span, fall_distance, find_contacts, is_stable, place, supports, Contact, Fragment,
-    FromPose, Pose, Rest, Steps,
+    contact_span, fall_distance, find_contacts, find_contacts_skipping, is_stable, place, supports,
+    Contact, Fragment, FromPose, Pose, Rest, Steps,
 };
 use crate::core::tolerances::CONTACT_TOL;
 use crate::offlattice::contact::{angle_to, pivot_disc_disc, pivot_disc_floor};
@@ -114,6 +115,7 @@ impl<M> Rule<M> {
         M: SupportMotion<G>,
     {
         let mut steps = Steps::default();
+        geo.begin(frag);
         'fall: loop {
             // Step 2: fall.
             self.place(frag, pose);
@@ -220,7 +222,7 @@ impl<M: SupportMotion<ClosedForm>> FromPose for Rule<M> {
         pose: &mut Pose,
         deposit: &Deposit,
     ) -> (Rest, Steps) {
-        self.settle_with(&mut ClosedForm, frag, pose, deposit)
+        self.settle_with(&mut ClosedForm::default(), frag, pose, deposit)
     }
 
     fn world(&self) -> &[(f64, f64, f64)] {
@@ -402,6 +404,10 @@ fn turn<G: RuleGeometry>(
 /// choice of pivot, the turn's sense and limits, roll-off, hanging, the own-disc pivot,
 /// jamming, the cap) is [`Rule::settle_with`], the same for every geometry.
 pub trait RuleGeometry {
+    /// A new fragment's settling begins ([`Rule::settle_with`]): drop whatever was kept
+    /// of the last one.
+    #[inline]
+    fn begin(&mut self, _frag: &Fragment) {}
     /// How far the fragment (pose `pose`, discs at `world`) falls straight down before it
     /// touches the deposit or the floor.
     fn fall(&mut self, pose: &Pose, world: &[(f64, f64, f64)], deposit: &Deposit) -> f64;
@@ -431,10 +437,35 @@ pub trait RuleGeometry {
 }
 
 /// crumble's closed-form geometry: [`Deposit::fall_distance_within`], [`find_contacts`],
-/// [`pivot_sweep`].
-pub struct ClosedForm;
+/// [`pivot_sweep`]. It keeps the settling fragment's [`Groups`] (made at its first search,
+/// for a fragment of at least [`CELL_DISCS`] discs, dropped when the next begins) for
+/// every search of the settling, and a scratch mask of the discs the contact search can
+/// pass over.
+#[derive(Default)]
+pub struct ClosedForm {
+    groups: Option<Groups>,
+    clear: Vec<bool>,
+}
+
+impl ClosedForm {
+    fn groups(&mut self, world: &[(f64, f64, f64)]) -> Option<&Groups> {
+        if world.len() < CELL_DISCS {
+            return None;
+        }
+        let g = self
+            .groups
+            .get_or_insert_with(|| Groups::of(world, CELL_SIDE));
+        debug_assert_eq!(g.members.len(), world.len(), "groups of another fragment");
+        Some(g)
+    }
+}
 
 impl RuleGeometry for ClosedForm {
+    #[inline]
+    fn begin(&mut self, _frag: &Fragment) {
+        self.groups = None;
+    }
+
     #[inline]
     fn fall(&mut self, _pose: &Pose, world: &[(f64, f64, f64)], deposit: &Deposit) -> f64 {
         fall_distance(world, deposit)
@@ -448,7 +479,51 @@ impl RuleGeometry for ClosedForm {
         deposit: &Deposit,
         out: &mut Vec<Contact>,
     ) {
-        find_contacts(world, deposit, out)
+        let mut clear = std::mem::take(&mut self.clear);
+        match self.groups(world) {
+            None => find_contacts(world, deposit, out),
+            Some(g) => {
+                clear_near(g, world, deposit, CONTACT_TOL, &mut clear);
+                find_contacts_skipping(world, deposit, CONTACT_TOL, &clear, out);
+            }
+        }
+        self.clear = clear;
+    }
+
+    #[inline]
+    fn pivot_contact(
+        &mut self,
+        world: &[(f64, f64, f64)],
+        pivot: (f64, f64),
+        sense: f64,
+        limit: f64,
+        deposit: &Deposit,
+    ) -> f64 {
+        let g = self.groups(world);
+        pivot_sweep_grouped(world, g, pivot, sense, limit, deposit)
+    }
+}
+
+/// `clear[k]`: no deposited disc lies within `tol` of disc k's edge, because every column
+/// under the box about its group's circle (widened by the largest radius and `tol`) tops
+/// out below that box ([`Deposit::is_clear_from`]); false where that is not known.
+fn clear_near(
+    g: &Groups,
+    world: &[(f64, f64, f64)],
+    deposit: &Deposit,
+    tol: f64,
+    clear: &mut Vec<bool>,
+) {
+    clear.clear();
+    clear.resize(world.len(), false);
+    for grp in &g.groups {
+        let (cx, cy) = Groups::centre(grp, world);
+        let m = grp.reach + deposit.rmax() + tol;
+        if deposit.is_clear_from(cx - m, cx + m, cy - m) {
+            for &k in &g.members[grp.start..grp.end] {
+                clear[k] = true;
+            }
+        }
     }
 }
 
@@ -464,12 +539,26 @@ impl RuleGeometry for ClosedForm {
 /// Public so that tests can compare it with a brute-force march.
 pub fn pivot_sweep(
     world: &[(f64, f64, f64)],
+    pivot: (f64, f64),
+    sense: f64,
+    limit: f64,
+    deposit: &Deposit,
+) -> f64 {
+    let groups = (world.len() >= CELL_DISCS).then(|| Groups::of(world, CELL_SIDE));
+    pivot_sweep_grouped(world, groups.as_ref(), pivot, sense, limit, deposit)
+}
+
+/// [`pivot_sweep`] with the fragment's [`Groups`] made already (none: disc by disc). The
+/// same bits either way: a group is passed over only where none of its discs' searches
+/// could find anything.
+pub fn pivot_sweep_grouped(
+    world: &[(f64, f64, f64)],
+    groups: Option<&Groups>,
     (px, py): (f64, f64),
     sense: f64,
     limit: f64,
     deposit: &Deposit,
 ) -> f64 {
-    let rmax = deposit.rmax();
     let mut dmax = 0.0f64;
     let mut phi_hit = f64::INFINITY;
     for &(x, y, r) in world {
@@ -488,45 +577,38 @@ pub fn pivot_sweep(
     loop {
         let b = (a + window).min(limit);
         let rot_b = (sense * b).sin_cos();
+        let turn = Turn {
+            pivot: (px, py),
+            sense,
+            rot_a,
+            rot_b,
+        };
         // The first contact in this window over every disc: a minimum, so a large
         // fragment's discs may be searched on several threads ([`Deposit::min_over`]).
-        let window_hit = Deposit::min_over(world, |discs| {
-            let mut hit = f64::INFINITY;
-            for &(x, y, r) in discs {
-                let u = (x - px, y - py);
-                let du = (u.0 * u.0 + u.1 * u.1).sqrt();
-                if du == 0.0 {
-                    continue; // the disc on the pivot does not move
+        // A large fragment is searched group by group: a group whose swept box lies above
+        // every column top under it is passed over with one test (`sweep_cells`).
+        let window_hit = match groups {
+            None => Deposit::min_over(world, |discs| {
+                turn.first_hit(discs.iter().copied(), deposit)
+            }),
+            Some(gs) => Deposit::min_over_sized(&gs.groups, world.len(), |part| {
+                let mut hit = f64::INFINITY;
+                for g in part {
+                    if turn.passes_clear(Groups::centre(g, world), g.reach, deposit) {
+                        continue;
+                    }
+                    let members = gs.members[g.start..g.end].iter().map(|&k| world[k]);
+                    let h = turn.first_hit(members, deposit);
+                    if h < hit {
+                        hit = h;
+                    }
+                    if hit == 0.0 {
+                        return 0.0;
+                    }
                 }
-                let ua = rotate(u, rot_a);
-                let ub = rotate(u, rot_b);
-                let (lo, hi) = arc_bounds(ua, ub, du, sense);
-                let m = r + rmax + CONTACT_TOL;
-                deposit.for_each_in_box(
-                    px + lo.0 - m,
-                    px + hi.0 + m,
-                    py + lo.1 - m,
-                    py + hi.1 + m,
-                    |_, xj, d| {
-                        let v = (xj - px, d.y - py);
-                        let dd = (v.0 * v.0 + v.1 * v.1).sqrt();
-                        let rr = r + d.r;
-                        if dd == 0.0 || !can_meet_within(ua, ub, v, du, dd, rr, sense) {
-                            return; // the pivot disc itself, or out of reach in this window
-                        }
-                        if let Some(phi) = pivot_disc_disc(u, v, rr, sense) {
-                            if phi < hit {
-                                hit = phi;
-                            }
-                        }
-                    },
-                );
-                if hit == 0.0 {
-                    return 0.0; // nothing can come before a contact pressed at once
-                }
-            }
-            hit
-        });
+                hit
+            }),
+        };
         phi_hit = phi_hit.min(window_hit);
         if phi_hit == 0.0 {
             return 0.0;
@@ -538,6 +620,73 @@ pub fn pivot_sweep(
         rot_a = rot_b;
     }
     phi_hit
+}
+
+/// One window [a, b] of a pivot turn: the pivot, the sense and the rotations (sin, cos) of
+/// the window's ends.
+struct Turn {
+    pivot: (f64, f64),
+    sense: f64,
+    rot_a: (f64, f64),
+    rot_b: (f64, f64),
+}
+
+impl Turn {
+    /// The first contact within the window of any of `discs` with a deposited disc (the
+    /// floor is the caller's): infinite if none, 0 if a contact is pressed at once.
+    #[inline]
+    fn first_hit(&self, discs: impl Iterator<Item = (f64, f64, f64)>, deposit: &Deposit) -> f64 {
+        let ((px, py), sense) = (self.pivot, self.sense);
+        let rmax = deposit.rmax();
+        let mut hit = f64::INFINITY;
+        for (x, y, r) in discs {
+            let u = (x - px, y - py);
+            let du = (u.0 * u.0 + u.1 * u.1).sqrt();
+            if du == 0.0 {
+                continue; // the disc on the pivot does not move
+            }
+            let ua = rotate(u, self.rot_a);
+            let ub = rotate(u, self.rot_b);
+            let (lo, hi) = arc_bounds(ua, ub, du, sense);
+            let m = r + rmax + CONTACT_TOL;
+            deposit.for_each_in_box(
+                px + lo.0 - m,
+                px + hi.0 + m,
+                py + lo.1 - m,
+                py + hi.1 + m,
+                |_, xj, d| {
+                    let v = (xj - px, d.y - py);
+                    let dd = (v.0 * v.0 + v.1 * v.1).sqrt();
+                    let rr = r + d.r;
+                    if dd == 0.0 || !can_meet_within(ua, ub, v, du, dd, rr, sense) {
+                        return; // the pivot disc itself, or out of reach in this window
+                    }
+                    if let Some(phi) = pivot_disc_disc(u, v, rr, sense) {
+                        if phi < hit {
+                            hit = phi;
+                        }
+                    }
+                },
+            );
+            if hit == 0.0 {
+                return 0.0; // nothing can come before a contact pressed at once
+            }
+        }
+        hit
+    }
+
+    /// Does every disc within `reach` of `centre` meet no deposited disc in this window,
+    /// because the box that circle sweeps (which holds every such disc's search box) lies
+    /// above the top of every column under it? ([`Deposit::is_clear_from`].)
+    #[inline]
+    fn passes_clear(&self, centre: (f64, f64), reach: f64, deposit: &Deposit) -> bool {
+        let ((px, py), sense) = (self.pivot, self.sense);
+        let u = (centre.0 - px, centre.1 - py);
+        let du = (u.0 * u.0 + u.1 * u.1).sqrt();
+        let (lo, hi) = arc_bounds(rotate(u, self.rot_a), rotate(u, self.rot_b), du, sense);
+        let m = reach + deposit.rmax() + CONTACT_TOL;
+        deposit.is_clear_from(px + lo.0 - m, px + hi.0 + m, py + lo.1 - m)
+    }
 }
 
 /// Arc length (in mean radii) that the farthest disc of a pivoting fragment sweeps per

@@ -12,6 +12,7 @@ pub mod kinematic_parry;
 pub mod quasi_static;
 pub mod registry;
 pub mod rolling;
+pub mod sweep_cells;
 
 use crate::core::tolerances::{CONTACT_TOL, STABILITY_TOL};
 use crate::offlattice::model::deposit::Deposit;
@@ -398,6 +399,19 @@ pub fn find_contacts_tol(
     tol: f64,
     out: &mut Vec<Contact>,
 ) {
+    find_contacts_skipping(world, deposit, tol, &[], out)
+}
+
+/// [`find_contacts_tol`] without searching the deposit near the discs k with
+/// `clear[k]` (known to have no deposited disc within reach; the floor is still checked),
+/// in the same order: the discs' order, and each disc's contacts in the deposit's.
+pub(crate) fn find_contacts_skipping(
+    world: &[(f64, f64, f64)],
+    deposit: &Deposit,
+    tol: f64,
+    clear: &[bool],
+    out: &mut Vec<Contact>,
+) {
     out.clear();
     for (i, &(x, y, r)) in world.iter().enumerate() {
         if y - r < tol {
@@ -406,6 +420,9 @@ pub fn find_contacts_tol(
                 with: None,
                 x,
             });
+        }
+        if clear.get(i) == Some(&true) {
+            continue;
         }
         deposit.for_each_near(x, y, r + deposit.rmax() + tol, |j, xj, d| {
             let dx = xj - x;
