@@ -50,12 +50,7 @@ impl Groups {
     /// The groups of the discs `world` on a grid of cells of side `side`.
     pub fn of(world: &[(f64, f64, f64)], side: f64) -> Groups {
         let key = |v: f64| (v / side).floor() as i64; // NaN: 0; its group is unbounded
-        let mut order: Vec<(i64, i64, usize)> = world
-            .iter()
-            .enumerate()
-            .map(|(k, &(x, y, _))| (key(x), key(y), k))
-            .collect();
-        order.sort_unstable();
+        let order = by_cell(world.iter().map(|&(x, y, _)| (key(x), key(y))).collect());
         let members: Vec<usize> = order.iter().map(|&(_, _, k)| k).collect();
         let mut groups = Vec::new();
         let mut start = 0;
@@ -77,6 +72,48 @@ impl Groups {
         let (x, y, _) = world[g.anchor];
         (x, y)
     }
+}
+
+/// The discs' indices k with their cells `keys[k]`, ordered by (cell x, cell y, k): a
+/// counting sort over the cells of the keys' bounding box, or a comparison sort when that
+/// box holds far more cells than there are discs (a fragment spread thin, or a broken
+/// position far from the rest).
+fn by_cell(keys: Vec<(i64, i64)>) -> Vec<(i64, i64, usize)> {
+    let n = keys.len();
+    let (mut x0, mut x1, mut y0, mut y1) = (i64::MAX, i64::MIN, i64::MAX, i64::MIN);
+    for &(kx, ky) in &keys {
+        x0 = x0.min(kx);
+        x1 = x1.max(kx);
+        y0 = y0.min(ky);
+        y1 = y1.max(ky);
+    }
+    let span = |a: i64, b: i64| (b as i128 - a as i128 + 1).max(0) as u128;
+    let cells = span(x0, x1) * span(y0, y1);
+    if n == 0 || cells > (4 * n + 64) as u128 {
+        let mut order: Vec<(i64, i64, usize)> = keys
+            .iter()
+            .enumerate()
+            .map(|(k, &(kx, ky))| (kx, ky, k))
+            .collect();
+        order.sort_unstable();
+        return order;
+    }
+    let ny = span(y0, y1) as usize;
+    let cell = |(kx, ky): (i64, i64)| (kx - x0) as usize * ny + (ky - y0) as usize;
+    let mut start = vec![0usize; cells as usize + 1];
+    for &k in &keys {
+        start[cell(k) + 1] += 1;
+    }
+    for c in 0..cells as usize {
+        start[c + 1] += start[c];
+    }
+    let mut order = vec![(0, 0, 0); n];
+    for (k, &key) in keys.iter().enumerate() {
+        let c = cell(key);
+        order[start[c]] = (key.0, key.1, k);
+        start[c] += 1;
+    }
+    order
 }
 
 /// The group of `members`: anchored on the member nearest the middle of their centres'
@@ -171,6 +208,29 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn the_counting_sort_orders_as_a_comparison_sort() {
+        let mut rng = crate::core::rng::Rng::new(3, 0);
+        for spread in [3.0, 20.0, 1e6] {
+            let keys: Vec<(i64, i64)> = (0..300)
+                .map(|_| {
+                    let v = |rng: &mut crate::core::rng::Rng| {
+                        (spread * (rng.uniform() - 0.5)).floor() as i64
+                    };
+                    (v(&mut rng), v(&mut rng))
+                })
+                .collect();
+            let mut want: Vec<_> = keys
+                .iter()
+                .enumerate()
+                .map(|(k, &(a, b))| (a, b, k))
+                .collect();
+            want.sort_unstable();
+            assert_eq!(by_cell(keys), want, "spread {spread}");
+        }
+        assert!(by_cell(Vec::new()).is_empty());
     }
 
     #[test]
