@@ -15,7 +15,7 @@
 /// of [`CELL_SIDE`] holds about 30 discs of a loose packing, so below a few groups nothing
 /// is passed over; between 64 and a few hundred discs the gain is below the run-to-run
 /// noise of wall times here (±10 %), at l = 160 the cycles run 2.5× faster
-/// (results/grouped_searches.md). The threshold sets only the cost, never the result.
+/// (results/grouped_searches/). The threshold sets only the cost, never the result.
 pub const CELL_DISCS: usize = 64;
 
 /// Side (mean radii) of the grid cells: a group's bounding circle widens every box its
