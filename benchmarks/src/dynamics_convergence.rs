@@ -17,11 +17,14 @@
 #![cfg_attr(not(feature = "dynamics"), allow(dead_code))]
 
 /// The report (Markdown, with the stamp).
-pub fn bench(quick: bool) -> String {
+pub fn bench(quick: bool, family: Option<&str>) -> String {
     #[cfg(feature = "dynamics")]
-    return crate::report::stamped(|| imp::run(quick));
+    return crate::report::stamped(|| imp::run(quick, family));
     #[cfg(not(feature = "dynamics"))]
-    crate::report::needs_dynamics("dynamics-convergence", quick)
+    {
+        let _ = family;
+        crate::report::needs_dynamics("dynamics-convergence", quick)
+    }
 }
 
 /// Mean and standard error of the mean (0 for a single value).
@@ -321,6 +324,20 @@ mod imp {
         sleep_families(&mut rows);
         family(
             &mut rows,
+            "CCD (on: no fall through a disc between two steps, the finest)",
+            0,
+            [true, false]
+                .iter()
+                .map(|&c| {
+                    (
+                        format!("CCD {}", if c { "on" } else { "off" }),
+                        with(|p| p.ccd = c),
+                    )
+                })
+                .collect(),
+        );
+        family(
+            &mut rows,
             "bond tolerance = contact tolerance (radii; no finer end: the default is the reference)",
             2,
             [0.005, 0.01, 0.02, 0.05]
@@ -490,6 +507,7 @@ mod imp {
     fn frictionless(row: &Row) -> bool {
         [
             "contact recycling",
+            "CCD",
             "bond tolerance",
             "substeps",
             "dt, the default's",
@@ -498,7 +516,7 @@ mod imp {
         .any(|f| row.family.starts_with(f))
     }
 
-    pub fn run(quick: bool) -> String {
+    pub fn run(quick: bool, only: Option<&str>) -> String {
         let (discs, gens, nseeds) = if quick { (300, 4, 2) } else { (1200, 10, 10) };
         let seeds: Vec<u64> = (1..=nseeds).collect();
         let t_all = std::time::Instant::now();
@@ -506,15 +524,22 @@ mod imp {
         let _ = write!(
             md,
             "# Whole-run statistics of the dynamics against its numerical settings\n\n\
-Written by `crumble-bench dynamics-convergence{}` (benchmarks/src/dynamics_convergence.rs) in {{SECONDS}} s, release build, runs spread over the machine's cores (each run on one thread).\n\n\
+Written by `crumble-bench dynamics-convergence{}{}` (benchmarks/src/dynamics_convergence.rs) in {{SECONDS}} s, release build, runs spread over the machine's cores (each run on one thread).\n\n\
 System: {discs} discs, width 60, mesh 10, {gens} generations (the shipped `scenes/dynamics_small.ron`), whole runs (generation 0 sedimented by the same dynamics), seeds {}–{}. Each row changes one setting of the default `Dynamics` alone (rows of another `dt` scale `max_steps` to cap the same simulated time, {:.0} s). Per run: the bulk solid fraction, the mean fragment mass and the mean surface height averaged over generations {}–{gens}, and the shares of the fragments of generations 1–{gens} frozen by the step cap and overlapping the deposit beyond `contact_tol`; mean ± standard error over the seeds. Δ: the mean over seeds of the per-seed difference row − reference, over its standard error (a paired t statistic, 9 degrees of freedom with 10 seeds: the rows share their seeds, so their runs share the release draws of every generation), the reference (**ref**) being the finest value of the family's setting, or the default (*) where the setting has no finer end. ✓: every |Δ| ≤ 1 (the criterion of the default's choice; it is a noisy one: with no real change each |Δ| exceeds 1 about a third of the time, and the statistics are correlated). p (Holm): the smallest two-sided p-value of the paired t-tests of the statistics that vary, times their number (Holm's bound that any of them differs this much by chance); ≈: p ≥ 0.05, no difference at the 5 % level. The shares are rare counts (0.0001 is one fragment in the ten runs): their tests are rough. Cost: mean CPU seconds of a run's thread.\n\n",
             if quick { " --quick" } else { "" },
+            only.map_or(String::new(), |f| format!(" --family {f:?}")),
             seeds[0],
             seeds[seeds.len() - 1],
             DynamicsParams::DEFAULT.max_steps as f64 * DynamicsParams::DEFAULT.dt,
             gens / 2 + 1,
         );
-        let all = rows();
+        let all: Vec<Row> = rows()
+            .into_iter()
+            .filter(|r| only.is_none_or(|f| r.family.starts_with(f)))
+            .collect();
+        if all.is_empty() {
+            return format!("No family of rows starts with {:?}.\n", only.unwrap_or(""));
+        }
         for mu in [0.5, 0.0] {
             let rows: Vec<&Row> = all
                 .iter()

@@ -39,6 +39,10 @@ struct Args {
     /// directory such as a run directory's).
     #[arg(long)]
     force: bool,
+    /// dynamics-convergence only: run just the families whose name starts with this
+    /// (e.g. "CCD"), each against its own reference, into a report of their own.
+    #[arg(long)]
+    family: Option<String>,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -73,7 +77,7 @@ enum BenchModel {
 }
 
 /// The report of the chosen benchmark.
-fn report(model: BenchModel, quick: bool) -> String {
+fn report(model: BenchModel, quick: bool, family: Option<&str>) -> String {
     match model {
         BenchModel::OffLattice => offlattice::offlattice(quick),
         BenchModel::Lattice => lattice::bench(quick),
@@ -81,7 +85,7 @@ fn report(model: BenchModel, quick: bool) -> String {
         BenchModel::RunTables => run_tables::bench(quick),
         BenchModel::Dynamics => dynamics::bench(quick),
         BenchModel::DynamicsParallel => dynamics_parallel::bench(quick),
-        BenchModel::DynamicsConvergence => dynamics_convergence::bench(quick),
+        BenchModel::DynamicsConvergence => dynamics_convergence::bench(quick, family),
         BenchModel::DynamicsBatch => dynamics_batch::bench(quick),
         BenchModel::Parallel => parallel::bench(quick),
         BenchModel::Reproduce => reproduce::bench(quick),
@@ -104,7 +108,11 @@ fn main() -> ExitCode {
     // The name the manifests record as the writer of an --out file.
     crumble::io::ownership::set_command("bench");
     crumble::io::ownership::set_force(args.force);
-    let report = report(args.model, args.quick);
+    if args.family.is_some() && !matches!(args.model, BenchModel::DynamicsConvergence) {
+        eprintln!("crumble-bench: --family is an option of dynamics-convergence only");
+        return ExitCode::FAILURE;
+    }
+    let report = report(args.model, args.quick, args.family.as_deref());
     print_out(&report);
     if let Some(out) = args.out {
         if let Err(e) = crumble::io::output::write_file_out(&out, report.as_bytes()) {
