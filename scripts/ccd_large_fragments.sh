@@ -25,8 +25,8 @@ echo 'OffLattice(discs: 16000, width: 160.0, mesh: 80.0, generations: 0, seed: 1
 "$CRUMBLE" run "$dir/sed.ron" --out "$dir/sed" --quiet --threads 1 > /dev/null
 for s in $(seq "$seeds"); do
   for c in true false; do
-    echo "OffLattice(width: 160.0, mesh: 80.0, generations: $gens, seed: $s, initial: Import(path: \"$dir/sed/packing_0000.csv\", format: Csv, overlap_tolerance: 0.02, bond_gap: 0.02), settling: Dynamics(friction: 0.5, ccd: $c), output: (pictures: false))" > "$dir/r_${s}_$c.ron"
-    "$CRUMBLE" run "$dir/r_${s}_$c.ron" --out "$dir/o_${s}_$c" --quiet --threads 1 > /dev/null 2>&1
+    echo "OffLattice(width: 160.0, mesh: 80.0, generations: $gens, seed: $s, initial: Import(path: \"$dir/sed/packing_0000.csv\", format: Csv, overlap_tolerance: 0.1, bond_gap: 0.02), settling: Dynamics(friction: 0.5, ccd: $c), output: (pictures: false))" > "$dir/r_${s}_$c.ron"
+    "$CRUMBLE" run "$dir/r_${s}_$c.ron" --out "$dir/o_${s}_$c" --quiet --threads 1 > /dev/null 2> "$dir/err" || { cat "$dir/err" >&2; exit 1; }
   done
 done
 python3 - "$dir" "$seeds" "$gens" "$out" "$commit" "$load0" "$CRUMBLE" <<'PY'
