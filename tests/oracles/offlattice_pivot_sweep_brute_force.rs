@@ -310,14 +310,15 @@ fn grouped_pivot_sweep_of_large_fragments_equals_marched_rotation() {
     assert!(n.turns > 40 && n.contacts > 20);
 }
 
-/// The contacts of a large fragment, found group by group (`ClosedForm`: a group whose box
+/// The contacts of a large fragment, found group by group (`ClosedForm`, its groups made
+/// from the fragment's body frame as a settling makes them: a group whose box
 /// lies above the deposit's column tops is not searched), are exactly those of a linear
 /// scan of the whole deposit (nearest periodic image, gap below the contact tolerance) and
 /// the floor, and come in the order of the disc-by-disc search.
 #[test]
 fn grouped_contacts_of_large_fragments_equal_a_linear_scan() {
     use crumble::offlattice::settle::kinematic::{ClosedForm, RuleGeometry};
-    use crumble::offlattice::settle::{find_contacts, Pose};
+    use crumble::offlattice::settle::{find_contacts, Fragment, Pose};
     let mut rng = Rng::new(79, 0);
     let scene = "discs: 4000, width: 90.0, mesh: 30.0, generations: 2, seed: 8";
     let cfgs = configurations_of(scene, 2 * CELL_DISCS, 0.5, 8, &mut rng);
@@ -350,7 +351,9 @@ fn grouped_contacts_of_large_fragments_equal_a_linear_scan() {
                 angle: 0.0,
             };
             let (mut grouped, mut plain) = (Vec::new(), Vec::new());
-            ClosedForm::default().contacts(&pose, &world, &cfg.deposit, &mut grouped);
+            let mut geo = ClosedForm::default();
+            geo.begin(&Fragment::from_world(world.iter().copied()), &cfg.deposit);
+            geo.contacts(&pose, &world, &cfg.deposit, &mut grouped);
             find_contacts(&world, &cfg.deposit, &mut plain);
             let key = |c: &crumble::offlattice::settle::Contact| (c.disc, c.with.map(|w| w.0));
             let g: Vec<_> = grouped.iter().map(key).collect();

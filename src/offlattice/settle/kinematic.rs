@@ -115,7 +115,7 @@ impl<M> Rule<M> {
         M: SupportMotion<G>,
     {
         let mut steps = Steps::default();
-        geo.begin(frag);
+        geo.begin(frag, deposit);
         'fall: loop {
             // Step 2: fall.
             self.place(frag, pose);
@@ -404,10 +404,10 @@ fn turn<G: RuleGeometry>(
 /// choice of pivot, the turn's sense and limits, roll-off, hanging, the own-disc pivot,
 /// jamming, the cap) is [`Rule::settle_with`], the same for every geometry.
 pub trait RuleGeometry {
-    /// A new fragment's settling begins ([`Rule::settle_with`]): drop whatever was kept
-    /// of the last one.
+    /// The settling of `frag` on `deposit` begins ([`Rule::settle_with`]): make what the
+    /// geometry keeps for one fragment, in place of the last one's.
     #[inline]
-    fn begin(&mut self, _frag: &Fragment) {}
+    fn begin(&mut self, _frag: &Fragment, _deposit: &Deposit) {}
     /// How far the fragment (pose `pose`, discs at `world`) falls straight down before it
     /// touches the deposit or the floor.
     fn fall(&mut self, pose: &Pose, world: &[(f64, f64, f64)], deposit: &Deposit) -> f64;
@@ -437,33 +437,19 @@ pub trait RuleGeometry {
 }
 
 /// crumble's closed-form geometry: [`Deposit::fall_distance_within`], [`find_contacts`],
-/// [`pivot_sweep`]. It keeps the settling fragment's [`Groups`] (made at its first search,
-/// for a fragment of at least [`CELL_DISCS`] discs, dropped when the next begins) for
-/// every search of the settling, and a scratch mask of the discs the contact search can
-/// pass over.
+/// [`pivot_sweep`]. It keeps the settling fragment's [`Groups`] ([`Groups::of_fragment`],
+/// made when its settling begins) for every search of the settling, and a scratch mask of
+/// the discs the contact search can pass over.
 #[derive(Default)]
 pub struct ClosedForm {
     groups: Option<Groups>,
     clear: Vec<bool>,
 }
 
-impl ClosedForm {
-    fn groups(&mut self, world: &[(f64, f64, f64)]) -> Option<&Groups> {
-        if world.len() < CELL_DISCS {
-            return None;
-        }
-        let g = self
-            .groups
-            .get_or_insert_with(|| Groups::of(world, CELL_SIDE));
-        debug_assert_eq!(g.members.len(), world.len(), "groups of another fragment");
-        Some(g)
-    }
-}
-
 impl RuleGeometry for ClosedForm {
     #[inline]
-    fn begin(&mut self, _frag: &Fragment) {
-        self.groups = None;
+    fn begin(&mut self, frag: &Fragment, _deposit: &Deposit) {
+        self.groups = Groups::of_fragment(frag);
     }
 
     #[inline]
@@ -479,15 +465,13 @@ impl RuleGeometry for ClosedForm {
         deposit: &Deposit,
         out: &mut Vec<Contact>,
     ) {
-        let mut clear = std::mem::take(&mut self.clear);
-        match self.groups(world) {
+        match &self.groups {
             None => find_contacts(world, deposit, out),
             Some(g) => {
-                clear_near(g, world, deposit, CONTACT_TOL, &mut clear);
-                find_contacts_skipping(world, deposit, CONTACT_TOL, &clear, out);
+                clear_near(g, world, deposit, CONTACT_TOL, &mut self.clear);
+                find_contacts_skipping(world, deposit, CONTACT_TOL, &self.clear, out);
             }
         }
-        self.clear = clear;
     }
 
     #[inline]
@@ -499,8 +483,7 @@ impl RuleGeometry for ClosedForm {
         limit: f64,
         deposit: &Deposit,
     ) -> f64 {
-        let g = self.groups(world);
-        pivot_sweep_grouped(world, g, pivot, sense, limit, deposit)
+        pivot_sweep_grouped(world, self.groups.as_ref(), pivot, sense, limit, deposit)
     }
 }
 
@@ -514,6 +497,7 @@ fn clear_near(
     tol: f64,
     clear: &mut Vec<bool>,
 ) {
+    debug_assert_eq!(g.members.len(), world.len(), "groups of another fragment");
     clear.clear();
     clear.resize(world.len(), false);
     for grp in &g.groups {
@@ -592,6 +576,7 @@ pub fn pivot_sweep_grouped(
                 turn.first_hit(discs.iter().copied(), deposit)
             }),
             Some(gs) => Deposit::min_over_sized(&gs.groups, world.len(), |part| {
+                debug_assert_eq!(gs.members.len(), world.len(), "groups of another fragment");
                 let mut hit = f64::INFINITY;
                 for g in part {
                     if turn.passes_clear(Groups::centre(g, world), g.reach, deposit) {

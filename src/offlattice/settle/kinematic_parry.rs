@@ -10,7 +10,7 @@
 //! (rule 3, the choice of pivot, the turn's sense and limits, roll-off, hanging, the
 //! own-disc pivot, jamming, the cap) is the closed-form rule's own code,
 //! [`Rule::settle_with`](crate::offlattice::settle::kinematic::Rule::settle_with); so is the pivot turn's first contact (law of cosines,
-//! [`pivot_sweep`]), because parry's rotational cast misses contacts.
+//! [`pivot_sweep`](crate::offlattice::settle::kinematic::pivot_sweep)), because parry's rotational cast misses contacts.
 //!
 //! `settling: KinematicParryNonlinearPivot` finds the pivot turn's first contact by
 //! parry's rotational casts instead (each fragment ball turning about the pivot, a
@@ -24,7 +24,8 @@
 
 use crate::core::tolerances::CONTACT_TOL;
 use crate::offlattice::model::deposit::{Deposit, Disc};
-use crate::offlattice::settle::kinematic::{pivot_sweep, RuleGeometry, Settler};
+use crate::offlattice::settle::kinematic::{pivot_sweep_grouped, RuleGeometry, Settler};
+use crate::offlattice::settle::sweep_cells::Groups;
 use crate::offlattice::settle::{Contact, Fragment, FromPose, Pose, Rest, Steps};
 use parry2d_f64::bounding_volume::Aabb;
 use parry2d_f64::math::{Pose as PPose, Vector};
@@ -232,7 +233,7 @@ pub struct PivotTurn<'a> {
 /// Watches the pivot turns of [`ParryGeometry`]; every method is a no-op by default (as
 /// rapier's `PhysicsHooks`). A measurement sees each turn with the method's answer (the
 /// angle to the first contact) and the seconds it took, and may ask the geometry for the
-/// same turn by the other solver ([`pivot_sweep`], [`ParryGeometry::nonlinear_pivot_contact`]),
+/// same turn by the other solver ([`pivot_sweep`](crate::offlattice::settle::kinematic::pivot_sweep), [`ParryGeometry::nonlinear_pivot_contact`]),
 /// so the method carries no timers or statistics that only a benchmark reads, and costs
 /// nothing extra when nothing watches.
 pub trait PivotObserver: Send {
@@ -255,6 +256,8 @@ pub struct ParryGeometry {
     pub nonlinear_pivot: bool,
     /// What watches the pivot turns (none in runs).
     observer: Option<Box<dyn PivotObserver>>,
+    /// The current fragment's groups, for the closed-form pivot turn ([`pivot_sweep_grouped`]).
+    groups: Option<Groups>,
 }
 
 impl ParryGeometry {
@@ -264,24 +267,13 @@ impl ParryGeometry {
             compound: None,
             nonlinear_pivot,
             observer: None,
+            groups: None,
         }
     }
 
     /// Let `observer` watch every pivot turn from now on ([`PivotObserver`]).
     pub fn observe(&mut self, observer: Box<dyn PivotObserver>) {
         self.observer = Some(observer);
-    }
-
-    /// Prepare for a fragment on `deposit`: the deposit's `Bvh` brought up to date, the
-    /// fragment's compound built.
-    pub fn begin(&mut self, frag: &Fragment, deposit: &Deposit) {
-        self.bvh.sync(deposit);
-        self.compound = Some(Compound::new(
-            frag.discs
-                .iter()
-                .map(|&(x, y, r)| (PPose::translation(x, y), SharedShape::ball(r)))
-                .collect(),
-        ));
     }
 
     /// First turning angle by parry's rotational cast: each fragment ball turning about the
@@ -349,6 +341,19 @@ impl ParryGeometry {
 }
 
 impl RuleGeometry for ParryGeometry {
+    /// The deposit's `Bvh` brought up to date, the fragment's compound built, and its
+    /// groups for the closed-form pivot turn.
+    fn begin(&mut self, frag: &Fragment, deposit: &Deposit) {
+        self.bvh.sync(deposit);
+        self.compound = Some(Compound::new(
+            frag.discs
+                .iter()
+                .map(|&(x, y, r)| (PPose::translation(x, y), SharedShape::ball(r)))
+                .collect(),
+        ));
+        self.groups = Groups::of_fragment(frag);
+    }
+
     fn fall(&mut self, pose: &Pose, world: &[(f64, f64, f64)], deposit: &Deposit) -> f64 {
         let compound = self.compound.as_ref().expect("begin() before the fall");
         let down = Vector::new(0.0, -1.0);
@@ -471,7 +476,7 @@ impl ParryGeometry {
         deposit: &Deposit,
     ) -> f64 {
         if !self.nonlinear_pivot {
-            return pivot_sweep(world, pivot, sense, limit, deposit);
+            return pivot_sweep_grouped(world, self.groups.as_ref(), pivot, sense, limit, deposit);
         }
         let cast = self.nonlinear_pivot_contact(world, pivot, sense, limit, deposit);
         // A hit within the angle tolerance of the start is the turn blocked at once (else the
@@ -509,7 +514,6 @@ impl FromPose for KinematicParry {
         pose: &mut Pose,
         deposit: &Deposit,
     ) -> (Rest, Steps) {
-        self.geometry.begin(frag, deposit);
         self.settler
             .settle_with(&mut self.geometry, frag, pose, deposit)
     }

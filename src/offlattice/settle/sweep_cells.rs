@@ -66,6 +66,12 @@ impl Groups {
         Groups { members, groups }
     }
 
+    /// The groups of a fragment's discs (in its body frame: the groups are rigid, so any
+    /// frame serves) if it has at least [`CELL_DISCS`], else none.
+    pub fn of_fragment(frag: &crate::offlattice::settle::Fragment) -> Option<Groups> {
+        (frag.discs.len() >= CELL_DISCS).then(|| Groups::of(&frag.discs, CELL_SIDE))
+    }
+
     /// The centre (x, y) of group `g` at the pose whose disc positions are `world`.
     #[inline]
     pub fn centre(g: &Group, world: &[(f64, f64, f64)]) -> (f64, f64) {
